@@ -1,0 +1,43 @@
+# The two-command quick start: `make demo` and `make test` (see README.md).
+BUILD ?= build
+ASAN_BUILD ?= build-asan
+JOBS ?= $(shell nproc)
+DEMO_OUT ?= demo-out
+CMAKE_FLAGS ?=
+
+.PHONY: deps build demo test test-asan fuzz clean format
+
+deps:
+	bash scripts/install-deps.sh
+
+build: deps
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	$(BUILD)/bin/meridian demo --out $(DEMO_OUT)
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# The same tests built with AddressSanitizer and UBSan (benchmarks are left out of this build).
+test-asan: deps
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMERIDIAN_SANITIZE=ON -DMERIDIAN_BENCH=OFF
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
+
+# The glTF loader's libFuzzer target, for a bounded time (FUZZ_SECONDS).
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DMERIDIAN_FUZZ=ON -DMERIDIAN_TESTS=OFF -DMERIDIAN_BENCH=OFF
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_gltf
+	mkdir -p build-fuzz/corpus
+	cp -n tests/data/gltf/*.gl* build-fuzz/corpus/ 2>/dev/null || true
+	build-fuzz/tests/fuzz/fuzz_gltf -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 -max_len=65536 build-fuzz/corpus
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.h' '*.glsl')
+
+clean:
+	rm -rf $(BUILD) $(ASAN_BUILD) build-fuzz

@@ -1,0 +1,10 @@
+# Benchmarks: bench/NAME.cpp -> bench_NAME. They print figures; tests never assert on time.
+find_package(benchmark REQUIRED)
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(bench_${name} ${src})
+  target_link_libraries(bench_${name} PRIVATE meridian_runtime benchmark::benchmark)
+  meridian_warnings(bench_${name})
+  add_dependencies(bench_${name} meridian_shaders meridian_data)
+endforeach()

@@ -1,0 +1,52 @@
+// Helpers for tests that run the `meridian` command line as a user would.
+#pragma once
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <sys/wait.h>
+
+namespace meridian::test {
+
+struct CommandResult {
+    int exitCode = -1;
+    std::string output; // stdout and stderr together
+};
+
+// The built `meridian` binary (set by CTest), or "meridian" from PATH.
+inline std::string meridianBin() {
+    const char* bin = std::getenv("MERIDIAN_BIN");
+    return bin ? bin : "meridian";
+}
+
+// A fresh folder under the test output folder, named for the test.
+inline std::filesystem::path testOutDir(const std::string& name) {
+    const char* root = std::getenv("MERIDIAN_TEST_OUT");
+    std::filesystem::path dir = std::filesystem::path(root ? root : "/tmp/meridian-test-out") / name;
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+inline std::filesystem::path testDataDir() {
+    const char* root = std::getenv("MERIDIAN_TEST_DATA");
+    return root ? root : "tests/data";
+}
+
+// Runs `meridian ARGS` through the shell and captures its output and exit code.
+inline CommandResult runMeridian(const std::string& args) {
+    CommandResult result;
+    std::string cmd = meridianBin() + " " + args + " 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (!pipe) return result;
+    std::array<char, 4096> buf{};
+    size_t n = 0;
+    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) result.output.append(buf.data(), n);
+    int status = pclose(pipe);
+    result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return result;
+}
+
+} // namespace meridian::test

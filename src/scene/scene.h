@@ -1,0 +1,41 @@
+// Making a world: the built-in harbour town or a glTF 2.0 file, chosen by a scene spec as the
+// command line gives it (`--scene town|FILE --size M --seed N`).
+#pragma once
+
+#include "scene/world.h"
+
+#include <filesystem>
+#include <string>
+
+namespace meridian {
+
+struct TownParams {
+    uint32_t seed = 1;
+    float size = 200.0f; // side of the square town in metres (sea included)
+};
+
+// The procedural Caribbean harbour town (scene/town.cpp). Byte-for-byte the same world for the
+// same parameters on any machine.
+World generateTown(const TownParams& params);
+
+// Loads a .gltf or .glb (scene/gltf.cpp). Throws Error naming the file and what is wrong.
+// Unsupported features are reported once each with logWarn.
+World loadGltf(const std::filesystem::path& path);
+
+// Writes the world as glTF 2.0 (.glb binary or .gltf with embedded buffers, by extension).
+void saveGltf(const World& world, const std::filesystem::path& path);
+
+struct SceneSpec {
+    std::string scene = "town"; // "town" or a path to a .gltf/.glb file
+    float size = 200.0f;        // town only
+    uint32_t seed = 1;          // town only
+};
+
+// The world a spec names; identity and content hash filled in.
+World loadScene(const SceneSpec& spec);
+
+// FNV-1a 64 over the geometry, materials and lights (not over names), so a bake can tell whether
+// it belongs to a world.
+uint64_t hashWorld(const World& world);
+
+} // namespace meridian

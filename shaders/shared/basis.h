@@ -33,7 +33,7 @@ SHARED_FN vec4 basisWeights(vec3 n) {
     vec4 w = max(d, vec4(0.0));
     w = w * w;
     float sum = w.x + w.y + w.z + w.w;
-    return w / max(sum, 1e-8);
+    return w / max(sum, float(1e-8));
 }
 
 // Irradiance for normal n from the 4 basis irradiances (RGB each).

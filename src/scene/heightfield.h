@@ -29,6 +29,10 @@ struct HeightField {
 // Casts one ray straight down per texel centre from above the world (Embree).
 HeightField buildHeightField(const RayScene& rays, vec2 origin, vec2 size, float texelSize);
 
+// Standard deviation of the world-AO blur in texels (7 taps = radius 3 = 2 sigma), see
+// docs/heightfield.md.
+inline constexpr float kHeightBlurSigmaTexels = 1.5f;
+
 // The world-AO source: the height field blurred with a normalized 7x7 Gaussian (sigma documented),
 // the "blurred top-down depth" from which the renderer estimates occluder height.
 HeightField blurHeightField7x7(const HeightField& field);

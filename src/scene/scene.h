@@ -4,7 +4,9 @@
 
 #include "scene/world.h"
 
+#include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 
 namespace meridian {
@@ -21,6 +23,11 @@ World generateTown(const TownParams& params);
 // Loads a .gltf or .glb (scene/gltf.cpp). Throws Error naming the file and what is wrong.
 // Unsupported features are reported once each with logWarn.
 World loadGltf(const std::filesystem::path& path);
+
+// Loads a .gltf (JSON) or .glb (told apart by the "glTF" magic) held in memory; `nameForErrors`
+// is what error messages name. Buffers and images must be embedded (data URIs or the GLB BIN
+// chunk): external URIs are refused, so this never touches the file system (the fuzzer uses it).
+World loadGltfFromMemory(std::span<const uint8_t> bytes, const std::string& nameForErrors);
 
 // Writes the world as glTF 2.0 (.glb binary or .gltf with embedded buffers, by extension).
 void saveGltf(const World& world, const std::filesystem::path& path);

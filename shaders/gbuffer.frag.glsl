@@ -1,0 +1,60 @@
+// G-buffer pass, fragment stage. Targets (src/render/gbuffer.h):
+//   0 albedo   RGBA8 sRGB: linear albedo (wet-darkened), a = wetness
+//   1 normal   RGBA16F:    world normal (normal-mapped, facing the camera), a = roughness
+//   2 position RGBA32F:    world position, a = distance from the camera (0 = no geometry)
+#version 460
+#include "shared/frame.h"
+
+layout(location = 0) in vec3 inPosition;
+layout(location = 1) in vec3 inNormal;
+layout(location = 2) in vec4 inTangent;
+layout(location = 3) in vec2 inUv;
+
+layout(location = 0) out vec4 outAlbedo;
+layout(location = 1) out vec4 outNormal;
+layout(location = 2) out vec4 outPosition;
+
+// One record per material (src/render/scene_gpu.h GpuMaterial).
+struct Material {
+    vec4 baseColor; // linear RGB, alpha
+    vec4 params;    // x roughness, y metallic, z normal scale, w unused
+    ivec4 layers;   // x base-colour texture layer, y normal-map layer (-1: none)
+};
+layout(std430, set = 0, binding = 0) readonly buffer Materials { Material materials[]; };
+layout(std430, set = 0, binding = 1) readonly buffer TriangleMaterials { uint triangleMaterial[]; };
+layout(set = 0, binding = 2) uniform sampler2DArray baseColorTextures;
+layout(set = 0, binding = 3) uniform sampler2DArray normalTextures;
+
+layout(push_constant) uniform Push { GBufferPush push; };
+
+void main() {
+    Material m = materials[triangleMaterial[gl_PrimitiveID]];
+    vec3 albedo = m.baseColor.rgb;
+    if (m.layers.x >= 0) albedo *= texture(baseColorTextures, vec3(inUv, float(m.layers.x))).rgb;
+
+    vec3 n = normalize(inNormal);
+    if (m.layers.y >= 0) {
+        // Tangent-space normal map (glTF 2.0: +Y up in the texture, bitangent = cross(N, T) * w).
+        vec3 t = inTangent.xyz - n * dot(n, inTangent.xyz);
+        if (dot(t, t) > 1e-12) {
+            t = normalize(t);
+            vec3 b = cross(n, t) * (inTangent.w < 0.0 ? -1.0 : 1.0);
+            vec3 tn = texture(normalTextures, vec3(inUv, float(m.layers.y))).xyz * 2.0 - 1.0;
+            tn.xy *= m.params.z;
+            n = normalize(t * tn.x + b * tn.y + n * max(tn.z, 1e-3));
+        }
+    }
+    // Two-sided lighting: a surface seen from its back is lit as a surface facing the viewer.
+    if (!gl_FrontFacing) n = -n;
+
+    // Wet surfaces (Lagarde, "Water drop 2a - Dynamic rain and its effects", 2013): up-facing
+    // surfaces take the rain, porous diffuse surfaces darken (albedo towards ~60%) and get
+    // glossier. Walls stay drier.
+    float wetness = push.camera.w * clamp(n.z * 1.25, 0.0, 1.0);
+    albedo *= mix(1.0, 0.6, wetness);
+    float roughness = mix(m.params.x, 0.15, wetness);
+
+    outAlbedo = vec4(albedo, wetness);
+    outNormal = vec4(n, roughness);
+    outPosition = vec4(inPosition, max(length(inPosition - push.camera.xyz), 1e-6));
+}

@@ -1,0 +1,142 @@
+// Probe GI: the indirect light of a pixel from the streamed probe sectors. C++ and GLSL both
+// compile this file (shaders/shared/common.h); docs/renderer.md ("Probe GI") walks through it and
+// src/render/probe_gi_reference.cpp is the CPU evaluation the tests compare the shader against.
+//
+// Per pixel (world position p, unit normal n, albedo a):
+//  1. The 4 probe columns around p.xy (column centres at origin + (g + 0.5) * spacing) get bilinear
+//     weights b_k. Each column's probe is looked up in its sector's slot (toroidal, as the streamer
+//     places it); a probe counts only if its sector is resident and the probe is not empty (v_k).
+//  2. Height weight h_k: 1 while the pixel is within heightFadeStart of the ground the probe stands
+//     on (probe z - probeHeight), falling linearly to 0 at heightFadeEnd (a roof pixel gets
+//     nothing from a street probe 8 m below it).
+//  3. Each probe's 4 basis irradiances (normalized, 8-bit decoded, shaders/shared/encoding.h) are
+//     blended between the two baked times around the hour (encoding.h timeBlend), then the weighted
+//     mean over the probes with weights w_k = b_k v_k h_k is taken per basis direction and
+//     reconstructed for n with basis.h reconstructIrradiance.
+//  4. Confidence c = saturate(sum(w_k) * confidenceScale) (with the default 2, probes covering half
+//     the bilinear footprint count fully) times the distance fade f = 1 - smoothstep(fadeStart,
+//     fadeEnd, |p.xy - camera.xy|), which reaches 0 before the edge of the 5 x 5 window. The
+//     normalized irradiance is mix(neutral, probe value, c * f).
+//  5. De-normalization and albedo: outgoing radiance L = a / pi * E * (main-light colour *
+//     intensity) — the probes hold irradiance for a main light of irradiance 1 (DESIGN.md).
+#ifndef MERIDIAN_SHARED_PROBE_GI_H
+#define MERIDIAN_SHARED_PROBE_GI_H
+
+#include "basis.h"
+#include "common.h"
+#include "encoding.h"
+#include "render_math.h"
+
+MERIDIAN_SHARED_BEGIN
+
+SHARED_CONST int kProbeWindowSide = 5;
+SHARED_CONST int kProbeWindowSlots = 25;
+
+// Slot tag states (ProbeGiConstants slotTag[s].z); the same values as runtime::SlotState.
+SHARED_CONST int kSlotUnassigned = 0;
+SHARED_CONST int kSlotEmpty = 1;
+SHARED_CONST int kSlotLoaded = 2;
+
+// The GPU constant block of the probe GI (std140 and scalar layouts agree: vec4 / ivec4 only).
+struct ProbeGiConstants {
+    vec4 grid;      // x, y: grid origin (m); z: column spacing (m); w: sector size (m)
+    ivec4 sizes;    // x: probes per sector side N; y: baked times T; z: time lo; w: time hi
+    vec4 blend;     // x: weight of time hi; y: probe height above its ground (m);
+                    // z, w: height fade start, end (m)
+    vec4 fade;      // x, y: distance fade start, end (m, XY from the camera); z: confidence scale;
+                    // w: 1 when probe GI is on, 0 when off (then the neutral colour alone)
+    vec4 camera;    // xyz: camera position (m)
+    vec4 neutral;   // rgb: the normalized irradiance used where no probe applies
+    vec4 light;     // rgb: main-light colour * intensity (de-normalization)
+    ivec4 slotTag[25]; // per slot: xy sector (i, j) it stands for, z state (kSlot*), w unused
+};
+
+// Non-negative integer modulo (GLSL's % is undefined for negative operands).
+SHARED_FN int probeModPositive(int a, int m) {
+    int r = a - m * (a / m);
+    return r < 0 ? r + m : r;
+}
+
+// Integer floor division for possibly negative a (m > 0).
+SHARED_FN int probeFloorDiv(int a, int m) {
+    int q = a / m;
+    if (q * m > a) q -= 1;
+    return q;
+}
+
+SHARED_FN int probeSlotOfSector(ivec2 sector) {
+    return probeModPositive(sector.x, kProbeWindowSide) +
+           kProbeWindowSide * probeModPositive(sector.y, kProbeWindowSide);
+}
+
+// The probe atlas: the 25 slots' sector textures side by side, slot (sx, sy) = (s mod 5, s / 5) at
+// texel offset (sx * 3N, sy * T N); each sector texture keeps its bake layout (x = u * 3 + channel,
+// y = time * N + v). Beside it the info atlas, one texel per probe: slot offset (sx * N, sy * N),
+// texel (u, v) holding (probe z, 1 if the probe is not empty else 0).
+SHARED_FN ivec2 probeAtlasTexel(int slot, int u, int v, int channel, int time, int n, int times) {
+    int sx = slot % kProbeWindowSide;
+    int sy = slot / kProbeWindowSide;
+    return ivec2(sx * 3 * n + u * 3 + channel, sy * times * n + time * n + v);
+}
+SHARED_FN ivec2 probeInfoTexel(int slot, int u, int v, int n) {
+    return ivec2((slot % kProbeWindowSide) * n + u, (slot / kProbeWindowSide) * n + v);
+}
+
+// Continuous column coordinate of p.xy: column g has its centre at origin + (g + 0.5) * spacing.
+SHARED_FN vec2 probeGridCoord(vec2 xy, vec2 origin, float spacing) {
+    return (xy - origin) / spacing - vec2(0.5, 0.5);
+}
+
+// Bilinear weight of corner k (0: (0,0), 1: (1,0), 2: (0,1), 3: (1,1)) for fractional position f.
+SHARED_FN float probeBilinearWeight(int k, vec2 f) {
+    float wx = (k == 1 || k == 3) ? f.x : 1.0 - f.x;
+    float wy = (k >= 2) ? f.y : 1.0 - f.y;
+    return wx * wy;
+}
+
+// Step 2: weight by the height of the pixel above the probe's ground.
+SHARED_FN float probeHeightWeight(float pixelZ, float probeZ, float probeHeight, float fadeStart,
+                                  float fadeEnd) {
+    float dz = abs(pixelZ - (probeZ - probeHeight));
+    return 1.0 - linearStepF(fadeStart, fadeEnd, dz);
+}
+
+// Step 4: distance fade, 1 near the camera, 0 from fadeEnd on (smoothstep written out so that C++
+// and GLSL round alike).
+SHARED_FN float probeDistanceFade(vec2 pixelXY, vec2 cameraXY, float fadeStart, float fadeEnd) {
+    float d = length(pixelXY - cameraXY);
+    return 1.0 - smoothStepF(fadeStart, fadeEnd, d);
+}
+
+// Step 3 for one colour channel texel: 4 basis values at time lo and hi (UNORM fetches), blended.
+SHARED_FN vec4 probeBlendChannel(vec4 unormLo, vec4 unormHi, float t) {
+    return mix(decodeIrradianceUnorm4(unormLo), decodeIrradianceUnorm4(unormHi), t);
+}
+
+// Step 3 end: reconstruct for normal n from the weighted sums of the red, green and blue texels
+// (each holding basis directions 0..3 in x..w), divided by the total weight.
+SHARED_FN vec3 probeReconstruct(vec3 n, vec4 sumR, vec4 sumG, vec4 sumB, float sumW) {
+    float inv = sumW > 1e-6 ? 1.0 / sumW : 0.0;
+    vec4 r = sumR * inv;
+    vec4 g = sumG * inv;
+    vec4 b = sumB * inv;
+    return reconstructIrradiance(n, vec3(r.x, g.x, b.x), vec3(r.y, g.y, b.y), vec3(r.z, g.z, b.z),
+                                 vec3(r.w, g.w, b.w));
+}
+
+// Step 4: the normalized irradiance after the fades.
+SHARED_FN vec3 probeFadeToNeutral(vec3 probeIrradiance, float sumW, float confidenceScale,
+                                  float distanceFade, vec3 neutral) {
+    float c = saturateF(sumW * confidenceScale) * distanceFade;
+    return mix(neutral, probeIrradiance, c);
+}
+
+// Step 5: outgoing radiance of a Lambertian surface of albedo a lit by normalized irradiance e.
+SHARED_FN vec3 probeIndirectRadiance(vec3 e, vec3 lightColorIntensity, vec3 albedo) {
+    float invPi = 1.0 / kSharedPi;
+    return albedo * invPi * e * lightColorIntensity;
+}
+
+MERIDIAN_SHARED_END
+
+#endif

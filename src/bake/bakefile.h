@@ -1,0 +1,199 @@
+// The bake in memory and the .mbake file (docs/bake-format.md documents the file byte by byte).
+//
+// A bake is a grid of probe columns (spacing `settings.spacing`, one probe per column) cut into
+// sectors of N x N columns (N = settings.sectorProbes, default 16). Each stored sector holds one
+// RGBA8 texture of (3N) x (T*N) texels (48 x 128 for N = 16 and T = 8 baked times), laid out as
+// DESIGN.md says:
+//   x = probe_u * 3 + channel   (channel 0 = red, 1 = green, 2 = blue)
+//   y = time * N + probe_v
+//   texel RGBA = that colour channel of the irradiance in basis directions 0, 1, 2, 3
+//                (shaders/shared/basis.h), 8-bit encoded (shaders/shared/encoding.h).
+// Rows are stored from y = 0 upwards, 4 bytes per texel, no padding. Beside the texture, one
+// ProbeInfo per column (height and state).
+//
+// Probe (u, v) of sector (i, j) is the grid column (gx, gy) = (i*N + u, j*N + v), centred at
+//   x = grid.origin.x + (gx + 0.5) * spacing,  y = grid.origin.y + (gy + 0.5) * spacing,
+// at the height ProbeInfo::z.
+#pragma once
+
+#include "core/math.h"
+#include "core/sun.h"
+#include "scene/world.h"
+#include "shaders/shared/encoding.h"
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace meridian::bake {
+
+// "MRDNBAKE" followed by version 1 (docs/bake-format.md).
+inline constexpr char kBakeMagic[8] = {'M', 'R', 'D', 'N', 'B', 'A', 'K', 'E'};
+inline constexpr uint32_t kBakeVersion = 1;
+
+enum class Placement : uint32_t {
+    Navmesh = 0, // grid columns kept only over the reachable navmesh (default)
+    Grid = 1,    // every column with a surface gets a probe at its highest free spot
+};
+
+// What the bake was made with. Defaults and their reasons: docs/baker.md.
+struct BakeSettings {
+    Placement placement = Placement::Navmesh;
+    float spacing = 2.0f;          // metres between probe columns
+    uint32_t sectorProbes = 16;    // N: a sector is N x N columns
+    float probeHeight = 1.5f;      // metres above the surface the probe stands on
+    uint32_t faceResolution = 16;  // cube capture: texels per face side
+    float captureDistance = 32.0f; // metres; farther geometry is not seen (treated as sky)
+    float shadowTexel = 0.25f;     // metres per shadow-map texel (one map per sector and time)
+    float ambient = 0.0f;          // constant extra irradiance on captured surfaces (off)
+    std::vector<float> times{0.0f, 3.0f, 6.0f, 9.0f, 12.0f, 15.0f, 18.0f, 21.0f}; // sorted hours
+};
+
+// Where the probe columns are: sector (i, j) covers
+// [origin + (i, j) * N * spacing, origin + (i + 1, j + 1) * N * spacing).
+struct SectorGrid {
+    vec2 origin{0.0f};
+    uint32_t sectorsX = 0; // extent of the grid in sectors (not all need be stored)
+    uint32_t sectorsY = 0;
+};
+
+enum class ProbeState : uint8_t {
+    Empty = 0,    // no probe in this column (trimmed or no surface); texels are zero
+    Baked = 1,    // baked from its own capture
+    Replaced = 2, // collided with geometry: holds a copy of the neighbour at (gx+linkDx, gy+linkDy)
+};
+
+struct ProbeInfo {
+    float z = 0.0f; // world height of the probe (0 when Empty)
+    ProbeState state = ProbeState::Empty;
+    int8_t linkDx = 0; // Replaced: offset of the source column in grid columns
+    int8_t linkDy = 0;
+};
+
+struct Sector {
+    ivec2 index{0};                // (i, j) in the sector grid
+    std::vector<uint8_t> texture;  // (3N) x (T*N) x RGBA8, layout above
+    std::vector<ProbeInfo> probes; // N*N, probes[v * N + u]
+};
+
+struct Bake {
+    BakeSettings settings;
+    WorldIdentity world;  // scene kind, generator arguments, content hash
+    GeoLocation location; // the world's place and date: the sun and moon path of the bake
+    SectorGrid grid;
+    std::vector<Sector> sectors; // sorted by (j, i); only sectors with at least one probe
+
+    uint32_t timeCount() const { return uint32_t(settings.times.size()); }
+    float sectorSize() const { return settings.spacing * float(settings.sectorProbes); }
+    // Index into `sectors`, or -1 when that sector is not stored.
+    int findSector(ivec2 index) const;
+};
+
+// Texture dimensions for N probes per sector side and T baked times.
+inline uint32_t sectorTextureWidth(uint32_t n) {
+    return 3 * n;
+}
+inline uint32_t sectorTextureHeight(uint32_t n, uint32_t times) {
+    return n * times;
+}
+inline size_t sectorTextureBytes(uint32_t n, uint32_t times) {
+    return size_t(sectorTextureWidth(n)) * sectorTextureHeight(n, times) * 4;
+}
+// Byte offset of the texel (probe u, v; colour channel c; time t) in a sector texture.
+inline size_t sectorTexelOffset(uint32_t n, uint32_t u, uint32_t v, uint32_t c, uint32_t t) {
+    return (size_t(t * n + v) * sectorTextureWidth(n) + u * 3 + c) * 4;
+}
+
+// The 4 basis irradiances (linear, normalized RGB) of one probe at one baked time, decoded.
+struct ProbeIrradiance {
+    std::array<vec3, 4> basis{vec3(0.0f), vec3(0.0f), vec3(0.0f), vec3(0.0f)};
+};
+ProbeIrradiance decodeProbe(const Sector& sector, uint32_t n, uint32_t u, uint32_t v,
+                            uint32_t time);
+// Writes (encodes) one probe's 4 basis irradiances at one time into a sector texture.
+void encodeProbe(Sector& sector, uint32_t n, uint32_t u, uint32_t v, uint32_t time,
+                 const ProbeIrradiance& value);
+
+// Blends two baked times as the runtime does (shaders/shared/encoding.h timeBlend): the decoded
+// values of the two nearest baked times around `hour`, lerped.
+shared::TimeBlend blendTimes(const std::vector<float>& times, double hour);
+ProbeIrradiance probeAtHour(const Bake& bake, const Sector& sector, uint32_t u, uint32_t v,
+                            double hour);
+
+// Where a probe column is.
+struct ProbeLocation {
+    int sector = -1; // index into Bake::sectors, -1 when none
+    ivec2 sectorIndex{0};
+    uvec2 probe{0u}; // (u, v) in the sector
+    ivec2 column{0}; // (gx, gy) in the whole grid
+    vec3 position{0.0f};
+};
+// World position of column (gx, gy) at height z.
+vec3 columnPosition(const Bake& bake, ivec2 column, float z);
+// The nearest non-Empty probe to `p` (3D distance; ties broken by the lower (gy, gx)); sector = -1
+// when the bake has no probe.
+ProbeLocation nearestProbe(const Bake& bake, vec3 p);
+
+// Validation of settings (throws Error naming `what` and the bad field): times sorted, distinct, in
+// [0, 24), at most kMaxBakeTimes; sizes in range.
+void validateSettings(const BakeSettings& settings, const std::string& what);
+
+// ---- The file ----
+
+struct SectorEntry {
+    ivec2 index{0};
+    uint64_t offset = 0; // from the start of the file
+    uint32_t bytes = 0;  // texture + probe records
+    uint32_t crc = 0;    // CRC-32 of those bytes (core/file.h crc32)
+};
+
+// Everything before the sector data: cheap to read, enough to plan streaming.
+struct BakeHeader {
+    BakeSettings settings;
+    WorldIdentity world;
+    GeoLocation location;
+    SectorGrid grid;
+    std::vector<SectorEntry> sectors; // sorted by (j, i)
+    uint64_t fileBytes = 0;
+
+    int findSector(ivec2 index) const;
+};
+
+// Reads and validates the header and the sector table (magic, version, header CRC, field ranges,
+// every sector inside the file). Throws Error "PATH: what is wrong".
+BakeHeader readBakeHeader(const std::filesystem::path& path);
+BakeHeader parseBakeHeader(const std::vector<uint8_t>& bytes, const std::string& what);
+
+// Reads one sector (by index into header.sectors) from an open file and checks its CRC; throws
+// Error naming the file and the sector (i, j) when it does not match or cannot be read.
+Sector readSector(std::ifstream& file, const BakeHeader& header, size_t index,
+                  const std::string& what);
+
+// A file opened for streaming: header read once, sectors on demand.
+class BakeReader {
+  public:
+    explicit BakeReader(const std::filesystem::path& path);
+    const BakeHeader& header() const { return header_; }
+    Sector readSector(size_t index);
+    const std::filesystem::path& path() const { return path_; }
+
+  private:
+    std::filesystem::path path_;
+    std::ifstream file_;
+    BakeHeader header_;
+};
+
+// Reads the whole file, every sector CRC-checked and every field validated.
+Bake readBake(const std::filesystem::path& path);
+Bake parseBake(const std::vector<uint8_t>& bytes, const std::string& what);
+
+// Serializes a bake (sectors must be sorted by (j, i) and sized for its settings).
+std::vector<uint8_t> serializeBake(const Bake& bake);
+// Writes it atomically (temporary file + rename, core/file.h).
+void writeBake(const std::filesystem::path& path, const Bake& bake);
+
+} // namespace meridian::bake

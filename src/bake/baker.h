@@ -1,0 +1,94 @@
+// The probe baker (docs/baker.md): placement -> one cube capture per probe -> per baked time a
+// shadow map per sector, relight, projection into the 4 basis directions -> pack -> Bake.
+// Everything runs on the CPU (Embree + oneTBB); the result does not depend on the thread count.
+#pragma once
+
+#include "bake/bakefile.h"
+#include "scene/navmesh.h"
+#include "scene/raytrace.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+namespace meridian::bake {
+
+// Direction towards the main light at an hour (unit, world axes). The bake normalizes the light
+// (irradiance 1 on a surface facing it), so only the direction matters. The `meridian bake`
+// command passes core/sun.h mainLight(location, hour).direction.
+using LightDirectionFn = std::function<vec3(double hour)>;
+
+// What the baker reads: the world (materials), its flattened triangles and their ray scene, and
+// for navmesh placement the navmesh.
+struct BakeScene {
+    const World* world = nullptr;
+    const FlatScene* flat = nullptr;
+    const RayScene* rays = nullptr;
+    const NavMesh* navmesh = nullptr; // required for Placement::Navmesh
+    LightDirectionFn lightDirection;
+};
+
+struct BakeRunOptions {
+    int threads = 0;        // 0 = all cores (oneTBB default)
+    bool quiet = false;     // no progress output
+    bool keepFloat = false; // BakeResult::irradiance: the unquantized values of every probe
+};
+
+// Seconds (wall clock) and work per stage; `toJson` gives the --stats file.
+struct BakeStats {
+    uint64_t gridProbes = 0;    // columns with a surface: probes of --placement grid
+    uint64_t navmeshProbes = 0; // of those, over the reachable navmesh (= grid for grid placement)
+    uint64_t probes = 0;        // placed probes (navmesh or grid, as chosen)
+    uint64_t collided = 0;      // placed probes found inside geometry
+    uint64_t replaced = 0;      // collided probes given a neighbour's data
+    uint64_t unresolved = 0;    // collided probes with no neighbour within 2 columns (left Empty)
+    uint64_t sectors = 0;
+    uint64_t bytes = 0; // size of the bake file
+    uint64_t raysPlacement = 0, raysCapture = 0, raysShadow = 0;
+    uint64_t shadowMaps = 0;
+    double placement = 0, capture = 0, shadows = 0, relight = 0, projection = 0, pack = 0,
+           write = 0, total = 0;
+    int threads = 0;
+
+    nlohmann::json toJson() const;
+};
+
+// The float result of one probe column (keepFloat): per time, 4 basis RGB irradiances.
+struct ProbeFloat {
+    ivec2 column{0};
+    vec3 position{0.0f};
+    ProbeState state = ProbeState::Empty;
+    std::vector<ProbeIrradiance> times;
+};
+
+struct BakeResult {
+    Bake bake;
+    BakeStats stats;
+    std::vector<ProbeFloat> irradiance; // keepFloat only; placed probes in (gy, gx) order
+};
+
+// Bakes the whole world. `world` and `location` fill the bake's identity. Throws Error on bad
+// settings or a missing navmesh.
+BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
+                     const BakeRunOptions& run = {});
+
+// An XY rectangle [x0, x1] x [y0, y1] in metres.
+struct Region {
+    vec2 min{0.0f};
+    vec2 max{0.0f};
+};
+
+// Rebakes the probes whose column centre lies in `region` with the settings stored in `bake`
+// (the world may have changed there); every other probe keeps its bytes, and sectors that hold no
+// probe of the region are left untouched. The bake's world identity is replaced by the scene's.
+BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
+                     const BakeRunOptions& run = {});
+
+// The light direction the bake uses for an hour (normalized; straight up if the function gives a
+// zero vector).
+vec3 bakeLightDirection(const BakeScene& scene, double hour);
+
+} // namespace meridian::bake

@@ -1,0 +1,173 @@
+// Probe placement (docs/baker.md, "Placement"): one candidate per grid column, found by casting a
+// ray straight down through every surface of the column (16 columns per Embree packet).
+#include "bake/stages.h"
+
+#include "core/error.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+
+namespace meridian::bake::detail {
+
+namespace {
+
+// Surfaces followed per column (roof, balcony, arcade, street, ...).
+constexpr int kMaxLayers = 8;
+// A surface counts as standable when its normal is within ~72° of straight up.
+constexpr float kMinUpNormal = 0.3f;
+// Vertical half-size of the navmesh search box around a surface point (Recast polygons lie
+// within a few voxels of the surface they were built from).
+constexpr float kNavSearchZ = 0.75f;
+
+} // namespace
+
+SectorGrid makeSectorGrid(const Aabb& bounds, const BakeSettings& settings) {
+    SectorGrid grid;
+    const float sp = settings.spacing;
+    if (!bounds.valid()) {
+        grid.sectorsX = grid.sectorsY = 1;
+        return grid;
+    }
+    grid.origin = vec2(std::floor(bounds.min.x / sp) * sp, std::floor(bounds.min.y / sp) * sp);
+    const double cols = std::max(1.0, std::ceil((double(bounds.max.x) - grid.origin.x) / sp));
+    const double rows = std::max(1.0, std::ceil((double(bounds.max.y) - grid.origin.y) / sp));
+    const double n = settings.sectorProbes;
+    if (cols / n > 1e6 || rows / n > 1e6)
+        fail("bake: the world ({} x {} m) needs more than a million sectors per side at spacing {}",
+             bounds.extent().x, bounds.extent().y, sp);
+    grid.sectorsX = uint32_t(std::ceil(cols / n));
+    grid.sectorsY = uint32_t(std::ceil(rows / n));
+    return grid;
+}
+
+PlacementResult placeProbes(const BakeScene& scene, const BakeSettings& settings,
+                            const SectorGrid& grid, const Region* region) {
+    const bool navmesh = settings.placement == Placement::Navmesh;
+    if (navmesh && !scene.navmesh) fail("bake: navmesh placement needs a navmesh");
+    const RayScene& rays = *scene.rays;
+    const World& world = *scene.world;
+    const Aabb bounds = scene.flat->bounds;
+    const float sp = settings.spacing;
+    const int n = int(settings.sectorProbes);
+    const int cols = int(grid.sectorsX) * n, rows = int(grid.sectorsY) * n;
+
+    // The columns to place, row by row.
+    std::vector<ivec2> columns;
+    for (int gy = 0; gy < rows; ++gy)
+        for (int gx = 0; gx < cols; ++gx) {
+            vec2 c = grid.origin + (vec2(float(gx), float(gy)) + 0.5f) * sp;
+            if (region && (c.x < region->min.x || c.x > region->max.x || c.y < region->min.y ||
+                           c.y > region->max.y))
+                continue;
+            columns.push_back({gx, gy});
+        }
+
+    struct ColumnResult {
+        uint8_t grid = 0, chosen = 0;
+        vec3 position{0.0f};
+    };
+    std::vector<ColumnResult> results(columns.size());
+    std::atomic<uint64_t> rayCount{0};
+    if (!bounds.valid() || columns.empty()) return {};
+    const float top = bounds.max.z + 1.0f;
+    const float reach = bounds.max.z - bounds.min.z + 2.0f;
+
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, (columns.size() + 15) / 16),
+        [&](const tbb::blocked_range<size_t>& r) {
+            uint64_t localRays = 0;
+            for (size_t block = r.begin(); block != r.end(); ++block) {
+                const size_t first = block * 16;
+                const int count = int(std::min<size_t>(16, columns.size() - first));
+                vec3 origin[16], dir[16];
+                float ceiling[16]; // z of the surface above the current one
+                bool active[16], done[16];
+                for (int i = 0; i < count; ++i) {
+                    ivec2 col = columns[first + i];
+                    vec2 c = grid.origin + (vec2(col) + 0.5f) * sp;
+                    origin[i] = vec3(c, top);
+                    dir[i] = vec3(0.0f, 0.0f, -1.0f);
+                    ceiling[i] = INFINITY;
+                    active[i] = true;
+                    done[i] = false;
+                }
+                for (int layer = 0; layer < kMaxLayers; ++layer) {
+                    // Gather the still-active lanes into one packet.
+                    int lanes[16], m = 0;
+                    vec3 o[16], d[16];
+                    for (int i = 0; i < count; ++i)
+                        if (active[i]) {
+                            lanes[m] = i;
+                            o[m] = origin[i];
+                            d[m] = dir[i];
+                            ++m;
+                        }
+                    if (m == 0) break;
+                    RayHit hits[16];
+                    rays.intersect16(m, o, d, 0.0f, reach, hits);
+                    localRays += uint64_t(m);
+                    for (int k = 0; k < m; ++k) {
+                        const int i = lanes[k];
+                        const RayHit& h = hits[k];
+                        if (!h.hit()) {
+                            active[i] = false;
+                            continue;
+                        }
+                        vec3 p = o[k] + d[k] * h.t;
+                        ColumnResult& res = results[first + i];
+                        const bool doubleSided =
+                            world.materials.empty()
+                                ? false
+                                : world
+                                      .materials[std::min<size_t>(rays.material(h),
+                                                                  world.materials.size() - 1)]
+                                      .doubleSided;
+                        const float nz = h.geometricNormal.z;
+                        const bool standable =
+                            nz > kMinUpNormal || (doubleSided && nz < -kMinUpNormal);
+                        const float headroom = ceiling[i] - p.z;
+                        const float lift = std::min(settings.probeHeight, 0.5f * headroom);
+                        if (layer == 0) {
+                            // Grid placement: the highest surface of the column, whatever it is.
+                            res.grid = 1;
+                            if (!navmesh) {
+                                res.chosen = 1;
+                                res.position = vec3(p.x, p.y, p.z + settings.probeHeight);
+                                done[i] = true;
+                            }
+                        }
+                        if (navmesh && !done[i] && standable &&
+                            scene.navmesh->isReachable(p + vec3(0.0f, 0.0f, 0.1f), 0.5f * sp,
+                                                       kNavSearchZ)) {
+                            res.chosen = 1;
+                            res.position = vec3(p.x, p.y, p.z + lift);
+                            done[i] = true;
+                        }
+                        if (done[i]) {
+                            active[i] = false;
+                            continue;
+                        }
+                        ceiling[i] = p.z;
+                        // Continue just below this surface.
+                        origin[i] = vec3(p.x, p.y, p.z - 1e-3f);
+                    }
+                }
+            }
+            rayCount += localRays;
+        });
+
+    PlacementResult out;
+    out.rays = rayCount.load();
+    for (size_t i = 0; i < columns.size(); ++i) {
+        out.gridProbes += results[i].grid;
+        if (!results[i].chosen) continue;
+        out.probes.push_back({columns[i], results[i].position});
+    }
+    out.navmeshProbes = navmesh ? out.probes.size() : out.gridProbes;
+    return out;
+}
+
+} // namespace meridian::bake::detail

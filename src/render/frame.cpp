@@ -1,0 +1,138 @@
+#include "render/frame.h"
+
+#include "core/colour.h"
+#include "core/error.h"
+
+namespace meridian::render {
+
+FrameRenderer::FrameRenderer(gfx::Context& ctx, const World& world, const FlatScene& flat,
+                             uint32_t probesPerSide, uint32_t times, const FrameSettings& settings)
+    : ctx_(ctx), settings_(settings) {
+    validate(settings.worldAo);
+    scene_ = createSceneGpu(ctx, world, flat);
+    worldAo_ = createWorldAo(ctx, flat, settings.worldAo);
+    atlas_ = createProbeAtlas(ctx, probesPerSide, times);
+    gbuffer_ = createGBufferPass(ctx);
+    shadow_ = createShadowPass(ctx, settings.cascades.mapSize);
+    lightingPass_ = createLightingPass(ctx);
+    compose_ = createComposePass(ctx);
+    tonemap_ = createToneMapPass(ctx);
+    frame_ = gfx::createFrame(ctx);
+    timer_ = gfx::createGpuTimer(ctx, 16);
+}
+
+FrameRenderer::~FrameRenderer() {
+    gfx::destroyFrame(ctx_, frame_); // waits for the last frame
+    gfx::destroyGpuTimer(ctx_, timer_);
+    destroy(ctx_, tonemap_);
+    destroy(ctx_, compose_);
+    destroy(ctx_, lightingPass_);
+    destroy(ctx_, shadow_);
+    destroy(ctx_, gbuffer_);
+    destroy(ctx_, atlas_);
+    destroy(ctx_, worldAo_);
+    destroy(ctx_, scene_);
+}
+
+void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameLighting& light,
+                           const shared::ProbeGiConstants& probes) {
+    if (extent.width < 1 || extent.height < 1 || extent.width > 8192 || extent.height > 8192)
+        fail("render: resolution {}x{} is outside 1..8192 a side", extent.width, extent.height);
+    // The previous frame must be done before its targets and uniform buffers are reused.
+    gfx::waitFrame(ctx_, frame_);
+    resize(ctx_, gbuffer_, extent);
+    resize(ctx_, lightingPass_, extent);
+    resize(ctx_, compose_, extent);
+    resize(ctx_, tonemap_, extent);
+    extent_ = extent;
+
+    const float aspect = float(extent.width) / float(extent.height);
+    const mat4 viewProj = camera.projection(aspect) * camera.view();
+    const vec3 toLight = glm::normalize(light.lightDirection);
+    cascades_ = fitCascades(camera, aspect, toLight, scene_.bounds, settings_.cascades);
+
+    shared::LightingConstants& L = lighting_;
+    L = {};
+    L.invViewProj = glm::inverse(viewProj);
+    L.camera = vec4(camera.position, 0.0f);
+    L.lightDirection = vec4(toLight, settings_.shadows ? 1.0f : 0.0f);
+    L.lightIrradiance = vec4(light.lightIrradiance, 0.0f);
+    for (int i = 0; i < 6; ++i) L.sky[i] = vec4(light.sky[size_t(i)], 0.0f);
+    L.shadow = vec4(float(shadow_.size), settings_.normalOffsetTexels, settings_.pcf ? 1.0f : 0.0f,
+                    0.0f);
+    for (int i = 0; i < 4; ++i) {
+        L.cascade[i] = cascades_[size_t(i)].worldToShadow;
+        L.cascadeTexel[i] = cascades_[size_t(i)].texelWorldSize;
+        L.cascadeFar[i] = cascades_[size_t(i)].splitFar;
+    }
+    const shared::WorldAoConstants ao = makeWorldAoConstants(worldAo_, settings_.worldAo);
+    L.worldAoField = ao.field;
+    L.worldAoParams = ao.params;
+    L.worldAoSize = glm::ivec4(int(worldAo_.blurred.width), int(worldAo_.blurred.height),
+                               settings_.worldAo.enabled ? 1 : 0, 0);
+    L.terms = vec4(settings_.direct ? 1.0f : 0.0f, settings_.sky ? 1.0f : 0.0f,
+                   settings_.indirect ? 1.0f : 0.0f, 0.0f);
+
+    VkCommandBuffer cmd = gfx::beginFrame(ctx_, frame_);
+    gfx::timerReset(cmd, timer_);
+    gfx::timerBegin(cmd, timer_, "upload");
+    recordUploads(cmd, atlas_);
+    gfx::timerEnd(cmd, timer_);
+    gfx::timerBegin(cmd, timer_, "gbuffer");
+    record(cmd, gbuffer_, scene_,
+           shared::GBufferPush{viewProj, vec4(camera.position, glm::clamp(light.wetness, 0.0f,
+                                                                           1.0f))});
+    gfx::timerEnd(cmd, timer_);
+    gfx::timerBegin(cmd, timer_, "shadows");
+    record(cmd, shadow_, scene_, cascades_);
+    gfx::timerEnd(cmd, timer_);
+    gfx::timerBegin(cmd, timer_, "lighting");
+    record(cmd, lightingPass_, gbuffer_, shadow_, atlas_, worldAo_, L, probes);
+    gfx::timerEnd(cmd, timer_);
+    gfx::timerBegin(cmd, timer_, "compose");
+    record(cmd, compose_, gbuffer_, lightingPass_);
+    gfx::timerEnd(cmd, timer_);
+    gfx::timerBegin(cmd, timer_, "tonemap");
+    record(cmd, tonemap_, compose_, light.exposure);
+    gfx::timerEnd(cmd, timer_);
+    gfx::submitFrame(ctx_, frame_);
+    gfx::waitFrame(ctx_, frame_);
+
+    timings_.clear();
+    for (auto& [name, ms] : gfx::timerResults(ctx_, timer_)) timings_.push_back({name, ms});
+}
+
+ImageF FrameRenderer::readLayer(Layer layer) {
+    const gfx::Image* image = nullptr;
+    switch (layer) {
+    case Layer::Direct: image = &lightingPass_.direct; break;
+    case Layer::Sky: image = &lightingPass_.sky; break;
+    case Layer::Indirect: image = &lightingPass_.indirect; break;
+    case Layer::Combined: image = &compose_.combined; break;
+    case Layer::Albedo: image = &gbuffer_.albedo; break;
+    case Layer::Normal: image = &gbuffer_.normal; break;
+    case Layer::Position: image = &gbuffer_.position; break;
+    }
+    if (!image || !image->image) fail("render: no frame has been rendered yet");
+    std::vector<float> values =
+        gfx::readImageFloat(ctx_, *image, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    ImageF out;
+    out.width = image->extent.width;
+    out.height = image->extent.height;
+    out.rgba = std::move(values);
+    if (layer == Layer::Albedo)
+        for (size_t i = 0; i < out.rgba.size(); ++i)
+            if (i % 4 != 3) out.rgba[i] = srgbToLinear(out.rgba[i]);
+    return out;
+}
+
+Image8 FrameRenderer::readFinal() {
+    if (!tonemap_.final.image) fail("render: no frame has been rendered yet");
+    Image8 out;
+    out.width = tonemap_.final.extent.width;
+    out.height = tonemap_.final.extent.height;
+    out.rgba = gfx::readImage(ctx_, tonemap_.final, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    return out;
+}
+
+} // namespace meridian::render

@@ -1,0 +1,108 @@
+// The deferred frame: G-buffer -> shadow cascades -> lighting (sun shadow mask + probe GI + sky
+// with world AO, one full-screen pass) -> compose -> tone map. FrameRenderer owns the passes and
+// the scene's GPU copy (uploaded once), and renders one frame from plain inputs: a camera, the
+// main light and sky of the hour, and the probe GI constants of the runtime (runtime/ streams the
+// sectors into atlas() and builds those constants). docs/renderer.md describes the frame.
+#pragma once
+
+#include "core/image.h"
+#include "gfx/gfx.h"
+#include "render/camera.h"
+#include "render/cascades.h"
+#include "render/compose_pass.h"
+#include "render/gbuffer.h"
+#include "render/lighting_pass.h"
+#include "render/probe_atlas.h"
+#include "render/scene_gpu.h"
+#include "render/shadow_pass.h"
+#include "render/tonemap_pass.h"
+#include "render/world_ao.h"
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace meridian::render {
+
+// What the hour and the weather give the frame, already evaluated.
+struct FrameLighting {
+    vec3 lightDirection{0.0f, 0.0f, 1.0f}; // unit, towards the main light
+    vec3 lightIrradiance{1.0f};            // colour * intensity: irradiance facing the light
+    std::array<vec3, 6> sky{};             // ambient cube +X, -X, +Y, -Y, +Z, -Z (irradiance)
+    float exposure = 1.0f;                 // linear multiplier before the tone curve
+    float wetness = 0.0f;                  // 0..1
+};
+
+// Renderer options (user-facing; defaults in docs/renderer.md).
+struct FrameSettings {
+    CascadeSettings cascades;
+    WorldAoSettings worldAo;
+    bool shadows = true;
+    bool pcf = true;
+    float normalOffsetTexels = 1.0f; // receiver offset along the normal, in cascade texels
+    bool direct = true;   // terms in the combined image (the layers are written regardless)
+    bool sky = true;
+    bool indirect = true;
+};
+
+enum class Layer { Direct, Sky, Indirect, Combined, Albedo, Normal, Position };
+
+struct PassTiming {
+    std::string name;
+    double ms = 0.0;
+};
+
+class FrameRenderer {
+public:
+    // Uploads the scene and builds the world-AO height field. `probesPerSide` and `times` size
+    // the probe atlas for the bake that will be streamed into it.
+    FrameRenderer(gfx::Context& ctx, const World& world, const FlatScene& flat,
+                  uint32_t probesPerSide, uint32_t times, const FrameSettings& settings = {});
+    ~FrameRenderer();
+    FrameRenderer(const FrameRenderer&) = delete;
+    FrameRenderer& operator=(const FrameRenderer&) = delete;
+
+    ProbeAtlas& atlas() { return atlas_; }
+    const WorldAoTexture& worldAo() const { return worldAo_; }
+    const FrameSettings& settings() const { return settings_; }
+    gfx::Context& context() { return ctx_; }
+    const Aabb& sceneBounds() const { return scene_.bounds; }
+
+    // Records, submits and waits for one frame (one frame in flight: the next call may reuse
+    // every buffer). Throws Error for an extent outside 1..8192.
+    void render(const Camera& camera, VkExtent2D extent, const FrameLighting& lighting,
+                const shared::ProbeGiConstants& probes);
+
+    // After render(): GPU milliseconds per pass (timestamp queries), in frame order.
+    const std::vector<PassTiming>& timings() const { return timings_; }
+    const Cascades& cascades() const { return cascades_; }
+    const shared::LightingConstants& lightingConstants() const { return lighting_; }
+    VkExtent2D extent() const { return extent_; }
+    uint32_t lastAtlasUploads() const { return atlas_.uploadsRecorded; }
+
+    // Read-backs of the last frame. Layers are linear float RGBA (albedo decoded from sRGB;
+    // normal xyz + roughness; position xyz + distance in metres, 0 where there is no geometry).
+    ImageF readLayer(Layer layer);
+    Image8 readFinal(); // the tone-mapped 8-bit sRGB image
+
+private:
+    gfx::Context& ctx_;
+    FrameSettings settings_;
+    SceneGpu scene_;
+    WorldAoTexture worldAo_;
+    ProbeAtlas atlas_;
+    GBufferPass gbuffer_;
+    ShadowPass shadow_;
+    LightingPass lightingPass_;
+    ComposePass compose_;
+    ToneMapPass tonemap_;
+    gfx::Frame frame_;
+    gfx::GpuTimer timer_;
+    Cascades cascades_{};
+    shared::LightingConstants lighting_{};
+    std::vector<PassTiming> timings_;
+    VkExtent2D extent_{0, 0};
+};
+
+} // namespace meridian::render

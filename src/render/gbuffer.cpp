@@ -1,0 +1,121 @@
+#include "render/gbuffer.h"
+
+namespace meridian::render {
+
+namespace {
+
+std::vector<gfx::VertexAttribute> vertexAttributes() {
+    return {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, uint32_t(offsetof(GpuVertex, position))},
+            {1, 0, VK_FORMAT_R32G32B32_SFLOAT, uint32_t(offsetof(GpuVertex, normal))},
+            {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, uint32_t(offsetof(GpuVertex, tangent))},
+            {3, 0, VK_FORMAT_R32G32_SFLOAT, uint32_t(offsetof(GpuVertex, uv))}};
+}
+
+} // namespace
+
+GBufferPass createGBufferPass(gfx::Context& ctx) {
+    GBufferPass pass;
+    pass.vs = gfx::loadShader(ctx, "gbuffer.vert");
+    pass.fs = gfx::loadShader(ctx, "gbuffer.frag");
+    pass.pipeline = gfx::createGraphicsPipeline(
+        ctx, {.shaders = {&pass.vs, &pass.fs},
+              .colorFormats = {kAlbedoFormat, kNormalFormat, kPositionFormat},
+              .depthFormat = kDepthFormat,
+              .cullMode = VK_CULL_MODE_NONE, // two-sided: the town has open shells and planes
+              .depthTest = true,
+              .depthWrite = true,
+              .depthCompare = VK_COMPARE_OP_LESS,
+              .vertexBindings = {{0, sizeof(GpuVertex), VK_VERTEX_INPUT_RATE_VERTEX}},
+              .vertexAttributes = vertexAttributes(),
+              .name = "gbuffer"});
+    return pass;
+}
+
+void resize(gfx::Context& ctx, GBufferPass& pass, VkExtent2D extent) {
+    if (pass.extent.width == extent.width && pass.extent.height == extent.height &&
+        pass.albedo.image)
+        return;
+    gfx::destroyImage(ctx, pass.albedo);
+    gfx::destroyImage(ctx, pass.normal);
+    gfx::destroyImage(ctx, pass.position);
+    gfx::destroyImage(ctx, pass.depth);
+    const VkImageUsageFlags color = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    pass.albedo = gfx::createImage(ctx, {.format = kAlbedoFormat, .width = extent.width,
+                                         .height = extent.height, .usage = color,
+                                         .name = "gbuffer albedo"});
+    pass.normal = gfx::createImage(ctx, {.format = kNormalFormat, .width = extent.width,
+                                         .height = extent.height, .usage = color,
+                                         .name = "gbuffer normal"});
+    pass.position = gfx::createImage(ctx, {.format = kPositionFormat, .width = extent.width,
+                                           .height = extent.height, .usage = color,
+                                           .name = "gbuffer position"});
+    pass.depth = gfx::createImage(ctx, {.format = kDepthFormat, .width = extent.width,
+                                        .height = extent.height,
+                                        .usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                                        .name = "gbuffer depth"});
+    pass.extent = extent;
+}
+
+void record(VkCommandBuffer cmd, GBufferPass& pass, const SceneGpu& scene,
+            const shared::GBufferPush& push) {
+    using namespace gfx;
+    // Last frame's contents are not needed: start every target from UNDEFINED. The previous
+    // frame's readers (lighting, compose) finished before this frame began (one frame in flight).
+    const auto toColor = [](const Image& img) {
+        return imageBarrier(img, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE,
+                            VK_IMAGE_LAYOUT_UNDEFINED,
+                            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    };
+    pipelineBarrier(
+        cmd, {toColor(pass.albedo), toColor(pass.normal), toColor(pass.position),
+              imageBarrier(pass.depth,
+                           VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                               VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                           VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                           VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                               VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                           VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                           VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL)});
+    beginRendering(cmd, pass.extent,
+                   {ColorTarget{.view = pass.albedo.view}, ColorTarget{.view = pass.normal.view},
+                    ColorTarget{.view = pass.position.view}},
+                   DepthTarget{.view = pass.depth.view});
+    bindPipeline(cmd, pass.pipeline);
+    pushBindings(cmd, pass.pipeline,
+                 Bindings()
+                     .buffer(0, scene.materials)
+                     .buffer(1, scene.triangleMaterials)
+                     .sampled(2, scene.baseColorTextures.view, scene.sampler)
+                     .sampled(3, scene.normalTextures.view, scene.sampler));
+    pushConstants(cmd, pass.pipeline, push);
+    VkDeviceSize offset = 0;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &scene.vertices.buffer, &offset);
+    vkCmdBindIndexBuffer(cmd, scene.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, scene.indexCount, 1, 0, 0, 0);
+    endRendering(cmd);
+    const auto toRead = [](const Image& img) {
+        return imageBarrier(img, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                            VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    };
+    pipelineBarrier(cmd, {toRead(pass.albedo), toRead(pass.normal), toRead(pass.position)});
+}
+
+void destroy(gfx::Context& ctx, GBufferPass& pass) {
+    gfx::destroyImage(ctx, pass.albedo);
+    gfx::destroyImage(ctx, pass.normal);
+    gfx::destroyImage(ctx, pass.position);
+    gfx::destroyImage(ctx, pass.depth);
+    gfx::destroyPipeline(ctx, pass.pipeline);
+    gfx::destroyShader(ctx, pass.vs);
+    gfx::destroyShader(ctx, pass.fs);
+    pass = {};
+}
+
+} // namespace meridian::render

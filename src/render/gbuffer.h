@@ -1,0 +1,35 @@
+// G-buffer pass: rasterizes the scene once into albedo, normal (with normal maps) + roughness,
+// world position + distance, and depth (shaders/gbuffer.*.glsl). Every pass of the frame has the
+// same lifecycle: create, resize (targets for an extent), record, destroy.
+#pragma once
+
+#include "gfx/gfx.h"
+#include "render/scene_gpu.h"
+#include "shaders/shared/frame.h"
+
+namespace meridian::render {
+
+struct GBufferPass {
+    gfx::Shader vs, fs;
+    gfx::Pipeline pipeline;
+    gfx::Image albedo;   // R8G8B8A8_SRGB: linear albedo stored sRGB-encoded, a = wetness
+    gfx::Image normal;   // R16G16B16A16_SFLOAT: world normal, a = roughness
+    gfx::Image position; // R32G32B32A32_SFLOAT: world position, a = distance (0 = no geometry)
+    gfx::Image depth;    // D32_SFLOAT
+    VkExtent2D extent{0, 0};
+};
+
+inline constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;
+inline constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+inline constexpr VkFormat kPositionFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+GBufferPass createGBufferPass(gfx::Context& ctx);
+void resize(gfx::Context& ctx, GBufferPass& pass, VkExtent2D extent);
+// Leaves albedo, normal and position in SHADER_READ_ONLY_OPTIMAL (fragment reads), depth in
+// DEPTH_ATTACHMENT_OPTIMAL.
+void record(VkCommandBuffer cmd, GBufferPass& pass, const SceneGpu& scene,
+            const shared::GBufferPush& push);
+void destroy(gfx::Context& ctx, GBufferPass& pass);
+
+} // namespace meridian::render

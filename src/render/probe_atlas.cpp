@@ -1,0 +1,133 @@
+#include "render/probe_atlas.h"
+
+#include "core/error.h"
+
+#include <cstring>
+#include <vector>
+
+namespace meridian::render {
+
+ProbeAtlas createProbeAtlas(gfx::Context& ctx, uint32_t n, uint32_t times) {
+    if (n == 0 || times == 0) fail("probe atlas: {} probes per side and {} times", n, times);
+    ProbeAtlas atlas;
+    atlas.cpu = ProbeAtlasImage(n, times);
+    atlas.irradiance = gfx::createImage(ctx, {.format = VK_FORMAT_R8G8B8A8_UNORM,
+                                              .width = atlas.cpu.irradianceWidth(),
+                                              .height = atlas.cpu.irradianceHeight(),
+                                              .usage = VK_IMAGE_USAGE_SAMPLED_BIT,
+                                              .name = "probe atlas"});
+    atlas.info = gfx::createImage(ctx, {.format = VK_FORMAT_R32G32_SFLOAT,
+                                        .width = atlas.cpu.infoSide(),
+                                        .height = atlas.cpu.infoSide(),
+                                        .usage = VK_IMAGE_USAGE_SAMPLED_BIT,
+                                        .name = "probe info"});
+    atlas.staging = gfx::createBuffer(
+        ctx, {.size = atlas.cpu.irradiance.size() + atlas.cpu.info.size() * sizeof(float),
+              .usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+              .memory = gfx::MemoryUsage::Upload,
+              .name = "probe atlas staging"});
+    atlas.dirty.fill(true); // the first frame uploads the (zeroed) whole atlas
+    return atlas;
+}
+
+void uploadSector(ProbeAtlas& atlas, int slot, const bake::Sector& sector) {
+    atlas.cpu.uploadSector(slot, sector);
+    atlas.dirty[size_t(slot)] = true;
+}
+
+void clearSlot(ProbeAtlas& atlas, int slot) {
+    atlas.cpu.clearSlot(slot);
+    atlas.dirty[size_t(slot)] = true;
+}
+
+void recordUploads(VkCommandBuffer cmd, ProbeAtlas& atlas) {
+    using namespace gfx;
+    atlas.uploadsRecorded = 0;
+    bool any = !atlas.initialized;
+    for (bool d : atlas.dirty) any = any || d;
+    if (!any) return;
+
+    const uint32_t n = atlas.cpu.probesPerSide;
+    const uint32_t t = atlas.cpu.times;
+    const VkImageLayout oldLayout =
+        atlas.initialized ? VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL : VK_IMAGE_LAYOUT_UNDEFINED;
+    uint8_t* staging = static_cast<uint8_t*>(atlas.staging.data);
+    const size_t infoOffset = atlas.cpu.irradiance.size();
+    std::vector<VkBufferImageCopy> irradianceCopies, infoCopies;
+    for (int slot = 0; slot < 25; ++slot) {
+        if (!atlas.dirty[size_t(slot)] && atlas.initialized) continue;
+        // The staging buffer holds both images whole, in their own row layout, so one slot is
+        // a sub-rectangle with bufferRowLength = the atlas width.
+        const ivec2 o = shared::probeAtlasTexel(slot, 0, 0, 0, 0, int(n), int(t));
+        const uint32_t w = 3 * n, h = t * n;
+        for (uint32_t y = 0; y < h; ++y) {
+            size_t off = ((size_t(o.y) + y) * atlas.cpu.irradianceWidth() + size_t(o.x)) * 4;
+            std::memcpy(staging + off, atlas.cpu.irradiance.data() + off, size_t(w) * 4);
+        }
+        VkBufferImageCopy c{};
+        c.bufferOffset = (size_t(o.y) * atlas.cpu.irradianceWidth() + size_t(o.x)) * 4;
+        c.bufferRowLength = atlas.cpu.irradianceWidth();
+        c.bufferImageHeight = atlas.cpu.irradianceHeight();
+        c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        c.imageOffset = {o.x, o.y, 0};
+        c.imageExtent = {w, h, 1};
+        irradianceCopies.push_back(c);
+
+        const ivec2 io = shared::probeInfoTexel(slot, 0, 0, int(n));
+        for (uint32_t y = 0; y < n; ++y) {
+            size_t off = ((size_t(io.y) + y) * atlas.cpu.infoSide() + size_t(io.x)) * 2;
+            std::memcpy(staging + infoOffset + off * sizeof(float), atlas.cpu.info.data() + off,
+                        size_t(n) * 2 * sizeof(float));
+        }
+        VkBufferImageCopy ci{};
+        ci.bufferOffset =
+            infoOffset + (size_t(io.y) * atlas.cpu.infoSide() + size_t(io.x)) * 2 * sizeof(float);
+        ci.bufferRowLength = atlas.cpu.infoSide();
+        ci.bufferImageHeight = atlas.cpu.infoSide();
+        ci.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        ci.imageOffset = {io.x, io.y, 0};
+        ci.imageExtent = {n, n, 1};
+        infoCopies.push_back(ci);
+        ++atlas.uploadsRecorded;
+    }
+    // Host writes to coherent mapped memory are made visible to the transfer by the submission
+    // itself (Vulkan spec, "Host Write Ordering Guarantees"); the barrier orders the copy after
+    // the previous frame's fragment reads of the same images.
+    pipelineBarrier(cmd, {imageBarrier(atlas.irradiance, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                       VK_ACCESS_2_NONE, oldLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                       VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL),
+                          imageBarrier(atlas.info, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                       VK_ACCESS_2_NONE, oldLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                       VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL)});
+    vkCmdCopyBufferToImage(cmd, atlas.staging.buffer, atlas.irradiance.image,
+                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, uint32_t(irradianceCopies.size()),
+                           irradianceCopies.data());
+    vkCmdCopyBufferToImage(cmd, atlas.staging.buffer, atlas.info.image,
+                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, uint32_t(infoCopies.size()),
+                           infoCopies.data());
+    pipelineBarrier(cmd, {imageBarrier(atlas.irradiance, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                       VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                       VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
+                          imageBarrier(atlas.info, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                       VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                       VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)});
+    atlas.dirty.fill(false);
+    atlas.initialized = true;
+}
+
+void destroy(gfx::Context& ctx, ProbeAtlas& atlas) {
+    gfx::destroyImage(ctx, atlas.irradiance);
+    gfx::destroyImage(ctx, atlas.info);
+    gfx::destroyBuffer(ctx, atlas.staging);
+    atlas = {};
+}
+
+} // namespace meridian::render

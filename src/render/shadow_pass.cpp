@@ -1,0 +1,95 @@
+#include "render/shadow_pass.h"
+
+#include "core/error.h"
+
+namespace meridian::render {
+
+ShadowPass createShadowPass(gfx::Context& ctx, uint32_t mapSize) {
+    if (mapSize < 64 || mapSize > 8192)
+        fail("shadow maps: size {} is outside 64..8192 texels", mapSize);
+    ShadowPass pass;
+    pass.size = mapSize;
+    pass.vs = gfx::loadShader(ctx, "shadow.vert");
+    pass.pipeline = gfx::createGraphicsPipeline(
+        ctx, {.shaders = {&pass.vs},
+              .depthFormat = VK_FORMAT_D32_SFLOAT,
+              .cullMode = VK_CULL_MODE_NONE,
+              .depthTest = true,
+              .depthWrite = true,
+              .depthCompare = VK_COMPARE_OP_LESS,
+              // Casters between the light and the near plane are clamped, not clipped
+              // ("pancaking"), where the device can.
+              .depthClamp = ctx.features.depthClamp == VK_TRUE,
+              .depthBias = true,
+              .vertexBindings = {{0, sizeof(GpuVertex), VK_VERTEX_INPUT_RATE_VERTEX}},
+              .vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}},
+              .name = "shadow"});
+    pass.maps = gfx::createImage(ctx, {.kind = gfx::ImageKind::Array2D,
+                                       .format = VK_FORMAT_D32_SFLOAT,
+                                       .width = mapSize,
+                                       .height = mapSize,
+                                       .layers = 4,
+                                       .usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT |
+                                                VK_IMAGE_USAGE_SAMPLED_BIT,
+                                       .name = "shadow cascades"});
+    for (uint32_t i = 0; i < 4; ++i)
+        pass.layerViews[i] =
+            gfx::createImageView(ctx, pass.maps, VK_IMAGE_VIEW_TYPE_2D, 0, 1, i, 1);
+    // Outside the map the comparison reads the border (white = depth 1): unshadowed.
+    pass.compareSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR,
+                                                   .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                                                   .address =
+                                                       VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER,
+                                                   .compare = true,
+                                                   .compareOp = VK_COMPARE_OP_LESS_OR_EQUAL,
+                                                   .maxLod = 0.0f,
+                                                   .border = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE,
+                                                   .name = "shadow compare"});
+    return pass;
+}
+
+void record(VkCommandBuffer cmd, ShadowPass& pass, const SceneGpu& scene,
+            const Cascades& cascades) {
+    using namespace gfx;
+    pipelineBarrier(cmd, imageBarrier(pass.maps.image, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                      VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                                      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                          VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                                          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                                      VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                      VK_IMAGE_ASPECT_DEPTH_BIT));
+    for (size_t i = 0; i < cascades.size(); ++i) {
+        beginRendering(cmd, {pass.size, pass.size}, std::span<const ColorTarget>{},
+                       DepthTarget{.view = pass.layerViews[i]});
+        bindPipeline(cmd, pass.pipeline);
+        vkCmdSetDepthBias(cmd, pass.constantBias, 0.0f, pass.slopeBias);
+        pushConstants(cmd, pass.pipeline, cascades[i].viewProj);
+        VkDeviceSize offset = 0;
+        vkCmdBindVertexBuffers(cmd, 0, 1, &scene.vertices.buffer, &offset);
+        vkCmdBindIndexBuffer(cmd, scene.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+        vkCmdDrawIndexed(cmd, scene.indexCount, 1, 0, 0, 0);
+        endRendering(cmd);
+    }
+    pipelineBarrier(cmd,
+                    imageBarrier(pass.maps.image,
+                                 VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                     VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                                 VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                 VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                                 VK_IMAGE_ASPECT_DEPTH_BIT));
+}
+
+void destroy(gfx::Context& ctx, ShadowPass& pass) {
+    for (VkImageView& v : pass.layerViews) gfx::destroyImageView(ctx, v);
+    gfx::destroyImage(ctx, pass.maps);
+    gfx::destroySampler(ctx, pass.compareSampler);
+    gfx::destroyPipeline(ctx, pass.pipeline);
+    gfx::destroyShader(ctx, pass.vs);
+    pass = {};
+}
+
+} // namespace meridian::render

@@ -1,0 +1,31 @@
+// Shadow pass: renders the scene's depth into the 4 cascades of the main light (one layer of a
+// D32 array per cascade; matrices from render/cascades.h), read by the lighting pass through a
+// comparison sampler with PCF (shaders/shared/shadow.h).
+#pragma once
+
+#include "gfx/gfx.h"
+#include "render/cascades.h"
+#include "render/scene_gpu.h"
+
+#include <array>
+
+namespace meridian::render {
+
+struct ShadowPass {
+    gfx::Shader vs;
+    gfx::Pipeline pipeline;
+    gfx::Image maps; // Array2D D32_SFLOAT, 4 layers
+    std::array<VkImageView, 4> layerViews{};
+    VkSampler compareSampler = VK_NULL_HANDLE;
+    uint32_t size = 0;
+    float constantBias = 1.25f; // depth-bias factors (vkCmdSetDepthBias), in units of the format
+    float slopeBias = 1.75f;
+};
+
+ShadowPass createShadowPass(gfx::Context& ctx, uint32_t mapSize);
+// Leaves the maps in SHADER_READ_ONLY_OPTIMAL for the fragment stage.
+void record(VkCommandBuffer cmd, ShadowPass& pass, const SceneGpu& scene,
+            const Cascades& cascades);
+void destroy(gfx::Context& ctx, ShadowPass& pass);
+
+} // namespace meridian::render

@@ -1,0 +1,135 @@
+// Sector streaming: keeps the 5 x 5 sectors around the camera resident in 25 GPU slots, uploading a
+// sector only when the camera moves into a new sector (docs/renderer.md, "Streaming").
+//
+// Slots are addressed toroidally, as a clipmap is: sector (i, j) lives in slot
+// (i mod 5) + 5 * (j mod 5) (shaders/shared/probe_gi.h probeSlotOfSector). When the camera crosses
+// into a neighbouring sector, the 5 sectors that leave the window free exactly the 5 slots that
+// the entering ones need; the other 20 stay where they are and are neither read nor uploaded again.
+// The shader finds a sector's slot by the same formula and checks the slot's tag (the sector it
+// holds), so no indirection table has to be rebuilt on the GPU.
+//
+// Sectors outside the bake's grid or not stored in the bake (no probes) are "empty": their slot is
+// cleared once (tagged empty), and the shader treats them as having no probes.
+#pragma once
+
+#include "bake/bakefile.h"
+#include "core/math.h"
+
+#include <array>
+#include <cstdint>
+#include <memory>
+
+namespace meridian::runtime {
+
+inline constexpr int kWindowSide = 5;
+inline constexpr int kWindowSlots = kWindowSide * kWindowSide;
+
+// Where the streamer gets sectors: the bake file on disk (reads on demand) or a bake in memory.
+class SectorSource {
+public:
+    virtual ~SectorSource() = default;
+    virtual const bake::BakeSettings& settings() const = 0;
+    virtual const bake::SectorGrid& grid() const = 0;
+    // The world the bake belongs to and the place and date its main light was computed for.
+    virtual const WorldIdentity& world() const = 0;
+    virtual const GeoLocation& location() const = 0;
+    // Index of the stored sector (i, j), or -1 when the bake does not store it.
+    virtual int find(ivec2 sector) const = 0;
+    // Reads stored sector `entry` (an index find() returned). Counted by the streamer's stats.
+    virtual bake::Sector read(int entry) = 0;
+};
+
+// Streams from a .mbake file: the header is read once, each sector's bytes when it is needed
+// (bakefile.h BakeReader, CRC checked).
+class FileSectorSource final : public SectorSource {
+public:
+    explicit FileSectorSource(const std::filesystem::path& path) : reader_(path) {}
+    const bake::BakeSettings& settings() const override { return reader_.header().settings; }
+    const bake::SectorGrid& grid() const override { return reader_.header().grid; }
+    const WorldIdentity& world() const override { return reader_.header().world; }
+    const GeoLocation& location() const override { return reader_.header().location; }
+    int find(ivec2 sector) const override { return reader_.header().findSector(sector); }
+    bake::Sector read(int entry) override { return reader_.readSector(size_t(entry)); }
+    const bake::BakeHeader& header() const { return reader_.header(); }
+
+private:
+    bake::BakeReader reader_;
+};
+
+// Serves sectors from a bake already in memory (tests, and `demo` right after baking).
+class MemorySectorSource final : public SectorSource {
+public:
+    explicit MemorySectorSource(std::shared_ptr<const bake::Bake> bake) : bake_(std::move(bake)) {}
+    const bake::BakeSettings& settings() const override { return bake_->settings; }
+    const bake::SectorGrid& grid() const override { return bake_->grid; }
+    const WorldIdentity& world() const override { return bake_->world; }
+    const GeoLocation& location() const override { return bake_->location; }
+    int find(ivec2 sector) const override { return bake_->findSector(sector); }
+    bake::Sector read(int entry) override { return bake_->sectors[size_t(entry)]; }
+
+private:
+    std::shared_ptr<const bake::Bake> bake_;
+};
+
+// Where the streamer puts sectors: the renderer's probe atlas (render/probe_atlas.h), or a
+// recorder in tests.
+class SectorSink {
+public:
+    virtual ~SectorSink() = default;
+    // Copy `sector`'s texture and probe records into slot `slot` (0..24).
+    virtual void uploadSector(int slot, const bake::Sector& sector) = 0;
+    // Slot `slot` now stands for a sector without probes.
+    virtual void clearSlot(int slot) = 0;
+};
+
+enum class SlotState : uint8_t {
+    Unassigned = 0, // never used yet
+    Empty = 1,      // stands for `sector`, which has no probes (outside the grid or not stored)
+    Loaded = 2,     // holds `sector`'s data
+};
+
+struct Slot {
+    ivec2 sector{0};
+    SlotState state = SlotState::Unassigned;
+};
+
+struct StreamerStats {
+    int resident = 0;          // slots holding a stored sector
+    int uploadedThisFrame = 0; // sectors read and uploaded by the last update()
+    int clearedThisFrame = 0;  // slots that turned empty in the last update()
+    uint64_t totalReads = 0;   // sectors read from the source since creation
+    uint64_t totalUpdates = 0; // update() calls
+};
+
+// Sector (i, j) of the grid containing world point xy (may be outside the grid).
+ivec2 sectorOfPoint(const bake::BakeSettings& settings, const bake::SectorGrid& grid, vec2 xy);
+// Toroidal slot of a sector: (i mod 5) + 5 (j mod 5), mod taken non-negative.
+int slotOfSector(ivec2 sector);
+
+class SectorStreamer {
+public:
+    SectorStreamer(SectorSource& source, SectorSink& sink);
+
+    // Once per frame. Cheap when the camera stays in its sector (no work beyond one comparison);
+    // otherwise reads and uploads exactly the sectors that entered the window.
+    void update(vec3 cameraPosition);
+
+    // Drops everything: the next update() refills all 25 slots (e.g. after a device loss).
+    void reset();
+
+    ivec2 centerSector() const { return center_; }
+    bool hasCenter() const { return hasCenter_; }
+    const std::array<Slot, kWindowSlots>& slots() const { return slots_; }
+    const StreamerStats& stats() const { return stats_; }
+    SectorSource& source() { return source_; }
+
+private:
+    SectorSource& source_;
+    SectorSink& sink_;
+    std::array<Slot, kWindowSlots> slots_{};
+    ivec2 center_{0};
+    bool hasCenter_ = false;
+    StreamerStats stats_;
+};
+
+} // namespace meridian::runtime

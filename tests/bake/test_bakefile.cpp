@@ -1,0 +1,212 @@
+// The .mbake format: round trip, and one clear error for every kind of damage (every truncation
+// length, a flipped byte in each sector and in the header, wrong magic, wrong version).
+#include "bake/bakefile.h"
+#include "core/error.h"
+#include "core/file.h"
+#include "support/cli.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+namespace meridian::bake {
+namespace {
+
+// A small bake: 2 x 2 probes per sector, 3 times, 2 sectors, every probe state present.
+Bake smallBake() {
+    Bake b;
+    b.settings.sectorProbes = 2;
+    b.settings.times = {0.0f, 8.0f, 16.0f};
+    b.settings.placement = Placement::Grid;
+    b.world.kind = "town";
+    b.world.seed = 7;
+    b.world.size = 120.0f;
+    b.world.contentHash = 0x0123456789abcdefull;
+    b.location.latitudeDeg = 18.5;
+    b.grid.origin = vec2(-10.0f, -6.0f);
+    b.grid.sectorsX = 3;
+    b.grid.sectorsY = 2;
+    for (ivec2 idx : {ivec2(1, 0), ivec2(0, 1)}) {
+        Sector s;
+        s.index = idx;
+        s.texture.resize(sectorTextureBytes(2, 3));
+        for (size_t i = 0; i < s.texture.size(); ++i) s.texture[i] = uint8_t(i * 7 + idx.x * 3);
+        s.probes.resize(4);
+        s.probes[0] = {1.5f, ProbeState::Baked, 0, 0};
+        s.probes[1] = {2.5f, ProbeState::Replaced, -1, 0};
+        s.probes[3] = {3.0f, ProbeState::Baked, 0, 0};
+        b.sectors.push_back(s);
+    }
+    return b;
+}
+
+std::string errorOf(const std::vector<uint8_t>& bytes) {
+    try {
+        parseBake(bytes, "x.mbake");
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(BakeFile, RoundTrip) {
+    Bake b = smallBake();
+    std::vector<uint8_t> bytes = serializeBake(b);
+    Bake r = parseBake(bytes, "mem");
+    EXPECT_EQ(r.settings.times, b.settings.times);
+    EXPECT_EQ(r.world.kind, "town");
+    EXPECT_EQ(r.world.seed, 7u);
+    EXPECT_EQ(r.world.contentHash, b.world.contentHash);
+    EXPECT_EQ(r.location.latitudeDeg, 18.5);
+    EXPECT_EQ(r.grid.sectorsX, 3u);
+    ASSERT_EQ(r.sectors.size(), 2u);
+    EXPECT_EQ(r.sectors[1].index, ivec2(0, 1));
+    EXPECT_EQ(r.sectors[0].texture, b.sectors[0].texture);
+    EXPECT_EQ(r.sectors[0].probes[1].state, ProbeState::Replaced);
+    EXPECT_EQ(r.sectors[0].probes[1].linkDx, -1);
+    EXPECT_EQ(serializeBake(r), bytes);
+
+    // The documented layout: magic, version, header size; the first sector right after it.
+    EXPECT_EQ(std::memcmp(bytes.data(), "MRDNBAKE", 8), 0);
+    EXPECT_EQ(bytes[8], 1);
+    BakeHeader h = parseBakeHeader(bytes, "mem");
+    ASSERT_EQ(h.sectors.size(), 2u);
+    const size_t secBytes = sectorTextureBytes(2, 3) + 4 * 8;
+    EXPECT_EQ(h.sectors[0].bytes, secBytes);
+    EXPECT_EQ(h.sectors[1].offset + secBytes, bytes.size());
+    EXPECT_EQ(h.sectors[0].crc,
+              crc32(std::span<const uint8_t>(bytes.data() + h.sectors[0].offset, secBytes)));
+}
+
+TEST(BakeFile, EveryTruncationIsAClearError) {
+    std::vector<uint8_t> bytes = serializeBake(smallBake());
+    for (size_t len = 0; len < bytes.size(); ++len) {
+        std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + long(len));
+        std::string err = errorOf(cut);
+        ASSERT_FALSE(err.empty()) << len;
+        EXPECT_NE(err.find("x.mbake"), std::string::npos) << err;
+        const bool clear = err.find("truncated") != std::string::npos ||
+                           err.find("empty file") != std::string::npos;
+        EXPECT_TRUE(clear) << len << ": " << err;
+    }
+    EXPECT_EQ(errorOf(bytes), "");
+}
+
+TEST(BakeFile, StreamingReaderMatchesAndDetectsTruncation) {
+    auto dir = meridian::test::testOutDir("bakefile_stream");
+    Bake b = smallBake();
+    writeBake(dir / "a.mbake", b);
+    BakeReader reader(dir / "a.mbake");
+    EXPECT_EQ(reader.header().sectors.size(), 2u);
+    int idx = reader.header().findSector(ivec2(0, 1));
+    ASSERT_EQ(idx, 1);
+    Sector s = reader.readSector(size_t(idx));
+    EXPECT_EQ(s.texture, b.sectors[1].texture);
+    EXPECT_EQ(reader.header().findSector(ivec2(2, 1)), -1);
+
+    std::vector<uint8_t> bytes = readFile(dir / "a.mbake");
+    for (size_t len : {size_t(0), size_t(5), size_t(15), size_t(100), bytes.size() - 1}) {
+        std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + long(len));
+        writeFileAtomic(dir / "t.mbake", cut);
+        try {
+            readBakeHeader(dir / "t.mbake");
+            FAIL() << "no error at length " << len;
+        } catch (const Error& e) {
+            std::string m = e.what();
+            EXPECT_TRUE(m.find("truncated") != std::string::npos ||
+                        m.find("empty") != std::string::npos)
+                << m;
+        }
+    }
+}
+
+TEST(BakeFile, FlippedByteNamesTheSector) {
+    std::vector<uint8_t> bytes = serializeBake(smallBake());
+    BakeHeader h = parseBakeHeader(bytes, "mem");
+    for (size_t s = 0; s < h.sectors.size(); ++s) {
+        for (size_t at :
+             {size_t(0), size_t(h.sectors[s].bytes / 2), size_t(h.sectors[s].bytes - 1)}) {
+            std::vector<uint8_t> bad = bytes;
+            bad[h.sectors[s].offset + at] ^= 0x10;
+            std::string err = errorOf(bad);
+            const std::string name = "sector (" + std::to_string(h.sectors[s].index.x) + ", " +
+                                     std::to_string(h.sectors[s].index.y) + ")";
+            EXPECT_NE(err.find(name), std::string::npos) << err;
+            EXPECT_NE(err.find("CRC"), std::string::npos) << err;
+        }
+    }
+    // A flipped byte in the header (the town seed) is caught by the header CRC.
+    std::vector<uint8_t> bad = bytes;
+    bad[24] ^= 0x01;
+    EXPECT_NE(errorOf(bad).find("header is corrupt"), std::string::npos) << errorOf(bad);
+}
+
+TEST(BakeFile, WrongMagicAndVersion) {
+    std::vector<uint8_t> bytes = serializeBake(smallBake());
+    std::vector<uint8_t> bad = bytes;
+    bad[0] = 'X';
+    EXPECT_NE(errorOf(bad).find("bad magic"), std::string::npos) << errorOf(bad);
+    bad = bytes;
+    bad[8] = 2;
+    EXPECT_NE(errorOf(bad).find("unsupported bake file version 2"), std::string::npos)
+        << errorOf(bad);
+    std::string text = "hello, this is not a bake file at all";
+    EXPECT_NE(errorOf(std::vector<uint8_t>(text.begin(), text.end())).find("bad magic"),
+              std::string::npos);
+    bad = bytes;
+    bad.push_back(0);
+    EXPECT_NE(errorOf(bad).find("unexpected bytes"), std::string::npos);
+}
+
+TEST(BakeFile, WriteIsAtomicAndValidates) {
+    auto dir = meridian::test::testOutDir("bakefile_atomic");
+    Bake b = smallBake();
+    writeBake(dir / "a.mbake", b);
+    std::vector<uint8_t> before = readFile(dir / "a.mbake");
+    b.sectors[0].texture.pop_back(); // malformed: refused before anything is written
+    EXPECT_THROW(writeBake(dir / "a.mbake", b), Error);
+    EXPECT_EQ(readFile(dir / "a.mbake"), before);
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+        EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos);
+}
+
+TEST(BakeFile, SettingsValidation) {
+    BakeSettings s;
+    EXPECT_NO_THROW(validateSettings(s, "s"));
+    s.times = {3.0f, 3.0f};
+    EXPECT_THROW(validateSettings(s, "s"), Error);
+    s.times = {24.0f};
+    EXPECT_THROW(validateSettings(s, "s"), Error);
+    s.times = {};
+    EXPECT_THROW(validateSettings(s, "s"), Error);
+    s = BakeSettings{};
+    s.spacing = 0.0f;
+    EXPECT_THROW(validateSettings(s, "s"), Error);
+}
+
+TEST(BakeFile, DecodeHelpersAndNearestProbe) {
+    Bake b = smallBake();
+    ProbeIrradiance v;
+    v.basis = {vec3(0.1f, 0.2f, 0.3f), vec3(0.4f, 0.5f, 0.6f), vec3(0.7f, 0.8f, 0.9f),
+               vec3(1.0f, 1.1f, 1.2f)};
+    encodeProbe(b.sectors[0], 2, 1, 0, 2, v);
+    ProbeIrradiance d = decodeProbe(b.sectors[0], 2, 1, 0, 2);
+    for (int i = 0; i < 4; ++i)
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(d.basis[i][c], v.basis[i][c],
+                        shared::irradianceEncodingErrorBound(v.basis[i][c]) + 1e-6f);
+    // The texel layout of DESIGN.md: x = u * 3 + channel, y = time * N + v; RGBA = basis 0..3.
+    const size_t off = sectorTexelOffset(2, 1, 0, 1, 2); // green of probe (1, 0) at time 2
+    EXPECT_EQ(off, size_t((2 * 2 + 0) * 6 + 1 * 3 + 1) * 4);
+    EXPECT_EQ(b.sectors[0].texture[off + 3], shared::encodeIrradiance(1.1f));
+
+    // Sector (1, 0), probe (1, 0) = column (3, 0), centred at origin + 3.5 * spacing.
+    ProbeLocation loc = nearestProbe(b, vec3(-10.0f + 3.5f * 2.0f, -6.0f + 0.5f * 2.0f, 2.0f));
+    EXPECT_EQ(loc.sectorIndex, ivec2(1, 0));
+    EXPECT_EQ(loc.probe, uvec2(1, 0));
+    EXPECT_EQ(loc.column, ivec2(3, 0));
+    EXPECT_FLOAT_EQ(loc.position.z, 2.5f);
+}
+
+} // namespace
+} // namespace meridian::bake

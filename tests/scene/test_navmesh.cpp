@@ -1,0 +1,273 @@
+// Navmesh (Recast/Detour) on hand-made scenes whose walkable region is known, and on the town.
+#include "core/error.h"
+#include "scene/navmesh.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace meridian {
+namespace {
+
+// Appends the quad a-b-c-d (counter-clockwise seen from its front) as two triangles.
+void addQuad(FlatScene& s, vec3 a, vec3 b, vec3 c, vec3 d) {
+    const uint32_t base = uint32_t(s.positions.size());
+    const vec3 n = glm::normalize(glm::cross(b - a, c - a));
+    for (vec3 p : {a, b, c, d}) {
+        s.positions.push_back(p);
+        s.normals.push_back(n);
+        s.tangents.push_back(vec4(1, 0, 0, 1));
+        s.uvs.push_back(vec2(0.0f));
+        s.bounds.extend(p);
+    }
+    for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) s.indices.push_back(base + i);
+    s.triangleMaterial.push_back(0);
+    s.triangleMaterial.push_back(0);
+}
+
+// A closed box with outward-facing sides.
+void addBox(FlatScene& s, vec3 lo, vec3 hi) {
+    addQuad(s, {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z});
+    addQuad(s, {lo.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, lo.y, lo.z});
+    addQuad(s, {lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, lo.y, hi.z}, {lo.x, lo.y, hi.z});
+    addQuad(s, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, {hi.x, hi.y, hi.z});
+    addQuad(s, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z});
+    addQuad(s, {lo.x, hi.y, lo.z}, {lo.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}, {lo.x, hi.y, hi.z});
+}
+
+FlatScene plane(float half = 20.0f, float z = 0.0f) {
+    FlatScene s;
+    addQuad(s, {-half, -half, z}, {half, -half, z}, {half, half, z}, {-half, half, z});
+    return s;
+}
+
+// A platform of the given height at x in [4, 12], y in [-4, 4], reached from the plane by a ramp
+// of the given slope rising eastwards to its west edge.
+FlatScene rampToPlatform(float slopeDeg, float top) {
+    FlatScene s = plane();
+    addBox(s, {4, -4, 0}, {12, 4, top});
+    float run = top / std::tan(glm::radians(slopeDeg));
+    addQuad(s, {4 - run, -2, 0}, {4, -2, top}, {4, 2, top}, {4 - run, 2, 0});
+    return s;
+}
+
+TEST(NavMesh, BoxFootprintIsNotWalkableAndThePlaneIs) {
+    FlatScene s = plane();
+    addBox(s, {-2, -2, 0}, {2, 2, 3});
+    NavMesh nav = NavMesh::build(s);
+    ASSERT_FALSE(nav.polygons().empty());
+    EXPECT_TRUE(nav.isReachable({10, 10, 0}));
+    EXPECT_TRUE(nav.isReachable({-15, 3, 0}));
+    // At ground level inside the footprint nothing is walkable within a metre up or down.
+    vec3 q;
+    EXPECT_FALSE(nav.nearestPoint({0, 0, 0}, 1.0f, 1.0f, false, &q));
+    EXPECT_FALSE(nav.isReachable({0, 0, 0}, 1.0f, 1.0f));
+    // The top of the box is walkable but nobody gets up there: it is its own component.
+    ASSERT_TRUE(nav.nearestPoint({0, 0, 3}, 0.5f, 0.5f, false, &q));
+    EXPECT_NEAR(q.z, 3.0f, 0.25f);
+    EXPECT_FALSE(nav.isReachable({0, 0, 3}));
+    EXPECT_GE(nav.componentCount(), 2);
+
+    // Without the closed-interior test Recast sees a 3 m high room inside the box: walkable,
+    // but walled in, so it is not reachable either.
+    NavAgent agent;
+    agent.solidInteriors = false;
+    NavMesh hollow = NavMesh::build(s, agent);
+    EXPECT_TRUE(hollow.nearestPoint({0, 0, 0}, 1.0f, 1.0f, false, &q));
+    EXPECT_FALSE(hollow.isReachable({0, 0, 0}, 1.0f, 1.0f));
+    EXPECT_TRUE(hollow.isReachable({10, 10, 0}));
+}
+
+TEST(NavMesh, WalkableAreaIsPlaneMinusGrownFootprint) {
+    FlatScene s = plane();
+    addBox(s, {-2, -2, 0}, {2, 2, 3});
+    NavAgent agent;
+    NavMesh nav = NavMesh::build(s, agent);
+    // The agent keeps its radius from the box and from the plane's outer edge (a drop). Recast
+    // erodes by ceil(r / cs) voxels (0.6 m for 0.4 m at 0.3 m), rounds contours to voxels and
+    // simplifies them by up to 1.3 voxels, so allow about one voxel along every edge.
+    const float r = agent.radius;
+    const float outer = (40 - 2 * r) * (40 - 2 * r);
+    const float footprint = (4 + 2 * r) * (4 + 2 * r);
+    const float expected = outer - footprint;
+    const float perimeter = 4 * (40 - 2 * r) + 4 * (4 + 2 * r);
+    const float tolerance = perimeter * agent.cellSize * 1.5f;
+    float groundArea = 0.0f;
+    for (const NavPolygon& p : nav.polygons())
+        if (p.reachable) groundArea += p.area;
+    EXPECT_NEAR(groundArea, expected, tolerance) << "walkable " << nav.walkableArea();
+    EXPECT_FLOAT_EQ(groundArea, nav.reachableArea());
+    EXPECT_LT(nav.reachableArea(), 1600.0f - 16.0f);
+    // The rest of the walkable area is the top of the box (4 m square, eroded at its edges).
+    const float top = nav.walkableArea() - nav.reachableArea();
+    EXPECT_GT(top, 4.0f);
+    EXPECT_LT(top, 16.0f);
+}
+
+TEST(NavMesh, PolygonsAreInWorldAxes) {
+    FlatScene s = plane(20.0f, 2.5f);
+    NavMesh nav = NavMesh::build(s);
+    ASSERT_FALSE(nav.polygons().empty());
+    for (const NavPolygon& p : nav.polygons()) {
+        ASSERT_GE(p.vertices.size(), 3u);
+        for (const vec3& v : p.vertices) {
+            EXPECT_NEAR(v.z, 2.5f, 0.21f); // heights are voxel-quantized
+            EXPECT_LE(std::abs(v.x), 20.0f);
+            EXPECT_LE(std::abs(v.y), 20.0f);
+        }
+        EXPECT_TRUE(p.reachable);
+        EXPECT_EQ(p.component, 0);
+    }
+    // One component over all tiles: the 40 m plane spans 2 x 2 tiles of 38.4 m.
+    EXPECT_EQ(nav.componentCount(), 1);
+    EXPECT_GE(nav.tileCount(), 4);
+}
+
+TEST(NavMesh, SmallTilesLinkIntoOneRegion) {
+    FlatScene s = plane();
+    addBox(s, {-2, -2, 0}, {2, 2, 3});
+    NavMesh big = NavMesh::build(s);
+    NavAgent agent;
+    agent.tileCells = 32; // 9.6 m tiles: 5 x 5 of them
+    NavMesh small = NavMesh::build(s, agent);
+    EXPECT_GE(small.tileCount(), 16);
+    // Links across tile edges join the ground into one region of the same area.
+    EXPECT_NEAR(small.reachableArea(), big.reachableArea(), 0.02f * big.reachableArea());
+    EXPECT_TRUE(small.isReachable({-15, -15, 0}));
+    EXPECT_TRUE(small.isReachable({15, 15, 0}));
+    EXPECT_TRUE(small.isReachable({0.5f, -12, 0}));
+}
+
+TEST(NavMesh, NearestPointLiesOnThePlane) {
+    FlatScene s = plane();
+    addBox(s, {-2, -2, 0}, {2, 2, 3});
+    NavMesh nav = NavMesh::build(s);
+    vec3 q;
+    ASSERT_TRUE(nav.nearestPoint({7.3f, -5.1f, 1.2f}, 1.0f, 2.0f, true, &q));
+    EXPECT_NEAR(q.x, 7.3f, 1e-3f);
+    EXPECT_NEAR(q.y, -5.1f, 1e-3f);
+    EXPECT_NEAR(q.z, 0.0f, 0.25f);
+    // Next to the box the nearest walkable point is pushed out by at least the agent radius.
+    ASSERT_TRUE(nav.nearestPoint({2.1f, 0, 0}, 2.0f, 1.0f, true, &q));
+    EXPECT_GE(q.x, 2.0f + 0.4f - 0.05f);
+    EXPECT_NEAR(q.y, 0.0f, 0.3f);
+    // Too far from anything: no point.
+    EXPECT_FALSE(nav.nearestPoint({60, 60, 0}, 1.0f, 1.0f, false, &q));
+    EXPECT_FALSE(nav.nearestPoint({5, 5, 10}, 1.0f, 2.0f, false, &q));
+}
+
+TEST(NavMesh, WalledCourtyardIsUnreachable) {
+    FlatScene s = plane();
+    // Walls 4 m high, 0.3 m thick, round a 10 m courtyard at x, y in [4, 14].
+    addBox(s, {3.7f, 3.7f, 0}, {14.3f, 4, 4});
+    addBox(s, {3.7f, 14, 0}, {14.3f, 14.3f, 4});
+    addBox(s, {3.7f, 4, 0}, {4, 14, 4});
+    addBox(s, {14, 4, 0}, {14.3f, 14, 4});
+    NavMesh nav = NavMesh::build(s);
+    vec3 q;
+    ASSERT_TRUE(nav.nearestPoint({9, 9, 0}, 0.5f, 1.0f, false, &q)) << "the courtyard is walkable";
+    EXPECT_FALSE(nav.isReachable({9, 9, 0}));
+    EXPECT_FALSE(nav.nearestPoint({9, 9, 0}, 0.5f, 1.0f, true, &q));
+    EXPECT_TRUE(nav.isReachable({-10, -10, 0}));
+    EXPECT_TRUE(nav.isReachable({9, 2, 0}));  // just south of the wall, outside
+    EXPECT_TRUE(nav.isReachable({16, 9, 0})); // east of it
+    EXPECT_GE(nav.componentCount(), 2);
+    // The courtyard's area (about 9 m square after erosion) is the unreachable part.
+    float unreachable = nav.walkableArea() - nav.reachableArea();
+    EXPECT_GT(unreachable, 70.0f);
+    EXPECT_LT(unreachable, 100.0f);
+    for (const NavPolygon& p : nav.polygons()) {
+        vec3 c(0.0f);
+        for (const vec3& v : p.vertices) c += v / float(p.vertices.size());
+        bool inCourtyard = c.x > 4 && c.x < 14 && c.y > 4 && c.y < 14 && c.z < 1;
+        if (inCourtyard) {
+            EXPECT_FALSE(p.reachable);
+            EXPECT_GT(p.component, 0);
+        }
+    }
+}
+
+TEST(NavMesh, OpenCourtyardIsReachable) {
+    FlatScene s = plane();
+    // The same walls with a 2 m gate in the south wall.
+    addBox(s, {3.7f, 3.7f, 0}, {8, 4, 4});
+    addBox(s, {10, 3.7f, 0}, {14.3f, 4, 4});
+    addBox(s, {3.7f, 14, 0}, {14.3f, 14.3f, 4});
+    addBox(s, {3.7f, 4, 0}, {4, 14, 4});
+    addBox(s, {14, 4, 0}, {14.3f, 14, 4});
+    NavMesh nav = NavMesh::build(s);
+    EXPECT_TRUE(nav.isReachable({9, 9, 0}));
+}
+
+TEST(NavMesh, LowStepIsClimbedAndHighStepIsNot) {
+    for (float step : {0.4f, 1.0f}) {
+        FlatScene s = plane();
+        addBox(s, {4, -4, 0}, {12, 4, step});
+        NavMesh nav = NavMesh::build(s);
+        vec3 q;
+        ASSERT_TRUE(nav.nearestPoint({8, 0, step}, 0.5f, 0.3f, false, &q)) << "step " << step;
+        EXPECT_NEAR(q.z, step, 0.25f); // detail heights sit up to 2 voxels high
+        EXPECT_EQ(nav.isReachable({8, 0, step}, 0.5f, 0.3f), step < 0.5f) << "step " << step;
+    }
+}
+
+TEST(NavMesh, GentleRampIsWalkableAndSteepRampIsNot) {
+    for (float slope : {30.0f, 60.0f}) {
+        NavMesh nav = NavMesh::build(rampToPlatform(slope, 3.0f));
+        vec3 q;
+        ASSERT_TRUE(nav.nearestPoint({9, 0, 3}, 0.5f, 0.3f, false, &q)) << "slope " << slope;
+        EXPECT_EQ(nav.isReachable({9, 0, 3}, 0.5f, 0.3f), slope < 45.0f) << "slope " << slope;
+        // Half way up the ramp.
+        float run = 3.0f / std::tan(glm::radians(slope));
+        vec3 mid(4 - run / 2, 0, 1.5f);
+        EXPECT_EQ(nav.nearestPoint(mid, 0.3f, 0.3f, false, &q), slope < 45.0f) << "slope " << slope;
+    }
+}
+
+TEST(NavMesh, SeaIsNotWalkable) {
+    // An island 1 m high on a sea-level plane; with World::hasSea the plane is water.
+    World world;
+    Mesh m;
+    FlatScene s = plane(30.0f, 0.0f);
+    addBox(s, {-10, -10, 0}, {10, 10, 1});
+    m.positions = s.positions;
+    m.normals = s.normals;
+    m.indices = s.indices;
+    world.meshes.push_back(m);
+    world.materials.push_back({});
+    world.instances.push_back({0, mat4(1.0f)});
+    world.hasSea = true;
+    world.seaLevel = 0.0f;
+    NavMesh nav = NavMesh::build(world);
+    EXPECT_TRUE(nav.isReachable({0, 0, 1}));
+    EXPECT_FALSE(nav.nearestPoint({20, 20, 0}, 1.0f, 1.0f, false, nullptr));
+    EXPECT_GT(nav.walkableArea(), 300.0f);
+    EXPECT_LT(nav.walkableArea(), 400.0f);
+    world.hasSea = false;
+    NavMesh dry = NavMesh::build(world);
+    EXPECT_TRUE(dry.isReachable({20, 20, 0}));
+}
+
+TEST(NavMesh, EmptySceneHasNoPolygons) {
+    NavMesh nav = NavMesh::build(FlatScene{});
+    EXPECT_TRUE(nav.polygons().empty());
+    EXPECT_EQ(nav.walkableArea(), 0.0f);
+    EXPECT_FALSE(nav.isReachable({0, 0, 0}));
+    EXPECT_FALSE(nav.nearestPoint({0, 0, 0}, 10.0f, 10.0f, false, nullptr));
+}
+
+TEST(NavMesh, NonsenseAgentIsAnError) {
+    FlatScene s = plane();
+    NavAgent a;
+    a.cellSize = 0.0f;
+    EXPECT_THROW(NavMesh::build(s, a), Error);
+    a = {};
+    a.slopeDeg = 95.0f;
+    EXPECT_THROW(NavMesh::build(s, a), Error);
+    a = {};
+    a.height = -1.0f;
+    EXPECT_THROW(NavMesh::build(s, a), Error);
+}
+
+} // namespace
+} // namespace meridian

@@ -3,7 +3,9 @@
 #version 460
 layout(local_size_x = 64) in;
 
-layout(set = 0, binding = 0) writeonly buffer Out { uvec2 values[]; };
+layout(set = 0, binding = 0) writeonly buffer Out {
+    uvec2 values[];
+};
 layout(push_constant) uniform Params {
     uint count;
     uint seed;

@@ -212,7 +212,8 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
 
     runWithThreads(run.threads, stats, [&] {
         auto t0 = Clock::now();
-        PlacementResult placed = placeProbes(scene, settings, bake.grid, nullptr);
+        PlacementResult placed =
+            placeProbes(scene, settings, bake.grid, run.onlyRegion ? &*run.onlyRegion : nullptr);
         stats.placement = secondsSince(t0);
         stats.raysPlacement = placed.rays;
         stats.gridProbes = placed.gridProbes;

@@ -31,10 +31,19 @@ struct BakeScene {
     LightDirectionFn lightDirection;
 };
 
+// An XY rectangle [x0, x1] x [y0, y1] in metres.
+struct Region {
+    vec2 min{0.0f};
+    vec2 max{0.0f};
+};
+
 struct BakeRunOptions {
     int threads = 0;        // 0 = all cores (oneTBB default)
     bool quiet = false;     // no progress output
     bool keepFloat = false; // BakeResult::irradiance: the unquantized values of every probe
+    // bakeWorld only: place probes only in columns whose centre lies in this region (the grid
+    // still spans the whole world). For tests and previews.
+    std::optional<Region> onlyRegion;
 };
 
 // Seconds (wall clock) and work per stage; `toJson` gives the --stats file.
@@ -74,12 +83,6 @@ struct BakeResult {
 // settings or a missing navmesh.
 BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
                      const BakeRunOptions& run = {});
-
-// An XY rectangle [x0, x1] x [y0, y1] in metres.
-struct Region {
-    vec2 min{0.0f};
-    vec2 max{0.0f};
-};
 
 // Rebakes the probes whose column centre lies in `region` with the settings stored in `bake`
 // (the world may have changed there); every other probe keeps its bytes, and sectors that hold no

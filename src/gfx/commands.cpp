@@ -129,8 +129,8 @@ VkImageMemoryBarrier2 imageBarrier(const Image& image, VkPipelineStageFlags2 src
                                    VkAccessFlags2 srcAccess, VkImageLayout oldLayout,
                                    VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
                                    VkImageLayout newLayout) {
-    return imageBarrier(image.image, srcStage, srcAccess, oldLayout, dstStage, dstAccess,
-                        newLayout, image.aspect);
+    return imageBarrier(image.image, srcStage, srcAccess, oldLayout, dstStage, dstAccess, newLayout,
+                        image.aspect);
 }
 
 VkBufferMemoryBarrier2 bufferBarrier(VkBuffer buffer, VkPipelineStageFlags2 srcStage,
@@ -231,6 +231,8 @@ void beginRendering(VkCommandBuffer cmd, VkExtent2D extent,
                    layers);
 }
 
-void endRendering(VkCommandBuffer cmd) { vkCmdEndRendering(cmd); }
+void endRendering(VkCommandBuffer cmd) {
+    vkCmdEndRendering(cmd);
+}
 
 } // namespace meridian::gfx

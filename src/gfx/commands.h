@@ -31,23 +31,19 @@ void destroyFrame(Context& ctx, Frame& frame); // waits for it first
 // Waits for the previous submission of this frame, resets its pool and begins recording.
 VkCommandBuffer beginFrame(Context& ctx, Frame& frame);
 // Ends recording and submits. Semaphores are optional (a windowed viewer passes its own).
-void submitFrame(Context& ctx, Frame& frame,
-                 std::span<const VkSemaphoreSubmitInfo> wait = {},
+void submitFrame(Context& ctx, Frame& frame, std::span<const VkSemaphoreSubmitInfo> wait = {},
                  std::span<const VkSemaphoreSubmitInfo> signal = {});
 // Blocks until the last submission of the frame has finished (no-op if none is pending).
 void waitFrame(Context& ctx, Frame& frame);
 
 // --- barriers (synchronization2) ---
 
-VkImageMemoryBarrier2 imageBarrier(VkImage image, VkPipelineStageFlags2 srcStage,
-                                   VkAccessFlags2 srcAccess, VkImageLayout oldLayout,
-                                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
-                                   VkImageLayout newLayout,
-                                   VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT,
-                                   uint32_t baseMip = 0,
-                                   uint32_t mipCount = VK_REMAINING_MIP_LEVELS,
-                                   uint32_t baseLayer = 0,
-                                   uint32_t layerCount = VK_REMAINING_ARRAY_LAYERS);
+VkImageMemoryBarrier2
+imageBarrier(VkImage image, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+             VkImageLayout oldLayout, VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
+             VkImageLayout newLayout, VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT,
+             uint32_t baseMip = 0, uint32_t mipCount = VK_REMAINING_MIP_LEVELS,
+             uint32_t baseLayer = 0, uint32_t layerCount = VK_REMAINING_ARRAY_LAYERS);
 // The same for all mips and layers of `image`, with its aspect.
 VkImageMemoryBarrier2 imageBarrier(const Image& image, VkPipelineStageFlags2 srcStage,
                                    VkAccessFlags2 srcAccess, VkImageLayout oldLayout,

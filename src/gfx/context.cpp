@@ -96,9 +96,9 @@ DeviceInfo describePhysicalDevice(VkPhysicalDevice device) {
     FeatureChain features;
     vkGetPhysicalDeviceFeatures2(device, &features.f2);
     if (info.apiVersion < VK_API_VERSION_1_3)
-        info.unsuitable = fmt::format("Vulkan {}.{} (1.3 needed)",
-                                      VK_API_VERSION_MAJOR(info.apiVersion),
-                                      VK_API_VERSION_MINOR(info.apiVersion));
+        info.unsuitable =
+            fmt::format("Vulkan {}.{} (1.3 needed)", VK_API_VERSION_MAJOR(info.apiVersion),
+                        VK_API_VERSION_MINOR(info.apiVersion));
     else if (!features.f13.dynamicRendering)
         info.unsuitable = "no dynamicRendering";
     else if (!features.f13.synchronization2)
@@ -125,11 +125,16 @@ std::vector<DeviceInfo> enumerateDevices(VkInstance instance) {
 
 int typeRank(VkPhysicalDeviceType type) {
     switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 4;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 3;
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 1;
-    default: return 0;
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+        return 4;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+        return 3;
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+        return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+        return 1;
+    default:
+        return 0;
     }
 }
 
@@ -200,11 +205,16 @@ std::string forcedDevice(const ContextDesc& desc) {
 
 const char* deviceTypeName(VkPhysicalDeviceType type) {
     switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete";
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated";
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual";
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return "cpu";
-    default: return "other";
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+        return "discrete";
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+        return "integrated";
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+        return "virtual";
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+        return "cpu";
+    default:
+        return "other";
     }
 }
 
@@ -226,8 +236,9 @@ DeviceInfo chooseDevice(const std::vector<DeviceInfo>& devices, const ContextDes
     if (!forced.empty()) {
         for (const DeviceInfo& d : devices) {
             if (lower(d.name).find(lower(forced)) == std::string::npos) continue;
-            if (!d.suitable) fail("gfx: device '{}' (MERIDIAN_DEVICE={}) is not suitable: {}",
-                                  d.name, forced, d.unsuitable);
+            if (!d.suitable)
+                fail("gfx: device '{}' (MERIDIAN_DEVICE={}) is not suitable: {}", d.name, forced,
+                     d.unsuitable);
             return d;
         }
         fail("gfx: no device name contains '{}' (MERIDIAN_DEVICE); devices: {}", forced, names);

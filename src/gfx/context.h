@@ -66,7 +66,7 @@ struct Context {
     VkPhysicalDeviceProperties properties{};
     VkPhysicalDeviceFeatures features{}; // the core features enabled (geometryShader, ...)
     double timestampPeriodNs = 1.0;      // VkPhysicalDeviceLimits::timestampPeriod
-    bool debugUtils = false;        // VK_EXT_debug_utils enabled: objects get debug names
+    bool debugUtils = false;             // VK_EXT_debug_utils enabled: objects get debug names
     Allocator allocator;
     std::unique_ptr<ValidationLog> validation; // null when validation is off
 };

@@ -124,8 +124,13 @@ void usageFlags(MemoryUsage usage, VkMemoryPropertyFlags& required,
 }
 
 VkDeviceMemory allocateDeviceMemory(Allocator& allocator, VkDeviceSize size, uint32_t type,
-                                    const VkMemoryDedicatedAllocateInfo* dedicated,
-                                    void** mapped) {
+                                    const VkMemoryDedicatedAllocateInfo* dedicated, void** mapped) {
+    // More than the heap holds is invalid usage in vkAllocateMemory, not an error code.
+    uint32_t heap = allocator.properties.memoryTypes[type].heapIndex;
+    VkDeviceSize heapSize = allocator.properties.memoryHeaps[heap].size;
+    if (size > heapSize)
+        fail("gfx: cannot allocate {} bytes of device memory: memory heap {} holds {} bytes", size,
+             heap, heapSize);
     VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     info.pNext = dedicated;
     info.allocationSize = size;
@@ -133,7 +138,8 @@ VkDeviceMemory allocateDeviceMemory(Allocator& allocator, VkDeviceSize size, uin
     VkDeviceMemory memory = VK_NULL_HANDLE;
     VK_CHECK(vkAllocateMemory(allocator.device, &info, nullptr, &memory));
     *mapped = nullptr;
-    if (allocator.properties.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) {
+    if (allocator.properties.memoryTypes[type].propertyFlags &
+        VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) {
         VkResult result = vkMapMemory(allocator.device, memory, 0, VK_WHOLE_SIZE, 0, mapped);
         if (result != VK_SUCCESS) {
             vkFreeMemory(allocator.device, memory, nullptr);
@@ -150,8 +156,8 @@ Allocation allocateMemory(Allocator& allocator, const VkMemoryRequirements& requ
                           const VkMemoryDedicatedAllocateInfo* dedicated) {
     VkMemoryPropertyFlags required = 0, preferred = 0;
     usageFlags(usage, required, preferred);
-    uint32_t type = findMemoryType(allocator.properties, requirements.memoryTypeBits, required,
-                                   preferred);
+    uint32_t type =
+        findMemoryType(allocator.properties, requirements.memoryTypeBits, required, preferred);
     Allocation a;
     a.memoryType = type;
     a.size = requirements.size;
@@ -185,8 +191,8 @@ Allocation allocateMemory(Allocator& allocator, const VkMemoryRequirements& requ
     MemoryBlock block;
     block.memoryType = type;
     block.linear = linear;
-    block.memory = allocateDeviceMemory(allocator, allocator.blockSize, type, nullptr,
-                                        &block.mapped);
+    block.memory =
+        allocateDeviceMemory(allocator, allocator.blockSize, type, nullptr, &block.mapped);
     block.ranges = makeRangeAllocator(allocator.blockSize);
     int32_t index = -1;
     for (size_t i = 0; i < allocator.blocks.size(); ++i)

@@ -12,16 +12,26 @@ namespace {
 
 const char* descriptorTypeName(VkDescriptorType type) {
     switch (type) {
-    case VK_DESCRIPTOR_TYPE_SAMPLER: return "sampler";
-    case VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER: return "combined image sampler";
-    case VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE: return "sampled image";
-    case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE: return "storage image";
-    case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: return "uniform texel buffer";
-    case VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER: return "storage texel buffer";
-    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER: return "uniform buffer";
-    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: return "storage buffer";
-    case VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT: return "input attachment";
-    default: return "descriptor";
+    case VK_DESCRIPTOR_TYPE_SAMPLER:
+        return "sampler";
+    case VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER:
+        return "combined image sampler";
+    case VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE:
+        return "sampled image";
+    case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE:
+        return "storage image";
+    case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER:
+        return "uniform texel buffer";
+    case VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER:
+        return "storage texel buffer";
+    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER:
+        return "uniform buffer";
+    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER:
+        return "storage buffer";
+    case VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT:
+        return "input attachment";
+    default:
+        return "descriptor";
     }
 }
 
@@ -108,14 +118,18 @@ uint32_t formatBytes(VkFormat format) {
     switch (format) {
     case VK_FORMAT_R32_SFLOAT:
     case VK_FORMAT_R32_UINT:
-    case VK_FORMAT_R32_SINT: return 4;
+    case VK_FORMAT_R32_SINT:
+        return 4;
     case VK_FORMAT_R32G32_SFLOAT:
     case VK_FORMAT_R32G32_UINT:
-    case VK_FORMAT_R32G32_SINT: return 8;
+    case VK_FORMAT_R32G32_SINT:
+        return 8;
     case VK_FORMAT_R32G32B32_SFLOAT:
     case VK_FORMAT_R32G32B32_UINT:
-    case VK_FORMAT_R32G32B32_SINT: return 12;
-    default: return 16;
+    case VK_FORMAT_R32G32B32_SINT:
+        return 12;
+    default:
+        return 16;
     }
 }
 
@@ -148,8 +162,8 @@ Pipeline createComputePipeline(Context& ctx, const Shader& shader) {
         VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
         info.stage = stageInfo(shader);
         info.layout = p.layout;
-        VK_CHECK(vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr,
-                                          &p.pipeline));
+        VK_CHECK(
+            vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &p.pipeline));
     } catch (...) {
         destroyPipeline(ctx, p);
         throw;
@@ -244,8 +258,7 @@ Pipeline createGraphicsPipeline(Context& ctx, const GraphicsDesc& desc) {
         blend.attachmentCount = uint32_t(blends.size());
         blend.pAttachments = blends.data();
 
-        std::vector<VkDynamicState> dynamic = {VK_DYNAMIC_STATE_VIEWPORT,
-                                               VK_DYNAMIC_STATE_SCISSOR};
+        std::vector<VkDynamicState> dynamic = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
         if (desc.depthBias) dynamic.push_back(VK_DYNAMIC_STATE_DEPTH_BIAS);
         VkPipelineDynamicStateCreateInfo dynamicState{
             VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
@@ -270,8 +283,8 @@ Pipeline createGraphicsPipeline(Context& ctx, const GraphicsDesc& desc) {
         info.pColorBlendState = &blend;
         info.pDynamicState = &dynamicState;
         info.layout = p.layout;
-        VK_CHECK(vkCreateGraphicsPipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr,
-                                           &p.pipeline));
+        VK_CHECK(
+            vkCreateGraphicsPipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &p.pipeline));
     } catch (...) {
         destroyPipeline(ctx, p);
         throw;
@@ -283,7 +296,8 @@ Pipeline createGraphicsPipeline(Context& ctx, const GraphicsDesc& desc) {
 void destroyPipeline(Context& ctx, Pipeline& p) {
     if (p.pipeline) vkDestroyPipeline(ctx.device, p.pipeline, nullptr);
     if (p.layout) vkDestroyPipelineLayout(ctx.device, p.layout, nullptr);
-    for (VkDescriptorSetLayout l : p.setLayouts) vkDestroyDescriptorSetLayout(ctx.device, l, nullptr);
+    for (VkDescriptorSetLayout l : p.setLayouts)
+        vkDestroyDescriptorSetLayout(ctx.device, l, nullptr);
     p = {};
 }
 
@@ -336,8 +350,9 @@ void pushBindings(VkCommandBuffer cmd, const Pipeline& pipeline, const Bindings&
     std::vector<VkWriteDescriptorSet> writes;
     writes.reserve(bindings.entries.size());
     for (const Bindings::Entry& e : bindings.entries) {
-        auto it = std::find_if(pipeline.bindings.begin(), pipeline.bindings.end(),
-                               [&](const ShaderBinding& b) { return b.set == 0 && b.binding == e.binding; });
+        auto it = std::find_if(
+            pipeline.bindings.begin(), pipeline.bindings.end(),
+            [&](const ShaderBinding& b) { return b.set == 0 && b.binding == e.binding; });
         if (it == pipeline.bindings.end())
             fail("pipeline {}: set 0 has no binding {}", pipeline.name, e.binding);
         if (e.arrayElement >= it->count)
@@ -358,8 +373,8 @@ void pushBindings(VkCommandBuffer cmd, const Pipeline& pipeline, const Bindings&
             bool needsSampler = it->type == VK_DESCRIPTOR_TYPE_SAMPLER ||
                                 it->type == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
             if ((needsView && !e.image.imageView) || (needsSampler && !e.image.sampler))
-                fail("pipeline {}: binding {} ('{}') is a {}: {} missing", pipeline.name,
-                     e.binding, it->name, descriptorTypeName(it->type),
+                fail("pipeline {}: binding {} ('{}') is a {}: {} missing", pipeline.name, e.binding,
+                     it->name, descriptorTypeName(it->type),
                      needsView && !e.image.imageView ? "the image view is" : "the sampler is");
         }
         VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
@@ -383,8 +398,8 @@ void pushConstants(VkCommandBuffer cmd, const Pipeline& pipeline, const void* da
     // vec3, for one); only the declared bytes are pushed.
     uint32_t declared = pipeline.pushConstantSize;
     if (size < declared || size > ((declared + 15) & ~15u))
-        fail("pipeline {}: {} bytes of push constants given, the shaders declare {}",
-             pipeline.name, size, declared);
+        fail("pipeline {}: {} bytes of push constants given, the shaders declare {}", pipeline.name,
+             size, declared);
     vkCmdPushConstants(cmd, pipeline.layout, pipeline.pushConstantStages, 0, declared, data);
 }
 

@@ -114,8 +114,7 @@ void pushBindings(VkCommandBuffer cmd, const Pipeline& pipeline, const Bindings&
 
 // vkCmdPushConstants for the pipeline's range: `size` is the reflected block size, or the same
 // rounded up to 16 bytes (C++ padding); anything else throws meridian::Error.
-void pushConstants(VkCommandBuffer cmd, const Pipeline& pipeline, const void* data,
-                   uint32_t size);
+void pushConstants(VkCommandBuffer cmd, const Pipeline& pipeline, const void* data, uint32_t size);
 template <typename T>
 void pushConstants(VkCommandBuffer cmd, const Pipeline& pipeline, const T& data) {
     pushConstants(cmd, pipeline, &data, uint32_t(sizeof(T)));

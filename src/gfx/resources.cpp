@@ -9,7 +9,17 @@
 namespace meridian::gfx {
 
 Buffer createBuffer(Context& ctx, const BufferDesc& desc) {
-    if (desc.size == 0) fail("createBuffer({}): size is 0", desc.name ? desc.name : "unnamed");
+    const char* name = desc.name ? desc.name : "unnamed";
+    if (desc.size == 0) fail("createBuffer({}): size is 0", name);
+    // Past maxBufferSize, vkCreateBuffer is invalid usage rather than an error code.
+    VkPhysicalDeviceMaintenance4Properties m4{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_4_PROPERTIES};
+    VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    props.pNext = &m4;
+    vkGetPhysicalDeviceProperties2(ctx.physicalDevice, &props);
+    if (desc.size > m4.maxBufferSize)
+        fail("createBuffer({}): {} bytes exceed the device's maxBufferSize of {}", name, desc.size,
+             m4.maxBufferSize);
     VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     info.size = desc.size;
     info.usage = desc.usage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
@@ -30,8 +40,8 @@ Buffer createBuffer(Context& ctx, const BufferDesc& desc) {
         dedicatedInfo.buffer = buffer.buffer;
         bool wantDedicated =
             dedicated.prefersDedicatedAllocation || dedicated.requiresDedicatedAllocation;
-        buffer.allocation = allocateMemory(ctx.allocator, req.memoryRequirements, desc.memory,
-                                           true, wantDedicated ? &dedicatedInfo : nullptr);
+        buffer.allocation = allocateMemory(ctx.allocator, req.memoryRequirements, desc.memory, true,
+                                           wantDedicated ? &dedicatedInfo : nullptr);
         VK_CHECK(vkBindBufferMemory(ctx.device, buffer.buffer, buffer.allocation.memory,
                                     buffer.allocation.offset));
     } catch (...) {
@@ -62,34 +72,56 @@ bool isDepthFormat(VkFormat format) {
 
 FormatInfo formatInfo(VkFormat format) {
     switch (format) {
-    case VK_FORMAT_R8_UNORM: return {1, 1, ChannelType::Unorm};
-    case VK_FORMAT_R8G8_UNORM: return {2, 1, ChannelType::Unorm};
-    case VK_FORMAT_R8G8B8A8_UNORM: return {4, 1, ChannelType::Unorm};
-    case VK_FORMAT_B8G8R8A8_UNORM: return {4, 1, ChannelType::Unorm};
-    case VK_FORMAT_R8G8B8A8_SRGB: return {4, 1, ChannelType::Srgb};
-    case VK_FORMAT_B8G8R8A8_SRGB: return {4, 1, ChannelType::Srgb};
-    case VK_FORMAT_R8_UINT: return {1, 1, ChannelType::Uint};
-    case VK_FORMAT_R8G8B8A8_UINT: return {4, 1, ChannelType::Uint};
-    case VK_FORMAT_R16_SFLOAT: return {1, 2, ChannelType::Float16};
-    case VK_FORMAT_R16G16_SFLOAT: return {2, 2, ChannelType::Float16};
-    case VK_FORMAT_R16G16B16A16_SFLOAT: return {4, 2, ChannelType::Float16};
-    case VK_FORMAT_R16_UINT: return {1, 2, ChannelType::Uint};
-    case VK_FORMAT_R32_SFLOAT: return {1, 4, ChannelType::Float32};
-    case VK_FORMAT_R32G32_SFLOAT: return {2, 4, ChannelType::Float32};
-    case VK_FORMAT_R32G32B32A32_SFLOAT: return {4, 4, ChannelType::Float32};
-    case VK_FORMAT_R32_UINT: return {1, 4, ChannelType::Uint};
-    case VK_FORMAT_R32G32_UINT: return {2, 4, ChannelType::Uint};
-    case VK_FORMAT_R32G32B32A32_UINT: return {4, 4, ChannelType::Uint};
-    case VK_FORMAT_R32_SINT: return {1, 4, ChannelType::Sint};
-    case VK_FORMAT_D32_SFLOAT: return {1, 4, ChannelType::Depth32};
-    default: fail("gfx: image format {} is not supported here", formatName(format));
+    case VK_FORMAT_R8_UNORM:
+        return {1, 1, ChannelType::Unorm};
+    case VK_FORMAT_R8G8_UNORM:
+        return {2, 1, ChannelType::Unorm};
+    case VK_FORMAT_R8G8B8A8_UNORM:
+        return {4, 1, ChannelType::Unorm};
+    case VK_FORMAT_B8G8R8A8_UNORM:
+        return {4, 1, ChannelType::Unorm};
+    case VK_FORMAT_R8G8B8A8_SRGB:
+        return {4, 1, ChannelType::Srgb};
+    case VK_FORMAT_B8G8R8A8_SRGB:
+        return {4, 1, ChannelType::Srgb};
+    case VK_FORMAT_R8_UINT:
+        return {1, 1, ChannelType::Uint};
+    case VK_FORMAT_R8G8B8A8_UINT:
+        return {4, 1, ChannelType::Uint};
+    case VK_FORMAT_R16_SFLOAT:
+        return {1, 2, ChannelType::Float16};
+    case VK_FORMAT_R16G16_SFLOAT:
+        return {2, 2, ChannelType::Float16};
+    case VK_FORMAT_R16G16B16A16_SFLOAT:
+        return {4, 2, ChannelType::Float16};
+    case VK_FORMAT_R16_UINT:
+        return {1, 2, ChannelType::Uint};
+    case VK_FORMAT_R32_SFLOAT:
+        return {1, 4, ChannelType::Float32};
+    case VK_FORMAT_R32G32_SFLOAT:
+        return {2, 4, ChannelType::Float32};
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+        return {4, 4, ChannelType::Float32};
+    case VK_FORMAT_R32_UINT:
+        return {1, 4, ChannelType::Uint};
+    case VK_FORMAT_R32G32_UINT:
+        return {2, 4, ChannelType::Uint};
+    case VK_FORMAT_R32G32B32A32_UINT:
+        return {4, 4, ChannelType::Uint};
+    case VK_FORMAT_R32_SINT:
+        return {1, 4, ChannelType::Sint};
+    case VK_FORMAT_D32_SFLOAT:
+        return {1, 4, ChannelType::Depth32};
+    default:
+        fail("gfx: image format {} is not supported here", formatName(format));
     }
 }
 
 const char* formatName(VkFormat format) {
     switch (format) {
 #define MERIDIAN_FORMAT(name)                                                                      \
-    case VK_FORMAT_##name: return #name;
+    case VK_FORMAT_##name:                                                                         \
+        return #name;
         MERIDIAN_FORMAT(UNDEFINED)
         MERIDIAN_FORMAT(R8_UNORM)
         MERIDIAN_FORMAT(R8G8_UNORM)
@@ -122,7 +154,8 @@ const char* formatName(VkFormat format) {
         MERIDIAN_FORMAT(B10G11R11_UFLOAT_PACK32)
         MERIDIAN_FORMAT(A2B10G10R10_UNORM_PACK32)
 #undef MERIDIAN_FORMAT
-    default: return "(unlisted format)";
+    default:
+        return "(unlisted format)";
     }
 }
 
@@ -130,10 +163,14 @@ namespace {
 
 VkImageViewType defaultViewType(ImageKind kind, uint32_t layers) {
     switch (kind) {
-    case ImageKind::Image2D: return VK_IMAGE_VIEW_TYPE_2D;
-    case ImageKind::Image3D: return VK_IMAGE_VIEW_TYPE_3D;
-    case ImageKind::Cube: return layers > 6 ? VK_IMAGE_VIEW_TYPE_CUBE_ARRAY : VK_IMAGE_VIEW_TYPE_CUBE;
-    case ImageKind::Array2D: return VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+    case ImageKind::Image2D:
+        return VK_IMAGE_VIEW_TYPE_2D;
+    case ImageKind::Image3D:
+        return VK_IMAGE_VIEW_TYPE_3D;
+    case ImageKind::Cube:
+        return layers > 6 ? VK_IMAGE_VIEW_TYPE_CUBE_ARRAY : VK_IMAGE_VIEW_TYPE_CUBE;
+    case ImageKind::Array2D:
+        return VK_IMAGE_VIEW_TYPE_2D_ARRAY;
     }
     return VK_IMAGE_VIEW_TYPE_2D;
 }
@@ -174,6 +211,8 @@ Image createImage(Context& ctx, const ImageDesc& desc) {
              image.mips, image.extent.width, image.extent.height, image.extent.depth, fullChain);
 
     VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    VkImageUsageFlags usage =
+        desc.usage | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
     info.flags = desc.kind == ImageKind::Cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
     info.imageType = desc.kind == ImageKind::Image3D ? VK_IMAGE_TYPE_3D : VK_IMAGE_TYPE_2D;
     info.format = desc.format;
@@ -182,9 +221,28 @@ Image createImage(Context& ctx, const ImageDesc& desc) {
     info.arrayLayers = image.layers;
     info.samples = VK_SAMPLE_COUNT_1_BIT;
     info.tiling = VK_IMAGE_TILING_OPTIMAL;
-    info.usage = desc.usage | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    info.usage = usage;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
     info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    // Ask first: an unsupported format/usage or an extent past the format's limits would be
+    // invalid usage in vkCreateImage, while this query answers with an error code.
+    VkImageFormatProperties limits{};
+    try {
+        VK_CHECK(vkGetPhysicalDeviceImageFormatProperties(ctx.physicalDevice, info.format,
+                                                          info.imageType, info.tiling, usage,
+                                                          info.flags, &limits));
+    } catch (const Error& e) {
+        fail("createImage({}): {} ({} with usage {:#x})", name, e.what(), formatName(desc.format),
+             uint32_t(usage));
+    }
+    if (info.extent.width > limits.maxExtent.width ||
+        info.extent.height > limits.maxExtent.height ||
+        info.extent.depth > limits.maxExtent.depth || info.arrayLayers > limits.maxArrayLayers)
+        fail("createImage({}): {}x{}x{} with {} layers exceeds the {} limit of {}x{}x{} with {} "
+             "layers",
+             name, info.extent.width, info.extent.height, info.extent.depth, info.arrayLayers,
+             formatName(desc.format), limits.maxExtent.width, limits.maxExtent.height,
+             limits.maxExtent.depth, limits.maxArrayLayers);
     VK_CHECK(vkCreateImage(ctx.device, &info, nullptr, &image.image));
     try {
         VkMemoryDedicatedRequirements dedicated{VK_STRUCTURE_TYPE_MEMORY_DEDICATED_REQUIREMENTS};
@@ -198,9 +256,9 @@ Image createImage(Context& ctx, const ImageDesc& desc) {
         dedicatedInfo.image = image.image;
         bool wantDedicated =
             dedicated.prefersDedicatedAllocation || dedicated.requiresDedicatedAllocation;
-        image.allocation = allocateMemory(ctx.allocator, req.memoryRequirements,
-                                          MemoryUsage::GpuOnly, false,
-                                          wantDedicated ? &dedicatedInfo : nullptr);
+        image.allocation =
+            allocateMemory(ctx.allocator, req.memoryRequirements, MemoryUsage::GpuOnly, false,
+                           wantDedicated ? &dedicatedInfo : nullptr);
         VK_CHECK(vkBindImageMemory(ctx.device, image.image, image.allocation.memory,
                                    image.allocation.offset));
         image.view = createImageView(ctx, image, defaultViewType(desc.kind, image.layers));
@@ -229,7 +287,8 @@ VkImageView createImageView(Context& ctx, const Image& image, VkImageViewType ty
     info.viewType = type;
     info.format = image.format;
     // A view of a depth/stencil image reads depth only (what a shader samples).
-    info.subresourceRange.aspectMask = image.aspect & ~VkImageAspectFlags(VK_IMAGE_ASPECT_STENCIL_BIT);
+    info.subresourceRange.aspectMask =
+        image.aspect & ~VkImageAspectFlags(VK_IMAGE_ASPECT_STENCIL_BIT);
     info.subresourceRange.baseMipLevel = baseMip;
     info.subresourceRange.levelCount = mipCount;
     info.subresourceRange.baseArrayLayer = baseLayer;

@@ -28,10 +28,10 @@ Buffer createBuffer(Context& ctx, const BufferDesc& desc);
 void destroyBuffer(Context& ctx, Buffer& buffer); // clears `buffer`; a cleared one is ignored
 
 enum class ImageKind {
-    Image2D,  // layers = 1
-    Image3D,  // depth > 1
-    Cube,     // 6 layers (+X, -X, +Y, -Y, +Z, -Z); layers = 6·n makes a cube array
-    Array2D,  // `layers` 2D layers
+    Image2D, // layers = 1
+    Image3D, // depth > 1
+    Cube,    // 6 layers (+X, -X, +Y, -Y, +Z, -Z); layers = 6·n makes a cube array
+    Array2D, // `layers` 2D layers
 };
 
 struct ImageDesc {
@@ -72,8 +72,8 @@ struct SamplerDesc {
     VkFilter filter = VK_FILTER_LINEAR;
     VkSamplerMipmapMode mipmap = VK_SAMPLER_MIPMAP_MODE_LINEAR;
     VkSamplerAddressMode address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-    float maxAnisotropy = 0.0f;           // > 1 enables anisotropy (if the device has it)
-    bool compare = false;                 // shadow-map comparison sampler
+    float maxAnisotropy = 0.0f; // > 1 enables anisotropy (if the device has it)
+    bool compare = false;       // shadow-map comparison sampler
     VkCompareOp compareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
     float maxLod = VK_LOD_CLAMP_NONE;
     VkBorderColor border = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;

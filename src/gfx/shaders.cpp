@@ -23,7 +23,8 @@ std::filesystem::path shaderDirectory() {
 #ifdef MERIDIAN_SHADER_DIR
     return MERIDIAN_SHADER_DIR;
 #else
-    return exe.empty() ? std::filesystem::path("shaders") : exe.parent_path().parent_path() / "shaders";
+    return exe.empty() ? std::filesystem::path("shaders")
+                       : exe.parent_path().parent_path() / "shaders";
 #endif
 }
 
@@ -57,14 +58,20 @@ struct Reflector {
 
 VkShaderStageFlagBits stageOf(SpvExecutionModel model, const std::string& name) {
     switch (model) {
-    case SpvExecutionModelVertex: return VK_SHADER_STAGE_VERTEX_BIT;
-    case SpvExecutionModelFragment: return VK_SHADER_STAGE_FRAGMENT_BIT;
-    case SpvExecutionModelGLCompute: return VK_SHADER_STAGE_COMPUTE_BIT;
-    case SpvExecutionModelGeometry: return VK_SHADER_STAGE_GEOMETRY_BIT;
-    case SpvExecutionModelTessellationControl: return VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
+    case SpvExecutionModelVertex:
+        return VK_SHADER_STAGE_VERTEX_BIT;
+    case SpvExecutionModelFragment:
+        return VK_SHADER_STAGE_FRAGMENT_BIT;
+    case SpvExecutionModelGLCompute:
+        return VK_SHADER_STAGE_COMPUTE_BIT;
+    case SpvExecutionModelGeometry:
+        return VK_SHADER_STAGE_GEOMETRY_BIT;
+    case SpvExecutionModelTessellationControl:
+        return VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
     case SpvExecutionModelTessellationEvaluation:
         return VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
-    default: fail("shader {}: unsupported execution model {}", name, int(model));
+    default:
+        fail("shader {}: unsupported execution model {}", name, int(model));
     }
 }
 
@@ -78,12 +85,17 @@ VkFormat inputFormat(spvc_type type, const std::string& shader, const char* inpu
                                      VK_FORMAT_R32G32B32_UINT, VK_FORMAT_R32G32B32A32_UINT};
     static const VkFormat ints[] = {VK_FORMAT_R32_SINT, VK_FORMAT_R32G32_SINT,
                                     VK_FORMAT_R32G32B32_SINT, VK_FORMAT_R32G32B32A32_SINT};
-    if (width < 1 || width > 4) fail("shader {}: vertex input '{}' has {} components", shader, input, width);
+    if (width < 1 || width > 4)
+        fail("shader {}: vertex input '{}' has {} components", shader, input, width);
     switch (spvc_type_get_basetype(type)) {
-    case SPVC_BASETYPE_FP32: return floats[width - 1];
-    case SPVC_BASETYPE_UINT32: return uints[width - 1];
-    case SPVC_BASETYPE_INT32: return ints[width - 1];
-    default: fail("shader {}: vertex input '{}' is not a 32-bit float/int type", shader, input);
+    case SPVC_BASETYPE_FP32:
+        return floats[width - 1];
+    case SPVC_BASETYPE_UINT32:
+        return uints[width - 1];
+    case SPVC_BASETYPE_INT32:
+        return ints[width - 1];
+    default:
+        fail("shader {}: vertex input '{}' is not a 32-bit float/int type", shader, input);
     }
 }
 
@@ -118,7 +130,8 @@ ShaderReflection reflectShader(std::span<const uint32_t> spirv, std::string_view
         for (size_t i = 0; i < count; ++i) {
             ShaderBinding b;
             b.name = list[i].name;
-            b.set = spvc_compiler_get_decoration(r.compiler, list[i].id, SpvDecorationDescriptorSet);
+            b.set =
+                spvc_compiler_get_decoration(r.compiler, list[i].id, SpvDecorationDescriptorSet);
             b.binding = spvc_compiler_get_decoration(r.compiler, list[i].id, SpvDecorationBinding);
             b.type = kind.descriptor;
             b.stages = out.stage;
@@ -135,8 +148,8 @@ ShaderReflection reflectShader(std::span<const uint32_t> spirv, std::string_view
             b.count = 1;
             for (unsigned d = 0; d < spvc_type_get_num_array_dimensions(type); ++d) {
                 if (!spvc_type_array_dimension_is_literal(type, d))
-                    fail("shader {}: '{}' has an array size from a specialization constant",
-                         r.name, b.name);
+                    fail("shader {}: '{}' has an array size from a specialization constant", r.name,
+                         b.name);
                 unsigned size = spvc_type_get_array_dimension(type, d);
                 if (size == 0)
                     fail("shader {}: '{}' is a runtime-sized descriptor array (no descriptor "
@@ -179,7 +192,8 @@ ShaderReflection reflectShader(std::span<const uint32_t> spirv, std::string_view
         for (size_t i = 0; i < inputCount; ++i) {
             ShaderInput in;
             in.name = inputs[i].name;
-            in.location = spvc_compiler_get_decoration(r.compiler, inputs[i].id, SpvDecorationLocation);
+            in.location =
+                spvc_compiler_get_decoration(r.compiler, inputs[i].id, SpvDecorationLocation);
             in.format = inputFormat(spvc_compiler_get_type_handle(r.compiler, inputs[i].type_id),
                                     r.name, inputs[i].name);
             out.inputs.push_back(std::move(in));
@@ -193,8 +207,8 @@ ShaderReflection reflectShader(std::span<const uint32_t> spirv, std::string_view
         size_t modeCount = 0;
         r.check(spvc_compiler_get_execution_modes(r.compiler, &modes, &modeCount),
                 "execution-mode reflection");
-        bool sizeId = std::find(modes, modes + modeCount, SpvExecutionModeLocalSizeId) !=
-                      modes + modeCount;
+        bool sizeId =
+            std::find(modes, modes + modeCount, SpvExecutionModeLocalSizeId) != modes + modeCount;
         for (unsigned axis = 0; axis < 3; ++axis) {
             if (sizeId) {
                 // SPIR-V 1.6 from glslc: LocalSizeId names constants that hold the sizes.
@@ -207,7 +221,8 @@ ShaderReflection reflectShader(std::span<const uint32_t> spirv, std::string_view
                 out.localSize[axis] = spvc_compiler_get_execution_mode_argument_by_index(
                     r.compiler, SpvExecutionModeLocalSize, axis);
             }
-            if (out.localSize[axis] == 0) fail("shader {}: local size is 0 on axis {}", r.name, axis);
+            if (out.localSize[axis] == 0)
+                fail("shader {}: local size is 0 on axis {}", r.name, axis);
         }
     }
     return out;

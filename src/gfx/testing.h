@@ -27,7 +27,7 @@ inline std::string formatValidationMessages(const Context& ctx, size_t from = 0)
 }
 
 class GpuTest : public ::testing::Test {
-protected:
+  protected:
     static void SetUpTestSuite() {
         ContextDesc desc;
         desc.validation = true;
@@ -68,7 +68,7 @@ protected:
         return instance;
     }
 
-private:
+  private:
     uint32_t startCount_ = 0;
     size_t startMessages_ = 0;
 };

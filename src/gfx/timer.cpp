@@ -59,10 +59,9 @@ std::vector<std::pair<std::string, double>> timerResults(Context& ctx, const Gpu
     if (timer.open) fail("timerResults: scope '{}' was never ended", timer.names.back());
     if (timer.names.empty()) return results;
     std::vector<uint64_t> stamps(timer.names.size() * 2);
-    VK_CHECK(vkGetQueryPoolResults(ctx.device, timer.pool, 0, uint32_t(stamps.size()),
-                                   stamps.size() * sizeof(uint64_t), stamps.data(),
-                                   sizeof(uint64_t),
-                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    VK_CHECK(vkGetQueryPoolResults(
+        ctx.device, timer.pool, 0, uint32_t(stamps.size()), stamps.size() * sizeof(uint64_t),
+        stamps.data(), sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
     for (size_t i = 0; i < timer.names.size(); ++i) {
         // Differences modulo the valid bits survive one wrap of the counter.
         uint64_t ticks = (stamps[2 * i + 1] - stamps[2 * i]) & timer.validMask;

@@ -31,8 +31,8 @@ void checkMip(const Image& image, uint32_t mip, const char* what) {
 
 VkBufferImageCopy mipCopy(const Image& image, uint32_t mip) {
     VkBufferImageCopy region{};
-    region.imageSubresource = {image.aspect & ~VkImageAspectFlags(VK_IMAGE_ASPECT_STENCIL_BIT),
-                               mip, 0, image.layers};
+    region.imageSubresource = {image.aspect & ~VkImageAspectFlags(VK_IMAGE_ASPECT_STENCIL_BIT), mip,
+                               0, image.layers};
     region.imageExtent = mipExtent(image, mip);
     return region;
 }
@@ -41,7 +41,8 @@ VkBufferImageCopy mipCopy(const Image& image, uint32_t mip) {
 
 size_t imageMipBytes(const Image& image, uint32_t mip) {
     VkExtent3D e = mipExtent(image, mip);
-    return size_t(e.width) * e.height * e.depth * image.layers * formatInfo(image.format).texelBytes();
+    return size_t(e.width) * e.height * e.depth * image.layers *
+           formatInfo(image.format).texelBytes();
 }
 
 void uploadBuffer(Context& ctx, const Buffer& dst, const void* data, VkDeviceSize size,
@@ -106,10 +107,10 @@ std::vector<uint8_t> readBuffer(Context& ctx, const Buffer& src, VkDeviceSize of
                                                VK_ACCESS_2_TRANSFER_READ_BIT, offset, size));
             VkBufferCopy region{offset, 0, size};
             vkCmdCopyBuffer(cmd, src.buffer, staging.buffer, 1, &region);
-            pipelineBarrier(cmd, bufferBarrier(staging.buffer, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                               VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                               VK_PIPELINE_STAGE_2_HOST_BIT,
-                                               VK_ACCESS_2_HOST_READ_BIT));
+            pipelineBarrier(cmd,
+                            bufferBarrier(staging.buffer, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                          VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT));
         });
         std::memcpy(out.data(), staging.data, size);
     } catch (...) {
@@ -134,10 +135,10 @@ void uploadImage(Context& ctx, const Image& image, const void* data, size_t size
     try {
         submitOnce(ctx, [&](VkCommandBuffer cmd) {
             VkImageAspectFlags aspect = image.aspect;
-            pipelineBarrier(cmd, imageBarrier(image.image, kAnyStage, VK_ACCESS_2_MEMORY_WRITE_BIT,
-                                              oldLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                              VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, aspect, mip, 1));
+            pipelineBarrier(
+                cmd, imageBarrier(image.image, kAnyStage, VK_ACCESS_2_MEMORY_WRITE_BIT, oldLayout,
+                                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, aspect, mip, 1));
             VkBufferImageCopy region = mipCopy(image, mip);
             vkCmdCopyBufferToImage(cmd, staging.buffer, image.image,
                                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
@@ -164,16 +165,17 @@ std::vector<uint8_t> readImage(Context& ctx, const Image& image, VkImageLayout l
     try {
         submitOnce(ctx, [&](VkCommandBuffer cmd) {
             VkImageAspectFlags aspect = image.aspect;
-            pipelineBarrier(cmd, imageBarrier(image.image, kAnyStage, VK_ACCESS_2_MEMORY_WRITE_BIT,
-                                              layout, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                              VK_ACCESS_2_TRANSFER_READ_BIT,
-                                              VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, aspect, mip, 1));
+            pipelineBarrier(
+                cmd, imageBarrier(image.image, kAnyStage, VK_ACCESS_2_MEMORY_WRITE_BIT, layout,
+                                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, aspect, mip, 1));
             VkBufferImageCopy region = mipCopy(image, mip);
             vkCmdCopyImageToBuffer(cmd, image.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                    staging.buffer, 1, &region);
-            VkImageMemoryBarrier2 back = imageBarrier(
-                image.image, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
-                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, kAnyStage, kAnyAccess, layout, aspect, mip, 1);
+            VkImageMemoryBarrier2 back =
+                imageBarrier(image.image, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
+                             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, kAnyStage, kAnyAccess, layout,
+                             aspect, mip, 1);
             VkBufferMemoryBarrier2 host = bufferBarrier(
                 staging.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                 VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
@@ -212,13 +214,15 @@ std::vector<float> decodeTexels(VkFormat format, std::span<const uint8_t> bytes)
             break;
         }
         case ChannelType::Float32:
-        case ChannelType::Depth32: std::memcpy(&out[i], p, 4); break;
+        case ChannelType::Depth32:
+            std::memcpy(&out[i], p, 4);
+            break;
         case ChannelType::Uint:
         case ChannelType::Sint: {
             uint32_t v = 0;
             std::memcpy(&v, p, f.bytesPerChannel);
             out[i] = f.type == ChannelType::Sint && f.bytesPerChannel == 4 ? float(int32_t(v))
-                                                                            : float(v);
+                                                                           : float(v);
             break;
         }
         }
@@ -247,7 +251,9 @@ std::vector<uint8_t> encodeTexels(VkFormat format, std::span<const float> values
             break;
         }
         case ChannelType::Float32:
-        case ChannelType::Depth32: std::memcpy(p, &v, 4); break;
+        case ChannelType::Depth32:
+            std::memcpy(p, &v, 4);
+            break;
         case ChannelType::Uint: {
             uint32_t u = uint32_t(std::max(v, 0.0f));
             std::memcpy(p, &u, f.bytesPerChannel);
@@ -273,9 +279,9 @@ std::vector<float> readImageFloat(Context& ctx, const Image& image, VkImageLayou
 std::vector<uint32_t> readImageUint(Context& ctx, const Image& image, VkImageLayout layout,
                                     uint32_t mip) {
     FormatInfo f = formatInfo(image.format);
-    bool integer = f.type == ChannelType::Uint || f.type == ChannelType::Sint ||
-                   ((f.type == ChannelType::Unorm || f.type == ChannelType::Srgb) &&
-                    f.bytesPerChannel == 1);
+    bool integer =
+        f.type == ChannelType::Uint || f.type == ChannelType::Sint ||
+        ((f.type == ChannelType::Unorm || f.type == ChannelType::Srgb) && f.bytesPerChannel == 1);
     if (!integer)
         fail("readImageUint: {} is not an integer or 8-bit format; use readImageFloat",
              formatName(image.format));

@@ -10,7 +10,8 @@ namespace meridian::gfx {
 const char* vkResultName(VkResult result) {
     switch (result) {
 #define MERIDIAN_RESULT(name)                                                                      \
-    case name: return #name;
+    case name:                                                                                     \
+        return #name;
         MERIDIAN_RESULT(VK_SUCCESS)
         MERIDIAN_RESULT(VK_NOT_READY)
         MERIDIAN_RESULT(VK_TIMEOUT)
@@ -42,7 +43,8 @@ const char* vkResultName(VkResult result) {
         MERIDIAN_RESULT(VK_ERROR_VALIDATION_FAILED_EXT)
         MERIDIAN_RESULT(VK_ERROR_INVALID_SHADER_NV)
 #undef MERIDIAN_RESULT
-    default: return nullptr;
+    default:
+        return nullptr;
     }
 }
 

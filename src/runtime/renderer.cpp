@@ -1,6 +1,7 @@
 #include "runtime/renderer.h"
 
 #include "core/error.h"
+#include "render/frame_lighting.h"
 #include "shaders/shared/tonemap.h"
 
 namespace meridian::runtime {
@@ -40,16 +41,7 @@ Renderer::~Renderer() = default;
 
 render::FrameLighting Renderer::lightingFor(double hour, const WeatherState& weather,
                                             float exposureScale) const {
-    render::FrameLighting l;
-    const MainLight ml = mainLight(source_->location(), hour);
-    l.lightDirection = ml.direction;
-    // The hand-over between sun and night light dims the light to 0 half-way (core/sun.h), so
-    // the direction can swing without a visible jump; the probes are scaled by the same value.
-    l.lightIrradiance = weather.mainLightIrradiance() * ml.intensityScale;
-    for (size_t i = 0; i < 6; ++i) l.sky[i] = weather.sky.faces[i];
-    l.exposure = weather.exposureMultiplier() * exposureScale;
-    l.wetness = weather.wetness;
-    return l;
+    return render::frameLighting(source_->location(), hour, weather, exposureScale);
 }
 
 FrameOutput Renderer::renderFrame(const FrameRequest& request, const FrameOptions& options) {

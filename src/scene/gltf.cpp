@@ -8,6 +8,7 @@
 #include "scene/scene.h"
 
 #include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
 #include <stb/stb_image.h>
 #include <tiny_gltf.h>
 
@@ -26,11 +27,12 @@ namespace {
 // glTF is Y-up with +Z toward the viewer; Meridian is Z-up with +Y north. One fixed rotation of
 // +90 degrees about +X maps (x, y, z)_gltf to (x, -z, y)_meridian: glTF's up (+Y) becomes +Z and
 // glTF's front (+Z) becomes south (-Y). gltf_write.cpp applies the inverse.
-const mat4 kGltfToMeridian{vec4(1, 0, 0, 0), vec4(0, 0, 1, 0), vec4(0, -1, 0, 0),
-                           vec4(0, 0, 0, 1)};
+const mat4 kGltfToMeridian{vec4(1, 0, 0, 0), vec4(0, 0, 1, 0), vec4(0, -1, 0, 0), vec4(0, 0, 0, 1)};
 const mat4 kMeridianToGltf = glm::transpose(kGltfToMeridian);
 
-vec3 toMeridian(const vec3& v) { return {v.x, -v.z, v.y}; }
+vec3 toMeridian(const vec3& v) {
+    return {v.x, -v.z, v.y};
+}
 
 // Limits that keep a hostile file from allocating without bound: an accessor without a buffer
 // view is all zeros and costs no file bytes, and an image header can claim any size.
@@ -56,8 +58,10 @@ std::string oneLine(std::string text) {
     while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
     std::string out;
     for (char c : text) {
-        if (c == '\n') out += "; ";
-        else out += c;
+        if (c == '\n')
+            out += "; ";
+        else
+            out += c;
     }
     return out;
 }
@@ -73,15 +77,17 @@ bool fsFileExists(const std::string& path, void* user) {
     // In memory mode say yes, so that fsReadWholeFile can refuse the URI with a clear reason.
     if (access->memory) return true;
     // tinygltf also searches the current folder; only the file's own folder counts.
-    const std::string prefix =
-        access->baseDir.empty() || access->baseDir.back() != '/' ? access->baseDir + "/"
-                                                                  : access->baseDir;
+    const std::string prefix = access->baseDir.empty() || access->baseDir.back() != '/'
+                                   ? access->baseDir + "/"
+                                   : access->baseDir;
     if (path.rfind(prefix, 0) != 0) return false;
     std::error_code ec;
     return std::filesystem::is_regular_file(path, ec);
 }
 
-std::string fsExpandFilePath(const std::string& path, void*) { return path; }
+std::string fsExpandFilePath(const std::string& path, void*) {
+    return path;
+}
 
 bool fsReadWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
                      void* user) {
@@ -142,8 +148,8 @@ bool decodeRgba8(const uint8_t* data, size_t size, int& width, int& height,
 
 // tinygltf's image callback. Images held in a buffer view are left for Loader::image(): tinygltf
 // 2.7 hands over a pointer into the buffer without checking the view against the buffer.
-bool loadImageCallback(tinygltf::Image* image, const int index, std::string* err, std::string*,
-                       int, int, const unsigned char* bytes, int size, void*) {
+bool loadImageCallback(tinygltf::Image* image, const int index, std::string* err, std::string*, int,
+                       int, const unsigned char* bytes, int size, void*) {
     if (image->bufferView >= 0) return true;
     std::string why;
     if (!decodeRgba8(bytes, size_t(std::max(size, 0)), image->width, image->height, image->image,
@@ -198,23 +204,32 @@ size_t checkGlb(std::span<const uint8_t> bytes, const std::string& name) {
 
 size_t componentCount(int type) {
     switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    default: return 0; // matrices are never vertex data Meridian reads
+    case TINYGLTF_TYPE_SCALAR:
+        return 1;
+    case TINYGLTF_TYPE_VEC2:
+        return 2;
+    case TINYGLTF_TYPE_VEC3:
+        return 3;
+    case TINYGLTF_TYPE_VEC4:
+        return 4;
+    default:
+        return 0; // matrices are never vertex data Meridian reads
     }
 }
 
 size_t componentSize(int componentType) {
     switch (componentType) {
     case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return 1;
     case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+        return 2;
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    default: return 0; // tinygltf's DOUBLE (5130) is not glTF 2.0
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+        return 4;
+    default:
+        return 0; // tinygltf's DOUBLE (5130) is not glTF 2.0
     }
 }
 
@@ -226,7 +241,8 @@ double readComponent(const uint8_t* p, int componentType, bool normalized) {
         std::memcpy(&v, p, 1);
         return normalized ? std::max(v / 127.0, -1.0) : v;
     }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return normalized ? p[0] / 255.0 : p[0];
     case TINYGLTF_COMPONENT_TYPE_SHORT: {
         int16_t v;
         std::memcpy(&v, p, 2);
@@ -250,7 +266,9 @@ double readComponent(const uint8_t* p, int componentType, bool normalized) {
     }
 }
 
-bool finite(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 // Lengyel, "Computing Tangent Space Basis Vectors for an Arbitrary Mesh" (2001): per-triangle
 // tangents from the UV gradients, summed per vertex, Gram-Schmidt against the normal; w is the
@@ -282,7 +300,8 @@ std::vector<vec4> generateTangents(const Mesh& mesh) {
         float len = glm::length(t);
         if (!(len > 1e-20f) || !std::isfinite(len)) {
             // No UV gradient here: any unit vector perpendicular to the normal.
-            t = std::fabs(nrm.x) < 0.9f ? glm::cross(nrm, vec3(1, 0, 0)) : glm::cross(nrm, vec3(0, 1, 0));
+            t = std::fabs(nrm.x) < 0.9f ? glm::cross(nrm, vec3(1, 0, 0))
+                                        : glm::cross(nrm, vec3(0, 1, 0));
             len = glm::length(t);
         }
         t /= len;
@@ -293,7 +312,7 @@ std::vector<vec4> generateTangents(const Mesh& mesh) {
 }
 
 class Loader {
-public:
+  public:
     Loader(const tinygltf::Model& model, std::string name) : m_(model), name_(std::move(name)) {}
 
     World load() {
@@ -314,12 +333,13 @@ public:
         return std::move(world_);
     }
 
-private:
+  private:
     const tinygltf::Model& m_;
     std::string name_;
     World world_;
     std::set<std::string> warned_;
-    std::map<int, std::vector<uint32_t>> meshCache_; // glTF mesh -> World meshes (one per primitive)
+    std::map<int, std::vector<uint32_t>>
+        meshCache_; // glTF mesh -> World meshes (one per primitive)
     std::map<std::pair<int, bool>, int> textureCache_; // (glTF texture, sRGB) -> World texture
     std::map<int, std::pair<uvec2, std::vector<uint8_t>>> imageCache_;
     int defaultMaterial_ = -1;
@@ -397,8 +417,7 @@ private:
         if (!typeOk || components == 0)
             fail("{}: {}: type {} is not what this attribute needs", name_, what, a.type);
         const size_t csize = componentSize(a.componentType);
-        if (csize == 0)
-            fail("{}: {}: invalid componentType {}", name_, what, a.componentType);
+        if (csize == 0) fail("{}: {}: invalid componentType {}", name_, what, a.componentType);
         if (indices) {
             if (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
                 a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
@@ -416,9 +435,9 @@ private:
         const size_t elemSize = components * csize;
         std::vector<double> out;
         if (a.bufferView >= 0) {
-            const tinygltf::BufferView& view =
-                size_t(a.bufferView) < m_.bufferViews.size() ? m_.bufferViews[a.bufferView]
-                                                             : tinygltf::BufferView();
+            const tinygltf::BufferView& view = size_t(a.bufferView) < m_.bufferViews.size()
+                                                   ? m_.bufferViews[a.bufferView]
+                                                   : tinygltf::BufferView();
             if (view.byteStride != 0 && view.byteStride < elemSize)
                 fail("{}: {}: byteStride {} of bufferView {} is smaller than an element ({} "
                      "bytes)",
@@ -457,13 +476,14 @@ private:
             const uint8_t* val = viewData(sp.values.bufferView, size_t(sp.values.byteOffset), n,
                                           elemSize, elemSize, what + " sparse values");
             for (size_t i = 0; i < n; ++i) {
-                const double target = readComponent(idx + i * isize, sp.indices.componentType, false);
+                const double target =
+                    readComponent(idx + i * isize, sp.indices.componentType, false);
                 if (target >= double(a.count))
                     fail("{}: {}: sparse index {} beyond count {}", name_, what, target, a.count);
                 const size_t t = size_t(target);
                 for (size_t c = 0; c < components; ++c)
-                    out[t * components + c] =
-                        readComponent(val + i * elemSize + c * csize, a.componentType, a.normalized);
+                    out[t * components + c] = readComponent(val + i * elemSize + c * csize,
+                                                            a.componentType, a.normalized);
             }
         }
         return out;
@@ -533,8 +553,9 @@ private:
                    size_t& triangles, size_t& dropped) {
         const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
         if (mode != TINYGLTF_MODE_TRIANGLES) {
-            static const char* names[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP",
-                                          "TRIANGLES", "TRIANGLE_STRIP", "TRIANGLE_FAN"};
+            static const char* names[] = {"POINTS",      "LINES",     "LINE_LOOP",
+                                          "LINE_STRIP",  "TRIANGLES", "TRIANGLE_STRIP",
+                                          "TRIANGLE_FAN"};
             const std::string modeName = mode >= 0 && mode <= 6 ? names[mode] : "invalid";
             warnOnce(fmt::format("mode:{}", mode),
                      fmt::format("primitive mode {} ({}) is not supported: only TRIANGLES; such "
@@ -564,7 +585,8 @@ private:
         };
         const int posAcc = attribute("POSITION");
         if (posAcc < 0) fail("{}: {}: no POSITION attribute", name_, where);
-        std::vector<vec3> positions = readVectors<vec3, 3>(posAcc, TINYGLTF_TYPE_VEC3, where, "POSITION");
+        std::vector<vec3> positions =
+            readVectors<vec3, 3>(posAcc, TINYGLTF_TYPE_VEC3, where, "POSITION");
         const size_t vertexCount = positions.size();
         if (vertexCount > std::numeric_limits<uint32_t>::max())
             fail("{}: {}: {} vertices is more than 32-bit indices address", name_, where,
@@ -593,9 +615,8 @@ private:
         std::vector<uint32_t> indices;
         if (prim.indices >= 0) {
             size_t components = 0;
-            std::vector<double> raw =
-                readAccessor(prim.indices, {TINYGLTF_TYPE_SCALAR}, where + " indices", components,
-                             true);
+            std::vector<double> raw = readAccessor(prim.indices, {TINYGLTF_TYPE_SCALAR},
+                                                   where + " indices", components, true);
             indices.resize(raw.size());
             for (size_t i = 0; i < raw.size(); ++i) {
                 if (raw[i] >= double(vertexCount))
@@ -660,8 +681,8 @@ private:
                     normals[v] /= len;
                 } else {
                     const float alen = glm::length(accumulated[v]);
-                    normals[v] = alen > 0.0f && std::isfinite(alen) ? accumulated[v] / alen
-                                                                    : vec3(0, 0, 1);
+                    normals[v] =
+                        alen > 0.0f && std::isfinite(alen) ? accumulated[v] / alen : vec3(0, 0, 1);
                     ++repaired;
                 }
             }
@@ -693,8 +714,8 @@ private:
                 }
             }
             if (repaired > 0)
-                warnOnce("zero-tangent", fmt::format("{}: {} zero-length tangents regenerated",
-                                                     where, repaired));
+                warnOnce("zero-tangent",
+                         fmt::format("{}: {} zero-length tangents regenerated", where, repaired));
         }
 
         if (prim.material >= 0) {
@@ -760,17 +781,17 @@ private:
         if (!std::isfinite(gm.normalTexture.scale))
             fail("{}: {}: normalTexture scale is not finite", name_, where);
         mat.normalScale = float(std::clamp(gm.normalTexture.scale, -1e6, 1e6));
-        mat.baseColorTexture = texture(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
-                                       pbr.baseColorTexture.extensions, true,
-                                       where + " baseColorTexture");
+        mat.baseColorTexture =
+            texture(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                    pbr.baseColorTexture.extensions, true, where + " baseColorTexture");
         mat.metallicRoughnessTexture = texture(
             pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
             pbr.metallicRoughnessTexture.extensions, false, where + " metallicRoughnessTexture");
         mat.normalTexture = texture(gm.normalTexture.index, gm.normalTexture.texCoord,
                                     gm.normalTexture.extensions, false, where + " normalTexture");
-        mat.emissiveTexture = texture(gm.emissiveTexture.index, gm.emissiveTexture.texCoord,
-                                      gm.emissiveTexture.extensions, true,
-                                      where + " emissiveTexture");
+        mat.emissiveTexture =
+            texture(gm.emissiveTexture.index, gm.emissiveTexture.texCoord,
+                    gm.emissiveTexture.extensions, true, where + " emissiveTexture");
         return mat;
     }
 
@@ -832,8 +853,8 @@ private:
             const size_t length = size_t(gi.bufferView) < m_.bufferViews.size()
                                       ? m_.bufferViews[gi.bufferView].byteLength
                                       : 0;
-            const uint8_t* data = viewData(gi.bufferView, 0, 1, length, length == 0 ? 1 : length,
-                                           where);
+            const uint8_t* data =
+                viewData(gi.bufferView, 0, 1, length, length == 0 ? 1 : length, where);
             int w = 0, h = 0;
             std::string why;
             if (!decodeRgba8(data, length, w, h, out.second, why))
@@ -855,9 +876,7 @@ private:
     mat4 localMatrix(int index) const {
         const tinygltf::Node& node = m_.nodes[index];
         mat4 local(1.0f);
-        auto bad = [&](const char* what) {
-            fail("{}: node {}: {}", name_, index, what);
-        };
+        auto bad = [&](const char* what) { fail("{}: node {}: {}", name_, index, what); };
         for (const auto* v : {&node.matrix, &node.translation, &node.rotation, &node.scale})
             for (double x : *v)
                 if (!std::isfinite(x) || std::fabs(x) > 1e30) bad("non-finite transform");
@@ -869,9 +888,9 @@ private:
         }
         if (!node.translation.empty()) {
             if (node.translation.size() != 3) bad("translation does not have 3 values");
-            local = glm::translate(local, vec3(float(node.translation[0]),
-                                               float(node.translation[1]),
-                                               float(node.translation[2])));
+            local =
+                glm::translate(local, vec3(float(node.translation[0]), float(node.translation[1]),
+                                           float(node.translation[2])));
         }
         if (!node.rotation.empty()) {
             if (node.rotation.size() != 4) bad("rotation does not have 4 values");
@@ -884,8 +903,8 @@ private:
         }
         if (!node.scale.empty()) {
             if (node.scale.size() != 3) bad("scale does not have 3 values");
-            local = glm::scale(local, vec3(float(node.scale[0]), float(node.scale[1]),
-                                           float(node.scale[2])));
+            local = glm::scale(
+                local, vec3(float(node.scale[0]), float(node.scale[1]), float(node.scale[2])));
         }
         return local;
     }
@@ -912,7 +931,8 @@ private:
         }
         if (!gl.color.empty()) {
             if (gl.color.size() != 3)
-                fail("{}: light {}: color has {} values, not 3", name_, size_t(li), gl.color.size());
+                fail("{}: light {}: color has {} values, not 3", name_, size_t(li),
+                     gl.color.size());
             for (int c = 0; c < 3; ++c) {
                 if (!std::isfinite(gl.color[c]) || gl.color[c] < 0.0 || gl.color[c] > 1e30)
                     fail("{}: light {}: color is not finite and non-negative", name_, size_t(li));
@@ -976,7 +996,8 @@ private:
         // glTF nodes form disjoint trees, so a node met twice is a cycle or has two parents.
         std::vector<char> visited(m_.nodes.size(), 0);
         std::vector<std::pair<int, mat4>> stack;
-        for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.emplace_back(*it, mat4(1.0f));
+        for (auto it = roots.rbegin(); it != roots.rend(); ++it)
+            stack.emplace_back(*it, mat4(1.0f));
         while (!stack.empty()) {
             auto [index, parent] = stack.back();
             stack.pop_back();
@@ -989,7 +1010,8 @@ private:
             visited[index] = 1;
             const tinygltf::Node& node = m_.nodes[index];
             const mat4 world = parent * localMatrix(index);
-            if (node.skin >= 0) warnOnce("skins", "skins are not supported (meshes are loaded unskinned)");
+            if (node.skin >= 0)
+                warnOnce("skins", "skins are not supported (meshes are loaded unskinned)");
             if (node.camera >= 0) warnOnce("cameras", "cameras are not supported (ignored)");
             if (node.mesh >= 0) {
                 if (size_t(node.mesh) >= m_.meshes.size())
@@ -1012,6 +1034,24 @@ private:
     }
 };
 
+// When tinygltf rejects a file that requires an extension Meridian lacks (a Draco-compressed
+// mesh has accessors without buffer views, for one), the extension is the real cause: name it.
+std::string requiredExtensionsHint(std::span<const uint8_t> bytes, bool glb) {
+    std::span<const uint8_t> json = bytes;
+    if (glb) json = bytes.subspan(20, readU32(bytes.data() + 12)); // checked by checkGlb
+    const nlohmann::json doc = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+    if (!doc.is_object() || !doc.contains("extensionsRequired") ||
+        !doc["extensionsRequired"].is_array())
+        return "";
+    std::string missing;
+    for (const nlohmann::json& ext : doc["extensionsRequired"])
+        if (ext.is_string() && !kSupportedExtensions.count(ext.get<std::string>()))
+            missing += (missing.empty() ? "" : ", ") + ext.get<std::string>();
+    return missing.empty()
+               ? ""
+               : fmt::format(" (the file requires {}, which is not supported)", missing);
+}
+
 World loadModel(std::span<const uint8_t> bytes, const std::string& name, FileAccess access,
                 bool expectGlb) {
     if (bytes.size() > std::numeric_limits<uint32_t>::max())
@@ -1022,12 +1062,14 @@ World loadModel(std::span<const uint8_t> bytes, const std::string& name, FileAcc
         fail("{}: bad GLB magic (the file does not start with \"glTF\")", name);
     }
     size_t length = bytes.size();
-    if (glb) length = checkGlb(bytes, name);
-    else if (bytes.empty()) fail("{}: the file is empty", name);
+    if (glb)
+        length = checkGlb(bytes, name);
+    else if (bytes.empty())
+        fail("{}: the file is empty", name);
 
     tinygltf::TinyGLTF parser;
-    parser.SetFsCallbacks({&fsFileExists, &fsExpandFilePath, &fsReadWholeFile, &fsWriteWholeFile,
-                           &access});
+    parser.SetFsCallbacks(
+        {&fsFileExists, &fsExpandFilePath, &fsReadWholeFile, &fsWriteWholeFile, &access});
     parser.SetImageLoader(&loadImageCallback, nullptr);
     tinygltf::Model model;
     std::string err, warn;
@@ -1043,7 +1085,9 @@ World loadModel(std::span<const uint8_t> bytes, const std::string& name, FileAcc
     } catch (const std::exception& e) {
         fail("{}: {}", name, oneLine(e.what()));
     }
-    if (!ok) fail("{}: {}", name, oneLine(err.empty() ? "cannot parse the glTF" : err));
+    if (!ok)
+        fail("{}: {}{}", name, oneLine(err.empty() ? "cannot parse the glTF" : err),
+             requiredExtensionsHint(bytes.first(length), glb));
     if (!warn.empty()) logDebug("{}: tinygltf: {}", name, oneLine(warn));
     return Loader(model, name).load();
 }

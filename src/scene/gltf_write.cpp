@@ -19,16 +19,19 @@ namespace {
 
 // The inverse of the loader's axis change (gltf.cpp): (x, y, z)_meridian -> (x, z, -y)_gltf, a
 // -90 degree rotation about +X, so Meridian's up (+Z) becomes glTF's up (+Y).
-const mat4 kMeridianToGltf{vec4(1, 0, 0, 0), vec4(0, 0, -1, 0), vec4(0, 1, 0, 0),
-                           vec4(0, 0, 0, 1)};
+const mat4 kMeridianToGltf{vec4(1, 0, 0, 0), vec4(0, 0, -1, 0), vec4(0, 1, 0, 0), vec4(0, 0, 0, 1)};
 const mat4 kGltfToMeridian = glm::transpose(kMeridianToGltf);
 
-vec3 toGltf(const vec3& v) { return {v.x, v.z, -v.y}; }
+vec3 toGltf(const vec3& v) {
+    return {v.x, v.z, -v.y};
+}
 
-bool finite(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 class Writer {
-public:
+  public:
     Writer(const World& world, std::string name) : w_(world), name_(std::move(name)) {}
 
     tinygltf::Model build() {
@@ -49,7 +52,7 @@ public:
         return std::move(m_);
     }
 
-private:
+  private:
     const World& w_;
     std::string name_;
     tinygltf::Model m_;
@@ -321,8 +324,7 @@ void saveGltf(const World& world, const std::filesystem::path& path) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return char(std::tolower(c)); });
-    if (ext != ".glb" && ext != ".gltf")
-        fail("{}: the output must end in .glb or .gltf", name);
+    if (ext != ".glb" && ext != ".gltf") fail("{}: the output must end in .glb or .gltf", name);
     const bool binary = ext == ".glb";
     const tinygltf::Model model = Writer(world, name).build();
     tinygltf::TinyGLTF writer;

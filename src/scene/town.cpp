@@ -1,6 +1,11 @@
 // The procedural Caribbean colonial harbour town (docs/town.md). Layout decisions are integers
 // from our own PCG32 generator on a one-metre grid; geometry is plain IEEE arithmetic. No std::
 // distributions and no libm trigonometry, so a seed and size give the same bytes everywhere.
+// No fused multiply-add contraction anywhere in this file, glm included (see town_mesh.cpp).
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
 #include "scene/town.h"
 
 #include "core/error.h"
@@ -8,10 +13,6 @@
 
 #include <algorithm>
 #include <cmath>
-
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#endif
 
 namespace meridian {
 
@@ -382,7 +383,7 @@ void TownGenerator::layout() {
                 const int mid = rc[plazaCol].a + rc[plazaCol].b;
                 const bool east = plazaCol + 1 < int(rc.size()) && (plazaCol == 0 || mid < si_);
                 const int lo = east ? plazaCol : plazaCol - 1, hi = lo + 1;
-                if (rc[hi].b - rc[lo].a <= 60) {
+                if (rc[hi].b - rc[lo].a <= 72) {
                     rc[lo].b = rc[hi].b;
                     rc.erase(rc.begin() + hi);
                     plazaCol = lo;
@@ -1070,13 +1071,13 @@ void TownGenerator::buildPlaza(const Block& block, bool main) {
     // Market stalls in rows in the southern half, awnings of coloured cloth.
     if (main || r.chance(1, 2)) {
         const float rowA = y0 + 3.5f, rowB = y0 + 10.0f;
+        // Neighbouring stalls never share a colour: the colour steps through the palette.
+        uint32_t colour = uint32_t(r.range(0, kClothCount - 1));
+        auto nextCloth = [&] { return kCloth0 + (colour++ % uint32_t(kClothCount)); };
         for (float x = x0 + 4.5f; x + 3.0f <= x1 - 4.5f; x += 4.3f) {
             if (rowA + 2.5f < ccy - 3.2f)
-                buildStall(x, x + 3.0f, rowA, rowA + 2.5f, hp,
-                           kCloth0 + uint32_t(r.range(0, kClothCount - 1)));
-            if (rowB < ccy - 3.2f)
-                buildStall(x, x + 3.0f, rowB, rowB - 2.5f, hp,
-                           kCloth0 + uint32_t(r.range(0, kClothCount - 1)));
+                buildStall(x, x + 3.0f, rowA, rowA + 2.5f, hp, nextCloth());
+            if (rowB < ccy - 3.2f) buildStall(x, x + 3.0f, rowB, rowB - 2.5f, hp, nextCloth());
             if (r.chance(1, 3)) barrel(vec3(x + 3.6f, rowA + 1.0f, hp));
         }
         crates(vec3(x1 - 5.5f, y0 + 3.5f, hp), r);
@@ -1085,7 +1086,10 @@ void TownGenerator::buildPlaza(const Block& block, bool main) {
 
 void TownGenerator::palm(vec3 base, Pcg32& r) {
     const float height = 6.0f + 0.1f * float(r.range(0, 30));
-    const vec2 lean = kOctagon[size_t(r.range(0, 7))] * (0.2f + 0.1f * float(r.range(0, 5)));
+    // One draw per statement: the order in which a compiler evaluates operands is unspecified.
+    const int leanDir = r.range(0, 7);
+    const float leanLength = 0.2f + 0.1f * float(r.range(0, 5));
+    const vec2 lean = kOctagon[size_t(leanDir)] * leanLength;
     const vec3 top = base + vec3(lean, height);
     mesh_.frustum(kPalmTrunk, base - vec3(0, 0, 0.2f), 0.2f, top, 0.13f, false, true, kPalmTrunk);
     // Eight fronds rising briefly from the crown, then drooping to their tips.

@@ -1,12 +1,13 @@
-#include "scene/town_mesh.h"
-
-#include <cmath>
-
-// The town must be byte-for-byte reproducible: forbid fused multiply-add contraction, which some
-// compilers apply by default on targets that have FMA (GCC's ISO mode already keeps it off).
+// The town must be byte-for-byte reproducible: forbid fused multiply-add contraction, which clang
+// applies by default where the target has FMA (GCC's ISO mode, which we build in, keeps it off).
+// The pragma comes before the includes so that it covers glm's inline functions too.
 #if defined(__clang__)
 #pragma STDC FP_CONTRACT OFF
 #endif
+
+#include "scene/town_mesh.h"
+
+#include <cmath>
 
 namespace meridian::town {
 

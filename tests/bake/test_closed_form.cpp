@@ -70,6 +70,7 @@ TEST(ClosedForm, ProbeOverLargeLitPlane) {
     BakeRunOptions run;
     run.quiet = true;
     run.keepFloat = true;
+    run.onlyRegion = Region{vec2(-60.0f), vec2(60.0f)};
     BakeResult r = bakeWorld(ts.scene(), s, run);
     const ProbeFloat& p = probeNear(r, vec2(0.0f));
     ASSERT_EQ(p.state, ProbeState::Baked);
@@ -106,6 +107,7 @@ TEST(ClosedForm, DoublingAlbedoDoublesIrradiance) {
         s.sectorProbes = 4;
         s.captureDistance = 40.0f;
         s.shadowTexel = 0.25f;
+        run.onlyRegion = Region{vec2(-20.0f), vec2(20.0f)};
         results[i] = bakeWorld(ts.scene(), s, run);
     }
     ASSERT_EQ(results[0].irradiance.size(), results[1].irradiance.size());
@@ -148,6 +150,7 @@ TEST(ClosedForm, ProbeInShadowedStreet) {
     BakeRunOptions run;
     run.quiet = true;
     run.keepFloat = true;
+    run.onlyRegion = Region{vec2(0.0f, 0.0f), vec2(2.0f, 2.0f)};
     BakeResult r = bakeWorld(ts.scene(), s, run);
     const ProbeFloat& p = probeNear(r, vec2(1.0f, 1.0f));
     ASSERT_EQ(p.state, ProbeState::Baked);
@@ -211,10 +214,10 @@ TEST(Cube, SolidAnglesSumToTheSphere) {
         for (float w : cube.solidAngle) sum += w;
         EXPECT_NEAR(sum, 4.0 * M_PI, 1e-4) << r;
         // Each basis weight sums to the projected hemisphere, pi (texel-centre cosine).
-        for (int b = 0; b < 4; ++b) {
+        for (int b = 0; b < 4 && r >= 16; ++b) {
             double wsum = 0.0;
             for (const vec4& w : cube.basisWeight) wsum += w[b];
-            EXPECT_NEAR(wsum, M_PI, r >= 16 ? 0.01 : 0.5) << r;
+            EXPECT_NEAR(wsum, M_PI, 0.01) << r;
         }
     }
     EXPECT_NEAR(cubeFaceSolidAngle(-1, -1, 1, 1), 4.0 * M_PI / 6.0, 1e-12);

@@ -29,8 +29,8 @@ TEST_F(Compute, MillionValuesMatchCpu) {
     const uint32_t seed = 0x9e3779b9u;
     Shader cs = loadShader(c, "test_fill.comp");
     Pipeline fill = createComputePipeline(c, cs);
-    Buffer out = createBuffer(c, {count * 8ull, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                  MemoryUsage::GpuOnly, "fill output"});
+    Buffer out = createBuffer(
+        c, {count * 8ull, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::GpuOnly, "fill output"});
     submitOnce(c, [&](VkCommandBuffer cmd) {
         bindPipeline(cmd, fill);
         pushBindings(cmd, fill, Bindings().buffer(0, out));
@@ -90,7 +90,8 @@ TEST_F(Compute, PushingTheWrongKindOfResourceThrows) {
         bindPipeline(cmd, fill);
         EXPECT_THROW(pushBindings(cmd, fill, Bindings().sampler(0, sampler)), Error);
         EXPECT_THROW(pushBindings(cmd, fill, Bindings().buffer(3, out)), Error);
-        EXPECT_THROW(pushConstants(cmd, fill, glm::vec4(0.0f)), Error); // 16 != 8 bytes
+        EXPECT_THROW(pushConstants(cmd, fill, uint32_t(1)), Error);     // 4 != 8 bytes
+        EXPECT_THROW(pushConstants(cmd, fill, glm::mat4(1.0f)), Error); // 64 != 8 bytes
     });
     destroySampler(c, sampler);
     destroyBuffer(c, out);

@@ -32,31 +32,61 @@ TEST_F(Errors, VkCheckNamesCallAndResult) {
     }
 }
 
-TEST_F(Errors, AbsurdBufferReportsTheFailingCall) {
+TEST_F(Errors, FailedVulkanCallIsReportedByName) {
     Context& c = ctx();
-    // Larger than every memory heap of the device, yet within maxBufferSize, so the request is
-    // valid usage and the driver answers it with an error code.
+    // No device renders to or stores into a BC1 image: vkGetPhysicalDeviceImageFormatProperties,
+    // which createImage asks first, answers VK_ERROR_FORMAT_NOT_SUPPORTED.
+    try {
+        Image img = createImage(
+            c, {ImageKind::Image2D, VK_FORMAT_BC1_RGB_UNORM_BLOCK, 64, 64, 1, 1, 1,
+                VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT, "bc1 target"});
+        destroyImage(c, img);
+        FAIL() << "a BC1 colour attachment was created";
+    } catch (const Error& e) {
+        EXPECT_THAT(e.what(), HasSubstr("createImage(bc1 target): "
+                                        "vkGetPhysicalDeviceImageFormatProperties failed: "
+                                        "VK_ERROR_FORMAT_NOT_SUPPORTED"));
+    }
+}
+
+TEST_F(Errors, AbsurdSizesAreRefusedBeforeInvalidUsage) {
+    Context& c = ctx();
+    AllocatorStats before = allocatorStats(c.allocator);
+    // Past maxBufferSize (4 GiB on lavapipe, more on GPUs; 2^62 is past all of them).
+    EXPECT_THROW(
+        {
+            try {
+                createBuffer(c, {VkDeviceSize(1) << 62, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                 MemoryUsage::GpuOnly, "absurd"});
+            } catch (const Error& e) {
+                EXPECT_THAT(e.what(), HasSubstr("createBuffer(absurd)"));
+                EXPECT_THAT(e.what(), HasSubstr("maxBufferSize"));
+                throw;
+            }
+        },
+        Error);
+    // Within maxBufferSize but larger than the memory heap (lavapipe: a 2 GiB heap, 4 GiB
+    // buffers): refused by the allocator, never handed to vkAllocateMemory.
+    VkDeviceSize largestHeap = 0;
+    for (uint32_t i = 0; i < c.allocator.properties.memoryHeapCount; ++i)
+        largestHeap = std::max(largestHeap, c.allocator.properties.memoryHeaps[i].size);
     VkPhysicalDeviceMaintenance4Properties m4{
         VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_4_PROPERTIES};
     VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
     props.pNext = &m4;
     vkGetPhysicalDeviceProperties2(c.physicalDevice, &props);
-    VkDeviceSize largestHeap = 0;
-    for (uint32_t i = 0; i < c.allocator.properties.memoryHeapCount; ++i)
-        largestHeap = std::max(largestHeap, c.allocator.properties.memoryHeaps[i].size);
-    VkDeviceSize size = largestHeap + (VkDeviceSize(1) << 30);
-    ASSERT_LE(size, m4.maxBufferSize) << "this device cannot make the test's buffer";
-    try {
-        Buffer b = createBuffer(c, {size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                    MemoryUsage::GpuOnly, "absurd"});
-        destroyBuffer(c, b);
-        FAIL() << "a " << size << "-byte buffer was created";
-    } catch (const Error& e) {
-        EXPECT_THAT(e.what(), HasSubstr("failed: VK_ERROR_OUT_OF_DEVICE_MEMORY")) << e.what();
-        EXPECT_THAT(e.what(), ::testing::StartsWith("vk")) << e.what();
+    if (largestHeap + 4096 <= m4.maxBufferSize) {
+        try {
+            Buffer b = createBuffer(c, {largestHeap + 4096, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT});
+            destroyBuffer(c, b);
+            ADD_FAILURE() << "a buffer larger than every heap was created";
+        } catch (const Error& e) {
+            EXPECT_THAT(e.what(), HasSubstr("memory heap"));
+        }
     }
-    AllocatorStats stats = allocatorStats(c.allocator);
-    EXPECT_EQ(stats.dedicated, 0u) << "the failed allocation left something behind";
+    AllocatorStats after = allocatorStats(c.allocator);
+    EXPECT_EQ(after.dedicated, before.dedicated) << "a failed allocation left memory behind";
+    EXPECT_EQ(after.usedBytes, before.usedBytes);
 }
 
 TEST_F(Errors, MissingAndBrokenShadersNameTheFile) {

@@ -22,8 +22,8 @@ TEST_F(Graphics, TriangleCoverageMatchesEdgeFunctions) {
     // Corners in framebuffer pixels, multiples of 1/8 (exact on any subpixel grid of 8+ bits);
     // no pixel centre is within 0.375 of an edge (checked below), so the top-left rule never
     // decides a pixel.
-    const std::array<glm::vec2, 3> corners = {
-        glm::vec2(5.25f, 3.75f), glm::vec2(60.125f, 20.625f), glm::vec2(18.375f, 58.875f)};
+    const std::array<glm::vec2, 3> corners = {glm::vec2(5.25f, 3.75f), glm::vec2(60.125f, 20.625f),
+                                              glm::vec2(18.375f, 58.875f)};
 
     std::vector<uint8_t> expected(kSize * kSize, 0);
     float closest = 1e9f;
@@ -43,8 +43,8 @@ TEST_F(Graphics, TriangleCoverageMatchesEdgeFunctions) {
     ASSERT_GT(closest, 0.1f) << "test setup: a pixel centre lies on an edge";
     ASSERT_GT(covered, 1000u);
 
-    Image target = createImage(c, {ImageKind::Image2D, VK_FORMAT_R8G8B8A8_UNORM, kSize, kSize, 1,
-                                   1, 1, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "triangle target"});
+    Image target = createImage(c, {ImageKind::Image2D, VK_FORMAT_R8G8B8A8_UNORM, kSize, kSize, 1, 1,
+                                   1, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "triangle target"});
     Shader vs = loadShader(c, "test_triangle.vert");
     Shader fs = loadShader(c, "test_triangle.frag");
     GraphicsDesc desc;
@@ -76,8 +76,8 @@ TEST_F(Graphics, TriangleCoverageMatchesEdgeFunctions) {
     for (uint32_t i = 0; i < kSize * kSize; ++i) {
         bool gpuInside = pixels[4 * i] != 0;
         if (gpuInside != bool(expected[i]) && wrong++ < 5)
-            ADD_FAILURE() << "pixel (" << i % kSize << ", " << i / kSize << "): gpu "
-                          << gpuInside << ", cpu " << int(expected[i]);
+            ADD_FAILURE() << "pixel (" << i % kSize << ", " << i / kSize << "): gpu " << gpuInside
+                          << ", cpu " << int(expected[i]);
         // Covered pixels hold the fragment shader's colour, the rest the clear colour (0).
         std::array<uint32_t, 4> want = gpuInside ? std::array<uint32_t, 4>{255, 128, 64, 255}
                                                  : std::array<uint32_t, 4>{0, 0, 0, 0};
@@ -95,8 +95,8 @@ TEST_F(Graphics, FullScreenPassSamplesTexture) {
     Context& c = ctx();
     const uint32_t size = 16;
     // Source: a 16x16 RGBA16F gradient; nearest sampling maps each target pixel to its texel.
-    Image source = createImage(c, {ImageKind::Image2D, VK_FORMAT_R16G16B16A16_SFLOAT, size, size,
-                                   1, 1, 1, VK_IMAGE_USAGE_SAMPLED_BIT, "tint source"});
+    Image source = createImage(c, {ImageKind::Image2D, VK_FORMAT_R16G16B16A16_SFLOAT, size, size, 1,
+                                   1, 1, VK_IMAGE_USAGE_SAMPLED_BIT, "tint source"});
     std::vector<float> texels;
     for (uint32_t y = 0; y < size; ++y)
         for (uint32_t x = 0; x < size; ++x)
@@ -104,14 +104,14 @@ TEST_F(Graphics, FullScreenPassSamplesTexture) {
     std::vector<uint8_t> bytes = encodeTexels(source.format, texels);
     uploadImage(c, source, bytes.data(), bytes.size(), VK_IMAGE_LAYOUT_UNDEFINED,
                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    Image target = createImage(c, {ImageKind::Image2D, VK_FORMAT_R32G32B32A32_SFLOAT, size, size,
-                                   1, 1, 1, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "tint target"});
-    VkSampler sampler = createSampler(c, {.filter = VK_FILTER_NEAREST,
-                                          .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST});
+    Image target = createImage(c, {ImageKind::Image2D, VK_FORMAT_R32G32B32A32_SFLOAT, size, size, 1,
+                                   1, 1, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "tint target"});
+    VkSampler sampler =
+        createSampler(c, {.filter = VK_FILTER_NEAREST, .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST});
     Shader vs = loadShader(c, "test_fullscreen.vert");
     Shader fs = loadShader(c, "test_tint.frag");
-    Pipeline tint = createGraphicsPipeline(c, {.shaders = {&vs, &fs},
-                                               .colorFormats = {target.format}});
+    Pipeline tint =
+        createGraphicsPipeline(c, {.shaders = {&vs, &fs}, .colorFormats = {target.format}});
     const glm::vec4 tintColor(2.0f, 1.0f, 0.5f, 1.0f);
 
     Frame frame = createFrame(c);

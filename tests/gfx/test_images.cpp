@@ -45,12 +45,11 @@ void roundTrip(Context& c, ImageDesc desc, uint32_t mip = 0) {
         vkCmdCopyImage(cmd, a.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, b.image,
                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
         // The read-back below reads b in TRANSFER_DST layout after this copy has written it.
-        pipelineBarrier(cmd, imageBarrier(b.image, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                          VK_PIPELINE_STAGE_2_COPY_BIT,
-                                          VK_ACCESS_2_TRANSFER_READ_BIT,
-                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, b.aspect, mip, 1));
+        pipelineBarrier(
+            cmd, imageBarrier(b.image, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                              VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                              b.aspect, mip, 1));
     });
     std::vector<uint8_t> back = readImage(c, b, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, mip);
     ASSERT_EQ(back.size(), data.size());
@@ -123,12 +122,12 @@ TEST(TexelCoding, EncodeDecodeRoundTrips) {
         std::vector<float> back = decodeTexels(f, encodeTexels(f, values));
         EXPECT_EQ(back, values) << formatName(f); // all exact in half precision
     }
-    std::vector<float> unorm = decodeTexels(VK_FORMAT_R8G8B8A8_UNORM,
-                                            encodeTexels(VK_FORMAT_R8G8B8A8_UNORM, values));
+    std::vector<float> unorm =
+        decodeTexels(VK_FORMAT_R8G8B8A8_UNORM, encodeTexels(VK_FORMAT_R8G8B8A8_UNORM, values));
     EXPECT_FLOAT_EQ(unorm[1], 64.0f / 255.0f); // round(0.25 * 255) = 64
     EXPECT_FLOAT_EQ(unorm[3], 1.0f);
-    EXPECT_FLOAT_EQ(unorm[5], 1.0f);  // clamped
-    EXPECT_FLOAT_EQ(unorm[6], 0.0f);  // clamped
+    EXPECT_FLOAT_EQ(unorm[5], 1.0f); // clamped
+    EXPECT_FLOAT_EQ(unorm[6], 0.0f); // clamped
     EXPECT_THROW(formatInfo(VK_FORMAT_BC1_RGB_UNORM_BLOCK), Error);
 }
 

@@ -71,11 +71,13 @@ TEST_F(Memory, SmallBuffersShareABlockLargeOnesAreDedicated) {
         small.push_back(createBuffer(c, {4096, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT}));
     AllocatorStats mid = allocatorStats(c.allocator);
     EXPECT_LE(mid.blocks, before.blocks + 1) << "20 small buffers need at most one new block";
-    for (size_t i = 1; i < small.size(); ++i)
-        if (small[i].allocation.memory == small[0].allocation.memory)
+    for (size_t i = 1; i < small.size(); ++i) {
+        if (small[i].allocation.memory == small[0].allocation.memory) {
             EXPECT_NE(small[i].allocation.offset, small[0].allocation.offset);
-    Buffer big = createBuffer(c, {c.allocator.dedicatedThreshold,
-                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT});
+        }
+    }
+    Buffer big =
+        createBuffer(c, {c.allocator.dedicatedThreshold, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT});
     EXPECT_EQ(big.allocation.block, -1);
     EXPECT_EQ(allocatorStats(c.allocator).dedicated, before.dedicated + 1);
     destroyBuffer(c, big);
@@ -91,7 +93,9 @@ TEST_F(Memory, MappedBufferUploadAndReadBack) {
     for (uint32_t i = 0; i < values.size(); ++i) values[i] = i * i;
     for (MemoryUsage usage : {MemoryUsage::GpuOnly, MemoryUsage::Upload, MemoryUsage::Readback}) {
         Buffer b = createBuffer(c, {values.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, usage});
-        if (usage != MemoryUsage::GpuOnly) EXPECT_NE(b.data, nullptr);
+        if (usage != MemoryUsage::GpuOnly) {
+            EXPECT_NE(b.data, nullptr);
+        }
         uploadBuffer(c, b, std::span<const uint32_t>(values));
         EXPECT_EQ(readBufferAs<uint32_t>(c, b), values);
         std::vector<uint8_t> part = readBuffer(c, b, 8, 8);

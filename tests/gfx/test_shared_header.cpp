@@ -28,8 +28,8 @@ TEST_F(SharedHeader, BasisReconstructionMatchesCpp) {
         if (i < 4) {
             n = shared::basisDirection(int(i)); // exactly on a basis direction
         } else if (i < 10) {
-            const glm::vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0},
-                                       {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+            const glm::vec3 axes[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                       {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
             n = axes[i - 4];
         } else {
             do n = glm::vec3(gauss(rng), gauss(rng), gauss(rng));
@@ -43,13 +43,14 @@ TEST_F(SharedHeader, BasisReconstructionMatchesCpp) {
 
     Shader cs = loadShader(c, "test_basis.comp");
     Pipeline pipeline = createComputePipeline(c, cs);
-    Buffer in = createBufferWithData(
-        c, {count * sizeof(BasisTestInput), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-            MemoryUsage::GpuOnly, "basis inputs"},
-        inputs.data());
-    Buffer out = createBuffer(c, {count * sizeof(BasisTestOutput),
-                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::GpuOnly,
-                                  "basis outputs"});
+    Buffer in =
+        createBufferWithData(c,
+                             {count * sizeof(BasisTestInput), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                              MemoryUsage::GpuOnly, "basis inputs"},
+                             inputs.data());
+    Buffer out =
+        createBuffer(c, {count * sizeof(BasisTestOutput), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                         MemoryUsage::GpuOnly, "basis outputs"});
     submitOnce(c, [&](VkCommandBuffer cmd) {
         bindPipeline(cmd, pipeline);
         pushBindings(cmd, pipeline, Bindings().buffer(0, in).buffer(1, out));
@@ -65,7 +66,7 @@ TEST_F(SharedHeader, BasisReconstructionMatchesCpp) {
     size_t failures = 0;
     for (uint32_t i = 0; i < count; ++i) {
         BasisTestOutput cpu = shared::runBasisTest(inputs[i]);
-        float err = std::max(glm::length(cpu.weights - gpu[i].weights) ,
+        float err = std::max(glm::length(cpu.weights - gpu[i].weights),
                              glm::length(cpu.irradiance - gpu[i].irradiance) / 4.0f);
         worst = std::max(worst, err);
         if (err > tolerance && failures++ < 5)

@@ -23,7 +23,9 @@ using ::testing::StartsWith;
 
 const fs::path kAssimp = "/usr/share/assimp/models/glTF2";
 
-fs::path gltfData(const std::string& name) { return test::testDataDir() / "gltf" / name; }
+fs::path gltfData(const std::string& name) {
+    return test::testDataDir() / "gltf" / name;
+}
 
 // Skips nothing silently: the samples are a declared test dependency (DEPENDENCIES.md).
 fs::path sample(const std::string& relative) {
@@ -177,6 +179,9 @@ TEST(Gltf, BrokenSampleFilesGiveClearErrors) {
     EXPECT_THAT(loadError(sample("MissingBin/BoxTextured.gltf")),
                 HasSubstr("File not found : BoxTextured0.bin"));
     EXPECT_THAT(loadError(sample("TestNoRootNode/NoScene.gltf")), HasSubstr("no triangles"));
+    // Draco-compressed: tinygltf rejects the accessors, and the message names the extension.
+    EXPECT_THAT(loadError(sample("draco/2CylinderEngine.gltf")),
+                HasSubstr("the file requires KHR_draco_mesh_compression, which is not supported"));
 }
 
 // ---- our own files --------------------------------------------------------------------------
@@ -259,8 +264,8 @@ TEST(Gltf, MaterialTexturesFromABufferView) {
     const Texture& tex = w.textures[m.baseColorTexture];
     ASSERT_EQ(tex.width, 2u);
     ASSERT_EQ(tex.height, 2u);
-    const std::vector<uint8_t> expected = {255, 0, 0, 255, 0, 255, 0, 255,
-                                           0, 0, 255, 255, 255, 255, 255, 128};
+    const std::vector<uint8_t> expected = {255, 0, 0,   255, 0,   255, 0,   255,
+                                           0,   0, 255, 255, 255, 255, 255, 128};
     EXPECT_EQ(tex.rgba, expected);
     // The file's normals (glTF +Z) and UVs are kept; tangents follow the UVs' +u (glTF +X).
     const Mesh& mesh = w.meshes[0];
@@ -344,7 +349,8 @@ TEST(Gltf, MemoryLoaderRefusesExternalUris) {
 }
 
 TEST(Gltf, EveryTruncationAndRandomCorruptionIsAnErrorNotACrash) {
-    for (const char* file : {"small.glb", "quad.gltf", "lights.gltf", "textured.gltf", "sparse.gltf"}) {
+    for (const char* file :
+         {"small.glb", "quad.gltf", "lights.gltf", "textured.gltf", "sparse.gltf"}) {
         const std::vector<uint8_t> bytes = readFile(gltfData(file));
         size_t end = bytes.size(); // cutting trailing white space off JSON leaves it valid
         while (end > 0 && std::isspace(bytes[end - 1])) --end;
@@ -375,8 +381,8 @@ World handMadeWorld() {
     tex.width = 4;
     tex.height = 2;
     for (uint32_t i = 0; i < tex.width * tex.height; ++i)
-        for (uint8_t c : {uint8_t(i * 30), uint8_t(255 - i * 20), uint8_t(i % 2 ? 255 : 0),
-                          uint8_t(255)})
+        for (uint8_t c :
+             {uint8_t(i * 30), uint8_t(255 - i * 20), uint8_t(i % 2 ? 255 : 0), uint8_t(255)})
             tex.rgba.push_back(c);
     w.textures.push_back(tex);
 
@@ -488,7 +494,8 @@ TEST(Gltf, SaveLoadRoundTripGlbAndGltf) {
     const std::vector<uint8_t> glb = readFile(dir / "world.glb");
     ASSERT_GE(glb.size(), 4u);
     EXPECT_EQ(std::string(glb.begin(), glb.begin() + 4), "glTF");
-    EXPECT_THAT(readTextFile(dir / "world.gltf"), HasSubstr("data:application/octet-stream;base64,"));
+    EXPECT_THAT(readTextFile(dir / "world.gltf"),
+                HasSubstr("data:application/octet-stream;base64,"));
 }
 
 TEST(Gltf, SaveRefusesOtherExtensionsAndLeavesNoFile) {
@@ -509,8 +516,8 @@ TEST(Gltf, SaveRefusesOtherExtensionsAndLeavesNoFile) {
 
 TEST(Gltf, SampleFilesSurviveASaveLoadRoundTrip) {
     const fs::path dir = test::testOutDir("gltf_sample_round_trip");
-    for (const char* rel : {"BoxTextured-glTF/BoxTextured.gltf",
-                            "2CylinderEngine-glTF-Binary/2CylinderEngine.glb"}) {
+    for (const char* rel :
+         {"BoxTextured-glTF/BoxTextured.gltf", "2CylinderEngine-glTF-Binary/2CylinderEngine.glb"}) {
         const World a = loadGltf(sample(rel));
         const fs::path out = dir / (fs::path(rel).stem().string() + ".glb");
         saveGltf(a, out);
@@ -520,6 +527,23 @@ TEST(Gltf, SampleFilesSurviveASaveLoadRoundTrip) {
         expectNear(b.bounds().min, a.bounds().min, 1e-3f);
         expectNear(b.bounds().max, a.bounds().max, 1e-3f);
     }
+}
+
+} // namespace
+} // namespace meridian
+
+namespace meridian {
+namespace {
+
+TEST(Gltf, TownSurvivesASaveLoadRoundTrip) {
+    // The generated town through .glb and back: same triangles (world space), bounds and lights,
+    // except that glTF lights load as always on (nightOnly is a town concept glTF cannot carry).
+    const World town = generateTown(TownParams{});
+    const fs::path path = test::testOutDir("gltf_town") / "town.glb";
+    saveGltf(town, path);
+    const World back = loadGltf(path);
+    expectSameWorld(town, back);
+    for (const Light& l : back.lights) EXPECT_FALSE(l.nightOnly);
 }
 
 } // namespace

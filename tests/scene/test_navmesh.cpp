@@ -1,8 +1,13 @@
 // Navmesh (Recast/Detour) on hand-made scenes whose walkable region is known, and on the town.
 #include "core/error.h"
+#include "core/file.h"
+#include "core/image.h"
 #include "scene/navmesh.h"
+#include "scene/town.h"
+#include "support/cli.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 
@@ -267,6 +272,89 @@ TEST(NavMesh, NonsenseAgentIsAnError) {
     a = {};
     a.height = -1.0f;
     EXPECT_THROW(NavMesh::build(s, a), Error);
+}
+
+TEST(NavMesh, TownHasAMainRegionAndClosedCourtyardsAreUnreachable) {
+    Town town = generateTownWithInfo({1, 200.0f});
+    NavMesh nav = NavMesh::build(town.world);
+    const float open = town.info.openGroundArea;
+    // The streets, quay and plazas are one region; the agent keeps its radius from every wall
+    // and kerb, so it is a good part of the open ground but not all of it.
+    EXPECT_GT(nav.reachableArea(), 0.5f * open);
+    EXPECT_LT(nav.reachableArea(), open);
+    EXPECT_GT(nav.walkableArea() - nav.reachableArea(), 0.0f) << "roofs, courtyards";
+    EXPECT_TRUE(nav.isReachable({0.0f, town.info.shoreY + 2.0f, town.info.quayHeight}, 1.0f, 1.0f))
+        << "the quay promenade";
+    ASSERT_FALSE(town.info.closedCourtyards.empty());
+    int walkableCourtyards = 0;
+    for (const Aabb& c : town.info.closedCourtyards) {
+        // Nothing anywhere in the courtyard's ground is reachable.
+        const vec3 centre(c.center().x, c.center().y, c.min.z + 1.0f);
+        const float half = 0.5f * std::min(c.extent().x, c.extent().y) - 0.1f;
+        EXPECT_FALSE(nav.nearestPoint(centre, half, 1.5f, true, nullptr))
+            << "courtyard at " << centre.x << ", " << centre.y;
+        walkableCourtyards += nav.nearestPoint(centre, half, 1.5f, false, nullptr);
+    }
+    EXPECT_GT(walkableCourtyards, 0) << "courtyards are walkable ground of their own";
+    // No roof is connected to the streets.
+    for (const Aabb& b : town.info.buildings) {
+        const vec3 top(b.center().x, b.center().y, b.max.z);
+        EXPECT_FALSE(nav.isReachable(top, 0.5f, 0.5f)) << "roof at " << top.x << ", " << top.y;
+    }
+}
+
+TEST(NavMesh, InspectWritesStatsAndATopdownPicture) {
+    auto dir = test::testOutDir("inspect_town");
+    auto stats = dir / "stats.json";
+    auto png = dir / "topdown.png";
+    auto r = test::runMeridian(fmt::format("inspect --scene town --size 100 --seed 3 --stats {} "
+                                           "--topdown {} --resolution 0.5",
+                                           stats.string(), png.string()));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find("reachable area:"), std::string::npos) << r.output;
+    auto j = nlohmann::json::parse(readTextFile(stats));
+    EXPECT_GT(j.at("triangles").get<int>(), 1000);
+    EXPECT_GT(j.at("navmesh_polygons").get<int>(), 10);
+    const float walkable = j.at("walkable_area_m2").get<float>();
+    const float reachable = j.at("reachable_area_m2").get<float>();
+    EXPECT_GT(reachable, 0.0f);
+    EXPECT_GE(walkable, reachable);
+    EXPECT_NEAR(j.at("unreachable_area_m2").get<float>(), walkable - reachable, 1.0f);
+    EXPECT_TRUE(j.at("has_sea").get<bool>());
+    const auto& mn = j.at("bounds").at("min");
+    const auto& mx = j.at("bounds").at("max");
+    Image8 img = readPng(png);
+    // One texel per 0.5 m over the bounds.
+    EXPECT_EQ(img.width,
+              uint32_t(std::ceil((mx[0].get<float>() - mn[0].get<float>()) / 0.5f - 1e-4f)));
+    EXPECT_EQ(img.height,
+              uint32_t(std::ceil((mx[1].get<float>() - mn[1].get<float>()) / 0.5f - 1e-4f)));
+    // The picture shows green (reachable), red (unreachable) and blue (sea) pixels.
+    int green = 0, red = 0, blue = 0;
+    for (uint32_t y = 0; y < img.height; ++y)
+        for (uint32_t x = 0; x < img.width; ++x) {
+            const uint8_t* p = img.pixel(x, y);
+            green += p[1] > p[0] + 40 && p[1] > p[2] + 40;
+            red += p[0] > p[1] + 40 && p[0] > p[2] + 40;
+            blue += p[2] > p[0] + 60 && p[2] > p[1] + 40;
+        }
+    EXPECT_GT(green, 100);
+    EXPECT_GT(red, 100);
+    EXPECT_GT(blue, 100);
+}
+
+TEST(NavMesh, InspectRejectsNonsense) {
+    auto r = test::runMeridian("inspect --scene town --resolution 0");
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_NE(r.output.find("--resolution"), std::string::npos) << r.output;
+    r = test::runMeridian("inspect --scene town --size -5");
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    auto dir = test::testOutDir("inspect_missing");
+    r = test::runMeridian(fmt::format("inspect --scene {} --stats {}",
+                                      (dir / "missing.glb").string(), (dir / "s.json").string()));
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("missing.glb"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "s.json"));
 }
 
 } // namespace

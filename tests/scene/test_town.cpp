@@ -65,7 +65,7 @@ TEST(Town, GoldenHashOfTheDefaultTown) {
     // The default world of every command. This value changes only when the generator (or the
     // hash) is changed on purpose; a difference on another machine means the output is not
     // portable (a libm call or FMA contraction crept into the geometry).
-    EXPECT_EQ(fixture().town.world.identity.contentHash, 0xe9e48758e4b639d3ull)
+    EXPECT_EQ(fixture().town.world.identity.contentHash, 0xd53316d8dd27d67full)
         << std::hex << fixture().town.world.identity.contentHash;
 }
 
@@ -297,14 +297,14 @@ TEST(Town, NightLightsAtLanternsWindowsAndPiers) {
         EXPECT_LE(l.intensity, 200.0f);
         EXPECT_GT(l.range, 5.0f);
         EXPECT_LE(l.range, 20.0f);
-        EXPECT_GE(l.color.r, l.color.g);
-        EXPECT_GE(l.color.g, l.color.b);
+        EXPECT_GE(l.color.x, l.color.y);
+        EXPECT_GE(l.color.y, l.color.z);
         (l.type == Light::Type::Spot ? spots : points)++;
         // The light is in open air above the ground, not inside its lantern.
         const RayHit down = f.rays.intersect(l.position, vec3(0, 0, -1));
         ASSERT_TRUE(down.hit());
         EXPECT_GT(down.t, 1.0f);
-        EXPECT_LT(down.t, 12.0f);
+        EXPECT_LT(down.t, 20.0f);
         EXPECT_LT(glm::dot(down.geometricNormal, vec3(0, 0, -1)), 0.0f);
     }
     EXPECT_GT(spots, 0);

@@ -1,0 +1,166 @@
+// `meridian render`: one frame of a baked world at an hour and weather, with its layers and
+// timings (docs/renderer.md).
+#include "app/command.h"
+#include "bake/bakefile.h"
+#include "core/error.h"
+#include "core/file.h"
+#include "core/image.h"
+#include "core/log.h"
+#include "core/weather.h"
+#include "gfx/gfx.h"
+#include "runtime/bake_world.h"
+#include "runtime/output.h"
+#include "runtime/renderer.h"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+namespace meridian::app {
+
+namespace {
+
+struct RenderOptions {
+    std::string bake;
+    double hour = 12.0;
+    std::string weather = "clear";
+    std::string camera;
+    std::string resolution = "1280x720";
+    std::string out;
+    std::string exr;
+    std::string layers;
+    std::string stats;
+    std::string scene;
+    float size = 200.0f;
+    uint32_t seed = 1;
+    bool gi = true;
+    float exposure = 1.0f;
+    uint32_t shadowMapSize = 1024;
+    render::WorldAoSettings worldAo;
+    bool validation = false;
+};
+
+VkExtent2D parseResolution(const std::string& text) {
+    unsigned w = 0, h = 0;
+    char x = 0;
+    int consumed = 0;
+    if (std::sscanf(text.c_str(), "%u%c%u%n", &w, &x, &h, &consumed) != 3 ||
+        (x != 'x' && x != 'X') || size_t(consumed) != text.size())
+        throw CLI::ValidationError("--resolution", "'" + text + "' is not WIDTHxHEIGHT");
+    if (w < 1 || h < 1 || w > 8192 || h > 8192)
+        throw CLI::ValidationError("--resolution", "'" + text + "': each side must be 1..8192");
+    return {w, h};
+}
+
+int runRender(const RenderOptions& o, bool sceneGiven) {
+    const VkExtent2D extent = parseResolution(o.resolution);
+    if (!std::isfinite(o.hour)) throw CLI::ValidationError("--time", "must be a finite hour");
+    const render::Camera camera = o.camera.empty() ? render::Camera{} : render::parseCamera(o.camera);
+
+    // The bake names its world; --scene, when given, must be that world.
+    auto source = std::make_unique<runtime::FileSectorSource>(o.bake);
+    std::optional<SceneSpec> requested;
+    if (sceneGiven) requested = SceneSpec{o.scene, o.size, o.seed};
+    auto world = std::make_shared<World>(runtime::loadBakeWorld(source->world(), o.bake, requested));
+    const WeatherPreset preset = loadWeather(o.weather);
+
+    runtime::RendererSettings settings;
+    settings.frame.cascades.mapSize = o.shadowMapSize;
+    settings.frame.worldAo = o.worldAo;
+    settings.probes.enabled = o.gi;
+    gfx::ContextPtr ctx = gfx::createContext({.validation = o.validation});
+    auto renderer = runtime::Renderer::create(*ctx, world, std::move(source), settings);
+
+    runtime::FrameRequest request;
+    request.camera = o.camera.empty() ? runtime::defaultCamera(*world) : camera;
+    request.hour = o.hour;
+    request.weather = evaluate(preset, o.hour);
+    runtime::FrameOptions options;
+    options.width = extent.width;
+    options.height = extent.height;
+    options.layers = !o.layers.empty();
+    options.readHdr = !o.exr.empty() || options.layers;
+    options.exposureScale = o.exposure;
+    const runtime::FrameOutput frame = renderer->renderFrame(request, options);
+    if (o.validation && gfx::validationMessageCount(*ctx) != 0)
+        fail("render: the validation layer reported {} message(s)",
+             gfx::validationMessageCount(*ctx));
+
+    writePng(o.out, frame.final);
+    if (!o.exr.empty()) writeExr(o.exr, frame.combined);
+    if (frame.layers) runtime::writeLayers(o.layers, *frame.layers, frame.stats.exposure);
+    if (!o.stats.empty()) {
+        nlohmann::json j = runtime::statsJson(frame.stats);
+        j["bake"] = o.bake;
+        j["hour"] = o.hour;
+        j["weather"] = preset.name;
+        j["camera"] = {{"position", {request.camera.position.x, request.camera.position.y,
+                                     request.camera.position.z}},
+                       {"target", {request.camera.target.x, request.camera.target.y,
+                                   request.camera.target.z}}};
+        writeFileAtomic(o.stats, j.dump(2) + "\n");
+    }
+    logInfo("render: {}x{} at {:.2f} h ({}), {:.1f} ms GPU, {} sectors resident -> {}",
+            extent.width, extent.height, o.hour, preset.name, frame.stats.gpuTotalMs,
+            frame.stats.sectorsResident, o.out);
+    return 0;
+}
+
+} // namespace
+
+MERIDIAN_COMMAND(render, "Render one frame of a baked world (layers, EXR, GPU timings)",
+                 [](CLI::App& cmd) {
+                     auto o = std::make_shared<RenderOptions>();
+                     cmd.add_option("--bake", o->bake, "The .mbake file (it names its world)")
+                         ->required();
+                     cmd.add_option("--time", o->hour, "Hour of the day, 0..24")
+                         ->required()
+                         ->check(CLI::Range(0.0, 24.0));
+                     cmd.add_option("--weather", o->weather,
+                                    "Weather preset name or a preset .json file")
+                         ->capture_default_str();
+                     cmd.add_option("--camera", o->camera,
+                                    "X,Y,Z:TX,TY,TZ camera position and target in metres "
+                                    "(default: a view of the world's centre)");
+                     cmd.add_option("--resolution", o->resolution, "WIDTHxHEIGHT")
+                         ->capture_default_str();
+                     cmd.add_option("--out", o->out, "Output PNG (8-bit sRGB)")->required();
+                     cmd.add_option("--exr", o->exr, "Also write the linear HDR image as EXR");
+                     cmd.add_option("--layers", o->layers,
+                                    "Folder for the layer decomposition and contact sheet");
+                     cmd.add_option("--stats", o->stats, "Write timings and counts as JSON");
+                     auto* scene = cmd.add_option("--scene", o->scene,
+                                                  "town or a .gltf/.glb: must be the bake's world");
+                     cmd.add_option("--size", o->size, "Town size in metres (with --scene town)")
+                         ->check(CLI::Range(40.0f, 5000.0f));
+                     cmd.add_option("--seed", o->seed, "Town seed (with --scene town)");
+                     cmd.add_option("--exposure", o->exposure,
+                                    "Exposure multiplier on top of the weather's")
+                         ->check(CLI::Range(1e-4f, 1e4f));
+                     cmd.add_flag("!--no-gi", o->gi, "Probe GI off (the neutral colour instead)");
+                     cmd.add_option("--shadow-map-size", o->shadowMapSize,
+                                    "Texels per side of each of the 4 cascades")
+                         ->check(CLI::Range(64u, 8192u))
+                         ->capture_default_str();
+                     cmd.add_option("--worldao-offset", o->worldAo.normalOffset,
+                                    "World AO: lookup offset along the normal's XY (m)")
+                         ->check(CLI::Range(0.0f, 50.0f))
+                         ->capture_default_str();
+                     cmd.add_option("--worldao-bias", o->worldAo.bias,
+                                    "World AO: depth below the blurred height before occlusion (m)")
+                         ->check(CLI::Range(-50.0f, 50.0f))
+                         ->capture_default_str();
+                     cmd.add_option("--worldao-falloff", o->worldAo.falloff,
+                                    "World AO: depth of full occlusion (m)")
+                         ->check(CLI::Range(0.01f, 500.0f))
+                         ->capture_default_str();
+                     cmd.add_option("--worldao-strength", o->worldAo.strength,
+                                    "World AO: occlusion at full depth, 0..1")
+                         ->check(CLI::Range(0.0f, 1.0f))
+                         ->capture_default_str();
+                     cmd.add_flag("--validation", o->validation,
+                                  "Enable the Vulkan validation layer; any message is an error");
+                     return [o, scene] { return runRender(*o, scene->count() > 0); };
+                 });
+
+} // namespace meridian::app

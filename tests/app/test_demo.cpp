@@ -1,0 +1,202 @@
+// `meridian demo` as a user runs it (--quick: a small town, a few hours, thumbnails): it writes a
+// self-contained report whose every picture is embedded or present in the folder, reuses its
+// cached bake on the next run (the file is not rewritten), rebakes a damaged cache instead of
+// rendering from it, and refuses nonsense options with a usage error.
+#include "core/file.h"
+#include "core/image.h"
+#include "support/cli.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+
+namespace meridian {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+std::vector<uint8_t> base64Decode(const std::string& text) {
+    auto value = [](char c) -> int {
+        if (c >= 'A' && c <= 'Z') return c - 'A';
+        if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+        if (c >= '0' && c <= '9') return c - '0' + 52;
+        if (c == '+') return 62;
+        if (c == '/') return 63;
+        return -1;
+    };
+    std::vector<uint8_t> out;
+    uint32_t acc = 0;
+    int bits = 0;
+    for (char c : text) {
+        if (c == '=') break;
+        const int v = value(c);
+        if (v < 0) ADD_FAILURE() << "base64: unexpected character '" << c << "'";
+        acc = (acc << 6) | uint32_t(v);
+        bits += 6;
+        if (bits >= 8) {
+            bits -= 8;
+            out.push_back(uint8_t(acc >> bits));
+        }
+    }
+    return out;
+}
+
+bool isPng(const std::vector<uint8_t>& bytes) {
+    static const uint8_t kMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    return bytes.size() > 8 && std::equal(kMagic, kMagic + 8, bytes.begin());
+}
+
+std::vector<std::string> matches(const std::string& text, const std::string& pattern) {
+    std::vector<std::string> out;
+    const std::regex re(pattern);
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator();
+         ++it)
+        out.push_back((*it)[1].str());
+    return out;
+}
+
+nlohmann::json readJson(const fs::path& path) {
+    return nlohmann::json::parse(readTextFile(path));
+}
+
+// Every <img> is a PNG data URI or a PNG in the folder, every link points into the folder, and
+// nothing is fetched from elsewhere. Returns the number of <img> tags.
+size_t checkReport(const fs::path& dir) {
+    const std::string html = readTextFile(dir / "index.html");
+    EXPECT_THAT(html, Not(HasSubstr("http://")));
+    EXPECT_THAT(html, Not(HasSubstr("https://")));
+    EXPECT_THAT(html, Not(HasSubstr("<script")));
+    const std::vector<std::string> srcs = matches(html, R"re(<img src="([^"]*)")re");
+    for (const std::string& src : srcs) {
+        const std::string prefix = "data:image/png;base64,";
+        if (src.rfind("data:", 0) == 0) {
+            ASSERT_EQ(src.rfind(prefix, 0), 0u) << src.substr(0, 40);
+            EXPECT_TRUE(isPng(base64Decode(src.substr(prefix.size())))) << "embedded image";
+        } else {
+            ASSERT_FALSE(src.empty());
+            EXPECT_NE(src[0], '/') << src << ": not relative to the report";
+            EXPECT_TRUE(isPng(readFile(dir / src))) << src;
+        }
+    }
+    for (const std::string& href : matches(html, R"re(href="([^"]*)")re")) {
+        EXPECT_NE(href[0], '/') << href;
+        EXPECT_TRUE(fs::is_regular_file(dir / href)) << href << " is linked but missing";
+    }
+    // The summary lists the same pictures, each written and each shown by the page.
+    const nlohmann::json report = readJson(dir / "report.json");
+    std::set<std::string> linked;
+    for (const std::string& href : matches(html, R"re(href="([^"]*)")re")) linked.insert(href);
+    EXPECT_EQ(report["images"].size(), srcs.size());
+    for (const auto& image : report["images"]) {
+        const std::string file = image.get<std::string>();
+        EXPECT_TRUE(linked.count(file)) << file << " is listed but not shown";
+        const Image8 img = readPng(dir / file);
+        EXPECT_GT(img.width, 0u);
+    }
+    return srcs.size();
+}
+
+// Mean sRGB value of an image: a rendered frame of a lit town is neither black nor blown out.
+double meanValue(const Image8& img) {
+    double sum = 0;
+    for (size_t i = 0; i < img.rgba.size(); i += 4)
+        sum += img.rgba[i] + img.rgba[i + 1] + img.rgba[i + 2];
+    return sum / (3.0 * double(img.width) * img.height);
+}
+
+TEST(Demo, QuickRunWritesReportAndReusesItsBake) {
+    const fs::path dir = test::testOutDir("demo_quick");
+    const test::CommandResult first =
+        test::runMeridian("demo --quick --validation --out " + dir.string());
+    ASSERT_EQ(first.exitCode, 0) << first.output;
+    EXPECT_THAT(first.output, HasSubstr("validation messages: 0"));
+    EXPECT_THAT(first.output, HasSubstr("baking (no cached bake)"));
+    ASSERT_TRUE(fs::is_regular_file(dir / "index.html"));
+    ASSERT_TRUE(fs::is_regular_file(dir / "town.mbake"));
+
+    // Views (4 cameras x 3 hours x 2 weathers), the decomposition, GI pairs, the strip, the map.
+    EXPECT_GE(checkReport(dir), 24u + 8u + 3u + 1u + 1u);
+    const nlohmann::json report = readJson(dir / "report.json");
+    EXPECT_FALSE(report["bake"]["reused"].get<bool>());
+    EXPECT_EQ(report["bake"]["file_bytes"].get<uint64_t>(), fs::file_size(dir / "town.mbake"));
+    // The placement counts add up: every grid probe is kept, trimmed or replaced.
+    const nlohmann::json& pl = report["placement"];
+    EXPECT_GT(pl["kept"].get<uint64_t>(), 0u);
+    EXPECT_GT(pl["trimmed"].get<uint64_t>(), 0u);
+    EXPECT_EQ(pl["kept"].get<uint64_t>() + pl["trimmed"].get<uint64_t>() +
+                  pl["replaced"].get<uint64_t>(),
+              pl["grid"].get<uint64_t>());
+    EXPECT_EQ(report["memory"]["gpu_resident_sector_texture_bytes"].get<uint64_t>(),
+              25u * 48u * 128u * 4u);
+
+    const Image8 noon = readPng(dir / "views/street_clear_1200.png");
+    EXPECT_EQ(noon.width, 160u);
+    EXPECT_EQ(noon.height, 90u);
+    const double noonMean = meanValue(noon);
+    EXPECT_GT(noonMean, 20.0);
+    EXPECT_LT(noonMean, 240.0);
+    // Night (19:30, past the end of civil twilight in June at 18° N) is darker than noon.
+    EXPECT_LT(meanValue(readPng(dir / "views/street_clear_1930.png")), 0.6 * noonMean);
+    const Image8 strip = readPng(dir / "timelapse.png");
+    EXPECT_EQ(strip.height, 72u);
+    EXPECT_EQ(strip.width, 6u * 128u + 5u * 2u);
+
+    const auto mtime = fs::last_write_time(dir / "town.mbake");
+    const test::CommandResult second = test::runMeridian("demo --quick --out " + dir.string());
+    ASSERT_EQ(second.exitCode, 0) << second.output;
+    EXPECT_THAT(second.output, HasSubstr("bake reused"));
+    EXPECT_EQ(fs::last_write_time(dir / "town.mbake"), mtime) << "the cached bake was rewritten";
+    const nlohmann::json again = readJson(dir / "report.json");
+    EXPECT_TRUE(again["bake"]["reused"].get<bool>());
+    EXPECT_EQ(again["bake"]["reason"].get<std::string>(), "reused");
+    // The stage times of the original bake survive the reuse (town.bake.json).
+    EXPECT_EQ(again["bake"]["stats"]["seconds"], report["bake"]["stats"]["seconds"]);
+    EXPECT_THAT(readTextFile(dir / "index.html"), HasSubstr("<b>reused</b>"));
+    checkReport(dir);
+}
+
+TEST(Demo, DamagedCacheIsRebaked) {
+    const fs::path dir = test::testOutDir("demo_damaged");
+    const test::CommandResult first = test::runMeridian("demo --quick --out " + dir.string());
+    ASSERT_EQ(first.exitCode, 0) << first.output;
+    // Flip one byte near the end of the file: inside the last sector's data, so only its CRC
+    // can tell.
+    const fs::path file = dir / "town.mbake";
+    std::vector<uint8_t> bytes = readFile(file);
+    ASSERT_GT(bytes.size(), 100u);
+    bytes[bytes.size() - 20] ^= 0x5a;
+    writeFileAtomic(file, bytes);
+
+    const test::CommandResult second = test::runMeridian("demo --quick --out " + dir.string());
+    ASSERT_EQ(second.exitCode, 0) << second.output;
+    EXPECT_THAT(second.output, HasSubstr("cached bake unreadable"));
+    const nlohmann::json report = readJson(dir / "report.json");
+    EXPECT_FALSE(report["bake"]["reused"].get<bool>());
+    EXPECT_NE(readFile(file), bytes) << "the damaged file was not replaced";
+}
+
+TEST(Demo, NonsenseOptionsAreUsageErrors) {
+    const fs::path dir = test::testOutDir("demo_usage");
+    for (const char* args : {"--frobnicate", "--resolution 12xfoo", "--resolution 8x8",
+                             "--resolution 640", "--quick extra-argument"}) {
+        const test::CommandResult r =
+            test::runMeridian(std::string("demo --out ") + dir.string() + " " + args);
+        EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.output;
+        EXPECT_THAT(r.output, HasSubstr("error")) << args;
+    }
+    const test::CommandResult w =
+        test::runMeridian("demo --quick --weather sunny-ish --out " + dir.string());
+    EXPECT_EQ(w.exitCode, 1) << w.output;
+    EXPECT_THAT(w.output, HasSubstr("sunny-ish"));
+    EXPECT_FALSE(fs::exists(dir / "index.html")) << "a failed run wrote a report";
+}
+
+} // namespace
+} // namespace meridian

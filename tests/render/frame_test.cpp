@@ -1,0 +1,251 @@
+// The frame on the GPU against the formulas: the indirect layer read back at every pixel equals
+// the CPU evaluation of the same shared header with the same probe data and blending (within
+// 1/255), and a closed-form scene (a lit plane and a wall) renders its direct, sky and indirect
+// layers within 2% of the analytic values.
+#include "render/frame.h"
+#include "render/probe_gi.h"
+#include "render/probe_gi_reference.h"
+#include "shaders/shared/basis.h"
+
+#include "gfx/testing.h"
+#include "test_scenes.h"
+
+#include <gtest/gtest.h>
+
+using namespace meridian;
+using namespace meridian::render;
+
+namespace {
+
+class Frame : public gfx::testing::GpuTest {};
+
+// A deterministic pseudo-random value in [0, 1) per integer triple.
+float hash01(int a, int b, int c) {
+    uint32_t h = uint32_t(a) * 73856093u ^ uint32_t(b) * 19349663u ^ uint32_t(c) * 83492791u;
+    h ^= h >> 13;
+    h *= 0x5bd1e995u;
+    h ^= h >> 15;
+    return float(h & 0xffffff) / float(0x1000000);
+}
+
+// Boxes of several heights on a plane: many normals, heights and occluders.
+World blocks() {
+    World w;
+    w.materials = {test::greyMaterial(0.6f, "ground"), test::greyMaterial(0.8f, "block")};
+    w.meshes.push_back(test::planeMesh(120.0f, 0));
+    w.instances.push_back({0, mat4(1.0f)});
+    for (int i = 0; i < 6; ++i) {
+        const float x = -18.0f + 7.0f * float(i);
+        const float h = 2.0f + 1.7f * float(i);
+        w.meshes.push_back(test::boxMesh(vec3(x, 4.0f + float(i % 3), 0.0f),
+                                         vec3(x + 4.0f, 9.0f + float(i % 3), h), 1));
+        w.instances.push_back({uint32_t(w.meshes.size() - 1), mat4(1.0f)});
+    }
+    return w;
+}
+
+} // namespace
+
+TEST_F(Frame, IndirectLayerMatchesTheCpuEvaluation) {
+    const World world = blocks();
+    const FlatScene flat = flatten(world);
+    // 4 x 4 probes of 2 m per sector (8 m sectors), so that the 5 x 5 window's edge and several
+    // sectors are in view; a few probes are empty and heights vary.
+    const bake::Bake b = test::syntheticBake(
+        vec2(-48.0f, -48.0f), ivec2(12, 12), 4, 2.0f,
+        [](ivec2 col, uint32_t t) {
+            bake::ProbeIrradiance p;
+            for (int k = 0; k < 4; ++k)
+                p.basis[size_t(k)] = vec3(0.9f * hash01(col.x, col.y, int(t) * 8 + k),
+                                          0.7f * hash01(col.y, int(t) * 8 + k, col.x),
+                                          0.5f * hash01(int(t) * 8 + k, col.x, col.y));
+            return p;
+        },
+        [](ivec2 col) {
+            bake::ProbeInfo info;
+            info.state = hash01(col.x, col.y, 99) < 0.1f ? bake::ProbeState::Empty
+                                                          : bake::ProbeState::Baked;
+            info.z = info.state == bake::ProbeState::Empty ? 0.0f
+                                                           : 1.5f + 4.0f * hash01(col.y, col.x, 7);
+            return info;
+        });
+
+    FrameSettings settings;
+    settings.cascades.mapSize = 256;
+    FrameRenderer renderer(ctx(), world, flat, b.settings.sectorProbes, b.timeCount(), settings);
+    Camera cam;
+    cam.position = vec3(-4.0f, -5.0f, 11.0f);
+    cam.target = vec3(0.0f, 6.0f, 0.0f);
+    const SlotTags tags = test::residentWindow(renderer.atlas(), b, cam.position);
+    // With 8 m sectors the default fade (10..16 m) would leave little in full weight.
+    ProbeGiSettings gi;
+    gi.distanceFadeStart = 12.0f;
+    gi.distanceFadeEnd = 17.0f;
+    const shared::TimeBlend blend = bake::blendTimes(b.settings.times, 10.25);
+    EXPECT_EQ(blend.lo, 3);
+    EXPECT_EQ(blend.hi, 4);
+    const vec3 light(1.8f, 1.6f, 1.4f);
+    const shared::ProbeGiConstants constants =
+        makeProbeGiConstants(gi, b.settings, b.grid, tags, blend, cam.position, light);
+    FrameLighting lighting;
+    lighting.lightDirection = glm::normalize(vec3(0.3f, -0.4f, 0.8f));
+    lighting.lightIrradiance = light;
+    renderer.render(cam, {96, 64}, lighting, constants);
+
+    const ImageF indirect = renderer.readLayer(Layer::Indirect);
+    const ImageF position = renderer.readLayer(Layer::Position);
+    const ImageF normal = renderer.readLayer(Layer::Normal);
+    const ImageF albedo = renderer.readLayer(Layer::Albedo);
+    int compared = 0, probeLit = 0, faded = 0;
+    float worst = 0.0f;
+    for (uint32_t y = 0; y < indirect.height; ++y)
+        for (uint32_t x = 0; x < indirect.width; ++x) {
+            const float* pos = position.pixel(x, y);
+            if (pos[3] <= 0.0f) continue;
+            const vec3 p(pos[0], pos[1], pos[2]);
+            const vec3 n = glm::normalize(vec3(normal.pixel(x, y)[0], normal.pixel(x, y)[1],
+                                               normal.pixel(x, y)[2]));
+            const vec3 a(albedo.pixel(x, y)[0], albedo.pixel(x, y)[1], albedo.pixel(x, y)[2]);
+            const vec3 expected = evaluateProbeGi(renderer.atlas().cpu, constants, p, n, a);
+            const float* got = indirect.pixel(x, y);
+            for (int c = 0; c < 3; ++c) {
+                const float d = std::abs(got[c] - expected[c]);
+                worst = std::max(worst, d);
+                EXPECT_LE(d, 1.0f / 255.0f) << "pixel " << x << "," << y << " channel " << c;
+            }
+            ++compared;
+            if (got[3] > 0.99f) ++probeLit;
+            if (got[3] < 0.5f) ++faded;
+        }
+    // Most of the picture is geometry; a good part is fully lit by probes, a part is faded (far
+    // away, empty probes, or roofs far above the probes), so every branch was compared.
+    EXPECT_GT(compared, 96 * 64 / 2);
+    EXPECT_GT(probeLit, 500) << compared << " compared, " << faded << " faded";
+    EXPECT_GT(faded, 50) << compared << " compared, " << probeLit << " probe-lit";
+    RecordProperty("worst_abs_difference", std::to_string(worst));
+}
+
+TEST_F(Frame, PlaneAndWallMatchClosedForm) {
+    const float rhoGround = 0.9f, rhoWall = 0.7f;
+    const World world = test::planeAndWall(rhoGround, rhoWall);
+    const FlatScene flat = flatten(world);
+    // Sun from the west-south-west, high: the wall's west face (normal -X) is lit.
+    const vec3 l = glm::normalize(vec3(-0.35f, -0.2f, 0.9f));
+    // Closed form for an infinite Lambertian plane of albedo rho lit by irradiance l.z (main light
+    // normalized to 1): its radiance is rho l.z / pi everywhere, so a surface with normal b sees
+    // it with the view factor (1 - b.z) / 2 and receives rho l.z (1 - b.z) / 2.
+    bake::ProbeIrradiance plane;
+    for (int k = 0; k < 4; ++k)
+        plane.basis[size_t(k)] =
+            vec3(rhoGround * l.z * (1.0f - shared::basisDirection(k).z) * 0.5f);
+    const bake::Bake b = test::syntheticBake(
+        vec2(-64.0f, -64.0f), ivec2(4, 4), 16, 2.0f,
+        [&](ivec2, uint32_t) { return plane; },
+        [](ivec2) {
+            bake::ProbeInfo info;
+            info.state = bake::ProbeState::Baked;
+            info.z = 1.5f;
+            return info;
+        });
+
+    FrameSettings settings;
+    settings.cascades.mapSize = 512;
+    FrameRenderer renderer(ctx(), world, flat, 16, b.timeCount(), settings);
+    Camera cam;
+    // From the south-west and above: the west face, the open ground and the shadow east of the
+    // wall are all in view.
+    cam.position = vec3(-9.0f, -30.0f, 12.0f);
+    cam.target = vec3(0.0f, -2.0f, 1.0f);
+    const SlotTags tags = test::residentWindow(renderer.atlas(), b, cam.position);
+    const vec3 light(2.5f, 2.2f, 2.0f);
+    const shared::ProbeGiConstants constants = makeProbeGiConstants(
+        ProbeGiSettings{}, b.settings, b.grid, tags, shared::TimeBlend{4, 4, 0.0f}, cam.position,
+        light);
+    FrameLighting lighting;
+    lighting.lightDirection = l;
+    lighting.lightIrradiance = light;
+    const vec3 skyUp(0.6f, 0.7f, 0.9f);
+    lighting.sky = {vec3(0.3f), vec3(0.3f), vec3(0.3f), vec3(0.3f), skyUp, vec3(0.0f)};
+    renderer.render(cam, {160, 96}, lighting, constants);
+
+    const ImageF direct = renderer.readLayer(Layer::Direct);
+    const ImageF sky = renderer.readLayer(Layer::Sky);
+    const ImageF indirect = renderer.readLayer(Layer::Indirect);
+    const ImageF position = renderer.readLayer(Layer::Position);
+    const float invPi = 1.0f / kPi;
+    auto reconstruct = [&](vec3 n) {
+        return shared::reconstructIrradiance(n, plane.basis[0], plane.basis[1], plane.basis[2],
+                                             plane.basis[3]);
+    };
+    int groundPixels = 0, wallPixels = 0;
+    auto within = [](float got, float want) { return std::abs(got - want) <= 0.02f * want; };
+    for (uint32_t y = 0; y < direct.height; ++y)
+        for (uint32_t x = 0; x < direct.width; ++x) {
+            const float* pos = position.pixel(x, y);
+            if (pos[3] <= 0.0f) continue;
+            const vec3 p(pos[0], pos[1], pos[2]);
+            const bool onGround = p.z < 0.01f;
+            const bool onWestFace = std::abs(p.x) < 0.01f && p.z > 0.3f && p.z < 2.8f &&
+                                    std::abs(p.y) < 17.0f &&
+                                    glm::length(vec2(p - cam.position)) < 36.0f;
+            // Ground far enough west of the wall that neither the shadow nor the world AO of
+            // the wall reaches it, and within the probes' full-weight distance of the camera.
+            const bool openGround = onGround && p.x < -8.0f && glm::length(vec2(p - cam.position)) < 36.0f;
+            for (int c = 0; c < 3; ++c) {
+                if (openGround) {
+                    const float wantDirect = rhoGround * invPi * light[c] * l.z;
+                    EXPECT_TRUE(within(direct.pixel(x, y)[c], wantDirect))
+                        << "ground direct at " << p.x << "," << p.y << ": "
+                        << direct.pixel(x, y)[c] << " vs " << wantDirect;
+                    const float wantSky = rhoGround * invPi * skyUp[c];
+                    EXPECT_TRUE(within(sky.pixel(x, y)[c], wantSky))
+                        << "ground sky " << sky.pixel(x, y)[c] << " vs " << wantSky;
+                    const float wantIndirect =
+                        rhoGround * invPi * reconstruct(vec3(0, 0, 1))[c] * light[c];
+                    EXPECT_TRUE(within(indirect.pixel(x, y)[c], wantIndirect))
+                        << "ground indirect " << indirect.pixel(x, y)[c] << " vs "
+                        << wantIndirect;
+                }
+                if (onWestFace) {
+                    const float wantDirect = rhoWall * invPi * light[c] * -l.x;
+                    EXPECT_TRUE(within(direct.pixel(x, y)[c], wantDirect))
+                        << "wall direct at " << p.y << "," << p.z << ": "
+                        << direct.pixel(x, y)[c] << " vs " << wantDirect;
+                    const float wantIndirect =
+                        rhoWall * invPi * reconstruct(vec3(-1, 0, 0))[c] * light[c];
+                    EXPECT_TRUE(within(indirect.pixel(x, y)[c], wantIndirect))
+                        << "wall indirect " << indirect.pixel(x, y)[c] << " vs " << wantIndirect
+                        << " at " << p.x << "," << p.y << "," << p.z << " conf "
+                        << indirect.pixel(x, y)[3];
+                }
+            }
+            if (openGround) ++groundPixels;
+            if (onWestFace) ++wallPixels;
+        }
+    EXPECT_GT(groundPixels, 400);
+    EXPECT_GT(wallPixels, 200);
+
+    // From the east, above: the wall's shadow. The sun's horizontal run is 0.45 m per metre of
+    // height, so the shadow of the 6 m wall covers x in [0.5, 2.8] (less its penumbra).
+    cam.position = vec3(12.0f, -24.0f, 16.0f);
+    cam.target = vec3(1.5f, 0.0f, 0.0f);
+    renderer.render(cam, {160, 96}, lighting, constants);
+    const ImageF direct2 = renderer.readLayer(Layer::Direct);
+    const ImageF position2 = renderer.readLayer(Layer::Position);
+    int shadowPixels = 0, litPixels = 0;
+    for (uint32_t y = 0; y < direct2.height; ++y)
+        for (uint32_t x = 0; x < direct2.width; ++x) {
+            const float* pos = position2.pixel(x, y);
+            if (pos[3] <= 0.0f || pos[2] > 0.01f || std::abs(pos[1]) > 14.0f) continue;
+            if (pos[0] > 0.9f && pos[0] < 2.2f) {
+                EXPECT_LT(direct2.pixel(x, y)[3], 0.05f) << "shadow mask at x = " << pos[0];
+                ++shadowPixels;
+            }
+            if (pos[0] > 4.0f && pos[0] < 12.0f) {
+                EXPECT_GT(direct2.pixel(x, y)[3], 0.95f) << "lit ground at x = " << pos[0];
+                ++litPixels;
+            }
+        }
+    EXPECT_GT(shadowPixels, 20);
+    EXPECT_GT(litPixels, 200);
+}

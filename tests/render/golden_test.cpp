@@ -1,0 +1,151 @@
+// Golden images: small frames of the harbour town under two weathers at two hours, compared with
+// tests/data/golden/*.png within a tolerance. On failure the actual image and a difference image
+// (|actual - golden| x 8) are written to the test output folder. A golden changes only through
+// the explicit update command: MERIDIAN_UPDATE_GOLDEN=1 (see docs/renderer.md, "Golden images").
+//
+// The probes are synthetic (a closed-form ground bounce per baked hour, below), so the images test
+// the renderer alone and do not move when the baker changes.
+#include "core/file.h"
+#include "core/image.h"
+#include "core/weather.h"
+#include "render/frame.h"
+#include "render/frame_lighting.h"
+#include "render/probe_gi.h"
+#include "scene/town.h"
+#include "shaders/shared/basis.h"
+
+#include "gfx/testing.h"
+#include "support/cli.h"
+#include "test_scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+using namespace meridian;
+using namespace meridian::render;
+
+namespace {
+
+class Golden : public gfx::testing::GpuTest {};
+
+struct Case {
+    const char* name;
+    const char* weather;
+    double hour;
+};
+
+// Tolerance: rasterizers may differ at triangle edges and in the last bit of filtering, so a
+// few pixels may differ a lot and the rest a little.
+constexpr double kMaxMeanAbs = 1.5;      // mean |difference| over all channels, in 8-bit steps
+constexpr double kMaxBadFraction = 0.01; // share of pixels with a channel off by more than 24
+
+struct Comparison {
+    double meanAbs = 0.0;
+    double badFraction = 0.0;
+    Image8 diff;
+};
+
+Comparison compare(const Image8& a, const Image8& b) {
+    Comparison c;
+    c.diff = makeImage8(a.width, a.height);
+    size_t bad = 0;
+    double sum = 0.0;
+    for (uint32_t y = 0; y < a.height; ++y)
+        for (uint32_t x = 0; x < a.width; ++x) {
+            int worst = 0;
+            for (int ch = 0; ch < 3; ++ch) {
+                int d = std::abs(int(a.pixel(x, y)[ch]) - int(b.pixel(x, y)[ch]));
+                sum += d;
+                worst = std::max(worst, d);
+                c.diff.pixel(x, y)[ch] = uint8_t(std::min(255, d * 8));
+            }
+            if (worst > 24) ++bad;
+        }
+    c.meanAbs = sum / (3.0 * a.width * a.height);
+    c.badFraction = double(bad) / (double(a.width) * a.height);
+    return c;
+}
+
+} // namespace
+
+TEST_F(Golden, TownUnderTwoWeathers) {
+    const Town town = generateTownWithInfo(TownParams{3, 96.0f});
+    const World& world = town.world;
+    const FlatScene flat = flatten(world);
+    const TownInfo& info = town.info;
+
+    // Synthetic bake over the town: probes 1.5 m above the street, irradiance of a ground of
+    // albedo 0.35 lit by each baked hour's main light (view factor (1 - b.z) / 2, as in the
+    // radiometry test), slightly warm.
+    const uint32_t n = 16;
+    const float spacing = 2.0f;
+    const int sectors = int(std::ceil(2.0f * info.halfSize / (float(n) * spacing)));
+    bake::BakeSettings defaults;
+    std::vector<vec3> lightDirs;
+    for (float h : defaults.times) lightDirs.push_back(mainLight(world.location, h).direction);
+    const vec2 origin(-info.halfSize, -info.halfSize);
+    const bake::Bake b = test::syntheticBake(
+        origin, ivec2(sectors), n, spacing,
+        [&](ivec2, uint32_t t) {
+            bake::ProbeIrradiance p;
+            const float lz = std::max(lightDirs[t].z, 0.0f);
+            for (int k = 0; k < 4; ++k)
+                p.basis[size_t(k)] = vec3(1.0f, 0.93f, 0.82f) *
+                                     (0.35f * lz * (1.0f - shared::basisDirection(k).z) * 0.5f);
+            return p;
+        },
+        [&](ivec2 col) {
+            bake::ProbeInfo pi;
+            pi.state = bake::ProbeState::Baked;
+            const float y = origin.y + (float(col.y) + 0.5f) * spacing;
+            pi.z = info.groundHeight(y) + 1.5f;
+            return pi;
+        });
+
+    FrameSettings settings;
+    settings.cascades.mapSize = 512;
+    FrameRenderer renderer(ctx(), world, flat, n, b.timeCount(), settings);
+    Camera cam;
+    cam.position = vec3(-18.0f, -30.0f, 16.0f);
+    cam.target = vec3(0.0f, 0.0f, info.groundHeight(0.0f) + 2.0f);
+    const SlotTags tags = test::residentWindow(renderer.atlas(), b, cam.position);
+
+    const Case cases[] = {{"town_clear_10h", "clear", 10.0},
+                          {"town_clear_17h30", "clear", 17.5},
+                          {"town_overcast_10h", "overcast", 10.0},
+                          {"town_overcast_17h30", "overcast", 17.5}};
+    const bool update = std::getenv("MERIDIAN_UPDATE_GOLDEN") != nullptr &&
+                        std::string(std::getenv("MERIDIAN_UPDATE_GOLDEN")) == "1";
+    const auto goldenDir = test::testDataDir() / "golden";
+    const auto outDir = test::testOutDir("Golden.TownUnderTwoWeathers");
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        const WeatherState weather = evaluate(loadWeather(c.weather), c.hour);
+        const FrameLighting lighting = frameLighting(world.location, c.hour, weather);
+        const shared::ProbeGiConstants constants = makeProbeGiConstants(
+            ProbeGiSettings{}, b.settings, b.grid, tags,
+            bake::blendTimes(b.settings.times, c.hour), cam.position, lighting.lightIrradiance);
+        renderer.render(cam, {160, 90}, lighting, constants);
+        const Image8 actual = renderer.readFinal();
+        const auto golden = goldenDir / (std::string(c.name) + ".png");
+        if (update) {
+            writePng(golden, actual);
+            continue;
+        }
+        ASSERT_TRUE(std::filesystem::exists(golden))
+            << golden << " is missing; create it with MERIDIAN_UPDATE_GOLDEN=1 (docs/renderer.md)";
+        const Image8 expected = readPng(golden);
+        ASSERT_EQ(expected.width, actual.width);
+        ASSERT_EQ(expected.height, actual.height);
+        const Comparison cmp = compare(actual, expected);
+        const bool ok = cmp.meanAbs <= kMaxMeanAbs && cmp.badFraction <= kMaxBadFraction;
+        if (!ok) {
+            writePng(outDir / (std::string(c.name) + ".actual.png"), actual);
+            writePng(outDir / (std::string(c.name) + ".diff.png"), cmp.diff);
+        }
+        EXPECT_TRUE(ok) << c.name << ": mean |diff| " << cmp.meanAbs << " (max " << kMaxMeanAbs
+                        << "), pixels off by > 24: " << 100.0 * cmp.badFraction << "% (max "
+                        << 100.0 * kMaxBadFraction << "%); actual and diff images in " << outDir;
+    }
+}

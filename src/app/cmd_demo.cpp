@@ -92,7 +92,7 @@ Plan makePlan(const DemoOptions& o) {
     Plan p;
     p.quick = o.quick;
     if (o.quick) {
-        p.town = {1, 80.0f};
+        p.town = {1, 120.0f};
         p.view = {160, 90};
         p.hero = {320, 180};
         p.pair = {160, 90};
@@ -233,6 +233,8 @@ class Demo {
         std::string camera;
         double hour;
         std::string off, on, indirect;
+        double indirectShare = 0.0; // probe GI / combined light, luminance over the geometry
+        double meanDiff = 0.0;      // mean |on - off| of the 8-bit images, all channels
     };
     std::vector<GiPair> giPairs_;
     std::string stripFile_;
@@ -353,18 +355,35 @@ void Demo::renderGiPairs() {
         gi.enabled = false;
         const runtime::FrameOutput off = render(cam.camera, hour, "clear", plan_.pair, false);
         gi.enabled = true;
+        const runtime::FrameLayers& L = *on.layers;
+        double ind = 0.0, all = 0.0;
+        for (size_t i = 0; i < L.indirect.rgba.size(); i += 4) {
+            if (!(L.distance.rgba[i] > 0.0f)) continue; // sky
+            ind +=
+                luminance(vec3(L.indirect.rgba[i], L.indirect.rgba[i + 1], L.indirect.rgba[i + 2]));
+            all +=
+                luminance(vec3(L.combined.rgba[i], L.combined.rgba[i + 1], L.combined.rgba[i + 2]));
+        }
+        p.indirectShare = all > 0.0 ? ind / all : 0.0;
+        double diff = 0.0;
+        for (size_t i = 0; i < on.final.rgba.size(); ++i)
+            if (i % 4 != 3) diff += std::abs(int(on.final.rgba[i]) - int(off.final.rgba[i]));
+        p.meanDiff = diff / (3.0 * double(on.final.width) * on.final.height);
         Image8 onImg = on.final, offImg = off.final;
         drawLabel(onImg, "GI on", 2);
         drawLabel(offImg, "GI off", 2);
         // The probe term alone at 4x exposure, so its shape is visible next to the pair.
-        Image8 ind = toneMapped(on.layers->indirect, on.stats.exposure * 4.0f);
-        drawLabel(ind, "probe GI x4", 2);
+        Image8 indImg = toneMapped(L.indirect, on.stats.exposure * 4.0f);
+        drawLabel(indImg, "probe GI x4", 2);
         p.on = stem + "_on.png";
         p.off = stem + "_off.png";
         p.indirect = stem + "_indirect.png";
         writeImage(p.on, onImg);
         writeImage(p.off, offImg);
-        writeImage(p.indirect, ind);
+        writeImage(p.indirect, indImg);
+        logInfo("demo: GI pair {} {}: probe GI is {:.1f} % of the light on the geometry; "
+                "mean |on - off| {:.2f} / 255",
+                cam.name, hourLabel(hour), 100.0 * p.indirectShare, p.meanDiff);
         giPairs_.push_back(p);
     }
     phase(fmt::format("GI on/off pairs ({})", plan_.giViews.size()), secondsSince(t0));
@@ -401,7 +420,7 @@ int Demo::run() {
           secondsSince(tb));
 
     auto t0 = Clock::now();
-    const PlacementMap map = drawPlacementMap(world_, *bake_.bake, plan_.quick ? 320 : 560);
+    const PlacementMap map = drawPlacementMap(world_, *bake_.bake, plan_.quick ? 320 : 760);
     writeImage("placement.png", map.image);
     phase("placement map", secondsSince(t0));
 
@@ -529,7 +548,11 @@ void Demo::writeReport(const PlacementMap& map) {
         r.raw("<div class=\"grid\" style=\"grid-template-columns: repeat(3, 1fr)\">" +
               r.figure(p.off, fmt::format("{} {} clear, GI off", p.camera, hourLabel(p.hour))) +
               r.figure(p.on, fmt::format("{} {} clear, GI on", p.camera, hourLabel(p.hour))) +
-              r.figure(p.indirect, "probe GI alone, x4") + "</div>\n");
+              r.figure(p.indirect,
+                       fmt::format("probe GI alone, x4: {:.1f} % of the light on the geometry; "
+                                   "mean |on - off| = {:.2f} / 255",
+                                   100.0 * p.indirectShare, p.meanDiff)) +
+              "</div>\n");
     }
 
     // ---- Time-lapse ----

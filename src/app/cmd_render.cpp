@@ -55,13 +55,15 @@ VkExtent2D parseResolution(const std::string& text) {
 int runRender(const RenderOptions& o, bool sceneGiven) {
     const VkExtent2D extent = parseResolution(o.resolution);
     if (!std::isfinite(o.hour)) throw CLI::ValidationError("--time", "must be a finite hour");
-    const render::Camera camera = o.camera.empty() ? render::Camera{} : render::parseCamera(o.camera);
+    const render::Camera camera =
+        o.camera.empty() ? render::Camera{} : render::parseCamera(o.camera);
 
     // The bake names its world; --scene, when given, must be that world.
     auto source = std::make_unique<runtime::FileSectorSource>(o.bake);
     std::optional<SceneSpec> requested;
     if (sceneGiven) requested = SceneSpec{o.scene, o.size, o.seed};
-    auto world = std::make_shared<World>(runtime::loadBakeWorld(source->world(), o.bake, requested));
+    auto world =
+        std::make_shared<World>(runtime::loadBakeWorld(source->world(), o.bake, requested));
     const WeatherPreset preset = loadWeather(o.weather);
 
     runtime::RendererSettings settings;
@@ -94,10 +96,11 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
         j["bake"] = o.bake;
         j["hour"] = o.hour;
         j["weather"] = preset.name;
-        j["camera"] = {{"position", {request.camera.position.x, request.camera.position.y,
-                                     request.camera.position.z}},
-                       {"target", {request.camera.target.x, request.camera.target.y,
-                                   request.camera.target.z}}};
+        j["camera"] = {
+            {"position",
+             {request.camera.position.x, request.camera.position.y, request.camera.position.z}},
+            {"target",
+             {request.camera.target.x, request.camera.target.y, request.camera.target.z}}};
         writeFileAtomic(o.stats, j.dump(2) + "\n");
     }
     logInfo("render: {}x{} at {:.2f} h ({}), {:.1f} ms GPU, {} sectors resident -> {}",
@@ -108,59 +111,55 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
 
 } // namespace
 
-MERIDIAN_COMMAND(render, "Render one frame of a baked world (layers, EXR, GPU timings)",
-                 [](CLI::App& cmd) {
-                     auto o = std::make_shared<RenderOptions>();
-                     cmd.add_option("--bake", o->bake, "The .mbake file (it names its world)")
-                         ->required();
-                     cmd.add_option("--time", o->hour, "Hour of the day, 0..24")
-                         ->required()
-                         ->check(CLI::Range(0.0, 24.0));
-                     cmd.add_option("--weather", o->weather,
-                                    "Weather preset name or a preset .json file")
-                         ->capture_default_str();
-                     cmd.add_option("--camera", o->camera,
-                                    "X,Y,Z:TX,TY,TZ camera position and target in metres "
-                                    "(default: a view of the world's centre)");
-                     cmd.add_option("--resolution", o->resolution, "WIDTHxHEIGHT")
-                         ->capture_default_str();
-                     cmd.add_option("--out", o->out, "Output PNG (8-bit sRGB)")->required();
-                     cmd.add_option("--exr", o->exr, "Also write the linear HDR image as EXR");
-                     cmd.add_option("--layers", o->layers,
-                                    "Folder for the layer decomposition and contact sheet");
-                     cmd.add_option("--stats", o->stats, "Write timings and counts as JSON");
-                     auto* scene = cmd.add_option("--scene", o->scene,
-                                                  "town or a .gltf/.glb: must be the bake's world");
-                     cmd.add_option("--size", o->size, "Town size in metres (with --scene town)")
-                         ->check(CLI::Range(40.0f, 5000.0f));
-                     cmd.add_option("--seed", o->seed, "Town seed (with --scene town)");
-                     cmd.add_option("--exposure", o->exposure,
-                                    "Exposure multiplier on top of the weather's")
-                         ->check(CLI::Range(1e-4f, 1e4f));
-                     cmd.add_flag("!--no-gi", o->gi, "Probe GI off (the neutral colour instead)");
-                     cmd.add_option("--shadow-map-size", o->shadowMapSize,
-                                    "Texels per side of each of the 4 cascades")
-                         ->check(CLI::Range(64u, 8192u))
-                         ->capture_default_str();
-                     cmd.add_option("--worldao-offset", o->worldAo.normalOffset,
-                                    "World AO: lookup offset along the normal's XY (m)")
-                         ->check(CLI::Range(0.0f, 50.0f))
-                         ->capture_default_str();
-                     cmd.add_option("--worldao-bias", o->worldAo.bias,
-                                    "World AO: depth below the blurred height before occlusion (m)")
-                         ->check(CLI::Range(-50.0f, 50.0f))
-                         ->capture_default_str();
-                     cmd.add_option("--worldao-falloff", o->worldAo.falloff,
-                                    "World AO: depth of full occlusion (m)")
-                         ->check(CLI::Range(0.01f, 500.0f))
-                         ->capture_default_str();
-                     cmd.add_option("--worldao-strength", o->worldAo.strength,
-                                    "World AO: occlusion at full depth, 0..1")
-                         ->check(CLI::Range(0.0f, 1.0f))
-                         ->capture_default_str();
-                     cmd.add_flag("--validation", o->validation,
-                                  "Enable the Vulkan validation layer; any message is an error");
-                     return [o, scene] { return runRender(*o, scene->count() > 0); };
-                 });
+MERIDIAN_COMMAND(
+    render, "Render one frame of a baked world (layers, EXR, GPU timings)", [](CLI::App& cmd) {
+        auto o = std::make_shared<RenderOptions>();
+        cmd.add_option("--bake", o->bake, "The .mbake file (it names its world)")->required();
+        cmd.add_option("--time", o->hour, "Hour of the day, 0..24")
+            ->required()
+            ->check(CLI::Range(0.0, 24.0));
+        cmd.add_option("--weather", o->weather, "Weather preset name or a preset .json file")
+            ->capture_default_str();
+        cmd.add_option("--camera", o->camera,
+                       "X,Y,Z:TX,TY,TZ camera position and target in metres "
+                       "(default: a view of the world's centre)");
+        cmd.add_option("--resolution", o->resolution, "WIDTHxHEIGHT")->capture_default_str();
+        cmd.add_option("--out", o->out, "Output PNG (8-bit sRGB)")->required();
+        cmd.add_option("--exr", o->exr, "Also write the linear HDR image as EXR");
+        cmd.add_option("--layers", o->layers,
+                       "Folder for the layer decomposition and contact sheet");
+        cmd.add_option("--stats", o->stats, "Write timings and counts as JSON");
+        auto* scene =
+            cmd.add_option("--scene", o->scene, "town or a .gltf/.glb: must be the bake's world");
+        cmd.add_option("--size", o->size, "Town size in metres (with --scene town)")
+            ->check(CLI::Range(40.0f, 5000.0f));
+        cmd.add_option("--seed", o->seed, "Town seed (with --scene town)");
+        cmd.add_option("--exposure", o->exposure, "Exposure multiplier on top of the weather's")
+            ->check(CLI::Range(1e-4f, 1e4f));
+        cmd.add_flag("!--no-gi", o->gi, "Probe GI off (the neutral colour instead)");
+        cmd.add_option("--shadow-map-size", o->shadowMapSize,
+                       "Texels per side of each of the 4 cascades")
+            ->check(CLI::Range(64u, 8192u))
+            ->capture_default_str();
+        cmd.add_option("--worldao-offset", o->worldAo.normalOffset,
+                       "World AO: lookup offset along the normal's XY (m)")
+            ->check(CLI::Range(0.0f, 50.0f))
+            ->capture_default_str();
+        cmd.add_option("--worldao-bias", o->worldAo.bias,
+                       "World AO: depth below the blurred height before occlusion (m)")
+            ->check(CLI::Range(-50.0f, 50.0f))
+            ->capture_default_str();
+        cmd.add_option("--worldao-falloff", o->worldAo.falloff,
+                       "World AO: depth of full occlusion (m)")
+            ->check(CLI::Range(0.01f, 500.0f))
+            ->capture_default_str();
+        cmd.add_option("--worldao-strength", o->worldAo.strength,
+                       "World AO: occlusion at full depth, 0..1")
+            ->check(CLI::Range(0.0f, 1.0f))
+            ->capture_default_str();
+        cmd.add_flag("--validation", o->validation,
+                     "Enable the Vulkan validation layer; any message is an error");
+        return [o, scene] { return runRender(*o, scene->count() > 0); };
+    });
 
 } // namespace meridian::app

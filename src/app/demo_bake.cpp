@@ -47,8 +47,8 @@ DemoWorld makeDemoWorld(const TownParams& params) {
     w.town = generateTownWithInfo(params);
     w.generateSeconds = secondsSince(t0);
     t0 = Clock::now();
-    w.flat = flatten(w.town.world);
-    w.rays = std::make_unique<RayScene>(w.flat);
+    w.flat = std::make_unique<FlatScene>(flatten(w.town.world));
+    w.rays = std::make_unique<RayScene>(*w.flat);
     w.flattenSeconds = secondsSince(t0);
     return w;
 }
@@ -160,7 +160,7 @@ DemoBake ensureBake(DemoWorld& world, const bake::BakeSettings& settings,
     if (!quiet) logInfo("demo: navmesh built in {:.2f} s", world.navmeshSeconds);
     bake::BakeScene scene;
     scene.world = &w;
-    scene.flat = &world.flat;
+    scene.flat = world.flat.get();
     scene.rays = world.rays.get();
     scene.navmesh = world.navmesh.get();
     const GeoLocation location = w.location;

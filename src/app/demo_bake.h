@@ -26,7 +26,8 @@ namespace meridian::app {
 struct DemoWorld {
     TownParams params;
     Town town;
-    FlatScene flat;
+    // On the heap: the ray scene keeps a pointer to the flat scene, and DemoWorld moves.
+    std::unique_ptr<FlatScene> flat;
     std::unique_ptr<RayScene> rays;
     std::unique_ptr<NavMesh> navmesh; // built only when a bake is made (it is not needed otherwise)
     double generateSeconds = 0.0;     // generateTownWithInfo

@@ -48,7 +48,7 @@ struct StreetView {
 StreetView findStreet(const DemoWorld& world) {
     const TownInfo& info = world.town.info;
     const RayScene& rays = *world.rays;
-    const Aabb& bounds = world.flat.bounds;
+    const Aabb& bounds = world.flat->bounds;
     const float h = info.halfSize;
     const vec3 dirs[4] = {{0, 1, 0}, {0, -1, 0}, {1, 0, 0}, {-1, 0, 0}};
     StreetView best;
@@ -93,7 +93,7 @@ StreetView findStreet(const DemoWorld& world) {
 
 std::vector<DemoCamera> chooseCameras(const DemoWorld& world) {
     const TownInfo& info = world.town.info;
-    const Aabb& bounds = world.flat.bounds;
+    const Aabb& bounds = world.flat->bounds;
     const float h = info.halfSize;
     std::vector<DemoCamera> cams;
 
@@ -122,19 +122,26 @@ std::vector<DemoCamera> chooseCameras(const DemoWorld& world) {
         cams.push_back(c);
     }
 
-    // Plaza: from its south-west corner across to the far side.
+    // Plaza: from one end, 3 m up, along its longer axis and across it, so the open square, the
+    // fountain and the facades around it all show.
     if (!info.plazas.empty()) {
         const Aabb plaza =
             *std::max_element(info.plazas.begin(), info.plazas.end(),
                               [](const Aabb& a, const Aabb& b) { return xyArea(a) < xyArea(b); });
         const vec2 lo(plaza.min), size = vec2(plaza.max) - vec2(plaza.min);
+        // In plaza coordinates (u along the longer side, v across): stand at u = 4%, v = 75%,
+        // look at u = 70%, v = 40%.
+        const bool alongX = size.x >= size.y;
+        auto at = [&](float u, float v) {
+            return alongX ? lo + size * vec2(u, v) : lo + size * vec2(v, u);
+        };
         DemoCamera c;
         c.name = "plaza";
-        c.camera.position = vec3(lo + size * vec2(0.1f, 0.08f), plaza.max.z + 3.0f);
-        c.camera.target = vec3(lo + size * vec2(0.75f, 0.85f), plaza.max.z + 1.0f);
+        c.camera.position = vec3(at(0.04f, 0.75f), plaza.max.z + 3.0f);
+        c.camera.target = vec3(at(0.7f, 0.4f), plaza.max.z + 1.5f);
         c.camera.fovYDegrees = 60.0f;
-        c.description =
-            fmt::format("plaza, {:.0f} x {:.0f} m, from its south-west corner", size.x, size.y);
+        c.description = fmt::format("plaza, {:.0f} x {:.0f} m, from its {} end", size.x, size.y,
+                                    alongX ? "west" : "south");
         cams.push_back(c);
     }
 

@@ -33,7 +33,7 @@ void disc(Image8& img, float cx, float cy, float radius, Rgba8 colour) {
 
 // A dot with a thin dark rim, so it stays visible on light and dark ground alike.
 void dot(Image8& img, vec2 p, float radius, Rgba8 colour) {
-    disc(img, p.x, p.y, radius + 0.8f, kOutline);
+    disc(img, p.x, p.y, radius + 0.6f, kOutline);
     disc(img, p.x, p.y, radius, colour);
 }
 
@@ -101,7 +101,7 @@ int drawLegend(Image8& img, int x, int y, const std::vector<LegendEntry>& entrie
 } // namespace
 
 PlacementMap drawPlacementMap(const DemoWorld& world, const bake::Bake& bake, int panelSize) {
-    const Aabb bounds = world.flat.bounds;
+    const Aabb bounds = world.flat->bounds;
     if (!bounds.valid()) fail("placement map: the world is empty");
     const vec2 size = glm::max(vec2(bounds.extent()), vec2(1.0f));
     const float ppm = float(panelSize) / std::max(size.x, size.y); // pixels per metre
@@ -112,7 +112,7 @@ PlacementMap drawPlacementMap(const DemoWorld& world, const bake::Bake& bake, in
     gridSettings.placement = bake::Placement::Grid;
     bake::BakeScene scene;
     scene.world = &world.town.world;
-    scene.flat = &world.flat;
+    scene.flat = world.flat.get();
     scene.rays = world.rays.get();
     const bake::detail::PlacementResult grid =
         bake::detail::placeProbes(scene, gridSettings, bake.grid, nullptr);
@@ -127,7 +127,8 @@ PlacementMap drawPlacementMap(const DemoWorld& world, const bake::Bake& bake, in
         return vec2((p.x - bounds.min.x) * ppm, (bounds.max.y - p.y) * ppm);
     };
     const float spacingPx = bake.settings.spacing * ppm;
-    const float radius = std::clamp(0.28f * spacingPx, 1.0f, 4.0f);
+    // Dots of a quarter of the spacing (with their rim) leave half the ground visible between them.
+    const float radius = std::clamp(0.22f * spacingPx, 0.8f, 4.0f);
 
     const int n = int(bake.settings.sectorProbes);
     auto stateOf = [&](ivec2 column, const bake::ProbeInfo** info) {
@@ -142,7 +143,7 @@ PlacementMap drawPlacementMap(const DemoWorld& world, const bake::Bake& bake, in
     std::vector<std::pair<vec2, vec2>> links;
     for (const bake::detail::PlacedProbe& p : grid.probes) {
         const vec2 px = toPixel(p.position);
-        dot(left, px, radius, kGridColour);
+        disc(left, px.x, px.y, radius, kGridColour);
         const bake::ProbeInfo* info = nullptr;
         switch (stateOf(p.column, &info)) {
         case bake::ProbeState::Baked:
@@ -158,7 +159,7 @@ PlacementMap drawPlacementMap(const DemoWorld& world, const bake::Bake& bake, in
         }
         case bake::ProbeState::Empty:
             ++c.trimmed;
-            disc(right, px.x, px.y, std::max(1.0f, radius * 0.6f), kTrimmedColour);
+            disc(right, px.x, px.y, std::max(0.8f, radius * 0.55f), kTrimmedColour);
             break;
         }
     }

@@ -31,9 +31,9 @@ int main(int argc, char** argv) {
     CLI::App cli{"Meridian: deferred normalized irradiance probes and time-of-day lighting"};
     cli.require_subcommand(1);
     cli.set_version_flag("--version", std::function<std::string()>([] {
-        return std::string("meridian ") + MERIDIAN_VERSION +
-               "\nvulkan device: " + gfx::describeDefaultDevice();
-    }));
+                             return std::string("meridian ") + MERIDIAN_VERSION +
+                                    "\nvulkan device: " + gfx::describeDefaultDevice();
+                         }));
     bool quiet = false;
     bool verbose = false;
     cli.add_flag("-q,--quiet", quiet, "Print only warnings and errors");

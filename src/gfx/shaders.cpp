@@ -39,11 +39,17 @@ struct Reflector {
     Reflector(std::span<const uint32_t> spirv, std::string_view shaderName) : name(shaderName) {
         if (spvc_context_create(&context) != SPVC_SUCCESS)
             fail("shader {}: cannot create a SPIRV-Cross context", name);
-        spvc_parsed_ir ir = nullptr;
-        check(spvc_context_parse_spirv(context, spirv.data(), spirv.size(), &ir), "parse");
-        check(spvc_context_create_compiler(context, SPVC_BACKEND_NONE, ir,
-                                           SPVC_CAPTURE_MODE_TAKE_OWNERSHIP, &compiler),
-              "reflect");
+        try {
+            spvc_parsed_ir ir = nullptr;
+            check(spvc_context_parse_spirv(context, spirv.data(), spirv.size(), &ir), "parse");
+            check(spvc_context_create_compiler(context, SPVC_BACKEND_NONE, ir,
+                                               SPVC_CAPTURE_MODE_TAKE_OWNERSHIP, &compiler),
+                  "reflect");
+        } catch (...) {
+            // A throwing constructor runs no destructor: free the context here.
+            spvc_context_destroy(context);
+            throw;
+        }
     }
     ~Reflector() { spvc_context_destroy(context); }
     Reflector(const Reflector&) = delete;

@@ -84,19 +84,31 @@ public:
 
 enum class SlotState : uint8_t {
     Unassigned = 0, // never used yet
-    Empty = 1,      // stands for `sector`, which has no probes (outside the grid or not stored)
+    Empty = 1,      // stands for `sector`, which has no probes (outside the grid or not stored),
+                    // or whose data is still waiting to be read (Slot::pending)
     Loaded = 2,     // holds `sector`'s data
 };
 
 struct Slot {
     ivec2 sector{0};
     SlotState state = SlotState::Unassigned;
+    bool pending = false; // stored sector not read yet (the shader sees the slot as empty)
+};
+
+struct StreamerSettings {
+    // Sectors read per update() when the camera steps into a neighbouring sector; the rest wait
+    // for the next frames, nearest first. Entering sectors lie 2 sectors from the camera, where
+    // probe GI has already faded to neutral (render/probe_gi.h), so the wait is invisible and the
+    // per-frame cost stays flat. 0 = no limit. A first update or a jump of more than one sector
+    // loads the whole window at once.
+    int maxReadsPerUpdate = 1;
 };
 
 struct StreamerStats {
     int resident = 0;          // slots holding a stored sector
     int uploadedThisFrame = 0; // sectors read and uploaded by the last update()
-    int clearedThisFrame = 0;  // slots that turned empty in the last update()
+    int clearedThisFrame = 0;  // slots that now stand for a sector without probes
+    int pending = 0;           // stored sectors of the window still to be read
     uint64_t totalReads = 0;   // sectors read from the source since creation
     uint64_t totalUpdates = 0; // update() calls
 };
@@ -108,10 +120,11 @@ int slotOfSector(ivec2 sector);
 
 class SectorStreamer {
 public:
-    SectorStreamer(SectorSource& source, SectorSink& sink);
+    SectorStreamer(SectorSource& source, SectorSink& sink, StreamerSettings settings = {});
 
-    // Once per frame. Cheap when the camera stays in its sector (no work beyond one comparison);
-    // otherwise reads and uploads exactly the sectors that entered the window.
+    // Once per frame. Cheap when the camera stays in its sector and nothing is pending (one
+    // comparison); otherwise reads and uploads sectors that entered the window (all of them on a
+    // first update or a jump, else at most settings.maxReadsPerUpdate, nearest first).
     void update(vec3 cameraPosition);
 
     // Drops everything: the next update() refills all 25 slots (e.g. after a device loss).
@@ -124,8 +137,11 @@ public:
     SectorSource& source() { return source_; }
 
 private:
+    void loadSlot(Slot& slot, int entry);
+
     SectorSource& source_;
     SectorSink& sink_;
+    StreamerSettings settings_;
     std::array<Slot, kWindowSlots> slots_{};
     ivec2 center_{0};
     bool hasCenter_ = false;

@@ -12,6 +12,8 @@
 #include <stb/stb_image.h>
 #include <tiny_gltf.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <limits>

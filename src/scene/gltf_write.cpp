@@ -8,6 +8,8 @@
 #include <stb/stb_image_write.h>
 #include <tiny_gltf.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <limits>

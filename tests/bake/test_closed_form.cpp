@@ -144,8 +144,8 @@ TEST(ClosedForm, ProbeInShadowedStreet) {
     s.spacing = 2.0f; // columns at odd x: the one at x = 1 lies in the street, 1 m east of centre
     s.sectorProbes = 4;
     s.captureDistance = float(D);
-    s.faceResolution = 64;
-    s.shadowTexel = 0.05f;
+    s.faceResolution = 128;
+    s.shadowTexel = 0.02f;
     s.times = {9.0f};
     BakeRunOptions run;
     run.quiet = true;

@@ -75,33 +75,8 @@ TEST_F(Golden, TownUnderTwoWeathers) {
     const FlatScene flat = flatten(world);
     const TownInfo& info = town.info;
 
-    // Synthetic bake over the town: probes 1.5 m above the street, irradiance of a ground of
-    // albedo 0.35 lit by each baked hour's main light (view factor (1 - b.z) / 2, as in the
-    // radiometry test), slightly warm.
     const uint32_t n = 16;
-    const float spacing = 2.0f;
-    const int sectors = int(std::ceil(2.0f * info.halfSize / (float(n) * spacing)));
-    bake::BakeSettings defaults;
-    std::vector<vec3> lightDirs;
-    for (float h : defaults.times) lightDirs.push_back(mainLight(world.location, h).direction);
-    const vec2 origin(-info.halfSize, -info.halfSize);
-    const bake::Bake b = test::syntheticBake(
-        origin, ivec2(sectors), n, spacing,
-        [&](ivec2, uint32_t t) {
-            bake::ProbeIrradiance p;
-            const float lz = std::max(lightDirs[t].z, 0.0f);
-            for (int k = 0; k < 4; ++k)
-                p.basis[size_t(k)] = vec3(1.0f, 0.93f, 0.82f) *
-                                     (0.35f * lz * (1.0f - shared::basisDirection(k).z) * 0.5f);
-            return p;
-        },
-        [&](ivec2 col) {
-            bake::ProbeInfo pi;
-            pi.state = bake::ProbeState::Baked;
-            const float y = origin.y + (float(col.y) + 0.5f) * spacing;
-            pi.z = info.groundHeight(y) + 1.5f;
-            return pi;
-        });
+    const bake::Bake b = test::townSyntheticBake(town);
 
     FrameSettings settings;
     settings.cascades.mapSize = 512;

@@ -4,6 +4,8 @@
 #include "bake/bakefile.h"
 #include "render/probe_atlas.h"
 #include "render/probe_gi.h"
+#include "scene/town.h"
+#include "shaders/shared/basis.h"
 #include "scene/world.h"
 
 #include <cmath>
@@ -103,6 +105,41 @@ bake::Bake syntheticBake(vec2 origin, ivec2 sectors, uint32_t n, float spacing, 
                 }
             b.sectors.push_back(std::move(s));
         }
+    return b;
+}
+
+// A synthetic bake over a town (16 x 16 probes of 2 m per sector): probes 1.5 m above the
+// street, holding the irradiance of a ground of albedo 0.35 lit by each baked hour's main light
+// (view factor (1 - b.z) / 2, as in the radiometry test), slightly warm. The images it gives test
+// the renderer alone and do not move when the baker changes. The world identity is filled in.
+inline bake::Bake townSyntheticBake(const Town& town) {
+    const TownInfo& info = town.info;
+    const uint32_t n = 16;
+    const float spacing = 2.0f;
+    const int sectors = int(std::ceil(2.0f * info.halfSize / (float(n) * spacing)));
+    bake::BakeSettings defaults;
+    std::vector<vec3> lightDirs;
+    for (float h : defaults.times) lightDirs.push_back(mainLight(town.world.location, h).direction);
+    const vec2 origin(-info.halfSize, -info.halfSize);
+    bake::Bake b = syntheticBake(
+        origin, ivec2(sectors), n, spacing,
+        [&](ivec2, uint32_t t) {
+            bake::ProbeIrradiance p;
+            const float lz = std::max(lightDirs[t].z, 0.0f);
+            for (int k = 0; k < 4; ++k)
+                p.basis[size_t(k)] = vec3(1.0f, 0.93f, 0.82f) *
+                                     (0.35f * lz * (1.0f - shared::basisDirection(k).z) * 0.5f);
+            return p;
+        },
+        [&](ivec2 col) {
+            bake::ProbeInfo pi;
+            pi.state = bake::ProbeState::Baked;
+            const float y = origin.y + (float(col.y) + 0.5f) * spacing;
+            pi.z = info.groundHeight(y) + 1.5f;
+            return pi;
+        });
+    b.world = town.world.identity;
+    b.location = town.world.location;
     return b;
 }
 

@@ -134,7 +134,7 @@ TEST(Streamer, CameraPathLoadsAndDropsTheRightSectors) {
     auto b = makeBake();
     CountingSource source(b);
     RecordingSink sink;
-    SectorStreamer streamer(source, sink);
+    SectorStreamer streamer(source, sink, StreamerSettings{0}); // every entering sector at once
 
     // East along a row, north-east diagonally, then back west past the grid's edge, in steps of
     // 0.7 m (several frames per sector), starting outside the grid.
@@ -183,7 +183,7 @@ TEST(Streamer, OneSectorStepUploadsOnlyTheEnteringColumn) {
     auto b = makeBake();
     CountingSource source(b);
     RecordingSink sink;
-    SectorStreamer streamer(source, sink);
+    SectorStreamer streamer(source, sink, StreamerSettings{0});
     // Centre (3, 3): window i in 1..5, j in 1..5; (3, 2) is missing from the bake.
     streamer.update(vec3(-20.0f + 3.5f * 8.0f, -10.0f + 3.5f * 8.0f, 0.0f));
     EXPECT_EQ(streamer.stats().uploadedThisFrame, 24);
@@ -199,6 +199,44 @@ TEST(Streamer, OneSectorStepUploadsOnlyTheEnteringColumn) {
         streamer.update(vec3(-20.0f + 4.1f * 8.0f + 0.07f * float(k), 18.0f, 0.0f));
     EXPECT_EQ(streamer.stats().totalReads, 29u);
     EXPECT_EQ(streamer.stats().totalUpdates, 102u);
+}
+
+TEST(Streamer, BudgetedStreamingReadsOneSectorPerFrameNearestFirst) {
+    auto b = makeBake();
+    CountingSource source(b);
+    RecordingSink sink;
+    SectorStreamer streamer(source, sink); // default: 1 read per update after a step
+    const float s = 8.0f;
+    // The first update loads the whole window at once (24 stored + the missing (3, 2)).
+    streamer.update(vec3(-20.0f + 3.5f * s, -10.0f + 3.5f * s, 0.0f));
+    EXPECT_EQ(streamer.stats().uploadedThisFrame, 24);
+    EXPECT_EQ(streamer.stats().pending, 0);
+    // One step east brings column i = 6 (5 stored sectors), read one per frame, the nearest
+    // (6, 3) first.
+    streamer.update(vec3(-20.0f + 4.5f * s, -10.0f + 3.5f * s, 0.0f));
+    EXPECT_EQ(streamer.stats().uploadedThisFrame, 1);
+    EXPECT_EQ(streamer.stats().pending, 4);
+    EXPECT_EQ((source.reads[{6, 3}]), 1);
+    EXPECT_EQ(streamer.stats().resident, 20);
+    const Slot& waiting = streamer.slots()[size_t(slotOfSector(ivec2(6, 5)))];
+    EXPECT_EQ(waiting.state, SlotState::Empty);
+    EXPECT_TRUE(waiting.pending);
+    for (int k = 0; k < 4; ++k) {
+        streamer.update(vec3(-20.0f + 4.6f * s, -10.0f + 3.5f * s, 0.0f));
+        EXPECT_EQ(streamer.stats().uploadedThisFrame, 1);
+    }
+    EXPECT_EQ(streamer.stats().pending, 0);
+    EXPECT_EQ(streamer.stats().resident, 24);
+    EXPECT_EQ(heldSet(sink), expectedResident(*b, vec2(-20.0f + 4.6f * s, -10.0f + 3.5f * s)));
+    for (int j = 1; j <= 5; ++j) EXPECT_EQ((source.reads[{6, j}]), 1);
+    // Settled: nothing more is read.
+    const uint64_t reads = streamer.stats().totalReads;
+    streamer.update(vec3(-20.0f + 4.7f * s, -10.0f + 3.5f * s, 0.0f));
+    EXPECT_EQ(streamer.stats().totalReads, reads);
+    // A jump of more than one sector reloads the window in one update.
+    streamer.update(vec3(-20.0f + 1.5f * s, -10.0f + 1.5f * s, 0.0f));
+    EXPECT_EQ(streamer.stats().pending, 0);
+    EXPECT_EQ(heldSet(sink), expectedResident(*b, vec2(-20.0f + 1.5f * s, -10.0f + 1.5f * s)));
 }
 
 TEST(Streamer, OutsideTheGridEverythingIsEmpty) {

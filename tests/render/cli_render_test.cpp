@@ -1,0 +1,123 @@
+// `meridian render` as a user runs it: a bake file alone rebuilds its world; outputs, layers and
+// stats are written; a --scene that is not the bake's world and bad options are refused with one
+// clear line and the right exit code, and no output is left behind.
+#include "bake/bakefile.h"
+#include "core/file.h"
+#include "core/image.h"
+#include "scene/town.h"
+
+#include "support/cli.h"
+#include "test_scenes.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+using namespace meridian;
+namespace fs = std::filesystem;
+
+namespace {
+
+// One synthetic bake of the 96 m town (seed 3), written once per test binary run.
+fs::path townBake() {
+    static fs::path path = [] {
+        const fs::path dir = test::testOutDir("CliRender.bake");
+        const Town town = generateTownWithInfo(TownParams{3, 96.0f});
+        const fs::path p = dir / "town96.mbake";
+        bake::writeBake(p, test::townSyntheticBake(town));
+        return p;
+    }();
+    return path;
+}
+
+} // namespace
+
+TEST(CliRender, WritesImageLayersAndStats) {
+    const fs::path dir = test::testOutDir("CliRender.WritesImageLayersAndStats");
+    const auto r = test::runMeridian(
+        "render --bake " + townBake().string() + " --time 9.5 --weather overcast --resolution 128x72" +
+        " --out " + (dir / "frame.png").string() + " --exr " + (dir / "frame.exr").string() +
+        " --layers " + (dir / "layers").string() + " --stats " + (dir / "stats.json").string() +
+        " --validation");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const Image8 png = readPng(dir / "frame.png");
+    EXPECT_EQ(png.width, 128u);
+    EXPECT_EQ(png.height, 72u);
+    const ImageF exr = readExr(dir / "frame.exr");
+    EXPECT_EQ(exr.width, 128u);
+    for (const char* name : {"direct", "sky_worldao", "indirect", "combined", "final", "albedo",
+                             "normal"}) {
+        EXPECT_TRUE(fs::exists(dir / "layers" / (std::string(name) + ".png"))) << name;
+        EXPECT_TRUE(fs::exists(dir / "layers" / (std::string(name) + ".exr"))) << name;
+    }
+    EXPECT_TRUE(fs::exists(dir / "layers" / "distance.exr"));
+    const Image8 sheet = readPng(dir / "layers" / "sheet.png");
+    EXPECT_GT(sheet.width, 4u * 128u / 2u);
+    // combined = direct + sky + indirect wherever there is geometry (distance > 0).
+    const ImageF direct = readExr(dir / "layers" / "direct.exr");
+    const ImageF sky = readExr(dir / "layers" / "sky_worldao.exr");
+    const ImageF indirect = readExr(dir / "layers" / "indirect.exr");
+    const ImageF combined = readExr(dir / "layers" / "combined.exr");
+    const ImageF distance = readExr(dir / "layers" / "distance.exr");
+    int geometry = 0;
+    for (size_t i = 0; i < size_t(128) * 72; ++i) {
+        if (distance.rgba[i * 4] <= 0.0f) continue;
+        ++geometry;
+        for (int c = 0; c < 3; ++c) {
+            const float sum = direct.rgba[i * 4 + c] + sky.rgba[i * 4 + c] + indirect.rgba[i * 4 + c];
+            EXPECT_NEAR(combined.rgba[i * 4 + c], sum, 2e-3f * std::max(1.0f, sum));
+        }
+    }
+    EXPECT_GT(geometry, 128 * 72 / 2);
+
+    const auto stats = nlohmann::json::parse(readTextFile(dir / "stats.json"));
+    EXPECT_EQ(stats["resolution"]["width"], 128);
+    EXPECT_FALSE(stats["device"].get<std::string>().empty());
+    for (const char* pass : {"gbuffer", "shadows", "lighting", "compose", "tonemap"})
+        EXPECT_GE(stats["gpu_ms"][pass].get<double>(), 0.0) << pass;
+    EXPECT_GT(stats["sectors"]["resident"].get<int>(), 0);
+    EXPECT_EQ(stats["sectors"]["uploaded"], stats["sectors"]["resident"]);
+    EXPECT_GE(stats["runtime_update_cpu_ms"].get<double>(), 0.0);
+    // 9.5 h lies between the baked 9 h (index 3) and 12 h (index 4).
+    EXPECT_EQ(stats["time_blend"]["lo"], 3);
+    EXPECT_EQ(stats["time_blend"]["hi"], 4);
+}
+
+TEST(CliRender, RefusesASceneThatIsNotTheBakesWorld) {
+    const fs::path dir = test::testOutDir("CliRender.RefusesASceneThatIsNotTheBakesWorld");
+    const auto r = test::runMeridian("render --bake " + townBake().string() +
+                                     " --time 12 --scene town --size 120 --seed 3 --out " +
+                                     (dir / "x.png").string());
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("is not the world of this bake"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("size 96"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "x.png"));
+    // The right world named explicitly is accepted.
+    const auto ok = test::runMeridian("render --bake " + townBake().string() +
+                                      " --time 12 --scene town --size 96 --seed 3 "
+                                      "--resolution 32x18 --out " +
+                                      (dir / "y.png").string());
+    EXPECT_EQ(ok.exitCode, 0) << ok.output;
+}
+
+TEST(CliRender, BadInputGetsOneClearLine) {
+    const fs::path dir = test::testOutDir("CliRender.BadInputGetsOneClearLine");
+    const std::string out = " --out " + (dir / "x.png").string();
+    auto r = test::runMeridian("render --bake " + (dir / "missing.mbake").string() + " --time 3" + out);
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("missing.mbake"), std::string::npos) << r.output;
+    r = test::runMeridian("render --bake " + townBake().string() + " --time 3 --resolution 12by7" + out);
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    r = test::runMeridian("render --bake " + townBake().string() + " --time 25" + out);
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    r = test::runMeridian("render --bake " + townBake().string() + " --time 3 --camera 1,2,3" + out);
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("X,Y,Z:TX,TY,TZ"), std::string::npos) << r.output;
+    r = test::runMeridian("render --bake " + townBake().string() + " --time 3 --weather nosuch" + out);
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    // A truncated bake file.
+    const auto bytes = readFile(townBake());
+    writeFileAtomic(dir / "cut.mbake", std::span(bytes.data(), bytes.size() / 2));
+    r = test::runMeridian("render --bake " + (dir / "cut.mbake").string() + " --time 3" + out);
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "x.png"));
+}

@@ -61,9 +61,8 @@ bake::Bake syntheticTownBake(const Town& town) {
                     for (uint32_t t = 0; t < b.timeCount(); ++t) {
                         bake::ProbeIrradiance e;
                         for (int k = 0; k < 4; ++k)
-                            e.basis[size_t(k)] =
-                                vec3(0.35f * std::max(dirs[t].z, 0.0f) *
-                                     (1.0f - shared::basisDirection(k).z) * 0.5f);
+                            e.basis[size_t(k)] = vec3(0.35f * std::max(dirs[t].z, 0.0f) *
+                                                      (1.0f - shared::basisDirection(k).z) * 0.5f);
                         bake::encodeProbe(s, n, u, v, t, e);
                     }
                 }
@@ -88,12 +87,16 @@ int main(int argc, char** argv) {
     uint32_t width = 1280, height = 720, seed = 1;
     float size = 200.0f;
     for (int i = 1; i + 1 < argc; i += 2) {
-        if (!std::strcmp(argv[i], "--bake")) bakePath = argv[i + 1];
-        else if (!std::strcmp(argv[i], "--frames")) frames = std::max(1, std::atoi(argv[i + 1]));
+        if (!std::strcmp(argv[i], "--bake"))
+            bakePath = argv[i + 1];
+        else if (!std::strcmp(argv[i], "--frames"))
+            frames = std::max(1, std::atoi(argv[i + 1]));
         else if (!std::strcmp(argv[i], "--resolution"))
             std::sscanf(argv[i + 1], "%ux%u", &width, &height);
-        else if (!std::strcmp(argv[i], "--size")) size = float(std::atof(argv[i + 1]));
-        else if (!std::strcmp(argv[i], "--seed")) seed = uint32_t(std::atoi(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--size"))
+            size = float(std::atof(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--seed"))
+            seed = uint32_t(std::atoi(argv[i + 1]));
     }
     try {
         std::shared_ptr<World> world;
@@ -105,8 +108,8 @@ int main(int argc, char** argv) {
             bake::writeBake(bakePath, syntheticTownBake(town));
             world = std::make_shared<World>(std::move(town.world));
         } else {
-            world = std::make_shared<World>(runtime::loadBakeWorld(
-                bake::readBakeHeader(bakePath).world, bakePath));
+            world = std::make_shared<World>(
+                runtime::loadBakeWorld(bake::readBakeHeader(bakePath).world, bakePath));
         }
         gfx::ContextPtr ctx = gfx::createContext({});
         auto renderer = runtime::Renderer::create(
@@ -134,7 +137,8 @@ int main(int argc, char** argv) {
         fmt::print("device: {}\n", gfx::describeDevice(ctx->info));
         fmt::print("town {} m (seed {}), {}x{}, median of {} frames\n", size, seed, width, height,
                    frames);
-        for (const auto& name : order) fmt::print("  gpu {:<9} {:8.3f} ms\n", name, median(passMs[name]));
+        for (const auto& name : order)
+            fmt::print("  gpu {:<9} {:8.3f} ms\n", name, median(passMs[name]));
         fmt::print("  gpu {:<9} {:8.3f} ms\n", "total", median(totals));
 
         // CPU: the runtime update alone along a camera path across the town (a street-level walk
@@ -169,9 +173,12 @@ int main(int argc, char** argv) {
         fmt::print("  median, reading a sector  {:8.4f} ms  (one sector per frame)\n",
                    median(crossing));
         fmt::print("  99th percentile           {:8.4f} ms\n", p99);
-        fmt::print("  worst frame               {:8.4f} ms  (includes the OS preempting the process)\n", worst);
-        fmt::print("  a jump (whole window)     {:8.4f} ms  (first frame or teleport, not per frame)\n",
-                   jumpMs);
+        fmt::print(
+            "  worst frame               {:8.4f} ms  (includes the OS preempting the process)\n",
+            worst);
+        fmt::print(
+            "  a jump (whole window)     {:8.4f} ms  (first frame or teleport, not per frame)\n",
+            jumpMs);
         return 0;
     } catch (const std::exception& e) {
         fmt::print(stderr, "bench_render: error: {}\n", e.what());

@@ -13,7 +13,9 @@ layout(set = 0, binding = 0) uniform sampler2D direct;
 layout(set = 0, binding = 1) uniform sampler2D sky;
 layout(set = 0, binding = 2) uniform sampler2D indirect;
 layout(set = 0, binding = 3) uniform sampler2D gPosition;
-layout(std140, set = 0, binding = 4) uniform LightingBlock { LightingConstants L; };
+layout(std140, set = 0, binding = 4) uniform LightingBlock {
+    LightingConstants L;
+};
 
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
@@ -26,7 +28,7 @@ void main() {
     vec2 ndc = inUv * 2.0 - 1.0;
     vec4 far = L.invViewProj * vec4(ndc, 1.0, 1.0);
     vec3 d = normalize(far.xyz / far.w - L.camera.xyz);
-    vec3 e = skyAmbientCube(d, L.sky[0].rgb, L.sky[1].rgb, L.sky[2].rgb, L.sky[3].rgb,
-                            L.sky[4].rgb, L.sky[5].rgb);
+    vec3 e = skyAmbientCube(d, L.sky[0].rgb, L.sky[1].rgb, L.sky[2].rgb, L.sky[3].rgb, L.sky[4].rgb,
+                            L.sky[5].rgb);
     outCombined = vec4(e / kSharedPi, 1.0);
 }

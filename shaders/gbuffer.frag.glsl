@@ -20,12 +20,18 @@ struct Material {
     vec4 params;    // x roughness, y metallic, z normal scale, w unused
     ivec4 layers;   // x base-colour texture layer, y normal-map layer (-1: none)
 };
-layout(std430, set = 0, binding = 0) readonly buffer Materials { Material materials[]; };
-layout(std430, set = 0, binding = 1) readonly buffer TriangleMaterials { uint triangleMaterial[]; };
+layout(std430, set = 0, binding = 0) readonly buffer Materials {
+    Material materials[];
+};
+layout(std430, set = 0, binding = 1) readonly buffer TriangleMaterials {
+    uint triangleMaterial[];
+};
 layout(set = 0, binding = 2) uniform sampler2DArray baseColorTextures;
 layout(set = 0, binding = 3) uniform sampler2DArray normalTextures;
 
-layout(push_constant) uniform Push { GBufferPush push; };
+layout(push_constant) uniform Push {
+    GBufferPush push;
+};
 
 void main() {
     Material m = materials[triangleMaterial[gl_PrimitiveID]];

@@ -13,7 +13,9 @@ layout(location = 1) out vec3 outNormal;
 layout(location = 2) out vec4 outTangent;
 layout(location = 3) out vec2 outUv;
 
-layout(push_constant) uniform Push { GBufferPush push; };
+layout(push_constant) uniform Push {
+    GBufferPush push;
+};
 
 void main() {
     outPosition = inPosition;

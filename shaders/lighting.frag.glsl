@@ -20,11 +20,15 @@ layout(set = 0, binding = 0) uniform sampler2D gAlbedo;
 layout(set = 0, binding = 1) uniform sampler2D gNormal;
 layout(set = 0, binding = 2) uniform sampler2D gPosition;
 layout(set = 0, binding = 3) uniform sampler2DArrayShadow shadowMaps;
-layout(set = 0, binding = 4) uniform sampler2D probeAtlas; // RGBA8 UNORM, texelFetch only
-layout(set = 0, binding = 5) uniform sampler2D probeInfo;  // RG32F: z, valid
+layout(set = 0, binding = 4) uniform sampler2D probeAtlas;    // RGBA8 UNORM, texelFetch only
+layout(set = 0, binding = 5) uniform sampler2D probeInfo;     // RG32F: z, valid
 layout(set = 0, binding = 6) uniform sampler2D worldAoHeight; // R32F blurred height
-layout(std140, set = 0, binding = 7) uniform LightingBlock { LightingConstants L; };
-layout(std140, set = 0, binding = 8) uniform ProbeBlock { ProbeGiConstants gi; };
+layout(std140, set = 0, binding = 7) uniform LightingBlock {
+    LightingConstants L;
+};
+layout(std140, set = 0, binding = 8) uniform ProbeBlock {
+    ProbeGiConstants gi;
+};
 
 // ---- Sun shadow mask ----
 float shadowMask(vec3 p, vec3 n) {

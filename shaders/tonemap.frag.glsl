@@ -7,7 +7,9 @@
 layout(location = 0) in vec2 inUv;
 layout(location = 0) out vec4 outColor;
 layout(set = 0, binding = 0) uniform sampler2D combined;
-layout(push_constant) uniform Push { ToneMapPush push; };
+layout(push_constant) uniform Push {
+    ToneMapPush push;
+};
 
 void main() {
     vec3 c = texelFetch(combined, ivec2(gl_FragCoord.xy), 0).rgb;

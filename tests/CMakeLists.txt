@@ -3,14 +3,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-set(MERIDIAN_TEST_ENV
-  "MERIDIAN_BIN=$<TARGET_FILE:meridian>"
-  "MERIDIAN_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data"
-  "MERIDIAN_TEST_OUT=${CMAKE_BINARY_DIR}/test-out"
-  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0"
-  "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0"
-  "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
-
+# Paths the tests need are compiled into the shared test main (tests/support/test_main.cpp), which
+# sets them in the environment unless already set, so a test binary runs the same under CTest and
+# by hand. Sanitizer options are set by the Makefile's test-asan target.
 function(meridian_test_folder name lib)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   if(NOT sources)
@@ -19,11 +14,15 @@ function(meridian_test_folder name lib)
   add_executable(test_${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_main.cpp)
   target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(test_${name} PRIVATE ${lib} GTest::gtest GTest::gmock)
+  target_compile_definitions(test_${name} PRIVATE
+    MERIDIAN_TEST_BIN="$<TARGET_FILE:meridian>"
+    MERIDIAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    MERIDIAN_TEST_OUT_DIR="${CMAKE_BINARY_DIR}/test-out")
   meridian_warnings(test_${name})
   add_dependencies(test_${name} meridian meridian_shaders meridian_data)
   gtest_discover_tests(test_${name}
     DISCOVERY_TIMEOUT 120
-    PROPERTIES ENVIRONMENT "${MERIDIAN_TEST_ENV}" TIMEOUT 900)
+    PROPERTIES TIMEOUT 900)
 endfunction()
 
 meridian_test_folder(core meridian_core)

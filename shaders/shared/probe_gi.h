@@ -39,15 +39,15 @@ SHARED_CONST int kSlotLoaded = 2;
 
 // The GPU constant block of the probe GI (std140 and scalar layouts agree: vec4 / ivec4 only).
 struct ProbeGiConstants {
-    vec4 grid;      // x, y: grid origin (m); z: column spacing (m); w: sector size (m)
-    ivec4 sizes;    // x: probes per sector side N; y: baked times T; z: time lo; w: time hi
-    vec4 blend;     // x: weight of time hi; y: probe height above its ground (m);
-                    // z, w: height fade start, end (m)
-    vec4 fade;      // x, y: distance fade start, end (m, XY from the camera); z: confidence scale;
-                    // w: 1 when probe GI is on, 0 when off (then the neutral colour alone)
-    vec4 camera;    // xyz: camera position (m)
-    vec4 neutral;   // rgb: the normalized irradiance used where no probe applies
-    vec4 light;     // rgb: main-light colour * intensity (de-normalization)
+    vec4 grid;    // x, y: grid origin (m); z: column spacing (m); w: sector size (m)
+    ivec4 sizes;  // x: probes per sector side N; y: baked times T; z: time lo; w: time hi
+    vec4 blend;   // x: weight of time hi; y: probe height above its ground (m);
+                  // z, w: height fade start, end (m)
+    vec4 fade;    // x, y: distance fade start, end (m, XY from the camera); z: confidence scale;
+                  // w: 1 when probe GI is on, 0 when off (then the neutral colour alone)
+    vec4 camera;  // xyz: camera position (m)
+    vec4 neutral; // rgb: the normalized irradiance used where no probe applies
+    vec4 light;   // rgb: main-light colour * intensity (de-normalization)
     ivec4 slotTag[25]; // per slot: xy sector (i, j) it stands for, z state (kSlot*), w unused
 };
 

@@ -15,8 +15,12 @@ SHARED_FN float saturateF(float x) {
     return x;
 }
 
-SHARED_FN float maxF(float a, float b) { return a > b ? a : b; }
-SHARED_FN float minF(float a, float b) { return a < b ? a : b; }
+SHARED_FN float maxF(float a, float b) {
+    return a > b ? a : b;
+}
+SHARED_FN float minF(float a, float b) {
+    return a < b ? a : b;
+}
 
 // (x - a) / (b - a) clamped to [0, 1]; a guarded against b <= a.
 SHARED_FN float linearStepF(float a, float b, float x) {

@@ -2,7 +2,8 @@
 // transfer function. C++ and GLSL both compile this file (shaders/shared/common.h).
 //
 // The operator is the ACES filmic curve as fitted by Krzysztof Narkowicz, "ACES Filmic Tone Mapping
-// Curve" (2016, knarkowicz.wordpress.com): a rational fit of the ACES RRT + ODT applied per channel,
+// Curve" (2016, knarkowicz.wordpress.com): a rational fit of the ACES RRT + ODT applied per
+// channel,
 //
 //     f(x) = x (a x + b) / (x (c x + d) + e),  a = 2.51, b = 0.03, c = 2.43, d = 0.59, e = 0.14,
 //
@@ -11,10 +12,10 @@
 // x = 7.2 (its limit is 2.51 / 2.43 > 1), hence the clamp.
 //
 // Exposure is a linear multiplier in front of the curve: x = radiance * exposure. With
-// exposureFromEv100 it follows the photographic convention (Lagarde & de Rousiers, "Moving Frostbite
-// to Physically Based Rendering", SIGGRAPH 2014 course notes, section 5.1): a scene of luminance L
-// metered at EV100 is exposed by 1 / (1.2 * 2^EV100), so that mid-grey lands at the sensor's
-// saturation-based middle.
+// exposureFromEv100 it follows the photographic convention (Lagarde & de Rousiers, "Moving
+// Frostbite to Physically Based Rendering", SIGGRAPH 2014 course notes, section 5.1): a scene of
+// luminance L metered at EV100 is exposed by 1 / (1.2 * 2^EV100), so that mid-grey lands at the
+// sensor's saturation-based middle.
 #ifndef MERIDIAN_SHARED_TONEMAP_H
 #define MERIDIAN_SHARED_TONEMAP_H
 
@@ -35,10 +36,14 @@ SHARED_FN vec3 acesFitted(vec3 c) {
 }
 
 // Lagarde & de Rousiers 2014, eq. for saturation-based exposure: 1 / (1.2 * 2^EV100).
-SHARED_FN float exposureFromEv100(float ev100) { return 1.0 / (1.2 * exp2(ev100)); }
+SHARED_FN float exposureFromEv100(float ev100) {
+    return 1.0 / (1.2 * exp2(ev100));
+}
 
 // The whole operator: exposed linear radiance -> display linear in [0, 1].
-SHARED_FN vec3 toneMap(vec3 radiance, float exposure) { return acesFitted(radiance * exposure); }
+SHARED_FN vec3 toneMap(vec3 radiance, float exposure) {
+    return acesFitted(radiance * exposure);
+}
 
 MERIDIAN_SHARED_END
 

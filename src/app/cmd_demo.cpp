@@ -112,7 +112,7 @@ Plan makePlan(const DemoOptions& o) {
         p.hours = {0.0, 3.0, 6.0, 7.5, 9.0, 12.0, 15.0, 18.0, 19.5, 21.0};
         p.weathers = {"clear", "overcast", "rain", "fog"};
         p.stripHours = {0.0, 4.5, 5.5, 6.5, 8.0, 10.0, 12.0, 14.0, 16.0, 17.5, 18.5, 19.5, 21.0};
-        p.giViews = {{"street", 10.5}, {"plaza", 16.5}, {"harbour", 8.0}, {"high", 13.5}};
+        p.giViews = {{"street", 10.5}, {"plaza", 16.5}, {"harbour", 8.0}, {"street", 17.5}};
     }
     if (!o.resolution.empty()) p.view = parseResolution(o.resolution);
     if (!o.weathers.empty()) p.weathers = o.weathers;
@@ -480,6 +480,7 @@ void Demo::writeReport(const PlacementMap& map) {
           "one bounce in 4 basis directions; the renderer streams the 5&times;5 sectors around the "
           "camera, blends the two baked times around the hour and scales the result by the "
           "weather's sun colour and strength. Click any picture for its full-size PNG.</p>\n");
+    r.contents();
 
     // ---- Hero and decomposition ----
     r.heading("The frame and its terms");
@@ -488,7 +489,7 @@ void Demo::writeReport(const PlacementMap& map) {
                                           hourLabel(plan_.heroHour), plan_.hero.width,
                                           plan_.hero.height, hdrFile_)) +
           "</div>\n");
-    r.raw("<div class=\"scroll\">" +
+    r.raw("<div>" +
           r.figure(sheetFile_, "Decomposition: direct + sky x world AO + indirect = combined; "
                                "tone mapped = final. Lighting layers are shown through the "
                                "frame's own exposure and tone curve.") +
@@ -570,8 +571,7 @@ void Demo::writeReport(const PlacementMap& map) {
         "those over the reachable navmesh and replaces probes that ended up inside geometry by a "
         "connected neighbour (the yellow dots, with a line to the neighbour).",
         b.settings.spacing, b.settings.probeHeight));
-    r.raw("<div class=\"scroll\">" + r.figure("placement.png", "grid versus navmesh placement") +
-          "</div>\n");
+    r.raw("<div>" + r.figure("placement.png", "grid versus navmesh placement") + "</div>\n");
     auto pct = [&](uint64_t v) {
         return c.grid ? fmt::format("{:.1f} %", 100.0 * double(v) / double(c.grid)) : "-";
     };

@@ -70,9 +70,9 @@ Image8 drawGround(const World& world, const HeightField& field) {
             const vec3 n = glm::normalize(vec3(-dzdx, -dzdy, 1.0f));
             const float shade = 0.45f + 0.55f * std::max(0.0f, glm::dot(n, light));
             if (world.hasSea && z <= world.seaLevel + 0.05f) {
-                px[0] = 70;
-                px[1] = 110;
-                px[2] = uint8_t(std::lround(140 + 60 * shade));
+                px[0] = 28;
+                px[1] = 48;
+                px[2] = uint8_t(std::lround(80 + 30 * shade));
                 continue;
             }
             const float grey = (0.45f + 0.45f * (z - lo) / range) * shade;
@@ -188,10 +188,9 @@ PlacementMap drawPlacementMap(const DemoWorld& world, const bake::Bake& bake, in
     blit(sheet, left, x0, titleH);
     blit(sheet, right, x1, titleH);
     const int ly = titleH + int(left.height) + 8;
-    drawLegend(
-        sheet, x0, ly,
-        {{kGridColour, fmt::format("grid probe ({})", c.grid)}, {{70, 110, 200, 255}, "sea"}},
-        scale);
+    drawLegend(sheet, x0, ly,
+               {{kGridColour, fmt::format("grid probe ({})", c.grid)}, {{28, 48, 95, 255}, "sea"}},
+               scale);
     drawLegend(sheet, x1, ly,
                {{kKeptColour, fmt::format("kept: over the navmesh ({})", c.kept)},
                 {kTrimmedColour, fmt::format("trimmed: off the navmesh ({})", c.trimmed)},

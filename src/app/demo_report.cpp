@@ -97,6 +97,8 @@ table.views td { padding: 2px; border: none; }
 table.views th { background: none; border: none; font-weight: 600; }
 .pair { display: flex; gap: 8px; flex-wrap: wrap; margin-bottom: 0.8em; }
 .note { color: #555; font-size: 0.9em; }
+nav.contents { background: #e6e3da; padding: 0.5em 0.8em; font-size: 0.92em; line-height: 1.7; }
+nav.contents a { color: #1d1d1f; }
 code { background: #e6e3da; padding: 0 0.25em; }
 svg text { font-family: system-ui, sans-serif; font-size: 12px; fill: #1d1d1f; }
 )";
@@ -137,9 +139,36 @@ std::string barChartSvg(const std::vector<Bar>& bars, const std::string& unit, i
 HtmlReport::HtmlReport(std::filesystem::path dir, std::string title, uintmax_t embedLimitBytes)
     : dir_(std::move(dir)), title_(std::move(title)), embedLimit_(embedLimitBytes) {}
 
+namespace {
+constexpr const char* kContentsMarker = "<!--contents-->";
+}
+
 void HtmlReport::heading(const std::string& text, int level) {
     level = std::clamp(level, 1, 6);
-    body_ += fmt::format("<h{}>{}</h{}>\n", level, htmlEscape(text), level);
+    if (level != 2) {
+        body_ += fmt::format("<h{}>{}</h{}>\n", level, htmlEscape(text), level);
+        return;
+    }
+    // An id of lower-case letters, digits and dashes, unique within the page.
+    std::string id;
+    for (char c : text) {
+        if (std::isalnum(uint8_t(c)))
+            id += char(std::tolower(uint8_t(c)));
+        else if (!id.empty() && id.back() != '-')
+            id += '-';
+    }
+    while (!id.empty() && id.back() == '-') id.pop_back();
+    if (id.empty()) id = "section";
+    const std::string base = id;
+    for (int k = 2; std::any_of(toc_.begin(), toc_.end(), [&](auto& e) { return e.first == id; });
+         ++k)
+        id = fmt::format("{}-{}", base, k);
+    toc_.push_back({id, text});
+    body_ += fmt::format("<h2 id=\"{}\">{}</h2>\n", id, htmlEscape(text));
+}
+
+void HtmlReport::contents() {
+    body_ += kContentsMarker;
 }
 
 void HtmlReport::paragraph(const std::string& html) {
@@ -201,7 +230,15 @@ std::string HtmlReport::html() const {
     page += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
     page += "<title>" + htmlEscape(title_) + "</title>\n<style>" + kStyle + "</style>\n";
     page += "</head>\n<body>\n";
-    page += body_;
+    std::string nav = "<nav class=\"contents\">";
+    for (size_t i = 0; i < toc_.size(); ++i)
+        nav += fmt::format("{}<a href=\"#{}\">{}</a>", i ? " &middot; " : "", toc_[i].first,
+                           htmlEscape(toc_[i].second));
+    nav += "</nav>\n";
+    std::string body = body_;
+    if (const size_t at = body.find(kContentsMarker); at != std::string::npos)
+        body.replace(at, std::string(kContentsMarker).size(), nav);
+    page += body;
     page += "</body>\n</html>\n";
     return page;
 }

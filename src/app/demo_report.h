@@ -35,8 +35,11 @@ class HtmlReport {
     // file is at most `embedLimitBytes` are embedded.
     HtmlReport(std::filesystem::path dir, std::string title, uintmax_t embedLimitBytes = 96 * 1024);
 
-    void heading(const std::string& text, int level = 2); // escaped
-    void paragraph(const std::string& html);              // raw HTML (callers escape)
+    // A heading (text escaped). Level-2 headings get an id (from the text) and a line in the
+    // table of contents, which contents() places.
+    void heading(const std::string& text, int level = 2);
+    void contents(); // where the table of contents goes (filled in by html())
+    void paragraph(const std::string& html); // raw HTML (callers escape)
     void raw(const std::string& html);
     // A table: the first row is the header; cells are raw HTML.
     void table(const std::vector<std::vector<std::string>>& rows, const std::string& cssClass = "");
@@ -60,6 +63,7 @@ class HtmlReport {
     uintmax_t embedLimit_;
     std::string body_;
     std::vector<std::string> images_;
+    std::vector<std::pair<std::string, std::string>> toc_; // id, text
     size_t embedded_ = 0;
 };
 

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 
 namespace meridian::bake {
 
@@ -70,26 +71,57 @@ ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
     const size_t batchProbes = std::max<size_t>(1, kBatchBudgetBytes / perProbeBytes);
     const float collisionLimit = kCollisionBackfaceFraction * 4.0f * kPi;
 
+    // Batches of whole sectors up to the memory budget (at least one sector each).
+    struct BatchRange {
+        size_t first = 0, end = 0;
+    };
+    std::vector<BatchRange> batches;
+    for (size_t next = 0; next < sectorProbes.size();) {
+        BatchRange br{next, next};
+        size_t count = 0;
+        while (br.end < sectorProbes.size() &&
+               (count == 0 || count + sectorProbes[br.end].size() <= batchProbes))
+            count += sectorProbes[br.end++].size();
+        batches.push_back(br);
+        next = br.end;
+    }
+
+    // One shared tile lattice per time; a tile is dropped after the last batch whose probes
+    // could see it (their positions widened by the capture distance: a superset of their hits).
+    std::vector<std::unique_ptr<ShadowTiles>> tiles(times);
+    std::vector<std::map<std::pair<int64_t, int64_t>, size_t>> lastUse(times);
+    for (size_t t = 0; t < times; ++t) {
+        tiles[t] = std::make_unique<ShadowTiles>(*scene.rays, scene.flat->bounds, lights[t],
+                                                 settings.shadowTexel);
+        for (size_t bi = 0; bi < batches.size(); ++bi) {
+            Aabb box;
+            for (size_t s = batches[bi].first; s < batches[bi].end; ++s)
+                for (uint32_t i : sectorProbes[s]) box.extend(probes[i].position);
+            box.min -= vec3(settings.captureDistance + 1.0f);
+            box.max += vec3(settings.captureDistance + 1.0f);
+            const ShadowTiles::Rect r = tiles[t]->cover(box);
+            if (r.texels() > kMaxShadowMapTexels * 4) continue; // such maps are traced directly
+            for (int64_t ty = ShadowTiles::tileOf(r.y0); ty <= ShadowTiles::tileOf(r.y1 - 1); ++ty)
+                for (int64_t tx = ShadowTiles::tileOf(r.x0); tx <= ShadowTiles::tileOf(r.x1 - 1);
+                     ++tx)
+                    lastUse[t][{tx, ty}] = bi;
+        }
+    }
+
     Progress progress("bake", probes.size(), quiet);
     CaptureBatch batch;
     std::vector<float> shade;
     std::vector<ProbeIrradiance> projected;
-    size_t nextSector = 0;
-    while (nextSector < sectorProbes.size()) {
-        // Whole sectors up to the batch budget (at least one).
-        size_t endSector = nextSector;
+    for (size_t bi = 0; bi < batches.size(); ++bi) {
+        const size_t nextSector = batches[bi].first, endSector = batches[bi].end;
         std::vector<PlacedProbe> batchList;
         std::vector<uint32_t> batchIndex, probeSector;
-        while (endSector < sectorProbes.size() &&
-               (batchList.empty() ||
-                batchList.size() + sectorProbes[endSector].size() <= batchProbes)) {
-            for (uint32_t i : sectorProbes[endSector]) {
+        for (size_t s = nextSector; s < endSector; ++s)
+            for (uint32_t i : sectorProbes[s]) {
                 batchList.push_back(probes[i]);
                 batchIndex.push_back(i);
-                probeSector.push_back(uint32_t(endSector - nextSector));
+                probeSector.push_back(uint32_t(s - nextSector));
             }
-            ++endSector;
-        }
         const size_t sectorsInBatch = endSector - nextSector;
 
         auto t0 = Clock::now();
@@ -111,14 +143,36 @@ ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
                        batch.position.begin() + long(base + batch.hitCount[p]));
         }
         std::vector<std::vector<ShadowMap>> maps(sectorsInBatch, std::vector<ShadowMap>(times));
-        std::vector<uint64_t> mapRays(sectorsInBatch * times, 0);
+        std::vector<std::vector<ShadowTiles::Rect>> rects(
+            times, std::vector<ShadowTiles::Rect>(sectorsInBatch));
+        std::vector<uint8_t> direct(sectorsInBatch * times, 0);
+        for (size_t t = 0; t < times; ++t) {
+            std::vector<ShadowTiles::Rect> wanted;
+            for (size_t s = 0; s < sectorsInBatch; ++s) {
+                rects[t][s] = tiles[t]->cover(points[s]);
+                if (rects[t][s].texels() > kMaxShadowMapTexels)
+                    direct[s * times + t] = 1;
+                else
+                    wanted.push_back(rects[t][s]);
+            }
+            stats.raysShadow += tiles[t]->ensure(wanted);
+        }
+        std::vector<uint64_t> directRays(sectorsInBatch * times, 0);
         tbb::parallel_for(size_t(0), sectorsInBatch * times, [&](size_t m) {
             const size_t s = m / times, t = m % times;
-            mapRays[m] = buildShadowMap(*scene.rays, scene.flat->bounds, lights[t],
-                                        settings.shadowTexel, points[s], maps[s][t]);
+            if (direct[m])
+                directRays[m] = buildShadowMap(*scene.rays, scene.flat->bounds, lights[t],
+                                               settings.shadowTexel, points[s], maps[s][t]);
+            else
+                tiles[t]->assemble(rects[t][s], maps[s][t]);
         });
-        for (uint64_t r : mapRays) stats.raysShadow += r;
+        for (uint64_t r : directRays) stats.raysShadow += r;
         stats.shadowMaps += sectorsInBatch * times;
+        for (size_t t = 0; t < times; ++t)
+            tiles[t]->evict([&](int64_t tx, int64_t ty) {
+                auto it = lastUse[t].find({tx, ty});
+                return it != lastUse[t].end() && it->second > bi;
+            });
         stats.shadows += secondsSince(t0);
 
         t0 = Clock::now();
@@ -132,7 +186,6 @@ ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
                 out.irradiance[batchIndex[p] * times + t] = projected[p * times + t];
         stats.projection += secondsSince(t0);
         progress.advance(batchList.size());
-        nextSector = endSector;
     }
     progress.finish();
     return out;

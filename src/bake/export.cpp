@@ -20,9 +20,12 @@ void put32(std::vector<uint8_t>& b, uint32_t v) {
 
 const char* stateName(ProbeState s) {
     switch (s) {
-    case ProbeState::Baked: return "baked";
-    case ProbeState::Replaced: return "replaced";
-    default: return "empty";
+    case ProbeState::Baked:
+        return "baked";
+    case ProbeState::Replaced:
+        return "replaced";
+    default:
+        return "empty";
     }
 }
 
@@ -35,20 +38,21 @@ std::vector<uint8_t> encodeDdsBc3(const uint8_t* rgba, uint32_t width, uint32_t 
     out.reserve(128 + size_t(bw) * bh * 16);
     // "DDS " and the 124-byte DDS_HEADER (Microsoft, "DDS_HEADER structure").
     out.insert(out.end(), {'D', 'D', 'S', ' '});
-    put32(out, 124);                                   // dwSize
-    put32(out, 0x1 | 0x2 | 0x4 | 0x1000 | 0x80000);    // CAPS | HEIGHT | WIDTH | PIXELFORMAT | LINEARSIZE
+    put32(out, 124); // dwSize
+    put32(out,
+          0x1 | 0x2 | 0x4 | 0x1000 | 0x80000); // CAPS | HEIGHT | WIDTH | PIXELFORMAT | LINEARSIZE
     put32(out, height);
     put32(out, width);
-    put32(out, bw * bh * 16);                          // dwPitchOrLinearSize: bytes of the top level
-    put32(out, 0);                                     // dwDepth
-    put32(out, 1);                                     // dwMipMapCount
-    for (int i = 0; i < 11; ++i) put32(out, 0);        // dwReserved1
-    put32(out, 32);                                    // DDS_PIXELFORMAT.dwSize
-    put32(out, 0x4);                                   // DDPF_FOURCC
+    put32(out, bw * bh * 16);                   // dwPitchOrLinearSize: bytes of the top level
+    put32(out, 0);                              // dwDepth
+    put32(out, 1);                              // dwMipMapCount
+    for (int i = 0; i < 11; ++i) put32(out, 0); // dwReserved1
+    put32(out, 32);                             // DDS_PIXELFORMAT.dwSize
+    put32(out, 0x4);                            // DDPF_FOURCC
     out.insert(out.end(), {'D', 'X', 'T', '5'});
-    for (int i = 0; i < 5; ++i) put32(out, 0);         // bit count and masks
-    put32(out, 0x1000);                                // DDSCAPS_TEXTURE
-    for (int i = 0; i < 4; ++i) put32(out, 0);         // caps2, caps3, caps4, reserved2
+    for (int i = 0; i < 5; ++i) put32(out, 0); // bit count and masks
+    put32(out, 0x1000);                        // DDSCAPS_TEXTURE
+    for (int i = 0; i < 4; ++i) put32(out, 0); // caps2, caps3, caps4, reserved2
     uint8_t block[64];
     uint8_t packed[16];
     for (uint32_t by = 0; by < bh; ++by)

@@ -17,102 +17,168 @@ namespace meridian::bake::detail {
 
 namespace {
 
-// Normal offset in shadow-map texels, scaled by sin(angle between n and l): with 2x2 PCF the taps
-// lie up to 1.5 * sqrt(2) ~ 2.1 texels from the point, where a plane tilted by theta is
-// 2.1 * texel * tan(theta) deeper; offsetting along n by 2.2 * texel * sin(theta) moves the point
-// d / cos(theta) above its own plane along the light, which covers that (docs/baker.md).
-constexpr float kNormalOffsetTexels = 2.2f;
-// Constant offsets (metres) for floating-point noise in the traced depth.
-constexpr float kNormalOffsetMin = 0.01f;
-constexpr float kDepthBias = 0.02f;
+
+// Light-space axes: u and v span the plane perpendicular to the light.
+void lightFrame(vec3 l, vec3* u, vec3* v) {
+    const vec3 ref = std::abs(l.z) < 0.9f ? vec3(0, 0, 1) : vec3(1, 0, 0);
+    *u = glm::normalize(glm::cross(ref, l));
+    *v = glm::cross(l, *u);
+}
+
+// Depth origin above every corner of the world along the light, and the depth below all of it.
+void depthRange(const Aabb& b, vec3 l, float* top, float* far) {
+    float hi = -INFINITY, lo = INFINITY;
+    for (int c = 0; c < 8; ++c) {
+        const vec3 corner((c & 1) ? b.max.x : b.min.x, (c & 2) ? b.max.y : b.min.y,
+                          (c & 4) ? b.max.z : b.min.z);
+        hi = std::max(hi, glm::dot(corner, l));
+        lo = std::min(lo, glm::dot(corner, l));
+    }
+    *top = hi + 1.0f;
+    *far = hi - lo + 2.0f;
+}
+
+// Traces rows [y0, y0 + rows) x columns [x0, x0 + cols) of the lattice into depth (row stride
+// `stride`), 16 parallel rays per packet.
+void traceLattice(const RayScene& rays, vec3 l, vec3 axisU, vec3 axisV, float texel, float top,
+                  float tfar, int64_t x0, int64_t y0, uint32_t cols, uint32_t rows, float* depth,
+                  size_t stride) {
+    vec3 o[16], d[16];
+    RayHit hits[16];
+    for (int i = 0; i < 16; ++i) d[i] = -l;
+    for (uint32_t y = 0; y < rows; ++y) {
+        const float v = (float(y0 + int64_t(y)) + 0.5f) * texel;
+        for (uint32_t x = 0; x < cols; x += 16) {
+            const int count = int(std::min<uint32_t>(16, cols - x));
+            for (int i = 0; i < count; ++i) {
+                const float u = (float(x0 + int64_t(x) + i) + 0.5f) * texel;
+                o[i] = axisU * u + axisV * v + l * top;
+            }
+            rays.intersect16(count, o, d, 0.0f, tfar, hits);
+            for (int i = 0; i < count; ++i)
+                depth[size_t(y) * stride + x + uint32_t(i)] = hits[i].hit() ? hits[i].t : INFINITY;
+        }
+    }
+}
 
 } // namespace
 
-float ShadowMap::visibility(vec3 p, vec3 n, float ndotl) const {
-    const float sinTheta = std::sqrt(std::max(0.0f, 1.0f - ndotl * ndotl));
-    const vec3 q = p + n * (kNormalOffsetTexels * texel * sinTheta + kNormalOffsetMin);
-    const float depthQ = top - glm::dot(q, light) - kDepthBias;
-    const float fx = glm::dot(q, axisU) / texel - 0.5f - float(x0);
-    const float fy = glm::dot(q, axisV) / texel - 0.5f - float(y0);
-    const float x0f = std::floor(fx), y0f = std::floor(fy);
-    const float wx = fx - x0f, wy = fy - y0f;
-    const int xi = int(x0f), yi = int(y0f);
-    auto lit = [&](int x, int y) -> float {
-        if (x < 0 || y < 0 || x >= int(width) || y >= int(height)) return 1.0f;
-        return depthQ <= depth[size_t(y) * width + size_t(x)] ? 1.0f : 0.0f;
-    };
-    const float l00 = lit(xi, yi), l10 = lit(xi + 1, yi);
-    const float l01 = lit(xi, yi + 1), l11 = lit(xi + 1, yi + 1);
-    const float a = l00 + wx * (l10 - l00);
-    const float b = l01 + wx * (l11 - l01);
-    return a + wy * (b - a);
+ShadowTiles::ShadowTiles(const RayScene& rays, const Aabb& worldBounds, vec3 l, float texelSize)
+    : light(glm::normalize(l)), texel(texelSize), rays_(&rays) {
+    lightFrame(light, &axisU, &axisV);
+    depthRange(worldBounds, light, &top, &tfar);
 }
+
+ShadowTiles::Rect ShadowTiles::cover(const std::vector<vec3>& points) const {
+    Rect r;
+    if (points.empty()) return r;
+    float umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
+    for (const vec3& p : points) {
+        const float u = glm::dot(p, axisU), v = glm::dot(p, axisV);
+        umin = std::min(umin, u), umax = std::max(umax, u);
+        vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+    }
+    // Margin: the PCF footprint plus the largest normal offset.
+    const float margin = 4.0f * texel;
+    r.x0 = int64_t(std::floor((umin - margin) / texel));
+    r.y0 = int64_t(std::floor((vmin - margin) / texel));
+    r.x1 = std::max(r.x0 + 1, int64_t(std::ceil((umax + margin) / texel)));
+    r.y1 = std::max(r.y0 + 1, int64_t(std::ceil((vmax + margin) / texel)));
+    return r;
+}
+
+ShadowTiles::Rect ShadowTiles::cover(const Aabb& box) const {
+    std::vector<vec3> corners;
+    for (int c = 0; c < 8; ++c)
+        corners.push_back(vec3((c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y,
+                               (c & 4) ? box.max.z : box.min.z));
+    return cover(corners);
+}
+
+uint64_t ShadowTiles::ensure(const std::vector<Rect>& rects) {
+    std::vector<std::pair<int64_t, int64_t>> missing;
+    std::map<uint64_t, bool> seen;
+    for (const Rect& r : rects) {
+        if (r.empty()) continue;
+        for (int64_t ty = tileOf(r.y0); ty <= tileOf(r.y1 - 1); ++ty)
+            for (int64_t tx = tileOf(r.x0); tx <= tileOf(r.x1 - 1); ++tx) {
+                const uint64_t k = key(tx, ty);
+                if (tiles_.count(k) || seen.count(k)) continue;
+                seen[k] = true;
+                missing.emplace_back(tx, ty);
+            }
+    }
+    std::vector<std::vector<float>> traced(missing.size());
+    tbb::parallel_for(size_t(0), missing.size(), [&](size_t i) {
+        traced[i].resize(size_t(kTile) * kTile);
+        traceLattice(*rays_, light, axisU, axisV, texel, top, tfar, missing[i].first * kTile,
+                     missing[i].second * kTile, kTile, kTile, traced[i].data(), kTile);
+    });
+    for (size_t i = 0; i < missing.size(); ++i)
+        tiles_[key(missing[i].first, missing[i].second)] = std::move(traced[i]);
+    return uint64_t(missing.size()) * kTile * kTile;
+}
+
+void ShadowTiles::assemble(const Rect& r, ShadowMap& map) const {
+    map.light = light;
+    map.axisU = axisU;
+    map.axisV = axisV;
+    map.texel = texel;
+    map.top = top;
+    map.x0 = r.x0;
+    map.y0 = r.y0;
+    map.width = uint32_t(r.x1 - r.x0);
+    map.height = uint32_t(r.y1 - r.y0);
+    map.depth.resize(size_t(map.width) * map.height);
+    for (int64_t y = r.y0; y < r.y1; ++y) {
+        const int64_t ty = tileOf(y);
+        for (int64_t x = r.x0; x < r.x1;) {
+            const int64_t tx = tileOf(x);
+            const std::vector<float>& tile = tiles_.at(key(tx, ty));
+            const int64_t end = std::min(r.x1, (tx + 1) * kTile);
+            const float* src = &tile[size_t(y - ty * kTile) * kTile + size_t(x - tx * kTile)];
+            std::copy(src, src + (end - x),
+                      &map.depth[size_t(y - r.y0) * map.width + size_t(x - r.x0)]);
+            x = end;
+        }
+    }
+}
+
 
 uint64_t buildShadowMap(const RayScene& rays, const Aabb& worldBounds, vec3 light, float texel,
                         const std::vector<vec3>& points, ShadowMap& map) {
-    const vec3 l = glm::normalize(light);
-    const vec3 ref = std::abs(l.z) < 0.9f ? vec3(0, 0, 1) : vec3(1, 0, 0);
-    map.light = l;
-    map.axisU = glm::normalize(glm::cross(ref, l));
-    map.axisV = glm::cross(l, map.axisU);
-    float umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
-    float lmin = INFINITY;
-    for (const vec3& p : points) {
-        const float u = glm::dot(p, map.axisU), v = glm::dot(p, map.axisV);
-        umin = std::min(umin, u), umax = std::max(umax, u);
-        vmin = std::min(vmin, v), vmax = std::max(vmax, v);
-        lmin = std::min(lmin, glm::dot(p, l));
-    }
-    map.depth.clear();
-    map.width = map.height = 0;
-    if (points.empty()) return 0;
-    // Margin: the PCF footprint plus the largest normal offset.
-    const float margin = 4.0f * texel;
-    umin -= margin, vmin -= margin, umax += margin, vmax += margin;
-    // Texels lie on one lattice in light space (multiples of the texel, itself the requested size
-    // times a power of two when the map would exceed kMaxShadowMapTexels), so two maps of the same
-    // light that overlap trace the very same rays there: an --update rebake sees the same shadows.
+    // The same lattice as ShadowTiles, with the texel doubled until the map fits
+    // kMaxShadowMapTexels.
     float size = texel;
-    while (double(umax - umin) / size * double(vmax - vmin) / size > double(kMaxShadowMapTexels))
+    ShadowTiles frame(rays, worldBounds, light, size);
+    ShadowTiles::Rect r = frame.cover(points);
+    while (r.texels() > kMaxShadowMapTexels) {
         size *= 2.0f;
-    map.texel = size;
-    const float ix0 = std::floor(umin / size), iy0 = std::floor(vmin / size);
-    map.x0 = int64_t(ix0);
-    map.y0 = int64_t(iy0);
-    map.width = std::max(1u, uint32_t(std::ceil(umax / size) - ix0));
-    map.height = std::max(1u, uint32_t(std::ceil(vmax / size) - iy0));
-    float top = -INFINITY;
-    for (int c = 0; c < 8; ++c) {
-        vec3 corner((c & 1) ? worldBounds.max.x : worldBounds.min.x,
-                    (c & 2) ? worldBounds.max.y : worldBounds.min.y,
-                    (c & 4) ? worldBounds.max.z : worldBounds.min.z);
-        top = std::max(top, glm::dot(corner, l));
+        frame = ShadowTiles(rays, worldBounds, light, size);
+        r = frame.cover(points);
     }
-    map.top = top + 1.0f;
-    const float tfar = map.top - lmin + 1.0f;
+    map.light = frame.light;
+    map.axisU = frame.axisU;
+    map.axisV = frame.axisV;
+    map.texel = size;
+    map.top = frame.top;
+    map.x0 = r.x0;
+    map.y0 = r.y0;
+    map.width = uint32_t(r.x1 - r.x0);
+    map.height = uint32_t(r.y1 - r.y0);
     map.depth.assign(size_t(map.width) * map.height, INFINITY);
-    const uint32_t w = map.width;
-    tbb::parallel_for(
-        tbb::blocked_range<uint32_t>(0, map.height, 8), [&](const tbb::blocked_range<uint32_t>& r) {
-            vec3 o[16], d[16];
-            RayHit hits[16];
-            for (int i = 0; i < 16; ++i) d[i] = -l;
-            for (uint32_t y = r.begin(); y != r.end(); ++y) {
-                const float v = (float(map.y0 + int64_t(y)) + 0.5f) * map.texel;
-                for (uint32_t x0 = 0; x0 < w; x0 += 16) {
-                    const int count = int(std::min<uint32_t>(16, w - x0));
-                    for (int i = 0; i < count; ++i) {
-                        const float u =
-                            (float(map.x0 + int64_t(x0 + uint32_t(i))) + 0.5f) * map.texel;
-                        o[i] = map.axisU * u + map.axisV * v + l * map.top;
-                    }
-                    rays.intersect16(count, o, d, 0.0f, tfar, hits);
-                    for (int i = 0; i < count; ++i)
-                        if (hits[i].hit()) map.depth[size_t(y) * w + x0 + uint32_t(i)] = hits[i].t;
-                }
-            }
-        });
-    return uint64_t(map.width) * map.height;
+    if (r.empty()) {
+        map.width = map.height = 0;
+        return 0;
+    }
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, map.height, 8),
+                      [&](const tbb::blocked_range<uint32_t>& rows) {
+                          traceLattice(rays, map.light, map.axisU, map.axisV, size, map.top,
+                                       frame.tfar, r.x0, r.y0 + int64_t(rows.begin()), map.width,
+                                       rows.end() - rows.begin(),
+                                       &map.depth[size_t(rows.begin()) * map.width], map.width);
+                      });
+    return r.texels();
 }
 
 void relightProbes(const BakeSettings& settings, const CaptureBatch& batch,
@@ -124,14 +190,16 @@ void relightProbes(const BakeSettings& settings, const CaptureBatch& batch,
     const size_t tpp = batch.texelsPerProbe;
     shade.resize(probes * times * tpp);
     const float ambient = settings.ambient;
+    // Blocks of probes (consecutive probes share a sector), time by time, so that one shadow map
+    // stays in cache for the whole block.
     tbb::parallel_for(
-        tbb::blocked_range<size_t>(0, probes, 4), [&](const tbb::blocked_range<size_t>& r) {
-            for (size_t p = r.begin(); p != r.end(); ++p) {
-                const size_t base = p * tpp;
-                const uint32_t hits = batch.hitCount[p];
-                for (size_t t = 0; t < times; ++t) {
+        tbb::blocked_range<size_t>(0, probes, 8), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t t = 0; t < times; ++t) {
+                const vec3 l = lights[t];
+                for (size_t p = r.begin(); p != r.end(); ++p) {
                     const ShadowMap& map = maps[probeSector[p]][t];
-                    const vec3 l = lights[t];
+                    const size_t base = p * tpp;
+                    const uint32_t hits = batch.hitCount[p];
                     float* out = &shade[(p * times + t) * tpp];
                     for (uint32_t k = 0; k < hits; ++k) {
                         const vec3 n = batch.normal[base + k];

@@ -8,6 +8,8 @@
 #include "bake/cube.h"
 
 #include <array>
+#include <cmath>
+#include <map>
 #include <vector>
 
 namespace meridian::bake::detail {
@@ -70,10 +72,101 @@ struct ShadowMap {
     float visibility(vec3 p, vec3 n, float ndotl) const;
 };
 
+// Normal offset in shadow-map texels, scaled by sin(angle between n and l): with 2x2 PCF the taps
+// lie up to 1.5 * sqrt(2) ~ 2.1 texels from the point, where a plane tilted by theta is
+// 2.1 * texel * tan(theta) deeper; offsetting along n by 2.2 * texel * sin(theta) moves the point
+// d / cos(theta) above its own plane along the light, which covers that (docs/baker.md).
+constexpr float kNormalOffsetTexels = 2.2f;
+// Constant offsets (metres) for floating-point noise in the traced depth.
+constexpr float kNormalOffsetMin = 0.01f;
+constexpr float kDepthBias = 0.02f;
+
+inline float ShadowMap::visibility(vec3 p, vec3 n, float ndotl) const {
+    const float sinTheta = std::sqrt(std::max(0.0f, 1.0f - ndotl * ndotl));
+    const vec3 q = p + n * (kNormalOffsetTexels * texel * sinTheta + kNormalOffsetMin);
+    const float depthQ = top - glm::dot(q, light) - kDepthBias;
+    const float inv = 1.0f / texel;
+    const float fx = glm::dot(q, axisU) * inv - 0.5f - float(x0);
+    const float fy = glm::dot(q, axisV) * inv - 0.5f - float(y0);
+    const float x0f = std::floor(fx), y0f = std::floor(fy);
+    const float wx = fx - x0f, wy = fy - y0f;
+    const int xi = int(x0f), yi = int(y0f);
+    float l00, l10, l01, l11;
+    if (xi >= 0 && yi >= 0 && xi + 1 < int(width) && yi + 1 < int(height)) {
+        // All four taps inside (the usual case: the map covers every point with a margin).
+        const float* d = &depth[size_t(yi) * width + size_t(xi)];
+        l00 = depthQ <= d[0] ? 1.0f : 0.0f;
+        l10 = depthQ <= d[1] ? 1.0f : 0.0f;
+        l01 = depthQ <= d[width] ? 1.0f : 0.0f;
+        l11 = depthQ <= d[width + 1] ? 1.0f : 0.0f;
+    } else {
+        auto lit = [&](int x, int y) -> float {
+            if (x < 0 || y < 0 || x >= int(width) || y >= int(height)) return 1.0f;
+            return depthQ <= depth[size_t(y) * width + size_t(x)] ? 1.0f : 0.0f;
+        };
+        l00 = lit(xi, yi), l10 = lit(xi + 1, yi), l01 = lit(xi, yi + 1), l11 = lit(xi + 1, yi + 1);
+    }
+    const float a = l00 + wx * (l10 - l00);
+    const float b = l01 + wx * (l11 - l01);
+    return a + wy * (b - a);
+}
+
 // Builds the map for light direction `light` covering `points` (the hit points and probe
 // positions of one sector). `worldBounds` gives where rays start. Returns rays traced.
 uint64_t buildShadowMap(const RayScene& rays, const Aabb& worldBounds, vec3 light, float texel,
                         const std::vector<vec3>& points, ShadowMap& map);
+
+// The shadow lattice of one light direction (one baked time), traced in square tiles on demand
+// and shared by the shadow maps of all sectors: neighbouring sectors' maps overlap by twice the
+// capture distance, and a tile is traced once however many sector maps cover it. A sector's map is
+// assembled from the tiles (bit-identical to tracing it directly: the same rays on the same
+// lattice), so the result does not depend on which sector needed a tile first.
+class ShadowTiles {
+  public:
+    static constexpr int kTile = 64;            // texels per tile side
+    static int64_t tileOf(int64_t texelIndex) { // floor division by kTile
+        return texelIndex >= 0 ? texelIndex / kTile : -((-texelIndex + kTile - 1) / kTile);
+    }
+
+    ShadowTiles(const RayScene& rays, const Aabb& worldBounds, vec3 light, float texel);
+
+    // The lattice rectangle [x0, x1) x [y0, y1) (texel indices) that covers `points` with the
+    // PCF and normal-offset margin.
+    struct Rect {
+        int64_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+        bool empty() const { return x1 <= x0 || y1 <= y0; }
+        uint64_t texels() const { return empty() ? 0 : uint64_t(x1 - x0) * uint64_t(y1 - y0); }
+    };
+    Rect cover(const std::vector<vec3>& points) const;
+    Rect cover(const Aabb& box) const; // the 8 corners of a box
+
+    // Traces every tile of `rects` not yet held (in parallel); returns rays traced.
+    uint64_t ensure(const std::vector<Rect>& rects);
+    // A map over `rect` copied from held tiles (all of them must be held).
+    void assemble(const Rect& rect, ShadowMap& map) const;
+    // Drops the tiles for which keep(tx, ty) is false.
+    template <typename Keep>
+    void evict(Keep&& keep) {
+        for (auto it = tiles_.begin(); it != tiles_.end();)
+            it = keep(int64_t(it->first >> 32) - kBias, int64_t(it->first & 0xffffffffu) - kBias)
+                     ? std::next(it)
+                     : tiles_.erase(it);
+    }
+    size_t tileCount() const { return tiles_.size(); }
+
+    vec3 light, axisU, axisV;
+    float texel;
+    float top;  // depth(p) = top - dot(p, light)
+    float tfar; // below the lowest point of the world
+
+  private:
+    static constexpr int64_t kBias = int64_t(1) << 30;
+    static uint64_t key(int64_t tx, int64_t ty) {
+        return (uint64_t(tx + kBias) << 32) | uint64_t(ty + kBias);
+    }
+    const RayScene* rays_;
+    std::map<uint64_t, std::vector<float>> tiles_;
+};
 
 // Largest shadow map in texels (2048^2, 16 MiB of depth); beyond it the texel doubles until the
 // map fits (docs/baker.md).

@@ -78,6 +78,9 @@ WeatherState mix(const WeatherState& a, const WeatherState& b, float t) {
     s.fog.absorption = glm::mix(a.fog.absorption, b.fog.absorption, t);
     s.fog.heightFalloff = glm::mix(a.fog.heightFalloff, b.fog.heightFalloff, t);
     s.fog.anisotropy = glm::mix(a.fog.anisotropy, b.fog.anisotropy, t);
+    s.fog.noise = glm::mix(a.fog.noise, b.fog.noise, t);
+    s.fog.noiseScale = glm::mix(a.fog.noiseScale, b.fog.noiseScale, t);
+    s.fog.wind = glm::mix(a.fog.wind, b.fog.wind, t);
     s.rain = glm::mix(a.rain, b.rain, t);
     s.wetness = glm::mix(a.wetness, b.wetness, t);
     s.exposureEv = glm::mix(a.exposureEv, b.exposureEv, t);
@@ -102,6 +105,9 @@ WeatherState evaluate(const WeatherPreset& p, double hour) {
     }
     s.fog.heightFalloff = p.fogHeightFalloff.evaluate(hour);
     s.fog.anisotropy = p.fogAnisotropy.evaluate(hour);
+    if (!p.fogNoise.keys.empty()) s.fog.noise = p.fogNoise.evaluate(hour);
+    if (!p.fogNoiseScale.keys.empty()) s.fog.noiseScale = p.fogNoiseScale.evaluate(hour);
+    if (!p.fogWind.keys.empty()) s.fog.wind = p.fogWind.evaluate(hour);
     s.rain = p.rain.evaluate(hour);
     s.wetness = p.wetness.evaluate(hour);
     s.exposureEv = p.exposureEv.evaluate(hour);
@@ -132,6 +138,8 @@ constexpr Range kNonNegative{0.0, kInf, false, true};
 constexpr Range kUnit{0.0, 1.0, false, false};
 constexpr Range kAnisotropy{-1.0, 1.0, true, true};
 constexpr Range kExposure{-20.0, 20.0, false, false};
+constexpr Range kPositive{0.0, kInf, true, true};
+constexpr Range kAnyFinite{-kInf, kInf, true, true};
 
 const char* typeName(const json& j) {
     switch (j.type()) {
@@ -318,18 +326,27 @@ WeatherPreset parseWeather(const std::string& text, const std::string& source) {
 
     const json& fog = p.field(root, "", "fog");
     if (fog.is_object() && (fog.contains("scattering") || fog.contains("absorption"))) {
-        p.object(fog, "fog", {"scattering", "absorption", "height_falloff", "anisotropy"});
+        p.object(fog, "fog",
+                 {"scattering", "absorption", "height_falloff", "anisotropy", "noise",
+                  "noise_scale", "wind"});
         w.fogFromCoefficients = true;
         w.fogScattering = p.colour(fog, "fog", "scattering", kNonNegative);
         w.fogAbsorption = p.colour(fog, "fog", "absorption", kNonNegative);
     } else {
-        p.object(fog, "fog", {"density", "colour", "albedo", "height_falloff", "anisotropy"});
+        p.object(fog, "fog",
+                 {"density", "colour", "albedo", "height_falloff", "anisotropy", "noise",
+                  "noise_scale", "wind"});
         w.fogDensity = p.scalar(fog, "fog", "density", kNonNegative);
         w.fogColour = p.colour(fog, "fog", "colour", kUnit);
         w.fogAlbedo = p.scalar(fog, "fog", "albedo", kUnit);
     }
     w.fogHeightFalloff = p.scalar(fog, "fog", "height_falloff", kNonNegative);
     w.fogAnisotropy = p.scalar(fog, "fog", "anisotropy", kAnisotropy);
+    // Optional: density noise and the wind that moves it (absent: smooth fog in still air).
+    if (fog.contains("noise")) w.fogNoise = p.scalar(fog, "fog", "noise", kUnit);
+    if (fog.contains("noise_scale"))
+        w.fogNoiseScale = p.scalar(fog, "fog", "noise_scale", kPositive);
+    if (fog.contains("wind")) w.fogWind = p.colour(fog, "fog", "wind", kAnyFinite);
 
     const json& rain = p.object(p.field(root, "", "rain"), "rain", {"intensity", "wetness"});
     w.rain = p.scalar(rain, "rain", "intensity", kUnit);

@@ -53,6 +53,11 @@ struct FogState {
     vec3 absorption{0.0f};      // σa per metre at z <= 0
     float heightFalloff = 0.0f; // per metre; 0 = homogeneous
     float anisotropy = 0.0f;    // Henyey-Greenstein g in (-1, 1); > 0 scatters forward
+    // Optional in a preset (defaults here): the density is modulated by a noise field of
+    // relative amplitude `noise` (0 = smooth) and feature size `noiseScale`, carried by `wind`.
+    float noise = 0.0f;        // 0..1
+    float noiseScale = 16.0f;  // metres
+    vec3 wind{0.0f};           // metres per second, world axes
     vec3 extinction() const { return scattering + absorption; }
 };
 
@@ -92,6 +97,9 @@ struct WeatherPreset {
     ColourCurve fogAbsorption; // per metre
     ScalarCurve fogHeightFalloff;
     ScalarCurve fogAnisotropy;
+    ScalarCurve fogNoise;      // optional ("fog.noise"); empty = 0
+    ScalarCurve fogNoiseScale; // optional ("fog.noise_scale"); empty = 16 m
+    ColourCurve fogWind;       // optional ("fog.wind", [x, y, z] m/s); empty = still air
 
     ScalarCurve rain;
     ScalarCurve wetness;

@@ -8,6 +8,12 @@
 #include <cctype>
 #include <cstdlib>
 #include <cstring>
+#include <set>
+
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+#include <link.h>
+#endif
 
 namespace meridian::gfx {
 
@@ -138,6 +144,28 @@ int typeRank(VkPhysicalDeviceType type) {
     }
 }
 
+// Under AddressSanitizer only: the loader unloads the Vulkan drivers and layers in
+// vkDestroyInstance, and LeakSanitizer, which reports at exit, cannot name a library that is no
+// longer mapped ("<unknown module>"), so the suppressions for driver-internal leaks in
+// tests/lsan.supp could never match them. One extra reference keeps each one mapped to the end.
+void keepDriverLibrariesLoaded() {
+#if defined(__SANITIZE_ADDRESS__)
+    static std::set<std::string> pinned;
+    std::vector<std::string> names;
+    dl_iterate_phdr(
+        [](dl_phdr_info* info, size_t, void* user) {
+            std::string name = info->dlpi_name ? info->dlpi_name : "";
+            if (name.find("libvulkan_") != std::string::npos ||
+                name.find("libVkLayer_") != std::string::npos)
+                static_cast<std::vector<std::string>*>(user)->push_back(name);
+            return 0;
+        },
+        &names);
+    for (const std::string& name : names)
+        if (pinned.insert(name).second) dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD);
+#endif
+}
+
 VkInstance createInstance(bool validation, bool* debugUtils,
                           const VkDebugUtilsMessengerCreateInfoEXT* messengerInfo) {
     loadVulkan();
@@ -175,6 +203,7 @@ VkInstance createInstance(bool validation, bool* debugUtils,
     VkInstance instance = VK_NULL_HANDLE;
     VK_CHECK(vkCreateInstance(&info, nullptr, &instance));
     volkLoadInstanceOnly(instance);
+    keepDriverLibrariesLoaded();
     return instance;
 }
 

@@ -32,7 +32,8 @@ Camera parseCamera(const std::string& text) {
              "in metres)",
              text);
     for (float x : v)
-        if (!std::isfinite(x)) fail("--camera '{}': every coordinate must be a finite number", text);
+        if (!std::isfinite(x))
+            fail("--camera '{}': every coordinate must be a finite number", text);
     Camera cam;
     cam.position = vec3(v[0], v[1], v[2]);
     cam.target = vec3(v[3], v[4], v[5]);

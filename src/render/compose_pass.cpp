@@ -17,7 +17,9 @@ void resize(gfx::Context& ctx, ComposePass& pass, VkExtent2D extent) {
         return;
     gfx::destroyImage(ctx, pass.combined);
     pass.combined = gfx::createImage(
-        ctx, {.format = kLayerFormat, .width = extent.width, .height = extent.height,
+        ctx, {.format = kLayerFormat,
+              .width = extent.width,
+              .height = extent.height,
               .usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
               .name = "combined"});
     pass.extent = extent;
@@ -42,12 +44,12 @@ void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
                      .buffer(4, lighting.lightingUbo));
     vkCmdDraw(cmd, 3, 1, 0, 0);
     endRendering(cmd);
-    pipelineBarrier(cmd, imageBarrier(pass.combined, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                                      VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
+    pipelineBarrier(
+        cmd, imageBarrier(
+                 pass.combined, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                 VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
 }
 
 void destroy(gfx::Context& ctx, ComposePass& pass) {

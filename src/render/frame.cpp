@@ -58,8 +58,8 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     L.lightDirection = vec4(toLight, settings_.shadows ? 1.0f : 0.0f);
     L.lightIrradiance = vec4(light.lightIrradiance, 0.0f);
     for (int i = 0; i < 6; ++i) L.sky[i] = vec4(light.sky[size_t(i)], 0.0f);
-    L.shadow = vec4(float(shadow_.size), settings_.normalOffsetTexels, settings_.pcf ? 1.0f : 0.0f,
-                    0.0f);
+    L.shadow =
+        vec4(float(shadow_.size), settings_.normalOffsetTexels, settings_.pcf ? 1.0f : 0.0f, 0.0f);
     for (int i = 0; i < 4; ++i) {
         L.cascade[i] = cascades_[size_t(i)].worldToShadow;
         L.cascadeTexel[i] = cascades_[size_t(i)].texelWorldSize;
@@ -80,8 +80,8 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     gfx::timerEnd(cmd, timer_);
     gfx::timerBegin(cmd, timer_, "gbuffer");
     record(cmd, gbuffer_, scene_,
-           shared::GBufferPush{viewProj, vec4(camera.position, glm::clamp(light.wetness, 0.0f,
-                                                                           1.0f))});
+           shared::GBufferPush{viewProj,
+                               vec4(camera.position, glm::clamp(light.wetness, 0.0f, 1.0f))});
     gfx::timerEnd(cmd, timer_);
     gfx::timerBegin(cmd, timer_, "shadows");
     record(cmd, shadow_, scene_, cascades_);
@@ -105,13 +105,27 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
 ImageF FrameRenderer::readLayer(Layer layer) {
     const gfx::Image* image = nullptr;
     switch (layer) {
-    case Layer::Direct: image = &lightingPass_.direct; break;
-    case Layer::Sky: image = &lightingPass_.sky; break;
-    case Layer::Indirect: image = &lightingPass_.indirect; break;
-    case Layer::Combined: image = &compose_.combined; break;
-    case Layer::Albedo: image = &gbuffer_.albedo; break;
-    case Layer::Normal: image = &gbuffer_.normal; break;
-    case Layer::Position: image = &gbuffer_.position; break;
+    case Layer::Direct:
+        image = &lightingPass_.direct;
+        break;
+    case Layer::Sky:
+        image = &lightingPass_.sky;
+        break;
+    case Layer::Indirect:
+        image = &lightingPass_.indirect;
+        break;
+    case Layer::Combined:
+        image = &compose_.combined;
+        break;
+    case Layer::Albedo:
+        image = &gbuffer_.albedo;
+        break;
+    case Layer::Normal:
+        image = &gbuffer_.normal;
+        break;
+    case Layer::Position:
+        image = &gbuffer_.position;
+        break;
     }
     if (!image || !image->image) fail("render: no frame has been rendered yet");
     std::vector<float> values =

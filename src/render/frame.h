@@ -41,7 +41,7 @@ struct FrameSettings {
     bool shadows = true;
     bool pcf = true;
     float normalOffsetTexels = 1.0f; // receiver offset along the normal, in cascade texels
-    bool direct = true;   // terms in the combined image (the layers are written regardless)
+    bool direct = true; // terms in the combined image (the layers are written regardless)
     bool sky = true;
     bool indirect = true;
 };
@@ -54,7 +54,7 @@ struct PassTiming {
 };
 
 class FrameRenderer {
-public:
+  public:
     // Uploads the scene and builds the world-AO height field. `probesPerSide` and `times` size
     // the probe atlas for the bake that will be streamed into it.
     FrameRenderer(gfx::Context& ctx, const World& world, const FlatScene& flat,
@@ -86,7 +86,7 @@ public:
     ImageF readLayer(Layer layer);
     Image8 readFinal(); // the tone-mapped 8-bit sRGB image
 
-private:
+  private:
     gfx::Context& ctx_;
     FrameSettings settings_;
     SceneGpu scene_;

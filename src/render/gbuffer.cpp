@@ -39,17 +39,25 @@ void resize(gfx::Context& ctx, GBufferPass& pass, VkExtent2D extent) {
     gfx::destroyImage(ctx, pass.normal);
     gfx::destroyImage(ctx, pass.position);
     gfx::destroyImage(ctx, pass.depth);
-    const VkImageUsageFlags color = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-    pass.albedo = gfx::createImage(ctx, {.format = kAlbedoFormat, .width = extent.width,
-                                         .height = extent.height, .usage = color,
+    const VkImageUsageFlags color =
+        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    pass.albedo = gfx::createImage(ctx, {.format = kAlbedoFormat,
+                                         .width = extent.width,
+                                         .height = extent.height,
+                                         .usage = color,
                                          .name = "gbuffer albedo"});
-    pass.normal = gfx::createImage(ctx, {.format = kNormalFormat, .width = extent.width,
-                                         .height = extent.height, .usage = color,
+    pass.normal = gfx::createImage(ctx, {.format = kNormalFormat,
+                                         .width = extent.width,
+                                         .height = extent.height,
+                                         .usage = color,
                                          .name = "gbuffer normal"});
-    pass.position = gfx::createImage(ctx, {.format = kPositionFormat, .width = extent.width,
-                                           .height = extent.height, .usage = color,
+    pass.position = gfx::createImage(ctx, {.format = kPositionFormat,
+                                           .width = extent.width,
+                                           .height = extent.height,
+                                           .usage = color,
                                            .name = "gbuffer position"});
-    pass.depth = gfx::createImage(ctx, {.format = kDepthFormat, .width = extent.width,
+    pass.depth = gfx::createImage(ctx, {.format = kDepthFormat,
+                                        .width = extent.width,
                                         .height = extent.height,
                                         .usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                                         .name = "gbuffer depth"});
@@ -62,23 +70,21 @@ void record(VkCommandBuffer cmd, GBufferPass& pass, const SceneGpu& scene,
     // Last frame's contents are not needed: start every target from UNDEFINED. The previous
     // frame's readers (lighting, compose) finished before this frame began (one frame in flight).
     const auto toColor = [](const Image& img) {
-        return imageBarrier(img, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE,
-                            VK_IMAGE_LAYOUT_UNDEFINED,
-                            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+        return imageBarrier(
+            img, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE,
+            VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     };
-    pipelineBarrier(
-        cmd, {toColor(pass.albedo), toColor(pass.normal), toColor(pass.position),
-              imageBarrier(pass.depth,
-                           VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                               VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                           VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                           VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                               VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                           VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
-                               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                           VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL)});
+    pipelineBarrier(cmd, {toColor(pass.albedo), toColor(pass.normal), toColor(pass.position),
+                          imageBarrier(pass.depth,
+                                       VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                           VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                                       VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                                       VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                           VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                                       VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                                           VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                                       VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL)});
     beginRendering(cmd, pass.extent,
                    {ColorTarget{.view = pass.albedo.view}, ColorTarget{.view = pass.normal.view},
                     ColorTarget{.view = pass.position.view}},
@@ -97,12 +103,11 @@ void record(VkCommandBuffer cmd, GBufferPass& pass, const SceneGpu& scene,
     vkCmdDrawIndexed(cmd, scene.indexCount, 1, 0, 0, 0);
     endRendering(cmd);
     const auto toRead = [](const Image& img) {
-        return imageBarrier(img, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                            VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+        return imageBarrier(
+            img, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     };
     pipelineBarrier(cmd, {toRead(pass.albedo), toRead(pass.normal), toRead(pass.position)});
 }

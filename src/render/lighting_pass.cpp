@@ -34,15 +34,22 @@ void resize(gfx::Context& ctx, LightingPass& pass, VkExtent2D extent) {
     gfx::destroyImage(ctx, pass.direct);
     gfx::destroyImage(ctx, pass.sky);
     gfx::destroyImage(ctx, pass.indirect);
-    const VkImageUsageFlags usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-    pass.direct = gfx::createImage(ctx, {.format = kLayerFormat, .width = extent.width,
-                                         .height = extent.height, .usage = usage,
+    const VkImageUsageFlags usage =
+        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    pass.direct = gfx::createImage(ctx, {.format = kLayerFormat,
+                                         .width = extent.width,
+                                         .height = extent.height,
+                                         .usage = usage,
                                          .name = "layer direct"});
-    pass.sky = gfx::createImage(ctx, {.format = kLayerFormat, .width = extent.width,
-                                      .height = extent.height, .usage = usage,
+    pass.sky = gfx::createImage(ctx, {.format = kLayerFormat,
+                                      .width = extent.width,
+                                      .height = extent.height,
+                                      .usage = usage,
                                       .name = "layer sky"});
-    pass.indirect = gfx::createImage(ctx, {.format = kLayerFormat, .width = extent.width,
-                                           .height = extent.height, .usage = usage,
+    pass.indirect = gfx::createImage(ctx, {.format = kLayerFormat,
+                                           .width = extent.width,
+                                           .height = extent.height,
+                                           .usage = usage,
                                            .name = "layer indirect"});
     pass.extent = extent;
 }
@@ -54,11 +61,10 @@ void record(VkCommandBuffer cmd, LightingPass& pass, const GBufferPass& gbuffer,
     std::memcpy(pass.lightingUbo.data, &lighting, sizeof(lighting));
     std::memcpy(pass.probeUbo.data, &probes, sizeof(probes));
     const auto toColor = [](const Image& img) {
-        return imageBarrier(img, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE,
-                            VK_IMAGE_LAYOUT_UNDEFINED,
-                            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+        return imageBarrier(
+            img, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE,
+            VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
     };
     pipelineBarrier(cmd, {toColor(pass.direct), toColor(pass.sky), toColor(pass.indirect)});
     beginRendering(cmd, pass.extent,
@@ -79,12 +85,11 @@ void record(VkCommandBuffer cmd, LightingPass& pass, const GBufferPass& gbuffer,
     vkCmdDraw(cmd, 3, 1, 0, 0);
     endRendering(cmd);
     const auto toRead = [](const Image& img) {
-        return imageBarrier(img, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                            VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+        return imageBarrier(
+            img, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     };
     pipelineBarrier(cmd, {toRead(pass.direct), toRead(pass.sky), toRead(pass.indirect)});
 }

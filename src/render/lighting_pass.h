@@ -18,9 +18,9 @@ inline constexpr VkFormat kLayerFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 struct LightingPass {
     gfx::Shader vs, fs;
     gfx::Pipeline pipeline;
-    gfx::Image direct;   // rgb direct radiance, a shadow mask
-    gfx::Image sky;      // rgb sky radiance with world AO, a world AO
-    gfx::Image indirect; // rgb probe GI radiance, a GI confidence
+    gfx::Image direct;       // rgb direct radiance, a shadow mask
+    gfx::Image sky;          // rgb sky radiance with world AO, a world AO
+    gfx::Image indirect;     // rgb probe GI radiance, a GI confidence
     gfx::Buffer lightingUbo; // LightingConstants, Upload memory (also read by compose)
     gfx::Buffer probeUbo;    // ProbeGiConstants, Upload memory
     VkSampler pointSampler = VK_NULL_HANDLE;

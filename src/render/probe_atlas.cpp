@@ -93,32 +93,29 @@ void recordUploads(VkCommandBuffer cmd, ProbeAtlas& atlas) {
     // Host writes to coherent mapped memory are made visible to the transfer by the submission
     // itself (Vulkan spec, "Host Write Ordering Guarantees"); the barrier orders the copy after
     // the previous frame's fragment reads of the same images.
-    pipelineBarrier(cmd, {imageBarrier(atlas.irradiance, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                       VK_ACCESS_2_NONE, oldLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                       VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL),
-                          imageBarrier(atlas.info, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                       VK_ACCESS_2_NONE, oldLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                       VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL)});
+    pipelineBarrier(
+        cmd, {imageBarrier(atlas.irradiance, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                           VK_ACCESS_2_NONE, oldLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
+                           VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL),
+              imageBarrier(atlas.info, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE,
+                           oldLayout, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL)});
     vkCmdCopyBufferToImage(cmd, atlas.staging.buffer, atlas.irradiance.image,
                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, uint32_t(irradianceCopies.size()),
                            irradianceCopies.data());
     vkCmdCopyBufferToImage(cmd, atlas.staging.buffer, atlas.info.image,
                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, uint32_t(infoCopies.size()),
                            infoCopies.data());
-    pipelineBarrier(cmd, {imageBarrier(atlas.irradiance, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                       VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                       VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
-                          imageBarrier(atlas.info, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                       VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                       VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)});
+    pipelineBarrier(
+        cmd,
+        {imageBarrier(atlas.irradiance, VK_PIPELINE_STAGE_2_COPY_BIT,
+                      VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
+         imageBarrier(atlas.info, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)});
     atlas.dirty.fill(false);
     atlas.initialized = true;
 }

@@ -19,7 +19,7 @@ struct ProbeAtlas {
     gfx::Buffer staging;   // Upload memory: the irradiance image's bytes, then the info image's
     ProbeAtlasImage cpu;
     std::array<bool, 25> dirty{};
-    bool initialized = false; // images transitioned out of UNDEFINED
+    bool initialized = false;     // images transitioned out of UNDEFINED
     uint32_t uploadsRecorded = 0; // slots copied by the last recordUploads()
 };
 

@@ -35,9 +35,9 @@ shared::ProbeGiConstants makeProbeGiConstants(const ProbeGiSettings& settings,
     const float sectorSize = bakeSettings.spacing * float(bakeSettings.sectorProbes);
     c.grid = vec4(grid.origin, bakeSettings.spacing, sectorSize);
     c.sizes = glm::ivec4(int(bakeSettings.sectorProbes), int(bakeSettings.times.size()), blend.lo,
-                    blend.hi);
-    c.blend = vec4(blend.t, bakeSettings.probeHeight, settings.heightFadeStart,
-                   settings.heightFadeEnd);
+                         blend.hi);
+    c.blend =
+        vec4(blend.t, bakeSettings.probeHeight, settings.heightFadeStart, settings.heightFadeEnd);
     float fadeStart = settings.distanceFadeStart;
     float fadeEnd = settings.distanceFadeEnd;
     if (fadeEnd <= 0.0f) {

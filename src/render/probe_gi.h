@@ -20,7 +20,7 @@ struct ProbeGiSettings {
     // which is at least 2 sectors away from a camera anywhere inside the centre sector).
     float distanceFadeStart = 0.0f;
     float distanceFadeEnd = 0.0f;
-    float confidenceScale = 2.0f;     // probe weight sum that counts as full coverage is 1 / this
+    float confidenceScale = 2.0f;      // probe weight sum that counts as full coverage is 1 / this
     vec3 neutral{0.06f, 0.06f, 0.06f}; // normalized irradiance where no probe applies
 };
 

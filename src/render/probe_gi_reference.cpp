@@ -95,13 +95,16 @@ vec3 evaluateProbeIrradiance(const ProbeAtlasImage& atlas, const shared::ProbeGi
         if (w <= 0.0f) continue;
         const vec4 r = probeBlendChannel(
             fetchUnorm(atlas, probeAtlasTexel(slot, u, v, 0, c.sizes.z, nProbes, times)),
-            fetchUnorm(atlas, probeAtlasTexel(slot, u, v, 0, c.sizes.w, nProbes, times)), c.blend.x);
+            fetchUnorm(atlas, probeAtlasTexel(slot, u, v, 0, c.sizes.w, nProbes, times)),
+            c.blend.x);
         const vec4 gch = probeBlendChannel(
             fetchUnorm(atlas, probeAtlasTexel(slot, u, v, 1, c.sizes.z, nProbes, times)),
-            fetchUnorm(atlas, probeAtlasTexel(slot, u, v, 1, c.sizes.w, nProbes, times)), c.blend.x);
+            fetchUnorm(atlas, probeAtlasTexel(slot, u, v, 1, c.sizes.w, nProbes, times)),
+            c.blend.x);
         const vec4 b = probeBlendChannel(
             fetchUnorm(atlas, probeAtlasTexel(slot, u, v, 2, c.sizes.z, nProbes, times)),
-            fetchUnorm(atlas, probeAtlasTexel(slot, u, v, 2, c.sizes.w, nProbes, times)), c.blend.x);
+            fetchUnorm(atlas, probeAtlasTexel(slot, u, v, 2, c.sizes.w, nProbes, times)),
+            c.blend.x);
         sumR += w * r;
         sumG += w * gch;
         sumB += w * b;

@@ -13,8 +13,8 @@ namespace meridian::render {
 
 // A CPU copy of the probe atlas and the info atlas (layout: shaders/shared/probe_gi.h).
 struct ProbeAtlasImage {
-    uint32_t probesPerSide = 16; // N
-    uint32_t times = 8;          // T
+    uint32_t probesPerSide = 16;     // N
+    uint32_t times = 8;              // T
     std::vector<uint8_t> irradiance; // (5 * 3N) x (5 * T N) RGBA8, row y at y * width * 4
     std::vector<float> info;         // (5N) x (5N) x 2 floats: probe z, valid
 

@@ -37,15 +37,15 @@ gfx::Image uploadArray(gfx::Context& ctx, const World& world, const std::vector<
                        uint32_t size, bool srgb, const uint8_t fallback[4], const char* name) {
     const uint32_t layers = std::max<uint32_t>(1, uint32_t(textures.size()));
     const uint32_t mips = gfx::mipCount(size, size);
-    gfx::Image image = gfx::createImage(
-        ctx, {.kind = gfx::ImageKind::Array2D,
-              .format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM,
-              .width = size,
-              .height = size,
-              .layers = layers,
-              .mips = mips,
-              .usage = VK_IMAGE_USAGE_SAMPLED_BIT,
-              .name = name});
+    gfx::Image image =
+        gfx::createImage(ctx, {.kind = gfx::ImageKind::Array2D,
+                               .format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM,
+                               .width = size,
+                               .height = size,
+                               .layers = layers,
+                               .mips = mips,
+                               .usage = VK_IMAGE_USAGE_SAMPLED_BIT,
+                               .name = name});
     // Level 0 in float (linear), then box-filtered down.
     std::vector<std::vector<float>> level(layers, std::vector<float>(size_t(size) * size * 4));
     for (uint32_t l = 0; l < layers; ++l) {
@@ -58,8 +58,7 @@ gfx::Image uploadArray(gfx::Context& ctx, const World& world, const std::vector<
                     } else {
                         const Texture& t = world.textures[size_t(textures[l])];
                         v = sampleTexel(t, (float(x) + 0.5f) * float(t.width) / float(size),
-                                        (float(y) + 0.5f) * float(t.height) / float(size), c,
-                                        srgb);
+                                        (float(y) + 0.5f) * float(t.height) / float(size), c, srgb);
                     }
                     level[l][(size_t(y) * size + x) * 4 + size_t(c)] = v;
                 }
@@ -97,8 +96,8 @@ gfx::Image uploadArray(gfx::Context& ctx, const World& world, const std::vector<
 uint32_t pickTextureSize(const World& world, const std::vector<int>& used) {
     uint32_t largest = 4;
     for (int t : used)
-        largest = std::max({largest, world.textures[size_t(t)].width,
-                            world.textures[size_t(t)].height});
+        largest =
+            std::max({largest, world.textures[size_t(t)].width, world.textures[size_t(t)].height});
     uint32_t size = 4;
     while (size < largest && size < 512) size *= 2;
     return size;
@@ -138,8 +137,8 @@ SceneGpu createSceneGpu(gfx::Context& ctx, const World& world, const FlatScene& 
     for (size_t i = 0; i < world.materials.size(); ++i) {
         const Material& m = world.materials[i];
         materials[i].baseColor = m.baseColor;
-        materials[i].params = vec4(std::clamp(m.roughness, 0.02f, 1.0f), m.metallic, m.normalScale,
-                                   0.0f);
+        materials[i].params =
+            vec4(std::clamp(m.roughness, 0.02f, 1.0f), m.metallic, m.normalScale, 0.0f);
         materials[i].layers = glm::ivec4(layerOf(m.baseColorTexture, baseLayer, baseList),
                                          layerOf(m.normalTexture, normalLayer, normalList), 0, 0);
     }
@@ -155,12 +154,11 @@ SceneGpu createSceneGpu(gfx::Context& ctx, const World& world, const FlatScene& 
     std::vector<uint32_t> triangleMaterial = flat.triangleMaterial;
     triangleMaterial.resize(flat.indices.size() / 3, 0u);
 
-    scene.vertices = gfx::createBufferWithData(
-        ctx,
-        {.size = vertices.size() * sizeof(GpuVertex),
-         .usage = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-         .name = "scene vertices"},
-        vertices.data());
+    scene.vertices = gfx::createBufferWithData(ctx,
+                                               {.size = vertices.size() * sizeof(GpuVertex),
+                                                .usage = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                                .name = "scene vertices"},
+                                               vertices.data());
     scene.indices = gfx::createBufferWithData(ctx,
                                               {.size = flat.indices.size() * sizeof(uint32_t),
                                                .usage = VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
@@ -171,22 +169,22 @@ SceneGpu createSceneGpu(gfx::Context& ctx, const World& world, const FlatScene& 
                                                  .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                                  .name = "materials"},
                                                 materials.data());
-    scene.triangleMaterials = gfx::createBufferWithData(
-        ctx,
-        {.size = triangleMaterial.size() * sizeof(uint32_t),
-         .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-         .name = "triangle materials"},
-        triangleMaterial.data());
+    scene.triangleMaterials =
+        gfx::createBufferWithData(ctx,
+                                  {.size = triangleMaterial.size() * sizeof(uint32_t),
+                                   .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                   .name = "triangle materials"},
+                                  triangleMaterial.data());
 
     std::vector<int> all = baseList;
     all.insert(all.end(), normalList.begin(), normalList.end());
     scene.textureSize = pickTextureSize(world, all);
     const uint8_t white[4] = {255, 255, 255, 255};
     const uint8_t flatNormal[4] = {128, 128, 255, 255};
-    scene.baseColorTextures = uploadArray(ctx, world, baseList, scene.textureSize, true, white,
-                                          "base colour textures");
-    scene.normalTextures = uploadArray(ctx, world, normalList, scene.textureSize, false,
-                                       flatNormal, "normal textures");
+    scene.baseColorTextures =
+        uploadArray(ctx, world, baseList, scene.textureSize, true, white, "base colour textures");
+    scene.normalTextures = uploadArray(ctx, world, normalList, scene.textureSize, false, flatNormal,
+                                       "normal textures");
     scene.sampler = gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR,
                                              .mipmap = VK_SAMPLER_MIPMAP_MODE_LINEAR,
                                              .address = VK_SAMPLER_ADDRESS_MODE_REPEAT,

@@ -21,7 +21,7 @@ static_assert(sizeof(GpuVertex) == 48);
 // std430 record of shaders/gbuffer.frag.glsl `Material`.
 struct GpuMaterial {
     vec4 baseColor;
-    vec4 params;   // roughness, metallic, normal scale, 0
+    vec4 params;       // roughness, metallic, normal scale, 0
     glm::ivec4 layers; // base-colour layer, normal-map layer (-1: none), 0, 0
 };
 static_assert(sizeof(GpuMaterial) == 48);
@@ -31,8 +31,8 @@ struct SceneGpu {
     gfx::Buffer indices;
     gfx::Buffer materials;
     gfx::Buffer triangleMaterials;
-    gfx::Image baseColorTextures; // Array2D, R8G8B8A8_SRGB
-    gfx::Image normalTextures;    // Array2D, R8G8B8A8_UNORM
+    gfx::Image baseColorTextures;       // Array2D, R8G8B8A8_SRGB
+    gfx::Image normalTextures;          // Array2D, R8G8B8A8_UNORM
     VkSampler sampler = VK_NULL_HANDLE; // trilinear, repeat
     uint32_t indexCount = 0;
     uint32_t textureSize = 0; // side of every layer

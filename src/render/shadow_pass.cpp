@@ -24,27 +24,27 @@ ShadowPass createShadowPass(gfx::Context& ctx, uint32_t mapSize) {
               .vertexBindings = {{0, sizeof(GpuVertex), VK_VERTEX_INPUT_RATE_VERTEX}},
               .vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}},
               .name = "shadow"});
-    pass.maps = gfx::createImage(ctx, {.kind = gfx::ImageKind::Array2D,
-                                       .format = VK_FORMAT_D32_SFLOAT,
-                                       .width = mapSize,
-                                       .height = mapSize,
-                                       .layers = 4,
-                                       .usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT |
-                                                VK_IMAGE_USAGE_SAMPLED_BIT,
-                                       .name = "shadow cascades"});
+    pass.maps = gfx::createImage(
+        ctx, {.kind = gfx::ImageKind::Array2D,
+              .format = VK_FORMAT_D32_SFLOAT,
+              .width = mapSize,
+              .height = mapSize,
+              .layers = 4,
+              .usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+              .name = "shadow cascades"});
     for (uint32_t i = 0; i < 4; ++i)
         pass.layerViews[i] =
             gfx::createImageView(ctx, pass.maps, VK_IMAGE_VIEW_TYPE_2D, 0, 1, i, 1);
     // Outside the map the comparison reads the border (white = depth 1): unshadowed.
-    pass.compareSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR,
-                                                   .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
-                                                   .address =
-                                                       VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER,
-                                                   .compare = true,
-                                                   .compareOp = VK_COMPARE_OP_LESS_OR_EQUAL,
-                                                   .maxLod = 0.0f,
-                                                   .border = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE,
-                                                   .name = "shadow compare"});
+    pass.compareSampler =
+        gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR,
+                                 .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                                 .address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER,
+                                 .compare = true,
+                                 .compareOp = VK_COMPARE_OP_LESS_OR_EQUAL,
+                                 .maxLod = 0.0f,
+                                 .border = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE,
+                                 .name = "shadow compare"});
     return pass;
 }
 
@@ -71,16 +71,15 @@ void record(VkCommandBuffer cmd, ShadowPass& pass, const SceneGpu& scene,
         vkCmdDrawIndexed(cmd, scene.indexCount, 1, 0, 0, 0);
         endRendering(cmd);
     }
-    pipelineBarrier(cmd,
-                    imageBarrier(pass.maps.image,
-                                 VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                                     VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                                 VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                                 VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                                 VK_IMAGE_ASPECT_DEPTH_BIT));
+    pipelineBarrier(cmd, imageBarrier(pass.maps.image,
+                                      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                          VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                                      VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                                      VK_IMAGE_ASPECT_DEPTH_BIT));
 }
 
 void destroy(gfx::Context& ctx, ShadowPass& pass) {

@@ -24,8 +24,7 @@ struct ShadowPass {
 
 ShadowPass createShadowPass(gfx::Context& ctx, uint32_t mapSize);
 // Leaves the maps in SHADER_READ_ONLY_OPTIMAL for the fragment stage.
-void record(VkCommandBuffer cmd, ShadowPass& pass, const SceneGpu& scene,
-            const Cascades& cascades);
+void record(VkCommandBuffer cmd, ShadowPass& pass, const SceneGpu& scene, const Cascades& cascades);
 void destroy(gfx::Context& ctx, ShadowPass& pass);
 
 } // namespace meridian::render

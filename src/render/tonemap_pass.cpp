@@ -24,7 +24,9 @@ void resize(gfx::Context& ctx, ToneMapPass& pass, VkExtent2D extent) {
         return;
     gfx::destroyImage(ctx, pass.final);
     pass.final = gfx::createImage(
-        ctx, {.format = VK_FORMAT_R8G8B8A8_SRGB, .width = extent.width, .height = extent.height,
+        ctx, {.format = VK_FORMAT_R8G8B8A8_SRGB,
+              .width = extent.width,
+              .height = extent.height,
               .usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
               .name = "final"});
     pass.extent = extent;
@@ -39,7 +41,8 @@ void record(VkCommandBuffer cmd, ToneMapPass& pass, const ComposePass& compose, 
                                       VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL));
     beginRendering(cmd, pass.extent, {ColorTarget{.view = pass.final.view}});
     bindPipeline(cmd, pass.pipeline);
-    pushBindings(cmd, pass.pipeline, Bindings().sampled(0, compose.combined.view, pass.pointSampler));
+    pushBindings(cmd, pass.pipeline,
+                 Bindings().sampled(0, compose.combined.view, pass.pointSampler));
     shared::ToneMapPush push{vec4(exposure, 0.0f, 0.0f, 0.0f)};
     pushConstants(cmd, pass.pipeline, push);
     vkCmdDraw(cmd, 3, 1, 0, 0);

@@ -51,8 +51,7 @@ void destroy(gfx::Context& ctx, WorldAoTexture& ao) {
     ao = {};
 }
 
-shared::WorldAoConstants makeWorldAoConstants(const WorldAoTexture& ao,
-                                              const WorldAoSettings& s) {
+shared::WorldAoConstants makeWorldAoConstants(const WorldAoTexture& ao, const WorldAoSettings& s) {
     shared::WorldAoConstants c{};
     c.field = vec4(ao.blurred.origin, float(ao.blurred.width) * ao.blurred.texelSize,
                    float(ao.blurred.height) * ao.blurred.texelSize);

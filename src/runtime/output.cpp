@@ -29,9 +29,8 @@ Image8 normalView(const ImageF& normal) {
     Image8 out = makeImage8(normal.width, normal.height);
     for (size_t i = 0; i < size_t(normal.width) * normal.height; ++i)
         for (int c = 0; c < 3; ++c)
-            out.rgba[i * 4 + size_t(c)] = uint8_t(
-                std::lround(std::clamp(normal.rgba[i * 4 + size_t(c)] * 0.5f + 0.5f, 0.0f, 1.0f) *
-                            255.0f));
+            out.rgba[i * 4 + size_t(c)] = uint8_t(std::lround(
+                std::clamp(normal.rgba[i * 4 + size_t(c)] * 0.5f + 0.5f, 0.0f, 1.0f) * 255.0f));
     return out;
 }
 
@@ -141,9 +140,10 @@ nlohmann::json statsJson(const FrameStats& s) {
         {"device", s.device},
         {"gpu_ms", passes},
         {"gpu_ms_total", s.gpuTotalMs},
-        {"sectors", {{"resident", s.sectorsResident},
-                     {"uploaded", s.sectorsUploaded},
-                     {"reads_total", s.sectorReadsTotal}}},
+        {"sectors",
+         {{"resident", s.sectorsResident},
+          {"uploaded", s.sectorsUploaded},
+          {"reads_total", s.sectorReadsTotal}}},
         {"runtime_update_cpu_ms", s.runtimeUpdateMs},
         {"time_blend", {{"lo", s.timeBlend.lo}, {"hi", s.timeBlend.hi}, {"t", s.timeBlend.t}}},
         {"exposure", s.exposure},

@@ -37,8 +37,8 @@ struct FrameRequest {
 struct FrameOptions {
     uint32_t width = 1280;
     uint32_t height = 720;
-    bool layers = false;   // read back every layer (FrameOutput::layers)
-    bool readHdr = true;   // read back the combined HDR image (FrameOutput::combined)
+    bool layers = false;        // read back every layer (FrameOutput::layers)
+    bool readHdr = true;        // read back the combined HDR image (FrameOutput::combined)
     float exposureScale = 1.0f; // on top of the weather's exposure
 };
 
@@ -70,14 +70,14 @@ struct FrameStats {
 };
 
 struct FrameOutput {
-    Image8 final;   // 8-bit sRGB, what the screen shows
+    Image8 final;    // 8-bit sRGB, what the screen shows
     ImageF combined; // linear HDR (when FrameOptions::readHdr)
     std::optional<FrameLayers> layers;
     FrameStats stats;
 };
 
 class Renderer {
-public:
+  public:
     // `world` must be the world the bake belongs to (the caller checks identity; the command line
     // does). The source supplies the sectors; the renderer keeps both.
     static std::unique_ptr<Renderer> create(gfx::Context& ctx, std::shared_ptr<const World> world,
@@ -97,7 +97,7 @@ public:
     SectorSource& source() { return *source_; }
     const World& world() const { return *world_; }
 
-private:
+  private:
     Renderer() = default;
     class AtlasSink;
     gfx::Context* ctx_ = nullptr;

@@ -45,8 +45,8 @@ void SectorStreamer::update(vec3 cameraPosition) {
     stats_.clearedThisFrame = 0;
     const ivec2 center = sectorOfPoint(source_.settings(), source_.grid(), vec2(cameraPosition));
     if (hasCenter_ && center == center_ && stats_.pending == 0) return;
-    const bool jump = !hasCenter_ || std::abs(center.x - center_.x) > 1 ||
-                      std::abs(center.y - center_.y) > 1;
+    const bool jump =
+        !hasCenter_ || std::abs(center.x - center_.x) > 1 || std::abs(center.y - center_.y) > 1;
     center_ = center;
     hasCenter_ = true;
 
@@ -57,8 +57,8 @@ void SectorStreamer::update(vec3 cameraPosition) {
             const ivec2 sector = center + ivec2(dx, dy);
             Slot& slot = slots_[size_t(slotOfSector(sector))];
             if (slot.state != SlotState::Unassigned && slot.sector == sector) continue;
-            const bool inGrid = sector.x >= 0 && sector.y >= 0 &&
-                                sector.x < int(grid.sectorsX) && sector.y < int(grid.sectorsY);
+            const bool inGrid = sector.x >= 0 && sector.y >= 0 && sector.x < int(grid.sectorsX) &&
+                                sector.y < int(grid.sectorsY);
             const int entry = inGrid ? source_.find(sector) : -1;
             if (slot.state == SlotState::Loaded) --stats_.resident;
             if (slot.pending) --stats_.pending;
@@ -77,8 +77,8 @@ void SectorStreamer::update(vec3 cameraPosition) {
     }
     // Read pending sectors, nearest to the centre first (squared distance in sectors, then
     // row-major order for ties, so the order is deterministic).
-    int budget = (jump || settings_.maxReadsPerUpdate <= 0) ? kWindowSlots
-                                                             : settings_.maxReadsPerUpdate;
+    int budget =
+        (jump || settings_.maxReadsPerUpdate <= 0) ? kWindowSlots : settings_.maxReadsPerUpdate;
     std::array<std::pair<int, int>, kWindowSlots> order; // (distance^2, slot)
     int count = 0;
     for (int dy = -half; dy <= half; ++dy)

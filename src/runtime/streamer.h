@@ -26,7 +26,7 @@ inline constexpr int kWindowSlots = kWindowSide * kWindowSide;
 
 // Where the streamer gets sectors: the bake file on disk (reads on demand) or a bake in memory.
 class SectorSource {
-public:
+  public:
     virtual ~SectorSource() = default;
     virtual const bake::BakeSettings& settings() const = 0;
     virtual const bake::SectorGrid& grid() const = 0;
@@ -42,7 +42,7 @@ public:
 // Streams from a .mbake file: the header is read once, each sector's bytes when it is needed
 // (bakefile.h BakeReader, CRC checked).
 class FileSectorSource final : public SectorSource {
-public:
+  public:
     explicit FileSectorSource(const std::filesystem::path& path) : reader_(path) {}
     const bake::BakeSettings& settings() const override { return reader_.header().settings; }
     const bake::SectorGrid& grid() const override { return reader_.header().grid; }
@@ -52,13 +52,13 @@ public:
     bake::Sector read(int entry) override { return reader_.readSector(size_t(entry)); }
     const bake::BakeHeader& header() const { return reader_.header(); }
 
-private:
+  private:
     bake::BakeReader reader_;
 };
 
 // Serves sectors from a bake already in memory (tests, and `demo` right after baking).
 class MemorySectorSource final : public SectorSource {
-public:
+  public:
     explicit MemorySectorSource(std::shared_ptr<const bake::Bake> bake) : bake_(std::move(bake)) {}
     const bake::BakeSettings& settings() const override { return bake_->settings; }
     const bake::SectorGrid& grid() const override { return bake_->grid; }
@@ -67,14 +67,14 @@ public:
     int find(ivec2 sector) const override { return bake_->findSector(sector); }
     bake::Sector read(int entry) override { return bake_->sectors[size_t(entry)]; }
 
-private:
+  private:
     std::shared_ptr<const bake::Bake> bake_;
 };
 
 // Where the streamer puts sectors: the renderer's probe atlas (render/probe_atlas.h), or a
 // recorder in tests.
 class SectorSink {
-public:
+  public:
     virtual ~SectorSink() = default;
     // Copy `sector`'s texture and probe records into slot `slot` (0..24).
     virtual void uploadSector(int slot, const bake::Sector& sector) = 0;
@@ -119,7 +119,7 @@ ivec2 sectorOfPoint(const bake::BakeSettings& settings, const bake::SectorGrid& 
 int slotOfSector(ivec2 sector);
 
 class SectorStreamer {
-public:
+  public:
     SectorStreamer(SectorSource& source, SectorSink& sink, StreamerSettings settings = {});
 
     // Once per frame. Cheap when the camera stays in its sector and nothing is pending (one
@@ -136,7 +136,7 @@ public:
     const StreamerStats& stats() const { return stats_; }
     SectorSource& source() { return source_; }
 
-private:
+  private:
     void loadSlot(Slot& slot, int entry);
 
     SectorSource& source_;

@@ -23,8 +23,7 @@ void WorldRuntime::update(vec3 cameraPosition, double hour, vec3 mainLightColorI
     blend_ = shared::timeBlend(hours_, timeCount_, float(hour));
     render::SlotTags tags;
     const auto& slots = streamer_.slots();
-    for (size_t i = 0; i < slots.size(); ++i)
-        tags[i] = {slots[i].sector, int(slots[i].state)};
+    for (size_t i = 0; i < slots.size(); ++i) tags[i] = {slots[i].sector, int(slots[i].state)};
     constants_ = render::makeProbeGiConstants(settings_, source_.settings(), source_.grid(), tags,
                                               blend_, cameraPosition, mainLightColorIntensity);
     const auto end = std::chrono::steady_clock::now();

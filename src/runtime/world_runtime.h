@@ -16,7 +16,7 @@ struct RuntimeStats {
 };
 
 class WorldRuntime {
-public:
+  public:
     WorldRuntime(SectorSource& source, SectorSink& sink, render::ProbeGiSettings settings = {});
 
     // Once per frame, before rendering: streams sectors for the camera, picks and weights the two
@@ -30,7 +30,7 @@ public:
     SectorStreamer& streamer() { return streamer_; }
     render::ProbeGiSettings& settings() { return settings_; }
 
-private:
+  private:
     SectorSource& source_;
     SectorStreamer streamer_;
     render::ProbeGiSettings settings_;

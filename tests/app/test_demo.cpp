@@ -12,7 +12,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 
 namespace meridian {
@@ -53,12 +52,19 @@ bool isPng(const std::vector<uint8_t>& bytes) {
     return bytes.size() > 8 && std::equal(kMagic, kMagic + 8, bytes.begin());
 }
 
-std::vector<std::string> matches(const std::string& text, const std::string& pattern) {
+// Every value of attribute `attr` ("src", "href") in the page, in order. A plain scan: std::regex
+// recurses per character and overflows the stack on a data URI of a few hundred kilobytes.
+std::vector<std::string> attributeValues(const std::string& html, const std::string& tag,
+                                         const std::string& attr) {
     std::vector<std::string> out;
-    const std::regex re(pattern);
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator();
-         ++it)
-        out.push_back((*it)[1].str());
+    const std::string open = "<" + tag + " ", key = attr + "=\"";
+    for (size_t at = html.find(open); at != std::string::npos; at = html.find(open, at + 1)) {
+        const size_t end = html.find('>', at);
+        const size_t k = html.find(key, at);
+        if (k == std::string::npos || k > end) continue;
+        const size_t from = k + key.size();
+        out.push_back(html.substr(from, html.find('"', from) - from));
+    }
     return out;
 }
 
@@ -73,26 +79,33 @@ size_t checkReport(const fs::path& dir) {
     EXPECT_THAT(html, Not(HasSubstr("http://")));
     EXPECT_THAT(html, Not(HasSubstr("https://")));
     EXPECT_THAT(html, Not(HasSubstr("<script")));
-    const std::vector<std::string> srcs = matches(html, R"re(<img src="([^"]*)")re");
+    const std::vector<std::string> srcs = attributeValues(html, "img", "src");
     for (const std::string& src : srcs) {
         const std::string prefix = "data:image/png;base64,";
         if (src.rfind("data:", 0) == 0) {
-            ASSERT_EQ(src.rfind(prefix, 0), 0u) << src.substr(0, 40);
+            EXPECT_EQ(src.rfind(prefix, 0), 0u) << src.substr(0, 40);
+            if (src.rfind(prefix, 0) != 0) continue;
             EXPECT_TRUE(isPng(base64Decode(src.substr(prefix.size())))) << "embedded image";
         } else {
-            ASSERT_FALSE(src.empty());
+            EXPECT_FALSE(src.empty());
+            if (src.empty()) continue;
             EXPECT_NE(src[0], '/') << src << ": not relative to the report";
             EXPECT_TRUE(isPng(readFile(dir / src))) << src;
         }
     }
-    for (const std::string& href : matches(html, R"re(href="([^"]*)")re")) {
-        EXPECT_NE(href[0], '/') << href;
+    for (const std::string& href : attributeValues(html, "a", "href")) {
+        if (!href.empty() && href[0] == '#') { // a section of the page
+            EXPECT_THAT(html, HasSubstr("id=\"" + href.substr(1) + "\"")) << href;
+            continue;
+        }
+        EXPECT_TRUE(!href.empty() && href[0] != '/') << "'" << href << "'";
         EXPECT_TRUE(fs::is_regular_file(dir / href)) << href << " is linked but missing";
     }
     // The summary lists the same pictures, each written and each shown by the page.
     const nlohmann::json report = readJson(dir / "report.json");
     std::set<std::string> linked;
-    for (const std::string& href : matches(html, R"re(href="([^"]*)")re")) linked.insert(href);
+    for (const std::string& href : attributeValues(html, "a", "href"))
+        if (href[0] != '#') linked.insert(href);
     EXPECT_EQ(report["images"].size(), srcs.size());
     for (const auto& image : report["images"]) {
         const std::string file = image.get<std::string>();
@@ -109,6 +122,14 @@ double meanValue(const Image8& img) {
     for (size_t i = 0; i < img.rgba.size(); i += 4)
         sum += img.rgba[i] + img.rgba[i + 1] + img.rgba[i + 2];
     return sum / (3.0 * double(img.width) * img.height);
+}
+
+double meanAbsDifference(const Image8& a, const Image8& b) {
+    EXPECT_EQ(a.rgba.size(), b.rgba.size());
+    double sum = 0;
+    for (size_t i = 0; i < std::min(a.rgba.size(), b.rgba.size()); ++i)
+        if (i % 4 != 3) sum += std::abs(int(a.rgba[i]) - int(b.rgba[i]));
+    return sum / (3.0 * double(a.width) * a.height);
 }
 
 TEST(Demo, QuickRunWritesReportAndReusesItsBake) {
@@ -142,8 +163,10 @@ TEST(Demo, QuickRunWritesReportAndReusesItsBake) {
     const double noonMean = meanValue(noon);
     EXPECT_GT(noonMean, 20.0);
     EXPECT_LT(noonMean, 240.0);
-    // Night (19:30, past the end of civil twilight in June at 18° N) is darker than noon.
-    EXPECT_LT(meanValue(readPng(dir / "views/street_clear_1930.png")), 0.6 * noonMean);
+    // Each view is its own frame: the hour and the weather change the picture (exposure follows
+    // the weather's curve, so night is not simply darker; docs/sun-and-weather.md).
+    EXPECT_GT(meanAbsDifference(noon, readPng(dir / "views/street_clear_1930.png")), 2.0);
+    EXPECT_GT(meanAbsDifference(noon, readPng(dir / "views/street_overcast_1200.png")), 2.0);
     const Image8 strip = readPng(dir / "timelapse.png");
     EXPECT_EQ(strip.height, 72u);
     EXPECT_EQ(strip.width, 6u * 128u + 5u * 2u);

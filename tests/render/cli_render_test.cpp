@@ -34,18 +34,18 @@ fs::path townBake() {
 TEST(CliRender, WritesImageLayersAndStats) {
     const fs::path dir = test::testOutDir("CliRender.WritesImageLayersAndStats");
     const auto r = test::runMeridian(
-        "render --bake " + townBake().string() + " --time 9.5 --weather overcast --resolution 128x72" +
-        " --out " + (dir / "frame.png").string() + " --exr " + (dir / "frame.exr").string() +
-        " --layers " + (dir / "layers").string() + " --stats " + (dir / "stats.json").string() +
-        " --validation");
+        "render --bake " + townBake().string() +
+        " --time 9.5 --weather overcast --resolution 128x72" + " --out " +
+        (dir / "frame.png").string() + " --exr " + (dir / "frame.exr").string() + " --layers " +
+        (dir / "layers").string() + " --stats " + (dir / "stats.json").string() + " --validation");
     ASSERT_EQ(r.exitCode, 0) << r.output;
     const Image8 png = readPng(dir / "frame.png");
     EXPECT_EQ(png.width, 128u);
     EXPECT_EQ(png.height, 72u);
     const ImageF exr = readExr(dir / "frame.exr");
     EXPECT_EQ(exr.width, 128u);
-    for (const char* name : {"direct", "sky_worldao", "indirect", "combined", "final", "albedo",
-                             "normal"}) {
+    for (const char* name :
+         {"direct", "sky_worldao", "indirect", "combined", "final", "albedo", "normal"}) {
         EXPECT_TRUE(fs::exists(dir / "layers" / (std::string(name) + ".png"))) << name;
         EXPECT_TRUE(fs::exists(dir / "layers" / (std::string(name) + ".exr"))) << name;
     }
@@ -63,7 +63,8 @@ TEST(CliRender, WritesImageLayersAndStats) {
         if (distance.rgba[i * 4] <= 0.0f) continue;
         ++geometry;
         for (int c = 0; c < 3; ++c) {
-            const float sum = direct.rgba[i * 4 + c] + sky.rgba[i * 4 + c] + indirect.rgba[i * 4 + c];
+            const float sum =
+                direct.rgba[i * 4 + c] + sky.rgba[i * 4 + c] + indirect.rgba[i * 4 + c];
             EXPECT_NEAR(combined.rgba[i * 4 + c], sum, 2e-3f * std::max(1.0f, sum));
         }
     }
@@ -102,17 +103,21 @@ TEST(CliRender, RefusesASceneThatIsNotTheBakesWorld) {
 TEST(CliRender, BadInputGetsOneClearLine) {
     const fs::path dir = test::testOutDir("CliRender.BadInputGetsOneClearLine");
     const std::string out = " --out " + (dir / "x.png").string();
-    auto r = test::runMeridian("render --bake " + (dir / "missing.mbake").string() + " --time 3" + out);
+    auto r =
+        test::runMeridian("render --bake " + (dir / "missing.mbake").string() + " --time 3" + out);
     EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_NE(r.output.find("missing.mbake"), std::string::npos) << r.output;
-    r = test::runMeridian("render --bake " + townBake().string() + " --time 3 --resolution 12by7" + out);
+    r = test::runMeridian("render --bake " + townBake().string() + " --time 3 --resolution 12by7" +
+                          out);
     EXPECT_EQ(r.exitCode, 2) << r.output;
     r = test::runMeridian("render --bake " + townBake().string() + " --time 25" + out);
     EXPECT_EQ(r.exitCode, 2) << r.output;
-    r = test::runMeridian("render --bake " + townBake().string() + " --time 3 --camera 1,2,3" + out);
+    r = test::runMeridian("render --bake " + townBake().string() + " --time 3 --camera 1,2,3" +
+                          out);
     EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_NE(r.output.find("X,Y,Z:TX,TY,TZ"), std::string::npos) << r.output;
-    r = test::runMeridian("render --bake " + townBake().string() + " --time 3 --weather nosuch" + out);
+    r = test::runMeridian("render --bake " + townBake().string() + " --time 3 --weather nosuch" +
+                          out);
     EXPECT_EQ(r.exitCode, 1) << r.output;
     // A truncated bake file.
     const auto bytes = readFile(townBake());

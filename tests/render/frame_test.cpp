@@ -1,11 +1,12 @@
 // The frame on the GPU against the formulas: the indirect layer read back at every pixel equals
 // the CPU evaluation of the same shared header with the same probe data and blending (within
-// 1/255), and a closed-form scene (a lit plane and a wall) renders its direct, sky and indirect
-// layers within 2% of the analytic values.
+// 1/255), so does the sky layer (ambient cube x world AO), and a closed-form scene (a lit plane and
+// a wall) renders its direct, sky and indirect layers within 2% of the analytic values.
 #include "render/frame.h"
 #include "render/probe_gi.h"
 #include "render/probe_gi_reference.h"
 #include "shaders/shared/basis.h"
+#include "shaders/shared/sky.h"
 
 #include "gfx/testing.h"
 #include "test_scenes.h"
@@ -46,7 +47,7 @@ World blocks() {
 
 } // namespace
 
-TEST_F(Frame, IndirectLayerMatchesTheCpuEvaluation) {
+TEST_F(Frame, IndirectAndSkyLayersMatchTheCpuEvaluation) {
     const World world = blocks();
     const FlatScene flat = flatten(world);
     // 4 x 4 probes of 2 m per sector (8 m sectors), so that the 5 x 5 window's edge and several
@@ -63,8 +64,8 @@ TEST_F(Frame, IndirectLayerMatchesTheCpuEvaluation) {
         },
         [](ivec2 col) {
             bake::ProbeInfo info;
-            info.state = hash01(col.x, col.y, 99) < 0.1f ? bake::ProbeState::Empty
-                                                          : bake::ProbeState::Baked;
+            info.state =
+                hash01(col.x, col.y, 99) < 0.1f ? bake::ProbeState::Empty : bake::ProbeState::Baked;
             info.z = info.state == bake::ProbeState::Empty ? 0.0f
                                                            : 1.5f + 4.0f * hash01(col.y, col.x, 7);
             return info;
@@ -90,21 +91,24 @@ TEST_F(Frame, IndirectLayerMatchesTheCpuEvaluation) {
     FrameLighting lighting;
     lighting.lightDirection = glm::normalize(vec3(0.3f, -0.4f, 0.8f));
     lighting.lightIrradiance = light;
+    lighting.sky = {vec3(0.5f, 0.6f, 0.7f),  vec3(0.4f, 0.5f, 0.6f), vec3(0.45f, 0.5f, 0.65f),
+                    vec3(0.35f, 0.4f, 0.5f), vec3(0.9f, 1.0f, 1.2f), vec3(0.05f)};
     renderer.render(cam, {96, 64}, lighting, constants);
 
     const ImageF indirect = renderer.readLayer(Layer::Indirect);
+    const ImageF sky = renderer.readLayer(Layer::Sky);
     const ImageF position = renderer.readLayer(Layer::Position);
     const ImageF normal = renderer.readLayer(Layer::Normal);
     const ImageF albedo = renderer.readLayer(Layer::Albedo);
-    int compared = 0, probeLit = 0, faded = 0;
+    int compared = 0, probeLit = 0, faded = 0, occluded = 0;
     float worst = 0.0f;
     for (uint32_t y = 0; y < indirect.height; ++y)
         for (uint32_t x = 0; x < indirect.width; ++x) {
             const float* pos = position.pixel(x, y);
             if (pos[3] <= 0.0f) continue;
             const vec3 p(pos[0], pos[1], pos[2]);
-            const vec3 n = glm::normalize(vec3(normal.pixel(x, y)[0], normal.pixel(x, y)[1],
-                                               normal.pixel(x, y)[2]));
+            const vec3 n = glm::normalize(
+                vec3(normal.pixel(x, y)[0], normal.pixel(x, y)[1], normal.pixel(x, y)[2]));
             const vec3 a(albedo.pixel(x, y)[0], albedo.pixel(x, y)[1], albedo.pixel(x, y)[2]);
             const vec3 expected = evaluateProbeGi(renderer.atlas().cpu, constants, p, n, a);
             const float* got = indirect.pixel(x, y);
@@ -113,6 +117,17 @@ TEST_F(Frame, IndirectLayerMatchesTheCpuEvaluation) {
                 worst = std::max(worst, d);
                 EXPECT_LE(d, 1.0f / 255.0f) << "pixel " << x << "," << y << " channel " << c;
             }
+            // The sky layer: the same ambient cube and world-AO formula on the CPU.
+            const float ao = evaluateWorldAo(renderer.worldAo().blurred, settings.worldAo, p, n);
+            const vec3 cube =
+                shared::skyAmbientCube(n, lighting.sky[0], lighting.sky[1], lighting.sky[2],
+                                       lighting.sky[3], lighting.sky[4], lighting.sky[5]);
+            const vec3 wantSky = a / kPi * cube * ao;
+            for (int c = 0; c < 3; ++c)
+                EXPECT_LE(std::abs(sky.pixel(x, y)[c] - wantSky[c]), 1.0f / 255.0f)
+                    << "sky at pixel " << x << "," << y;
+            EXPECT_NEAR(sky.pixel(x, y)[3], ao, 1e-3f);
+            if (ao < 0.9f) ++occluded;
             ++compared;
             if (got[3] > 0.99f) ++probeLit;
             if (got[3] < 0.5f) ++faded;
@@ -122,6 +137,7 @@ TEST_F(Frame, IndirectLayerMatchesTheCpuEvaluation) {
     EXPECT_GT(compared, 96 * 64 / 2);
     EXPECT_GT(probeLit, 500) << compared << " compared, " << faded << " faded";
     EXPECT_GT(faded, 50) << compared << " compared, " << probeLit << " probe-lit";
+    EXPECT_GT(occluded, 50) << "world AO darkened too few pixels to test it";
     RecordProperty("worst_abs_difference", std::to_string(worst));
 }
 
@@ -139,8 +155,7 @@ TEST_F(Frame, PlaneAndWallMatchClosedForm) {
         plane.basis[size_t(k)] =
             vec3(rhoGround * l.z * (1.0f - shared::basisDirection(k).z) * 0.5f);
     const bake::Bake b = test::syntheticBake(
-        vec2(-64.0f, -64.0f), ivec2(4, 4), 16, 2.0f,
-        [&](ivec2, uint32_t) { return plane; },
+        vec2(-64.0f, -64.0f), ivec2(4, 4), 16, 2.0f, [&](ivec2, uint32_t) { return plane; },
         [](ivec2) {
             bake::ProbeInfo info;
             info.state = bake::ProbeState::Baked;
@@ -158,9 +173,9 @@ TEST_F(Frame, PlaneAndWallMatchClosedForm) {
     cam.target = vec3(0.0f, -2.0f, 1.0f);
     const SlotTags tags = test::residentWindow(renderer.atlas(), b, cam.position);
     const vec3 light(2.5f, 2.2f, 2.0f);
-    const shared::ProbeGiConstants constants = makeProbeGiConstants(
-        ProbeGiSettings{}, b.settings, b.grid, tags, shared::TimeBlend{4, 4, 0.0f}, cam.position,
-        light);
+    const shared::ProbeGiConstants constants =
+        makeProbeGiConstants(ProbeGiSettings{}, b.settings, b.grid, tags,
+                             shared::TimeBlend{4, 4, 0.0f}, cam.position, light);
     FrameLighting lighting;
     lighting.lightDirection = l;
     lighting.lightIrradiance = light;
@@ -190,27 +205,27 @@ TEST_F(Frame, PlaneAndWallMatchClosedForm) {
                                     glm::length(vec2(p - cam.position)) < 36.0f;
             // Ground far enough west of the wall that neither the shadow nor the world AO of
             // the wall reaches it, and within the probes' full-weight distance of the camera.
-            const bool openGround = onGround && p.x < -8.0f && glm::length(vec2(p - cam.position)) < 36.0f;
+            const bool openGround =
+                onGround && p.x < -8.0f && glm::length(vec2(p - cam.position)) < 36.0f;
             for (int c = 0; c < 3; ++c) {
                 if (openGround) {
                     const float wantDirect = rhoGround * invPi * light[c] * l.z;
                     EXPECT_TRUE(within(direct.pixel(x, y)[c], wantDirect))
-                        << "ground direct at " << p.x << "," << p.y << ": "
-                        << direct.pixel(x, y)[c] << " vs " << wantDirect;
+                        << "ground direct at " << p.x << "," << p.y << ": " << direct.pixel(x, y)[c]
+                        << " vs " << wantDirect;
                     const float wantSky = rhoGround * invPi * skyUp[c];
                     EXPECT_TRUE(within(sky.pixel(x, y)[c], wantSky))
                         << "ground sky " << sky.pixel(x, y)[c] << " vs " << wantSky;
                     const float wantIndirect =
                         rhoGround * invPi * reconstruct(vec3(0, 0, 1))[c] * light[c];
                     EXPECT_TRUE(within(indirect.pixel(x, y)[c], wantIndirect))
-                        << "ground indirect " << indirect.pixel(x, y)[c] << " vs "
-                        << wantIndirect;
+                        << "ground indirect " << indirect.pixel(x, y)[c] << " vs " << wantIndirect;
                 }
                 if (onWestFace) {
                     const float wantDirect = rhoWall * invPi * light[c] * -l.x;
                     EXPECT_TRUE(within(direct.pixel(x, y)[c], wantDirect))
-                        << "wall direct at " << p.y << "," << p.z << ": "
-                        << direct.pixel(x, y)[c] << " vs " << wantDirect;
+                        << "wall direct at " << p.y << "," << p.z << ": " << direct.pixel(x, y)[c]
+                        << " vs " << wantDirect;
                     const float wantIndirect =
                         rhoWall * invPi * reconstruct(vec3(-1, 0, 0))[c] * light[c];
                     EXPECT_TRUE(within(indirect.pixel(x, y)[c], wantIndirect))

@@ -92,15 +92,20 @@ TEST_F(Golden, TownUnderTwoWeathers) {
                           {"town_overcast_17h30", "overcast", 17.5}};
     const bool update = std::getenv("MERIDIAN_UPDATE_GOLDEN") != nullptr &&
                         std::string(std::getenv("MERIDIAN_UPDATE_GOLDEN")) == "1";
-    const auto goldenDir = test::testDataDir() / "golden";
+    // $MERIDIAN_TEST_DATA, else the source tree's tests/data (so the goldens are found however
+    // the test is started).
+    const auto goldenDir = (std::getenv("MERIDIAN_TEST_DATA")
+                                ? test::testDataDir()
+                                : std::filesystem::path(MERIDIAN_SOURCE_DIR) / "tests" / "data") /
+                           "golden";
     const auto outDir = test::testOutDir("Golden.TownUnderTwoWeathers");
     for (const Case& c : cases) {
         SCOPED_TRACE(c.name);
         const WeatherState weather = evaluate(loadWeather(c.weather), c.hour);
         const FrameLighting lighting = frameLighting(world.location, c.hour, weather);
         const shared::ProbeGiConstants constants = makeProbeGiConstants(
-            ProbeGiSettings{}, b.settings, b.grid, tags,
-            bake::blendTimes(b.settings.times, c.hour), cam.position, lighting.lightIrradiance);
+            ProbeGiSettings{}, b.settings, b.grid, tags, bake::blendTimes(b.settings.times, c.hour),
+            cam.position, lighting.lightIrradiance);
         renderer.render(cam, {160, 90}, lighting, constants);
         const Image8 actual = renderer.readFinal();
         const auto golden = goldenDir / (std::string(c.name) + ".png");

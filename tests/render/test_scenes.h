@@ -5,8 +5,8 @@
 #include "render/probe_atlas.h"
 #include "render/probe_gi.h"
 #include "scene/town.h"
-#include "shaders/shared/basis.h"
 #include "scene/world.h"
+#include "shaders/shared/basis.h"
 
 #include <cmath>
 
@@ -71,7 +71,8 @@ inline Material greyMaterial(float albedo, const char* name) {
 inline World planeAndWall(float ground, float wall) {
     World w;
     w.materials = {greyMaterial(ground, "ground"), greyMaterial(wall, "wall")};
-    w.meshes = {planeMesh(200.0f, 0), boxMesh(vec3(0.0f, -20.0f, 0.0f), vec3(0.5f, 20.0f, 6.0f), 1)};
+    w.meshes = {planeMesh(200.0f, 0),
+                boxMesh(vec3(0.0f, -20.0f, 0.0f), vec3(0.5f, 20.0f, 6.0f), 1)};
     w.instances = {{0, mat4(1.0f)}, {1, mat4(1.0f)}};
     return w;
 }

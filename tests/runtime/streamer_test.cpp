@@ -43,7 +43,7 @@ std::shared_ptr<bake::Bake> makeBake() {
 
 // Counts reads per sector.
 class CountingSource final : public SectorSource {
-public:
+  public:
     explicit CountingSource(std::shared_ptr<const bake::Bake> b) : bake_(std::move(b)) {}
     const bake::BakeSettings& settings() const override { return bake_->settings; }
     const bake::SectorGrid& grid() const override { return bake_->grid; }
@@ -57,13 +57,13 @@ public:
     }
     std::map<std::pair<int, int>, int> reads;
 
-private:
+  private:
     std::shared_ptr<const bake::Bake> bake_;
 };
 
 // Models the GPU atlas: what each slot holds.
 class RecordingSink final : public SectorSink {
-public:
+  public:
     void uploadSector(int slot, const bake::Sector& sector) override {
         ASSERT_GE(slot, 0);
         ASSERT_LT(slot, kWindowSlots);
@@ -162,7 +162,9 @@ TEST(Streamer, CameraPathLoadsAndDropsTheRightSectors) {
         }
         // The data in each slot is that sector's data (first byte encodes (i, j)).
         for (int s = 0; s < kWindowSlots; ++s)
-            if (sink.held[s]) EXPECT_EQ(sink.firstByte[s], 10 * sink.held[s]->x + sink.held[s]->y);
+            if (sink.held[s]) {
+                EXPECT_EQ(sink.firstByte[s], 10 * sink.held[s]->x + sink.held[s]->y);
+            }
         if (c == lastCenter) {
             EXPECT_EQ(streamer.stats().totalReads, lastReads) << "read while in the same sector";
             EXPECT_EQ(streamer.stats().uploadedThisFrame, 0);
@@ -270,7 +272,9 @@ TEST(Streamer, StreamsFromABakeFile) {
     streamer.update(vec3(0.0f, 5.0f, 0.0f));
     EXPECT_EQ(heldSet(sink), expectedResident(*b, vec2(0.0f, 5.0f)));
     for (int s = 0; s < kWindowSlots; ++s)
-        if (sink.held[s]) EXPECT_EQ(sink.firstByte[s], 10 * sink.held[s]->x + sink.held[s]->y);
+        if (sink.held[s]) {
+            EXPECT_EQ(sink.firstByte[s], 10 * sink.held[s]->x + sink.held[s]->y);
+        }
 }
 
 TEST(WorldRuntime, TimeBlendAndConstants) {

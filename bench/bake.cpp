@@ -1,0 +1,106 @@
+// Bake benchmark (docs/baker.md, "Performance"): the generated town at a size that gives about
+// 30,000 navmesh probes (spacing 2 m, 8 times of day), then a brute-force grid-placement bake of a
+// town of about 110,000 probes. Prints probes, seconds per stage and the total.
+//   bench_bake [--navmesh-size M] [--grid-size M] [--threads N] [--seed N] [--only navmesh|grid]
+#include "bake/baker.h"
+#include "core/sun.h"
+#include "scene/navmesh.h"
+#include "scene/scene.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+
+using namespace meridian;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void run(const char* label, float size, uint32_t seed, bake::Placement placement, int threads) {
+    auto t0 = Clock::now();
+    World world = generateTown(TownParams{seed, size});
+    const double generate = since(t0);
+    t0 = Clock::now();
+    auto flat = std::make_unique<FlatScene>(flatten(world));
+    auto rays = std::make_unique<RayScene>(*flat);
+    const double bvh = since(t0);
+    std::unique_ptr<NavMesh> nav;
+    double navSeconds = 0.0;
+    if (placement == bake::Placement::Navmesh) {
+        t0 = Clock::now();
+        nav = std::make_unique<NavMesh>(NavMesh::build(world));
+        navSeconds = since(t0);
+    }
+    bake::BakeScene scene;
+    scene.world = &world;
+    scene.flat = flat.get();
+    scene.rays = rays.get();
+    scene.navmesh = nav.get();
+    const GeoLocation where = world.location;
+    scene.lightDirection = [where](double h) { return mainLight(where, h).direction; };
+    bake::BakeSettings settings;
+    settings.placement = placement;
+    bake::BakeRunOptions opts;
+    opts.threads = threads;
+    opts.quiet = true;
+    bake::BakeResult r = bake::bakeWorld(scene, settings, opts);
+    t0 = Clock::now();
+    const std::vector<uint8_t> bytes = bake::serializeBake(r.bake);
+    const double serialize = since(t0);
+    const bake::BakeStats& s = r.stats;
+    const double total = generate + bvh + navSeconds + s.total + serialize;
+    fmt::print("{}: town {} m, {} triangles, {} threads\n", label, size, flat->indices.size() / 3,
+               s.threads);
+    fmt::print("  probes: {} placed (grid {}, navmesh {}, collided {}, replaced {}), {} sectors, "
+               "{} bytes\n",
+               s.probes, s.gridProbes, s.navmeshProbes, s.collided, s.replaced, s.sectors,
+               bytes.size());
+    fmt::print("  rays: placement {:.2f} M, capture {:.1f} M, shadows {:.1f} M ({} maps)\n",
+               s.raysPlacement * 1e-6, s.raysCapture * 1e-6, s.raysShadow * 1e-6, s.shadowMaps);
+    fmt::print("  seconds: generate {:.2f}, BVH {:.2f}, navmesh {:.2f} | placement {:.2f}, "
+               "capture {:.2f}, shadows {:.2f}, relight {:.2f}, projection {:.2f}, pack {:.2f}, "
+               "serialize {:.2f}\n",
+               generate, bvh, navSeconds, s.placement, s.capture, s.shadows, s.relight,
+               s.projection, s.pack, serialize);
+    fmt::print("  bake {:.2f} s (placement to pack), total {:.2f} s (world included), "
+               "{:.0f} probes/s\n",
+               s.total, total, s.probes / std::max(1e-9, s.total));
+    std::fflush(stdout);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    float navSize = 500.0f, gridSize = 664.0f;
+    uint32_t seed = 1;
+    int threads = 0;
+    std::string only;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        if (!std::strcmp(argv[i], "--navmesh-size"))
+            navSize = std::strtof(argv[i + 1], nullptr);
+        else if (!std::strcmp(argv[i], "--grid-size"))
+            gridSize = std::strtof(argv[i + 1], nullptr);
+        else if (!std::strcmp(argv[i], "--threads"))
+            threads = std::atoi(argv[i + 1]);
+        else if (!std::strcmp(argv[i], "--seed"))
+            seed = uint32_t(std::atoi(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--only"))
+            only = argv[i + 1];
+        else {
+            fmt::print(stderr, "bench_bake: unknown option {}\n", argv[i]);
+            return 2;
+        }
+    }
+    if (only != "grid") run("navmesh placement", navSize, seed, bake::Placement::Navmesh, threads);
+    if (only != "navmesh") run("grid placement", gridSize, seed, bake::Placement::Grid, threads);
+    return 0;
+}

@@ -1,0 +1,76 @@
+// Fog pass 2, lighting: the light each froxel scatters towards the camera, per metre,
+// S = sigma_s * L_in with L_in the phase-weighted incident radiance: the main light through its
+// cascaded shadow map (god rays and volumetric shadows), the sky's ambient cube (isotropic), and
+// the scene's point and spot lights, with the Henyey-Greenstein phase function
+// (shaders/shared/fog.h). With temporal reprojection on, the result is blended with the previous
+// frame's volume at the same world point (the slices' jitter then averages over the slice).
+// Output: rgb S, a the density (the accumulation pass derives sigma_t from it).
+#version 460
+#include "shared/fog.h"
+#include "shared/shadow.h"
+
+layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+
+layout(set = 0, binding = 0, r16f) uniform readonly image3D densityIn;
+layout(set = 0, binding = 1, rgba16f) uniform writeonly image3D lightOut;
+layout(set = 0, binding = 2) uniform sampler3D history;
+layout(set = 0, binding = 3) uniform sampler2DArrayShadow shadowMaps;
+layout(std140, set = 0, binding = 4) uniform FogBlock {
+    FogConstants F;
+};
+layout(std430, set = 0, binding = 5) readonly buffer LightBlock {
+    FogLight lights[];
+};
+
+// One hardware 2 x 2 comparison tap of the first cascade that holds p: the froxels are far
+// larger than a shadow texel, and the jitter and temporal blend filter the rest.
+float sunVisibility(vec3 p) {
+    if (F.lightDirection.w < 0.5) return 1.0;
+    for (int c = 0; c < kCascadeCount; ++c) {
+        vec4 s = F.cascade[c] * vec4(p, 1.0);
+        vec3 coord = s.xyz / s.w;
+        if (!insideCascade(coord, 1.0, F.shadow.x)) continue;
+        // Compute shaders have no implicit derivatives: zero gradients read mip 0.
+        return textureGrad(shadowMaps, vec4(coord.xy, float(c), coord.z - F.shadow.y), vec2(0.0),
+                           vec2(0.0));
+    }
+    return 1.0; // beyond the last cascade: unshadowed
+}
+
+void main() {
+    ivec3 id = ivec3(gl_GlobalInvocationID);
+    if (any(greaterThanEqual(id, F.grid.xyz))) return;
+    vec3 v = fogRayDirection(F.invViewProj, F.camera.xyz, fogFroxelUv(id, F.grid.xyz));
+    float t = (float(id.z) + F.noise.z) / float(F.grid.z);
+    vec3 p = fogPointAtDepth(F.camera.xyz, F.forward.xyz, v,
+                             fogSliceDepth(t, F.camera.w, F.forward.w));
+    float rho = imageLoad(densityIn, id).r;
+    float g = F.absorption.w;
+
+    vec3 radiance = F.ambient.rgb;
+    vec3 l = F.lightDirection.xyz;
+    radiance += fogPhaseHG(dot(l, v), g) * F.lightIrradiance.rgb * sunVisibility(p);
+    for (int i = 0; i < F.counts.x; ++i) {
+        FogLight light = lights[i];
+        vec3 e = fogPunctualIrradiance(p, light.positionRange, light.intensity,
+                                       light.spotDirection, light.spotParams);
+        if (e.r + e.g + e.b <= 0.0) continue;
+        vec3 d = light.positionRange.xyz - p;
+        vec3 toLight = d / max(length(d), 1e-4);
+        radiance += fogPhaseHG(dot(toLight, v), g) * e;
+    }
+    vec4 current = vec4(rho * F.scattering.rgb * radiance, rho);
+
+    if (F.prevCamera.w > 0.5) {
+        vec4 clip = F.prevViewProj * vec4(p, 1.0);
+        if (clip.w > 0.0) {
+            vec2 uv = clip.xy / clip.w * 0.5 + 0.5;
+            float tp = fogSliceCoord(fogViewDepth(p, F.prevCamera.xyz, F.prevForward.xyz),
+                                     F.camera.w, F.forward.w);
+            vec3 coord = vec3(uv, tp);
+            if (all(greaterThanEqual(coord, vec3(0.0))) && all(lessThanEqual(coord, vec3(1.0))))
+                current = mix(current, textureLod(history, coord, 0.0), F.prevForward.w);
+        }
+    }
+    imageStore(lightOut, id, current);
+}

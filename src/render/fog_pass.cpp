@@ -1,0 +1,438 @@
+#include "render/fog_pass.h"
+
+#include "core/error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace meridian::render {
+
+namespace {
+
+constexpr VkFormat kDensityFormat = VK_FORMAT_R16_SFLOAT;
+constexpr VkFormat kVolumeFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr VkImageUsageFlags kVolumeUsage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+// Every stage that may sample the integrated volume after record(): compose, transparent
+// surfaces, particles (fragment) and fog_apply / particle simulation (compute).
+constexpr VkPipelineStageFlags2 kReaderStages =
+    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+
+gfx::Image createVolume(gfx::Context& ctx, VkFormat format, const FogSettings& s,
+                        const char* name) {
+    return gfx::createImage(ctx, {.kind = gfx::ImageKind::Image3D,
+                                  .format = format,
+                                  .width = s.width,
+                                  .height = s.height,
+                                  .depth = s.slices,
+                                  .usage = kVolumeUsage,
+                                  .name = name});
+}
+
+void destroyVolumes(gfx::Context& ctx, FogPass& pass) {
+    gfx::destroyImage(ctx, pass.densityVolume);
+    for (gfx::Image& v : pass.lightVolumes) gfx::destroyImage(ctx, v);
+    gfx::destroyImage(ctx, pass.integrated);
+    gfx::destroyBuffer(ctx, pass.lightsSsbo);
+    gfx::destroyBuffer(ctx, pass.boxesSsbo);
+}
+
+// Volumes, light and box buffers for the pass's settings. The density and light volumes live in
+// GENERAL from here on; the integrated one starts as "no fog" (in-scattering 0, transmittance 1)
+// in SHADER_READ_ONLY_OPTIMAL, so a frame that applies it before any fog was computed (or with
+// the fog disabled) sees clear air.
+void createVolumes(gfx::Context& ctx, FogPass& pass) {
+    const FogSettings& s = pass.settings;
+    pass.densityVolume = createVolume(ctx, kDensityFormat, s, "fog density");
+    pass.lightVolumes[0] = createVolume(ctx, kVolumeFormat, s, "fog lighting 0");
+    pass.lightVolumes[1] = createVolume(ctx, kVolumeFormat, s, "fog lighting 1");
+    pass.integrated = createVolume(ctx, kVolumeFormat, s, "fog integrated");
+    pass.lightsSsbo = gfx::createBuffer(
+        ctx, {.size = sizeof(shared::FogLight) * std::max<size_t>(s.maxLights, 1),
+              .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+              .memory = gfx::MemoryUsage::Upload,
+              .name = "fog lights"});
+    pass.boxesSsbo = gfx::createBuffer(
+        ctx, {.size = sizeof(shared::FogBox) * std::max<size_t>(s.boxes.size(), 1),
+              .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+              .memory = gfx::MemoryUsage::Upload,
+              .name = "fog boxes"});
+    auto* boxes = static_cast<shared::FogBox*>(pass.boxesSsbo.data);
+    boxes[0] = {};
+    for (size_t i = 0; i < s.boxes.size(); ++i) {
+        const FogBoxSettings& b = s.boxes[i];
+        boxes[i] = {vec4(b.bounds.min, b.density), vec4(b.bounds.max, b.edge)};
+    }
+
+    gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
+        using namespace gfx;
+        const std::array<const Image*, 4> volumes = {&pass.densityVolume, &pass.lightVolumes[0],
+                                                     &pass.lightVolumes[1], &pass.integrated};
+        std::vector<VkImageMemoryBarrier2> toGeneral;
+        for (const Image* v : volumes)
+            toGeneral.push_back(imageBarrier(*v, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                                             VK_IMAGE_LAYOUT_UNDEFINED,
+                                             VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                             VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                             VK_IMAGE_LAYOUT_GENERAL));
+        pipelineBarrier(cmd, toGeneral);
+        const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        const VkClearColorValue zero{{0.0f, 0.0f, 0.0f, 0.0f}};
+        const VkClearColorValue clearAir{{0.0f, 0.0f, 0.0f, 1.0f}};
+        for (const Image* v : volumes)
+            vkCmdClearColorImage(cmd, v->image, VK_IMAGE_LAYOUT_GENERAL,
+                                 v == &pass.integrated ? &clearAir : &zero, 1, &range);
+        std::vector<VkImageMemoryBarrier2> ready;
+        for (const Image* v : volumes)
+            ready.push_back(imageBarrier(
+                *v, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_IMAGE_LAYOUT_GENERAL,
+                v == &pass.integrated ? kReaderStages : VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                v == &pass.integrated ? VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL
+                                      : VK_IMAGE_LAYOUT_GENERAL));
+        pipelineBarrier(cmd, ready);
+    });
+    pass.historyValid = false;
+    pass.frameIndex = 0;
+    pass.current = 0;
+}
+
+void checkRange(double v, double lo, double hi, const char* name) {
+    if (!(v >= lo && v <= hi)) fail("fog: {} {} is outside {}..{}", name, v, lo, hi);
+}
+
+// The lights that can reach the volume, nearest first, at most maxLights, in the GPU layout.
+std::vector<shared::FogLight> gatherLights(const FogSettings& s, const FogInputs& in) {
+    struct Candidate {
+        float distance;
+        const Light* light;
+    };
+    std::vector<Candidate> candidates;
+    const float nightLights = std::clamp(in.nightLights, 0.0f, 1.0f);
+    for (const Light& l : in.lights) {
+        if (l.nightOnly && nightLights <= 0.0f) continue;
+        if (l.intensity <= 0.0f) continue;
+        const float d = glm::length(l.position - in.camera.position);
+        // The volume lies within range / cos(half diagonal) of the camera; a light whose range
+        // sphere misses a sphere of twice the range cannot light it.
+        if (l.range > 0.0f && d - l.range > 2.0f * s.range) continue;
+        candidates.push_back({d, &l});
+    }
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
+    if (candidates.size() > s.maxLights) candidates.resize(s.maxLights);
+    std::vector<shared::FogLight> out;
+    out.reserve(candidates.size());
+    for (const Candidate& c : candidates) {
+        const Light& l = *c.light;
+        const float scale = s.punctualScale * l.intensity * (l.nightOnly ? nightLights : 1.0f);
+        const bool spot = l.type == Light::Type::Spot;
+        const vec3 dir = glm::length(l.direction) > 0.0f ? glm::normalize(l.direction)
+                                                         : vec3(0.0f, 0.0f, -1.0f);
+        const float cosOuter = std::cos(l.outerConeAngle);
+        const float cosInner = std::cos(std::min(l.innerConeAngle, l.outerConeAngle));
+        out.push_back({vec4(l.position, l.range), vec4(l.color * scale, spot ? 1.0f : 0.0f),
+                       vec4(dir, cosOuter), vec4(cosInner, 0.0f, 0.0f, 0.0f)});
+    }
+    return out;
+}
+
+} // namespace
+
+void validate(const FogSettings& s) {
+    checkRange(s.width, 1, 512, "width (froxels)");
+    checkRange(s.height, 1, 512, "height (froxels)");
+    checkRange(s.slices, 1, 512, "slices");
+    checkRange(s.range, 1.0, 5000.0, "range (m)");
+    checkRange(s.depthCurve, 0.01, 1000.0, "depth curve (m)");
+    if (s.anisotropy) {
+        const float g = *s.anisotropy;
+        if (!(g > -1.0f && g < 1.0f)) fail("fog: anisotropy {} is outside (-1, 1)", g);
+    }
+    checkRange(s.historyWeight, 0.0, 0.99, "history weight");
+    checkRange(s.punctualScale, 0.0, 1e6, "punctual light scale");
+    checkRange(s.maxLights, 0, 1024, "max lights");
+    for (size_t i = 0; i < s.boxes.size(); ++i) {
+        const FogBoxSettings& b = s.boxes[i];
+        if (!glm::all(glm::lessThan(b.bounds.min, b.bounds.max)))
+            fail("fog: box {}: minimum corner is not below the maximum corner on every axis", i);
+        if (!(b.density >= 0.0f) || !(b.edge >= 0.0f))
+            fail("fog: box {}: density {} and edge {} must be >= 0", i, b.density, b.edge);
+    }
+}
+
+FogPass createFogPass(gfx::Context& ctx, const FogSettings& settings) {
+    validate(settings);
+    FogPass pass;
+    pass.settings = settings;
+    pass.densityCs = gfx::loadShader(ctx, "fog_density.comp");
+    pass.lightingCs = gfx::loadShader(ctx, "fog_lighting.comp");
+    pass.accumulateCs = gfx::loadShader(ctx, "fog_accumulate.comp");
+    pass.applyCs = gfx::loadShader(ctx, "fog_apply.comp");
+    pass.density = gfx::createComputePipeline(ctx, pass.densityCs);
+    pass.lighting = gfx::createComputePipeline(ctx, pass.lightingCs);
+    pass.accumulate = gfx::createComputePipeline(ctx, pass.accumulateCs);
+    pass.apply = gfx::createComputePipeline(ctx, pass.applyCs);
+    pass.constantsUbo = gfx::createBuffer(ctx, {.size = sizeof(shared::FogConstants),
+                                                .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                                .memory = gfx::MemoryUsage::Upload,
+                                                .name = "fog constants"});
+    pass.linearSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR,
+                                                  .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                                                  .address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
+                                                  .maxLod = 0.0f,
+                                                  .name = "fog linear"});
+    pass.compareSampler =
+        gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR,
+                                 .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                                 .address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER,
+                                 .compare = true,
+                                 .compareOp = VK_COMPARE_OP_LESS_OR_EQUAL,
+                                 .maxLod = 0.0f,
+                                 .border = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE,
+                                 .name = "fog no-shadow compare"});
+    pass.noShadow = gfx::createImage(ctx, {.kind = gfx::ImageKind::Array2D,
+                                           .format = VK_FORMAT_D32_SFLOAT,
+                                           .width = 1,
+                                           .height = 1,
+                                           .layers = 1,
+                                           .usage = VK_IMAGE_USAGE_SAMPLED_BIT,
+                                           .name = "fog no shadow"});
+    gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
+        using namespace gfx;
+        pipelineBarrier(cmd, imageBarrier(pass.noShadow, VK_PIPELINE_STAGE_2_NONE,
+                                          VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                                          VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
+        const VkClearDepthStencilValue far{1.0f, 0};
+        const VkImageSubresourceRange range{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
+        vkCmdClearDepthStencilImage(cmd, pass.noShadow.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                    &far, 1, &range);
+        pipelineBarrier(cmd, imageBarrier(pass.noShadow, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
+    });
+    createVolumes(ctx, pass);
+    return pass;
+}
+
+void configure(gfx::Context& ctx, FogPass& pass, const FogSettings& settings) {
+    validate(settings);
+    const FogSettings& old = pass.settings;
+    const bool rebuild = old.width != settings.width || old.height != settings.height ||
+                         old.slices != settings.slices || old.maxLights != settings.maxLights ||
+                         old.boxes.size() != settings.boxes.size() || !pass.integrated.image;
+    // The volumes may still be read by a submitted frame.
+    VK_CHECK(vkQueueWaitIdle(ctx.queue));
+    pass.settings = settings;
+    if (rebuild) {
+        destroyVolumes(ctx, pass);
+        createVolumes(ctx, pass);
+        return;
+    }
+    auto* boxes = static_cast<shared::FogBox*>(pass.boxesSsbo.data);
+    for (size_t i = 0; i < settings.boxes.size(); ++i) {
+        const FogBoxSettings& b = settings.boxes[i];
+        boxes[i] = {vec4(b.bounds.min, b.density), vec4(b.bounds.max, b.edge)};
+    }
+    pass.historyValid = false;
+}
+
+shared::FogConstants makeFogConstants(const FogSettings& s, const FogInputs& in,
+                                      uint32_t frameIndex) {
+    shared::FogConstants c{};
+    const mat4 viewProj = in.camera.projection(in.aspect) * in.camera.view();
+    c.invViewProj = glm::inverse(viewProj);
+    c.prevViewProj = viewProj;
+    const vec3 forward = in.camera.forward();
+    c.camera = vec4(in.camera.position, s.range);
+    c.forward = vec4(forward, s.depthCurve);
+    c.prevCamera = vec4(in.camera.position, 0.0f);
+    c.prevForward = vec4(forward, 0.0f);
+    c.grid = glm::ivec4(int(s.width), int(s.height), int(s.slices), int(frameIndex));
+    const float g = std::clamp(s.anisotropy.value_or(in.fog.anisotropy), -0.99f, 0.99f);
+    c.scattering = vec4(in.fog.scattering, in.fog.heightFalloff);
+    c.absorption = vec4(in.fog.absorption, g);
+    // Jittered slices: with the temporal blend on, each frame samples a different depth inside
+    // every slice (the additive recurrence of the golden ratio, a low-discrepancy sequence), so
+    // that the blended history averages the slice rather than point-sampling its centre.
+    const float jitter =
+        s.temporal ? float(std::fmod(0.5 + double(frameIndex) * 0.6180339887498949, 1.0)) : 0.5f;
+    const float noiseScale = std::max(in.fog.noiseScale, 0.01f);
+    c.noise = vec4(std::clamp(in.fog.noise, 0.0f, 1.0f), 1.0f / noiseScale, jitter, 0.0f);
+    // The lattice hash takes any integer cell, so the offset needs no wrapping; a float keeps
+    // about 1 cm of precision after a whole day of 1 m/s wind (86 km).
+    c.windOffset = vec4(in.fog.wind * float(in.time), 0.0f);
+    const bool shadows = s.shadows && in.shadows && in.cascades;
+    c.lightDirection = vec4(glm::normalize(in.lightDirection), shadows ? 1.0f : 0.0f);
+    c.lightIrradiance = vec4(in.lightIrradiance, 0.0f);
+    // The sky as an ambient cube of irradiance colours C_f; the radiance it sends along d is
+    // E_sky(d) / pi (docs/renderer.md). Scattered isotropically, the mean of that radiance over
+    // the sphere: the weights n_i^2 average to 1/3 per axis, split evenly between the two faces,
+    // so the mean is sum(C_f) / 6 / pi. (The phase function's anisotropy is not applied to the
+    // sky: it is broad enough that the isotropic mean is within a few percent for g < 0.7.)
+    vec3 skySum(0.0f);
+    for (const vec3& f : in.sky) skySum += f;
+    c.ambient = vec4(skySum / (6.0f * float(shared::kSharedPi)), 0.0f);
+    if (shadows) {
+        for (int i = 0; i < 4; ++i) c.cascade[i] = (*in.cascades)[size_t(i)].worldToShadow;
+        c.shadow = vec4(float(in.shadows->size), 0.0f, 0.0f, 0.0f);
+    } else {
+        for (int i = 0; i < 4; ++i) c.cascade[i] = mat4(1.0f);
+        c.shadow = vec4(1.0f, 0.0f, 0.0f, 0.0f);
+    }
+    c.counts = glm::ivec4(0, int(s.boxes.size()), 0, 0);
+    return c;
+}
+
+void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTimer* timer) {
+    using namespace gfx;
+    const FogSettings& s = pass.settings;
+    if (!s.enabled) return;
+
+    shared::FogConstants c = makeFogConstants(s, in, pass.frameIndex);
+    const std::vector<shared::FogLight> lights = gatherLights(s, in);
+    if (!lights.empty())
+        std::memcpy(pass.lightsSsbo.data, lights.data(), lights.size() * sizeof(lights[0]));
+    c.counts.x = int(lights.size());
+    const mat4 viewProj = c.prevViewProj; // this frame's, kept for the next frame
+    if (s.temporal && pass.historyValid) {
+        c.prevViewProj = pass.constants.prevViewProj;
+        c.prevCamera = vec4(vec3(pass.constants.camera), 1.0f);
+        c.prevForward = vec4(vec3(pass.constants.forward), s.historyWeight);
+    }
+    std::memcpy(pass.constantsUbo.data, &c, sizeof(c));
+    c.prevViewProj = viewProj;
+    pass.constants = c;
+    pass.lightCount = uint32_t(lights.size());
+
+    const uint32_t cur = pass.historyValid ? 1u - pass.current : pass.current;
+    const Image& lightOut = pass.lightVolumes[cur];
+    const Image& history = pass.lightVolumes[1u - cur];
+    const bool shadows = c.lightDirection.w > 0.5f;
+
+    // Before: the previous frame's reads of the density and light volumes (compute), its
+    // writes of the history volume (compute storage writes, now sampled), and the readers of
+    // the integrated volume (compose, ...). The shadow maps' depth writes (ShadowPass::record
+    // made them visible to fragment shaders only) must be visible to this compute pass too.
+    const VkAccessFlags2 anyRead =
+        VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT;
+    const VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    const std::array<VkImageMemoryBarrier2, 4> before = {
+        imageBarrier(pass.densityVolume, cs, anyRead, VK_IMAGE_LAYOUT_GENERAL, cs,
+                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL),
+        imageBarrier(lightOut, cs, anyRead, VK_IMAGE_LAYOUT_GENERAL, cs,
+                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL),
+        imageBarrier(history, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL,
+                     cs, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_GENERAL),
+        imageBarrier(pass.integrated, kReaderStages, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, cs,
+                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL)};
+    const VkMemoryBarrier2 shadowWrites = memoryBarrier(
+        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+        VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, cs, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    pipelineBarrier(cmd, before, {},
+                    shadows ? std::span<const VkMemoryBarrier2>(&shadowWrites, 1)
+                            : std::span<const VkMemoryBarrier2>{});
+
+    // Pass 1: density.
+    if (timer) timerBegin(cmd, *timer, "fog density");
+    bindPipeline(cmd, pass.density);
+    pushBindings(cmd, pass.density,
+                 Bindings()
+                     .image(0, pass.densityVolume.view, VK_IMAGE_LAYOUT_GENERAL)
+                     .buffer(1, pass.constantsUbo)
+                     .buffer(2, pass.boxesSsbo));
+    dispatchThreads(cmd, pass.density, s.width, s.height, s.slices);
+    if (timer) timerEnd(cmd, *timer);
+    pipelineBarrier(cmd, imageBarrier(pass.densityVolume, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                      VK_IMAGE_LAYOUT_GENERAL, cs,
+                                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                                      VK_IMAGE_LAYOUT_GENERAL));
+
+    // Pass 2: lighting (+ temporal blend with the other light volume).
+    if (timer) timerBegin(cmd, *timer, "fog lighting");
+    bindPipeline(cmd, pass.lighting);
+    const VkImageView shadowView = shadows ? in.shadows->maps.view : pass.noShadow.view;
+    const VkSampler shadowSampler = shadows ? in.shadows->compareSampler : pass.compareSampler;
+    pushBindings(cmd, pass.lighting,
+                 Bindings()
+                     .image(0, pass.densityVolume.view, VK_IMAGE_LAYOUT_GENERAL)
+                     .image(1, lightOut.view, VK_IMAGE_LAYOUT_GENERAL)
+                     .sampled(2, history.view, pass.linearSampler, VK_IMAGE_LAYOUT_GENERAL)
+                     .sampled(3, shadowView, shadowSampler)
+                     .buffer(4, pass.constantsUbo)
+                     .buffer(5, pass.lightsSsbo));
+    dispatchThreads(cmd, pass.lighting, s.width, s.height, s.slices);
+    if (timer) timerEnd(cmd, *timer);
+    pipelineBarrier(cmd, imageBarrier(lightOut, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                      VK_IMAGE_LAYOUT_GENERAL, cs,
+                                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                                      VK_IMAGE_LAYOUT_GENERAL));
+
+    // Pass 3: front-to-back accumulation, one thread per froxel column.
+    if (timer) timerBegin(cmd, *timer, "fog accumulate");
+    bindPipeline(cmd, pass.accumulate);
+    pushBindings(cmd, pass.accumulate,
+                 Bindings()
+                     .image(0, lightOut.view, VK_IMAGE_LAYOUT_GENERAL)
+                     .image(1, pass.integrated.view, VK_IMAGE_LAYOUT_GENERAL)
+                     .buffer(2, pass.constantsUbo));
+    dispatchThreads(cmd, pass.accumulate, s.width, s.height);
+    if (timer) timerEnd(cmd, *timer);
+    pipelineBarrier(cmd, imageBarrier(pass.integrated, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                      VK_IMAGE_LAYOUT_GENERAL, kReaderStages,
+                                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
+
+    pass.current = cur;
+    pass.historyValid = s.temporal;
+    ++pass.frameIndex;
+}
+
+void recordApply(VkCommandBuffer cmd, const FogPass& pass, const gfx::Image& positions,
+                 const gfx::Image& colours, const gfx::Image& result, const gfx::Image& fogOut) {
+    using namespace gfx;
+    bindPipeline(cmd, pass.apply);
+    pushBindings(cmd, pass.apply,
+                 Bindings()
+                     .image(0, positions.view, VK_IMAGE_LAYOUT_GENERAL)
+                     .image(1, colours.view, VK_IMAGE_LAYOUT_GENERAL)
+                     .image(2, result.view, VK_IMAGE_LAYOUT_GENERAL)
+                     .image(3, fogOut.view, VK_IMAGE_LAYOUT_GENERAL)
+                     .sampled(4, pass.integrated.view, pass.linearSampler)
+                     .buffer(5, pass.constantsUbo));
+    dispatchThreads(cmd, pass.apply, positions.extent.width, positions.extent.height);
+}
+
+std::vector<float> readFogVolume(gfx::Context& ctx, const FogPass& pass, FogVolume volume) {
+    switch (volume) {
+    case FogVolume::Density:
+        return gfx::readImageFloat(ctx, pass.densityVolume, VK_IMAGE_LAYOUT_GENERAL);
+    case FogVolume::Lighting:
+        return gfx::readImageFloat(ctx, pass.lightVolumes[pass.current], VK_IMAGE_LAYOUT_GENERAL);
+    case FogVolume::Integrated:
+        return gfx::readImageFloat(ctx, pass.integrated, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    }
+    fail("fog: unknown volume");
+}
+
+void destroy(gfx::Context& ctx, FogPass& pass) {
+    destroyVolumes(ctx, pass);
+    gfx::destroyImage(ctx, pass.noShadow);
+    gfx::destroyBuffer(ctx, pass.constantsUbo);
+    gfx::destroySampler(ctx, pass.linearSampler);
+    gfx::destroySampler(ctx, pass.compareSampler);
+    for (gfx::Pipeline* p : {&pass.density, &pass.lighting, &pass.accumulate, &pass.apply})
+        gfx::destroyPipeline(ctx, *p);
+    for (gfx::Shader* sh : {&pass.densityCs, &pass.lightingCs, &pass.accumulateCs, &pass.applyCs})
+        gfx::destroyShader(ctx, *sh);
+    pass = {};
+}
+
+} // namespace meridian::render

@@ -1,0 +1,280 @@
+#include "render/ssr_pass.h"
+
+#include "core/error.h"
+
+#include <cstring>
+
+namespace meridian::render {
+
+namespace {
+
+constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+constexpr VkAccessFlags2 kWrite = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+constexpr VkAccessFlags2 kRead = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
+constexpr VkPipelineStageFlags2 kReaders = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | kCompute;
+
+gfx::Image target(gfx::Context& ctx, VkExtent2D e, const char* name) {
+    return gfx::createImage(ctx, {.format = kSsrFormat,
+                                  .width = e.width,
+                                  .height = e.height,
+                                  .usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+                                  .name = name});
+}
+
+void destroyTargets(gfx::Context& ctx, SsrPass& pass) {
+    gfx::destroyImage(ctx, pass.hit);
+    gfx::destroyImage(ctx, pass.color);
+    gfx::destroyImage(ctx, pass.blurred);
+    gfx::destroyImage(ctx, pass.ssr);
+    gfx::destroyBuffer(ctx, pass.tileList);
+}
+
+VkImageMemoryBarrier2 writeToRead(const gfx::Image& img) {
+    return gfx::imageBarrier(img, kCompute, kWrite, VK_IMAGE_LAYOUT_GENERAL, kCompute, kRead,
+                             VK_IMAGE_LAYOUT_GENERAL);
+}
+
+VkImageMemoryBarrier2 discardForWrite(const gfx::Image& img) {
+    return gfx::imageBarrier(img, kReaders, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, kCompute,
+                             kWrite, VK_IMAGE_LAYOUT_GENERAL);
+}
+
+// Inputs written by a render pass, a compute pass or a transfer before this pass, already in
+// SHADER_READ_ONLY_OPTIMAL: make them visible to compute reads.
+VkImageMemoryBarrier2 inputToCompute(const gfx::Image& img) {
+    return gfx::imageBarrier(
+        img,
+        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | kCompute | VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+        VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | kWrite | VK_ACCESS_2_TRANSFER_WRITE_BIT,
+        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, kCompute, kRead,
+        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+}
+
+void clearImage(VkCommandBuffer cmd, const gfx::Image& img, float value) {
+    const VkClearColorValue c{{value, value, value, value}};
+    const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vkCmdClearColorImage(cmd, img.image, VK_IMAGE_LAYOUT_GENERAL, &c, 1, &range);
+}
+
+} // namespace
+
+void validate(const SsrSettings& s) {
+    if (!(s.maxRoughness > 0.0f && s.maxRoughness <= 1.0f))
+        fail("ssr max roughness {}: must be in (0, 1]", s.maxRoughness);
+    if (!(s.f0 >= 0.0f && s.f0 <= 1.0f)) fail("ssr f0 {}: must be in [0, 1]", s.f0);
+    if (!(s.reflectanceThreshold >= 0.0f && s.reflectanceThreshold < 1.0f))
+        fail("ssr reflectance threshold {}: must be in [0, 1)", s.reflectanceThreshold);
+    if (!(s.maxDistance > 0.0f && s.maxDistance <= 10000.0f))
+        fail("ssr max distance {}: must be in (0, 10000] metres", s.maxDistance);
+    if (!(s.thickness > 0.0f && s.thickness <= 100.0f))
+        fail("ssr thickness {}: must be in (0, 100] metres", s.thickness);
+    if (s.steps < 1 || s.steps > 256) fail("ssr steps {}: must be 1..256", s.steps);
+    if (s.refineSteps > 16) fail("ssr refine steps {}: must be 0..16", s.refineSteps);
+    if (!(s.maxBlurRadius >= 0.0f && s.maxBlurRadius <= 16.0f))
+        fail("ssr max blur radius {}: must be in [0, 16] texels", s.maxBlurRadius);
+    if (!(s.reflectanceTolerance > 0.0f && s.reflectanceTolerance <= 10.0f))
+        fail("ssr reflectance tolerance {}: must be in (0, 10]", s.reflectanceTolerance);
+}
+
+SsrPass createSsrPass(gfx::Context& ctx, const SsrSettings& settings) {
+    validate(settings);
+    SsrPass pass;
+    pass.settings = settings;
+    pass.tilesShader = gfx::loadShader(ctx, "ssr_tiles.comp");
+    pass.marchShader = gfx::loadShader(ctx, "ssr_march.comp");
+    pass.blurShader = gfx::loadShader(ctx, "ssr_blur.comp");
+    pass.upsampleShader = gfx::loadShader(ctx, "ssr_upsample.comp");
+    pass.tiles = gfx::createComputePipeline(ctx, pass.tilesShader);
+    pass.march = gfx::createComputePipeline(ctx, pass.marchShader);
+    pass.blur = gfx::createComputePipeline(ctx, pass.blurShader);
+    pass.upsample = gfx::createComputePipeline(ctx, pass.upsampleShader);
+    pass.ubo = gfx::createBuffer(ctx, {.size = sizeof(shared::SsrConstants),
+                                       .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                       .memory = gfx::MemoryUsage::Upload,
+                                       .name = "ssr constants"});
+    pass.pointSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_NEAREST,
+                                                 .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                                                 .maxLod = 0.0f,
+                                                 .name = "ssr point"});
+    return pass;
+}
+
+void resize(gfx::Context& ctx, SsrPass& pass, VkExtent2D extent) {
+    if (pass.extent.width == extent.width && pass.extent.height == extent.height &&
+        pass.ssr.image)
+        return;
+    destroyTargets(ctx, pass);
+    pass.half = {(extent.width + 1) / 2, (extent.height + 1) / 2};
+    const uint32_t tile = uint32_t(shared::kSsrTileSize);
+    pass.tileCount = {(extent.width + tile - 1) / tile, (extent.height + tile - 1) / tile};
+    pass.hit = target(ctx, pass.half, "ssr hit");
+    pass.color = target(ctx, pass.half, "ssr colour");
+    pass.blurred = target(ctx, pass.half, "ssr blurred");
+    pass.ssr = target(ctx, extent, "ssr");
+    pass.tileList = gfx::createBuffer(
+        ctx, {.size = 16 + 4 * VkDeviceSize(pass.tileCount.width) * pass.tileCount.height,
+              .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                       VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+              .memory = gfx::MemoryUsage::GpuOnly,
+              .name = "ssr tile list"});
+    pass.extent = extent;
+}
+
+shared::SsrConstants makeSsrConstants(const SsrPass& pass, const SsrView& view) {
+    const SsrSettings& s = pass.settings;
+    shared::SsrConstants c{};
+    c.viewProj = view.viewProj;
+    const float jitter = float(pass.frame) * 0.61803398875f;
+    c.camera = vec4(view.camera, jitter - std::floor(jitter));
+    for (size_t i = 0; i < 6; ++i) c.sky[i] = vec4(view.sky[i], 0.0f);
+    c.march = vec4(s.maxDistance, s.thickness, float(s.steps), float(s.refineSteps));
+    c.surface = vec4(s.maxRoughness, s.f0, s.reflectanceThreshold, s.maxBlurRadius);
+    // A neighbour 2 % of the view distance (+ 1 cm) off the tangent plane is another surface.
+    c.upsample = vec4(s.reflectanceTolerance, 0.02f, 0.0f, 0.0f);
+    c.size = glm::ivec4(int(pass.extent.width), int(pass.extent.height), int(pass.half.width),
+                        int(pass.half.height));
+    c.tiles = glm::ivec4(int(pass.tileCount.width), int(pass.tileCount.height), 0, 0);
+    return c;
+}
+
+void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, const SsrInputs& in,
+            const SsrView& view) {
+    using namespace gfx;
+    if (pass.extent.width != gbuffer.extent.width || pass.extent.height != gbuffer.extent.height)
+        fail("ssr: pass extent {}x{} differs from the G-buffer's {}x{} (call resize first)",
+             pass.extent.width, pass.extent.height, gbuffer.extent.width, gbuffer.extent.height);
+    if (!in.direct || !in.sky || !in.indirect) fail("ssr: the three lighting layers are required");
+    const VkImageLayout general = VK_IMAGE_LAYOUT_GENERAL;
+    const VkImageLayout readOnly = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    if (!pass.settings.enabled) {
+        pipelineBarrier(cmd, {imageBarrier(pass.ssr, kReaders, VK_ACCESS_2_NONE,
+                                           VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                           VK_ACCESS_2_TRANSFER_WRITE_BIT, general),
+                              imageBarrier(pass.hit, kReaders, VK_ACCESS_2_NONE,
+                                           VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                           VK_ACCESS_2_TRANSFER_WRITE_BIT, general)});
+        clearImage(cmd, pass.ssr, 0.0f);
+        clearImage(cmd, pass.hit, 0.0f);
+        const auto done = [&](const Image& img) {
+            return imageBarrier(img, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                general, kReaders, kRead, readOnly);
+        };
+        pipelineBarrier(cmd, {done(pass.ssr), done(pass.hit)});
+        ++pass.frame;
+        return;
+    }
+    pass.constants = makeSsrConstants(pass, view);
+    std::memcpy(pass.ubo.data, &pass.constants, sizeof(pass.constants));
+
+    // Reset the tile list's indirect arguments to (0, 1, 1); the previous frame's indirect read
+    // and compute reads of the list are done before the transfer rewrites it.
+    pipelineBarrier(cmd, bufferBarrier(pass.tileList.buffer,
+                                       VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute,
+                                       VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                                       VK_ACCESS_2_TRANSFER_WRITE_BIT));
+    const uint32_t args[4] = {0, 1, 1, 0};
+    vkCmdUpdateBuffer(cmd, pass.tileList.buffer, 0, sizeof(args), args);
+    // The march writes only the listed tiles: the rest of `hit` and `color` must read as
+    // "not reflective", so both are cleared first.
+    pipelineBarrier(cmd, {imageBarrier(pass.hit, kReaders, VK_ACCESS_2_NONE,
+                                       VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                       VK_ACCESS_2_TRANSFER_WRITE_BIT, general),
+                          imageBarrier(pass.color, kCompute, VK_ACCESS_2_NONE,
+                                       VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                       VK_ACCESS_2_TRANSFER_WRITE_BIT, general),
+                          inputToCompute(gbuffer.position), inputToCompute(gbuffer.normal),
+                          inputToCompute(*in.direct), inputToCompute(*in.sky),
+                          inputToCompute(*in.indirect)});
+    clearImage(cmd, pass.hit, 0.0f);
+    clearImage(cmd, pass.color, 0.0f);
+    pipelineBarrier(cmd, bufferBarrier(pass.tileList.buffer, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                                       VK_ACCESS_2_TRANSFER_WRITE_BIT, kCompute,
+                                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
+                                           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT));
+
+    const VkSampler s = pass.pointSampler;
+    bindPipeline(cmd, pass.tiles);
+    pushBindings(cmd, pass.tiles,
+                 Bindings()
+                     .sampled(0, gbuffer.position.view, s, readOnly)
+                     .sampled(1, gbuffer.normal.view, s, readOnly)
+                     .buffer(2, pass.ubo)
+                     .buffer(3, pass.tileList));
+    dispatchThreads(cmd, pass.tiles, pass.extent.width, pass.extent.height);
+
+    const auto clearedToWrite = [](const Image& img) {
+        return imageBarrier(img, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                            VK_IMAGE_LAYOUT_GENERAL, kCompute, kWrite, VK_IMAGE_LAYOUT_GENERAL);
+    };
+    const VkImageMemoryBarrier2 images[2] = {clearedToWrite(pass.hit), clearedToWrite(pass.color)};
+    const VkBufferMemoryBarrier2 list =
+        bufferBarrier(pass.tileList.buffer, kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute,
+                      VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    pipelineBarrier(cmd, images, {&list, 1});
+
+    bindPipeline(cmd, pass.march);
+    pushBindings(cmd, pass.march,
+                 Bindings()
+                     .sampled(0, gbuffer.position.view, s, readOnly)
+                     .sampled(1, gbuffer.normal.view, s, readOnly)
+                     .sampled(2, in.direct->view, s, readOnly)
+                     .sampled(3, in.sky->view, s, readOnly)
+                     .sampled(4, in.indirect->view, s, readOnly)
+                     .buffer(5, pass.ubo)
+                     .buffer(6, pass.tileList)
+                     .image(7, pass.hit.view, general)
+                     .image(8, pass.color.view, general));
+    vkCmdDispatchIndirect(cmd, pass.tileList.buffer, 0);
+    pipelineBarrier(cmd, {writeToRead(pass.color), discardForWrite(pass.blurred)});
+
+    bindPipeline(cmd, pass.blur);
+    pushBindings(cmd, pass.blur,
+                 Bindings()
+                     .sampled(0, pass.color.view, s, general)
+                     .sampled(1, gbuffer.position.view, s, readOnly)
+                     .sampled(2, gbuffer.normal.view, s, readOnly)
+                     .buffer(3, pass.ubo)
+                     .image(4, pass.blurred.view, general));
+    dispatchThreads(cmd, pass.blur, pass.half.width, pass.half.height);
+    pipelineBarrier(cmd, {writeToRead(pass.blurred), discardForWrite(pass.ssr)});
+
+    bindPipeline(cmd, pass.upsample);
+    pushBindings(cmd, pass.upsample,
+                 Bindings()
+                     .sampled(0, pass.blurred.view, s, general)
+                     .sampled(1, gbuffer.position.view, s, readOnly)
+                     .sampled(2, gbuffer.normal.view, s, readOnly)
+                     .sampled(3, in.sky->view, s, readOnly)
+                     .buffer(4, pass.ubo)
+                     .image(5, pass.ssr.view, general));
+    dispatchThreads(cmd, pass.upsample, pass.extent.width, pass.extent.height);
+    pipelineBarrier(cmd,
+                    {imageBarrier(pass.ssr, kCompute, kWrite, general, kReaders, kRead, readOnly),
+                     imageBarrier(pass.hit, kCompute, kWrite, general, kReaders, kRead, readOnly)});
+    ++pass.frame;
+}
+
+uint32_t readListedTiles(gfx::Context& ctx, const SsrPass& pass) {
+    const std::vector<uint8_t> bytes = gfx::readBuffer(ctx, pass.tileList, 0, 4);
+    uint32_t count = 0;
+    std::memcpy(&count, bytes.data(), 4);
+    return count;
+}
+
+void destroy(gfx::Context& ctx, SsrPass& pass) {
+    destroyTargets(ctx, pass);
+    gfx::destroyBuffer(ctx, pass.ubo);
+    gfx::destroySampler(ctx, pass.pointSampler);
+    gfx::destroyPipeline(ctx, pass.tiles);
+    gfx::destroyPipeline(ctx, pass.march);
+    gfx::destroyPipeline(ctx, pass.blur);
+    gfx::destroyPipeline(ctx, pass.upsample);
+    gfx::destroyShader(ctx, pass.tilesShader);
+    gfx::destroyShader(ctx, pass.marchShader);
+    gfx::destroyShader(ctx, pass.blurShader);
+    gfx::destroyShader(ctx, pass.upsampleShader);
+    pass = {};
+}
+
+} // namespace meridian::render

@@ -1,0 +1,83 @@
+// The baker against the brute-force Monte Carlo reference (src/bake/reference.cpp): the same
+// single bounce, path traced with exact shadow rays and no cube. The tolerance is argued in
+// docs/baker.md ("Checking the numbers"): the capture resolution and the shadow map, not noise.
+#include "bake/reference.h"
+#include "worlds.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace meridian::bake::test {
+namespace {
+
+// A yard: ground, a red and a blue building, a white wall with a gap, an overhang on posts.
+void buildYard(TestScene& ts) {
+    World& w = ts.world;
+    addGround(w, 60.0f, 0.0f, addMaterial(w, vec3(0.45f, 0.4f, 0.35f)));
+    addBox(w, vec3(-12, -10, 0), vec3(-4, -2, 9), addMaterial(w, vec3(0.7f, 0.15f, 0.1f)));
+    addBox(w, vec3(5, -8, 0), vec3(11, 6, 6), addMaterial(w, vec3(0.1f, 0.25f, 0.7f)));
+    const uint32_t white = addMaterial(w, vec3(0.85f));
+    addBox(w, vec3(-10, 6, 0), vec3(-1, 7, 4), white);
+    addBox(w, vec3(1, 6, 0), vec3(8, 7, 4), white);
+    addBox(w, vec3(-3, -1, 3), vec3(3, 3, 3.3f), addMaterial(w, vec3(0.6f, 0.6f, 0.2f)));
+    ts.light = glm::normalize(vec3(-0.45f, -0.3f, 0.75f));
+    ts.build();
+}
+
+TEST(Reference, BakerMatchesMonteCarloAtChosenProbes) {
+    TestScene ts;
+    buildYard(ts);
+    BakeSettings s; // the defaults: 16 x 16 faces, 32 m capture distance, 0.25 m shadow texels
+    s.placement = Placement::Grid;
+    s.times = {12.0f};
+    BakeRunOptions run;
+    run.quiet = true;
+    run.keepFloat = true;
+    run.onlyRegion = Region{vec2(-16.0f), vec2(16.0f)};
+    BakeResult r = bakeWorld(ts.scene(), s, run);
+    // Probes in the open, between the buildings, under the overhang's edge, near the wall.
+    const vec2 chosen[] = {vec2(-1, -5), vec2(1, 1), vec2(3, 9), vec2(13, -1), vec2(-15, 3)};
+    double worst = 0.0;
+    for (vec2 xy : chosen) {
+        const ProbeFloat* p = nullptr;
+        for (const ProbeFloat& f : r.irradiance)
+            if (glm::length(vec2(f.position) - xy) < 0.01f) p = &f;
+        ASSERT_NE(p, nullptr) << xy.x << ", " << xy.y;
+        ASSERT_EQ(p->state, ProbeState::Baked);
+        ReferenceResult ref = referenceIrradiance(ts.scene(), s, p->position, ts.light, 1 << 18);
+        double scale = 0.0;
+        for (int b = 0; b < 4; ++b)
+            for (int c = 0; c < 3; ++c) scale = std::max(scale, double(ref.irradiance[b][c]));
+        ASSERT_GT(scale, 0.05);
+        for (int b = 0; b < 4; ++b)
+            for (int c = 0; c < 3; ++c) {
+                const double e = p->times[0].basis[b][c], m = ref.irradiance[b][c];
+                // 4 % of the probe's irradiance scale (capture resolution and shadow-map edges,
+                // docs/baker.md) plus 4 standard errors of the estimate.
+                const double tol = 0.04 * scale + 4.0 * ref.stdError[b][c];
+                EXPECT_NEAR(e, m, tol)
+                    << "probe (" << xy.x << ", " << xy.y << ") basis " << b << " channel " << c;
+                worst = std::max(worst, std::abs(e - m) / scale);
+            }
+    }
+    std::printf("largest baker - reference difference: %.2f %% of the probe's scale\n",
+                100 * worst);
+}
+
+TEST(Reference, ReferenceOnThePlaneIsTheClosedForm) {
+    // The reference itself on the infinite-plane case (E_down = rho (1 - h^2/D^2)).
+    TestScene ts;
+    const float rho = 0.5f;
+    addGround(ts.world, 4000.0f, 0.0f, addMaterial(ts.world, vec3(rho)));
+    ts.build();
+    BakeSettings s;
+    s.captureDistance = 1000.0f;
+    ReferenceResult ref =
+        referenceIrradiance(ts.scene(), s, vec3(0, 0, 1.5f), vec3(0, 0, 1), 1 << 16);
+    EXPECT_NEAR(ref.irradiance[3].x, rho * (1.0 - 1.5 * 1.5 / 1e6), 1e-3);
+    EXPECT_NEAR(ref.irradiance[0].x, 0.2113 * rho, 4.0 * ref.stdError[0].x + 2e-3);
+}
+
+} // namespace
+} // namespace meridian::bake::test

@@ -1,0 +1,50 @@
+// Drives the renderer's own G-buffer pass on a hand-made world, for the tests of the passes that
+// read the G-buffer (SSAO, SSR) and for bench/ssao.cpp: the scene uploaded once, the G-buffer
+// recorded for a camera, and read-backs.
+#pragma once
+
+#include "core/image.h"
+#include "gfx/gfx.h"
+#include "render/camera.h"
+#include "render/gbuffer.h"
+#include "render/scene_gpu.h"
+#include "scene/world.h"
+
+namespace meridian::test {
+
+struct GBufferHarness {
+    gfx::Context& ctx;
+    FlatScene flat;
+    render::SceneGpu scene;
+    render::GBufferPass gbuffer;
+
+    GBufferHarness(gfx::Context& c, const World& world) : ctx(c), flat(flatten(world)) {
+        scene = render::createSceneGpu(ctx, world, flat);
+        gbuffer = render::createGBufferPass(ctx);
+    }
+    ~GBufferHarness() {
+        render::destroy(ctx, gbuffer);
+        render::destroy(ctx, scene);
+    }
+    GBufferHarness(const GBufferHarness&) = delete;
+    GBufferHarness& operator=(const GBufferHarness&) = delete;
+
+    static mat4 viewProj(const render::Camera& cam, VkExtent2D e) {
+        return cam.projection(float(e.width) / float(e.height)) * cam.view();
+    }
+    // Resizes the targets; call before recording.
+    void prepare(VkExtent2D e) { render::resize(ctx, gbuffer, e); }
+    void record(VkCommandBuffer cmd, const render::Camera& cam, float wetness = 0.0f) {
+        render::record(cmd, gbuffer, scene,
+                       shared::GBufferPush{viewProj(cam, gbuffer.extent), vec4(cam.position, wetness)});
+    }
+    ImageF read(const gfx::Image& img) const {
+        ImageF out;
+        out.width = img.extent.width;
+        out.height = img.extent.height;
+        out.rgba = gfx::readImageFloat(ctx, img, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+        return out;
+    }
+};
+
+} // namespace meridian::test

@@ -46,7 +46,7 @@ struct BakeSettings {
     float spacing = 2.0f;          // metres between probe columns
     uint32_t sectorProbes = 16;    // N: a sector is N x N columns
     float probeHeight = 1.5f;      // metres above the surface the probe stands on
-    uint32_t faceResolution = 16;  // cube capture: texels per face side
+    uint32_t faceResolution = 32;  // cube capture: texels per face side
     float captureDistance = 32.0f; // metres; farther geometry is not seen (treated as sky)
     float shadowTexel = 0.25f;     // metres per shadow-map texel (one map per sector and time)
     float ambient = 0.0f;          // constant extra irradiance on captured surfaces (off)

@@ -67,44 +67,55 @@ struct ShadowMap {
     uint32_t width = 0, height = 0;
     std::vector<float> depth; // first-hit depth per texel; +inf where nothing is hit
 
-    // Fraction of light reaching p (normal n facing the probe's side), 2x2 percentage-closer
-    // filtered, with a slope-scaled normal offset (docs/baker.md).
+    // Fraction of light reaching p (normal n facing the probe's side, ndotl = dot(n, light) > 0),
+    // 2x2 percentage-closer filtered with a receiver-plane depth bias (docs/baker.md).
     float visibility(vec3 p, vec3 n, float ndotl) const;
 };
 
-// Normal offset in shadow-map texels, scaled by sin(angle between n and l): with 2x2 PCF the taps
-// lie up to 1.5 * sqrt(2) ~ 2.1 texels from the point, where a plane tilted by theta is
-// 2.1 * texel * tan(theta) deeper; offsetting along n by 2.2 * texel * sin(theta) moves the point
-// d / cos(theta) above its own plane along the light, which covers that (docs/baker.md).
-constexpr float kNormalOffsetTexels = 2.2f;
-// Constant offsets (metres) for floating-point noise in the traced depth.
+// The receiver-plane depth bias (Isidoro, "Shadow mapping: GPU-based tips and techniques", GDC
+// 2006): each PCF tap compares the occluder depth at the tap with the depth the receiver's own
+// plane has there, depth(p) + (du * n.U + dv * n.V) / n.L for a tap (du, dv) metres away in light
+// space, instead of the depth at p. A lit plane then never shadows itself, whatever its slope,
+// and shadow edges stay where the geometry puts them; a slope-scaled normal offset would have
+// moved them by ~0.3 m at 0.25 m texels (15 % of a street probe's bounce, measured against the
+// Monte Carlo reference). The slope 1 / n.L is clamped at grazing light, where n.L is small and
+// the texel's contribution with it.
+constexpr float kMaxReceiverSlope = 8.0f;
+// Constant offsets (metres) for floating-point noise in the traced depth and curved receivers.
 constexpr float kNormalOffsetMin = 0.01f;
 constexpr float kDepthBias = 0.02f;
 
 inline float ShadowMap::visibility(vec3 p, vec3 n, float ndotl) const {
-    const float sinTheta = std::sqrt(std::max(0.0f, 1.0f - ndotl * ndotl));
-    const vec3 q = p + n * (kNormalOffsetTexels * texel * sinTheta + kNormalOffsetMin);
+    const vec3 q = p + n * kNormalOffsetMin;
     const float depthQ = top - glm::dot(q, light) - kDepthBias;
+    const float slope = std::min(kMaxReceiverSlope, 1.0f / std::max(ndotl, 1e-4f));
+    // Receiver depth change per texel step along U and V.
+    const float du = glm::dot(n, axisU) * texel * slope;
+    const float dv = glm::dot(n, axisV) * texel * slope;
     const float inv = 1.0f / texel;
     const float fx = glm::dot(q, axisU) * inv - 0.5f - float(x0);
     const float fy = glm::dot(q, axisV) * inv - 0.5f - float(y0);
     const float x0f = std::floor(fx), y0f = std::floor(fy);
     const float wx = fx - x0f, wy = fy - y0f;
     const int xi = int(x0f), yi = int(y0f);
+    // Receiver depth at the four taps: tap (xi + i, yi + j) lies (i - wx, j - wy) texels from q.
+    const float r00 = depthQ - wx * du - wy * dv;
+    const float r10 = r00 + du, r01 = r00 + dv, r11 = r00 + du + dv;
     float l00, l10, l01, l11;
     if (xi >= 0 && yi >= 0 && xi + 1 < int(width) && yi + 1 < int(height)) {
         // All four taps inside (the usual case: the map covers every point with a margin).
         const float* d = &depth[size_t(yi) * width + size_t(xi)];
-        l00 = depthQ <= d[0] ? 1.0f : 0.0f;
-        l10 = depthQ <= d[1] ? 1.0f : 0.0f;
-        l01 = depthQ <= d[width] ? 1.0f : 0.0f;
-        l11 = depthQ <= d[width + 1] ? 1.0f : 0.0f;
+        l00 = r00 <= d[0] ? 1.0f : 0.0f;
+        l10 = r10 <= d[1] ? 1.0f : 0.0f;
+        l01 = r01 <= d[width] ? 1.0f : 0.0f;
+        l11 = r11 <= d[width + 1] ? 1.0f : 0.0f;
     } else {
-        auto lit = [&](int x, int y) -> float {
+        auto lit = [&](int x, int y, float r) -> float {
             if (x < 0 || y < 0 || x >= int(width) || y >= int(height)) return 1.0f;
-            return depthQ <= depth[size_t(y) * width + size_t(x)] ? 1.0f : 0.0f;
+            return r <= depth[size_t(y) * width + size_t(x)] ? 1.0f : 0.0f;
         };
-        l00 = lit(xi, yi), l10 = lit(xi + 1, yi), l01 = lit(xi, yi + 1), l11 = lit(xi + 1, yi + 1);
+        l00 = lit(xi, yi, r00), l10 = lit(xi + 1, yi, r10);
+        l01 = lit(xi, yi + 1, r01), l11 = lit(xi + 1, yi + 1, r11);
     }
     const float a = l00 + wx * (l10 - l00);
     const float b = l01 + wx * (l11 - l01);

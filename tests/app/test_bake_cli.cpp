@@ -5,6 +5,7 @@
 #include "core/image.h"
 #include "support/cli.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 

@@ -12,8 +12,9 @@ namespace {
 void buildCourt(TestScene& ts, bool extraBox = false) {
     World& w = ts.world;
     addGround(w, 24.0f, 0.0f, addMaterial(w, vec3(0.5f, 0.45f, 0.4f)));
-    // Columns sit at odd coordinates (spacing 2 from the origin -24): the pillar encloses (3, 3).
-    addBox(w, vec3(2.6f, 2.6f, -0.5f), vec3(3.4f, 3.4f, 3.0f), addMaterial(w, vec3(0.9f)));
+    // Columns sit at odd coordinates (spacing 2 from the origin -24): the pillar (0.4 m wide, so
+    // that the navmesh hole around it stays within the 1 m search of placement) encloses (3, 3).
+    addBox(w, vec3(2.8f, 2.8f, -0.5f), vec3(3.2f, 3.2f, 3.0f), addMaterial(w, vec3(0.9f)));
     addBox(w, vec3(-16, -16, 0), vec3(-8, -6, 8), addMaterial(w, vec3(0.7f, 0.2f, 0.1f)));
     addBox(w, vec3(6, -12, 2.8f), vec3(14, -4, 3.2f), addMaterial(w, vec3(0.2f, 0.4f, 0.8f)));
     if (extraBox)

@@ -5,8 +5,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <gtest/gtest.h>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace meridian::test {
 
@@ -21,10 +23,19 @@ inline std::string meridianBin() {
     return bin ? bin : "meridian";
 }
 
-// A fresh folder under the test output folder, named for the test.
+// A fresh folder under the test output folder, named for the test. CTest runs every test case in
+// its own process, several at once, and a suite's SetUpTestSuite runs in each of them: the folder
+// gets the running test's name (or the process id in suite set-up) so that one process never
+// deletes another's files.
 inline std::filesystem::path testOutDir(const std::string& name) {
     const char* root = std::getenv("MERIDIAN_TEST_OUT");
-    std::filesystem::path dir = std::filesystem::path(root ? root : "/tmp/meridian-test-out") / name;
+    std::string leaf;
+    if (const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info())
+        leaf = std::string(info->test_suite_name()) + "." + info->name();
+    else
+        leaf = "suite-" + std::to_string(::getpid());
+    std::filesystem::path dir =
+        std::filesystem::path(root ? root : "/tmp/meridian-test-out") / name / leaf;
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;

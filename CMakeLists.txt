@@ -48,6 +48,8 @@ add_library(recast INTERFACE)
 target_include_directories(recast INTERFACE /usr/include/recastnavigation)
 target_link_libraries(recast INTERFACE Recast Detour)
 
+include(cmake/Viewer.cmake)
+
 meridian_shaders(meridian_shaders ${CMAKE_SOURCE_DIR}/shaders)
 
 # One library per module; dependencies point one way (docs/architecture in DESIGN.md).
@@ -61,10 +63,17 @@ meridian_module(bake PUBLIC meridian_scene embree TBB::tbb PRIVATE PkgConfig::ST
 meridian_module(gfx PUBLIC meridian_core volk PRIVATE PkgConfig::SPIRV_CROSS)
 meridian_module(render PUBLIC meridian_gfx meridian_scene meridian_bake)
 meridian_module(runtime PUBLIC meridian_render meridian_bake)
+if(MERIDIAN_HAS_VIEWER)
+  meridian_module(viewer PUBLIC meridian_runtime meridian_imgui)
+endif()
 
 file(GLOB MERIDIAN_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(meridian ${MERIDIAN_APP_SOURCES})
 target_link_libraries(meridian PRIVATE meridian_runtime CLI11::CLI11)
+if(MERIDIAN_HAS_VIEWER)
+  target_link_libraries(meridian PRIVATE meridian_viewer)
+  target_compile_definitions(meridian PRIVATE MERIDIAN_HAS_VIEWER=1)
+endif()
 meridian_warnings(meridian)
 add_dependencies(meridian meridian_shaders meridian_data)
 

@@ -167,10 +167,12 @@ void keepDriverLibrariesLoaded() {
 }
 
 VkInstance createInstance(bool validation, bool* debugUtils,
-                          const VkDebugUtilsMessengerCreateInfoEXT* messengerInfo) {
+                          const VkDebugUtilsMessengerCreateInfoEXT* messengerInfo,
+                          const std::vector<std::string>& extraExtensions = {}) {
     loadVulkan();
     std::vector<const char*> layers;
     std::vector<const char*> extensions;
+    for (const std::string& e : extraExtensions) extensions.push_back(e.c_str());
     if (validation) {
         uint32_t count = 0;
         VK_CHECK(vkEnumerateInstanceLayerProperties(&count, nullptr));
@@ -329,12 +331,32 @@ ContextPtr createContext(const ContextDesc& desc) {
         messengerInfo.pfnUserCallback = debugCallback;
         messengerInfo.pUserData = ctx->validation.get();
     }
-    ctx->instance = createInstance(desc.validation, &ctx->debugUtils, &messengerInfo);
+    ctx->instance =
+        createInstance(desc.validation, &ctx->debugUtils, &messengerInfo, desc.instanceExtensions);
     if (desc.validation)
         VK_CHECK(vkCreateDebugUtilsMessengerEXT(ctx->instance, &messengerInfo, nullptr,
                                                 &ctx->messenger));
 
-    ctx->info = chooseDevice(enumerateDevices(ctx->instance), desc);
+    std::vector<DeviceInfo> devices = enumerateDevices(ctx->instance);
+    const bool present = bool(desc.createSurface);
+    if (present) {
+        ctx->surface = desc.createSurface(ctx->instance);
+        if (!ctx->surface) fail("gfx: the window system gave no Vulkan surface");
+        // Presenting narrows the choice: the swapchain extension, and the queue family that
+        // renders must also present (one queue does everything, context.h).
+        for (DeviceInfo& d : devices) {
+            if (!d.suitable) continue;
+            VkBool32 supported = VK_FALSE;
+            if (!hasDeviceExtension(d.physicalDevice, VK_KHR_SWAPCHAIN_EXTENSION_NAME))
+                d.unsuitable = "no VK_KHR_swapchain";
+            else if (vkGetPhysicalDeviceSurfaceSupportKHR(d.physicalDevice, d.queueFamily,
+                                                          ctx->surface, &supported) != VK_SUCCESS ||
+                     !supported)
+                d.unsuitable = "its queue family cannot present to the window";
+            d.suitable = d.unsuitable.empty();
+        }
+    }
+    ctx->info = chooseDevice(devices, desc);
     ctx->physicalDevice = ctx->info.physicalDevice;
     ctx->queueFamily = ctx->info.queueFamily;
     vkGetPhysicalDeviceProperties(ctx->physicalDevice, &ctx->properties);
@@ -389,12 +411,13 @@ ContextPtr createContext(const ContextDesc& desc) {
     queueInfo.queueFamilyIndex = ctx->queueFamily;
     queueInfo.queueCount = 1;
     queueInfo.pQueuePriorities = &priority;
-    const char* extensions[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+    const char* extensions[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME,
+                                VK_KHR_SWAPCHAIN_EXTENSION_NAME};
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     info.pNext = &enable.f2;
     info.queueCreateInfoCount = 1;
     info.pQueueCreateInfos = &queueInfo;
-    info.enabledExtensionCount = 1;
+    info.enabledExtensionCount = present ? 2 : 1;
     info.ppEnabledExtensionNames = extensions;
     VK_CHECK(vkCreateDevice(ctx->physicalDevice, &info, nullptr, &ctx->device));
     volkLoadDevice(ctx->device);
@@ -417,6 +440,10 @@ void destroyContext(Context& ctx) {
         vkDestroyDevice(ctx.device, nullptr);
         ctx.device = VK_NULL_HANDLE;
         ctx.commandPool = VK_NULL_HANDLE;
+    }
+    if (ctx.surface) {
+        vkDestroySurfaceKHR(ctx.instance, ctx.surface, nullptr);
+        ctx.surface = VK_NULL_HANDLE;
     }
     if (ctx.messenger) {
         vkDestroyDebugUtilsMessengerEXT(ctx.instance, ctx.messenger, nullptr);

@@ -1,6 +1,8 @@
 // The Vulkan context: instance, the chosen physical device, the logical device with one
-// graphics+compute queue, the memory allocator and (optionally) the validation layer. Headless:
-// no surface, no swapchain.
+// graphics+compute queue, the memory allocator and (optionally) the validation layer. Headless
+// unless ContextDesc::createSurface is given (the viewer): then the instance also enables the
+// window system's surface extensions, the device VK_KHR_swapchain, and the chosen device must
+// present to that surface from its queue family (gfx/swapchain.h).
 //
 // Device choice (never "the first one"): MERIDIAN_DEVICE (or ContextDesc::device) names a
 // substring of the device name to force one; otherwise the best suitable device by type
@@ -14,6 +16,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -27,6 +30,12 @@ struct ContextDesc {
     // Substring (case-insensitive) of the device name to use; empty: $MERIDIAN_DEVICE, else the
     // automatic choice.
     std::string device;
+    // Presentation, for `meridian view` only (headless otherwise): the instance extensions the
+    // window system needs (glfwGetRequiredInstanceExtensions: VK_KHR_surface + the X11 one), and
+    // a function that makes the window's surface once the instance exists. The context owns and
+    // destroys the surface.
+    std::vector<std::string> instanceExtensions;
+    std::function<VkSurfaceKHR(VkInstance)> createSurface;
 };
 
 // What the validation layer said. Every error and warning is counted and logged (logWarn).
@@ -67,6 +76,7 @@ struct Context {
     VkPhysicalDeviceFeatures features{}; // the core features enabled (geometryShader, ...)
     double timestampPeriodNs = 1.0;      // VkPhysicalDeviceLimits::timestampPeriod
     bool debugUtils = false;             // VK_EXT_debug_utils enabled: objects get debug names
+    VkSurfaceKHR surface = VK_NULL_HANDLE; // ContextDesc::createSurface's; VK_KHR_swapchain on
     Allocator allocator;
     std::unique_ptr<ValidationLog> validation; // null when validation is off
 };

@@ -84,7 +84,7 @@ gfx::Image uploadLayer(gfx::Context& ctx, uint32_t w, uint32_t h, const std::vec
 }
 
 struct SsrRun {
-    ImageF position, hit, ssr;
+    ImageF position, normal, hit, ssr;
     uint32_t tiles = 0;
 };
 
@@ -97,6 +97,7 @@ SsrRun runSsr(gfx::Context& ctx, const World& world, const Camera& cam, VkExtent
     gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) { g.record(cmd, cam, wetness); });
     SsrRun run;
     run.position = g.read(g.gbuffer.position);
+    run.normal = g.read(g.gbuffer.normal);
     std::vector<float> albedo =
         gfx::readImageFloat(ctx, g.gbuffer.albedo, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     for (size_t i = 3; i < albedo.size(); i += 4) albedo[i] = 1.0f;
@@ -141,9 +142,12 @@ TEST_F(Ssr, MirrorPlaneReflectsTheBoxWhereGeometrySaysAndTheSkyElsewhere) {
             const vec3 r = glm::reflect(v, vec3(0, 0, 1));
             const float* hit = run.hit.pixel(hx, hy);
             const float* got = run.ssr.pixel(x, y);
-            // Reflectance: the shared formula for a mirror.
+            // Reflectance: the shared formula at the roughness the G-buffer stored (the scene
+            // upload clamps material roughness to >= 0.02, so a "mirror" is 0.02, not 0).
+            const float roughness = run.normal.pixel(x, y)[3];
+            EXPECT_NEAR(roughness, 0.02f, 1e-4f);
             EXPECT_NEAR(got[3],
-                        shared::ssrReflectance(-v.z, 0.0f, settings.f0, settings.maxRoughness),
+                        shared::ssrReflectance(-v.z, roughness, settings.f0, settings.maxRoughness),
                         2e-3f);
             const auto box = hitBox(p, r);
             if (box && box->second == 1 && box->first < settings.maxDistance) {

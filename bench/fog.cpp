@@ -39,10 +39,16 @@ struct Result {
     double apply = 0.0;
 };
 
-Result run(gfx::Context& ctx, render::FogPass& pass, const render::FogInputs& base,
-           uint32_t width, uint32_t height, int frames) {
-    render::FogInputs in = base;
-    in.aspect = float(width) / float(height);
+// The surfaces of one output resolution: 40 m away in every pixel (the apply's cost does not
+// depend on where they are).
+struct Target {
+    uint32_t width = 0, height = 0;
+    gfx::Image positions, colours, result, fogOut;
+};
+
+Target createTarget(gfx::Context& ctx, const render::FogInputs& in, uint32_t width,
+                    uint32_t height) {
+    Target t{width, height};
     auto image = [&](const char* name) {
         return gfx::createImage(ctx, {.format = VK_FORMAT_R32G32B32A32_SFLOAT,
                                       .width = width,
@@ -50,13 +56,14 @@ Result run(gfx::Context& ctx, render::FogPass& pass, const render::FogInputs& ba
                                       .usage = VK_IMAGE_USAGE_STORAGE_BIT,
                                       .name = name});
     };
-    // Surfaces 40 m away in every pixel (the apply's cost does not depend on where they are).
-    gfx::Image positions = image("positions"), colours = image("colours");
-    gfx::Image result = image("fogged"), fogOut = image("fog texel");
+    t.positions = image("positions");
+    t.colours = image("colours");
+    t.result = image("fogged");
+    t.fogOut = image("fog texel");
     gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
         using namespace gfx;
         std::vector<VkImageMemoryBarrier2> b;
-        for (const Image* img : {&positions, &colours, &result, &fogOut})
+        for (const Image* img : {&t.positions, &t.colours, &t.result, &t.fogOut})
             b.push_back(imageBarrier(*img, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
                                      VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
                                      VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL));
@@ -64,53 +71,77 @@ Result run(gfx::Context& ctx, render::FogPass& pass, const render::FogInputs& ba
         const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
         const vec3 p = in.camera.position + 40.0f * in.camera.forward();
         const VkClearColorValue pos{{p.x, p.y, p.z, 1.0f}}, grey{{0.5f, 0.5f, 0.5f, 1.0f}};
-        vkCmdClearColorImage(cmd, positions.image, VK_IMAGE_LAYOUT_GENERAL, &pos, 1, &range);
-        vkCmdClearColorImage(cmd, colours.image, VK_IMAGE_LAYOUT_GENERAL, &grey, 1, &range);
+        vkCmdClearColorImage(cmd, t.positions.image, VK_IMAGE_LAYOUT_GENERAL, &pos, 1, &range);
+        vkCmdClearColorImage(cmd, t.colours.image, VK_IMAGE_LAYOUT_GENERAL, &grey, 1, &range);
         b.clear();
-        for (const Image* img : {&positions, &colours, &result, &fogOut})
-            b.push_back(imageBarrier(*img, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                     VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL,
-                                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                     VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
-                                         VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                     VK_IMAGE_LAYOUT_GENERAL));
+        for (const Image* img : {&t.positions, &t.colours, &t.result, &t.fogOut})
+            b.push_back(imageBarrier(
+                *img, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                VK_IMAGE_LAYOUT_GENERAL));
         pipelineBarrier(cmd, b);
     });
+    return t;
+}
 
+void destroyTarget(gfx::Context& ctx, Target& t) {
+    for (gfx::Image* img : {&t.positions, &t.colours, &t.result, &t.fogOut})
+        gfx::destroyImage(ctx, *img);
+}
+
+// Frames alternate between the resolutions (small, large, small, ...), so that a machine whose
+// speed drifts (a shared CPU running lavapipe) slows both alike and the ratio stays meaningful.
+std::vector<Result> run(gfx::Context& ctx, render::FogPass& pass, const render::FogInputs& base,
+                        std::vector<Target>& targets, int frames) {
+    struct Samples {
+        std::vector<double> passes, apply;
+        std::vector<std::vector<double>> perPass = std::vector<std::vector<double>>(3);
+        std::vector<std::string> names;
+    };
+    std::vector<Samples> samples(targets.size());
     gfx::GpuTimer timer = gfx::createGpuTimer(ctx, 8);
-    std::vector<double> passes, apply;
-    std::vector<std::vector<double>> perPass(3);
-    std::vector<std::string> names;
+    render::FogInputs in = base;
     for (int f = 0; f <= frames; ++f) {
-        in.time = 23400.0 + 0.033 * f; // the noise drifts as in a running game
-        gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
-            gfx::timerReset(cmd, timer);
-            render::record(cmd, pass, in, &timer);
-            gfx::timerBegin(cmd, timer, "fog apply");
-            render::recordApply(cmd, pass, positions, colours, result, fogOut);
-            gfx::timerEnd(cmd, timer);
-        });
-        if (f == 0) continue; // warm-up
-        double sum = 0.0;
-        names.clear();
-        for (const auto& [name, ms] : gfx::timerResults(ctx, timer)) {
-            if (name == "fog apply") {
-                apply.push_back(ms);
-                continue;
+        for (size_t ti = 0; ti < targets.size(); ++ti) {
+            Target& t = targets[ti];
+            in.aspect = float(t.width) / float(t.height);
+            // The noise drifts as in a running game (1/30 s a frame: the history is kept).
+            in.time = 23400.0 + 0.033 * double(f * int(targets.size()) + int(ti));
+            gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
+                gfx::timerReset(cmd, timer);
+                render::record(cmd, pass, in, &timer);
+                gfx::timerBegin(cmd, timer, "fog apply");
+                render::recordApply(cmd, pass, t.positions, t.colours, t.result, t.fogOut);
+                gfx::timerEnd(cmd, timer);
+            });
+            if (f == 0) continue; // warm-up
+            Samples& s = samples[ti];
+            double sum = 0.0;
+            s.names.clear();
+            for (const auto& [name, ms] : gfx::timerResults(ctx, timer)) {
+                if (name == "fog apply") {
+                    s.apply.push_back(ms);
+                    continue;
+                }
+                s.perPass[s.names.size()].push_back(ms);
+                s.names.push_back(name);
+                sum += ms;
             }
-            perPass[names.size()].push_back(ms);
-            names.push_back(name);
-            sum += ms;
+            s.passes.push_back(sum);
         }
-        passes.push_back(sum);
     }
-    Result r;
-    r.passes = median(passes);
-    for (size_t i = 0; i < names.size(); ++i) r.perPass.push_back({names[i], median(perPass[i])});
-    r.apply = median(apply);
     gfx::destroyGpuTimer(ctx, timer);
-    for (gfx::Image* img : {&positions, &colours, &result, &fogOut}) gfx::destroyImage(ctx, *img);
-    return r;
+    std::vector<Result> out;
+    for (const Samples& s : samples) {
+        Result r;
+        r.passes = median(s.passes);
+        for (size_t i = 0; i < s.names.size(); ++i)
+            r.perPass.push_back({s.names[i], median(s.perPass[i])});
+        r.apply = median(s.apply);
+        out.push_back(r);
+    }
+    return out;
 }
 
 } // namespace
@@ -155,19 +186,24 @@ int main(int argc, char** argv) {
         }
         in.lights = lights;
         render::FogPass pass = render::createFogPass(*ctx, settings);
-        const Result small = run(*ctx, pass, in, 640, 360, frames);
-        const Result large = run(*ctx, pass, in, 2560, 1440, frames);
+        std::vector<Target> targets = {createTarget(*ctx, in, 640, 360),
+                                       createTarget(*ctx, in, 2560, 1440)};
+        const std::vector<Result> results = run(*ctx, pass, in, targets, frames);
+        const Result& small = results[0];
+        const Result& large = results[1];
+        for (Target& t : targets) destroyTarget(*ctx, t);
         render::destroy(*ctx, pass);
 
         fmt::print("device: {}\n", gfx::describeDevice(ctx->info));
-        fmt::print("fog '{}' at {} h, {}x{}x{} froxels, {} m, median of {} frames\n", weather,
-                   hour, settings.width, settings.height, settings.slices, settings.range, frames);
+        fmt::print("fog '{}' at {} h, {}x{}x{} froxels, {} m, 64 point lights, median of {} "
+                   "frames (alternating resolutions)\n",
+                   weather, hour, settings.width, settings.height, settings.slices, settings.range,
+                   frames);
         for (size_t i = 0; i < small.perPass.size(); ++i)
             fmt::print("  gpu {:<15} {:9.3f} ms at 640x360  {:9.3f} ms at 2560x1440\n",
-                       small.perPass[i].first, small.perPass[i].second,
-                       large.perPass[i].second);
-        fmt::print("  gpu {:<15} {:9.3f} ms at 640x360  {:9.3f} ms at 2560x1440\n",
-                   "fog passes", small.passes, large.passes);
+                       small.perPass[i].first, small.perPass[i].second, large.perPass[i].second);
+        fmt::print("  gpu {:<15} {:9.3f} ms at 640x360  {:9.3f} ms at 2560x1440\n", "fog passes",
+                   small.passes, large.passes);
         fmt::print("  ratio 2560x1440 / 640x360 of the fog passes: {:.3f} (16x the pixels)\n",
                    large.passes / std::max(small.passes, 1e-9));
         fmt::print("  gpu {:<15} {:9.3f} ms at 640x360  {:9.3f} ms at 2560x1440 (per pixel; "

@@ -1,13 +1,23 @@
-// Compose: combined = direct + sky + indirect where there is geometry; elsewhere the sky itself,
-// as radiance E_sky(d) / pi for the view direction d (a uniform sky of radiance L_s gives a
-// surface facing it the irradiance pi L_s, so the ambient cube divided by pi is the sky's
-// radiance seen along d).
+// Compose: lit = direct + SSAO x (sky + indirect) where there is geometry (SSAO darkens the
+// ambient terms only, docs/ssao.md); then the screen-space reflections are blended in,
+// combined = (1 - a) lit + a ssr.rgb with a = the reflectance SSR computed (docs/ssr.md).
+// Elsewhere the sky itself, as radiance E_sky(d) / pi for the view direction d (a uniform sky of
+// radiance L_s gives a surface facing it the irradiance pi L_s, so the ambient cube divided by pi
+// is the sky's radiance seen along d). Last, the volumetric fog: one fetch of the integrated
+// froxel volume and fogApply (shared/fog.h, docs/fog.md) at the pixel's view depth (the whole
+// range for the sky). Outputs: 0 combined, 1 lit ("combined_ssao" layer), 2 the fetched fog
+// texel (rgb in-scattering, a transmittance: the fog_inscatter / fog_transmittance layers).
+// Over it all the rain layer (render/rain_pass.h: premultiplied streaks, fogged one by one,
+// docs/rain.md): combined = combined (1 - rain.a) + rain.rgb.
 #version 460
+#include "shared/fog.h"
 #include "shared/frame.h"
 #include "shared/sky.h"
 
 layout(location = 0) in vec2 inUv;
 layout(location = 0) out vec4 outCombined;
+layout(location = 1) out vec4 outLit;
+layout(location = 2) out vec4 outFog;
 
 layout(set = 0, binding = 0) uniform sampler2D direct;
 layout(set = 0, binding = 1) uniform sampler2D sky;
@@ -16,13 +26,38 @@ layout(set = 0, binding = 3) uniform sampler2D gPosition;
 layout(std140, set = 0, binding = 4) uniform LightingBlock {
     LightingConstants L;
 };
+layout(set = 0, binding = 5) uniform sampler2D ssao; // r = AO (render/ssao_pass.h)
+layout(set = 0, binding = 6) uniform sampler2D ssr;  // rgb reflected radiance, a reflectance
+layout(set = 0, binding = 7) uniform sampler3D fogVolume; // render/fog_pass.h FogPass::integrated
+layout(std140, set = 0, binding = 8) uniform FogBlock {
+    FogConstants F;
+};
+layout(set = 0, binding = 9) uniform sampler2D rainLayer; // premultiplied rgb, a coverage
+
+vec4 overRain(vec3 c, ivec2 px) {
+    vec4 r = texelFetch(rainLayer, px, 0);
+    return vec4(c * (1.0 - r.a) + r.rgb, 1.0);
+}
+
+// The fog between the camera and view depth `viewDepth` at this pixel: the one fetch.
+vec4 fogTexel(float viewDepth) {
+    return textureLod(fogVolume,
+                      fogVolumeCoord(inUv, viewDepth, F.camera.w, F.forward.w, float(F.grid.z)),
+                      0.0);
+}
 
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
-    if (texelFetch(gPosition, px, 0).w > 0.0) {
-        vec3 c = texelFetch(direct, px, 0).rgb + texelFetch(sky, px, 0).rgb +
-                 texelFetch(indirect, px, 0).rgb;
-        outCombined = vec4(c, 1.0);
+    vec4 position = texelFetch(gPosition, px, 0);
+    if (position.w > 0.0) {
+        float ao = texelFetch(ssao, px, 0).r;
+        vec3 c = texelFetch(direct, px, 0).rgb +
+                 ao * (texelFetch(sky, px, 0).rgb + texelFetch(indirect, px, 0).rgb);
+        outLit = vec4(c, 1.0);
+        vec4 reflection = texelFetch(ssr, px, 0);
+        c = mix(c, reflection.rgb, reflection.a);
+        outFog = fogTexel(fogViewDepth(position.xyz, F.camera.xyz, F.forward.xyz));
+        outCombined = overRain(fogApply(c, outFog), px);
         return;
     }
     vec2 ndc = inUv * 2.0 - 1.0;
@@ -30,5 +65,7 @@ void main() {
     vec3 d = normalize(far.xyz / far.w - L.camera.xyz);
     vec3 e = skyAmbientCube(d, L.sky[0].rgb, L.sky[1].rgb, L.sky[2].rgb, L.sky[3].rgb, L.sky[4].rgb,
                             L.sky[5].rgb);
-    outCombined = vec4(e / kSharedPi, 1.0);
+    outLit = vec4(e / kSharedPi, 1.0);
+    outFog = fogTexel(F.camera.w);
+    outCombined = overRain(fogApply(outLit.rgb, outFog), px);
 }

@@ -1,10 +1,10 @@
 // Fog pass 2, lighting: the light each froxel scatters towards the camera, per metre,
 // S = sigma_s * L_in with L_in the phase-weighted incident radiance: the main light through its
 // cascaded shadow map (god rays and volumetric shadows), the sky's ambient cube (isotropic), and
-// the scene's point and spot lights, with the Henyey-Greenstein phase function
-// (shaders/shared/fog.h). With temporal reprojection on, the result is blended with the previous
-// frame's volume at the same world point (the slices' jitter then averages over the slice).
-// Output: rgb S, a the density (the accumulation pass derives sigma_t from it).
+// the scene's point and spot lights (culled per workgroup, below), with the Henyey-Greenstein
+// phase function (shaders/shared/fog.h). With temporal reprojection on, the result is blended
+// with the previous frame's volume at the same world point (the slices' jitter then averages over
+// the slice). Output: rgb S, a the density (the accumulation pass derives sigma_t from it).
 #version 460
 #include "shared/fog.h"
 #include "shared/shadow.h"
@@ -37,7 +37,51 @@ float sunVisibility(vec3 p) {
     return 1.0; // beyond the last cascade: unshadowed
 }
 
+// Light culling per workgroup (a 4 x 4 x 4 block of froxels): the block's bounding sphere, from
+// the 8 corners of its frustum piece, against each light's range sphere. A light whose range
+// misses the sphere gives every froxel of the block exactly 0 (its range window ends at the
+// range), so the culling changes no value, only the cost. The survivors are a bit mask
+// (render/fog_pass.cpp caps the lights at 1024), walked in index order so that the sum's order,
+// and the result, do not depend on thread timing.
+const uint kMaxFogLightWords = 32u;
+shared uint tileMask[kMaxFogLightWords];
+shared vec3 tileCorners[8];
+
+void cullLights() {
+    if (F.counts.x == 0) return; // uniform: no lights, no culling (and no barriers)
+    // Threads 0..7 find one corner each (x from bit 0, y from bit 1, far slice from bit 2);
+    // every thread clears part of the mask.
+    uint words = (uint(F.counts.x) + 31u) / 32u;
+    for (uint w = gl_LocalInvocationIndex; w < words; w += 64u) tileMask[w] = 0u;
+    ivec3 lo = ivec3(gl_WorkGroupID) * ivec3(gl_WorkGroupSize);
+    ivec3 hi = min(lo + ivec3(gl_WorkGroupSize), F.grid.xyz);
+    uint c = gl_LocalInvocationIndex;
+    if (c < 8u) {
+        vec2 uv = vec2(float((c & 1u) != 0u ? hi.x : lo.x) / float(F.grid.x),
+                       float((c & 2u) != 0u ? hi.y : lo.y) / float(F.grid.y));
+        float z = fogSliceDepth(float((c & 4u) != 0u ? hi.z : lo.z) / float(F.grid.z),
+                                F.camera.w, F.forward.w);
+        tileCorners[c] = fogPointAtDepth(F.camera.xyz, F.forward.xyz,
+                                         fogRayDirection(F.invViewProj, F.camera.xyz, uv), z);
+    }
+    barrier();
+    vec3 centre = vec3(0.0);
+    for (int i = 0; i < 8; ++i) centre += tileCorners[i];
+    centre *= 0.125;
+    float radius = 0.0;
+    for (int i = 0; i < 8; ++i) radius = max(radius, distance(tileCorners[i], centre));
+    for (uint i = gl_LocalInvocationIndex; i < uint(F.counts.x); i += 64u) {
+        vec4 pr = lights[i].positionRange;
+        if (pr.w <= 0.0 || distance(pr.xyz, centre) <= radius + pr.w + 0.01)
+            atomicOr(tileMask[i >> 5u], 1u << (i & 31u));
+    }
+    barrier();
+}
+
 void main() {
+    // Every thread of the workgroup takes part in the culling (barriers), then the ones outside
+    // the grid leave.
+    cullLights();
     ivec3 id = ivec3(gl_GlobalInvocationID);
     if (any(greaterThanEqual(id, F.grid.xyz))) return;
     vec3 v = fogRayDirection(F.invViewProj, F.camera.xyz, fogFroxelUv(id, F.grid.xyz));
@@ -50,14 +94,20 @@ void main() {
     vec3 radiance = F.ambient.rgb;
     vec3 l = F.lightDirection.xyz;
     radiance += fogPhaseHG(dot(l, v), g) * F.lightIrradiance.rgb * sunVisibility(p);
-    for (int i = 0; i < F.counts.x; ++i) {
-        FogLight light = lights[i];
-        vec3 e = fogPunctualIrradiance(p, light.positionRange, light.intensity,
-                                       light.spotDirection, light.spotParams);
-        if (e.r + e.g + e.b <= 0.0) continue;
-        vec3 d = light.positionRange.xyz - p;
-        vec3 toLight = d / max(length(d), 1e-4);
-        radiance += fogPhaseHG(dot(toLight, v), g) * e;
+    uint words = (uint(F.counts.x) + 31u) / 32u;
+    for (uint w = 0u; w < words; ++w) {
+        uint bits = tileMask[w];
+        while (bits != 0u) {
+            int i = int(w * 32u) + findLSB(bits);
+            bits &= bits - 1u;
+            FogLight light = lights[i];
+            vec3 e = fogPunctualIrradiance(p, light.positionRange, light.intensity,
+                                           light.spotDirection, light.spotParams);
+            if (e.r + e.g + e.b <= 0.0) continue;
+            vec3 d = light.positionRange.xyz - p;
+            vec3 toLight = d / max(length(d), 1e-4);
+            radiance += fogPhaseHG(dot(toLight, v), g) * e;
+        }
     }
     vec4 current = vec4(rho * F.scattering.rgb * radiance, rho);
 

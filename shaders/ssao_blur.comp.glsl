@@ -3,7 +3,12 @@
 // tangent plane (depth) and by the agreement of the normals. The first pass runs along x at the
 // work resolution; the second along y writes the full resolution, taking the centre's geometry
 // from the full-resolution pixel, so that at half resolution it is also the depth- and
-// normal-aware upsampling. Output (rgba16f): r = AO (1 where there is no geometry).
+// normal-aware upsampling. The radius shrinks as the history grows: the accumulated estimate of
+// `count` frames has 1/count of one frame's variance, so a blur of radius R / sqrt(count) leaves
+// it as smooth as R leaves one frame, and the blur's bias (one-sided support next to an edge,
+// where AO changes fastest: +0.05 at the foot of a wall with R = 4) fades as the history fills.
+// Output (rgba16f): r = AO (1 where there is no geometry); after the first pass g = the centre's
+// accumulated frame count, which the second pass reads.
 #version 460
 #include "shared/ssao.h"
 
@@ -40,8 +45,12 @@ void main() {
     vec3 n = normalize(texelFetch(gNormal, centrePx, 0).xyz);
     float tolerance = C.blur.y * pos.w + 0.01; // metres off the tangent plane for weight 0
     float normalPower = C.blur.z;
-    int radius = int(C.blur.x);
-    float sigma = max(0.5 * float(radius), 0.5);
+    // The centre's accumulated frame count: the temporal target's g in the first pass, carried in
+    // g of the first pass's output to the second.
+    float count = max(texelFetch(source, centreQ, 0).g, 1.0);
+    float scaled = C.blur.x * inversesqrt(count);
+    int radius = int(ceil(scaled - 1e-3));
+    float sigma = max(0.5 * scaled, 0.5);
 
     float sum = 0.0, weightSum = 0.0, nearest = 1.0;
     bool haveNearest = false;
@@ -64,5 +73,5 @@ void main() {
         weightSum += w;
     }
     float ao = weightSum > 1e-4 ? sum / weightSum : (haveNearest ? nearest : 1.0);
-    imageStore(result, o, vec4(ao, ao, ao, 1.0));
+    imageStore(result, o, full ? vec4(ao, ao, ao, 1.0) : vec4(ao, count, 0.0, 1.0));
 }

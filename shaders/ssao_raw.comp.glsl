@@ -46,7 +46,11 @@ void main() {
         // Step offsets in (0, 1]: per pixel, per tap (golden-ratio sequence) and per frame.
         float jitter = fract(noise + C.sampling.z + 0.61803398875 * float(i));
         for (int k = 0; k < steps; ++k) {
-            float s = radius * (float(k) + 1.0 - jitter) / float(steps);
+            // The last step lies at r itself: an occluder that a direction meets within r and
+            // that is thick (a wall, the ground) still contains the point at r, so pinning the
+            // last step makes the test exact for thick occluders. A jittered last step
+            // (r (n - jitter) / n) misses every hit beyond it and biased AO upwards by ~0.04.
+            float s = k == steps - 1 ? radius : radius * (float(k) + 1.0 - jitter) / float(steps);
             vec3 x = p + w * s;
             vec4 clip = C.viewProj * vec4(x, 1.0);
             if (clip.w <= 1e-6) break;

@@ -3,7 +3,8 @@
 // the view ray about its normal and steps along it in world space (quadratic step lengths,
 // jittered per pixel and frame), projecting each step; the first step that lands behind the
 // visible surface (by less than the thickness) is refined by binary search between it and the
-// step before. A hit takes the radiance of the lighting layers at the hit pixel; a ray that leaves
+// step before. A hit takes the lit radiance at the hit pixel (direct + SSAO x (sky + indirect): the
+// combined lit image of this frame before reflections, as compose builds it); a ray that leaves
 // the screen (or reaches the maximum distance) takes the sky: the ambient cube's radiance in the
 // reflected direction, occluded by the pixel's world AO.
 // Outputs (rgba16f): hit = xy hit uv, z 1 hit / 0 sky, w reflectance;
@@ -28,6 +29,7 @@ layout(std430, set = 0, binding = 6) readonly buffer TileList {
 };
 layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D hitImage;
 layout(set = 0, binding = 8, rgba16f) uniform writeonly image2D colorImage;
+layout(set = 0, binding = 9) uniform sampler2D ssaoImage; // r = SSAO (read when C.upsample.z = 1)
 
 // Interleaved gradient noise (Jimenez, SIGGRAPH 2014), the per-pixel step offset.
 float noise(vec2 p) {
@@ -42,16 +44,25 @@ bool project(vec3 x, out vec2 uv) {
 }
 
 // How far x lies behind the visible surface at uv (negative: in front; -1e30 for the sky).
+// x must also lie below that surface's tangent plane (by 1 mm per metre of distance, for the
+// half-float normals): a ray that leaves a plane at a grazing angle stays above it, but its steps
+// project onto pixels of the same plane whose stored distance, quantized to the pixel, is shorter
+// than the step's own; without the plane test such rays "hit" the surface they started from.
 float behind(vec3 x, vec2 uv) {
-    float d = texelFetch(gPosition, ivec2(uv * vec2(C.size.xy)), 0).w;
-    if (d <= 0.0) return -1e30;
-    return length(x - C.camera.xyz) - d;
+    ivec2 px = ivec2(uv * vec2(C.size.xy));
+    vec4 q = texelFetch(gPosition, px, 0);
+    if (q.w <= 0.0) return -1e30;
+    vec3 nq = texelFetch(gNormal, px, 0).xyz;
+    if (dot(x - q.xyz, nq) > -1e-3 * q.w) return -1.0;
+    return length(x - C.camera.xyz) - q.w;
 }
 
 vec3 radianceAt(vec2 uv) {
     ivec2 px = ivec2(uv * vec2(C.size.xy));
-    return texelFetch(direct, px, 0).rgb + texelFetch(skyLayer, px, 0).rgb +
-           texelFetch(indirect, px, 0).rgb;
+    // SSAO darkens the ambient terms only (docs/ssao.md), as in the compose pass.
+    float ao = C.upsample.z > 0.5 ? texelFetch(ssaoImage, px, 0).r : 1.0;
+    return texelFetch(direct, px, 0).rgb +
+           ao * (texelFetch(skyLayer, px, 0).rgb + texelFetch(indirect, px, 0).rgb);
 }
 
 void main() {

@@ -10,6 +10,7 @@
 
 #include "common.h"
 #include "render_math.h"
+#include "sky.h"
 
 MERIDIAN_SHARED_BEGIN
 
@@ -69,22 +70,22 @@ SHARED_CONST int kRainDrawInstBase = 52;  // 9 x VkDrawIndirectCommand (4 vertic
 SHARED_CONST int kRainDrawPointBase = 88; // 9 x VkDrawIndirectCommand (N points)
 SHARED_CONST int kRainCounterWords = 124;
 
-SHARED_CONST int kRainStatSpawned = 0;   // new drops appended
-SHARED_CONST int kRainStatMasked = 1;    // spawns rejected by the rain-occlusion map
-SHARED_CONST int kRainStatOverflow = 2;  // drops or droplets lost to a full cluster segment
-SHARED_CONST int kRainStatCollided = 3;  // drops that hit the depth buffer
-SHARED_CONST int kRainStatSplashes = 4;  // splash droplets appended
-SHARED_CONST int kRainStatCovered = 5;   // drops and droplets that went under cover (rain map)
-SHARED_CONST int kRainStatLive = 6;      // live after the frame (sum of the clamped counts)
-SHARED_CONST int kRainStatMaxCount = 7;  // largest cluster count after the frame
+SHARED_CONST int kRainStatSpawned = 0;  // new drops appended
+SHARED_CONST int kRainStatMasked = 1;   // spawns rejected by the rain-occlusion map
+SHARED_CONST int kRainStatOverflow = 2; // drops or droplets lost to a full cluster segment
+SHARED_CONST int kRainStatCollided = 3; // drops that hit the depth buffer
+SHARED_CONST int kRainStatSplashes = 4; // splash droplets appended
+SHARED_CONST int kRainStatCovered = 5;  // drops and droplets that went under cover (rain map)
+SHARED_CONST int kRainStatLive = 6;     // live after the frame (sum of the clamped counts)
+SHARED_CONST int kRainStatMaxCount = 7; // largest cluster count after the frame
 
 SHARED_CONST uint kRainSplashFlag = 1u;
 SHARED_CONST int kRainSplashCount = 6;
 
 // ---- Physical constants --------------------------------------------------------------------
-SHARED_CONST float kRainWaterDensity = 1000.0;  // kg/m^3
-SHARED_CONST float kRainAirDensity = 1.2;       // kg/m^3, sea level, 20 C
-SHARED_CONST float kRainDragCoefficient = 0.5;  // sphere at Re ~ 1e3 (drag crisis far above)
+SHARED_CONST float kRainWaterDensity = 1000.0; // kg/m^3
+SHARED_CONST float kRainAirDensity = 1.2;      // kg/m^3, sea level, 20 C
+SHARED_CONST float kRainDragCoefficient = 0.5; // sphere at Re ~ 1e3 (drag crisis far above)
 
 // ---- Hashing and random numbers ------------------------------------------------------------
 // 32-bit integer hash (the "lowbias32" finalizer of C. Wellons' hash-prospector, 2020: two
@@ -204,7 +205,7 @@ SHARED_FN ivec2 rainPixelOfClip(vec4 clip, vec2 size) {
     if (clip.w <= 1e-6) return ivec2(-1, -1);
     vec2 ndc = vec2(clip.x, clip.y) / clip.w;
     if (ndc.x < -1.0 || ndc.y < -1.0 || ndc.x >= 1.0 || ndc.y >= 1.0) return ivec2(-1, -1);
-    vec2 px = floor((ndc * 0.5 + vec2(0.5, 0.5)) * size);
+    vec2 px = floor((ndc * float(0.5) + vec2(0.5, 0.5)) * size);
     return ivec2(int(px.x), int(px.y));
 }
 
@@ -241,7 +242,7 @@ SHARED_FN float rainStreakWidth(float width, float distance, float pixelAngle) {
 }
 SHARED_FN vec3 rainStreakCorner(vec3 head, vec3 tail, vec3 camera, float width, int corner) {
     vec3 axis = head - tail;
-    vec3 mid = 0.5 * (head + tail);
+    vec3 mid = float(0.5) * (head + tail);
     vec3 side = cross(axis, camera - mid);
     float sl = length(side);
     side = sl > 1e-9 ? side / sl : vec3(1.0, 0.0, 0.0);
@@ -261,8 +262,39 @@ SHARED_FN float rainPhase(float cosTheta) {
 }
 SHARED_FN vec3 rainRadiance(vec3 v, vec3 toLight, vec3 lightIrradiance, vec3 skyAlongV,
                             float skyWeight, float lightWeight) {
-    return skyWeight * skyAlongV / kSharedPi + lightWeight * rainPhase(dot(toLight, v)) *
-                                                   lightIrradiance;
+    return skyWeight * skyAlongV / kSharedPi +
+           lightWeight * rainPhase(dot(toLight, v)) * lightIrradiance;
+}
+
+// Both streak paths: corner 0..3 of drop d's quad, and its colour (rgb radiance before fog,
+// a opacity).
+SHARED_FN bool rainIsSplash(RainDrop d) {
+    return (d.flags & kRainSplashFlag) != 0u;
+}
+SHARED_FN float rainNominalWidth(RainConstants c, RainDrop d) {
+    return rainIsSplash(d) ? c.streak.y : c.streak.x;
+}
+SHARED_FN float rainDrawnWidth(RainConstants c, RainDrop d) {
+    vec3 cam = vec3(c.camera.x, c.camera.y, c.camera.z);
+    return rainStreakWidth(rainNominalWidth(c, d), distance(d.position, cam), c.look.w);
+}
+SHARED_FN vec3 rainDropCorner(RainConstants c, RainDrop d, int corner) {
+    vec3 cam = vec3(c.camera.x, c.camera.y, c.camera.z);
+    vec3 tail = rainStreakTail(d.position, d.velocity, c.streak.z, c.streak.w);
+    return rainStreakCorner(d.position, tail, cam, rainDrawnWidth(c, d), corner);
+}
+SHARED_FN vec4 rainDropColour(RainConstants c, RainDrop d) {
+    vec3 cam = vec3(c.camera.x, c.camera.y, c.camera.z);
+    vec3 v = normalize(d.position - cam);
+    vec3 sky = skyAmbientCube(
+        v, vec3(c.sky[0].x, c.sky[0].y, c.sky[0].z), vec3(c.sky[1].x, c.sky[1].y, c.sky[1].z),
+        vec3(c.sky[2].x, c.sky[2].y, c.sky[2].z), vec3(c.sky[3].x, c.sky[3].y, c.sky[3].z),
+        vec3(c.sky[4].x, c.sky[4].y, c.sky[4].z), vec3(c.sky[5].x, c.sky[5].y, c.sky[5].z));
+    vec3 l = vec3(c.lightDirection.x, c.lightDirection.y, c.lightDirection.z);
+    vec3 e = vec3(c.lightIrradiance.x, c.lightIrradiance.y, c.lightIrradiance.z);
+    vec3 radiance = rainRadiance(v, l, e, sky, c.look.y, c.look.z);
+    float opacity = c.look.x * rainNominalWidth(c, d) / rainDrawnWidth(c, d);
+    return vec4(radiance.x, radiance.y, radiance.z, opacity);
 }
 
 MERIDIAN_SHARED_END

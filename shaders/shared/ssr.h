@@ -16,7 +16,8 @@ struct SsrConstants {
     vec4 sky[6];    //  80: ambient cube +X, -X, +Y, -Y, +Z, -Z (irradiance)
     vec4 march;     // 176: x max distance (m), y thickness (m), z steps, w refinement steps
     vec4 surface;   // 192: x max roughness, y F0, z reflectance threshold, w max blur (half texels)
-    vec4 upsample;  // 208: x reflectance tolerance, y plane tolerance (x distance), zw unused
+    vec4 upsample;  // 208: x reflectance tolerance, y plane tolerance (x distance), z 1: SSAO bound,
+                    //      w unused
     ivec4 size;     // 224: xy full extent, zw half extent
     ivec4 tiles;    // 240: xy tile count (full-resolution tiles of kSsrTileSize), zw unused
 };

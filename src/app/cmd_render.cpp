@@ -37,6 +37,15 @@ struct RenderOptions {
     float exposure = 1.0f;
     uint32_t shadowMapSize = 1024;
     render::WorldAoSettings worldAo;
+    uint32_t frames = 1;
+    std::string ssao = "full";
+    bool ssr = true;
+    bool fog = true;
+    std::string fogFroxels = "160x90x64";
+    float fogRange = 100.0f;
+    std::optional<float> fogAnisotropy;
+    bool rain = true;
+    std::string rainPath; // "" = the default (docs/rain.md)
     bool validation = false;
 };
 
@@ -69,6 +78,25 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     runtime::RendererSettings settings;
     settings.frame.cascades.mapSize = o.shadowMapSize;
     settings.frame.worldAo = o.worldAo;
+    settings.frame.ssao.enabled = o.ssao != "off";
+    settings.frame.ssao.halfResolution = o.ssao == "half";
+    settings.frame.ssr.enabled = o.ssr;
+    settings.frame.fog.enabled = o.fog;
+    {
+        unsigned fx = 0, fy = 0, fz = 0;
+        int consumed = 0;
+        if (std::sscanf(o.fogFroxels.c_str(), "%ux%ux%u%n", &fx, &fy, &fz, &consumed) != 3 ||
+            size_t(consumed) != o.fogFroxels.size())
+            throw CLI::ValidationError("--fog-froxels", "'" + o.fogFroxels + "' is not WxHxD");
+        settings.frame.fog.width = fx;
+        settings.frame.fog.height = fy;
+        settings.frame.fog.slices = fz;
+    }
+    settings.frame.fog.range = o.fogRange;
+    settings.frame.fog.anisotropy = o.fogAnisotropy;
+    render::validate(settings.frame.fog); // names the field and its range
+    settings.frame.rain.enabled = o.rain;
+    if (!o.rainPath.empty()) settings.frame.rain.path = render::parseRainRenderPath(o.rainPath);
     settings.probes.enabled = o.gi;
     gfx::ContextPtr ctx = gfx::createContext({.validation = o.validation});
     auto renderer = runtime::Renderer::create(*ctx, world, std::move(source), settings);
@@ -83,6 +111,13 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     options.layers = !o.layers.empty();
     options.readHdr = !o.exr.empty() || options.layers;
     options.exposureScale = o.exposure;
+    // --frames N: the same view N times, so that the SSAO kernel rotation (0, 120, 240 degrees)
+    // and the SSAO / SSR jitter advance and SSAO accumulates, and the rain (docs/rain.md) falls,
+    // splashes and moves on N steps; only the last frame is read back and written.
+    runtime::FrameOptions warmUp = options;
+    warmUp.layers = false;
+    warmUp.readHdr = false;
+    for (uint32_t f = 1; f < o.frames; ++f) renderer->renderFrame(request, warmUp);
     const runtime::FrameOutput frame = renderer->renderFrame(request, options);
     if (o.validation && gfx::validationMessageCount(*ctx) != 0)
         fail("render: the validation layer reported {} message(s)",
@@ -96,6 +131,11 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
         j["bake"] = o.bake;
         j["hour"] = o.hour;
         j["weather"] = preset.name;
+        j["frames"] = o.frames;
+        j["ssao"] = o.ssao;
+        j["ssr"] = o.ssr;
+        j["fog"] = {{"enabled", o.fog}, {"froxels", o.fogFroxels}, {"range_m", o.fogRange}};
+        j["rain_enabled"] = o.rain;
         j["camera"] = {
             {"position",
              {request.camera.position.x, request.camera.position.y, request.camera.position.z}},
@@ -157,6 +197,29 @@ MERIDIAN_COMMAND(
                        "World AO: occlusion at full depth, 0..1")
             ->check(CLI::Range(0.0f, 1.0f))
             ->capture_default_str();
+        cmd.add_option("--frames", o->frames,
+                       "Render the view N times (SSAO accumulates, jitter advances, rain falls N "
+                       "steps); write the last")
+            ->check(CLI::Range(1u, 1024u))
+            ->capture_default_str();
+        cmd.add_option("--ssao", o->ssao, "SSAO resolution: full, half or off")
+            ->check(CLI::IsMember({"full", "half", "off"}))
+            ->capture_default_str();
+        cmd.add_flag("!--no-ssr", o->ssr, "Screen-space reflections off");
+        cmd.add_flag("!--no-fog", o->fog, "Volumetric fog off (docs/fog.md)");
+        cmd.add_option("--fog-froxels", o->fogFroxels,
+                       "Fog volume WIDTHxHEIGHTxSLICES (each 1..512)")
+            ->capture_default_str();
+        cmd.add_option("--fog-range", o->fogRange, "View depth the fog volume covers (m)")
+            ->check(CLI::Range(1.0f, 5000.0f))
+            ->capture_default_str();
+        cmd.add_option("--fog-anisotropy", o->fogAnisotropy,
+                       "Henyey-Greenstein g of the fog (default: the weather's)")
+            ->check(CLI::Range(-0.99f, 0.99f));
+        cmd.add_flag("!--no-rain", o->rain, "GPU rain off (docs/rain.md)");
+        cmd.add_option("--rain-path", o->rainPath,
+                       "Rain streaks by geometry shader or instancing (default: gs where supported)")
+            ->check(CLI::IsMember({"gs", "instanced"}));
         cmd.add_flag("--validation", o->validation,
                      "Enable the Vulkan validation layer; any message is an error");
         return [o, scene] { return runRender(*o, scene->count() > 0); };

@@ -1,7 +1,10 @@
-// Compose pass (shaders/compose.frag.glsl): combined HDR radiance = direct + sky + indirect where
-// there is geometry, the sky's radiance elsewhere.
+// Compose pass (shaders/compose.frag.glsl): lit = direct + SSAO x (sky + indirect) where there is
+// geometry, the sky's radiance elsewhere; combined = lit with the screen-space reflections blended
+// in by their reflectance; then the volumetric fog is applied (one fetch of FogPass::integrated
+// and shared/fog.h fogApply), to the sky too.
 #pragma once
 
+#include "render/fog_pass.h"
 #include "render/gbuffer.h"
 #include "render/lighting_pass.h"
 
@@ -11,15 +14,22 @@ struct ComposePass {
     gfx::Shader vs, fs;
     gfx::Pipeline pipeline;
     gfx::Image combined; // RGBA16F linear radiance
+    gfx::Image lit;      // RGBA16F: direct + SSAO x ambient, before reflections ("combined_ssao")
+    gfx::Image fog;      // RGBA16F: the fog texel apply used: rgb in-scattering, a transmittance
     VkExtent2D extent{0, 0};
 };
 
 ComposePass createComposePass(gfx::Context& ctx);
 void resize(gfx::Context& ctx, ComposePass& pass, VkExtent2D extent);
-// Reads the lighting pass's layers and its constants buffer; leaves `combined` in
-// SHADER_READ_ONLY_OPTIMAL.
+// Reads the lighting pass's layers and its constants buffer, the SSAO image (r = AO) and the SSR
+// image (rgb reflected radiance, a reflectance), both in SHADER_READ_ONLY_OPTIMAL; leaves
+// `combined` and `lit` in SHADER_READ_ONLY_OPTIMAL. `fog`: the FogPass recorded before (its
+// integrated volume in SHADER_READ_ONLY_OPTIMAL, its constants); `pass.fog` ends like the others.
+// `rain`: RainPass::target (premultiplied, already fogged; SHADER_READ_ONLY_OPTIMAL), laid over
+// the fogged image: combined = combined (1 - rain.a) + rain.rgb.
 void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
-            const LightingPass& lighting);
+            const LightingPass& lighting, const gfx::Image& ssao, const gfx::Image& ssr,
+            const FogPass& fog, const gfx::Image& rain);
 void destroy(gfx::Context& ctx, ComposePass& pass);
 
 } // namespace meridian::render

@@ -47,11 +47,11 @@ void createVolumes(gfx::Context& ctx, FogPass& pass) {
     pass.lightVolumes[0] = createVolume(ctx, kVolumeFormat, s, "fog lighting 0");
     pass.lightVolumes[1] = createVolume(ctx, kVolumeFormat, s, "fog lighting 1");
     pass.integrated = createVolume(ctx, kVolumeFormat, s, "fog integrated");
-    pass.lightsSsbo = gfx::createBuffer(
-        ctx, {.size = sizeof(shared::FogLight) * std::max<size_t>(s.maxLights, 1),
-              .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-              .memory = gfx::MemoryUsage::Upload,
-              .name = "fog lights"});
+    pass.lightsSsbo =
+        gfx::createBuffer(ctx, {.size = sizeof(shared::FogLight) * std::max<size_t>(s.maxLights, 1),
+                                .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                .memory = gfx::MemoryUsage::Upload,
+                                .name = "fog lights"});
     pass.boxesSsbo = gfx::createBuffer(
         ctx, {.size = sizeof(shared::FogBox) * std::max<size_t>(s.boxes.size(), 1),
               .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
@@ -70,11 +70,10 @@ void createVolumes(gfx::Context& ctx, FogPass& pass) {
                                                      &pass.lightVolumes[1], &pass.integrated};
         std::vector<VkImageMemoryBarrier2> toGeneral;
         for (const Image* v : volumes)
-            toGeneral.push_back(imageBarrier(*v, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                                             VK_IMAGE_LAYOUT_UNDEFINED,
-                                             VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                             VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                             VK_IMAGE_LAYOUT_GENERAL));
+            toGeneral.push_back(
+                imageBarrier(*v, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                             VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                             VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL));
         pipelineBarrier(cmd, toGeneral);
         const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
         const VkClearColorValue zero{{0.0f, 0.0f, 0.0f, 0.0f}};
@@ -128,8 +127,8 @@ std::vector<shared::FogLight> gatherLights(const FogSettings& s, const FogInputs
         const Light& l = *c.light;
         const float scale = s.punctualScale * l.intensity * (l.nightOnly ? nightLights : 1.0f);
         const bool spot = l.type == Light::Type::Spot;
-        const vec3 dir = glm::length(l.direction) > 0.0f ? glm::normalize(l.direction)
-                                                         : vec3(0.0f, 0.0f, -1.0f);
+        const vec3 dir =
+            glm::length(l.direction) > 0.0f ? glm::normalize(l.direction) : vec3(0.0f, 0.0f, -1.0f);
         const float cosOuter = std::cos(l.outerConeAngle);
         const float cosInner = std::cos(std::min(l.innerConeAngle, l.outerConeAngle));
         out.push_back({vec4(l.position, l.range), vec4(l.color * scale, spot ? 1.0f : 0.0f),
@@ -151,7 +150,9 @@ void validate(const FogSettings& s) {
         if (!(g > -1.0f && g < 1.0f)) fail("fog: anisotropy {} is outside (-1, 1)", g);
     }
     checkRange(s.historyWeight, 0.0, 0.99, "history weight");
+    checkRange(s.historyMaxGap, 0.0, 3600.0, "history max gap (s)");
     checkRange(s.punctualScale, 0.0, 1e6, "punctual light scale");
+    // fog_lighting.comp.glsl culls the lights into a 1024-bit mask per workgroup.
     checkRange(s.maxLights, 0, 1024, "max lights");
     for (size_t i = 0; i < s.boxes.size(); ++i) {
         const FogBoxSettings& b = s.boxes[i];
@@ -178,6 +179,9 @@ FogPass createFogPass(gfx::Context& ctx, const FogSettings& settings) {
                                                 .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                                 .memory = gfx::MemoryUsage::Upload,
                                                 .name = "fog constants"});
+    // Defined constants before the first frame (a default camera; the volume is clear air).
+    pass.constants = makeFogConstants(settings, FogInputs{}, 0);
+    std::memcpy(pass.constantsUbo.data, &pass.constants, sizeof(pass.constants));
     pass.linearSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR,
                                                   .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
                                                   .address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
@@ -201,9 +205,8 @@ FogPass createFogPass(gfx::Context& ctx, const FogSettings& settings) {
                                            .name = "fog no shadow"});
     gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
         using namespace gfx;
-        pipelineBarrier(cmd, imageBarrier(pass.noShadow, VK_PIPELINE_STAGE_2_NONE,
-                                          VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                                          VK_PIPELINE_STAGE_2_CLEAR_BIT,
+        pipelineBarrier(cmd, imageBarrier(pass.noShadow, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                                          VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
                                           VK_ACCESS_2_TRANSFER_WRITE_BIT,
                                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
         const VkClearDepthStencilValue far{1.0f, 0};
@@ -226,7 +229,9 @@ void configure(gfx::Context& ctx, FogPass& pass, const FogSettings& settings) {
     const FogSettings& old = pass.settings;
     const bool rebuild = old.width != settings.width || old.height != settings.height ||
                          old.slices != settings.slices || old.maxLights != settings.maxLights ||
-                         old.boxes.size() != settings.boxes.size() || !pass.integrated.image;
+                         old.boxes.size() != settings.boxes.size() || !pass.integrated.image ||
+                         // Turned off: the rebuilt volume holds clear air for the readers.
+                         (old.enabled && !settings.enabled);
     // The volumes may still be read by a submitted frame.
     VK_CHECK(vkQueueWaitIdle(ctx.queue));
     pass.settings = settings;
@@ -293,8 +298,17 @@ shared::FogConstants makeFogConstants(const FogSettings& s, const FogInputs& in,
 void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTimer* timer) {
     using namespace gfx;
     const FogSettings& s = pass.settings;
-    if (!s.enabled) return;
+    if (!s.enabled) {
+        // The volume holds clear air; the constants still give apply a defined coordinate.
+        const shared::FogConstants c = makeFogConstants(s, in, 0);
+        std::memcpy(pass.constantsUbo.data, &c, sizeof(c));
+        pass.constants = c;
+        return;
+    }
 
+    if (pass.historyValid && !(std::abs(in.time - pass.lastTime) <= double(s.historyMaxGap)))
+        resetHistory(pass);
+    pass.lastTime = in.time;
     shared::FogConstants c = makeFogConstants(s, in, pass.frameIndex);
     const std::vector<shared::FogLight> lights = gatherLights(s, in);
     if (!lights.empty())
@@ -328,8 +342,8 @@ void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTim
                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL),
         imageBarrier(lightOut, cs, anyRead, VK_IMAGE_LAYOUT_GENERAL, cs,
                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL),
-        imageBarrier(history, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL,
-                     cs, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_GENERAL),
+        imageBarrier(history, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, cs,
+                     VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_GENERAL),
         imageBarrier(pass.integrated, kReaderStages, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, cs,
                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL)};
@@ -350,10 +364,10 @@ void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTim
                      .buffer(2, pass.boxesSsbo));
     dispatchThreads(cmd, pass.density, s.width, s.height, s.slices);
     if (timer) timerEnd(cmd, *timer);
-    pipelineBarrier(cmd, imageBarrier(pass.densityVolume, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                      VK_IMAGE_LAYOUT_GENERAL, cs,
-                                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                                      VK_IMAGE_LAYOUT_GENERAL));
+    pipelineBarrier(cmd,
+                    imageBarrier(pass.densityVolume, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                 VK_IMAGE_LAYOUT_GENERAL, cs, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                                 VK_IMAGE_LAYOUT_GENERAL));
 
     // Pass 2: lighting (+ temporal blend with the other light volume).
     if (timer) timerBegin(cmd, *timer, "fog lighting");
@@ -370,10 +384,10 @@ void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTim
                      .buffer(5, pass.lightsSsbo));
     dispatchThreads(cmd, pass.lighting, s.width, s.height, s.slices);
     if (timer) timerEnd(cmd, *timer);
-    pipelineBarrier(cmd, imageBarrier(lightOut, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                      VK_IMAGE_LAYOUT_GENERAL, cs,
-                                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                                      VK_IMAGE_LAYOUT_GENERAL));
+    pipelineBarrier(cmd,
+                    imageBarrier(lightOut, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                 VK_IMAGE_LAYOUT_GENERAL, cs, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                                 VK_IMAGE_LAYOUT_GENERAL));
 
     // Pass 3: front-to-back accumulation, one thread per froxel column.
     if (timer) timerBegin(cmd, *timer, "fog accumulate");
@@ -408,6 +422,11 @@ void recordApply(VkCommandBuffer cmd, const FogPass& pass, const gfx::Image& pos
                      .sampled(4, pass.integrated.view, pass.linearSampler)
                      .buffer(5, pass.constantsUbo));
     dispatchThreads(cmd, pass.apply, positions.extent.width, positions.extent.height);
+}
+
+void resetHistory(FogPass& pass) {
+    pass.historyValid = false;
+    pass.frameIndex = 0;
 }
 
 std::vector<float> readFogVolume(gfx::Context& ctx, const FogPass& pass, FogVolume volume) {

@@ -41,25 +41,35 @@ struct FogBoxSettings {
     Aabb bounds;
     float density = 1.0f;
     float edge = 2.0f;
+    bool operator==(const FogBoxSettings& o) const {
+        return bounds.min == o.bounds.min && bounds.max == o.bounds.max && density == o.density &&
+               edge == o.edge;
+    }
 };
 
 // User-facing fog options (defaults and ranges in docs/fog.md).
 struct FogSettings {
-    bool enabled = true;       // off: the integrated volume stays "no fog" (T = 1, nothing added)
-    uint32_t width = 160;      // froxels across (1..512)
-    uint32_t height = 90;      // froxels down (1..512)
-    uint32_t slices = 64;      // depth slices (1..512)
-    float range = 100.0f;      // metres of view depth the volume covers (1..5000)
-    float depthCurve = 4.0f;   // n of the slice distribution z(t) = n ((1 + R/n)^t - 1), metres
+    bool enabled = true;     // off: the integrated volume stays "no fog" (T = 1, nothing added)
+    uint32_t width = 160;    // froxels across (1..512)
+    uint32_t height = 90;    // froxels down (1..512)
+    uint32_t slices = 64;    // depth slices (1..512)
+    float range = 100.0f;    // metres of view depth the volume covers (1..5000)
+    float depthCurve = 4.0f; // n of the slice distribution z(t) = n ((1 + R/n)^t - 1), metres
     std::optional<float> anisotropy; // Henyey-Greenstein g in (-1, 1); unset: the weather's
-    bool shadows = true;       // main-light shadows in the fog (when a shadow map is given)
-    bool temporal = true;      // jittered slices blended with the reprojected previous frame
-    float historyWeight = 0.9f; // weight of the previous frame where it reprojects (0..0.99)
+    bool shadows = true;             // main-light shadows in the fog (when a shadow map is given)
+    bool temporal = true;            // jittered slices blended with the reprojected previous frame
+    float historyWeight = 0.9f;      // weight of the previous frame where it reprojects (0..0.99)
+    // The history belongs to the frame just before: a jump in FogInputs::time of more than this
+    // (a cut, another hour of the day, a still frame of another weather) drops it, so that
+    // unrelated frames never blend (seconds, 0..3600). A minute: a time-lapse that moves the
+    // hour a few seconds a frame keeps its history, a jump of hours does not.
+    float historyMaxGap = 60.0f;
     // Point and spot lights: main-light irradiance units per candela at 1 m. Their intensities
     // are in candela (KHR_lights_punctual); the frame's light is in "clear noon sun = 3" units.
     float punctualScale = 0.002f;
     uint32_t maxLights = 64; // the nearest lights whose range reaches the volume (0..1024)
     std::vector<FogBoxSettings> boxes;
+    bool operator==(const FogSettings&) const = default;
 };
 
 // Throws Error naming the field and its allowed range.
@@ -90,8 +100,8 @@ struct FogPass {
     gfx::Pipeline density, lighting, accumulate, apply;
     gfx::Image densityVolume;               // R16F: density (x the sea-level medium)
     std::array<gfx::Image, 2> lightVolumes; // RGBA16F: rgb sigma_s L_in, a density; ping-pong
-    gfx::Image integrated; // RGBA16F: rgb in-scattering, a transmittance; SHADER_READ_ONLY
-    gfx::Image noShadow;   // 1 x 1 D32 array at depth 1, bound when no shadow map is given
+    gfx::Image integrated;    // RGBA16F: rgb in-scattering, a transmittance; SHADER_READ_ONLY
+    gfx::Image noShadow;      // 1 x 1 D32 array at depth 1, bound when no shadow map is given
     gfx::Buffer constantsUbo; // FogConstants, Upload memory
     gfx::Buffer lightsSsbo;   // FogLight[maxLights], Upload memory
     gfx::Buffer boxesSsbo;    // FogBox[boxes], Upload memory
@@ -102,6 +112,7 @@ struct FogPass {
     uint32_t current = 0;      // the light volume the last frame wrote
     bool historyValid = false; // the other light volume holds a previous frame
     uint32_t lightCount = 0;   // lights in the last frame
+    double lastTime = 0.0;     // FogInputs::time of the last frame
 };
 
 // Builds the pipelines and volumes (the integrated volume starts as "no fog"). Throws Error for
@@ -115,7 +126,8 @@ shared::FogConstants makeFogConstants(const FogSettings& settings, const FogInpu
 // Writes the constants and lights (the previous frame must have finished) and records the three
 // passes, with a timer scope each ("fog density", "fog lighting", "fog accumulate") when a timer
 // is given. Leaves `integrated` in SHADER_READ_ONLY_OPTIMAL for fragment and compute shaders.
-// Nothing is recorded when the fog is disabled.
+// When the fog is disabled only the constants are written (the readers' volume coordinate
+// stays defined) and nothing is recorded.
 void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in,
             gfx::GpuTimer* timer = nullptr);
 // Fog applied to an image of surfaces with the shared apply function (fog_apply.comp.glsl):
@@ -125,6 +137,8 @@ void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in,
 // GENERAL. Call after record() in the same or a later submission.
 void recordApply(VkCommandBuffer cmd, const FogPass& pass, const gfx::Image& positions,
                  const gfx::Image& colours, const gfx::Image& result, const gfx::Image& fogOut);
+// Forgets the temporal history: the next frame is computed from scratch (slice centres).
+void resetHistory(FogPass& pass);
 // Read-back of a volume after the frame finished: packed z, y, x; 1 float per texel for Density,
 // 4 for the others.
 std::vector<float> readFogVolume(gfx::Context& ctx, const FogPass& pass, FogVolume volume);

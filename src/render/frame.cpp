@@ -15,10 +15,18 @@ FrameRenderer::FrameRenderer(gfx::Context& ctx, const World& world, const FlatSc
     gbuffer_ = createGBufferPass(ctx);
     shadow_ = createShadowPass(ctx, settings.cascades.mapSize);
     lightingPass_ = createLightingPass(ctx);
+    ssao_ = createSsaoPass(ctx, settings.ssao);
+    ssr_ = createSsrPass(ctx, settings.ssr);
+    fog_ = createFogPass(ctx, settings.fog);
+    {
+        const HeightField rainMap = buildWorldRainMap(flat, settings.rain.rainMapTexel);
+        rain_ = createRainPass(ctx, settings.rain, &rainMap);
+    }
+    lights_ = world.lights;
     compose_ = createComposePass(ctx);
     tonemap_ = createToneMapPass(ctx);
     frame_ = gfx::createFrame(ctx);
-    timer_ = gfx::createGpuTimer(ctx, 16);
+    timer_ = gfx::createGpuTimer(ctx, 32);
 }
 
 FrameRenderer::~FrameRenderer() {
@@ -26,6 +34,10 @@ FrameRenderer::~FrameRenderer() {
     gfx::destroyGpuTimer(ctx_, timer_);
     destroy(ctx_, tonemap_);
     destroy(ctx_, compose_);
+    destroy(ctx_, rain_);
+    destroy(ctx_, fog_);
+    destroy(ctx_, ssr_);
+    destroy(ctx_, ssao_);
     destroy(ctx_, lightingPass_);
     destroy(ctx_, shadow_);
     destroy(ctx_, gbuffer_);
@@ -42,6 +54,23 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     gfx::waitFrame(ctx_, frame_);
     resize(ctx_, gbuffer_, extent);
     resize(ctx_, lightingPass_, extent);
+    // Settings may change between frames (the viewer's toggles). A new SSAO resolution recreates
+    // its targets; any SSAO change drops the accumulated history, which no longer matches.
+    if (!(ssao_.settings == settings_.ssao)) {
+        validate(settings_.ssao);
+        if (ssao_.settings.halfResolution != settings_.ssao.halfResolution) ssao_.extent = {0, 0};
+        ssao_.settings = settings_.ssao;
+        resetHistory(ssao_);
+    }
+    if (!(ssr_.settings == settings_.ssr)) {
+        validate(settings_.ssr);
+        ssr_.settings = settings_.ssr;
+    }
+    if (!(fog_.settings == settings_.fog)) configure(ctx_, fog_, settings_.fog); // validates
+    resize(ctx_, ssao_, extent);
+    resize(ctx_, ssr_, extent);
+    resize(ctx_, rain_, extent);
+    rain_.settings.enabled = settings_.rain.enabled;
     resize(ctx_, compose_, extent);
     resize(ctx_, tonemap_, extent);
     extent_ = extent;
@@ -89,8 +118,46 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     gfx::timerBegin(cmd, timer_, "lighting");
     record(cmd, lightingPass_, gbuffer_, shadow_, atlas_, worldAo_, L, probes);
     gfx::timerEnd(cmd, timer_);
+    gfx::timerBegin(cmd, timer_, "ssao");
+    record(cmd, ssao_, gbuffer_, SsaoCamera{viewProj, camera.position});
+    gfx::timerEnd(cmd, timer_);
+    gfx::timerBegin(cmd, timer_, "ssr");
+    record(cmd, ssr_, gbuffer_,
+           SsrInputs{&lightingPass_.direct, &lightingPass_.sky, &lightingPass_.indirect, &ssao_.ao},
+           SsrView{viewProj, camera.position, light.sky});
+    gfx::timerEnd(cmd, timer_);
+    // Volumetric fog (docs/fog.md): the froxel volume of this view, lit by the main light
+    // through the cascades just rendered, the sky and the world's lights; its own timer scopes
+    // ("fog density", "fog lighting", "fog accumulate"). Compose applies it; rain reads it.
+    FogInputs fogIn;
+    fogIn.camera = camera;
+    fogIn.aspect = aspect;
+    fogIn.fog = light.fog;
+    fogIn.lightDirection = toLight;
+    fogIn.lightIrradiance = light.lightIrradiance;
+    fogIn.sky = light.sky;
+    fogIn.shadows = settings_.shadows ? &shadow_ : nullptr;
+    fogIn.cascades = settings_.shadows ? &cascades_ : nullptr;
+    fogIn.lights = lights_;
+    fogIn.nightLights = light.nightLights;
+    fogIn.time = light.time;
+    record(cmd, fog_, fogIn, &timer_);
+    // Rain (docs/rain.md): one simulation step against this frame's G-buffer, then the streaks
+    // into the rain layer, lit by the main light and sky and fogged by the volume just built;
+    // compose lays the layer over the fogged frame. Scopes "rain simulate" and "rain draw".
+    RainInputs rainIn;
+    rainIn.camera = camera;
+    rainIn.aspect = aspect;
+    rainIn.intensity = light.rain;
+    rainIn.wind = light.wind;
+    rainIn.lightDirection = toLight;
+    rainIn.lightIrradiance = light.lightIrradiance;
+    rainIn.sky = light.sky;
+    rainIn.fog = &fog_;
+    recordSimulate(cmd, rain_, rainIn, gbuffer_.position, &timer_);
+    recordDraw(cmd, rain_, gbuffer_.depth, &timer_);
     gfx::timerBegin(cmd, timer_, "compose");
-    record(cmd, compose_, gbuffer_, lightingPass_);
+    record(cmd, compose_, gbuffer_, lightingPass_, ssao_.ao, ssr_.ssr, fog_, rain_.target);
     gfx::timerEnd(cmd, timer_);
     gfx::timerBegin(cmd, timer_, "tonemap");
     record(cmd, tonemap_, compose_, light.exposure);
@@ -125,6 +192,21 @@ ImageF FrameRenderer::readLayer(Layer layer) {
         break;
     case Layer::Position:
         image = &gbuffer_.position;
+        break;
+    case Layer::Ssao:
+        image = &ssao_.ao;
+        break;
+    case Layer::CombinedSsao:
+        image = &compose_.lit;
+        break;
+    case Layer::Ssr:
+        image = &ssr_.ssr;
+        break;
+    case Layer::Fog:
+        image = &compose_.fog;
+        break;
+    case Layer::Rain:
+        image = &rain_.target;
         break;
     }
     if (!image || !image->image) fail("render: no frame has been rendered yet");

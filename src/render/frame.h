@@ -1,8 +1,9 @@
 // The deferred frame: G-buffer -> shadow cascades -> lighting (sun shadow mask + probe GI + sky
-// with world AO, one full-screen pass) -> compose -> tone map. FrameRenderer owns the passes and
-// the scene's GPU copy (uploaded once), and renders one frame from plain inputs: a camera, the
-// main light and sky of the hour, and the probe GI constants of the runtime (runtime/ streams the
-// sectors into atlas() and builds those constants). docs/renderer.md describes the frame.
+// with world AO, one full-screen pass) -> SSAO -> SSR -> volumetric fog -> compose -> tone map.
+// FrameRenderer owns the passes and the scene's GPU copy (uploaded once), and renders one frame
+// from plain inputs: a camera, the main light and sky of the hour, and the probe GI constants of
+// the runtime (runtime/ streams the sectors into atlas() and builds those constants).
+// docs/renderer.md describes the frame.
 #pragma once
 
 #include "core/image.h"
@@ -10,11 +11,15 @@
 #include "render/camera.h"
 #include "render/cascades.h"
 #include "render/compose_pass.h"
+#include "render/fog_pass.h"
 #include "render/gbuffer.h"
 #include "render/lighting_pass.h"
 #include "render/probe_atlas.h"
+#include "render/rain_pass.h"
 #include "render/scene_gpu.h"
 #include "render/shadow_pass.h"
+#include "render/ssao_pass.h"
+#include "render/ssr_pass.h"
 #include "render/tonemap_pass.h"
 #include "render/world_ao.h"
 
@@ -32,6 +37,11 @@ struct FrameLighting {
     std::array<vec3, 6> sky{};             // ambient cube +X, -X, +Y, -Y, +Z, -Z (irradiance)
     float exposure = 1.0f;                 // linear multiplier before the tone curve
     float wetness = 0.0f;                  // 0..1
+    FogState fog;                          // the weather's medium (default: none, clear air)
+    float nightLights = 0.0f; // 0..1: how much nightOnly lights shine in the fog (1 at night)
+    double time = 0.0;        // seconds: the wind carries the fog's noise by wind * time
+    float rain = 0.0f;        // 0..1: the weather's rain intensity (docs/rain.md)
+    vec3 wind{0.0f};          // m/s: the wind that carries the rain
 };
 
 // Renderer options (user-facing; defaults in docs/renderer.md).
@@ -44,9 +54,26 @@ struct FrameSettings {
     bool direct = true; // terms in the combined image (the layers are written regardless)
     bool sky = true;
     bool indirect = true;
+    SsaoSettings ssao; // docs/ssao.md; may change between frames (a change drops the history)
+    SsrSettings ssr;   // docs/ssr.md; may change between frames
+    FogSettings fog;   // docs/fog.md; may change between frames (a change drops the history)
+    RainSettings rain; // docs/rain.md; fixed at creation except `enabled`
 };
 
-enum class Layer { Direct, Sky, Indirect, Combined, Albedo, Normal, Position };
+enum class Layer {
+    Direct,
+    Sky,
+    Indirect,
+    Combined,
+    Albedo,
+    Normal,
+    Position,
+    Ssao,         // r = SSAO (1: unoccluded)
+    CombinedSsao, // direct + SSAO x (sky + indirect), before reflections
+    Ssr,          // rgb reflected radiance, a reflectance
+    Fog,          // what compose's fog apply fetched: rgb in-scattering, a transmittance
+    Rain,         // the rain layer: rgb premultiplied (fogged) streak radiance, a coverage
+};
 
 struct PassTiming {
     std::string name;
@@ -66,17 +93,27 @@ class FrameRenderer {
     ProbeAtlas& atlas() { return atlas_; }
     const WorldAoTexture& worldAo() const { return worldAo_; }
     const FrameSettings& settings() const { return settings_; }
+    // The viewer's toggles: every field may change between frames except cascades.mapSize
+    // (the shadow maps are sized at creation).
+    FrameSettings& settings() { return settings_; }
     gfx::Context& context() { return ctx_; }
     const Aabb& sceneBounds() const { return scene_.bounds; }
 
     // Records, submits and waits for one frame (one frame in flight: the next call may reuse
-    // every buffer). Throws Error for an extent outside 1..8192.
+    // every buffer). Throws Error for an extent outside 1..8192. Successive calls advance the
+    // SSAO kernel rotation and the SSAO/SSR jitter; SSAO accumulates over calls (reprojected).
     void render(const Camera& camera, VkExtent2D extent, const FrameLighting& lighting,
                 const shared::ProbeGiConstants& probes);
 
     // After render(): GPU milliseconds per pass (timestamp queries), in frame order.
     const std::vector<PassTiming>& timings() const { return timings_; }
     const Cascades& cascades() const { return cascades_; }
+    // The volumetric fog of the last frame (its integrated volume and constants: what transparent
+    // surfaces and particles apply with shared/fog.h).
+    const FogPass& fog() const { return fog_; }
+    // GPU rain (docs/rain.md): its pass and the counts of the last frame.
+    const RainPass& rain() const { return rain_; }
+    RainStats rainStats() const { return render::rainStats(rain_); }
     const shared::LightingConstants& lightingConstants() const { return lighting_; }
     VkExtent2D extent() const { return extent_; }
     uint32_t lastAtlasUploads() const { return atlas_.uploadsRecorded; }
@@ -85,6 +122,9 @@ class FrameRenderer {
     // normal xyz + roughness; position xyz + distance in metres, 0 where there is no geometry).
     ImageF readLayer(Layer layer);
     Image8 readFinal(); // the tone-mapped 8-bit sRGB image
+    // The tone-mapped R8G8B8A8_SRGB image of the last frame, left in SHADER_READ_ONLY_OPTIMAL
+    // (the viewer blits it to the swapchain; no image until the first render()).
+    const gfx::Image& finalImage() const { return tonemap_.final; }
 
   private:
     gfx::Context& ctx_;
@@ -95,6 +135,11 @@ class FrameRenderer {
     GBufferPass gbuffer_;
     ShadowPass shadow_;
     LightingPass lightingPass_;
+    SsaoPass ssao_;
+    SsrPass ssr_;
+    FogPass fog_;
+    RainPass rain_;
+    std::vector<Light> lights_; // the world's point and spot lights, for the fog
     ComposePass compose_;
     ToneMapPass tonemap_;
     gfx::Frame frame_;

@@ -25,6 +25,7 @@ struct SsaoSettings {
     float spiralTurns = 7.0f;    // turns of the tap spiral (coprime with the tap count)
     uint32_t historyFrames = 16; // accumulated frames at most (1 = no accumulation)
     uint32_t blurRadius = 4;     // taps either side in each blur pass (0..8)
+    bool operator==(const SsaoSettings&) const = default;
 };
 
 // Throws Error naming the setting when one is out of range.

@@ -42,12 +42,13 @@ VkImageMemoryBarrier2 discardForWrite(const gfx::Image& img) {
 // Inputs written by a render pass, a compute pass or a transfer before this pass, already in
 // SHADER_READ_ONLY_OPTIMAL: make them visible to compute reads.
 VkImageMemoryBarrier2 inputToCompute(const gfx::Image& img) {
-    return gfx::imageBarrier(
-        img,
-        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | kCompute | VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-        VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | kWrite | VK_ACCESS_2_TRANSFER_WRITE_BIT,
-        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, kCompute, kRead,
-        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    return gfx::imageBarrier(img,
+                             VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | kCompute |
+                                 VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                             VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | kWrite |
+                                 VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, kCompute, kRead,
+                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
 }
 
 void clearImage(VkCommandBuffer cmd, const gfx::Image& img, float value) {
@@ -100,8 +101,7 @@ SsrPass createSsrPass(gfx::Context& ctx, const SsrSettings& settings) {
 }
 
 void resize(gfx::Context& ctx, SsrPass& pass, VkExtent2D extent) {
-    if (pass.extent.width == extent.width && pass.extent.height == extent.height &&
-        pass.ssr.image)
+    if (pass.extent.width == extent.width && pass.extent.height == extent.height && pass.ssr.image)
         return;
     destroyTargets(ctx, pass);
     pass.half = {(extent.width + 1) / 2, (extent.height + 1) / 2};
@@ -120,7 +120,7 @@ void resize(gfx::Context& ctx, SsrPass& pass, VkExtent2D extent) {
     pass.extent = extent;
 }
 
-shared::SsrConstants makeSsrConstants(const SsrPass& pass, const SsrView& view) {
+shared::SsrConstants makeSsrConstants(const SsrPass& pass, const SsrView& view, bool ssaoBound) {
     const SsrSettings& s = pass.settings;
     shared::SsrConstants c{};
     c.viewProj = view.viewProj;
@@ -130,7 +130,7 @@ shared::SsrConstants makeSsrConstants(const SsrPass& pass, const SsrView& view) 
     c.march = vec4(s.maxDistance, s.thickness, float(s.steps), float(s.refineSteps));
     c.surface = vec4(s.maxRoughness, s.f0, s.reflectanceThreshold, s.maxBlurRadius);
     // A neighbour 2 % of the view distance (+ 1 cm) off the tangent plane is another surface.
-    c.upsample = vec4(s.reflectanceTolerance, 0.02f, 0.0f, 0.0f);
+    c.upsample = vec4(s.reflectanceTolerance, 0.02f, ssaoBound ? 1.0f : 0.0f, 0.0f);
     c.size = glm::ivec4(int(pass.extent.width), int(pass.extent.height), int(pass.half.width),
                         int(pass.half.height));
     c.tiles = glm::ivec4(int(pass.tileCount.width), int(pass.tileCount.height), 0, 0);
@@ -147,12 +147,12 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
     const VkImageLayout general = VK_IMAGE_LAYOUT_GENERAL;
     const VkImageLayout readOnly = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
     if (!pass.settings.enabled) {
-        pipelineBarrier(cmd, {imageBarrier(pass.ssr, kReaders, VK_ACCESS_2_NONE,
-                                           VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                           VK_ACCESS_2_TRANSFER_WRITE_BIT, general),
-                              imageBarrier(pass.hit, kReaders, VK_ACCESS_2_NONE,
-                                           VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                           VK_ACCESS_2_TRANSFER_WRITE_BIT, general)});
+        pipelineBarrier(
+            cmd,
+            {imageBarrier(pass.ssr, kReaders, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                          VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, general),
+             imageBarrier(pass.hit, kReaders, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                          VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, general)});
         clearImage(cmd, pass.ssr, 0.0f);
         clearImage(cmd, pass.hit, 0.0f);
         const auto done = [&](const Image& img) {
@@ -163,7 +163,7 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
         ++pass.frame;
         return;
     }
-    pass.constants = makeSsrConstants(pass, view);
+    pass.constants = makeSsrConstants(pass, view, in.ssao != nullptr);
     std::memcpy(pass.ubo.data, &pass.constants, sizeof(pass.constants));
 
     // Reset the tile list's indirect arguments to (0, 1, 1); the previous frame's indirect read
@@ -176,15 +176,14 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
     vkCmdUpdateBuffer(cmd, pass.tileList.buffer, 0, sizeof(args), args);
     // The march writes only the listed tiles: the rest of `hit` and `color` must read as
     // "not reflective", so both are cleared first.
-    pipelineBarrier(cmd, {imageBarrier(pass.hit, kReaders, VK_ACCESS_2_NONE,
-                                       VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                       VK_ACCESS_2_TRANSFER_WRITE_BIT, general),
-                          imageBarrier(pass.color, kCompute, VK_ACCESS_2_NONE,
-                                       VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                       VK_ACCESS_2_TRANSFER_WRITE_BIT, general),
-                          inputToCompute(gbuffer.position), inputToCompute(gbuffer.normal),
-                          inputToCompute(*in.direct), inputToCompute(*in.sky),
-                          inputToCompute(*in.indirect)});
+    pipelineBarrier(
+        cmd, {imageBarrier(pass.hit, kReaders, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                           VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, general),
+              imageBarrier(pass.color, kCompute, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                           VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, general),
+              inputToCompute(gbuffer.position), inputToCompute(gbuffer.normal),
+              inputToCompute(*in.direct), inputToCompute(*in.sky), inputToCompute(*in.indirect)});
+    // in.ssao needs no barrier: the SSAO pass's record() leaves it visible to compute reads.
     clearImage(cmd, pass.hit, 0.0f);
     clearImage(cmd, pass.color, 0.0f);
     pipelineBarrier(cmd, bufferBarrier(pass.tileList.buffer, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
@@ -224,7 +223,9 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
                      .buffer(5, pass.ubo)
                      .buffer(6, pass.tileList)
                      .image(7, pass.hit.view, general)
-                     .image(8, pass.color.view, general));
+                     .image(8, pass.color.view, general)
+                     // Without SSAO the sky layer stands in (the shader does not read it then).
+                     .sampled(9, (in.ssao ? in.ssao : in.sky)->view, s, readOnly));
     vkCmdDispatchIndirect(cmd, pass.tileList.buffer, 0);
     pipelineBarrier(cmd, {writeToRead(pass.color), discardForWrite(pass.blurred)});
 

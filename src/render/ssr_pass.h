@@ -27,16 +27,20 @@ struct SsrSettings {
     uint32_t refineSteps = 6;           // binary-search steps after the first hit (0..16)
     float maxBlurRadius = 4.0f;         // half-resolution texels at the roughness cut-off
     float reflectanceTolerance = 0.25f; // relative reflectance difference rejected by upsampling
+    bool operator==(const SsrSettings&) const = default;
 };
 
 void validate(const SsrSettings& settings);
 
 // What SSR reflects: the lighting layers of this frame (render/lighting_pass.h), linear
-// radiance in SHADER_READ_ONLY_OPTIMAL; `sky` carries world AO in alpha.
+// radiance in SHADER_READ_ONLY_OPTIMAL; `sky` carries world AO in alpha. With `ssao` (the SSAO
+// pass's full-resolution AO) the reflected radiance is direct + AO x (sky + indirect), the lit
+// image compose builds; without it, direct + sky + indirect.
 struct SsrInputs {
     const gfx::Image* direct = nullptr;
     const gfx::Image* sky = nullptr;
     const gfx::Image* indirect = nullptr;
+    const gfx::Image* ssao = nullptr; // optional
 };
 
 struct SsrView {
@@ -48,10 +52,10 @@ struct SsrView {
 struct SsrPass {
     gfx::Shader tilesShader, marchShader, blurShader, upsampleShader;
     gfx::Pipeline tiles, march, blur, upsample;
-    gfx::Image hit;      // half resolution: xy hit uv, z 1 hit / 0 sky, w reflectance
-    gfx::Image color;    // half resolution: rgb reflected radiance, a reflectance
-    gfx::Image blurred;  // half resolution, after the gloss blur
-    gfx::Image ssr;      // full resolution: rgb reflected radiance, a reflectance
+    gfx::Image hit;       // half resolution: xy hit uv, z 1 hit / 0 sky, w reflectance
+    gfx::Image color;     // half resolution: rgb reflected radiance, a reflectance
+    gfx::Image blurred;   // half resolution, after the gloss blur
+    gfx::Image ssr;       // full resolution: rgb reflected radiance, a reflectance
     gfx::Buffer tileList; // indirect arguments (x = listed tiles, 1, 1, 0) then the tiles
     gfx::Buffer ubo;      // SsrConstants, Upload memory
     VkSampler pointSampler = VK_NULL_HANDLE;
@@ -67,7 +71,8 @@ inline constexpr VkFormat kSsrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 SsrPass createSsrPass(gfx::Context& ctx, const SsrSettings& settings = {});
 void resize(gfx::Context& ctx, SsrPass& pass, VkExtent2D extent);
-shared::SsrConstants makeSsrConstants(const SsrPass& pass, const SsrView& view);
+shared::SsrConstants makeSsrConstants(const SsrPass& pass, const SsrView& view,
+                                      bool ssaoBound = false);
 // Reads the G-buffer (SHADER_READ_ONLY_OPTIMAL) and the lighting layers; leaves `ssr` (and
 // `hit`, for tests) in SHADER_READ_ONLY_OPTIMAL for fragment and compute reads. With
 // settings.enabled false `ssr` is cleared to 0 (nothing reflects).

@@ -46,6 +46,16 @@ Image8 distanceView(const ImageF& distance) {
     return out;
 }
 
+// A value in [0, 1] (SSAO) as grey, linearly (no sRGB curve: 50 % occluded reads as 128).
+Image8 valueView(const ImageF& value) {
+    Image8 out = makeImage8(value.width, value.height);
+    for (size_t i = 0; i < size_t(value.width) * value.height; ++i) {
+        const uint8_t v = uint8_t(std::lround(std::clamp(value.rgba[i * 4], 0.0f, 1.0f) * 255.0f));
+        out.rgba[i * 4] = out.rgba[i * 4 + 1] = out.rgba[i * 4 + 2] = v;
+    }
+    return out;
+}
+
 Image8 opaque(const ImageF& image) {
     ImageF copy = image;
     for (size_t i = 3; i < copy.rgba.size(); i += 4) copy.rgba[i] = 1.0f;
@@ -76,16 +86,23 @@ Image8 downscale(const Image8& in, uint32_t factor) {
 } // namespace
 
 Image8 contactSheet(const FrameLayers& layers, float exposure, uint32_t tileWidth) {
-    const std::vector<std::pair<std::string, Image8>> tiles = {
+    std::vector<std::pair<std::string, Image8>> tiles = {
         {"direct (sun/moon + shadow)", toneMappedView(layers.direct, exposure)},
         {"sky x world AO", toneMappedView(layers.sky, exposure)},
         {"indirect (probe GI)", toneMappedView(layers.indirect, exposure)},
         {"combined", toneMappedView(layers.combined, exposure)},
         {"final (tone mapped)", opaque(layers.final)},
+        {"ssao", valueView(layers.ssao)},
+        {"combined x ssao", toneMappedView(layers.combinedSsao, exposure)},
+        {"ssr (reflected x F)", toneMappedView(layers.ssr, exposure)},
         {"albedo", opaque(layers.albedo)},
         {"normal", normalView(layers.normal)},
         {"distance", distanceView(layers.distance)},
     };
+    if (!layers.fogInscatter.rgba.empty() && !layers.fogTransmittance.rgba.empty()) {
+        tiles.push_back({"fog in-scattering", toneMappedView(layers.fogInscatter, exposure)});
+        tiles.push_back({"fog transmittance", opaque(layers.fogTransmittance)});
+    }
     const uint32_t w = layers.combined.width;
     const uint32_t factor = std::max(1u, (w + tileWidth - 1) / std::max(1u, tileWidth));
     const Image8 probe = downscale(tiles[0].second, factor);
@@ -114,10 +131,13 @@ Image8 contactSheet(const FrameLayers& layers, float exposure, uint32_t tileWidt
 
 void writeLayers(const std::filesystem::path& dir, const FrameLayers& layers, float exposure) {
     std::filesystem::create_directories(dir);
-    const std::pair<const char*, const ImageF*> lighting[] = {{"direct", &layers.direct},
-                                                              {"sky_worldao", &layers.sky},
-                                                              {"indirect", &layers.indirect},
-                                                              {"combined", &layers.combined}};
+    const std::pair<const char*, const ImageF*> lighting[] = {
+        {"direct", &layers.direct},
+        {"sky_worldao", &layers.sky},
+        {"indirect", &layers.indirect},
+        {"combined", &layers.combined},
+        {"combined_ssao", &layers.combinedSsao},
+        {"ssr", &layers.ssr}};
     for (const auto& [name, image] : lighting) {
         writePng(dir / (std::string(name) + ".png"), toneMappedView(*image, exposure));
         writeExr(dir / (std::string(name) + ".exr"), *image);
@@ -126,20 +146,57 @@ void writeLayers(const std::filesystem::path& dir, const FrameLayers& layers, fl
     writeExr(dir / "final.exr", layers.final);
     writePng(dir / "albedo.png", opaque(layers.albedo));
     writeExr(dir / "albedo.exr", layers.albedo);
+    writePng(dir / "ssao.png", valueView(layers.ssao));
+    writeExr(dir / "ssao.exr", layers.ssao);
     writePng(dir / "normal.png", normalView(layers.normal));
     writeExr(dir / "normal.exr", layers.normal);
     writeExr(dir / "distance.exr", layers.distance);
+    // The fog apply's two inputs (docs/fog.md), as values: empty when the layers were not read.
+    if (!layers.fogTransmittance.rgba.empty()) {
+        writeExr(dir / "fog_transmittance.exr", layers.fogTransmittance);
+        writePng(dir / "fog_transmittance.png", opaque(layers.fogTransmittance));
+    }
+    if (!layers.fogInscatter.rgba.empty()) {
+        writeExr(dir / "fog_inscatter.exr", layers.fogInscatter);
+        writePng(dir / "fog_inscatter.png", toneMappedView(layers.fogInscatter, exposure));
+    }
+    // The rain layer (docs/rain.md): premultiplied streak radiance, shown over black.
+    if (!layers.rain.rgba.empty()) {
+        writeExr(dir / "rain.exr", layers.rain);
+        writePng(dir / "rain.png", toneMappedView(layers.rain, exposure));
+    }
     writePng(dir / "sheet.png", contactSheet(layers, exposure));
 }
 
 nlohmann::json statsJson(const FrameStats& s) {
     nlohmann::json passes = nlohmann::json::object();
     for (const auto& t : s.gpuMs) passes[t.name] = t.ms;
+    // The volumetric fog's passes together (their scopes are named "fog ..."; docs/fog.md).
+    double fogMs = 0.0;
+    for (const auto& t : s.gpuMs)
+        if (t.name.starts_with("fog ")) fogMs += t.ms;
+    // GPU rain's passes together ("rain simulate", "rain draw"; docs/rain.md).
+    double rainMs = 0.0;
+    for (const auto& t : s.gpuMs)
+        if (t.name.starts_with("rain ")) rainMs += t.ms;
     return {
         {"resolution", {{"width", s.width}, {"height", s.height}}},
         {"device", s.device},
         {"gpu_ms", passes},
         {"gpu_ms_total", s.gpuTotalMs},
+        {"gpu_ms_fog", fogMs},
+        {"gpu_ms_rain", rainMs},
+        {"rain",
+         {{"simulated", s.rain.simulated},
+          {"drawn", s.rain.drawn},
+          {"clusters_drawn", s.rain.clustersDrawn},
+          {"capacity", s.rain.capacity},
+          {"spawned", s.rain.spawned},
+          {"masked", s.rain.masked},
+          {"collided", s.rain.collided},
+          {"splashes", s.rain.splashes},
+          {"overflow", s.rain.overflow},
+          {"path", s.rainPath}}},
         {"sectors",
          {{"resident", s.sectorsResident},
           {"uploaded", s.sectorsUploaded},

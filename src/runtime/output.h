@@ -15,7 +15,8 @@ namespace meridian::runtime {
 // A lighting layer as it is shown: exposed, tone mapped (shaders/shared/tonemap.h), sRGB.
 Image8 toneMappedView(const ImageF& layer, float exposure);
 
-// Writes DIR/{direct,sky_worldao,indirect,combined,final}.{png,exr}, DIR/albedo.{png,exr},
+// Writes DIR/{direct,sky_worldao,indirect,combined,combined_ssao,ssr,final}.{png,exr},
+// DIR/ssao.{png,exr} (grey values, not tone mapped), DIR/albedo.{png,exr},
 // DIR/normal.{png,exr}, DIR/distance.exr and DIR/sheet.png (all layers side by side, labelled).
 // Lighting layers' PNGs use the frame's exposure and tone curve, so they compare with the final
 // image; EXRs hold the linear values. Every file is written atomically.

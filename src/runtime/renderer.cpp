@@ -77,6 +77,17 @@ FrameOutput Renderer::renderFrame(const FrameRequest& request, const FrameOption
         // Alpha channels of the lighting layers hold masks; the images carry opaque alpha.
         for (ImageF* img : {&layers.direct, &layers.sky, &layers.indirect})
             for (size_t i = 3; i < img->rgba.size(); i += 4) img->rgba[i] = 1.0f;
+        layers.combinedSsao = frame_->readLayer(render::Layer::CombinedSsao);
+        layers.ssao = frame_->readLayer(render::Layer::Ssao);
+        for (size_t i = 0; i < layers.ssao.rgba.size(); i += 4) {
+            layers.ssao.rgba[i + 1] = layers.ssao.rgba[i + 2] = layers.ssao.rgba[i];
+            layers.ssao.rgba[i + 3] = 1.0f;
+        }
+        // The SSR target holds the reflected radiance and the reflectance a; compose blends
+        // combined = (1 - a) lit + a rgb, so the layer shows what is reflected, a * rgb.
+        layers.ssr = frame_->readLayer(render::Layer::Ssr);
+        for (size_t i = 0; i < layers.ssr.rgba.size(); i += 4)
+            for (int c = 0; c < 3; ++c) layers.ssr.rgba[i + size_t(c)] *= layers.ssr.rgba[i + 3];
         layers.albedo = frame_->readLayer(render::Layer::Albedo);
         layers.normal = frame_->readLayer(render::Layer::Normal);
         const ImageF position = frame_->readLayer(render::Layer::Position);
@@ -87,6 +98,15 @@ FrameOutput Renderer::renderFrame(const FrameRequest& request, const FrameOption
             layers.distance.rgba[i + 3] = 1.0f;
         }
         for (size_t i = 3; i < layers.albedo.rgba.size(); i += 4) layers.albedo.rgba[i] = 1.0f;
+        const ImageF fog = frame_->readLayer(render::Layer::Fog);
+        layers.fogTransmittance = fog;
+        layers.fogInscatter = fog;
+        for (size_t i = 0; i < fog.rgba.size(); i += 4) {
+            float* t = &layers.fogTransmittance.rgba[i];
+            t[0] = t[1] = t[2] = fog.rgba[i + 3];
+            t[3] = layers.fogInscatter.rgba[i + 3] = 1.0f;
+        }
+        layers.rain = frame_->readLayer(render::Layer::Rain);
         out.layers = std::move(layers);
     }
 
@@ -105,6 +125,8 @@ FrameOutput Renderer::renderFrame(const FrameRequest& request, const FrameOption
     s.exposure = lighting.exposure;
     s.lightDirection = lighting.lightDirection;
     s.lightIrradiance = lighting.lightIrradiance;
+    s.rain = frame_->rainStats();
+    s.rainPath = render::rainRenderPathName(frame_->rain().path);
     return out;
 }
 

@@ -44,14 +44,23 @@ struct FrameOptions {
 
 // The image decomposition (docs/renderer.md, "Layers"); linear float RGBA each.
 struct FrameLayers {
-    ImageF direct;   // sun/moon light with its shadow
-    ImageF sky;      // sky light times world AO ("sky_worldao")
-    ImageF indirect; // probe GI
-    ImageF combined; // direct + sky + indirect (the sky where there is no geometry)
-    ImageF final;    // display-linear: tone-mapped, before the sRGB curve
+    ImageF direct;       // sun/moon light with its shadow
+    ImageF sky;          // sky light times world AO ("sky_worldao")
+    ImageF indirect;     // probe GI
+    ImageF combined;     // the composed HDR image that is tone mapped (reflections blended in)
+    ImageF combinedSsao; // direct + SSAO x (sky + indirect), before reflections ("combined_ssao")
+    ImageF ssao;         // r = g = b = SSAO (1: unoccluded)
+    ImageF ssr;          // reflected radiance x reflectance (what SSR adds); a = reflectance
+    ImageF final;        // display-linear: tone-mapped, before the sRGB curve
     ImageF albedo;
     ImageF normal;   // xyz world normal (a = roughness)
     ImageF distance; // metres from the camera in rgb (0 where there is no geometry)
+    // What compose's fog apply used at each pixel (docs/fog.md): the transmittance from the
+    // camera to the surface (grey rgb) and the in-scattered radiance added (rgb).
+    ImageF fogTransmittance;
+    ImageF fogInscatter;
+    // The rain layer (docs/rain.md): the streaks' premultiplied, fogged radiance; a coverage.
+    ImageF rain;
 };
 
 struct FrameStats {
@@ -67,6 +76,8 @@ struct FrameStats {
     float exposure = 1.0f;
     vec3 lightDirection{0.0f};
     vec3 lightIrradiance{0.0f};
+    render::RainStats rain; // drops simulated and drawn (docs/rain.md)
+    std::string rainPath;   // the streak path: "gs" or "instanced"
 };
 
 struct FrameOutput {

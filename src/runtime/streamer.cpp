@@ -28,6 +28,27 @@ void SectorStreamer::reset() {
     stats_.pending = 0;
 }
 
+bool SectorStreamer::reloadSector(ivec2 sector) {
+    Slot& slot = slots_[size_t(slotOfSector(sector))];
+    if (slot.state == SlotState::Unassigned || slot.sector != sector) return false;
+    const bake::SectorGrid& grid = source_.grid();
+    const bool inGrid = sector.x >= 0 && sector.y >= 0 && sector.x < int(grid.sectorsX) &&
+                        sector.y < int(grid.sectorsY);
+    const int entry = inGrid ? source_.find(sector) : -1;
+    if (slot.state == SlotState::Loaded) --stats_.resident;
+    if (slot.pending) --stats_.pending;
+    slot.pending = false;
+    if (entry < 0) {
+        slot.state = SlotState::Empty;
+        sink_.clearSlot(slotOfSector(sector));
+        ++stats_.clearedThisFrame;
+        return true;
+    }
+    ++stats_.pending; // loadSlot counts it back down
+    loadSlot(slot, entry);
+    return true;
+}
+
 void SectorStreamer::loadSlot(Slot& slot, int entry) {
     bake::Sector data = source_.read(entry);
     ++stats_.totalReads;

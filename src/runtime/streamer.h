@@ -130,6 +130,12 @@ class SectorStreamer {
     // Drops everything: the next update() refills all 25 slots (e.g. after a device loss).
     void reset();
 
+    // The source's data for `sector` changed (the viewer's background rebake swapped it in): if
+    // the window holds that sector, reads it again now and uploads it (or clears the slot when
+    // the source no longer stores it), so the next frame shows the new data with no frame
+    // without probes in between. Returns whether a slot was touched.
+    bool reloadSector(ivec2 sector);
+
     ivec2 centerSector() const { return center_; }
     bool hasCenter() const { return hasCenter_; }
     const std::array<Slot, kWindowSlots>& slots() const { return slots_; }

@@ -44,36 +44,44 @@ TEST(CliRender, WritesImageLayersAndStats) {
     EXPECT_EQ(png.height, 72u);
     const ImageF exr = readExr(dir / "frame.exr");
     EXPECT_EQ(exr.width, 128u);
-    for (const char* name :
-         {"direct", "sky_worldao", "indirect", "combined", "final", "albedo", "normal"}) {
+    for (const char* name : {"direct", "sky_worldao", "indirect", "combined", "combined_ssao",
+                             "ssao", "ssr", "final", "albedo", "normal"}) {
         EXPECT_TRUE(fs::exists(dir / "layers" / (std::string(name) + ".png"))) << name;
         EXPECT_TRUE(fs::exists(dir / "layers" / (std::string(name) + ".exr"))) << name;
     }
     EXPECT_TRUE(fs::exists(dir / "layers" / "distance.exr"));
     const Image8 sheet = readPng(dir / "layers" / "sheet.png");
     EXPECT_GT(sheet.width, 4u * 128u / 2u);
-    // combined = direct + sky + indirect wherever there is geometry (distance > 0).
+    // combined_ssao = direct + SSAO x (sky + indirect) wherever there is geometry (distance > 0):
+    // SSAO darkens the ambient terms only (compose's output read back against the layers).
     const ImageF direct = readExr(dir / "layers" / "direct.exr");
     const ImageF sky = readExr(dir / "layers" / "sky_worldao.exr");
     const ImageF indirect = readExr(dir / "layers" / "indirect.exr");
-    const ImageF combined = readExr(dir / "layers" / "combined.exr");
+    const ImageF combined = readExr(dir / "layers" / "combined_ssao.exr");
+    const ImageF ssao = readExr(dir / "layers" / "ssao.exr");
+    int occluded = 0;
     const ImageF distance = readExr(dir / "layers" / "distance.exr");
     int geometry = 0;
     for (size_t i = 0; i < size_t(128) * 72; ++i) {
         if (distance.rgba[i * 4] <= 0.0f) continue;
         ++geometry;
+        const float ao = ssao.rgba[i * 4];
+        EXPECT_GE(ao, 0.0f);
+        EXPECT_LE(ao, 1.0f);
+        occluded += ao < 0.9f ? 1 : 0;
         for (int c = 0; c < 3; ++c) {
             const float sum =
-                direct.rgba[i * 4 + c] + sky.rgba[i * 4 + c] + indirect.rgba[i * 4 + c];
+                direct.rgba[i * 4 + c] + ao * (sky.rgba[i * 4 + c] + indirect.rgba[i * 4 + c]);
             EXPECT_NEAR(combined.rgba[i * 4 + c], sum, 2e-3f * std::max(1.0f, sum));
         }
     }
     EXPECT_GT(geometry, 128 * 72 / 2);
+    EXPECT_GT(occluded, 0) << "the town has corners: SSAO must darken some pixels";
 
     const auto stats = nlohmann::json::parse(readTextFile(dir / "stats.json"));
     EXPECT_EQ(stats["resolution"]["width"], 128);
     EXPECT_FALSE(stats["device"].get<std::string>().empty());
-    for (const char* pass : {"gbuffer", "shadows", "lighting", "compose", "tonemap"})
+    for (const char* pass : {"gbuffer", "shadows", "lighting", "ssao", "ssr", "compose", "tonemap"})
         EXPECT_GE(stats["gpu_ms"][pass].get<double>(), 0.0) << pass;
     EXPECT_GT(stats["sectors"]["resident"].get<int>(), 0);
     EXPECT_EQ(stats["sectors"]["uploaded"], stats["sectors"]["resident"]);

@@ -6,6 +6,7 @@
 // a volumetric shadow where the geometry says; point and spot lights light their froxels).
 #include "render/cascades.h"
 #include "render/fog_pass.h"
+#include "render/frame.h"
 #include "render/scene_gpu.h"
 #include "render/shadow_pass.h"
 #include "shaders/shared/fog.h"
@@ -144,7 +145,8 @@ TEST(FogMath, PerSliceIntegralSumsToTheClosedFormForAnySliceCount) {
         float near = 0.0f;
         for (int k = 0; k < slices; ++k) {
             // Uneven slices, as the exponential distribution makes them.
-            const float far = distance * sh::fogSliceDepth(float(k + 1) / float(slices), 1.0f, 0.1f);
+            const float far =
+                distance * sh::fogSliceDepth(float(k + 1) / float(slices), 1.0f, 0.1f);
             const float len = far - near;
             near = far;
             scattering += transmittance * sh::fogSliceIntegral(sigmaS * radiance, sigmaT, len);
@@ -243,7 +245,8 @@ TEST_F(Fog, HomogeneousMediumMatchesTheClosedFormAtFroxelsAndPixels) {
             const vec3 dir = sh::fogRayDirection(c.invViewProj, vec3(c.camera), uv);
             const bool sky = (px + 3 * py) % 7 == 0;
             // View depths from 8 m to 92 m; the sky is fogged to the end of the range.
-            const float viewDepth = sky ? c.camera.w : 8.0f + 84.0f * float((px * 13 + py * 29) % 97) / 96.0f;
+            const float viewDepth =
+                sky ? c.camera.w : 8.0f + 84.0f * float((px * 13 + py * 29) % 97) / 96.0f;
             distance[i] = viewDepth / glm::dot(dir, vec3(c.forward));
             const vec3 p = vec3(c.camera) + dir * distance[i];
             positions[4 * i + 0] = p.x;
@@ -270,16 +273,13 @@ TEST_F(Fog, HomogeneousMediumMatchesTheClosedFormAtFroxelsAndPixels) {
                      VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
     gfx::submitOnce(ctx(), [&](VkCommandBuffer cmd) {
         using namespace gfx;
-        pipelineBarrier(cmd, {imageBarrier(result, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                                           VK_IMAGE_LAYOUT_UNDEFINED,
-                                           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                           VK_IMAGE_LAYOUT_GENERAL),
-                              imageBarrier(fogOut, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                                           VK_IMAGE_LAYOUT_UNDEFINED,
-                                           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                           VK_IMAGE_LAYOUT_GENERAL)});
+        pipelineBarrier(
+            cmd, {imageBarrier(result, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                               VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL),
+                  imageBarrier(fogOut, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                               VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL)});
         recordApply(cmd, pass, posImage, colourImage, result, fogOut);
     });
     const std::vector<float> fogged = gfx::readImageFloat(ctx(), result, VK_IMAGE_LAYOUT_GENERAL);
@@ -301,7 +301,8 @@ TEST_F(Fog, HomogeneousMediumMatchesTheClosedFormAtFroxelsAndPixels) {
             const vec3 expected = colour * t + s;
             worstPixelT = std::max(worstPixelT, relativeError(texels[4 * i + 3], t));
             for (int ch = 0; ch < 3; ++ch) {
-                worstPixel = std::max(worstPixel, relativeError(fogged[4 * i + size_t(ch)], expected[ch]));
+                worstPixel =
+                    std::max(worstPixel, relativeError(fogged[4 * i + size_t(ch)], expected[ch]));
                 worstPixel = std::max(worstPixel, relativeError(texels[4 * i + size_t(ch)], s[ch]));
             }
             ++checked;
@@ -309,7 +310,81 @@ TEST_F(Fog, HomogeneousMediumMatchesTheClosedFormAtFroxelsAndPixels) {
     EXPECT_GT(checked, 1500);
     EXPECT_LT(worstPixelT, 0.01f) << "transmittance at pixels";
     EXPECT_LT(worstPixel, 0.01f) << "fogged colour and in-scattering at pixels";
-    for (gfx::Image* img : {&posImage, &colourImage, &result, &fogOut}) gfx::destroyImage(ctx(), *img);
+    for (gfx::Image* img : {&posImage, &colourImage, &result, &fogOut})
+        gfx::destroyImage(ctx(), *img);
+    destroy(ctx(), pass);
+}
+
+TEST_F(Fog, HomogeneousPresetFileGivesTheClosedForm) {
+    // A preset that gives the medium by its coefficients per metre, with no height falloff and
+    // no noise (data/weather/media/homogeneous_mist.json), lit by its own hour's sky and a sun
+    // outside the view: every froxel is the closed form of that medium.
+    const WeatherState w =
+        evaluate(loadWeather(dataPath("weather/media/homogeneous_mist.json").string()), 10.0);
+    ASSERT_EQ(w.fog.heightFalloff, 0.0f);
+    ASSERT_EQ(w.fog.noise, 0.0f);
+    const vec3 sigmaT3 = w.fog.extinction();
+    ASSERT_NEAR(sigmaT3.x, sigmaT3.z, 1e-6f) << "the example medium has grey extinction";
+    FogInputs in = homogeneousInputs();
+    in.fog = w.fog;
+    in.lightIrradiance = w.mainLightIrradiance();
+    in.sky = w.sky.faces;
+    FogPass pass = createFogPass(ctx(), smallGrid(64));
+    gfx::submitOnce(ctx(), [&](VkCommandBuffer cmd) { record(cmd, pass, in); });
+    const sh::FogConstants& c = pass.constants;
+    const std::vector<float> v = readFogVolume(ctx(), pass, FogVolume::Integrated);
+    const float sigmaT = sigmaT3.x;
+    float worst = 0.0f;
+    for (int k = 0; k < c.grid.z; ++k)
+        for (int y = 0; y < c.grid.y; ++y)
+            for (int x = 0; x < c.grid.x; ++x) {
+                const float t = std::exp(-sigmaT * froxelFarDistance(c, x, y, k));
+                const vec3 s = w.fog.scattering / sigmaT *
+                               incidentRadiance(c, froxelDirection(c, x, y)) * (1.0f - t);
+                const float* got = &v[4 * texel(c, x, y, k)];
+                worst = std::max(worst, relativeError(got[3], t));
+                for (int ch = 0; ch < 3; ++ch)
+                    worst = std::max(worst, relativeError(got[ch], s[ch], 1e-4f));
+            }
+    EXPECT_LT(worst, 0.01f);
+    destroy(ctx(), pass);
+}
+
+TEST_F(Fog, HistoryIsDroppedAcrossAJumpInTime) {
+    // Two unrelated frames (another hour: another medium) must not blend: after a jump in time
+    // the second frame is the closed form of its own medium, as if it were the first.
+    FogSettings s = smallGrid(32);
+    s.temporal = true;
+    FogPass pass = createFogPass(ctx(), s);
+    FogInputs first = homogeneousInputs();
+    first.fog.scattering *= 4.0f;
+    first.time = 100.0;
+    gfx::submitOnce(ctx(), [&](VkCommandBuffer cmd) { record(cmd, pass, first); });
+    EXPECT_TRUE(pass.historyValid);
+    FogInputs second = homogeneousInputs();
+    second.time = 100.0 + 3600.0;
+    gfx::submitOnce(ctx(), [&](VkCommandBuffer cmd) { record(cmd, pass, second); });
+    EXPECT_LT(pass.constants.prevCamera.w, 0.5f) << "the second frame used the history";
+    const sh::FogConstants& c = pass.constants;
+    const std::vector<float> v = readFogVolume(ctx(), pass, FogVolume::Integrated);
+    const float sigmaT = second.fog.extinction().x;
+    float worst = 0.0f;
+    for (int k = 0; k < c.grid.z; ++k)
+        for (int y = 0; y < c.grid.y; ++y)
+            for (int x = 0; x < c.grid.x; ++x) {
+                const float t = std::exp(-sigmaT * froxelFarDistance(c, x, y, k));
+                const vec3 sc = second.fog.scattering / sigmaT *
+                                incidentRadiance(c, froxelDirection(c, x, y)) * (1.0f - t);
+                const float* got = &v[4 * texel(c, x, y, k)];
+                worst = std::max(worst, relativeError(got[3], t));
+                for (int ch = 0; ch < 3; ++ch)
+                    worst = std::max(worst, relativeError(got[ch], sc[ch], 1e-4f));
+            }
+    EXPECT_LT(worst, 0.01f);
+    // Consecutive frames (1/30 s apart) keep it.
+    second.time += 1.0 / 30.0;
+    gfx::submitOnce(ctx(), [&](VkCommandBuffer cmd) { record(cmd, pass, second); });
+    EXPECT_GT(pass.constants.prevCamera.w, 0.5f);
     destroy(ctx(), pass);
 }
 
@@ -424,7 +499,8 @@ TEST_F(Fog, ShadowingBoxCastsAVolumetricShadowWhereTheGeometrySays) {
         return t0 <= t1;
     };
     auto inside = [&](vec3 p, float margin) {
-        return glm::all(glm::greaterThan(p, lo - margin)) && glm::all(glm::lessThan(p, hi + margin));
+        return glm::all(glm::greaterThan(p, lo - margin)) &&
+               glm::all(glm::lessThan(p, hi + margin));
     };
     int shadowed = 0, lit = 0;
     double shadowedSum = 0.0, litSum = 0.0;
@@ -502,12 +578,11 @@ TEST_F(Fog, PointAndSpotLightsLightTheirFroxels) {
                     for (const Light& l : lights) {
                         if (l.nightOnly && night == 0.0f) continue;
                         const float cosOuter = std::cos(l.outerConeAngle);
-                        const sh::FogLight g{
-                            vec4(l.position, l.range),
-                            vec4(l.color * l.intensity * s.punctualScale,
-                                 l.type == Light::Type::Spot ? 1.0f : 0.0f),
-                            vec4(glm::normalize(l.direction), cosOuter),
-                            vec4(std::cos(l.innerConeAngle), 0.0f, 0.0f, 0.0f)};
+                        const sh::FogLight g{vec4(l.position, l.range),
+                                             vec4(l.color * l.intensity * s.punctualScale,
+                                                  l.type == Light::Type::Spot ? 1.0f : 0.0f),
+                                             vec4(glm::normalize(l.direction), cosOuter),
+                                             vec4(std::cos(l.innerConeAngle), 0.0f, 0.0f, 0.0f)};
                         const vec3 e = sh::fogPunctualIrradiance(p, g.positionRange, g.intensity,
                                                                  g.spotDirection, g.spotParams);
                         const vec3 toLight = glm::normalize(l.position - p);
@@ -557,4 +632,85 @@ TEST_F(Fog, TemporalReprojectionKeepsAStaticHomogeneousMediumExact) {
             }
     EXPECT_LT(worst, 0.01f);
     destroy(ctx(), pass);
+}
+
+TEST_F(Fog, FrameComposeAppliesTheVolumeAtEveryPixel) {
+    // The whole frame: a homogeneous medium (fog shadows off, so the in-scattering has its closed
+    // form) over a plane and a wall. Compose's fog texel (the fog layers) is the closed form at
+    // the pixel's own distance, for surfaces and for the sky (the fog to the end of the range),
+    // and the combined image is exactly the unfogged one through fogApply with that texel.
+    const World world = test::planeAndWall(0.8f, 0.6f);
+    const FlatScene flat = flatten(world);
+    const bake::Bake b = test::syntheticBake(
+        vec2(-64.0f, -64.0f), ivec2(4, 4), 16, 2.0f,
+        [](ivec2, uint32_t) { return bake::ProbeIrradiance{}; },
+        [](ivec2) {
+            bake::ProbeInfo info;
+            info.state = bake::ProbeState::Baked;
+            info.z = 1.5f;
+            return info;
+        });
+    FrameSettings settings;
+    settings.cascades.mapSize = 512;
+    settings.fog.shadows = false;
+    FrameRenderer renderer(ctx(), world, flat, 16, b.timeCount(), settings);
+    Camera cam;
+    cam.position = vec3(-20.0f, -40.0f, 6.0f);
+    cam.target = vec3(0.0f, 0.0f, 4.0f); // the horizon is in view: sky pixels too
+    const SlotTags tags = test::residentWindow(renderer.atlas(), b, cam.position);
+    const FogInputs medium = homogeneousInputs();
+    FrameLighting lighting;
+    lighting.lightDirection = medium.lightDirection;
+    lighting.lightIrradiance = medium.lightIrradiance;
+    lighting.sky = medium.sky;
+    lighting.fog = medium.fog;
+    const shared::ProbeGiConstants constants =
+        makeProbeGiConstants(ProbeGiSettings{}, b.settings, b.grid, tags,
+                             shared::TimeBlend{4, 4, 0.0f}, cam.position, lighting.lightIrradiance);
+    renderer.render(cam, {160, 96}, lighting, constants);
+
+    const sh::FogConstants& c = renderer.fog().constants;
+    const ImageF fog = renderer.readLayer(Layer::Fog);
+    const ImageF combined = renderer.readLayer(Layer::Combined);
+    const ImageF lit = renderer.readLayer(Layer::CombinedSsao);
+    const ImageF ssr = renderer.readLayer(Layer::Ssr);
+    const ImageF position = renderer.readLayer(Layer::Position);
+    const float sigmaT = medium.fog.extinction().x;
+    float worstT = 0.0f, worstS = 0.0f, worstApply = 0.0f;
+    int surfaces = 0, skies = 0;
+    for (uint32_t y = 0; y < fog.height; ++y)
+        for (uint32_t x = 0; x < fog.width; ++x) {
+            const vec2 uv((float(x) + 0.5f) / float(fog.width),
+                          (float(y) + 0.5f) / float(fog.height));
+            // Outside the outermost froxel centres the volume is clamped, not extrapolated.
+            if (uv.x < 0.5f / float(c.grid.x) || uv.x > 1.0f - 0.5f / float(c.grid.x) ||
+                uv.y < 0.5f / float(c.grid.y) || uv.y > 1.0f - 0.5f / float(c.grid.y))
+                continue;
+            const float* pos = position.pixel(x, y);
+            const vec3 dir = sh::fogRayDirection(c.invViewProj, vec3(c.camera), uv);
+            const bool sky = pos[3] <= 0.0f;
+            const float d = sky ? c.camera.w / glm::dot(dir, vec3(c.forward)) : pos[3];
+            if (!sky && d > 0.95f * c.camera.w) continue; // beyond the volume's range
+            (sky ? skies : surfaces) += 1;
+            const float t = std::exp(-sigmaT * d);
+            const vec3 sc = medium.fog.scattering / sigmaT * incidentRadiance(c, dir) * (1.0f - t);
+            const float* f = fog.pixel(x, y);
+            worstT = std::max(worstT, relativeError(f[3], t));
+            for (int ch = 0; ch < 3; ++ch)
+                worstS = std::max(worstS, relativeError(f[ch], sc[ch], 1e-3f));
+            // combined = fogApply(mix(lit, ssr, reflectance), texel) (no rain).
+            const float* l = lit.pixel(x, y);
+            const float* r = ssr.pixel(x, y);
+            const float* got = combined.pixel(x, y);
+            for (int ch = 0; ch < 3; ++ch) {
+                const float unfogged = sky ? l[ch] : l[ch] + (r[ch] - l[ch]) * r[3];
+                const float want = unfogged * f[3] + f[ch];
+                worstApply = std::max(worstApply, relativeError(got[ch], want, 1e-2f));
+            }
+        }
+    EXPECT_GT(surfaces, 5000);
+    EXPECT_GT(skies, 500);
+    EXPECT_LT(worstT, 0.01f) << "transmittance layer";
+    EXPECT_LT(worstS, 0.01f) << "in-scattering layer";
+    EXPECT_LT(worstApply, 0.005f) << "combined = fogApply(unfogged, fog texel)";
 }

@@ -1,7 +1,8 @@
-// Golden images: small frames of the harbour town under two weathers at two hours, compared with
-// tests/data/golden/*.png within a tolerance. On failure the actual image and a difference image
-// (|actual - golden| x 8) are written to the test output folder. A golden changes only through
-// the explicit update command: MERIDIAN_UPDATE_GOLDEN=1 (see docs/renderer.md, "Golden images").
+// Golden images: small frames of the harbour town under two weathers at two hours, and the fog
+// preset's morning mist, compared with tests/data/golden/*.png within a tolerance. On failure
+// the actual image and a difference image (|actual - golden| x 8) are written to the test output
+// folder. A golden changes only through the explicit update command: MERIDIAN_UPDATE_GOLDEN=1
+// (see docs/renderer.md, "Golden images").
 //
 // The probes are synthetic (a closed-form ground bounce per baked hour, below), so the images test
 // the renderer alone and do not move when the baker changes.
@@ -89,7 +90,9 @@ TEST_F(Golden, TownUnderTwoWeathers) {
     const Case cases[] = {{"town_clear_10h", "clear", 10.0},
                           {"town_clear_17h30", "clear", 17.5},
                           {"town_overcast_10h", "overcast", 10.0},
-                          {"town_overcast_17h30", "overcast", 17.5}};
+                          {"town_overcast_17h30", "overcast", 17.5},
+                          // Morning harbour mist with sun shafts (the volumetric fog).
+                          {"town_fog_6h30", "fog", 6.5}};
     const bool update = std::getenv("MERIDIAN_UPDATE_GOLDEN") != nullptr &&
                         std::string(std::getenv("MERIDIAN_UPDATE_GOLDEN")) == "1";
     // $MERIDIAN_TEST_DATA, else the source tree's tests/data (so the goldens are found however

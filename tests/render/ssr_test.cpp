@@ -3,6 +3,7 @@
 // reflected ray hits the box face at H; the march's hit lies at H's projection, read back), with
 // the box's radiance; rays that leave the screen take the sky cube occluded by world AO; tiles
 // without reflective pixels are not marched; rain wetness makes a rough street reflect.
+#include "core/colour.h"
 #include "render/ssr_pass.h"
 #include "shaders/shared/sky.h"
 
@@ -51,8 +52,10 @@ std::array<vec3, 6> skyCube() {
             vec3(0.3f, 0.3f, 0.4f), vec3(1.0f, 1.2f, 1.6f),   vec3(0.05f)};
 }
 
-// Slab test against the box: the entry distance along o + d t, and the axis of the entry face.
-std::optional<std::pair<float, int>> hitBox(vec3 o, vec3 d) {
+// Slab test against the box (grown by `margin` on every side): the entry distance along
+// o + d t, and the axis of the entry face.
+std::optional<std::pair<float, int>> hitBox(vec3 o, vec3 d, float margin = 0.0f) {
+    const vec3 kBoxLo = ::kBoxLo - vec3(margin), kBoxHi = ::kBoxHi + vec3(margin);
     float t0 = 0.0f, t1 = 1e30f;
     int axis = -1;
     for (int a = 0; a < 3; ++a) {
@@ -89,9 +92,10 @@ struct SsrRun {
 };
 
 // G-buffer of `world`, lighting layers made by hand (direct = the albedo, so the reflected
-// radiance of a surface is its albedo; sky = 0 with world AO kWorldAo; indirect = 0), one SSR frame.
+// radiance of a surface is its albedo; sky = 0 with world AO kWorldAo; indirect = 0), one SSR
+// frame.
 SsrRun runSsr(gfx::Context& ctx, const World& world, const Camera& cam, VkExtent2D e,
-           float wetness) {
+              float wetness) {
     test::GBufferHarness g(ctx, world);
     g.prepare(e);
     gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) { g.record(cmd, cam, wetness); });
@@ -100,7 +104,10 @@ SsrRun runSsr(gfx::Context& ctx, const World& world, const Camera& cam, VkExtent
     run.normal = g.read(g.gbuffer.normal);
     std::vector<float> albedo =
         gfx::readImageFloat(ctx, g.gbuffer.albedo, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    for (size_t i = 3; i < albedo.size(); i += 4) albedo[i] = 1.0f;
+    // The albedo target is sRGB-encoded and the read-back returns the stored (encoded) values:
+    // decode them, as FrameRenderer::readLayer does, so that direct = the linear albedo.
+    for (size_t i = 0; i < albedo.size(); ++i)
+        albedo[i] = i % 4 == 3 ? 1.0f : srgbToLinear(albedo[i]);
     std::vector<float> sky(albedo.size(), 0.0f), zero(albedo.size(), 0.0f);
     for (size_t i = 3; i < sky.size(); i += 4) sky[i] = kWorldAo;
     gfx::Image direct = uploadLayer(ctx, e.width, e.height, albedo, "test direct");
@@ -170,18 +177,29 @@ TEST_F(Ssr, MirrorPlaneReflectsTheBoxWhereGeometrySaysAndTheSkyElsewhere) {
                 ++boxChecked;
             } else if (!box) {
                 // No hit: sky, unless the ray passes behind the box as the camera sees it (then
-                // screen space cannot tell; the march may report the box there).
+                // screen space cannot tell; the march may report the box there), or within about
+                // a pixel's footprint of its silhouette (5 cm at these distances).
                 bool hidden = false;
                 for (int i = 1; i <= 200 && !hidden; ++i) {
                     const vec3 q = p + r * (settings.maxDistance * float(i) / 200.0f);
-                    const auto occ = hitBox(cam.position, q - cam.position);
+                    const auto occ = hitBox(cam.position, q - cam.position, 0.05f);
                     hidden = occ && occ->first < 1.0f;
                 }
                 if (hidden) continue;
-                EXPECT_EQ(hit[2], 0.0f) << "half pixel " << hx << "," << hy;
-                const vec3 want = kWorldAo / shared::kSharedPi *
-                                  shared::skyAmbientCube(r, sky[0], sky[1], sky[2], sky[3],
-                                                         sky[4], sky[5]);
+                EXPECT_EQ(hit[2], 0.0f)
+                    << "half pixel " << hx << "," << hy << " p " << p.x << "," << p.y << " r "
+                    << r.x << "," << r.y << "," << r.z << " hit uv " << hit[0] * e.width << ","
+                    << hit[1] * e.height;
+                // The full-resolution pixel (2 hx, 2 hy) is upsampled from half pixels hx - 1..hx,
+                // hy - 1..hy (bilinear): next to the box's reflection its colour blends in, so the
+                // sky colour is checked where all four are sky.
+                bool neighboursSky = true;
+                for (uint32_t k = 0; k < 4; ++k)
+                    neighboursSky &= run.hit.pixel(hx - (k & 1), hy - (k >> 1))[2] == 0.0f;
+                if (!neighboursSky) continue;
+                const vec3 want =
+                    kWorldAo / shared::kSharedPi *
+                    shared::skyAmbientCube(r, sky[0], sky[1], sky[2], sky[3], sky[4], sky[5]);
                 for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 0.03f * want[c] + 1e-3f);
                 ++skyChecked;
             }

@@ -1,0 +1,140 @@
+// GPU rain's cost per frame at about 100k and 1M live drops (docs/rain.md): the simulation
+// (update + spawn + finalize, shaders/rain_*.comp.glsl) and each streak path (geometry shader,
+// vertex-shader instancing) drawn over the same drops, in a street of the procedural town with
+// its rain map, depth-tested against the town's G-buffer.
+//
+//   bench_rain [--frames N] [--resolution WxH] [--drops N[,N...]]
+//
+// Each size fills the window on its first frame (warm start), then runs N timed frames (default
+// 3: lavapipe is slow) and prints the median GPU milliseconds of each part, the simulated drops
+// and the drops in the clusters that were drawn.
+#include "gfx/gfx.h"
+#include "render/rain_pass.h"
+#include "scene/town.h"
+#include "tests/render/pass_harness.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace meridian;
+
+namespace {
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    uint32_t width = 640, height = 360, frames = 3;
+    std::vector<uint32_t> sizes = {100000, 1000000};
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        const bool more = i + 1 < argc;
+        if (a == "--resolution" && more) {
+            if (std::sscanf(argv[++i], "%ux%u", &width, &height) != 2 || width == 0 ||
+                height == 0) {
+                std::fprintf(stderr, "bench_rain: --resolution '%s': expected WxH\n", argv[i]);
+                return 2;
+            }
+        } else if (a == "--frames" && more) {
+            frames = uint32_t(std::max(1, std::atoi(argv[++i])));
+        } else if (a == "--drops" && more) {
+            sizes.clear();
+            std::stringstream list(argv[++i]);
+            for (std::string n; std::getline(list, n, ',');)
+                sizes.push_back(uint32_t(std::max(9, std::atoi(n.c_str()))));
+        } else {
+            std::fprintf(stderr,
+                         "usage: bench_rain [--frames N] [--resolution WxH] [--drops N[,N...]]\n");
+            return 2;
+        }
+    }
+    try {
+        const Town town = generateTownWithInfo(TownParams{1, 96.0f});
+        gfx::ContextPtr owner = gfx::createContext({});
+        gfx::Context& ctx = *owner;
+        test::GBufferHarness g(ctx, town.world);
+        const VkExtent2D extent{width, height};
+        const float ground = town.info.groundHeight(0.0f);
+        render::Camera cam;
+        cam.position = vec3(0.5f, -20.0f, ground + 2.0f);
+        cam.target = vec3(0.5f, 10.0f, ground + 4.0f);
+        g.prepare(extent);
+        gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) { g.record(cmd, cam); });
+        const HeightField map = render::buildWorldRainMap(g.flat, 0.5f);
+
+        fmt::print("bench_rain: {}x{}, {} timed frames, device {}\n", width, height, frames,
+                   gfx::describeDevice(ctx.info));
+        fmt::print("{:>10} {:>10} {:>10} {:>14} {:>14} {:>14}\n", "target", "simulated", "drawn",
+                   "simulate ms", "gs draw ms", "instanced ms");
+        for (uint32_t n : sizes) {
+            render::RainSettings s;
+            s.above = 20.0f;
+            s.below = 2.0f;
+            s.capacity = uint32_t(double(n) * 1.3 / 9.0) * 9;
+            // The warm start fills 9 columns of cluster area x (above + below) at this density;
+            // a tenth more for the spawns the rain map refuses under roofs.
+            s.density =
+                1.1f * float(n) / (9.0f * s.clusterSize * s.clusterSize * (s.above + s.below));
+            render::RainPass pass = render::createRainPass(ctx, s, &map);
+            render::resize(ctx, pass, extent);
+            render::RainInputs in;
+            in.camera = cam;
+            in.aspect = float(width) / float(height);
+            in.intensity = 1.0f;
+            in.wind = vec3(1.5f, 0.5f, 0.0f);
+            in.lightDirection = glm::normalize(vec3(0.3f, -0.4f, 0.8f));
+            in.lightIrradiance = vec3(0.6f);
+            in.sky = {vec3(0.3f), vec3(0.3f), vec3(0.3f), vec3(0.3f), vec3(0.45f), vec3(0.05f)};
+            gfx::GpuTimer timer = gfx::createGpuTimer(ctx, 8);
+            std::vector<double> sim, gs, inst;
+            render::RainStats st;
+            for (uint32_t f = 0; f <= frames; ++f) {
+                gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
+                    gfx::timerReset(cmd, timer);
+                    gfx::timerBegin(cmd, timer, "simulate");
+                    render::recordSimulate(cmd, pass, in, g.gbuffer.position);
+                    gfx::timerEnd(cmd, timer);
+                    if (ctx.features.geometryShader) {
+                        pass.path = render::RainRenderPath::GeometryShader;
+                        gfx::timerBegin(cmd, timer, "gs");
+                        render::recordDraw(cmd, pass, g.gbuffer.depth);
+                        gfx::timerEnd(cmd, timer);
+                    }
+                    pass.path = render::RainRenderPath::Instanced;
+                    gfx::timerBegin(cmd, timer, "instanced");
+                    render::recordDraw(cmd, pass, g.gbuffer.depth);
+                    gfx::timerEnd(cmd, timer);
+                });
+                st = render::rainStats(pass);
+                if (f == 0) continue; // the warm start
+                for (auto& [name, ms] : gfx::timerResults(ctx, timer)) {
+                    if (name == "simulate") sim.push_back(ms);
+                    if (name == "gs") gs.push_back(ms);
+                    if (name == "instanced") inst.push_back(ms);
+                }
+            }
+            fmt::print("{:>10} {:>10} {:>10} {:>14.3f} {:>14} {:>14.3f}\n", n, st.simulated,
+                       st.drawn, median(sim),
+                       ctx.features.geometryShader ? fmt::format("{:.3f}", median(gs))
+                                                   : std::string("n/a"),
+                       median(inst));
+            gfx::destroyGpuTimer(ctx, timer);
+            render::destroy(ctx, pass);
+        }
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_rain: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,26 @@
+// Rain streaks by vertex-shader instancing (docs/rain.md): one instance per drop, 4 strip
+// vertices each, expanded to the camera-facing quad of shared/rain.h rainDropCorner. Drawn with
+// one indirect draw per visible cluster (firstInstance = the cluster's segment).
+#version 460
+#include "shared/rain.h"
+
+layout(std140, set = 0, binding = 0) uniform RainBlock {
+    RainConstants C;
+};
+layout(std430, set = 0, binding = 1) readonly buffer Drops {
+    RainDrop drops[];
+};
+
+layout(location = 0) out vec2 outUv;
+layout(location = 1) flat out vec4 outColour;
+layout(location = 2) out float outViewDepth;
+
+void main() {
+    RainDrop d = drops[gl_InstanceIndex];
+    int corner = gl_VertexIndex;
+    vec3 p = rainDropCorner(C, d, corner);
+    gl_Position = C.viewProj * vec4(p, 1.0);
+    outUv = vec2(corner % 2 == 0 ? -1.0 : 1.0, corner < 2 ? 0.0 : 1.0);
+    outColour = rainDropColour(C, d);
+    outViewDepth = dot(p - C.camera.xyz, C.forward.xyz);
+}

@@ -1,0 +1,128 @@
+// `meridian view`: the interactive viewer (docs/viewer.md). The window loop lives in src/viewer
+// (the only module that links GLFW and Dear ImGui); a build without them still has the command,
+// which then says why it cannot run.
+#include "app/command.h"
+#include "core/error.h"
+
+#if MERIDIAN_HAS_VIEWER
+#include "viewer/viewer.h"
+#endif
+
+#include <cstdio>
+#include <memory>
+
+namespace meridian::app {
+
+namespace {
+
+struct ViewCliOptions {
+    std::string bake;
+    std::string scene = "town";
+    float size = 200.0f;
+    uint32_t seed = 1;
+    double hour = 12.0;
+    float playSpeed = 0.0f;
+    std::string weather = "clear";
+    std::string camera;
+    std::string resolution = "1280x720";
+    int frames = 0;
+    std::string screenshot;
+    bool noUi = false;
+    bool validation = false;
+    bool noVsync = false;
+    bool rebake = false;
+    int rebakeThreads = 1;
+    int deviceLossAt = -1;
+    std::vector<std::string> resizeAt;
+};
+
+void parseExtent(const std::string& text, const char* option, uint32_t* w, uint32_t* h) {
+    unsigned a = 0, b = 0;
+    char x = 0;
+    int used = 0;
+    if (std::sscanf(text.c_str(), "%u%c%u%n", &a, &x, &b, &used) != 3 || (x != 'x' && x != 'X') ||
+        size_t(used) != text.size() || a < 1 || b < 1 || a > 8192 || b > 8192)
+        throw CLI::ValidationError(option, "'" + text + "' is not WIDTHxHEIGHT (1..8192 a side)");
+    *w = a;
+    *h = b;
+}
+
+int runView(const ViewCliOptions& o, bool sceneGiven) {
+#if MERIDIAN_HAS_VIEWER
+    viewer::ViewerOptions v;
+    v.bake = o.bake;
+    if (sceneGiven || o.bake.empty()) v.scene = SceneSpec{o.scene, o.size, o.seed};
+    v.hour = o.hour;
+    v.playSpeed = o.playSpeed;
+    v.weather = o.weather;
+    v.camera = o.camera;
+    parseExtent(o.resolution, "--resolution", &v.width, &v.height);
+    v.frames = o.frames;
+    v.screenshot = o.screenshot;
+    v.ui = !o.noUi;
+    v.validation = o.validation;
+    v.vsync = !o.noVsync && o.frames == 0; // a counted run presents as fast as it can
+    v.rebakeVisible = o.rebake;
+    v.rebakeThreads = o.rebakeThreads;
+    v.simulateDeviceLossAt = o.deviceLossAt;
+    for (const std::string& r : o.resizeAt) {
+        const size_t colon = r.find(':');
+        if (colon == std::string::npos)
+            throw CLI::ValidationError("--resize-at", "'" + r + "' is not FRAME:WIDTHxHEIGHT");
+        uint32_t w = 0, h = 0;
+        parseExtent(r.substr(colon + 1), "--resize-at", &w, &h);
+        v.resizeAt.push_back({std::stoi(r.substr(0, colon)), {int(w), int(h)}});
+    }
+    if (!o.screenshot.empty() && o.frames <= 0)
+        throw CLI::ValidationError("--screenshot", "needs --frames N (the image of frame N)");
+    return viewer::runViewer(v);
+#else
+    (void)o;
+    (void)sceneGiven;
+    fail("view: this meridian was built without the viewer (GLFW 3.3 and Dear ImGui were not "
+         "found at configure time; Debian: libglfw3-dev libimgui-dev)");
+#endif
+}
+
+} // namespace
+
+MERIDIAN_COMMAND(
+    view, "Interactive viewer: GLFW window, ImGui panel, background rebaking", [](CLI::App& cmd) {
+        auto o = std::make_shared<ViewCliOptions>();
+        cmd.add_option("--bake", o->bake,
+                       "The .mbake file (it names its world); without it --scene is baked in "
+                       "memory first");
+        auto* scene =
+            cmd.add_option("--scene", o->scene, "town or a .gltf/.glb: must be the bake's world");
+        cmd.add_option("--size", o->size, "Town size in metres (with --scene town)")
+            ->check(CLI::Range(40.0f, 5000.0f));
+        cmd.add_option("--seed", o->seed, "Town seed (with --scene town)");
+        cmd.add_option("--time", o->hour, "Hour of the day, 0..24")->check(CLI::Range(0.0, 24.0));
+        cmd.add_option("--play-speed", o->playSpeed, "Hours per second the clock advances")
+            ->check(CLI::Range(-24.0f, 24.0f));
+        cmd.add_option("--weather", o->weather, "Weather preset name or a preset .json file")
+            ->capture_default_str();
+        cmd.add_option("--camera", o->camera,
+                       "X,Y,Z:TX,TY,TZ camera position and target in metres (as `render`)");
+        cmd.add_option("--resolution", o->resolution, "Window size WIDTHxHEIGHT")
+            ->capture_default_str();
+        cmd.add_option("--frames", o->frames, "Render N frames, then exit 0")
+            ->check(CLI::Range(1, 1000000));
+        cmd.add_option("--screenshot", o->screenshot,
+                       "With --frames: save the last presented image as PNG");
+        cmd.add_flag("--no-ui", o->noUi, "Hide the panel and the debug overlays");
+        cmd.add_flag("--no-vsync", o->noVsync, "Present without waiting for vertical sync");
+        cmd.add_flag("--rebake", o->rebake, "Start with background rebaking of visible sectors");
+        cmd.add_option("--rebake-threads", o->rebakeThreads, "Threads of the rebake worker")
+            ->check(CLI::Range(1, 256))
+            ->capture_default_str();
+        cmd.add_flag("--validation", o->validation,
+                     "Enable the Vulkan validation layer; any message is an error");
+        cmd.add_option("--simulate-device-loss", o->deviceLossAt,
+                       "Test hook: act as if the device was lost before frame N");
+        cmd.add_option("--resize-at", o->resizeAt,
+                       "Test hook: FRAME:WIDTHxHEIGHT resizes the window before that frame");
+        return [o, scene] { return runView(*o, scene->count() > 0); };
+    });
+
+} // namespace meridian::app

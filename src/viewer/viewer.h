@@ -1,0 +1,44 @@
+// `meridian view`: the interactive viewer (docs/viewer.md). A GLFW window (X11) with a Vulkan
+// swapchain; each frame the runtime renderer (runtime/renderer.h) renders offscreen, the final
+// image is blitted to the swapchain image and the Dear ImGui panel is drawn over it. Background
+// baking runs on a worker thread (runtime/rebake.h).
+//
+// Needs a display (under Xvfb on the test machine: `xvfb-run -a meridian view ...`); the rest of
+// Meridian stays headless. Only this module links GLFW and ImGui.
+#pragma once
+
+#include "scene/scene.h"
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace meridian::viewer {
+
+struct ViewerOptions {
+    std::string bake;               // the .mbake file; empty: bake `scene` in memory first
+    std::optional<SceneSpec> scene; // --scene/--size/--seed: must be the bake's world
+    double hour = 12.0;
+    float playSpeed = 0.0f; // hours per second of wall time
+    std::string weather = "clear";
+    std::string camera; // "X,Y,Z:TX,TY,TZ"; empty: runtime::defaultCamera
+    uint32_t width = 1280, height = 720;
+    int frames = 0;         // > 0: render that many frames, then exit 0
+    std::string screenshot; // PNG of the last presented image (with --frames)
+    bool ui = true;         // the ImGui panel and debug overlays
+    bool validation = false;
+    bool vsync = true;
+    bool rebakeVisible = false; // start with background rebaking on
+    int rebakeThreads = 1;
+    // Test hooks: pretend the device was lost before this frame (the whole GPU side is rebuilt);
+    // resize the window before frame F to WxH.
+    int simulateDeviceLossAt = -1;
+    std::vector<std::pair<int, std::pair<int, int>>> resizeAt;
+};
+
+// Runs the window loop; returns the exit code. Throws Error for bad input (bake, scene, weather,
+// camera) and when no window can be opened (no display).
+int runViewer(const ViewerOptions& options);
+
+} // namespace meridian::viewer

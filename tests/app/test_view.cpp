@@ -1,0 +1,306 @@
+// `meridian view` (docs/viewer.md): the windowed viewer under Xvfb, and its background rebake
+// worker without a window.
+#include "bake/baker.h"
+#include "core/image.h"
+#include "runtime/rebake.h"
+#include "scene/scene.h"
+#include "support/cli.h"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <map>
+
+namespace meridian::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// xvfb-run gives the viewer an X11 display on a machine without one. Its absence is a broken
+// test machine (scripts/install-deps.sh installs xvfb), so it fails the test rather than skip.
+std::string xvfb() {
+    if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) {
+        ADD_FAILURE() << "xvfb-run is not installed (Debian: xvfb xauth; scripts/install-deps.sh)";
+        return "";
+    }
+    return "xvfb-run -a ";
+}
+
+CommandResult runView(const std::string& args) {
+    const std::string prefix = xvfb();
+    if (prefix.empty()) return {};
+    CommandResult r;
+    std::string cmd = prefix + meridianBin() + " view " + args + " 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (!pipe) return r;
+    char buf[4096];
+    size_t n = 0;
+    while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
+    int status = pclose(pipe);
+    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return r;
+}
+
+// A small town (80 m, 4 m spacing: 4 sectors), baked once for the suite.
+class ViewCli : public ::testing::Test {
+  protected:
+    static void SetUpTestSuite() {
+        dir_ = new fs::path(testOutDir("view_cli"));
+        CommandResult r = runMeridian(fmt::format(
+            "bake --scene town --size 80 --seed 3 --spacing 4 --threads 2 --quiet --out {}",
+            bakeFile().string()));
+        bakeExit_ = r.exitCode;
+        bakeOutput_ = new std::string(r.output);
+    }
+    static void TearDownTestSuite() {
+        delete dir_;
+        delete bakeOutput_;
+    }
+    static fs::path bakeFile() { return *dir_ / "town.mbake"; }
+    static fs::path* dir_;
+    static std::string* bakeOutput_;
+    static int bakeExit_;
+};
+fs::path* ViewCli::dir_ = nullptr;
+std::string* ViewCli::bakeOutput_ = nullptr;
+int ViewCli::bakeExit_ = -1;
+
+constexpr const char* kCamera = "-18,-30,14:2,4,3";
+
+TEST_F(ViewCli, ScreenshotEqualsOfflineRender) {
+    ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
+    const fs::path shot = testOutDir("view_cli") / "view.png";
+    const fs::path offline = shot.parent_path() / "render.png";
+    const std::string common = fmt::format("--bake {} --time 16.5 --weather overcast --camera {} "
+                                           "--resolution 192x108 --validation",
+                                           bakeFile().string(), kCamera);
+    CommandResult v = runView(common + " --frames 60 --no-ui --screenshot " + shot.string());
+    ASSERT_EQ(v.exitCode, 0) << v.output;
+    EXPECT_NE(v.output.find("60 frames"), std::string::npos) << v.output;
+    // `render --frames 60` renders the view 60 times as the viewer does, so the temporal
+    // history of SSAO, SSR and fog is the same in both.
+    CommandResult r = runMeridian("render " + common + " --frames 60 --out " + offline.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+
+    const Image8 a = readPng(shot), b = readPng(offline);
+    ASSERT_EQ(a.width, 192u);
+    ASSERT_EQ(a.height, 108u);
+    ASSERT_EQ(b.width, a.width);
+    ASSERT_EQ(b.height, a.height);
+    // The viewer presents the renderer's own final image (a same-size blit between 8-bit sRGB
+    // images): the pixels agree up to what is not deterministic from frame to frame.
+    double sum = 0.0;
+    int worst = 0;
+    size_t far = 0;
+    for (size_t i = 0; i < a.rgba.size(); ++i) {
+        if (i % 4 == 3) continue;
+        const int d = std::abs(int(a.rgba[i]) - int(b.rgba[i]));
+        sum += d;
+        worst = std::max(worst, d);
+        if (d > 3) ++far;
+    }
+    const double mean = sum / double(a.rgba.size() / 4 * 3);
+    // On lavapipe they are bit-identical; the tolerance is for a driver whose blit rounds
+    // through float differently.
+    EXPECT_LT(mean, 0.5) << "worst " << worst;
+    EXPECT_LE(worst, 3);
+    EXPECT_EQ(far, 0u);
+    // And it is a picture, not a cleared screen: the two images have structure.
+    int lo = 255, hi = 0;
+    for (size_t i = 0; i < a.rgba.size(); i += 4) {
+        lo = std::min(lo, int(a.rgba[i + 1]));
+        hi = std::max(hi, int(a.rgba[i + 1]));
+    }
+    EXPECT_GT(hi - lo, 60);
+}
+
+// The panel on, a simulated device loss, a resize and background rebaking: no crash, no
+// validation message, and the last image has the new size.
+TEST_F(ViewCli, SurvivesDeviceLossResizeAndRebake) {
+    ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
+    const fs::path shot = testOutDir("view_cli") / "ui.png";
+    CommandResult v = runView(fmt::format(
+        "--bake {} --time 10 --camera {} --resolution 160x120 --frames 10 --validation --rebake "
+        "--simulate-device-loss 3 --resize-at 5:200x150 --screenshot {}",
+        bakeFile().string(), kCamera, shot.string()));
+    ASSERT_EQ(v.exitCode, 0) << v.output;
+    EXPECT_NE(v.output.find("recreating the device"), std::string::npos) << v.output;
+    EXPECT_NE(v.output.find("1 device loss"), std::string::npos) << v.output;
+    const Image8 img = readPng(shot);
+    EXPECT_EQ(img.width, 200u);
+    EXPECT_EQ(img.height, 150u);
+}
+
+TEST_F(ViewCli, BadInputsAreErrors) {
+    ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
+    CommandResult r = runMeridian("view --bake /nonexistent.mbake --frames 1");
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_NE(r.output.find("/nonexistent.mbake"), std::string::npos) << r.output;
+    r = runMeridian(fmt::format("view --bake {} --screenshot x.png", bakeFile().string()));
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_NE(r.output.find("--frames"), std::string::npos) << r.output;
+}
+
+// ---- The rebake worker, without a window ----
+
+// A box of `half` extents standing on z = base, as its own mesh (the world "edit").
+void addBox(World& w, vec3 centre, vec3 half, float base) {
+    Mesh m;
+    m.material = 0;
+    const vec3 lo(centre.x - half.x, centre.y - half.y, base),
+        hi(centre.x + half.x, centre.y + half.y, base + 2 * half.z);
+    auto quad = [&](vec3 a, vec3 b, vec3 c, vec3 d) {
+        const uint32_t i = uint32_t(m.positions.size());
+        const vec3 n = glm::normalize(glm::cross(b - a, c - a));
+        for (vec3 p : {a, b, c, d}) {
+            m.positions.push_back(p);
+            m.normals.push_back(n);
+        }
+        for (vec2 uv : {vec2(0, 0), vec2(1, 0), vec2(1, 1), vec2(0, 1)}) m.uvs.push_back(uv);
+        for (uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u}) m.indices.push_back(i + k);
+    };
+    quad({lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}); // top
+    quad({lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, lo.y, hi.z}, {lo.x, lo.y, hi.z}); // -y
+    quad({hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, {hi.x, hi.y, hi.z}); // +y
+    quad({hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z}); // +x
+    quad({lo.x, hi.y, lo.z}, {lo.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}); // -x
+    w.meshes.push_back(m);
+    Instance inst;
+    inst.mesh = uint32_t(w.meshes.size() - 1);
+    w.instances.push_back(inst);
+}
+
+bool sameSector(const bake::Sector& a, const bake::Sector& b) {
+    if (a.index != b.index || a.texture != b.texture || a.probes.size() != b.probes.size())
+        return false;
+    for (size_t i = 0; i < a.probes.size(); ++i)
+        if (a.probes[i].z != b.probes[i].z || a.probes[i].state != b.probes[i].state ||
+            a.probes[i].linkDx != b.probes[i].linkDx || a.probes[i].linkDy != b.probes[i].linkDy)
+            return false;
+    return true;
+}
+
+bake::Bake offlineBake(std::shared_ptr<const World> world, const bake::BakeSettings& settings) {
+    auto inputs = runtime::makeBakeInputs(world, world->location);
+    bake::BakeRunOptions run;
+    run.quiet = true;
+    run.threads = 2;
+    return bake::bakeWorld(inputs->scene(), settings, run).bake;
+}
+
+// Records what the streamer uploads.
+struct RecordingSink final : runtime::SectorSink {
+    std::vector<std::pair<int, bake::Sector>> uploads;
+    int clears = 0;
+    void uploadSector(int slot, const bake::Sector& s) override { uploads.push_back({slot, s}); }
+    void clearSlot(int) override { ++clears; }
+};
+
+// The world changed in one sector (a box was put there): the background rebake of that sector
+// gives exactly the sector an offline bake of the changed world has, every other sector keeps
+// its old bytes, and the streamer re-uploads that one sector only.
+TEST(RebakeWorker, RebakesOneSectorLikeAnOfflineBake) {
+    auto before = std::make_shared<const World>(loadScene(SceneSpec{"town", 80.0f, 3}));
+    bake::BakeSettings settings;
+    settings.spacing = 4.0f;
+    const bake::Bake original = offlineBake(before, settings);
+    ASSERT_GE(original.sectors.size(), 2u);
+
+    // The edit: a 3 m box in the street beside the sector's middle probe (the centroid of the
+    // probes may fall inside a block, where no probe would see it).
+    const bake::Sector& target = original.sectors[0];
+    std::vector<vec3> probes;
+    for (uint32_t v = 0; v < settings.sectorProbes; ++v)
+        for (uint32_t u = 0; u < settings.sectorProbes; ++u) {
+            const bake::ProbeInfo& p = target.probes[v * settings.sectorProbes + u];
+            if (p.state != bake::ProbeState::Baked) continue;
+            probes.push_back(bake::columnPosition(
+                original, target.index * int(settings.sectorProbes) + ivec2(int(u), int(v)), p.z));
+        }
+    ASSERT_GT(probes.size(), 0u);
+    const vec3 centroid = probes[probes.size() / 2] + vec3(2.0f, 0.0f, 0.0f);
+    const size_t count = probes.size();
+    World changed = *before;
+    addBox(changed, centroid, vec3(1.5f, 1.5f, 1.5f), centroid.z - settings.probeHeight - 0.5f);
+    changed.identity.contentHash = hashWorld(changed);
+    auto after = std::make_shared<const World>(changed);
+    const bake::Bake reference = offlineBake(after, settings);
+    const int refAt = reference.findSector(target.index);
+    ASSERT_GE(refAt, 0);
+    ASSERT_FALSE(sameSector(reference.sectors[size_t(refAt)], target))
+        << "the edit must change the sector for this test to mean anything; box at " << centroid.x
+        << "," << centroid.y << "," << centroid.z << " from " << count << " probes; triangles "
+        << before->triangleCount() << " -> " << after->triangleCount() << "; sectors "
+        << original.sectors.size() << " -> " << reference.sectors.size();
+
+    auto shared = std::make_shared<const bake::Bake>(original);
+    runtime::EditableSectorSource source(shared);
+    RecordingSink sink;
+    runtime::SectorStreamer streamer(source, sink);
+    streamer.update(vec3(vec2(runtime::sectorRegion(original, target.index).min) + 1.0f, 0.0f));
+    sink.uploads.clear();
+    sink.clears = 0;
+
+    runtime::RebakeWorker worker(after, original.location, 2);
+    worker.request(source.bake(), target.index);
+    std::optional<runtime::RebakeResult> r = worker.wait();
+    ASSERT_TRUE(r.has_value());
+    ASSERT_EQ(r->error, "");
+    EXPECT_TRUE(r->changed);
+    EXPECT_EQ(r->sector, target.index);
+    source.replaceSector(r->sector, r->data);
+    EXPECT_EQ(source.edits(), 1u);
+    EXPECT_TRUE(streamer.reloadSector(r->sector));
+
+    const bake::Bake& now = *source.bake();
+    ASSERT_EQ(now.sectors.size(), original.sectors.size());
+    for (size_t i = 0; i < now.sectors.size(); ++i) {
+        const bake::Sector& s = now.sectors[i];
+        if (s.index == target.index)
+            EXPECT_TRUE(sameSector(s, reference.sectors[size_t(refAt)]))
+                << "the rebaked sector differs from the offline bake of the changed world";
+        else
+            EXPECT_TRUE(sameSector(s, original.sectors[i]))
+                << "sector (" << s.index.x << ", " << s.index.y << ") changed";
+    }
+    // The swap re-uploaded exactly that sector, with the new bytes, and cleared nothing.
+    ASSERT_EQ(sink.uploads.size(), 1u);
+    EXPECT_EQ(sink.uploads[0].first, runtime::slotOfSector(target.index));
+    EXPECT_TRUE(sameSector(sink.uploads[0].second, reference.sectors[size_t(refAt)]));
+    EXPECT_EQ(sink.clears, 0);
+    // The bake handed to the worker was not modified (copy on write).
+    EXPECT_TRUE(sameSector(shared->sectors[0], target));
+
+    // Saving the edit (atomically, bake::writeBake) and reading it back gives the same bake.
+    const fs::path file = testOutDir("rebake") / "edited.mbake";
+    bake::writeBake(file, now);
+    const bake::Bake back = bake::readBake(file);
+    ASSERT_EQ(back.sectors.size(), now.sectors.size());
+    for (size_t i = 0; i < back.sectors.size(); ++i)
+        EXPECT_TRUE(sameSector(back.sectors[i], now.sectors[i]));
+    for (const auto& e : fs::directory_iterator(file.parent_path()))
+        EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+// Rebaking against the world the bake was made from changes nothing: no edit, no upload.
+TEST(RebakeWorker, UnchangedWorldMeansNoSwap) {
+    auto world = std::make_shared<const World>(loadScene(SceneSpec{"town", 80.0f, 3}));
+    bake::BakeSettings settings;
+    settings.spacing = 4.0f;
+    auto original = std::make_shared<const bake::Bake>(offlineBake(world, settings));
+    runtime::EditableSectorSource source(original);
+    runtime::RebakeWorker worker(world, original->location, 1);
+    worker.request(source.bake(), original->sectors.back().index);
+    std::optional<runtime::RebakeResult> r = worker.wait();
+    ASSERT_TRUE(r.has_value());
+    ASSERT_EQ(r->error, "");
+    EXPECT_FALSE(r->changed);
+    source.replaceSector(r->sector, r->data);
+    EXPECT_EQ(source.edits(), 0u);
+    EXPECT_EQ(source.bake(), original);      // the same object: nothing was copied
+    EXPECT_FALSE(worker.wait().has_value()); // nothing queued any more
+}
+
+} // namespace
+} // namespace meridian::test

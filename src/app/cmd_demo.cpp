@@ -86,12 +86,16 @@ struct Plan {
     std::string heroCamera;
     double heroHour = 16.5;
     std::string stripCamera;
+    // Frames rendered per picture, the last one written: SSAO accumulates its three kernel
+    // rotations (docs/ssao.md), the fog's temporal filter settles and the rain falls.
+    int framesPerPicture = 3;
 };
 
 Plan makePlan(const DemoOptions& o) {
     Plan p;
     p.quick = o.quick;
     if (o.quick) {
+        p.framesPerPicture = 1;
         p.town = {1, 120.0f};
         p.view = {160, 90};
         p.hero = {320, 180};
@@ -264,6 +268,14 @@ runtime::FrameOutput Demo::render(const render::Camera& camera, double hour,
     options.height = size.height;
     options.layers = layers;
     options.readHdr = layers;
+    runtime::FrameOptions warmUp = options;
+    warmUp.layers = false;
+    warmUp.readHdr = false;
+    for (int f = 1; f < plan_.framesPerPicture; ++f) {
+        const auto t0 = Clock::now();
+        runtime::FrameOutput w = renderer_->renderFrame(request, warmUp);
+        totals_.add(w.stats, secondsSince(t0) * 1000.0);
+    }
     const auto t0 = Clock::now();
     runtime::FrameOutput out = renderer_->renderFrame(request, options);
     totals_.add(out.stats, secondsSince(t0) * 1000.0);
@@ -317,6 +329,13 @@ void Demo::renderHero() {
     add("sky x world AO", "sky_worldao", toneMapped(L.sky, exposure));
     add("indirect (probe GI)", "indirect", toneMapped(L.indirect, exposure));
     add("combined", "combined", toneMapped(L.combined, exposure));
+    if (!L.ssao.rgba.empty()) {
+        add("ssao", "ssao", rawImage(L.ssao, [](float v) { return v; }));
+        add("combined x ssao", "combined_ssao", toneMapped(L.combinedSsao, exposure));
+    }
+    if (!L.ssr.rgba.empty()) add("ssr (reflected x F)", "ssr", toneMapped(L.ssr, exposure));
+    if (!L.fogInscatter.rgba.empty())
+        add("fog in-scattering", "fog_inscatter", toneMapped(L.fogInscatter, exposure));
     add("final (tone mapped)", "final", out.final);
     add("albedo", "albedo", toSrgb8(L.albedo));
     add("normal", "normal", rawImage(L.normal, [](float v) { return 0.5f * v + 0.5f; }));
@@ -491,8 +510,10 @@ void Demo::writeReport(const PlacementMap& map) {
           "</div>\n");
     r.raw("<div>" +
           r.figure(sheetFile_, "Decomposition: direct + sky x world AO + indirect = combined; "
-                               "tone mapped = final. Lighting layers are shown through the "
-                               "frame's own exposure and tone curve.") +
+                               "SSAO darkens the ambient terms (combined x ssao), SSR adds "
+                               "reflections, the fog volume scatters in; tone mapped = final. "
+                               "Lighting layers are shown through the frame's own exposure and "
+                               "tone curve.") +
           "</div>\n");
     {
         std::string cells;

@@ -103,6 +103,7 @@ Image8 contactSheet(const FrameLayers& layers, float exposure, uint32_t tileWidt
         tiles.push_back({"fog in-scattering", toneMappedView(layers.fogInscatter, exposure)});
         tiles.push_back({"fog transmittance", opaque(layers.fogTransmittance)});
     }
+    if (!layers.rain.rgba.empty()) tiles.push_back({"rain", toneMappedView(layers.rain, exposure)});
     const uint32_t w = layers.combined.width;
     const uint32_t factor = std::max(1u, (w + tileWidth - 1) / std::max(1u, tileWidth));
     const Image8 probe = downscale(tiles[0].second, factor);

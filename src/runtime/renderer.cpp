@@ -142,6 +142,9 @@ render::Camera defaultCamera(const World& world) {
     const float ground = b.min.z + 0.1f * b.extent().z;
     cam.target = vec3(c.x, c.y, ground + 2.0f);
     cam.position = cam.target + vec3(-0.6f * dist, -0.8f * dist, 0.45f * dist);
+    // Above everything in the world, so that the eye never lands inside or against a building
+    // (the view then looks down over the roofs into the streets around the target).
+    cam.position.z = std::max(cam.position.z, b.max.z + 3.0f);
     cam.farZ = std::max(1500.0f, 3.0f * side);
     return cam;
 }

@@ -4,6 +4,7 @@
 //   2 position RGBA32F:    world position, a = distance from the camera (0 = no geometry)
 #version 460
 #include "shared/frame.h"
+#include "shared/worldao.h"
 
 layout(location = 0) in vec3 inPosition;
 layout(location = 1) in vec3 inNormal;
@@ -28,10 +29,25 @@ layout(std430, set = 0, binding = 1) readonly buffer TriangleMaterials {
 };
 layout(set = 0, binding = 2) uniform sampler2DArray baseColorTextures;
 layout(set = 0, binding = 3) uniform sampler2DArray normalTextures;
+// The world-AO texture (render/world_ao.h): g = the topmost surface height, for rain exposure.
+layout(set = 0, binding = 4) uniform sampler2D worldAoHeight;
 
 layout(push_constant) uniform Push {
     GBufferPush push;
 };
+
+// Rain exposure (shared/worldao.h): the lowest topmost height of the 4-texel footprint.
+float rainExposure(vec3 p) {
+    if (push.camera.w <= 0.0 || push.exposure.z < 0.5) return 1.0;
+    ivec2 size = push.worldAoSize.xy;
+    ivec2 g0 = worldAoFootprint(p.xy, push.worldAoField, size);
+    ivec2 hi = size - 1;
+    float t = texelFetch(worldAoHeight, clamp(g0, ivec2(0), hi), 0).g;
+    t = min(t, texelFetch(worldAoHeight, clamp(g0 + ivec2(1, 0), ivec2(0), hi), 0).g);
+    t = min(t, texelFetch(worldAoHeight, clamp(g0 + ivec2(0, 1), ivec2(0), hi), 0).g);
+    t = min(t, texelFetch(worldAoHeight, clamp(g0 + ivec2(1, 1), ivec2(0), hi), 0).g);
+    return rainExposureFromHeight(t, p.z, push.exposure);
+}
 
 void main() {
     Material m = materials[triangleMaterial[gl_PrimitiveID]];
@@ -53,12 +69,11 @@ void main() {
     // Two-sided lighting: a surface seen from its back is lit as a surface facing the viewer.
     if (!gl_FrontFacing) n = -n;
 
-    // Wet surfaces (Lagarde, "Water drop 2a - Dynamic rain and its effects", 2013): up-facing
-    // surfaces take the rain, porous diffuse surfaces darken (albedo towards ~60%) and get
-    // glossier. Walls stay drier.
-    float wetness = push.camera.w * clamp(n.z * 1.25, 0.0, 1.0);
-    albedo *= mix(1.0, 0.6, wetness);
-    float roughness = mix(m.params.x, 0.15, wetness);
+    // Wet surfaces (shared/worldao.h surfaceWetness): up-facing surfaces out in the rain darken
+    // and get glossier; walls and floors under an overhang stay dry.
+    float wetness = surfaceWetness(push.camera.w, n.z, rainExposure(inPosition));
+    albedo *= wetAlbedoScale(wetness);
+    float roughness = wetRoughness(m.params.x, wetness);
 
     outAlbedo = vec4(albedo, wetness);
     outNormal = vec4(n, roughness);

@@ -22,7 +22,7 @@ layout(set = 0, binding = 2) uniform sampler2D gPosition;
 layout(set = 0, binding = 3) uniform sampler2DArrayShadow shadowMaps;
 layout(set = 0, binding = 4) uniform sampler2D probeAtlas;    // RGBA8 UNORM, texelFetch only
 layout(set = 0, binding = 5) uniform sampler2D probeInfo;     // RG32F: z, valid
-layout(set = 0, binding = 6) uniform sampler2D worldAoHeight; // R32F blurred height
+layout(set = 0, binding = 6) uniform sampler2D worldAoHeight; // RG32F: r blurred height
 layout(std140, set = 0, binding = 7) uniform LightingBlock {
     LightingConstants L;
 };

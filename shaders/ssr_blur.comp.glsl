@@ -1,7 +1,9 @@
 // SSR, step 3 of 4: a blur at half resolution whose radius follows gloss (ssrBlurRadius: none
 // for a mirror, up to the maximum at the roughness cut-off), over a 5 x 5 grid of taps spread to
 // that radius; taps off the centre's tangent plane (another surface) or not reflective are left
-// out. Output (rgba16f): rgb blurred reflected radiance, a the centre's reflectance.
+// out. Runs over the listed tiles only (indirect dispatch, one 8 x 8 workgroup per tile); the rest
+// of the target was cleared to "not reflective", what this pass writes there.
+// Output (rgba16f): rgb blurred reflected radiance, a the centre's reflectance.
 #version 460
 #include "shared/ssr.h"
 
@@ -13,10 +15,17 @@ layout(set = 0, binding = 2) uniform sampler2D gNormal;
 layout(std140, set = 0, binding = 3) uniform SsrBlock {
     SsrConstants C;
 };
+// The tiles the mask listed (ssr_tiles.comp.glsl); one workgroup per listed tile.
+layout(std430, set = 0, binding = 5) readonly buffer TileList {
+    uint dispatch[4];
+    uint tiles[];
+};
 layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D blurred;
 
 void main() {
-    ivec2 h = ivec2(gl_GlobalInvocationID.xy);
+    uint packed = tiles[gl_WorkGroupID.x];
+    ivec2 h = ivec2(packed & 0xffffu, packed >> 16) * (kSsrTileSize / 2) +
+              ivec2(gl_LocalInvocationID.xy);
     if (h.x >= C.size.z || h.y >= C.size.w) return;
     vec4 centre = texelFetch(colorImage, h, 0);
     if (centre.a <= 0.0) {

@@ -1,5 +1,6 @@
-// SSR, step 2 of 4: the ray march at half resolution, over the listed tiles only (indirect
-// dispatch: one workgroup of 8 x 8 half-resolution pixels per 16 x 16 tile). Each pixel reflects
+// SSR, step 2 of 4: the ray march at half resolution, over the reflective pixels the tile mask
+// listed only (indirect dispatch: one thread per listed pixel, kSsrMarchGroup per workgroup; the
+// rest of `hit` and `color` was cleared to "not reflective"). Each pixel reflects
 // the view ray about its normal and steps along it in world space (quadratic step lengths,
 // jittered per pixel and frame), projecting each step; the first step that lands behind the
 // visible surface (by less than the thickness) is refined by binary search between it and the
@@ -13,7 +14,7 @@
 #include "shared/sky.h"
 #include "shared/ssr.h"
 
-layout(local_size_x = 8, local_size_y = 8) in;
+layout(local_size_x = kSsrMarchGroup) in;
 
 layout(set = 0, binding = 0) uniform sampler2D gPosition;
 layout(set = 0, binding = 1) uniform sampler2D gNormal;
@@ -23,9 +24,9 @@ layout(set = 0, binding = 4) uniform sampler2D indirect;
 layout(std140, set = 0, binding = 5) uniform SsrBlock {
     SsrConstants C;
 };
-layout(std430, set = 0, binding = 6) readonly buffer TileList {
-    uint dispatch[4];
-    uint tiles[];
+layout(std430, set = 0, binding = 6) readonly buffer PixelList {
+    uint march[4]; // x workgroups, 1, 1, w pixels listed
+    uint pixels[];
 };
 layout(set = 0, binding = 7, rgba16f) uniform writeonly image2D hitImage;
 layout(set = 0, binding = 8, rgba16f) uniform writeonly image2D colorImage;
@@ -66,10 +67,9 @@ vec3 radianceAt(vec2 uv) {
 }
 
 void main() {
-    uint packed = tiles[gl_WorkGroupID.x];
-    ivec2 tile = ivec2(packed & 0xffffu, packed >> 16);
-    ivec2 h = tile * (kSsrTileSize / 2) + ivec2(gl_LocalInvocationID.xy);
-    if (h.x >= C.size.z || h.y >= C.size.w) return;
+    if (gl_GlobalInvocationID.x >= march[3]) return;
+    uint packed = pixels[gl_GlobalInvocationID.x];
+    ivec2 h = ivec2(packed & 0xffffu, packed >> 16);
     ivec2 px = min(h * 2, C.size.xy - 1);
     vec4 pos = texelFetch(gPosition, px, 0);
     if (pos.w <= 0.0) {

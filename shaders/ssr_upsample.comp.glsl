@@ -3,12 +3,14 @@
 // reflectance differs from its own by more than the tolerance (another material, wetness or
 // angle) or that lie off its tangent plane (another surface). With nothing left it falls back to
 // the sky in its own reflected direction, occluded by its world AO.
+// Runs over the listed tiles only (indirect dispatch, one 16 x 16 workgroup per tile): a tile the
+// mask left out has no reflective pixel, and the target was cleared to 0 there beforehand.
 // Output (rgba16f): rgb reflected radiance, a reflectance (0 where nothing is reflective).
 #version 460
 #include "shared/sky.h"
 #include "shared/ssr.h"
 
-layout(local_size_x = 8, local_size_y = 8) in;
+layout(local_size_x = 16, local_size_y = 16) in;
 
 layout(set = 0, binding = 0) uniform sampler2D blurred;
 layout(set = 0, binding = 1) uniform sampler2D gPosition;
@@ -17,10 +19,16 @@ layout(set = 0, binding = 3) uniform sampler2D skyLayer; // a: world AO
 layout(std140, set = 0, binding = 4) uniform SsrBlock {
     SsrConstants C;
 };
+// The tiles the mask listed (ssr_tiles.comp.glsl); one workgroup per listed tile.
+layout(std430, set = 0, binding = 6) readonly buffer TileList {
+    uint dispatch[4];
+    uint tiles[];
+};
 layout(set = 0, binding = 5, rgba16f) uniform writeonly image2D result;
 
 void main() {
-    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    uint packed = tiles[gl_WorkGroupID.x];
+    ivec2 px = ivec2(packed & 0xffffu, packed >> 16) * kSsrTileSize + ivec2(gl_LocalInvocationID.xy);
     if (px.x >= C.size.x || px.y >= C.size.y) return;
     vec4 pos = texelFetch(gPosition, px, 0);
     if (pos.w <= 0.0) {

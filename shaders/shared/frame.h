@@ -27,10 +27,14 @@ struct LightingConstants {
     vec4 terms;           // 560: x direct on, y sky on, z indirect on, w unused
 };
 
-// Push constants of the G-buffer pass (vertex + fragment).
+// Push constants of the G-buffer pass (vertex + fragment; 128 bytes, the guaranteed minimum).
+// Left zero past `camera` (exposure.z = 0), every up-facing surface counts as exposed to the rain.
 struct GBufferPush {
-    mat4 viewProj; //  0
-    vec4 camera;   // 64: xyz camera position; w: weather wetness 0..1
+    mat4 viewProj;     //   0
+    vec4 camera;       //  64: xyz camera position; w: weather wetness 0..1
+    vec4 worldAoField; //  80: WorldAoConstants::field (the texture's origin and size, m)
+    vec4 exposure;     //  96: x rain-exposure bias (m), y fade (m), z 1: mask wetness by exposure
+    ivec4 worldAoSize; // 112: xy world-AO texels
 };
 
 // Push constants of the tone-map pass.

@@ -25,6 +25,8 @@ struct SsrConstants {
 // A tile of the reflection mask: 16 x 16 full-resolution pixels = 8 x 8 half-resolution pixels,
 // one workgroup of the ray march.
 SHARED_CONST int kSsrTileSize = 16;
+// Threads per workgroup of the ray march, which runs one thread per listed reflective pixel.
+SHARED_CONST int kSsrMarchGroup = 64;
 
 // How much of the light a pixel reflects specularly, as SSR shows it: Schlick's Fresnel
 // (Schlick, "An Inexpensive BRDF Model for Physically-based Rendering", 1994) with the grazing

@@ -26,6 +26,8 @@ struct WorldAoConstants {
     vec4 field;  // xy: height-field origin (m, south-west corner); zw: size (m)
     vec4 params; // x: normal offset (m); y: bias (m); z: falloff (m); w: strength (0..1)
 };
+// The texture (render/world_ao.h) is RG32F: r the blurred height (world AO), g the topmost
+// surface height, unblurred (rain exposure, below).
 
 // Where to read the blurred height for a pixel at p with unit normal n.
 SHARED_FN vec2 worldAoLookup(vec3 p, vec3 n, float normalOffset) {
@@ -41,6 +43,48 @@ SHARED_FN vec2 worldAoUv(vec2 xy, vec4 field) {
 SHARED_FN float worldAoFromHeight(float blurredHeight, float pixelZ, vec4 params) {
     float depth = blurredHeight - pixelZ - params.y;
     return 1.0 - params.w * saturateF(depth / maxF(params.z, 1e-4));
+}
+
+// ---- Rain exposure (the wet look of docs/ssr.md) ----
+// Rain falls (nearly) straight down, so a surface is out of the rain when the world's topmost
+// surface above its XY lies higher than it: under an arcade, an awning or eaves. The world-AO
+// texture carries that topmost height (the unblurred height field, before the 7x7 blur) in its
+// second channel. With T the lowest of the 4 texels around p.xy (the bilinear footprint: an
+// overhang must cover the whole footprint, so that a street pixel beside a wall, whose footprint
+// reaches onto the roof, stays wet):
+//
+//     cover    = T - p.z - bias                 (metres of structure above the surface)
+//     exposure = 1 - saturate(cover / fade)
+//
+// An open street or a roof top (T = its own height) gets 1; a floor a fade below an overhang
+// gets 0. The G-buffer multiplies the weather's wetness by it (shaders/gbuffer.frag.glsl).
+// The lower-left texel of the 4-texel footprint around xy (texel values live at texel centres;
+// the same convention as HeightField::sample). The caller clamps the 4 texels to the grid.
+SHARED_FN ivec2 worldAoFootprint(vec2 xy, vec4 field, ivec2 size) {
+    vec2 texel = vec2(field.z, field.w) / vec2(size);
+    vec2 g = (xy - vec2(field.x, field.y)) / texel - vec2(0.5);
+    return ivec2(floor(g));
+}
+
+// params: x bias (m: structure this close above a surface does not shelter it), y fade (m).
+SHARED_FN float rainExposureFromHeight(float topHeight, float pixelZ, vec4 params) {
+    float cover = topHeight - pixelZ - params.x;
+    return 1.0 - saturateF(cover / maxF(params.y, 1e-4));
+}
+
+// Wetness of a surface (Lagarde, "Water drop 2a - Dynamic rain and its effects", 2013): up-facing
+// surfaces take the rain (walls stay drier), scaled by the weather's wetness and the exposure.
+SHARED_FN float surfaceWetness(float weatherWetness, float normalZ, float exposure) {
+    return weatherWetness * saturateF(normalZ * 1.25) * exposure;
+}
+
+// What wetness does to the material: porous diffuse surfaces darken (albedo towards ~60 %) and
+// get glossier (water fills the micro-surface: roughness towards 0.15).
+SHARED_FN float wetAlbedoScale(float wetness) {
+    return 1.0 + (0.6 - 1.0) * wetness;
+}
+SHARED_FN float wetRoughness(float roughness, float wetness) {
+    return roughness + (0.15 - roughness) * wetness;
 }
 
 MERIDIAN_SHARED_END

@@ -33,6 +33,7 @@ struct ViewCliOptions {
     bool rebake = false;
     int rebakeThreads = 1;
     int deviceLossAt = -1;
+    int froxelSlice = -1;
     std::vector<std::string> resizeAt;
 };
 
@@ -65,6 +66,7 @@ int runView(const ViewCliOptions& o, bool sceneGiven) {
     v.rebakeVisible = o.rebake;
     v.rebakeThreads = o.rebakeThreads;
     v.simulateDeviceLossAt = o.deviceLossAt;
+    v.froxelSlice = o.froxelSlice;
     for (const std::string& r : o.resizeAt) {
         const size_t colon = r.find(':');
         if (colon == std::string::npos)
@@ -116,6 +118,9 @@ MERIDIAN_COMMAND(
         cmd.add_option("--rebake-threads", o->rebakeThreads, "Threads of the rebake worker")
             ->check(CLI::Range(1, 256))
             ->capture_default_str();
+        cmd.add_option("--froxel-slice", o->froxelSlice,
+                       "Start with the froxel slice debug view on, at slice N (0 = nearest)")
+            ->check(CLI::Range(0, 511));
         cmd.add_flag("--validation", o->validation,
                      "Enable the Vulkan validation layer; any message is an error");
         cmd.add_option("--simulate-device-loss", o->deviceLossAt,

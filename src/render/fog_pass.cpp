@@ -441,6 +441,68 @@ std::vector<float> readFogVolume(gfx::Context& ctx, const FogPass& pass, FogVolu
     fail("fog: unknown volume");
 }
 
+ImageF readFogSlice(gfx::Context& ctx, const FogPass& pass, FogVolume volume, uint32_t slice) {
+    const gfx::Image* image = nullptr;
+    VkImageLayout layout = VK_IMAGE_LAYOUT_GENERAL;
+    switch (volume) {
+    case FogVolume::Density:
+        image = &pass.densityVolume;
+        break;
+    case FogVolume::Lighting:
+        image = &pass.lightVolumes[pass.current];
+        break;
+    case FogVolume::Integrated:
+        image = &pass.integrated;
+        layout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+        break;
+    }
+    if (!image || !image->image) fail("fog: the volume does not exist (no fog pass created)");
+    const VkExtent3D e = image->extent;
+    const uint32_t z = std::min(slice, e.depth - 1);
+    const size_t texelBytes = gfx::formatInfo(image->format).texelBytes();
+    const size_t size = size_t(e.width) * e.height * texelBytes;
+    gfx::Buffer staging = gfx::createBuffer(
+        ctx, {.size = size, .memory = gfx::MemoryUsage::Readback, .name = "fog slice readback"});
+    std::vector<uint8_t> bytes(size);
+    try {
+        gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
+            // The volume may have been written by any earlier pass of the finished frame.
+            gfx::pipelineBarrier(
+                cmd, gfx::imageBarrier(*image, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                       VK_ACCESS_2_MEMORY_WRITE_BIT, layout,
+                                       VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                       VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
+            VkBufferImageCopy region{};
+            region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            region.imageOffset = {0, 0, int32_t(z)};
+            region.imageExtent = {e.width, e.height, 1};
+            vkCmdCopyImageToBuffer(cmd, image->image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                   staging.buffer, 1, &region);
+            const VkImageMemoryBarrier2 back = gfx::imageBarrier(
+                *image, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
+                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, layout);
+            const VkBufferMemoryBarrier2 host = gfx::bufferBarrier(
+                staging.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+            gfx::pipelineBarrier(cmd, std::span<const VkImageMemoryBarrier2>(&back, 1),
+                                 std::span<const VkBufferMemoryBarrier2>(&host, 1));
+        });
+        std::memcpy(bytes.data(), staging.data, size);
+    } catch (...) {
+        gfx::destroyBuffer(ctx, staging);
+        throw;
+    }
+    gfx::destroyBuffer(ctx, staging);
+    const std::vector<float> values = gfx::decodeTexels(image->format, bytes);
+    const size_t channels = values.size() / (size_t(e.width) * e.height);
+    ImageF out = makeImageF(e.width, e.height, vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    for (size_t i = 0; i < size_t(e.width) * e.height; ++i)
+        for (size_t c = 0; c < channels && c < 4; ++c)
+            out.rgba[i * 4 + c] = values[i * channels + c];
+    return out;
+}
+
 void destroy(gfx::Context& ctx, FogPass& pass) {
     destroyVolumes(ctx, pass);
     gfx::destroyImage(ctx, pass.noShadow);

@@ -19,6 +19,7 @@
 // have finished.
 #pragma once
 
+#include "core/image.h"
 #include "core/math.h"
 #include "core/weather.h"
 #include "gfx/gfx.h"
@@ -142,6 +143,12 @@ void resetHistory(FogPass& pass);
 // Read-back of a volume after the frame finished: packed z, y, x; 1 float per texel for Density,
 // 4 for the others.
 std::vector<float> readFogVolume(gfx::Context& ctx, const FogPass& pass, FogVolume volume);
+// One depth slice of a volume, for debug views (the viewer's "froxel slice", docs/viewer.md):
+// copies slice `slice` (0 = nearest the camera; clamped to the grid) of `volume` into a small
+// read-back buffer (width x height froxels, not the whole volume), waits, and returns it as
+// float RGBA rows (top row = the volume's y 0, the top of the view; density: r only, gba 0, 1).
+// Call after the frame that wrote the volume has finished.
+ImageF readFogSlice(gfx::Context& ctx, const FogPass& pass, FogVolume volume, uint32_t slice);
 void destroy(gfx::Context& ctx, FogPass& pass);
 
 } // namespace meridian::render

@@ -108,9 +108,13 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     recordUploads(cmd, atlas_);
     gfx::timerEnd(cmd, timer_);
     gfx::timerBegin(cmd, timer_, "gbuffer");
-    record(cmd, gbuffer_, scene_,
-           shared::GBufferPush{viewProj,
-                               vec4(camera.position, glm::clamp(light.wetness, 0.0f, 1.0f))});
+    {
+        // Wetness masked by rain exposure from the world-AO texture (docs/ssr.md "Wetness").
+        shared::GBufferPush push{viewProj,
+                                 vec4(camera.position, glm::clamp(light.wetness, 0.0f, 1.0f))};
+        setRainExposure(push, worldAo_, settings_.worldAo);
+        record(cmd, gbuffer_, scene_, push, &worldAo_.height);
+    }
     gfx::timerEnd(cmd, timer_);
     gfx::timerBegin(cmd, timer_, "shadows");
     record(cmd, shadow_, scene_, cascades_);

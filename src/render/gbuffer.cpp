@@ -1,5 +1,7 @@
 #include "render/gbuffer.h"
 
+#include "core/error.h"
+
 namespace meridian::render {
 
 namespace {
@@ -28,6 +30,18 @@ GBufferPass createGBufferPass(gfx::Context& ctx) {
               .vertexBindings = {{0, sizeof(GpuVertex), VK_VERTEX_INPUT_RATE_VERTEX}},
               .vertexAttributes = vertexAttributes(),
               .name = "gbuffer"});
+    pass.noWorldAo = gfx::createImage(ctx, {.format = VK_FORMAT_R32G32_SFLOAT,
+                                            .width = 1,
+                                            .height = 1,
+                                            .usage = VK_IMAGE_USAGE_SAMPLED_BIT,
+                                            .name = "gbuffer no world AO"});
+    const float zero[2] = {0.0f, 0.0f};
+    gfx::uploadImage(ctx, pass.noWorldAo, zero, sizeof(zero), VK_IMAGE_LAYOUT_UNDEFINED,
+                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    pass.pointSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_NEAREST,
+                                                 .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                                                 .maxLod = 0.0f,
+                                                 .name = "gbuffer point"});
     return pass;
 }
 
@@ -65,8 +79,10 @@ void resize(gfx::Context& ctx, GBufferPass& pass, VkExtent2D extent) {
 }
 
 void record(VkCommandBuffer cmd, GBufferPass& pass, const SceneGpu& scene,
-            const shared::GBufferPush& push) {
+            const shared::GBufferPush& push, const gfx::Image* worldAo) {
     using namespace gfx;
+    if (!worldAo && push.exposure.z > 0.5f)
+        fail("gbuffer: rain exposure is on but no world-AO texture is bound");
     // Last frame's contents are not needed: start every target from UNDEFINED. The previous
     // frame's readers (lighting, compose) finished before this frame began (one frame in flight).
     const auto toColor = [](const Image& img) {
@@ -95,7 +111,8 @@ void record(VkCommandBuffer cmd, GBufferPass& pass, const SceneGpu& scene,
                      .buffer(0, scene.materials)
                      .buffer(1, scene.triangleMaterials)
                      .sampled(2, scene.baseColorTextures.view, scene.sampler)
-                     .sampled(3, scene.normalTextures.view, scene.sampler));
+                     .sampled(3, scene.normalTextures.view, scene.sampler)
+                     .sampled(4, (worldAo ? worldAo : &pass.noWorldAo)->view, pass.pointSampler));
     pushConstants(cmd, pass.pipeline, push);
     VkDeviceSize offset = 0;
     vkCmdBindVertexBuffers(cmd, 0, 1, &scene.vertices.buffer, &offset);
@@ -117,6 +134,8 @@ void destroy(gfx::Context& ctx, GBufferPass& pass) {
     gfx::destroyImage(ctx, pass.normal);
     gfx::destroyImage(ctx, pass.position);
     gfx::destroyImage(ctx, pass.depth);
+    gfx::destroyImage(ctx, pass.noWorldAo);
+    gfx::destroySampler(ctx, pass.pointSampler);
     gfx::destroyPipeline(ctx, pass.pipeline);
     gfx::destroyShader(ctx, pass.vs);
     gfx::destroyShader(ctx, pass.fs);

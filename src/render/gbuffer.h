@@ -12,10 +12,12 @@ namespace meridian::render {
 struct GBufferPass {
     gfx::Shader vs, fs;
     gfx::Pipeline pipeline;
-    gfx::Image albedo;   // R8G8B8A8_SRGB: linear albedo stored sRGB-encoded, a = wetness
-    gfx::Image normal;   // R16G16B16A16_SFLOAT: world normal, a = roughness
-    gfx::Image position; // R32G32B32A32_SFLOAT: world position, a = distance (0 = no geometry)
-    gfx::Image depth;    // D32_SFLOAT
+    gfx::Image albedo;    // R8G8B8A8_SRGB: linear albedo stored sRGB-encoded, a = wetness
+    gfx::Image normal;    // R16G16B16A16_SFLOAT: world normal, a = roughness
+    gfx::Image position;  // R32G32B32A32_SFLOAT: world position, a = distance (0 = no geometry)
+    gfx::Image depth;     // D32_SFLOAT
+    gfx::Image noWorldAo; // 1x1 R32G32_SFLOAT bound when no world-AO texture is given
+    VkSampler pointSampler = VK_NULL_HANDLE;
     VkExtent2D extent{0, 0};
 };
 
@@ -27,9 +29,11 @@ inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 GBufferPass createGBufferPass(gfx::Context& ctx);
 void resize(gfx::Context& ctx, GBufferPass& pass, VkExtent2D extent);
 // Leaves albedo, normal and position in SHADER_READ_ONLY_OPTIMAL (fragment reads), depth in
-// DEPTH_ATTACHMENT_OPTIMAL.
+// DEPTH_ATTACHMENT_OPTIMAL. `worldAo` (render/world_ao.h WorldAoTexture::height, in
+// SHADER_READ_ONLY_OPTIMAL) masks the rain's wetness by exposure when push.exposure.z is 1
+// (setRainExposure); without it push.exposure.z must be 0.
 void record(VkCommandBuffer cmd, GBufferPass& pass, const SceneGpu& scene,
-            const shared::GBufferPush& push);
+            const shared::GBufferPush& push, const gfx::Image* worldAo = nullptr);
 void destroy(gfx::Context& ctx, GBufferPass& pass);
 
 } // namespace meridian::render

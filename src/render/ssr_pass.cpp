@@ -27,16 +27,12 @@ void destroyTargets(gfx::Context& ctx, SsrPass& pass) {
     gfx::destroyImage(ctx, pass.blurred);
     gfx::destroyImage(ctx, pass.ssr);
     gfx::destroyBuffer(ctx, pass.tileList);
+    gfx::destroyBuffer(ctx, pass.pixelList);
 }
 
 VkImageMemoryBarrier2 writeToRead(const gfx::Image& img) {
     return gfx::imageBarrier(img, kCompute, kWrite, VK_IMAGE_LAYOUT_GENERAL, kCompute, kRead,
                              VK_IMAGE_LAYOUT_GENERAL);
-}
-
-VkImageMemoryBarrier2 discardForWrite(const gfx::Image& img) {
-    return gfx::imageBarrier(img, kReaders, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, kCompute,
-                             kWrite, VK_IMAGE_LAYOUT_GENERAL);
 }
 
 // Inputs written by a render pass, a compute pass or a transfer before this pass, already in
@@ -117,6 +113,12 @@ void resize(gfx::Context& ctx, SsrPass& pass, VkExtent2D extent) {
                        VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
               .memory = gfx::MemoryUsage::GpuOnly,
               .name = "ssr tile list"});
+    pass.pixelList = gfx::createBuffer(
+        ctx, {.size = 16 + 4 * VkDeviceSize(pass.half.width) * pass.half.height,
+              .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                       VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+              .memory = gfx::MemoryUsage::GpuOnly,
+              .name = "ssr pixel list"});
     pass.extent = extent;
 }
 
@@ -138,8 +140,15 @@ shared::SsrConstants makeSsrConstants(const SsrPass& pass, const SsrView& view, 
 }
 
 void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, const SsrInputs& in,
-            const SsrView& view) {
+            const SsrView& view, gfx::GpuTimer* timer) {
     using namespace gfx;
+    // Optional per-step scopes (bench/ssr.cpp); the frame times the pass as one scope instead.
+    const auto begin = [&](const char* name) {
+        if (timer) timerBegin(cmd, *timer, name);
+    };
+    const auto end = [&] {
+        if (timer) timerEnd(cmd, *timer);
+    };
     if (pass.extent.width != gbuffer.extent.width || pass.extent.height != gbuffer.extent.height)
         fail("ssr: pass extent {}x{} differs from the G-buffer's {}x{} (call resize first)",
              pass.extent.width, pass.extent.height, gbuffer.extent.width, gbuffer.extent.height);
@@ -165,31 +174,46 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
     }
     pass.constants = makeSsrConstants(pass, view, in.ssao != nullptr);
     std::memcpy(pass.ubo.data, &pass.constants, sizeof(pass.constants));
+    begin("ssr tiles");
 
-    // Reset the tile list's indirect arguments to (0, 1, 1); the previous frame's indirect read
-    // and compute reads of the list are done before the transfer rewrites it.
-    pipelineBarrier(cmd, bufferBarrier(pass.tileList.buffer,
-                                       VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute,
-                                       VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                                       VK_ACCESS_2_TRANSFER_WRITE_BIT));
+    // Reset the lists' indirect arguments to (0, 1, 1, 0); the previous frame's indirect reads
+    // and compute reads of the lists are done before the transfers rewrite them.
+    const auto listToTransfer = [](const Buffer& b) {
+        return bufferBarrier(b.buffer, VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute,
+                             VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                             VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    };
+    const VkBufferMemoryBarrier2 reset[2] = {listToTransfer(pass.tileList),
+                                             listToTransfer(pass.pixelList)};
+    pipelineBarrier(cmd, {}, reset);
     const uint32_t args[4] = {0, 1, 1, 0};
     vkCmdUpdateBuffer(cmd, pass.tileList.buffer, 0, sizeof(args), args);
-    // The march writes only the listed tiles: the rest of `hit` and `color` must read as
-    // "not reflective", so both are cleared first.
-    pipelineBarrier(
-        cmd, {imageBarrier(pass.hit, kReaders, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                           VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, general),
-              imageBarrier(pass.color, kCompute, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                           VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, general),
-              inputToCompute(gbuffer.position), inputToCompute(gbuffer.normal),
-              inputToCompute(*in.direct), inputToCompute(*in.sky), inputToCompute(*in.indirect)});
+    vkCmdUpdateBuffer(cmd, pass.pixelList.buffer, 0, sizeof(args), args);
+    // The march writes only the listed pixels, the blur and the upsampling only the listed
+    // tiles: the rest of every target must read as "not reflective" (0), so all are cleared
+    // first (what the passes would have written there; a clear costs far less than a dispatch).
+    const auto toClear = [](const Image& img) {
+        return imageBarrier(img, kReaders, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
+                            VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                            VK_IMAGE_LAYOUT_GENERAL);
+    };
+    pipelineBarrier(cmd, {toClear(pass.hit), toClear(pass.color), toClear(pass.blurred),
+                          toClear(pass.ssr), inputToCompute(gbuffer.position),
+                          inputToCompute(gbuffer.normal), inputToCompute(*in.direct),
+                          inputToCompute(*in.sky), inputToCompute(*in.indirect)});
     // in.ssao needs no barrier: the SSAO pass's record() leaves it visible to compute reads.
     clearImage(cmd, pass.hit, 0.0f);
     clearImage(cmd, pass.color, 0.0f);
-    pipelineBarrier(cmd, bufferBarrier(pass.tileList.buffer, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                                       VK_ACCESS_2_TRANSFER_WRITE_BIT, kCompute,
-                                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
-                                           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT));
+    clearImage(cmd, pass.blurred, 0.0f);
+    clearImage(cmd, pass.ssr, 0.0f);
+    const auto listToCompute = [](const Buffer& b) {
+        return bufferBarrier(
+            b.buffer, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, kCompute,
+            VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    };
+    const VkBufferMemoryBarrier2 cleared[2] = {listToCompute(pass.tileList),
+                                               listToCompute(pass.pixelList)};
+    pipelineBarrier(cmd, {}, cleared);
 
     const VkSampler s = pass.pointSampler;
     bindPipeline(cmd, pass.tiles);
@@ -198,19 +222,27 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
                      .sampled(0, gbuffer.position.view, s, readOnly)
                      .sampled(1, gbuffer.normal.view, s, readOnly)
                      .buffer(2, pass.ubo)
-                     .buffer(3, pass.tileList));
+                     .buffer(3, pass.tileList)
+                     .buffer(4, pass.pixelList));
     dispatchThreads(cmd, pass.tiles, pass.extent.width, pass.extent.height);
+    end();
+    begin("ssr march");
 
     const auto clearedToWrite = [](const Image& img) {
         return imageBarrier(img, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                             VK_IMAGE_LAYOUT_GENERAL, kCompute, kWrite, VK_IMAGE_LAYOUT_GENERAL);
     };
-    const VkImageMemoryBarrier2 images[2] = {clearedToWrite(pass.hit), clearedToWrite(pass.color)};
-    const VkBufferMemoryBarrier2 list =
-        bufferBarrier(pass.tileList.buffer, kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute,
-                      VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-    pipelineBarrier(cmd, images, {&list, 1});
+    const VkImageMemoryBarrier2 images[4] = {clearedToWrite(pass.hit), clearedToWrite(pass.color),
+                                             clearedToWrite(pass.blurred),
+                                             clearedToWrite(pass.ssr)};
+    const auto listed = [](const Buffer& b) {
+        return bufferBarrier(b.buffer, kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                             VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute,
+                             VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT |
+                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    };
+    const VkBufferMemoryBarrier2 lists[2] = {listed(pass.tileList), listed(pass.pixelList)};
+    pipelineBarrier(cmd, images, lists);
 
     bindPipeline(cmd, pass.march);
     pushBindings(cmd, pass.march,
@@ -221,13 +253,15 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
                      .sampled(3, in.sky->view, s, readOnly)
                      .sampled(4, in.indirect->view, s, readOnly)
                      .buffer(5, pass.ubo)
-                     .buffer(6, pass.tileList)
+                     .buffer(6, pass.pixelList)
                      .image(7, pass.hit.view, general)
                      .image(8, pass.color.view, general)
                      // Without SSAO the sky layer stands in (the shader does not read it then).
                      .sampled(9, (in.ssao ? in.ssao : in.sky)->view, s, readOnly));
-    vkCmdDispatchIndirect(cmd, pass.tileList.buffer, 0);
-    pipelineBarrier(cmd, {writeToRead(pass.color), discardForWrite(pass.blurred)});
+    vkCmdDispatchIndirect(cmd, pass.pixelList.buffer, 0);
+    end();
+    begin("ssr blur");
+    pipelineBarrier(cmd, {writeToRead(pass.color)});
 
     bindPipeline(cmd, pass.blur);
     pushBindings(cmd, pass.blur,
@@ -236,9 +270,12 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
                      .sampled(1, gbuffer.position.view, s, readOnly)
                      .sampled(2, gbuffer.normal.view, s, readOnly)
                      .buffer(3, pass.ubo)
-                     .image(4, pass.blurred.view, general));
-    dispatchThreads(cmd, pass.blur, pass.half.width, pass.half.height);
-    pipelineBarrier(cmd, {writeToRead(pass.blurred), discardForWrite(pass.ssr)});
+                     .image(4, pass.blurred.view, general)
+                     .buffer(5, pass.tileList));
+    vkCmdDispatchIndirect(cmd, pass.tileList.buffer, 0);
+    end();
+    begin("ssr upsample");
+    pipelineBarrier(cmd, {writeToRead(pass.blurred)});
 
     bindPipeline(cmd, pass.upsample);
     pushBindings(cmd, pass.upsample,
@@ -248,16 +285,25 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
                      .sampled(2, gbuffer.normal.view, s, readOnly)
                      .sampled(3, in.sky->view, s, readOnly)
                      .buffer(4, pass.ubo)
-                     .image(5, pass.ssr.view, general));
-    dispatchThreads(cmd, pass.upsample, pass.extent.width, pass.extent.height);
+                     .image(5, pass.ssr.view, general)
+                     .buffer(6, pass.tileList));
+    vkCmdDispatchIndirect(cmd, pass.tileList.buffer, 0);
     pipelineBarrier(cmd,
                     {imageBarrier(pass.ssr, kCompute, kWrite, general, kReaders, kRead, readOnly),
                      imageBarrier(pass.hit, kCompute, kWrite, general, kReaders, kRead, readOnly)});
+    end();
     ++pass.frame;
 }
 
 uint32_t readListedTiles(gfx::Context& ctx, const SsrPass& pass) {
     const std::vector<uint8_t> bytes = gfx::readBuffer(ctx, pass.tileList, 0, 4);
+    uint32_t count = 0;
+    std::memcpy(&count, bytes.data(), 4);
+    return count;
+}
+
+uint32_t readMarchedPixels(gfx::Context& ctx, const SsrPass& pass) {
+    const std::vector<uint8_t> bytes = gfx::readBuffer(ctx, pass.pixelList, 12, 4);
     uint32_t count = 0;
     std::memcpy(&count, bytes.data(), 4);
     return count;

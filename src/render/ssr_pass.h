@@ -52,12 +52,13 @@ struct SsrView {
 struct SsrPass {
     gfx::Shader tilesShader, marchShader, blurShader, upsampleShader;
     gfx::Pipeline tiles, march, blur, upsample;
-    gfx::Image hit;       // half resolution: xy hit uv, z 1 hit / 0 sky, w reflectance
-    gfx::Image color;     // half resolution: rgb reflected radiance, a reflectance
-    gfx::Image blurred;   // half resolution, after the gloss blur
-    gfx::Image ssr;       // full resolution: rgb reflected radiance, a reflectance
-    gfx::Buffer tileList; // indirect arguments (x = listed tiles, 1, 1, 0) then the tiles
-    gfx::Buffer ubo;      // SsrConstants, Upload memory
+    gfx::Image hit;        // half resolution: xy hit uv, z 1 hit / 0 sky, w reflectance
+    gfx::Image color;      // half resolution: rgb reflected radiance, a reflectance
+    gfx::Image blurred;    // half resolution, after the gloss blur
+    gfx::Image ssr;        // full resolution: rgb reflected radiance, a reflectance
+    gfx::Buffer tileList;  // indirect arguments (x = listed tiles, 1, 1, 0) then the tiles
+    gfx::Buffer pixelList; // march arguments (x = workgroups, 1, 1, w = pixels) then the pixels
+    gfx::Buffer ubo;       // SsrConstants, Upload memory
     VkSampler pointSampler = VK_NULL_HANDLE;
     SsrSettings settings;
     VkExtent2D extent{0, 0};
@@ -75,11 +76,14 @@ shared::SsrConstants makeSsrConstants(const SsrPass& pass, const SsrView& view,
                                       bool ssaoBound = false);
 // Reads the G-buffer (SHADER_READ_ONLY_OPTIMAL) and the lighting layers; leaves `ssr` (and
 // `hit`, for tests) in SHADER_READ_ONLY_OPTIMAL for fragment and compute reads. With
-// settings.enabled false `ssr` is cleared to 0 (nothing reflects).
+// settings.enabled false `ssr` is cleared to 0 (nothing reflects). With `timer`, the steps get
+// their own scopes ("ssr tiles", "ssr march", "ssr blur", "ssr upsample"; no scope may be open).
 void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, const SsrInputs& in,
-            const SsrView& view);
-// After the frame finished: how many tiles the last record() marched (read back).
+            const SsrView& view, gfx::GpuTimer* timer = nullptr);
+// After the frame finished: how many tiles the last record() listed (blurred and upsampled), and
+// how many half-resolution pixels it marched (read back).
 uint32_t readListedTiles(gfx::Context& ctx, const SsrPass& pass);
+uint32_t readMarchedPixels(gfx::Context& ctx, const SsrPass& pass);
 void destroy(gfx::Context& ctx, SsrPass& pass);
 
 } // namespace meridian::render

@@ -271,6 +271,7 @@ class Viewer {
     void updateCamera(float dt);
     void buildUi();
     void drawOverlays(const View& view);
+    void drawFroxelSlice(const View& view);
     void serviceRebake(const View& view);
     void saveBake();
 
@@ -291,6 +292,11 @@ class Viewer {
     WeatherPreset preset_;
     bool showUi_ = true;
     bool showProbes_ = true, showSectors_ = true, showPicked_ = true;
+    // The froxel slice debug view (docs/viewer.md): which slice, which quantity, how opaque.
+    bool showFroxels_ = false;
+    int froxelSlice_ = 8;
+    int froxelQuantity_ = 0; // 0 in-scattering, 1 transmittance, 2 density
+    float froxelOpacity_ = 0.85f;
     bool rebakeVisible_ = false, autosave_ = false;
     ivec2 selected_{0};
     size_t rebakeCursor_ = 0;
@@ -477,7 +483,50 @@ void Viewer::serviceRebake(const View& view) {
     worker_->request(source_->bake(), visible[rebakeCursor_++ % visible.size()]);
 }
 
+// The froxel slice: one depth slice of the fog's froxel volume (render::readFogSlice, read back
+// after the frame finished), drawn over the screen region each froxel covers (the volume is
+// camera-aligned: froxel (x, y) spans the screen's uv [x, x + 1) / width, like fog apply reads
+// it). Large grids are drawn every `step` froxels so the overlay stays a few thousand quads.
+void Viewer::drawFroxelSlice(const View& view) {
+    const render::FogPass& fog = gpu_.renderer->frame().fog();
+    if (!showFroxels_ || !fog.settings.enabled || !fog.integrated.image) return;
+    const render::FogVolume volume =
+        froxelQuantity_ == 2 ? render::FogVolume::Density : render::FogVolume::Integrated;
+    const ImageF slice = render::readFogSlice(gpu_.renderer->frame().context(), fog, volume,
+                                              uint32_t(std::max(froxelSlice_, 0)));
+    float densityMax = 1e-6f;
+    if (froxelQuantity_ == 2)
+        for (size_t i = 0; i < slice.rgba.size(); i += 4)
+            densityMax = std::max(densityMax, slice.rgba[i]);
+    ImDrawList* dl = ImGui::GetBackgroundDrawList();
+    const uint32_t step =
+        std::max(1u, uint32_t(std::ceil(std::sqrt(float(slice.width * slice.height) / 6000.0f))));
+    const float sx = view.size.x / float(slice.width), sy = view.size.y / float(slice.height);
+    const auto byte = [](float v) { return int(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
+    const int alpha = byte(froxelOpacity_);
+    for (uint32_t y = 0; y < slice.height; y += step)
+        for (uint32_t x = 0; x < slice.width; x += step) {
+            const float* f = slice.pixel(x, y);
+            ImU32 c;
+            if (froxelQuantity_ == 0) { // radiance, Reinhard-compressed for display
+                const float k = 4.0f;
+                c = IM_COL32(byte(k * f[0] / (1.0f + k * f[0])), byte(k * f[1] / (1.0f + k * f[1])),
+                             byte(k * f[2] / (1.0f + k * f[2])), alpha);
+            } else if (froxelQuantity_ == 1) {
+                c = IM_COL32(byte(f[3]), byte(f[3]), byte(f[3]), alpha);
+            } else {
+                const int d = byte(f[0] / densityMax);
+                c = IM_COL32(d, d, 255 - d / 2, alpha);
+            }
+            dl->AddRectFilled(ImVec2(float(x) * sx, float(y) * sy),
+                              ImVec2(float(std::min(x + step, slice.width)) * sx,
+                                     float(std::min(y + step, slice.height)) * sy),
+                              c);
+        }
+}
+
 void Viewer::drawOverlays(const View& view) {
+    drawFroxelSlice(view);
     ImDrawList* dl = ImGui::GetBackgroundDrawList();
     const bake::Bake& b = *source_->bake();
     const auto& streamer = gpu_.renderer->runtime().streamer();
@@ -593,6 +642,20 @@ void Viewer::buildUi() {
         ImGui::Checkbox("sector borders", &showSectors_);
         ImGui::SameLine();
         ImGui::Checkbox("probe under cursor", &showPicked_);
+        ImGui::Checkbox("froxel slice", &showFroxels_);
+        if (showFroxels_) {
+            const render::FogPass& fog = gpu_.renderer->frame().fog();
+            const int slices = int(fog.settings.slices);
+            ImGui::SliderInt("slice", &froxelSlice_, 0, slices - 1);
+            froxelSlice_ = std::clamp(froxelSlice_, 0, slices - 1);
+            const char* quantities[] = {"in-scattering", "transmittance", "density"};
+            ImGui::Combo("quantity", &froxelQuantity_, quantities, 3);
+            ImGui::SliderFloat("opacity", &froxelOpacity_, 0.1f, 1.0f);
+            const float far = shared::fogSliceDepth(float(froxelSlice_ + 1) / float(slices),
+                                                    fog.settings.range, fog.settings.depthCurve);
+            ImGui::Text("slice %d of %d: the fog from the camera out to %.1f m%s", froxelSlice_,
+                        slices, far, fog.settings.enabled ? "" : " (fog is off)");
+        }
         ImGui::TextColored(ImVec4(0.25f, 0.86f, 0.35f, 1), "navmesh");
         ImGui::SameLine();
         ImGui::TextColored(ImVec4(1, 0.63f, 0, 1), "replaced");
@@ -817,6 +880,11 @@ int Viewer::run() {
     hour_ = o_.hour;
     playSpeed_ = o_.playSpeed;
     showUi_ = o_.ui;
+    if (o_.froxelSlice >= 0) {
+        showFroxels_ = true;
+        froxelSlice_ = o_.froxelSlice;
+        froxelQuantity_ = 1; // transmittance: visible in any weather with fog
+    }
     rebakeVisible_ = o_.rebakeVisible;
     camera_ = o_.camera.empty() ? runtime::defaultCamera(*world_) : render::parseCamera(o_.camera);
     {

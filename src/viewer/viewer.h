@@ -31,6 +31,7 @@ struct ViewerOptions {
     bool vsync = true;
     bool rebakeVisible = false; // start with background rebaking on
     int rebakeThreads = 1;
+    int froxelSlice = -1; // >= 0: start with the "froxel slice" debug view on, at that slice
     // Test hooks: pretend the device was lost before this frame (the whole GPU side is rebuilt);
     // resize the window before frame F to WxH.
     int simulateDeviceLossAt = -1;

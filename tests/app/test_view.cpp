@@ -132,6 +132,32 @@ TEST_F(ViewCli, SurvivesDeviceLossResizeAndRebake) {
     EXPECT_EQ(img.height, 150u);
 }
 
+TEST_F(ViewCli, FroxelSliceOverlayShowsTheFogVolume) {
+    // The debug view reads one slice of the fog volume back and draws it over the frame: in fog,
+    // the far slice's transmittance (grey, opaque overlay) replaces the town's colours.
+    ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
+    const fs::path plain = testOutDir("view_cli") / "no_slice.png";
+    const fs::path sliced = testOutDir("view_cli") / "froxel_slice.png";
+    const std::string common = fmt::format("--bake {} --time 10 --weather fog --camera {} "
+                                           "--resolution 160x120 --frames 3 --validation",
+                                           bakeFile().string(), kCamera);
+    CommandResult a = runView(common + " --screenshot " + plain.string());
+    ASSERT_EQ(a.exitCode, 0) << a.output;
+    CommandResult b = runView(common + " --froxel-slice 60 --screenshot " + sliced.string());
+    ASSERT_EQ(b.exitCode, 0) << b.output;
+    const Image8 p = readPng(plain), s = readPng(sliced);
+    ASSERT_EQ(p.rgba.size(), s.rgba.size());
+    int changed = 0, grey = 0;
+    for (size_t i = 0; i < s.rgba.size(); i += 4) {
+        changed += std::abs(int(p.rgba[i]) - int(s.rgba[i])) > 8 ? 1 : 0;
+        const int r = s.rgba[i], g = s.rgba[i + 1], bl = s.rgba[i + 2];
+        grey += std::abs(r - g) <= 12 && std::abs(g - bl) <= 12 ? 1 : 0;
+    }
+    const int pixels = int(s.rgba.size() / 4);
+    EXPECT_GT(changed, pixels / 4) << "the overlay must cover the frame";
+    EXPECT_GT(grey, pixels / 2) << "transmittance is drawn in grey";
+}
+
 TEST_F(ViewCli, BadInputsAreErrors) {
     ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
     CommandResult r = runMeridian("view --bake /nonexistent.mbake --frames 1");

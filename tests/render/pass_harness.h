@@ -8,6 +8,7 @@
 #include "render/camera.h"
 #include "render/gbuffer.h"
 #include "render/scene_gpu.h"
+#include "render/world_ao.h"
 #include "scene/world.h"
 
 namespace meridian::test {
@@ -17,12 +18,16 @@ struct GBufferHarness {
     FlatScene flat;
     render::SceneGpu scene;
     render::GBufferPass gbuffer;
+    // With useWorldAo(): the world-AO texture whose rain exposure masks the wetness.
+    render::WorldAoTexture worldAo;
+    render::WorldAoSettings worldAoSettings;
 
     GBufferHarness(gfx::Context& c, const World& world) : ctx(c), flat(flatten(world)) {
         scene = render::createSceneGpu(ctx, world, flat);
         gbuffer = render::createGBufferPass(ctx);
     }
     ~GBufferHarness() {
+        render::destroy(ctx, worldAo);
         render::destroy(ctx, gbuffer);
         render::destroy(ctx, scene);
     }
@@ -34,9 +39,16 @@ struct GBufferHarness {
     }
     // Resizes the targets; call before recording.
     void prepare(VkExtent2D e) { render::resize(ctx, gbuffer, e); }
+    // Builds the world-AO texture as the frame does (render/world_ao.h), for record().
+    void useWorldAo(const render::WorldAoSettings& settings = {}) {
+        render::destroy(ctx, worldAo);
+        worldAoSettings = settings;
+        worldAo = render::createWorldAo(ctx, flat, settings);
+    }
     void record(VkCommandBuffer cmd, const render::Camera& cam, float wetness = 0.0f) {
-        render::record(cmd, gbuffer, scene,
-                       shared::GBufferPush{viewProj(cam, gbuffer.extent), vec4(cam.position, wetness)});
+        shared::GBufferPush push{viewProj(cam, gbuffer.extent), vec4(cam.position, wetness)};
+        if (worldAo.height.image) render::setRainExposure(push, worldAo, worldAoSettings);
+        render::record(cmd, gbuffer, scene, push, worldAo.height.image ? &worldAo.height : nullptr);
     }
     ImageF read(const gfx::Image& img) const {
         ImageF out;

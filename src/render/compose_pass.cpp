@@ -1,4 +1,5 @@
 #include "render/compose_pass.h"
+#include "render/targets.h"
 
 namespace meridian::render {
 
@@ -20,24 +21,9 @@ void resize(gfx::Context& ctx, ComposePass& pass, VkExtent2D extent) {
     gfx::destroyImage(ctx, pass.combined);
     gfx::destroyImage(ctx, pass.lit);
     gfx::destroyImage(ctx, pass.fog);
-    pass.fog = gfx::createImage(
-        ctx, {.format = kLayerFormat,
-              .width = extent.width,
-              .height = extent.height,
-              .usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
-              .name = "compose fog texel"});
-    pass.lit = gfx::createImage(
-        ctx, {.format = kLayerFormat,
-              .width = extent.width,
-              .height = extent.height,
-              .usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
-              .name = "combined ssao"});
-    pass.combined = gfx::createImage(
-        ctx, {.format = kLayerFormat,
-              .width = extent.width,
-              .height = extent.height,
-              .usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
-              .name = "combined"});
+    pass.fog = createColorTarget(ctx, kLayerFormat, extent, "compose fog texel");
+    pass.lit = createColorTarget(ctx, kLayerFormat, extent, "combined ssao");
+    pass.combined = createColorTarget(ctx, kLayerFormat, extent, "combined");
     pass.extent = extent;
 }
 
@@ -45,14 +31,8 @@ void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
             const LightingPass& lighting, const gfx::Image& ssao, const gfx::Image& ssr,
             const FogPass& fog, const gfx::Image& rain) {
     using namespace gfx;
-    const auto toTarget = [](const Image& img) {
-        return imageBarrier(img, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE,
-                            VK_IMAGE_LAYOUT_UNDEFINED,
-                            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                            VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    };
-    pipelineBarrier(cmd, {toTarget(pass.combined), toTarget(pass.lit), toTarget(pass.fog)});
+    pipelineBarrier(cmd, {beginColorTarget(pass.combined), beginColorTarget(pass.lit),
+                          beginColorTarget(pass.fog)});
     beginRendering(cmd, pass.extent,
                    {ColorTarget{.view = pass.combined.view}, ColorTarget{.view = pass.lit.view},
                     ColorTarget{.view = pass.fog.view}});
@@ -71,14 +51,8 @@ void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
                      .sampled(9, rain.view, lighting.pointSampler));
     vkCmdDraw(cmd, 3, 1, 0, 0);
     endRendering(cmd);
-    const auto toRead = [](const Image& img) {
-        return imageBarrier(
-            img, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    };
-    pipelineBarrier(cmd, {toRead(pass.combined), toRead(pass.lit), toRead(pass.fog)});
+    pipelineBarrier(cmd, {colorTargetToSampled(pass.combined), colorTargetToSampled(pass.lit),
+                          colorTargetToSampled(pass.fog)});
 }
 
 void destroy(gfx::Context& ctx, ComposePass& pass) {

@@ -1,4 +1,5 @@
 #include "render/gbuffer.h"
+#include "render/targets.h"
 
 #include "core/error.h"
 
@@ -53,23 +54,9 @@ void resize(gfx::Context& ctx, GBufferPass& pass, VkExtent2D extent) {
     gfx::destroyImage(ctx, pass.normal);
     gfx::destroyImage(ctx, pass.position);
     gfx::destroyImage(ctx, pass.depth);
-    const VkImageUsageFlags color =
-        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-    pass.albedo = gfx::createImage(ctx, {.format = kAlbedoFormat,
-                                         .width = extent.width,
-                                         .height = extent.height,
-                                         .usage = color,
-                                         .name = "gbuffer albedo"});
-    pass.normal = gfx::createImage(ctx, {.format = kNormalFormat,
-                                         .width = extent.width,
-                                         .height = extent.height,
-                                         .usage = color,
-                                         .name = "gbuffer normal"});
-    pass.position = gfx::createImage(ctx, {.format = kPositionFormat,
-                                           .width = extent.width,
-                                           .height = extent.height,
-                                           .usage = color,
-                                           .name = "gbuffer position"});
+    pass.albedo = createColorTarget(ctx, kAlbedoFormat, extent, "gbuffer albedo");
+    pass.normal = createColorTarget(ctx, kNormalFormat, extent, "gbuffer normal");
+    pass.position = createColorTarget(ctx, kPositionFormat, extent, "gbuffer position");
     pass.depth = gfx::createImage(ctx, {.format = kDepthFormat,
                                         .width = extent.width,
                                         .height = extent.height,
@@ -85,13 +72,8 @@ void record(VkCommandBuffer cmd, GBufferPass& pass, const SceneGpu& scene,
         fail("gbuffer: rain exposure is on but no world-AO texture is bound");
     // Last frame's contents are not needed: start every target from UNDEFINED. The previous
     // frame's readers (lighting, compose) finished before this frame began (one frame in flight).
-    const auto toColor = [](const Image& img) {
-        return imageBarrier(
-            img, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE,
-            VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    };
-    pipelineBarrier(cmd, {toColor(pass.albedo), toColor(pass.normal), toColor(pass.position),
+    pipelineBarrier(cmd, {beginColorTarget(pass.albedo), beginColorTarget(pass.normal),
+                          beginColorTarget(pass.position),
                           imageBarrier(pass.depth,
                                        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
                                            VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
@@ -119,14 +101,8 @@ void record(VkCommandBuffer cmd, GBufferPass& pass, const SceneGpu& scene,
     vkCmdBindIndexBuffer(cmd, scene.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
     vkCmdDrawIndexed(cmd, scene.indexCount, 1, 0, 0, 0);
     endRendering(cmd);
-    const auto toRead = [](const Image& img) {
-        return imageBarrier(
-            img, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    };
-    pipelineBarrier(cmd, {toRead(pass.albedo), toRead(pass.normal), toRead(pass.position)});
+    pipelineBarrier(cmd, {colorTargetToSampled(pass.albedo), colorTargetToSampled(pass.normal),
+                          colorTargetToSampled(pass.position)});
 }
 
 void destroy(gfx::Context& ctx, GBufferPass& pass) {

@@ -1,4 +1,5 @@
 #include "render/lighting_pass.h"
+#include "render/targets.h"
 
 #include <cstring>
 
@@ -34,23 +35,9 @@ void resize(gfx::Context& ctx, LightingPass& pass, VkExtent2D extent) {
     gfx::destroyImage(ctx, pass.direct);
     gfx::destroyImage(ctx, pass.sky);
     gfx::destroyImage(ctx, pass.indirect);
-    const VkImageUsageFlags usage =
-        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-    pass.direct = gfx::createImage(ctx, {.format = kLayerFormat,
-                                         .width = extent.width,
-                                         .height = extent.height,
-                                         .usage = usage,
-                                         .name = "layer direct"});
-    pass.sky = gfx::createImage(ctx, {.format = kLayerFormat,
-                                      .width = extent.width,
-                                      .height = extent.height,
-                                      .usage = usage,
-                                      .name = "layer sky"});
-    pass.indirect = gfx::createImage(ctx, {.format = kLayerFormat,
-                                           .width = extent.width,
-                                           .height = extent.height,
-                                           .usage = usage,
-                                           .name = "layer indirect"});
+    pass.direct = createColorTarget(ctx, kLayerFormat, extent, "layer direct");
+    pass.sky = createColorTarget(ctx, kLayerFormat, extent, "layer sky");
+    pass.indirect = createColorTarget(ctx, kLayerFormat, extent, "layer indirect");
     pass.extent = extent;
 }
 
@@ -60,13 +47,8 @@ void record(VkCommandBuffer cmd, LightingPass& pass, const GBufferPass& gbuffer,
     using namespace gfx;
     std::memcpy(pass.lightingUbo.data, &lighting, sizeof(lighting));
     std::memcpy(pass.probeUbo.data, &probes, sizeof(probes));
-    const auto toColor = [](const Image& img) {
-        return imageBarrier(
-            img, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE,
-            VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
-    };
-    pipelineBarrier(cmd, {toColor(pass.direct), toColor(pass.sky), toColor(pass.indirect)});
+    pipelineBarrier(cmd, {beginColorTarget(pass.direct), beginColorTarget(pass.sky),
+                          beginColorTarget(pass.indirect)});
     beginRendering(cmd, pass.extent,
                    {ColorTarget{.view = pass.direct.view}, ColorTarget{.view = pass.sky.view},
                     ColorTarget{.view = pass.indirect.view}});
@@ -84,14 +66,8 @@ void record(VkCommandBuffer cmd, LightingPass& pass, const GBufferPass& gbuffer,
                      .buffer(8, pass.probeUbo));
     vkCmdDraw(cmd, 3, 1, 0, 0);
     endRendering(cmd);
-    const auto toRead = [](const Image& img) {
-        return imageBarrier(
-            img, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    };
-    pipelineBarrier(cmd, {toRead(pass.direct), toRead(pass.sky), toRead(pass.indirect)});
+    pipelineBarrier(cmd, {colorTargetToSampled(pass.direct), colorTargetToSampled(pass.sky),
+                          colorTargetToSampled(pass.indirect)});
 }
 
 void destroy(gfx::Context& ctx, LightingPass& pass) {

@@ -1,4 +1,5 @@
 #include "render/tonemap_pass.h"
+#include "render/targets.h"
 
 #include "shaders/shared/frame.h"
 
@@ -23,22 +24,13 @@ void resize(gfx::Context& ctx, ToneMapPass& pass, VkExtent2D extent) {
         pass.final.image)
         return;
     gfx::destroyImage(ctx, pass.final);
-    pass.final = gfx::createImage(
-        ctx, {.format = VK_FORMAT_R8G8B8A8_SRGB,
-              .width = extent.width,
-              .height = extent.height,
-              .usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
-              .name = "final"});
+    pass.final = createColorTarget(ctx, VK_FORMAT_R8G8B8A8_SRGB, extent, "final");
     pass.extent = extent;
 }
 
 void record(VkCommandBuffer cmd, ToneMapPass& pass, const ComposePass& compose, float exposure) {
     using namespace gfx;
-    pipelineBarrier(cmd, imageBarrier(pass.final, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                      VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                                      VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL));
+    pipelineBarrier(cmd, beginColorTarget(pass.final));
     beginRendering(cmd, pass.extent, {ColorTarget{.view = pass.final.view}});
     bindPipeline(cmd, pass.pipeline);
     pushBindings(cmd, pass.pipeline,
@@ -47,12 +39,7 @@ void record(VkCommandBuffer cmd, ToneMapPass& pass, const ComposePass& compose, 
     pushConstants(cmd, pass.pipeline, push);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     endRendering(cmd);
-    pipelineBarrier(cmd, imageBarrier(pass.final, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                                      VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
+    pipelineBarrier(cmd, colorTargetToSampled(pass.final));
 }
 
 void destroy(gfx::Context& ctx, ToneMapPass& pass) {

@@ -295,13 +295,14 @@ void Demo::renderViews() {
                 views_[w][cam.name].push_back({hour, file});
             }
             const double s = secondsSince(tg);
-            logInfo("demo: views {} / {}: {} frames at {}x{} in {:.1f} s ({:.0f} ms per frame)",
+            logInfo("demo: views {} / {}: {} pictures at {}x{} in {:.1f} s ({:.0f} ms per picture)",
                     cam.name, w, plan_.hours.size(), plan_.view.width, plan_.view.height, s,
                     1000.0 * s / double(plan_.hours.size()));
         }
     }
-    phase(fmt::format("views ({} frames)",
-                      plan_.hours.size() * cameras_.size() * plan_.weathers.size()),
+    phase(fmt::format("views ({} pictures, {} frames each)",
+                      plan_.hours.size() * cameras_.size() * plan_.weathers.size(),
+                      plan_.framesPerPicture),
           secondsSince(t0));
 }
 

@@ -1,6 +1,7 @@
 // Rain streaks by geometry shader (docs/rain.md): one point in, the camera-facing quad of
 // shared/rain.h rainDropCorner out as a 4-vertex strip (the least a quad can be), or nothing when
-// all four corners are outside the same clip plane (per-drop frustum culling).
+// all four corners are outside the same clip plane (per-drop frustum culling). The drop's colour,
+// main light shadowed by the sun's cascades, is evaluated here once per drop.
 #version 460
 #include "shared/rain.h"
 
@@ -13,6 +14,7 @@ layout(std140, set = 0, binding = 0) uniform RainBlock {
 layout(std430, set = 0, binding = 1) readonly buffer Drops {
     RainDrop drops[];
 };
+layout(set = 0, binding = 3) uniform sampler2DArrayShadow shadowMaps; // main light's cascades
 
 layout(location = 0) flat in uint inIndex[];
 layout(location = 0) out vec2 outUv;
@@ -39,7 +41,8 @@ void main() {
         f[k] = clip[k].z > clip[k].w;
     }
     if (all(l) || all(r) || all(b) || all(t) || all(n) || all(f)) return;
-    vec4 colour = rainDropColour(C, d);
+    // Lit once per drop: the main light through its cascaded shadow maps at the drop's head.
+    vec4 colour = rainDropColour(C, d, rainSunVisibility(shadowMaps, C, d.position));
     for (int k = 0; k < 4; ++k) {
         gl_Position = clip[k];
         outUv = vec2(k % 2 == 0 ? -1.0 : 1.0, k < 2 ? 0.0 : 1.0);

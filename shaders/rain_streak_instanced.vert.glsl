@@ -10,6 +10,7 @@ layout(std140, set = 0, binding = 0) uniform RainBlock {
 layout(std430, set = 0, binding = 1) readonly buffer Drops {
     RainDrop drops[];
 };
+layout(set = 0, binding = 3) uniform sampler2DArrayShadow shadowMaps; // main light's cascades
 
 layout(location = 0) out vec2 outUv;
 layout(location = 1) flat out vec4 outColour;
@@ -21,6 +22,8 @@ void main() {
     vec3 p = rainDropCorner(C, d, corner);
     gl_Position = C.viewProj * vec4(p, 1.0);
     outUv = vec2(corner % 2 == 0 ? -1.0 : 1.0, corner < 2 ? 0.0 : 1.0);
-    outColour = rainDropColour(C, d);
+    // The main light through its cascaded shadow maps at the drop's head (the same value at all
+    // 4 corners of the drop: one lookup per vertex, no interpolation).
+    outColour = rainDropColour(C, d, rainSunVisibility(shadowMaps, C, d.position));
     outViewDepth = dot(p - C.camera.xyz, C.forward.xyz);
 }

@@ -1,7 +1,8 @@
 // GPU rain (docs/rain.md): the drop integrator (gravity, quadratic air drag on a drop of known
 // mass, wind), the spawn hashing into the precomputed random buffer, the 3 x 3 cluster window
 // around the camera, the top-down rain-occlusion test, the screen-space collision test, the
-// splash fan and the camera-facing streak. C++ and GLSL both compile this file
+// splash fan, the camera-facing streak and its colour (the main light through the sun's shadow
+// cascades, the sky). C++ and GLSL both compile this file
 // (shaders/shared/common.h): the compute passes (shaders/rain_*.comp.glsl), both streak paths
 // (rain_streak_*.vert.glsl, rain_streak.geom.glsl) and the CPU checks of tests/render/
 // rain_test.cpp run these very functions.
@@ -10,6 +11,7 @@
 
 #include "common.h"
 #include "render_math.h"
+#include "shadow.h"
 #include "sky.h"
 
 MERIDIAN_SHARED_BEGIN
@@ -58,6 +60,8 @@ struct RainConstants {
     vec4 sky[6];          // 288: ambient cube +X, -X, +Y, -Y, +Z, -Z (irradiance)
     vec4 fog;             // 384: x range, y depth curve, z slices, w 1 fog volume bound
     vec4 look;            // 400: x opacity, y sky weight, z light weight, w pixel angle (rad)
+    mat4 cascade[4];      // 416: world -> (u, v, depth) of each main-light shadow cascade
+    vec4 shadow;          // 672: x map size (texels), y depth bias, z 1 shadows on; w unused
 };
 
 // Counters, statistics and indirect arguments, all in one storage buffer that the GPU alone
@@ -283,7 +287,26 @@ SHARED_FN vec3 rainDropCorner(RainConstants c, RainDrop d, int corner) {
     vec3 tail = rainStreakTail(d.position, d.velocity, c.streak.z, c.streak.w);
     return rainStreakCorner(d.position, tail, cam, rainDrawnWidth(c, d), corner);
 }
-SHARED_FN vec4 rainDropColour(RainConstants c, RainDrop d) {
+// The main light's shadow at a drop, as the fog's lighting pass looks it up
+// (shaders/fog_lighting.comp.glsl): the first cascade whose map holds p with a one-texel margin
+// (a hardware 2 x 2 comparison tap reads one texel around the lookup), no normal offset (a drop
+// is no surface; the shadow pass's depth bias keeps the casters' own faces lit). Returns
+// (u, v, reference depth, cascade), cascade -1 where p is unshadowed: shadows off, or beyond
+// the last cascade.
+SHARED_FN vec4 rainShadowLookup(RainConstants c, vec3 p) {
+    if (c.shadow.z < 0.5) return vec4(0.0, 0.0, 0.0, -1.0);
+    for (int k = 0; k < kCascadeCount; ++k) {
+        vec4 s = c.cascade[k] * vec4(p.x, p.y, p.z, 1.0);
+        vec3 coord = vec3(s.x, s.y, s.z) / s.w;
+        if (insideCascade(coord, 1.0, c.shadow.x))
+            return vec4(coord.x, coord.y, coord.z - c.shadow.y, float(k));
+    }
+    return vec4(0.0, 0.0, 0.0, -1.0);
+}
+
+// sunVisibility: the fraction of the main light that reaches the drop (1 in the sun, 0 in a
+// shadow; the streak shaders sample it once per drop with rainSunVisibility below).
+SHARED_FN vec4 rainDropColour(RainConstants c, RainDrop d, float sunVisibility) {
     vec3 cam = vec3(c.camera.x, c.camera.y, c.camera.z);
     vec3 v = normalize(d.position - cam);
     vec3 sky = skyAmbientCube(
@@ -292,11 +315,23 @@ SHARED_FN vec4 rainDropColour(RainConstants c, RainDrop d) {
         vec3(c.sky[4].x, c.sky[4].y, c.sky[4].z), vec3(c.sky[5].x, c.sky[5].y, c.sky[5].z));
     vec3 l = vec3(c.lightDirection.x, c.lightDirection.y, c.lightDirection.z);
     vec3 e = vec3(c.lightIrradiance.x, c.lightIrradiance.y, c.lightIrradiance.z);
-    vec3 radiance = rainRadiance(v, l, e, sky, c.look.y, c.look.z);
+    vec3 radiance = rainRadiance(v, l, e * sunVisibility, sky, c.look.y, c.look.z);
     float opacity = c.look.x * rainNominalWidth(c, d) / rainDrawnWidth(c, d);
     return vec4(radiance.x, radiance.y, radiance.z, opacity);
 }
 
 MERIDIAN_SHARED_END
+
+#ifndef __cplusplus
+// GLSL only (a sampler parameter): the main light's visibility at p through the cascaded shadow
+// maps bound as `maps` (render/rain_pass.cpp binds a 1 x 1 "lit" placeholder when the frame has
+// no shadows). Vertex and geometry shaders have no implicit derivatives: zero gradients read
+// mip 0.
+float rainSunVisibility(sampler2DArrayShadow maps, RainConstants c, vec3 p) {
+    vec4 s = rainShadowLookup(c, p);
+    if (s.w < 0.0) return 1.0;
+    return textureGrad(maps, vec4(s.x, s.y, s.w, s.z), vec2(0.0), vec2(0.0));
+}
+#endif
 
 #endif

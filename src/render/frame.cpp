@@ -147,8 +147,9 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     fogIn.time = light.time;
     record(cmd, fog_, fogIn, &timer_);
     // Rain (docs/rain.md): one simulation step against this frame's G-buffer, then the streaks
-    // into the rain layer, lit by the main light and sky and fogged by the volume just built;
-    // compose lays the layer over the fogged frame. Scopes "rain simulate" and "rain draw".
+    // into the rain layer, lit by the main light (through its shadow cascades) and sky and fogged
+    // by the volume just built; compose lays the layer over the fogged frame. Scopes "rain
+    // simulate" and "rain draw".
     RainInputs rainIn;
     rainIn.camera = camera;
     rainIn.aspect = aspect;
@@ -158,6 +159,10 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     rainIn.lightIrradiance = light.lightIrradiance;
     rainIn.sky = light.sky;
     rainIn.fog = &fog_;
+    // The drops' main light through the cascades rendered above (rain_pass.cpp makes their
+    // depth writes visible to the streaks' vertex / geometry stage).
+    rainIn.shadows = settings_.shadows ? &shadow_ : nullptr;
+    rainIn.cascades = settings_.shadows ? &cascades_ : nullptr;
     recordSimulate(cmd, rain_, rainIn, gbuffer_.position, &timer_);
     recordDraw(cmd, rain_, gbuffer_.depth, &timer_);
     gfx::timerBegin(cmd, timer_, "compose");

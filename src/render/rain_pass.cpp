@@ -191,6 +191,40 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
                                               .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
                                               .name = "rain point"});
     p.linearSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR, .name = "rain linear"});
+    // Without shadow maps the streak shaders still need a comparison sampler bound (they skip
+    // the lookup, RainConstants::shadow.z = 0): 1 x 1 at depth 1, lit wherever it is read.
+    p.compareSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR,
+                                                .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                                                .address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER,
+                                                .compare = true,
+                                                .compareOp = VK_COMPARE_OP_LESS_OR_EQUAL,
+                                                .maxLod = 0.0f,
+                                                .border = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE,
+                                                .name = "rain no-shadow compare"});
+    p.noShadow = gfx::createImage(ctx, {.kind = gfx::ImageKind::Array2D,
+                                        .format = VK_FORMAT_D32_SFLOAT,
+                                        .width = 1,
+                                        .height = 1,
+                                        .layers = 1,
+                                        .usage = VK_IMAGE_USAGE_SAMPLED_BIT,
+                                        .name = "rain no shadow"});
+    gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
+        using namespace gfx;
+        pipelineBarrier(cmd, imageBarrier(p.noShadow, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                                          VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
+        const VkClearDepthStencilValue far{1.0f, 0};
+        const VkImageSubresourceRange range{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
+        vkCmdClearDepthStencilImage(cmd, p.noShadow.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                    &far, 1, &range);
+        pipelineBarrier(cmd, imageBarrier(p.noShadow, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                          VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT,
+                                          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
+    });
     return p;
 }
 
@@ -332,8 +366,15 @@ void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
     const float pixelAngle =
         2.0f * std::tan(glm::radians(in.camera.fovYDegrees) * 0.5f) / float(draw.height);
     c.look = vec4(s.opacity, s.skyWeight, s.lightWeight, pixelAngle);
+    // The main light's shadow, looked up as the fog's lighting pass does (no extra depth bias:
+    // the shadow pass's rasterization bias already keeps lit surfaces out of their own shadow).
+    const bool shadows = in.shadows && in.cascades;
+    for (int i = 0; i < 4; ++i)
+        c.cascade[i] = shadows ? (*in.cascades)[size_t(i)].worldToShadow : mat4(1.0f);
+    c.shadow = vec4(shadows ? float(in.shadows->size) : 1.0f, 0.0f, shadows ? 1.0f : 0.0f, 0.0f);
     std::memcpy(pass.constantsUbo.data, &c, sizeof(c));
     pass.fog = in.fog;
+    pass.shadows = shadows ? in.shadows : nullptr;
     pass.visible = rainVisibleClusters(c);
 
     if (timer) timerBegin(cmd, *timer, "rain simulate");
@@ -458,6 +499,18 @@ void recordDraw(VkCommandBuffer cmd, RainPass& pass, const gfx::Image& depth,
                                            VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                                        VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
                                        VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL)});
+    if (pass.shadows && pass.settings.enabled) {
+        // ShadowPass::record made its depth writes visible to fragment shaders only, and its
+        // layout transition happened before that stage; the drops are lit earlier, in the vertex
+        // (instanced) or geometry stage. The source scope includes the fragment shader stage so
+        // that this barrier chains after the transition.
+        pipelineBarrier(cmd, memoryBarrier(VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                               VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT |
+                                               VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                           VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                                           VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT,
+                                           VK_ACCESS_2_SHADER_SAMPLED_READ_BIT));
+    }
     beginRendering(cmd, pass.extent, {ColorTarget{.view = pass.target.view}},
                    DepthTarget{.view = depth.view,
                                .load = VK_ATTACHMENT_LOAD_OP_LOAD,
@@ -467,11 +520,15 @@ void recordDraw(VkCommandBuffer cmd, RainPass& pass, const gfx::Image& depth,
         const Pipeline& pipeline = gs ? pass.drawGeometry : pass.drawInstanced;
         bindPipeline(cmd, pipeline);
         const VkImageView fogView = pass.fog ? pass.fog->integrated.view : pass.noFog.view;
+        const VkImageView shadowView = pass.shadows ? pass.shadows->maps.view : pass.noShadow.view;
+        const VkSampler shadowSampler =
+            pass.shadows ? pass.shadows->compareSampler : pass.compareSampler;
         pushBindings(cmd, pipeline,
                      Bindings()
                          .buffer(0, pass.constantsUbo)
                          .buffer(1, pass.drops[pass.current])
-                         .sampled(2, fogView, pass.linearSampler));
+                         .sampled(2, fogView, pass.linearSampler)
+                         .sampled(3, shadowView, shadowSampler));
         const int base = gs ? sh::kRainDrawPointBase : sh::kRainDrawInstBase;
         for (int k = 0; k < 9; ++k)
             if (pass.visible[size_t(k)])
@@ -538,6 +595,8 @@ void destroy(gfx::Context& ctx, RainPass& pass) {
     gfx::destroyBuffer(ctx, pass.statsReadback);
     gfx::destroyImage(ctx, pass.target);
     gfx::destroyImage(ctx, pass.noFog);
+    gfx::destroyImage(ctx, pass.noShadow);
+    gfx::destroySampler(ctx, pass.compareSampler);
     gfx::destroySampler(ctx, pass.pointSampler);
     gfx::destroySampler(ctx, pass.linearSampler);
     for (gfx::Pipeline* p :

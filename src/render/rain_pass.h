@@ -23,6 +23,8 @@
 #include "core/math.h"
 #include "gfx/gfx.h"
 #include "render/camera.h"
+#include "render/cascades.h"
+#include "render/shadow_pass.h"
 #include "scene/heightfield.h"
 #include "shaders/shared/rain.h"
 
@@ -89,6 +91,12 @@ struct RainInputs {
     std::array<vec3, 6> sky{};
     // The fog volume as FogPass::record leaves it (SHADER_READ_ONLY); null: no fog on the rain.
     const FogPass* fog = nullptr;
+    // The main light's cascaded shadow maps as ShadowPass::record leaves them (SHADER_READ_ONLY,
+    // after their depth writes; recordDraw makes them visible to the vertex / geometry stage
+    // that lights each drop) and their matrices; either null: the drops are lit unshadowed.
+    // Both must outlive recordDraw's recording.
+    const ShadowPass* shadows = nullptr;
+    const Cascades* cascades = nullptr;
 };
 
 // Counts of the last finished frame (from the mapped copy of the GPU counters).
@@ -120,6 +128,8 @@ struct RainPass {
     gfx::Buffer statsReadback;        // copy of `counters` after each frame, Readback memory
     gfx::Image target;                // RGBA16F premultiplied rain layer; SHADER_READ_ONLY
     gfx::Image noFog;                 // 1 x 1 x 1 RGBA16F (0, 0, 0, 1): "no fog"
+    gfx::Image noShadow;              // 1 x 1 D32 array at depth 1: "no shadow" placeholder
+    VkSampler compareSampler = VK_NULL_HANDLE; // for noShadow
     VkSampler pointSampler = VK_NULL_HANDLE;
     VkSampler linearSampler = VK_NULL_HANDLE;
     HeightField occlusion; // the rain map (CPU copy)
@@ -132,7 +142,8 @@ struct RainPass {
     uint32_t frameIndex = 0;
     std::array<bool, 9> visible{};
     shared::RainConstants constants{};
-    const FogPass* fog = nullptr; // of the last recordSimulate
+    const FogPass* fog = nullptr;        // of the last recordSimulate
+    const ShadowPass* shadows = nullptr; // of the last recordSimulate; null: unshadowed
 };
 
 // `occlusion`: the rain map (scene/heightfield.h buildRainOcclusion); null: nothing is covered.

@@ -4,7 +4,9 @@
 // splash ever appears in it; every collided drop becomes exactly 6 splash droplets at its hit
 // point, and the GPU's collisions are the ones the CPU finds with the same test on the read-back
 // G-buffer; live drops never exceed the capacity; a seed gives bit-identical buffers; only the
-// clusters in the frustum are drawn, and both streak paths draw the same rain.
+// clusters in the frustum are drawn, and both streak paths draw the same rain; drops in a box's
+// shadow (the sun's cascaded shadow maps) lose the main light, those in the sun keep the CPU's
+// unshadowed radiance, on both paths.
 #include "render/rain_pass.h"
 
 #include "core/error.h"
@@ -17,8 +19,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
+#include <string>
 
 using namespace meridian;
 using namespace meridian::render;
@@ -415,4 +419,105 @@ TEST_F(Rain, OnlyClustersInTheFrustumAreDrawnAndBothPathsAgree) {
     EXPECT_GT(covA, 1.0);
     EXPECT_NEAR(covA, covB, 1e-3 * covB + 1e-3);
     EXPECT_LT(diff, 1e-3 * covB + 1e-3);
+}
+
+TEST_F(Rain, DropsInABoxsShadowLoseTheMainLight) {
+    // A slab above the rain window over everything east of x = 8 (the camera's plane: the right
+    // half of the screen), lit from the south and above: the light's ray from any drop keeps its
+    // x, so the drops right of the screen's centre are in the slab's shadow and those left of it
+    // in the sun, whatever their depth. The G-buffer is the ground's alone (the slab casts
+    // shadows, it is not in view). Sky off: the drops show the main light only, so a pixel's
+    // rgb / a (premultiplied, no fog) is the drops' rainRadiance, which the CPU evaluates along
+    // the pixel's ray.
+    gfx::Context& c = ctx();
+    GroundRig rig(c);
+    World slab;
+    slab.materials = {test::greyMaterial(0.5f, "slab")};
+    slab.meshes = {test::boxMesh(vec3(8.0f, -60.0f, 10.0f), vec3(80.0f, 80.0f, 11.0f), 0)};
+    slab.instances = {{0, mat4(1.0f)}};
+    const FlatScene flat = flatten(slab);
+    SceneGpu scene = createSceneGpu(c, slab, flat);
+    ShadowPass shadows = createShadowPass(c, 1024);
+
+    RainInputs in = rainInputs(1.0f);
+    in.sky = {};
+    in.lightDirection = glm::normalize(vec3(0.0f, -0.3f, 1.0f));
+    in.lightIrradiance = vec3(10.0f);
+    const Cascades cascades =
+        fitCascades(in.camera, in.aspect, in.lightDirection, scene.bounds, CascadeSettings{});
+    const mat4 invViewProj = glm::inverse(in.camera.projection(in.aspect) * in.camera.view());
+    // The main-light radiance of a drop seen through pixel (x, y) in full sun.
+    auto sunlit = [&](int x, int y) {
+        const vec2 ndc((float(x) + 0.5f) / float(kExtent.width) * 2.0f - 1.0f,
+                       (float(y) + 0.5f) / float(kExtent.height) * 2.0f - 1.0f);
+        const vec4 p = invViewProj * vec4(ndc, 0.5f, 1.0f);
+        const vec3 v = glm::normalize(vec3(p) / p.w - in.camera.position);
+        return sh::rainRadiance(v, in.lightDirection, in.lightIrradiance, vec3(0.0f), 1.0f, 1.0f).y;
+    };
+
+    for (RainRenderPath path : {RainRenderPath::GeometryShader, RainRenderPath::Instanced}) {
+        for (bool withShadows : {true, false}) {
+            SCOPED_TRACE(std::string(rainRenderPathName(path)) +
+                         (withShadows ? ", shadows" : ", no shadows"));
+            RainSettings s = smallSettings();
+            s.capacity = 9 * 16384;
+            s.density = 3.0f;
+            s.dropWidth = 0.03f; // more covered pixels
+            s.skyWeight = 0.0f;
+            s.path = path;
+            RainPass pass = createRainPass(c, s);
+            resize(c, pass, kExtent);
+            RainInputs frame = in;
+            frame.shadows = withShadows ? &shadows : nullptr;
+            frame.cascades = withShadows ? &cascades : nullptr;
+            gfx::submitOnce(c, [&](VkCommandBuffer cmd) {
+                record(cmd, shadows, scene, cascades);
+                recordSimulate(cmd, pass, frame, rig.g.gbuffer.position);
+                recordDraw(cmd, pass, rig.g.gbuffer.depth);
+            });
+            EXPECT_EQ(rainStats(pass).overflow, 0u);
+            const ImageF img = rig.g.read(pass.target);
+            // Left (sun) and right (shadow) of the centre column, 8 pixels clear of it (the
+            // shadow map's texels and the streaks' one-pixel widening blur the edge).
+            int litN = 0, shadeN = 0;
+            double litSum = 0.0, shadeSum = 0.0, litWorst = 0.0, shadeMost = 0.0;
+            const int mid = int(kExtent.width) / 2;
+            for (int y = 0; y < int(kExtent.height); ++y)
+                for (int x = 0; x < int(kExtent.width); ++x) {
+                    if (std::abs(x + 0.5f - float(mid)) < 8.0f) continue;
+                    const float* px = &img.rgba[(size_t(y) * kExtent.width + size_t(x)) * 4];
+                    if (px[3] < 0.02f) continue;
+                    const double ratio = double(px[1] / px[3]) / double(sunlit(x, y));
+                    if (x < mid) {
+                        ++litN;
+                        litSum += ratio;
+                        litWorst = std::max(litWorst, std::abs(ratio - 1.0));
+                    } else {
+                        ++shadeN;
+                        shadeSum += ratio;
+                        shadeMost = std::max(shadeMost, ratio);
+                    }
+                }
+            ASSERT_GT(litN, 100);
+            ASSERT_GT(shadeN, 100);
+            const double lit = litSum / litN, shade = shadeSum / shadeN;
+            std::printf("[%s%s] sun side: %d px, mean %.4f of the CPU radiance, worst %.4f off; "
+                        "shadow side: %d px, mean %.4f, most %.4f\n",
+                        rainRenderPathName(path), withShadows ? "" : ", no shadows", litN, lit,
+                        litWorst, shadeN, shade, shadeMost);
+            // Drops in the sun: the unshadowed CPU radiance (up to the streak's length: a drop's
+            // own direction differs from its pixels' by a few degrees near the camera).
+            EXPECT_NEAR(lit, 1.0, 0.03);
+            EXPECT_LT(litWorst, 0.15);
+            if (withShadows) {
+                EXPECT_LT(shade, 0.02) << "main light on drops in the slab's shadow";
+                EXPECT_LT(shadeMost, 0.1);
+            } else {
+                EXPECT_NEAR(shade, 1.0, 0.03) << "without shadow maps every drop is in the sun";
+            }
+            destroy(c, pass);
+        }
+    }
+    destroy(c, shadows);
+    destroy(c, scene);
 }

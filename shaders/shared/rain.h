@@ -324,7 +324,7 @@ MERIDIAN_SHARED_END
 
 #ifndef __cplusplus
 // GLSL only (a sampler parameter): the main light's visibility at p through the cascaded shadow
-// maps bound as `maps` (render/rain_pass.cpp binds a 1 x 1 "lit" placeholder when the frame has
+// maps bound as `maps` (render/rain_pass.cpp binds the always-lit UnshadowedMap when the frame has
 // no shadows). Vertex and geometry shaders have no implicit derivatives: zero gradients read
 // mip 0.
 float rainSunVisibility(sampler2DArrayShadow maps, RainConstants c, vec3 p) {

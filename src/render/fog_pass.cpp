@@ -187,39 +187,7 @@ FogPass createFogPass(gfx::Context& ctx, const FogSettings& settings) {
                                                   .address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
                                                   .maxLod = 0.0f,
                                                   .name = "fog linear"});
-    pass.compareSampler =
-        gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR,
-                                 .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
-                                 .address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER,
-                                 .compare = true,
-                                 .compareOp = VK_COMPARE_OP_LESS_OR_EQUAL,
-                                 .maxLod = 0.0f,
-                                 .border = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE,
-                                 .name = "fog no-shadow compare"});
-    pass.noShadow = gfx::createImage(ctx, {.kind = gfx::ImageKind::Array2D,
-                                           .format = VK_FORMAT_D32_SFLOAT,
-                                           .width = 1,
-                                           .height = 1,
-                                           .layers = 1,
-                                           .usage = VK_IMAGE_USAGE_SAMPLED_BIT,
-                                           .name = "fog no shadow"});
-    gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
-        using namespace gfx;
-        pipelineBarrier(cmd, imageBarrier(pass.noShadow, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                                          VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
-        const VkClearDepthStencilValue far{1.0f, 0};
-        const VkImageSubresourceRange range{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
-        vkCmdClearDepthStencilImage(cmd, pass.noShadow.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                    &far, 1, &range);
-        pipelineBarrier(cmd, imageBarrier(pass.noShadow, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
-    });
+    pass.noShadow = createUnshadowedMap(ctx, "fog no shadow");
     createVolumes(ctx, pass);
     return pass;
 }
@@ -372,8 +340,9 @@ void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTim
     // Pass 2: lighting (+ temporal blend with the other light volume).
     if (timer) timerBegin(cmd, *timer, "fog lighting");
     bindPipeline(cmd, pass.lighting);
-    const VkImageView shadowView = shadows ? in.shadows->maps.view : pass.noShadow.view;
-    const VkSampler shadowSampler = shadows ? in.shadows->compareSampler : pass.compareSampler;
+    const VkImageView shadowView = shadows ? in.shadows->maps.view : pass.noShadow.image.view;
+    const VkSampler shadowSampler =
+        shadows ? in.shadows->compareSampler : pass.noShadow.compareSampler;
     pushBindings(cmd, pass.lighting,
                  Bindings()
                      .image(0, pass.densityVolume.view, VK_IMAGE_LAYOUT_GENERAL)
@@ -505,10 +474,9 @@ ImageF readFogSlice(gfx::Context& ctx, const FogPass& pass, FogVolume volume, ui
 
 void destroy(gfx::Context& ctx, FogPass& pass) {
     destroyVolumes(ctx, pass);
-    gfx::destroyImage(ctx, pass.noShadow);
+    destroy(ctx, pass.noShadow);
     gfx::destroyBuffer(ctx, pass.constantsUbo);
     gfx::destroySampler(ctx, pass.linearSampler);
-    gfx::destroySampler(ctx, pass.compareSampler);
     for (gfx::Pipeline* p : {&pass.density, &pass.lighting, &pass.accumulate, &pass.apply})
         gfx::destroyPipeline(ctx, *p);
     for (gfx::Shader* sh : {&pass.densityCs, &pass.lightingCs, &pass.accumulateCs, &pass.applyCs})

@@ -102,13 +102,12 @@ struct FogPass {
     gfx::Image densityVolume;               // R16F: density (x the sea-level medium)
     std::array<gfx::Image, 2> lightVolumes; // RGBA16F: rgb sigma_s L_in, a density; ping-pong
     gfx::Image integrated;    // RGBA16F: rgb in-scattering, a transmittance; SHADER_READ_ONLY
-    gfx::Image noShadow;      // 1 x 1 D32 array at depth 1, bound when no shadow map is given
+    UnshadowedMap noShadow;   // bound when no shadow map is given
     gfx::Buffer constantsUbo; // FogConstants, Upload memory
     gfx::Buffer lightsSsbo;   // FogLight[maxLights], Upload memory
     gfx::Buffer boxesSsbo;    // FogBox[boxes], Upload memory
     VkSampler linearSampler = VK_NULL_HANDLE;
-    VkSampler compareSampler = VK_NULL_HANDLE; // for noShadow
-    shared::FogConstants constants{};          // of the last recorded frame
+    shared::FogConstants constants{}; // of the last recorded frame
     uint32_t frameIndex = 0;
     uint32_t current = 0;      // the light volume the last frame wrote
     bool historyValid = false; // the other light volume holds a previous frame

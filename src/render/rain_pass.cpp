@@ -191,40 +191,9 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
                                               .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
                                               .name = "rain point"});
     p.linearSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR, .name = "rain linear"});
-    // Without shadow maps the streak shaders still need a comparison sampler bound (they skip
-    // the lookup, RainConstants::shadow.z = 0): 1 x 1 at depth 1, lit wherever it is read.
-    p.compareSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR,
-                                                .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
-                                                .address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER,
-                                                .compare = true,
-                                                .compareOp = VK_COMPARE_OP_LESS_OR_EQUAL,
-                                                .maxLod = 0.0f,
-                                                .border = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE,
-                                                .name = "rain no-shadow compare"});
-    p.noShadow = gfx::createImage(ctx, {.kind = gfx::ImageKind::Array2D,
-                                        .format = VK_FORMAT_D32_SFLOAT,
-                                        .width = 1,
-                                        .height = 1,
-                                        .layers = 1,
-                                        .usage = VK_IMAGE_USAGE_SAMPLED_BIT,
-                                        .name = "rain no shadow"});
-    gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
-        using namespace gfx;
-        pipelineBarrier(cmd, imageBarrier(p.noShadow, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                                          VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
-        const VkClearDepthStencilValue far{1.0f, 0};
-        const VkImageSubresourceRange range{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
-        vkCmdClearDepthStencilImage(cmd, p.noShadow.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                    &far, 1, &range);
-        pipelineBarrier(cmd, imageBarrier(p.noShadow, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                          VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT,
-                                          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
-    });
+    // Without shadow maps the streak shaders still need a shadow map bound (they skip the
+    // lookup, RainConstants::shadow.z = 0).
+    p.noShadow = createUnshadowedMap(ctx, "rain no shadow");
     return p;
 }
 
@@ -520,9 +489,10 @@ void recordDraw(VkCommandBuffer cmd, RainPass& pass, const gfx::Image& depth,
         const Pipeline& pipeline = gs ? pass.drawGeometry : pass.drawInstanced;
         bindPipeline(cmd, pipeline);
         const VkImageView fogView = pass.fog ? pass.fog->integrated.view : pass.noFog.view;
-        const VkImageView shadowView = pass.shadows ? pass.shadows->maps.view : pass.noShadow.view;
+        const VkImageView shadowView =
+            pass.shadows ? pass.shadows->maps.view : pass.noShadow.image.view;
         const VkSampler shadowSampler =
-            pass.shadows ? pass.shadows->compareSampler : pass.compareSampler;
+            pass.shadows ? pass.shadows->compareSampler : pass.noShadow.compareSampler;
         pushBindings(cmd, pipeline,
                      Bindings()
                          .buffer(0, pass.constantsUbo)
@@ -595,8 +565,7 @@ void destroy(gfx::Context& ctx, RainPass& pass) {
     gfx::destroyBuffer(ctx, pass.statsReadback);
     gfx::destroyImage(ctx, pass.target);
     gfx::destroyImage(ctx, pass.noFog);
-    gfx::destroyImage(ctx, pass.noShadow);
-    gfx::destroySampler(ctx, pass.compareSampler);
+    destroy(ctx, pass.noShadow);
     gfx::destroySampler(ctx, pass.pointSampler);
     gfx::destroySampler(ctx, pass.linearSampler);
     for (gfx::Pipeline* p :

@@ -128,8 +128,7 @@ struct RainPass {
     gfx::Buffer statsReadback;        // copy of `counters` after each frame, Readback memory
     gfx::Image target;                // RGBA16F premultiplied rain layer; SHADER_READ_ONLY
     gfx::Image noFog;                 // 1 x 1 x 1 RGBA16F (0, 0, 0, 1): "no fog"
-    gfx::Image noShadow;              // 1 x 1 D32 array at depth 1: "no shadow" placeholder
-    VkSampler compareSampler = VK_NULL_HANDLE; // for noShadow
+    UnshadowedMap noShadow;           // bound when the frame has no shadow maps
     VkSampler pointSampler = VK_NULL_HANDLE;
     VkSampler linearSampler = VK_NULL_HANDLE;
     HeightField occlusion; // the rain map (CPU copy)

@@ -91,4 +91,49 @@ void destroy(gfx::Context& ctx, ShadowPass& pass) {
     pass = {};
 }
 
+UnshadowedMap createUnshadowedMap(gfx::Context& ctx, const char* name) {
+    UnshadowedMap map;
+    map.compareSampler =
+        gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR,
+                                 .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                                 .address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER,
+                                 .compare = true,
+                                 .compareOp = VK_COMPARE_OP_LESS_OR_EQUAL,
+                                 .maxLod = 0.0f,
+                                 .border = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE,
+                                 .name = name});
+    map.image = gfx::createImage(ctx, {.kind = gfx::ImageKind::Array2D,
+                                       .format = VK_FORMAT_D32_SFLOAT,
+                                       .width = 1,
+                                       .height = 1,
+                                       .layers = 1,
+                                       .usage = VK_IMAGE_USAGE_SAMPLED_BIT,
+                                       .name = name});
+    gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
+        using namespace gfx;
+        pipelineBarrier(cmd, imageBarrier(map.image, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                                          VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
+        const VkClearDepthStencilValue far{1.0f, 0};
+        const VkImageSubresourceRange range{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
+        vkCmdClearDepthStencilImage(cmd, map.image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                    &far, 1, &range);
+        // A one-time submit: waiting in every shader stage costs nothing here.
+        pipelineBarrier(cmd, imageBarrier(map.image, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
+    });
+    return map;
+}
+
+void destroy(gfx::Context& ctx, UnshadowedMap& map) {
+    gfx::destroyImage(ctx, map.image);
+    gfx::destroySampler(ctx, map.compareSampler);
+    map = {};
+}
+
 } // namespace meridian::render

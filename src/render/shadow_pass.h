@@ -27,4 +27,14 @@ ShadowPass createShadowPass(gfx::Context& ctx, uint32_t mapSize);
 void record(VkCommandBuffer cmd, ShadowPass& pass, const SceneGpu& scene, const Cascades& cascades);
 void destroy(gfx::Context& ctx, ShadowPass& pass);
 
+// What a pass that samples the shadow maps binds when the frame has none (shadows off, or a test
+// without a shadow pass): a 1 x 1 D32 array at depth 1 with a comparison sampler whose border is
+// white, so every lookup reads "lit". Left in SHADER_READ_ONLY_OPTIMAL for every shader stage.
+struct UnshadowedMap {
+    gfx::Image image;
+    VkSampler compareSampler = VK_NULL_HANDLE;
+};
+UnshadowedMap createUnshadowedMap(gfx::Context& ctx, const char* name);
+void destroy(gfx::Context& ctx, UnshadowedMap& map);
+
 } // namespace meridian::render

@@ -56,8 +56,12 @@ meridian_shaders(meridian_shaders ${CMAKE_SOURCE_DIR}/shaders)
 meridian_module(core
   PUBLIC glm::glm fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::STB tinyexr::tinyexr)
-target_compile_definitions(meridian_core PUBLIC
-  MERIDIAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MERIDIAN_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(meridian_core PUBLIC MERIDIAN_VERSION="${PROJECT_VERSION}")
+# The source tree's path is compiled into the one file that falls back to it (core/file.cpp), not
+# into every object: objects stay independent of where the checkout lies (ccache hits across
+# checkouts, and a copied binary does not depend on it except as the last fallback).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/file.cpp PROPERTIES
+  COMPILE_DEFINITIONS MERIDIAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 meridian_module(scene PUBLIC meridian_core embree TBB::tbb PRIVATE TinyGLTF::TinyGLTF recast)
 meridian_module(bake PUBLIC meridian_scene embree TBB::tbb PRIVATE PkgConfig::STB)
 meridian_module(gfx PUBLIC meridian_core volk PRIVATE PkgConfig::SPIRV_CROSS)

@@ -11,13 +11,17 @@ function(meridian_test_folder name lib)
   if(NOT sources)
     return()
   endif()
-  add_executable(test_${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_main.cpp)
+  add_executable(test_${name} ${sources})
   target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(test_${name} PRIVATE ${lib} GTest::gtest GTest::gmock)
-  target_compile_definitions(test_${name} PRIVATE
+  # Only the shared main knows the paths, so that the test objects do not depend on them.
+  add_library(test_main_${name} OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/test_main.cpp)
+  target_link_libraries(test_main_${name} PRIVATE GTest::gtest)
+  target_compile_definitions(test_main_${name} PRIVATE
     MERIDIAN_TEST_BIN="$<TARGET_FILE:meridian>"
     MERIDIAN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     MERIDIAN_TEST_OUT_DIR="${CMAKE_BINARY_DIR}/test-out")
+  target_sources(test_${name} PRIVATE $<TARGET_OBJECTS:test_main_${name}>)
   meridian_warnings(test_${name})
   add_dependencies(test_${name} meridian meridian_shaders meridian_data)
   gtest_discover_tests(test_${name}

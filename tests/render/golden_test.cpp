@@ -95,12 +95,8 @@ TEST_F(Golden, TownUnderTwoWeathers) {
                           {"town_fog_6h30", "fog", 6.5}};
     const bool update = std::getenv("MERIDIAN_UPDATE_GOLDEN") != nullptr &&
                         std::string(std::getenv("MERIDIAN_UPDATE_GOLDEN")) == "1";
-    // $MERIDIAN_TEST_DATA, else the source tree's tests/data (so the goldens are found however
-    // the test is started).
-    const auto goldenDir = (std::getenv("MERIDIAN_TEST_DATA")
-                                ? test::testDataDir()
-                                : std::filesystem::path(MERIDIAN_SOURCE_DIR) / "tests" / "data") /
-                           "golden";
+    // $MERIDIAN_TEST_DATA (the shared test main sets it to the source tree's tests/data).
+    const auto goldenDir = test::testDataDir() / "golden";
     const auto outDir = test::testOutDir("Golden.TownUnderTwoWeathers");
     for (const Case& c : cases) {
         SCOPED_TRACE(c.name);

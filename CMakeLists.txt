@@ -52,28 +52,35 @@ include(cmake/Viewer.cmake)
 
 meridian_shaders(meridian_shaders ${CMAKE_SOURCE_DIR}/shaders)
 
-# One library per module; dependencies point one way (docs/architecture in DESIGN.md).
+# One library per module; dependencies point one way (docs/design.md, "Architecture"; the allowed
+# includes are checked by tests/architecture: cmake/module-matrix.txt).
 meridian_module(core
   PUBLIC glm::glm fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::STB tinyexr::tinyexr)
-target_compile_definitions(meridian_core PUBLIC MERIDIAN_VERSION="${PROJECT_VERSION}")
+# Inside the program the shared headers and include/meridian/mbake.h use glm (engines get
+# shaders/shared/minivec.h instead); one choice for every object keeps the types the same.
+target_compile_definitions(meridian_core PUBLIC MERIDIAN_VERSION="${PROJECT_VERSION}"
+  MERIDIAN_MBAKE_WITH_GLM=1)
 # The source tree's path is compiled into the one file that falls back to it (core/file.cpp), not
 # into every object: objects stay independent of where the checkout lies (ccache hits across
 # checkouts, and a copied binary does not depend on it except as the last fallback).
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/file.cpp PROPERTIES
   COMPILE_DEFINITIONS MERIDIAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+meridian_module(probes PUBLIC meridian_core PRIVATE PkgConfig::STB)
 meridian_module(scene PUBLIC meridian_core embree TBB::tbb PRIVATE TinyGLTF::TinyGLTF recast)
-meridian_module(bake PUBLIC meridian_scene embree TBB::tbb PRIVATE PkgConfig::STB)
+meridian_module(bake PUBLIC meridian_probes meridian_scene embree TBB::tbb)
 meridian_module(gfx PUBLIC meridian_core volk PRIVATE PkgConfig::SPIRV_CROSS)
-meridian_module(render PUBLIC meridian_gfx meridian_scene meridian_bake)
-meridian_module(runtime PUBLIC meridian_render meridian_bake)
+meridian_module(render PUBLIC meridian_gfx meridian_probes)
+meridian_module(runtime PUBLIC meridian_render meridian_probes)
+meridian_module(reference PUBLIC meridian_scene meridian_core)
+meridian_module(tools PUBLIC meridian_runtime meridian_bake meridian_scene)
 if(MERIDIAN_HAS_VIEWER)
-  meridian_module(viewer PUBLIC meridian_runtime meridian_imgui)
+  meridian_module(viewer PUBLIC meridian_tools meridian_imgui)
 endif()
 
 file(GLOB MERIDIAN_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(meridian ${MERIDIAN_APP_SOURCES})
-target_link_libraries(meridian PRIVATE meridian_runtime CLI11::CLI11)
+target_link_libraries(meridian PRIVATE meridian_tools CLI11::CLI11)
 if(MERIDIAN_HAS_VIEWER)
   target_link_libraries(meridian PRIVATE meridian_viewer)
   target_compile_definitions(meridian PRIVATE MERIDIAN_HAS_VIEWER=1)

@@ -25,7 +25,7 @@ double since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-void run(const char* label, float size, uint32_t seed, bake::Placement placement, int threads) {
+void run(const char* label, float size, uint32_t seed, probes::Placement placement, int threads) {
     auto t0 = Clock::now();
     World world = generateTown(TownParams{seed, size});
     const double generate = since(t0);
@@ -35,7 +35,7 @@ void run(const char* label, float size, uint32_t seed, bake::Placement placement
     const double bvh = since(t0);
     std::unique_ptr<NavMesh> nav;
     double navSeconds = 0.0;
-    if (placement == bake::Placement::Navmesh) {
+    if (placement == probes::Placement::Navmesh) {
         t0 = Clock::now();
         nav = std::make_unique<NavMesh>(NavMesh::build(world));
         navSeconds = since(t0);
@@ -47,14 +47,14 @@ void run(const char* label, float size, uint32_t seed, bake::Placement placement
     scene.navmesh = nav.get();
     const GeoLocation where = world.location;
     scene.lightDirection = [where](double h) { return mainLight(where, h).direction; };
-    bake::BakeSettings settings;
+    probes::BakeSettings settings;
     settings.placement = placement;
     bake::BakeRunOptions opts;
     opts.threads = threads;
     opts.quiet = true;
     bake::BakeResult r = bake::bakeWorld(scene, settings, opts);
     t0 = Clock::now();
-    const std::vector<uint8_t> bytes = bake::serializeBake(r.bake);
+    const std::vector<uint8_t> bytes = probes::serializeBake(r.bake);
     const double serialize = since(t0);
     const bake::BakeStats& s = r.stats;
     const double total = generate + bvh + navSeconds + s.total + serialize;
@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    if (only != "grid") run("navmesh placement", navSize, seed, bake::Placement::Navmesh, threads);
-    if (only != "navmesh") run("grid placement", gridSize, seed, bake::Placement::Grid, threads);
+    if (only != "grid") run("navmesh placement", navSize, seed, probes::Placement::Navmesh, threads);
+    if (only != "navmesh") run("grid placement", gridSize, seed, probes::Placement::Grid, threads);
     return 0;
 }

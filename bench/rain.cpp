@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
         cam.target = vec3(0.5f, 10.0f, ground + 4.0f);
         g.prepare(extent);
         gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) { g.record(cmd, cam); });
-        const HeightField map = render::buildWorldRainMap(g.flat, 0.5f);
+        const HeightField map = bake::buildWorldMaps(RayScene(g.flat), g.flat.bounds).rain;
 
         fmt::print("bench_rain: {}x{}, {} timed frames, device {}\n", width, height, frames,
                    gfx::describeDevice(ctx.info));

@@ -8,10 +8,10 @@
 // Without --bake the town's probes are synthetic (the GPU cost does not depend on their values):
 // a closed-form ground bounce per baked hour, streamed from a bake file written to a temporary
 // folder, so the update's numbers include real sector reads.
-#include "bake/bakefile.h"
+#include "probes/bakefile.h"
 #include "core/weather.h"
 #include "gfx/gfx.h"
-#include "runtime/bake_world.h"
+#include "tools/bake_world.h"
 #include "runtime/renderer.h"
 #include "scene/town.h"
 #include "shaders/shared/basis.h"
@@ -31,11 +31,11 @@ using namespace meridian;
 
 namespace {
 
-bake::Bake syntheticTownBake(const Town& town) {
+probes::Bake syntheticTownBake(const Town& town) {
     const TownInfo& info = town.info;
     const uint32_t n = 16;
     const float spacing = 2.0f;
-    bake::Bake b;
+    probes::Bake b;
     b.settings.sectorProbes = n;
     b.settings.spacing = spacing;
     b.world = town.world.identity;
@@ -47,23 +47,23 @@ bake::Bake syntheticTownBake(const Town& town) {
     for (float h : b.settings.times) dirs.push_back(mainLight(b.location, h).direction);
     for (int j = 0; j < sectors; ++j)
         for (int i = 0; i < sectors; ++i) {
-            bake::Sector s;
+            probes::Sector s;
             s.index = ivec2(i, j);
-            s.texture.assign(bake::sectorTextureBytes(n, b.timeCount()), 0);
+            s.texture.assign(probes::sectorTextureBytes(n, b.timeCount()), 0);
             s.probes.resize(size_t(n) * n);
             for (uint32_t v = 0; v < n; ++v)
                 for (uint32_t u = 0; u < n; ++u) {
                     auto& p = s.probes[size_t(v) * n + u];
-                    p.state = bake::ProbeState::Baked;
+                    p.state = probes::ProbeState::Baked;
                     p.z = info.groundHeight(b.grid.origin.y +
                                             (float(j * int(n) + int(v)) + 0.5f) * spacing) +
                           1.5f;
                     for (uint32_t t = 0; t < b.timeCount(); ++t) {
-                        bake::ProbeIrradiance e;
+                        probes::ProbeIrradiance e;
                         for (int k = 0; k < 4; ++k)
                             e.basis[size_t(k)] = vec3(0.35f * std::max(dirs[t].z, 0.0f) *
                                                       (1.0f - shared::basisDirection(k).z) * 0.5f);
-                        bake::encodeProbe(s, n, u, v, t, e);
+                        probes::encodeProbe(s, n, u, v, t, e);
                     }
                 }
             b.sectors.push_back(std::move(s));
@@ -105,11 +105,11 @@ int main(int argc, char** argv) {
             const auto dir = std::filesystem::temp_directory_path() / "meridian-bench-render";
             std::filesystem::create_directories(dir);
             bakePath = (dir / fmt::format("town{}-{}.mbake", int(size), seed)).string();
-            bake::writeBake(bakePath, syntheticTownBake(town));
+            probes::writeBake(bakePath, syntheticTownBake(town));
             world = std::make_shared<World>(std::move(town.world));
         } else {
             world = std::make_shared<World>(
-                runtime::loadBakeWorld(bake::readBakeHeader(bakePath).world, bakePath));
+                tools::loadBakeWorld(probes::readBakeHeader(bakePath).world, bakePath));
         }
         gfx::ContextPtr ctx = gfx::createContext({});
         auto renderer = runtime::Renderer::create(

@@ -7,7 +7,7 @@
 //   bench_ssao [--resolution WxH] [--frames N] [--rays N] [--half] [--size M] [--seed N]
 #include "gfx/gfx.h"
 #include "render/ssao_pass.h"
-#include "render/ssao_reference.h"
+#include "reference/ssao_reference.h"
 #include "scene/raytrace.h"
 #include "scene/scene.h"
 #include "scene/town.h"
@@ -111,10 +111,10 @@ int main(int argc, char** argv) {
             const ImageF ao = g.read(ssao.ao);
             const ImageF pos = g.read(g.gbuffer.position);
             const ImageF nrm = g.read(g.gbuffer.normal);
-            const ImageF ref = render::referenceAo(rayScene, pos, nrm, settings.radius, rays);
-            const double mse = render::aoMeanSquaredError(ao, ref, pos);
+            const ImageF ref = reference::referenceAo(rayScene, pos, nrm, settings.radius, rays);
+            const double mse = reference::aoMeanSquaredError(ao, ref, pos);
             const double one =
-                render::aoMeanSquaredError(makeImageF(width, height, vec4(1.0f)), ref, pos);
+                reference::aoMeanSquaredError(makeImageF(width, height, vec4(1.0f)), ref, pos);
             fmt::print("  {:8s} MSE {:.5f}   (AO = 1 everywhere: {:.5f})\n", v.name, mse, one);
             sumMse += mse;
             sumOne += one;

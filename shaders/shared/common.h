@@ -10,7 +10,17 @@
 #ifndef MERIDIAN_SHARED_COMMON_H
 #define MERIDIAN_SHARED_COMMON_H
 
-#ifdef __cplusplus
+#if defined(__cplusplus) && defined(MERIDIAN_SHARED_NO_GLM)
+// Without glm (include/meridian/mbake.h for engines): the small vector types of minivec.h.
+#include "minivec.h"
+#define MERIDIAN_SHARED_BEGIN                                                                      \
+    namespace meridian::shared {                                                                   \
+    using namespace meridian::minivec;                                                             \
+    using uint = std::uint32_t;
+#define MERIDIAN_SHARED_END }
+#define SHARED_FN inline
+#define SHARED_CONST inline const
+#elif defined(__cplusplus)
 #define GLM_FORCE_XYZW_ONLY
 #include <glm/glm.hpp>
 #include <cmath>

@@ -29,7 +29,7 @@ double secondsSince(Clock::time_point t0) {
 
 struct BakeOptions {
     SceneSpec spec;
-    bake::BakeSettings settings;
+    probes::BakeSettings settings;
     std::string placement = "navmesh";
     std::string times;
     double lat = 0.0, lon = 0.0, tz = 0.0;
@@ -141,7 +141,7 @@ int runUpdate(BakeOptions& o) {
         throw CLI::ValidationError("--region", fmt::format("'{}' is not X0,Y0,X1,Y1 with X0 <= X1 "
                                                            "and Y0 <= Y1",
                                                            o.region));
-    bake::Bake existing = bake::readBake(o.update);
+    probes::Bake existing = probes::readBake(o.update);
     // The world: as the file names it, unless the command line says otherwise.
     SceneSpec spec;
     if (existing.world.kind == "gltf") spec.scene = existing.world.path;
@@ -150,7 +150,7 @@ int runUpdate(BakeOptions& o) {
     if (o.haveScene) spec.scene = o.spec.scene;
     if (o.haveSize) spec.size = o.spec.size;
     if (o.haveSeed) spec.seed = o.spec.seed;
-    auto w = loadWorld(spec, existing.settings.placement == bake::Placement::Navmesh);
+    auto w = loadWorld(spec, existing.settings.placement == probes::Placement::Navmesh);
     // The sun path stays the file's: the other sectors were relit for it.
     w->world.location = existing.location;
     if (w->world.identity.contentHash != existing.world.contentHash)
@@ -163,7 +163,7 @@ int runUpdate(BakeOptions& o) {
     bake::BakeStats stats = bake::updateBake(existing, sceneOf(*w), region, run);
     const std::string out = o.out.empty() ? o.update : o.out;
     auto t0 = Clock::now();
-    std::vector<uint8_t> bytes = bake::serializeBake(existing);
+    std::vector<uint8_t> bytes = probes::serializeBake(existing);
     writeFileAtomic(out, bytes);
     stats.write = secondsSince(t0);
     stats.bytes = bytes.size();
@@ -177,14 +177,14 @@ int runBake(BakeOptions& o) {
     if (!o.update.empty()) return runUpdate(o);
     if (o.out.empty()) throw CLI::ValidationError("--out", "is required (FILE.mbake)");
     if (!o.region.empty()) throw CLI::ValidationError("--region", "only goes with --update FILE");
-    bake::BakeSettings& s = o.settings;
-    s.placement = o.placement == "grid" ? bake::Placement::Grid : bake::Placement::Navmesh;
+    probes::BakeSettings& s = o.settings;
+    s.placement = o.placement == "grid" ? probes::Placement::Grid : probes::Placement::Navmesh;
     if (!o.times.empty()) {
         s.times = parseList(o.times, "--times");
         std::sort(s.times.begin(), s.times.end());
     }
     try {
-        bake::validateSettings(s, "bake");
+        probes::validateSettings(s, "bake");
     } catch (const Error& e) {
         throw CLI::ValidationError(e.what());
     }
@@ -192,14 +192,14 @@ int runBake(BakeOptions& o) {
     GeoLocation probeLocation;
     applyLocation(o, probeLocation);
 
-    auto w = loadWorld(o.spec, s.placement == bake::Placement::Navmesh);
+    auto w = loadWorld(o.spec, s.placement == probes::Placement::Navmesh);
     applyLocation(o, w->world.location);
     bake::BakeRunOptions run;
     run.threads = o.threads;
     run.quiet = o.quiet;
     bake::BakeResult result = bake::bakeWorld(sceneOf(*w), s, run);
     auto t0 = Clock::now();
-    std::vector<uint8_t> bytes = bake::serializeBake(result.bake);
+    std::vector<uint8_t> bytes = probes::serializeBake(result.bake);
     writeFileAtomic(o.out, bytes);
     result.stats.write = secondsSince(t0);
     result.stats.bytes = bytes.size();
@@ -213,7 +213,7 @@ int runBake(BakeOptions& o) {
 MERIDIAN_COMMAND(
     bake, "Bake the irradiance probes of a world into a .mbake file", [](CLI::App& cmd) {
         auto o = std::make_shared<BakeOptions>();
-        bake::BakeSettings& s = o->settings;
+        probes::BakeSettings& s = o->settings;
         auto* scene =
             cmd.add_option("--scene", o->spec.scene, "town (built in) or a .gltf/.glb file")
                 ->capture_default_str();

@@ -435,7 +435,7 @@ int Demo::run() {
     phase("flatten + ray scene", world_.flattenSeconds);
 
     const auto tb = Clock::now();
-    bake_ = ensureBake(world_, bake::BakeSettings{}, dir_, false);
+    bake_ = ensureBake(world_, probes::BakeSettings{}, dir_, false);
     phase(bake_.reused ? "bake (reused: read the file)" : "bake (navmesh + bake + write)",
           secondsSince(tb));
 
@@ -479,7 +479,7 @@ int Demo::run() {
 
 void Demo::writeReport(const PlacementMap& map) {
     const auto t0 = Clock::now();
-    const bake::Bake& b = *bake_.bake;
+    const probes::Bake& b = *bake_.bake;
     const nlohmann::json& st = bake_.stats;
     HtmlReport r(dir_, "Meridian demo");
 
@@ -643,7 +643,7 @@ void Demo::writeReport(const PlacementMap& map) {
     {
         std::vector<std::vector<std::string>> rows = {{"bake setting", "value"}};
         rows.push_back(
-            {"placement", b.settings.placement == bake::Placement::Navmesh ? "navmesh" : "grid"});
+            {"placement", b.settings.placement == probes::Placement::Navmesh ? "navmesh" : "grid"});
         rows.push_back({"spacing", fmt::format("{} m", b.settings.spacing)});
         rows.push_back({"sector", fmt::format("{0} x {0} probes ({1} m)", b.settings.sectorProbes,
                                               b.sectorSize())});
@@ -662,7 +662,7 @@ void Demo::writeReport(const PlacementMap& map) {
     // ---- Memory ----
     r.heading("Memory");
     const uint32_t n = b.settings.sectorProbes, times = b.timeCount();
-    const uint64_t texBytes = bake::sectorTextureBytes(n, times);
+    const uint64_t texBytes = probes::sectorTextureBytes(n, times);
     const render::ProbeAtlas& atlas = renderer_->frame().atlas();
     const uint64_t atlasTex =
         uint64_t(atlas.irradiance.extent.width) * atlas.irradiance.extent.height * 4;
@@ -670,8 +670,8 @@ void Demo::writeReport(const PlacementMap& map) {
     const uint64_t probes =
         st.is_object() && st.contains("probes") ? st["probes"].value("placed", uint64_t(0)) : 0;
     uint64_t stored = 0;
-    for (const bake::Sector& s : b.sectors)
-        for (const bake::ProbeInfo& p : s.probes) stored += p.state != bake::ProbeState::Empty;
+    for (const probes::Sector& s : b.sectors)
+        for (const probes::ProbeInfo& p : s.probes) stored += p.state != probes::ProbeState::Empty;
     r.table(
         {{"figure", "bytes", ""},
          {"bake file (town.mbake)", fmt::format("{}", bake_.fileBytes), bytesText(bake_.fileBytes)},
@@ -680,8 +680,8 @@ void Demo::writeReport(const PlacementMap& map) {
           fmt::format("{} sectors stored of {} x {}", b.sectors.size(), b.grid.sectorsX,
                       b.grid.sectorsY)},
          {"sector texture", fmt::format("{}", texBytes),
-          fmt::format("{} x {} RGBA8", bake::sectorTextureWidth(n),
-                      bake::sectorTextureHeight(n, times))},
+          fmt::format("{} x {} RGBA8", probes::sectorTextureWidth(n),
+                      probes::sectorTextureHeight(n, times))},
          {"GPU: 5 x 5 resident sector textures", fmt::format("{}", atlasTex),
           fmt::format("{} x {} RGBA8 ({})", atlas.irradiance.extent.width,
                       atlas.irradiance.extent.height, bytesText(atlasTex))},

@@ -1,7 +1,7 @@
 // `meridian export --bake FILE --dir DIR [--format png|dds]`: the sector textures as images and a
 // JSON manifest (docs/bake-format.md, "Export") — what an engine imports.
 #include "app/command.h"
-#include "bake/export.h"
+#include "probes/export.h"
 #include "core/log.h"
 
 #include <fmt/format.h>
@@ -19,10 +19,10 @@ struct ExportOptions {
 };
 
 int runExport(const ExportOptions& o) {
-    const bake::Bake b = bake::readBake(o.bake);
-    const bake::ExportFormat format =
-        o.format == "dds" ? bake::ExportFormat::Dds : bake::ExportFormat::Png;
-    const bake::ExportResult r = bake::exportBake(b, o.dir, format, o.bake);
+    const probes::Bake b = probes::readBake(o.bake);
+    const probes::ExportFormat format =
+        o.format == "dds" ? probes::ExportFormat::Dds : probes::ExportFormat::Png;
+    const probes::ExportResult r = probes::exportBake(b, o.dir, format, o.bake);
     logInfo("exported {} sectors as {} and {}", r.images.size(), o.format, r.manifest.string());
     return 0;
 }

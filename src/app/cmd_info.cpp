@@ -1,6 +1,6 @@
 // `meridian info FILE`: the summary of a .mbake file (every sector CRC-checked on the way).
 #include "app/command.h"
-#include "bake/bakefile.h"
+#include "probes/bakefile.h"
 #include "core/error.h"
 
 #include <fmt/format.h>
@@ -19,25 +19,25 @@ struct InfoOptions {
 };
 
 int runInfo(const InfoOptions& o) {
-    const bake::BakeHeader header = bake::readBakeHeader(o.file);
-    const bake::Bake b = bake::readBake(o.file);
-    const bake::BakeSettings& s = b.settings;
+    const probes::BakeHeader header = probes::readBakeHeader(o.file);
+    const probes::Bake b = probes::readBake(o.file);
+    const probes::BakeSettings& s = b.settings;
     uint64_t baked = 0, replaced = 0, empty = 0;
-    for (const bake::Sector& sec : b.sectors)
-        for (const bake::ProbeInfo& p : sec.probes) {
-            baked += p.state == bake::ProbeState::Baked;
-            replaced += p.state == bake::ProbeState::Replaced;
-            empty += p.state == bake::ProbeState::Empty;
+    for (const probes::Sector& sec : b.sectors)
+        for (const probes::ProbeInfo& p : sec.probes) {
+            baked += p.state == probes::ProbeState::Baked;
+            replaced += p.state == probes::ProbeState::Replaced;
+            empty += p.state == probes::ProbeState::Empty;
         }
     const uint32_t n = s.sectorProbes;
-    const std::string placement = s.placement == bake::Placement::Navmesh ? "navmesh" : "grid";
+    const std::string placement = s.placement == probes::Placement::Navmesh ? "navmesh" : "grid";
     const std::string date =
         fmt::format("{:04}-{:02}-{:02}", b.location.year, b.location.month, b.location.day);
     if (o.json) {
         nlohmann::ordered_json j;
         j["file"] = o.file;
         j["bytes"] = header.fileBytes;
-        j["version"] = bake::kBakeVersion;
+        j["version"] = probes::kBakeVersion;
         j["world"] = {{"kind", b.world.kind},
                       {"seed", b.world.seed},
                       {"size", b.world.size},
@@ -60,12 +60,12 @@ int runInfo(const InfoOptions& o) {
                      {"sectors", {b.grid.sectorsX, b.grid.sectorsY}}};
         j["sectors"] = b.sectors.size();
         j["probes"] = {{"baked", baked}, {"replaced", replaced}, {"empty", empty}};
-        j["texture"] = {{"width", bake::sectorTextureWidth(n)},
-                        {"height", bake::sectorTextureHeight(n, b.timeCount())}};
+        j["texture"] = {{"width", probes::sectorTextureWidth(n)},
+                        {"height", probes::sectorTextureHeight(n, b.timeCount())}};
         fmt::print("{}\n", j.dump(2));
         return 0;
     }
-    fmt::print("{}: Meridian bake, version {}, {} bytes\n", o.file, bake::kBakeVersion,
+    fmt::print("{}: Meridian bake, version {}, {} bytes\n", o.file, probes::kBakeVersion,
                header.fileBytes);
     if (b.world.kind == "town")
         fmt::print("world: town, seed {}, size {} m, content hash {:016x}\n", b.world.seed,
@@ -85,8 +85,8 @@ int runInfo(const InfoOptions& o) {
     fmt::print("grid: origin ({}, {}), {} x {} sectors of {} m\n", b.grid.origin.x, b.grid.origin.y,
                b.grid.sectorsX, b.grid.sectorsY, b.sectorSize());
     fmt::print("sectors: {} stored, textures {}x{} RGBA8 ({} bytes each)\n", b.sectors.size(),
-               bake::sectorTextureWidth(n), bake::sectorTextureHeight(n, b.timeCount()),
-               bake::sectorTextureBytes(n, b.timeCount()));
+               probes::sectorTextureWidth(n), probes::sectorTextureHeight(n, b.timeCount()),
+               probes::sectorTextureBytes(n, b.timeCount()));
     fmt::print("probes: {} ({} baked, {} replaced by a neighbour), {} empty columns\n",
                baked + replaced, baked, replaced, empty);
     return 0;

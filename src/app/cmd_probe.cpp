@@ -2,7 +2,7 @@
 // a point, its 4 basis irradiances at an hour (blended between the two nearest baked times as the
 // runtime does, shaders/shared/encoding.h) and the main light's direction then.
 #include "app/command.h"
-#include "bake/bakefile.h"
+#include "probes/bakefile.h"
 #include "core/error.h"
 #include "core/sun.h"
 #include "shaders/shared/basis.h"
@@ -56,13 +56,13 @@ int runProbe(const ProbeOptions& o) {
             throw CLI::ValidationError("--normal", "must not be the zero vector");
         normal = glm::normalize(normal);
     }
-    const bake::Bake b = bake::readBake(o.bake);
-    const bake::ProbeLocation loc = bake::nearestProbe(b, at);
+    const probes::Bake b = probes::readBake(o.bake);
+    const probes::ProbeLocation loc = probes::nearestProbe(b, at);
     if (loc.sector < 0) fail("{}: the bake holds no probe", o.bake);
-    const bake::ProbeIrradiance e =
-        bake::probeAtHour(b, b.sectors[size_t(loc.sector)], loc.probe.x, loc.probe.y, o.time);
+    const probes::ProbeIrradiance e =
+        probes::probeAtHour(b, b.sectors[size_t(loc.sector)], loc.probe.x, loc.probe.y, o.time);
     const vec3 light = mainLight(b.location, o.time).direction;
-    const bake::ProbeInfo& info =
+    const probes::ProbeInfo& info =
         b.sectors[size_t(loc.sector)].probes[loc.probe.y * b.settings.sectorProbes + loc.probe.x];
 
     nlohmann::ordered_json j;
@@ -82,7 +82,7 @@ int runProbe(const ProbeOptions& o) {
         j["normal_irradiance"] = arr(ne);
     }
     j["main_light"] = {{"direction", arr(light)}};
-    j["state"] = info.state == bake::ProbeState::Replaced ? "replaced" : "baked";
+    j["state"] = info.state == probes::ProbeState::Replaced ? "replaced" : "baked";
     if (o.json) {
         fmt::print("{}\n", j.dump());
         return 0;
@@ -90,7 +90,7 @@ int runProbe(const ProbeOptions& o) {
     fmt::print("probe sector ({}, {}) index ({}, {}) at ({:.3f}, {:.3f}, {:.3f}){}\n",
                loc.sectorIndex.x, loc.sectorIndex.y, loc.probe.x, loc.probe.y, loc.position.x,
                loc.position.y, loc.position.z,
-               info.state == bake::ProbeState::Replaced ? " (replaced by a neighbour)" : "");
+               info.state == probes::ProbeState::Replaced ? " (replaced by a neighbour)" : "");
     for (int i = 0; i < 4; ++i) {
         vec3 d = shared::basisDirection(i);
         vec3 v = e.basis[size_t(i)];

@@ -1,14 +1,14 @@
 // `meridian render`: one frame of a baked world at an hour and weather, with its layers and
 // timings (docs/renderer.md).
 #include "app/command.h"
-#include "bake/bakefile.h"
+#include "probes/bakefile.h"
 #include "core/error.h"
 #include "core/file.h"
 #include "core/image.h"
 #include "core/log.h"
 #include "core/weather.h"
 #include "gfx/gfx.h"
-#include "runtime/bake_world.h"
+#include "tools/bake_world.h"
 #include "runtime/output.h"
 #include "runtime/renderer.h"
 
@@ -72,7 +72,7 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     std::optional<SceneSpec> requested;
     if (sceneGiven) requested = SceneSpec{o.scene, o.size, o.seed};
     auto world =
-        std::make_shared<World>(runtime::loadBakeWorld(source->world(), o.bake, requested));
+        std::make_shared<World>(tools::loadBakeWorld(source->world(), o.bake, requested));
     const WeatherPreset preset = loadWeather(o.weather);
 
     runtime::RendererSettings settings;

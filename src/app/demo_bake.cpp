@@ -27,8 +27,8 @@ std::string timesText(const std::vector<float>& times) {
     return fmt::format("[{}]", fmt::join(times, ", "));
 }
 
-const char* placementName(bake::Placement p) {
-    return p == bake::Placement::Navmesh ? "navmesh" : "grid";
+const char* placementName(probes::Placement p) {
+    return p == probes::Placement::Navmesh ? "navmesh" : "grid";
 }
 
 // The sidecar names the file it describes by size and world hash; anything else is stale.
@@ -60,8 +60,8 @@ void buildNavmesh(DemoWorld& world) {
     world.navmeshSeconds = secondsSince(t0);
 }
 
-std::string bakeMismatch(const bake::BakeHeader& header, const World& world,
-                         const bake::BakeSettings& settings) {
+std::string bakeMismatch(const probes::BakeHeader& header, const World& world,
+                         const probes::BakeSettings& settings) {
     const WorldIdentity& a = header.world;
     const WorldIdentity& b = world.identity;
     if (a.kind != b.kind) return fmt::format("world kind '{}' is not '{}'", a.kind, b.kind);
@@ -85,8 +85,8 @@ std::string bakeMismatch(const bake::BakeHeader& header, const World& world,
                            la.latitudeDeg, la.longitudeDeg, la.year, la.month, la.day,
                            lb.latitudeDeg, lb.longitudeDeg, lb.year, lb.month, lb.day);
 
-    const bake::BakeSettings& s = header.settings;
-    const bake::BakeSettings& t = settings;
+    const probes::BakeSettings& s = header.settings;
+    const probes::BakeSettings& t = settings;
     auto differs = [](const char* name, auto x, auto y) {
         return fmt::format("bake setting {} {} is not {}", name, x, y);
     };
@@ -108,7 +108,7 @@ std::string bakeMismatch(const bake::BakeHeader& header, const World& world,
     return {};
 }
 
-DemoBake ensureBake(DemoWorld& world, const bake::BakeSettings& settings,
+DemoBake ensureBake(DemoWorld& world, const probes::BakeSettings& settings,
                     const std::filesystem::path& dir, bool quiet) {
     DemoBake out;
     out.file = dir / "town.mbake";
@@ -121,12 +121,12 @@ DemoBake ensureBake(DemoWorld& world, const bake::BakeSettings& settings,
         out.reason = "no cached bake";
     } else {
         try {
-            const bake::BakeHeader header = bake::readBakeHeader(out.file);
+            const probes::BakeHeader header = probes::readBakeHeader(out.file);
             out.reason = bakeMismatch(header, w, settings);
             if (out.reason.empty()) {
                 // Reading the whole file checks every sector's CRC: a damaged cache is rebaked,
                 // never rendered.
-                out.bake = std::make_shared<const bake::Bake>(bake::readBake(out.file));
+                out.bake = std::make_shared<const probes::Bake>(probes::readBake(out.file));
                 out.reused = true;
                 out.reason = "reused";
                 out.fileBytes = header.fileBytes;
@@ -170,14 +170,14 @@ DemoBake ensureBake(DemoWorld& world, const bake::BakeSettings& settings,
     bake::BakeResult result = bake::bakeWorld(scene, settings, run);
 
     const auto tw = Clock::now();
-    bake::writeBake(out.file, result.bake);
+    probes::writeBake(out.file, result.bake);
     result.stats.write = secondsSince(tw);
     out.fileBytes = std::filesystem::file_size(out.file);
     result.stats.bytes = out.fileBytes;
     out.stats = result.stats.toJson();
     out.statsKnown = true;
     out.navmeshSeconds = world.navmeshSeconds;
-    out.bake = std::make_shared<const bake::Bake>(std::move(result.bake));
+    out.bake = std::make_shared<const probes::Bake>(std::move(result.bake));
     out.seconds = secondsSince(t0);
 
     nlohmann::ordered_json j;

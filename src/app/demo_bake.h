@@ -40,11 +40,11 @@ void buildNavmesh(DemoWorld& world);
 
 // Why the bake described by `header` cannot be reused for `world` with `settings`, or "" when it
 // can. The reason names the first field that differs and both values.
-std::string bakeMismatch(const bake::BakeHeader& header, const World& world,
-                         const bake::BakeSettings& settings);
+std::string bakeMismatch(const probes::BakeHeader& header, const World& world,
+                         const probes::BakeSettings& settings);
 
 struct DemoBake {
-    std::shared_ptr<const bake::Bake> bake;
+    std::shared_ptr<const probes::Bake> bake;
     bool reused = false;
     std::string reason;         // "reused" or why it was (re)baked
     std::filesystem::path file; // DIR/town.mbake
@@ -57,7 +57,7 @@ struct DemoBake {
 
 // Reuses DIR/town.mbake when bakeMismatch says it can and it reads back; bakes otherwise (building
 // the navmesh first). Prints one progress line per step.
-DemoBake ensureBake(DemoWorld& world, const bake::BakeSettings& settings,
+DemoBake ensureBake(DemoWorld& world, const probes::BakeSettings& settings,
                     const std::filesystem::path& dir, bool quiet);
 
 } // namespace meridian::app

@@ -100,7 +100,7 @@ int drawLegend(Image8& img, int x, int y, const std::vector<LegendEntry>& entrie
 
 } // namespace
 
-PlacementMap drawPlacementMap(const DemoWorld& world, const bake::Bake& bake, int panelSize) {
+PlacementMap drawPlacementMap(const DemoWorld& world, const probes::Bake& bake, int panelSize) {
     const Aabb bounds = world.flat->bounds;
     if (!bounds.valid()) fail("placement map: the world is empty");
     const vec2 size = glm::max(vec2(bounds.extent()), vec2(1.0f));
@@ -108,8 +108,8 @@ PlacementMap drawPlacementMap(const DemoWorld& world, const bake::Bake& bake, in
     const HeightField field = buildHeightField(*world.rays, vec2(bounds.min), size, 1.0f / ppm);
 
     // Grid placement over the same sector grid: every column's candidate probe.
-    bake::BakeSettings gridSettings = bake.settings;
-    gridSettings.placement = bake::Placement::Grid;
+    probes::BakeSettings gridSettings = bake.settings;
+    gridSettings.placement = probes::Placement::Grid;
     bake::BakeScene scene;
     scene.world = &world.town.world;
     scene.flat = world.flat.get();
@@ -131,11 +131,11 @@ PlacementMap drawPlacementMap(const DemoWorld& world, const bake::Bake& bake, in
     const float radius = std::clamp(0.22f * spacingPx, 0.8f, 4.0f);
 
     const int n = int(bake.settings.sectorProbes);
-    auto stateOf = [&](ivec2 column, const bake::ProbeInfo** info) {
+    auto stateOf = [&](ivec2 column, const probes::ProbeInfo** info) {
         const ivec2 sector(column.x / n, column.y / n);
         const int s = bake.findSector(sector);
-        if (s < 0) return bake::ProbeState::Empty;
-        const bake::Sector& sec = bake.sectors[size_t(s)];
+        if (s < 0) return probes::ProbeState::Empty;
+        const probes::Sector& sec = bake.sectors[size_t(s)];
         *info = &sec.probes[size_t(column.y % n) * n + size_t(column.x % n)];
         return (*info)->state;
     };
@@ -144,20 +144,20 @@ PlacementMap drawPlacementMap(const DemoWorld& world, const bake::Bake& bake, in
     for (const bake::detail::PlacedProbe& p : grid.probes) {
         const vec2 px = toPixel(p.position);
         disc(left, px.x, px.y, radius, kGridColour);
-        const bake::ProbeInfo* info = nullptr;
+        const probes::ProbeInfo* info = nullptr;
         switch (stateOf(p.column, &info)) {
-        case bake::ProbeState::Baked:
+        case probes::ProbeState::Baked:
             ++c.kept;
             dot(right, px, radius, kKeptColour);
             break;
-        case bake::ProbeState::Replaced: {
+        case probes::ProbeState::Replaced: {
             ++c.replaced;
             const ivec2 src = p.column + ivec2(info->linkDx, info->linkDy);
-            const vec3 to = bake::columnPosition(bake, src, info->z);
+            const vec3 to = probes::columnPosition(bake, src, info->z);
             links.emplace_back(px, toPixel(to));
             break;
         }
-        case bake::ProbeState::Empty:
+        case probes::ProbeState::Empty:
             ++c.trimmed;
             disc(right, px.x, px.y, std::max(0.8f, radius * 0.55f), kTrimmedColour);
             break;
@@ -182,7 +182,7 @@ PlacementMap drawPlacementMap(const DemoWorld& world, const bake::Bake& bake, in
              scale);
     drawText(sheet, x1, 6,
              fmt::format("{} placement: {} probes",
-                         bake.settings.placement == bake::Placement::Navmesh ? "navmesh" : "grid",
+                         bake.settings.placement == probes::Placement::Navmesh ? "navmesh" : "grid",
                          c.kept + c.replaced),
              {255, 255, 255, 255}, scale);
     blit(sheet, left, x0, titleH);

@@ -25,6 +25,6 @@ struct PlacementMap {
 };
 
 // `panelSize`: pixels along the longer side of the world in each panel.
-PlacementMap drawPlacementMap(const DemoWorld& world, const bake::Bake& bake, int panelSize);
+PlacementMap drawPlacementMap(const DemoWorld& world, const probes::Bake& bake, int panelSize);
 
 } // namespace meridian::app

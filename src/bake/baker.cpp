@@ -2,6 +2,7 @@
 // shadow maps -> relight -> projection, then neighbour replacement of collided probes and packing.
 #include "bake/baker.h"
 
+#include "bake/maps.h"
 #include "bake/stages.h"
 #include "core/error.h"
 #include "core/progress.h"
@@ -352,6 +353,8 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
         }
         stats.pack = secondsSince(t0);
     });
+    bake.lights = bakedLights(scene, settings);
+    bake.maps = buildWorldMaps(*scene.rays, scene.flat->bounds);
     stats.total = secondsSince(start);
     return result;
 }
@@ -493,6 +496,10 @@ BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
         stats.pack = secondsSince(t0);
     });
     bake.world = scene.world->identity;
+    // The world may have changed in the region: its maps and lights are made anew (a few rays
+    // per square metre, a small part of a sector's rebake).
+    bake.lights = bakedLights(scene, bake.settings);
+    bake.maps = buildWorldMaps(*scene.rays, scene.flat->bounds);
     stats.total = secondsSince(start);
     return stats;
 }

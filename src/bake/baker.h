@@ -3,7 +3,7 @@
 // Everything runs on the CPU (Embree + oneTBB); the result does not depend on the thread count.
 #pragma once
 
-#include "bake/bakefile.h"
+#include "probes/bakefile.h"
 #include "scene/navmesh.h"
 #include "scene/raytrace.h"
 
@@ -13,6 +13,27 @@
 #include <functional>
 #include <optional>
 #include <vector>
+
+namespace meridian::bake {
+
+// The bake as data (layout, settings, records, the file) is the probes module's; the baker fills
+// it. These names are used unqualified throughout src/bake/.
+using probes::Bake;
+using probes::BakeSettings;
+using probes::columnPosition;
+using probes::decodeProbe;
+using probes::encodeProbe;
+using probes::Placement;
+using probes::ProbeInfo;
+using probes::ProbeIrradiance;
+using probes::ProbeState;
+using probes::Sector;
+using probes::SectorGrid;
+using probes::sectorTexelOffset;
+using probes::sectorTextureBytes;
+using probes::validateSettings;
+
+} // namespace meridian::bake
 
 namespace meridian::bake {
 

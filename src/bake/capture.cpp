@@ -3,7 +3,7 @@
 // whose ray leaves the capture distance see nothing (no bounce light from them).
 #include "bake/stages.h"
 
-#include "scene/world.h"
+#include "core/world.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

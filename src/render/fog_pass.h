@@ -26,7 +26,7 @@
 #include "render/camera.h"
 #include "render/cascades.h"
 #include "render/shadow_pass.h"
-#include "scene/world.h"
+#include "core/world.h"
 #include "shaders/shared/fog.h"
 
 #include <array>

@@ -6,11 +6,12 @@
 namespace meridian::render {
 
 FrameRenderer::FrameRenderer(gfx::Context& ctx, const World& world, const FlatScene& flat,
-                             uint32_t probesPerSide, uint32_t times, const FrameSettings& settings)
+                             const probes::WorldMaps& maps, uint32_t probesPerSide, uint32_t times,
+                             const FrameSettings& settings)
     : ctx_(ctx), settings_(settings) {
     validate(settings.worldAo);
     scene_ = createSceneGpu(ctx, world, flat);
-    worldAo_ = createWorldAo(ctx, flat, settings.worldAo);
+    worldAo_ = createWorldAo(ctx, maps, settings.worldAo);
     atlas_ = createProbeAtlas(ctx, probesPerSide, times);
     gbuffer_ = createGBufferPass(ctx);
     shadow_ = createShadowPass(ctx, settings.cascades.mapSize);
@@ -18,10 +19,8 @@ FrameRenderer::FrameRenderer(gfx::Context& ctx, const World& world, const FlatSc
     ssao_ = createSsaoPass(ctx, settings.ssao);
     ssr_ = createSsrPass(ctx, settings.ssr);
     fog_ = createFogPass(ctx, settings.fog);
-    {
-        const HeightField rainMap = buildWorldRainMap(flat, settings.rain.rainMapTexel);
-        rain_ = createRainPass(ctx, settings.rain, &rainMap);
-    }
+    // The bake's rain map; without one, rain is occluded by nothing.
+    rain_ = createRainPass(ctx, settings.rain, maps.rain.heights.empty() ? nullptr : &maps.rain);
     lights_ = world.lights;
     compose_ = createComposePass(ctx);
     tonemap_ = createToneMapPass(ctx);

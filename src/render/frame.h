@@ -82,10 +82,11 @@ struct PassTiming {
 
 class FrameRenderer {
   public:
-    // Uploads the scene and builds the world-AO height field. `probesPerSide` and `times` size
-    // the probe atlas for the bake that will be streamed into it.
+    // Uploads the scene and the bake's world maps (world AO, rain occlusion). `probesPerSide` and
+    // `times` size the probe atlas for the bake that will be streamed into it.
     FrameRenderer(gfx::Context& ctx, const World& world, const FlatScene& flat,
-                  uint32_t probesPerSide, uint32_t times, const FrameSettings& settings = {});
+                  const probes::WorldMaps& maps, uint32_t probesPerSide, uint32_t times,
+                  const FrameSettings& settings = {});
     ~FrameRenderer();
     FrameRenderer(const FrameRenderer&) = delete;
     FrameRenderer& operator=(const FrameRenderer&) = delete;

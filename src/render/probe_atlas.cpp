@@ -30,7 +30,7 @@ ProbeAtlas createProbeAtlas(gfx::Context& ctx, uint32_t n, uint32_t times) {
     return atlas;
 }
 
-void uploadSector(ProbeAtlas& atlas, int slot, const bake::Sector& sector) {
+void uploadSector(ProbeAtlas& atlas, int slot, const probes::Sector& sector) {
     atlas.cpu.uploadSector(slot, sector);
     atlas.dirty[size_t(slot)] = true;
 }

@@ -24,7 +24,7 @@ struct ProbeAtlas {
 };
 
 ProbeAtlas createProbeAtlas(gfx::Context& ctx, uint32_t probesPerSide, uint32_t times);
-void uploadSector(ProbeAtlas& atlas, int slot, const bake::Sector& sector);
+void uploadSector(ProbeAtlas& atlas, int slot, const probes::Sector& sector);
 void clearSlot(ProbeAtlas& atlas, int slot);
 // Copies the changed slots; leaves both images in SHADER_READ_ONLY_OPTIMAL for the fragment
 // stage. The staging buffer is rewritten here, so the previous frame using it must have finished

@@ -27,8 +27,8 @@ void validate(const ProbeGiSettings& s) {
 }
 
 shared::ProbeGiConstants makeProbeGiConstants(const ProbeGiSettings& settings,
-                                              const bake::BakeSettings& bakeSettings,
-                                              const bake::SectorGrid& grid, const SlotTags& slots,
+                                              const probes::BakeSettings& bakeSettings,
+                                              const probes::SectorGrid& grid, const SlotTags& slots,
                                               const shared::TimeBlend& blend, vec3 camera,
                                               vec3 lightColorIntensity) {
     shared::ProbeGiConstants c{};

@@ -4,7 +4,7 @@
 // build the constants the same way.
 #pragma once
 
-#include "bake/bakefile.h"
+#include "probes/bakefile.h"
 #include "shaders/shared/probe_gi.h"
 
 #include <array>
@@ -35,8 +35,8 @@ struct SlotTag {
 using SlotTags = std::array<SlotTag, 25>;
 
 shared::ProbeGiConstants makeProbeGiConstants(const ProbeGiSettings& settings,
-                                              const bake::BakeSettings& bakeSettings,
-                                              const bake::SectorGrid& grid, const SlotTags& slots,
+                                              const probes::BakeSettings& bakeSettings,
+                                              const probes::SectorGrid& grid, const SlotTags& slots,
                                               const shared::TimeBlend& blend, vec3 camera,
                                               vec3 lightColorIntensity);
 

@@ -13,15 +13,15 @@ ProbeAtlasImage::ProbeAtlasImage(uint32_t n, uint32_t timeCount)
     info.assign(size_t(infoSide()) * infoSide() * 2, 0.0f);
 }
 
-void ProbeAtlasImage::uploadSector(int slot, const bake::Sector& sector) {
+void ProbeAtlasImage::uploadSector(int slot, const probes::Sector& sector) {
     const uint32_t n = probesPerSide;
     if (slot < 0 || slot >= 25) fail("probe atlas: slot {} is outside 0..24", slot);
-    if (sector.texture.size() != bake::sectorTextureBytes(n, times) ||
+    if (sector.texture.size() != probes::sectorTextureBytes(n, times) ||
         sector.probes.size() != size_t(n) * n)
         fail("probe atlas: sector ({}, {}) is not sized for {} probes per side and {} times",
              sector.index.x, sector.index.y, n, times);
-    const uint32_t rowBytes = bake::sectorTextureWidth(n) * 4;
-    for (uint32_t y = 0; y < bake::sectorTextureHeight(n, times); ++y) {
+    const uint32_t rowBytes = probes::sectorTextureWidth(n) * 4;
+    for (uint32_t y = 0; y < probes::sectorTextureHeight(n, times); ++y) {
         // Row y of the sector texture is time * N + v: the atlas keeps the same order.
         ivec2 t = shared::probeAtlasTexel(slot, 0, 0, 0, 0, int(n), int(times));
         size_t dst = (size_t(t.y) + y) * irradianceWidth() * 4 + size_t(t.x) * 4;
@@ -29,19 +29,19 @@ void ProbeAtlasImage::uploadSector(int slot, const bake::Sector& sector) {
     }
     for (uint32_t v = 0; v < n; ++v)
         for (uint32_t u = 0; u < n; ++u) {
-            const bake::ProbeInfo& p = sector.probes[size_t(v) * n + u];
+            const probes::ProbeInfo& p = sector.probes[size_t(v) * n + u];
             ivec2 t = shared::probeInfoTexel(slot, int(u), int(v), int(n));
             float* dst = &info[(size_t(t.y) * infoSide() + size_t(t.x)) * 2];
             dst[0] = p.z;
-            dst[1] = p.state == bake::ProbeState::Empty ? 0.0f : 1.0f;
+            dst[1] = p.state == probes::ProbeState::Empty ? 0.0f : 1.0f;
         }
 }
 
 void ProbeAtlasImage::clearSlot(int slot) {
     const uint32_t n = probesPerSide;
     if (slot < 0 || slot >= 25) fail("probe atlas: slot {} is outside 0..24", slot);
-    const uint32_t rowBytes = bake::sectorTextureWidth(n) * 4;
-    for (uint32_t y = 0; y < bake::sectorTextureHeight(n, times); ++y) {
+    const uint32_t rowBytes = probes::sectorTextureWidth(n) * 4;
+    for (uint32_t y = 0; y < probes::sectorTextureHeight(n, times); ++y) {
         ivec2 t = shared::probeAtlasTexel(slot, 0, 0, 0, 0, int(n), int(times));
         size_t dst = (size_t(t.y) + y) * irradianceWidth() * 4 + size_t(t.x) * 4;
         std::memset(&irradiance[dst], 0, rowBytes);

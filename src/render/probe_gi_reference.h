@@ -3,7 +3,7 @@
 // layer the GPU wrote with what the formula says, pixel by pixel.
 #pragma once
 
-#include "bake/bakefile.h"
+#include "probes/bakefile.h"
 #include "shaders/shared/probe_gi.h"
 
 #include <cstdint>
@@ -25,7 +25,7 @@ struct ProbeAtlasImage {
     uint32_t infoSide() const { return 5 * probesPerSide; }
 
     // The same operations the GPU atlas performs (render/probe_atlas.h).
-    void uploadSector(int slot, const bake::Sector& sector);
+    void uploadSector(int slot, const probes::Sector& sector);
     void clearSlot(int slot);
 };
 

@@ -3,7 +3,6 @@
 #include "core/error.h"
 #include "render/fog_pass.h"
 #include "render/gbuffer.h"
-#include "scene/raytrace.h"
 
 #include <algorithm>
 #include <cmath>
@@ -82,8 +81,6 @@ void validate(const RainSettings& s) {
     if (s.randomCount < 256 || s.randomCount > (1u << 22) ||
         (s.randomCount & (s.randomCount - 1)) != 0)
         fail("rain: random count {} is not a power of two in 256..{}", s.randomCount, 1u << 22);
-    if (!finiteIn(s.rainMapTexel, 0.05f, 64.0f))
-        fail("rain: rain-map texel {} m is outside 0.05..64", s.rainMapTexel);
 }
 
 RainRenderPath defaultRainRenderPath(const gfx::Context& ctx) {
@@ -200,17 +197,6 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
 void setRainMap(gfx::Context& ctx, RainPass& pass, const HeightField& occlusion) {
     vkDeviceWaitIdle(ctx.device);
     uploadRainMap(ctx, pass, &occlusion);
-}
-
-HeightField buildWorldRainMap(const FlatScene& flat, float texelSize) {
-    Aabb b = flat.bounds;
-    if (!b.valid()) b.extend(vec3(0.0f));
-    float texel = texelSize;
-    const float side = std::max(b.extent().x, b.extent().y) + 8.0f * texel;
-    if (side / texel > 4096.0f) texel = side / 4096.0f; // at most 4096 texels a side
-    RayScene rays(flat);
-    return buildRainOcclusion(rays, vec2(b.min) - vec2(4.0f * texel),
-                              vec2(b.extent()) + vec2(8.0f * texel), texel);
 }
 
 void resize(gfx::Context& ctx, RainPass& pass, VkExtent2D extent) {

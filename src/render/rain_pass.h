@@ -25,7 +25,7 @@
 #include "render/camera.h"
 #include "render/cascades.h"
 #include "render/shadow_pass.h"
-#include "scene/heightfield.h"
+#include "core/heightfield.h"
 #include "shaders/shared/rain.h"
 
 #include <array>
@@ -67,7 +67,6 @@ struct RainSettings {
     float timeStep = 1.0f / 60.0f;   // seconds simulated per frame (0..0.1]
     uint32_t seed = 1;
     uint32_t randomCount = 65536; // entries of the random buffer (a power of two, 256..2^22)
-    float rainMapTexel = 0.5f;    // metres per rain-map texel (FrameRenderer's map)
     // Unset: the default path (the faster on bench/rain.cpp, docs/rain.md), instancing when the
     // device has no geometry shaders.
     std::optional<RainRenderPath> path;
@@ -151,7 +150,6 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings = {},
 // Replaces the rain map (waits for the device).
 void setRainMap(gfx::Context& ctx, RainPass& pass, const HeightField& occlusion);
 // The rain map FrameRenderer builds: the world's height field over its bounds (plus a margin).
-HeightField buildWorldRainMap(const FlatScene& flat, float texelSize);
 // Recreates the rain layer for a new draw extent.
 void resize(gfx::Context& ctx, RainPass& pass, VkExtent2D extent);
 // Kills every drop; the next frame fills the window anew (a camera cut).

@@ -5,7 +5,7 @@
 #pragma once
 
 #include "gfx/gfx.h"
-#include "scene/world.h"
+#include "core/world.h"
 
 namespace meridian::render {
 

@@ -1,15 +1,12 @@
 #include "render/world_ao.h"
 
 #include "core/error.h"
-#include "scene/raytrace.h"
 
 #include <cmath>
 
 namespace meridian::render {
 
 void validate(const WorldAoSettings& s) {
-    if (!(s.texelSize >= 0.05f && s.texelSize <= 64.0f))
-        fail("world AO: texel size {} m is outside 0.05..64", s.texelSize);
     if (!std::isfinite(s.normalOffset) || s.normalOffset < 0.0f)
         fail("world AO: normal offset {} m must be >= 0", s.normalOffset);
     if (!std::isfinite(s.bias)) fail("world AO: bias {} m must be finite", s.bias);
@@ -22,21 +19,24 @@ void validate(const WorldAoSettings& s) {
         fail("world AO: rain fade {} m must be > 0", s.rainFade);
 }
 
-WorldAoTexture createWorldAo(gfx::Context& ctx, const FlatScene& flat,
+WorldAoTexture createWorldAo(gfx::Context& ctx, const probes::WorldMaps& maps,
                              const WorldAoSettings& settings) {
     validate(settings);
     WorldAoTexture ao;
-    Aabb b = flat.bounds;
-    if (!b.valid()) b.extend(vec3(0.0f));
-    float texel = settings.texelSize;
-    // Keep the texture within 4096 texels a side for very large worlds.
-    const float side = std::max(b.extent().x, b.extent().y) + 8.0f * texel;
-    if (side / texel > 4096.0f) texel = side / 4096.0f;
-    const vec2 origin = vec2(b.min) - vec2(4.0f * texel);
-    const vec2 size = vec2(b.extent()) + vec2(8.0f * texel);
-    RayScene rays(flat);
-    ao.top = buildHeightField(rays, origin, size, texel);
-    ao.blurred = blurHeightField7x7(ao.top);
+    if (maps.aoBlurred.heights.empty()) {
+        HeightField none;
+        none.width = none.height = 1;
+        none.origin = vec2(-1.0e6f);
+        none.texelSize = 2.0e6f;
+        none.minZ = -1.0e6f;
+        none.heights = {-1.0e6f};
+        ao.top = ao.blurred = none;
+    } else {
+        ao.blurred = maps.aoBlurred;
+        ao.top = maps.aoTop;
+        if (ao.top.width != ao.blurred.width || ao.top.height != ao.blurred.height)
+            fail("world AO: the top and blurred height maps differ in size");
+    }
     std::vector<float> texels(ao.top.heights.size() * 2);
     for (size_t i = 0; i < ao.top.heights.size(); ++i) {
         texels[2 * i] = ao.blurred.heights[i];

@@ -1,11 +1,12 @@
-// World AO's data: the world's top-down height field, blurred 7x7 (scene/heightfield.h), as an
-// R32F texture the lighting pass reads (shaders/shared/worldao.h has the formula). Built once per
-// world when the renderer is created; the settings are user-facing options with documented
-// defaults (docs/renderer.md).
+// World AO's data: the world's top-down height field and its 7x7 blur, made by the baker and
+// stored in the bake file (probes::WorldMaps, docs/bake-format.md "WAOM"), uploaded as an RG32F
+// texture the lighting pass reads (shaders/shared/worldao.h has the formula). The settings are
+// user-facing options with documented defaults (docs/renderer.md).
 #pragma once
 
+#include "core/heightfield.h"
 #include "gfx/gfx.h"
-#include "scene/heightfield.h"
+#include "probes/bakefile.h"
 #include "shaders/shared/frame.h"
 #include "shaders/shared/worldao.h"
 
@@ -13,7 +14,6 @@ namespace meridian::render {
 
 struct WorldAoSettings {
     bool enabled = true;
-    float texelSize = 1.0f;    // metres per height-field texel (before the 7x7 blur)
     float normalOffset = 1.5f; // metres the lookup moves along the normal's XY
     float bias = 0.5f;         // metres below the blurred height before occlusion starts
     float falloff = 10.0f;     // metres of depth for full occlusion
@@ -33,9 +33,9 @@ struct WorldAoTexture {
                        // r = blurred (world AO), g = top (rain exposure)
 };
 
-// Casts the height field over the scene's XY bounds (plus a margin of 4 texels), blurs it and
-// uploads it.
-WorldAoTexture createWorldAo(gfx::Context& ctx, const FlatScene& flat,
+// Uploads the bake's world-AO maps. A bake without them (maps.aoBlurred empty) gets a 1 x 1 map
+// far below the world: no occlusion, every surface exposed to rain.
+WorldAoTexture createWorldAo(gfx::Context& ctx, const probes::WorldMaps& maps,
                              const WorldAoSettings& settings);
 void destroy(gfx::Context& ctx, WorldAoTexture& ao);
 

@@ -10,7 +10,7 @@ namespace meridian::runtime {
 class Renderer::AtlasSink final : public SectorSink {
   public:
     explicit AtlasSink(render::ProbeAtlas& atlas) : atlas_(atlas) {}
-    void uploadSector(int slot, const bake::Sector& sector) override {
+    void uploadSector(int slot, const probes::Sector& sector) override {
         render::uploadSector(atlas_, slot, sector);
     }
     void clearSlot(int slot) override { render::clearSlot(atlas_, slot); }
@@ -30,8 +30,9 @@ std::unique_ptr<Renderer> Renderer::create(gfx::Context& ctx, std::shared_ptr<co
     r->source_ = std::move(source);
     const FlatScene flat = flatten(*r->world_);
     const auto& bs = r->source_->settings();
-    r->frame_ = std::make_unique<render::FrameRenderer>(ctx, *r->world_, flat, bs.sectorProbes,
-                                                        uint32_t(bs.times.size()), settings.frame);
+    r->frame_ = std::make_unique<render::FrameRenderer>(ctx, *r->world_, flat, r->source_->maps(),
+                                                        bs.sectorProbes, uint32_t(bs.times.size()),
+                                                        settings.frame);
     r->sink_ = std::make_unique<AtlasSink>(r->frame_->atlas());
     r->runtime_ = std::make_unique<WorldRuntime>(*r->source_, *r->sink_, settings.probes);
     return r;

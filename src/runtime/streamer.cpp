@@ -6,7 +6,7 @@
 
 namespace meridian::runtime {
 
-ivec2 sectorOfPoint(const bake::BakeSettings& settings, const bake::SectorGrid& grid, vec2 xy) {
+ivec2 sectorOfPoint(const probes::BakeSettings& settings, const probes::SectorGrid& grid, vec2 xy) {
     const float size = settings.spacing * float(settings.sectorProbes);
     vec2 s = (xy - grid.origin) / size;
     return ivec2(int(std::floor(s.x)), int(std::floor(s.y)));
@@ -31,7 +31,7 @@ void SectorStreamer::reset() {
 bool SectorStreamer::reloadSector(ivec2 sector) {
     Slot& slot = slots_[size_t(slotOfSector(sector))];
     if (slot.state == SlotState::Unassigned || slot.sector != sector) return false;
-    const bake::SectorGrid& grid = source_.grid();
+    const probes::SectorGrid& grid = source_.grid();
     const bool inGrid = sector.x >= 0 && sector.y >= 0 && sector.x < int(grid.sectorsX) &&
                         sector.y < int(grid.sectorsY);
     const int entry = inGrid ? source_.find(sector) : -1;
@@ -50,7 +50,7 @@ bool SectorStreamer::reloadSector(ivec2 sector) {
 }
 
 void SectorStreamer::loadSlot(Slot& slot, int entry) {
-    bake::Sector data = source_.read(entry);
+    probes::Sector data = source_.read(entry);
     ++stats_.totalReads;
     sink_.uploadSector(slotOfSector(slot.sector), data);
     slot.state = SlotState::Loaded;
@@ -71,7 +71,7 @@ void SectorStreamer::update(vec3 cameraPosition) {
     center_ = center;
     hasCenter_ = true;
 
-    const bake::SectorGrid& grid = source_.grid();
+    const probes::SectorGrid& grid = source_.grid();
     const int half = kWindowSide / 2;
     for (int dy = -half; dy <= half; ++dy) {
         for (int dx = -half; dx <= half; ++dx) {

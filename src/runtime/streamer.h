@@ -12,8 +12,8 @@
 // cleared once (tagged empty), and the shader treats them as having no probes.
 #pragma once
 
-#include "bake/bakefile.h"
 #include "core/math.h"
+#include "probes/bakefile.h"
 
 #include <array>
 #include <cstdint>
@@ -28,15 +28,17 @@ inline constexpr int kWindowSlots = kWindowSide * kWindowSide;
 class SectorSource {
   public:
     virtual ~SectorSource() = default;
-    virtual const bake::BakeSettings& settings() const = 0;
-    virtual const bake::SectorGrid& grid() const = 0;
+    virtual const probes::BakeSettings& settings() const = 0;
+    virtual const probes::SectorGrid& grid() const = 0;
     // The world the bake belongs to and the place and date its main light was computed for.
     virtual const WorldIdentity& world() const = 0;
     virtual const GeoLocation& location() const = 0;
     // Index of the stored sector (i, j), or -1 when the bake does not store it.
     virtual int find(ivec2 sector) const = 0;
     // Reads stored sector `entry` (an index find() returned). Counted by the streamer's stats.
-    virtual bake::Sector read(int entry) = 0;
+    virtual probes::Sector read(int entry) = 0;
+    // The bake's world maps (world AO, rain occlusion), read once when a renderer is made.
+    virtual probes::WorldMaps maps() const = 0;
 };
 
 // Streams from a .mbake file: the header is read once, each sector's bytes when it is needed
@@ -44,31 +46,34 @@ class SectorSource {
 class FileSectorSource final : public SectorSource {
   public:
     explicit FileSectorSource(const std::filesystem::path& path) : reader_(path) {}
-    const bake::BakeSettings& settings() const override { return reader_.header().settings; }
-    const bake::SectorGrid& grid() const override { return reader_.header().grid; }
+    const probes::BakeSettings& settings() const override { return reader_.header().settings; }
+    const probes::SectorGrid& grid() const override { return reader_.header().grid; }
     const WorldIdentity& world() const override { return reader_.header().world; }
     const GeoLocation& location() const override { return reader_.header().location; }
     int find(ivec2 sector) const override { return reader_.header().findSector(sector); }
-    bake::Sector read(int entry) override { return reader_.readSector(size_t(entry)); }
-    const bake::BakeHeader& header() const { return reader_.header(); }
+    probes::Sector read(int entry) override { return reader_.readSector(size_t(entry)); }
+    probes::WorldMaps maps() const override { return reader_.readMaps(); }
+    const probes::BakeHeader& header() const { return reader_.header(); }
 
   private:
-    bake::BakeReader reader_;
+    probes::BakeReader reader_;
 };
 
 // Serves sectors from a bake already in memory (tests, and `demo` right after baking).
 class MemorySectorSource final : public SectorSource {
   public:
-    explicit MemorySectorSource(std::shared_ptr<const bake::Bake> bake) : bake_(std::move(bake)) {}
-    const bake::BakeSettings& settings() const override { return bake_->settings; }
-    const bake::SectorGrid& grid() const override { return bake_->grid; }
+    explicit MemorySectorSource(std::shared_ptr<const probes::Bake> bake)
+        : bake_(std::move(bake)) {}
+    const probes::BakeSettings& settings() const override { return bake_->settings; }
+    const probes::SectorGrid& grid() const override { return bake_->grid; }
     const WorldIdentity& world() const override { return bake_->world; }
     const GeoLocation& location() const override { return bake_->location; }
     int find(ivec2 sector) const override { return bake_->findSector(sector); }
-    bake::Sector read(int entry) override { return bake_->sectors[size_t(entry)]; }
+    probes::Sector read(int entry) override { return bake_->sectors[size_t(entry)]; }
+    probes::WorldMaps maps() const override { return bake_->maps; }
 
   private:
-    std::shared_ptr<const bake::Bake> bake_;
+    std::shared_ptr<const probes::Bake> bake_;
 };
 
 // Where the streamer puts sectors: the renderer's probe atlas (render/probe_atlas.h), or a
@@ -77,7 +82,7 @@ class SectorSink {
   public:
     virtual ~SectorSink() = default;
     // Copy `sector`'s texture and probe records into slot `slot` (0..24).
-    virtual void uploadSector(int slot, const bake::Sector& sector) = 0;
+    virtual void uploadSector(int slot, const probes::Sector& sector) = 0;
     // Slot `slot` now stands for a sector without probes.
     virtual void clearSlot(int slot) = 0;
 };
@@ -114,7 +119,7 @@ struct StreamerStats {
 };
 
 // Sector (i, j) of the grid containing world point xy (may be outside the grid).
-ivec2 sectorOfPoint(const bake::BakeSettings& settings, const bake::SectorGrid& grid, vec2 xy);
+ivec2 sectorOfPoint(const probes::BakeSettings& settings, const probes::SectorGrid& grid, vec2 xy);
 // Toroidal slot of a sector: (i mod 5) + 5 (j mod 5), mod taken non-negative.
 int slotOfSector(ivec2 sector);
 

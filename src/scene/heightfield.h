@@ -3,28 +3,12 @@
 // docs/heightfield.md documents both. Implemented in scene/heightfield.cpp.
 #pragma once
 
+#include "core/heightfield.h"
 #include "scene/raytrace.h"
 
 #include <vector>
 
 namespace meridian {
-
-// A regular grid over the XY plane. Texel (x, y) covers
-// [origin.x + x*texelSize, origin.x + (x+1)*texelSize) and likewise in y; row 0 is the south edge.
-struct HeightField {
-    uint32_t width = 0;
-    uint32_t height = 0;
-    vec2 origin{0.0f};
-    float texelSize = 1.0f;
-    float minZ = 0.0f;           // value stored where no surface is found (below the whole world)
-    std::vector<float> heights;  // width*height, highest surface z at the texel centre
-
-    float at(int x, int y) const; // clamped to the grid
-    float sample(vec2 xy) const;  // bilinear, clamped
-    vec2 texelCenter(int x, int y) const {
-        return origin + (vec2(float(x), float(y)) + 0.5f) * texelSize;
-    }
-};
 
 // Casts one ray straight down per texel centre from above the world (Embree).
 HeightField buildHeightField(const RayScene& rays, vec2 origin, vec2 size, float texelSize);

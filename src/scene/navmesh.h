@@ -2,7 +2,7 @@
 // Implemented in scene/navmesh.cpp.
 #pragma once
 
-#include "scene/world.h"
+#include "core/world.h"
 
 #include <memory>
 #include <vector>

@@ -2,7 +2,7 @@
 // many threads (Embree's rtcIntersect/rtcOccluded are thread-safe on a committed scene).
 #pragma once
 
-#include "scene/world.h"
+#include "core/world.h"
 
 #include <cstdint>
 #include <memory>

@@ -2,7 +2,7 @@
 // command line gives it (`--scene town|FILE --size M --seed N`).
 #pragma once
 
-#include "scene/world.h"
+#include "core/world.h"
 
 #include <cstdint>
 #include <filesystem>

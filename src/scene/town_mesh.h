@@ -3,7 +3,7 @@
 // (+ - * / sqrt), no libm trigonometry, so the same inputs give the same bytes on any machine.
 #pragma once
 
-#include "scene/world.h"
+#include "core/world.h"
 
 #include <array>
 #include <cstdint>

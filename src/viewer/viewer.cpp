@@ -8,8 +8,8 @@
 #include "core/weather.h"
 #include "gfx/gfx.h"
 #include "gfx/swapchain.h"
-#include "runtime/bake_world.h"
-#include "runtime/rebake.h"
+#include "tools/bake_world.h"
+#include "tools/rebake.h"
 #include "runtime/renderer.h"
 
 // volk (through gfx) first: the ImGui backend is compiled with IMGUI_IMPL_VULKAN_NO_PROTOTYPES.
@@ -35,12 +35,13 @@ using Clock = std::chrono::steady_clock;
 class SourceRef final : public runtime::SectorSource {
   public:
     explicit SourceRef(runtime::SectorSource& s) : s_(s) {}
-    const bake::BakeSettings& settings() const override { return s_.settings(); }
-    const bake::SectorGrid& grid() const override { return s_.grid(); }
+    const probes::BakeSettings& settings() const override { return s_.settings(); }
+    const probes::SectorGrid& grid() const override { return s_.grid(); }
     const WorldIdentity& world() const override { return s_.world(); }
     const GeoLocation& location() const override { return s_.location(); }
     int find(ivec2 sector) const override { return s_.find(sector); }
-    bake::Sector read(int entry) override { return s_.read(entry); }
+    probes::Sector read(int entry) override { return s_.read(entry); }
+    probes::WorldMaps maps() const override { return s_.maps(); }
 
   private:
     runtime::SectorSource& s_;
@@ -278,8 +279,8 @@ class Viewer {
     ViewerOptions o_;
     GLFWwindow* window_ = nullptr;
     std::shared_ptr<const World> world_;
-    std::unique_ptr<runtime::EditableSectorSource> source_;
-    std::unique_ptr<runtime::RebakeWorker> worker_;
+    std::unique_ptr<tools::EditableSectorSource> source_;
+    std::unique_ptr<tools::RebakeWorker> worker_;
     Gpu gpu_;
     bool resized_ = false;
 
@@ -307,30 +308,30 @@ class Viewer {
     double lastCursorX_ = 0.0, lastCursorY_ = 0.0;
     bool looking_ = false;
     runtime::FrameStats stats_;
-    std::optional<bake::ProbeLocation> picked_;
+    std::optional<probes::ProbeLocation> picked_;
     int deviceLosses_ = 0;
 };
 
 void Viewer::loadBake() {
     if (!o_.bake.empty()) {
-        auto bakeData = std::make_shared<const bake::Bake>(bake::readBake(o_.bake));
+        auto bakeData = std::make_shared<const probes::Bake>(probes::readBake(o_.bake));
         world_ = std::make_shared<const World>(
-            runtime::loadBakeWorld(bakeData->world, o_.bake, o_.scene));
-        source_ = std::make_unique<runtime::EditableSectorSource>(std::move(bakeData));
+            tools::loadBakeWorld(bakeData->world, o_.bake, o_.scene));
+        source_ = std::make_unique<tools::EditableSectorSource>(std::move(bakeData));
         return;
     }
     // No bake given: bake the scene in memory (default settings) so that there is GI to see.
     const SceneSpec spec = o_.scene.value_or(SceneSpec{});
     auto world = std::make_shared<const World>(loadScene(spec));
     logInfo("view: no --bake given: baking {} in memory (default settings)...", spec.scene);
-    auto inputs = runtime::makeBakeInputs(world, world->location);
+    auto inputs = tools::makeBakeInputs(world, world->location);
     bake::BakeRunOptions run;
     run.quiet = true;
-    bake::BakeResult result = bake::bakeWorld(inputs->scene(), bake::BakeSettings{}, run);
+    bake::BakeResult result = bake::bakeWorld(inputs->scene(), probes::BakeSettings{}, run);
     logInfo("view: baked {} probes in {:.1f} s", result.stats.probes, result.stats.total);
     world_ = world;
-    source_ = std::make_unique<runtime::EditableSectorSource>(
-        std::make_shared<const bake::Bake>(std::move(result.bake)));
+    source_ = std::make_unique<tools::EditableSectorSource>(
+        std::make_shared<const probes::Bake>(std::move(result.bake)));
 }
 
 void Viewer::createGpu() {
@@ -445,14 +446,14 @@ void Viewer::saveBake() {
         lastSave_ = "no --bake file to save to";
         return;
     }
-    bake::writeBake(o_.bake, *source_->bake()); // temporary file + rename: atomic
+    probes::writeBake(o_.bake, *source_->bake()); // temporary file + rename: atomic
     lastSave_ = fmt::format("saved {} ({} edits)", o_.bake, source_->edits());
     logInfo("view: {}", lastSave_);
 }
 
 void Viewer::serviceRebake(const View& view) {
     if (!worker_) return;
-    while (std::optional<runtime::RebakeResult> r = worker_->poll()) {
+    while (std::optional<tools::RebakeResult> r = worker_->poll()) {
         ++rebakesDone_;
         lastRebakeSeconds_ = r->seconds;
         if (!r->error.empty()) continue;
@@ -468,12 +469,12 @@ void Viewer::serviceRebake(const View& view) {
     if (!rebakeVisible_ || worker_->pending() > 0) return;
     // The next visible sector of the streamed window, round robin.
     const auto& streamer = gpu_.renderer->runtime().streamer();
-    const bake::Bake& b = *source_->bake();
+    const probes::Bake& b = *source_->bake();
     const Aabb bounds = gpu_.renderer->frame().sceneBounds();
     std::vector<ivec2> visible;
     for (const runtime::Slot& s : streamer.slots()) {
         if (s.state != runtime::SlotState::Loaded) continue;
-        const bake::Region r = runtime::sectorRegion(b, s.sector);
+        const bake::Region r = tools::sectorRegion(b, s.sector);
         if (boxVisible(view, vec3(r.min, bounds.min.z), vec3(r.max, bounds.max.z)))
             visible.push_back(s.sector);
     }
@@ -528,7 +529,7 @@ void Viewer::drawFroxelSlice(const View& view) {
 void Viewer::drawOverlays(const View& view) {
     drawFroxelSlice(view);
     ImDrawList* dl = ImGui::GetBackgroundDrawList();
-    const bake::Bake& b = *source_->bake();
+    const probes::Bake& b = *source_->bake();
     const auto& streamer = gpu_.renderer->runtime().streamer();
     const Aabb bounds = gpu_.renderer->frame().sceneBounds();
     const float ground = bounds.min.z;
@@ -557,14 +558,14 @@ void Viewer::drawOverlays(const View& view) {
         if (slot.state != runtime::SlotState::Loaded) continue;
         const int at = b.findSector(slot.sector);
         if (at < 0) continue;
-        const bake::Sector& sector = b.sectors[size_t(at)];
+        const probes::Sector& sector = b.sectors[size_t(at)];
         for (uint32_t v = 0; v < n; ++v)
             for (uint32_t u = 0; u < n; ++u) {
-                const bake::ProbeInfo& p = sector.probes[v * n + u];
+                const probes::ProbeInfo& p = sector.probes[v * n + u];
                 const ivec2 column = sector.index * int(n) + ivec2(int(u), int(v));
                 // Trimmed columns store no height: drawn at the world's lowest ground level.
-                const bool trimmed = p.state == bake::ProbeState::Empty;
-                const vec3 pos = bake::columnPosition(
+                const bool trimmed = p.state == probes::ProbeState::Empty;
+                const vec3 pos = probes::columnPosition(
                     b, column, trimmed ? ground + b.settings.probeHeight : p.z);
                 vec2 sp;
                 float w = 0.0f;
@@ -573,7 +574,7 @@ void Viewer::drawOverlays(const View& view) {
                     continue;
                 const float radius = std::clamp(0.2f * view.focalPx / w, 1.5f, 12.0f);
                 ImU32 c = trimmed                                 ? IM_COL32(230, 60, 60, 150)
-                          : p.state == bake::ProbeState::Replaced ? IM_COL32(255, 160, 0, 255)
+                          : p.state == probes::ProbeState::Replaced ? IM_COL32(255, 160, 0, 255)
                                                                   : IM_COL32(60, 220, 90, 255);
                 if (trimmed) {
                     dl->AddCircle(ImVec2(sp.x, sp.y), radius * 0.6f, c);
@@ -586,7 +587,7 @@ void Viewer::drawOverlays(const View& view) {
                 const float dx = mouse.x - sp.x, dy = mouse.y - sp.y;
                 if (dx * dx + dy * dy <= (radius + 4) * (radius + 4) && w < bestW) {
                     bestW = w;
-                    picked_ = bake::nearestProbe(b, pos);
+                    picked_ = probes::nearestProbe(b, pos);
                 }
             }
     }
@@ -662,15 +663,15 @@ void Viewer::buildUi() {
         ImGui::SameLine();
         ImGui::TextColored(ImVec4(0.9f, 0.25f, 0.25f, 1), "trimmed");
         if (showPicked_ && picked_ && picked_->sector >= 0) {
-            const bake::Bake& b = *source_->bake();
-            const bake::Sector& sec = b.sectors[size_t(picked_->sector)];
-            const bake::ProbeIrradiance e =
-                bake::probeAtHour(b, sec, picked_->probe.x, picked_->probe.y, hour_);
-            const bake::ProbeInfo& info =
+            const probes::Bake& b = *source_->bake();
+            const probes::Sector& sec = b.sectors[size_t(picked_->sector)];
+            const probes::ProbeIrradiance e =
+                probes::probeAtHour(b, sec, picked_->probe.x, picked_->probe.y, hour_);
+            const probes::ProbeInfo& info =
                 sec.probes[picked_->probe.y * b.settings.sectorProbes + picked_->probe.x];
             ImGui::Text("probe column (%d, %d), sector (%d, %d), %s", picked_->column.x,
                         picked_->column.y, picked_->sectorIndex.x, picked_->sectorIndex.y,
-                        info.state == bake::ProbeState::Replaced ? "replaced" : "baked");
+                        info.state == probes::ProbeState::Replaced ? "replaced" : "baked");
             for (int i = 0; i < 4; ++i) {
                 const vec3 c = e.basis[size_t(i)];
                 ImGui::ColorButton(fmt::format("##basis{}", i).c_str(), irradianceSwatch(c),
@@ -698,12 +699,12 @@ void Viewer::buildUi() {
     if (ImGui::CollapsingHeader("Baking", ImGuiTreeNodeFlags_DefaultOpen)) {
         if (ImGui::Checkbox("rebake visible sectors in the background", &rebakeVisible_) &&
             rebakeVisible_ && !worker_)
-            worker_ = std::make_unique<runtime::RebakeWorker>(world_, source_->location(),
+            worker_ = std::make_unique<tools::RebakeWorker>(world_, source_->location(),
                                                               o_.rebakeThreads);
         ImGui::InputInt2("selected sector", &selected_.x);
         if (ImGui::Button("rebake selected sector")) {
             if (!worker_)
-                worker_ = std::make_unique<runtime::RebakeWorker>(world_, source_->location(),
+                worker_ = std::make_unique<tools::RebakeWorker>(world_, source_->location(),
                                                                   o_.rebakeThreads);
             worker_->request(source_->bake(), selected_);
         }
@@ -888,12 +889,12 @@ int Viewer::run() {
     rebakeVisible_ = o_.rebakeVisible;
     camera_ = o_.camera.empty() ? runtime::defaultCamera(*world_) : render::parseCamera(o_.camera);
     {
-        const bake::Bake& b = *source_->bake();
+        const probes::Bake& b = *source_->bake();
         selected_ = runtime::sectorOfPoint(b.settings, b.grid, vec2(camera_.target));
     }
     if (rebakeVisible_)
         worker_ =
-            std::make_unique<runtime::RebakeWorker>(world_, source_->location(), o_.rebakeThreads);
+            std::make_unique<tools::RebakeWorker>(world_, source_->location(), o_.rebakeThreads);
 
     GlfwSession glfw;
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);

@@ -1,6 +1,6 @@
 // The bake commands as a user runs them: bake, info, export, probe, --update, and their errors.
-#include "bake/bakefile.h"
-#include "bake/export.h"
+#include "probes/bakefile.h"
+#include "probes/export.h"
 #include "core/file.h"
 #include "core/image.h"
 #include "support/cli.h"
@@ -42,12 +42,12 @@ int BakeCli::bakeExit_ = -1;
 
 TEST_F(BakeCli, BakeWritesFileAndStats) {
     ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
-    bake::Bake b = bake::readBake(file());
+    probes::Bake b = probes::readBake(file());
     EXPECT_EQ(b.world.kind, "town");
     EXPECT_EQ(b.world.seed, 3u);
     EXPECT_EQ(b.settings.spacing, 4.0f);
     EXPECT_EQ(b.settings.times.size(), 8u);
-    EXPECT_EQ(b.settings.placement, bake::Placement::Navmesh);
+    EXPECT_EQ(b.settings.placement, probes::Placement::Navmesh);
     EXPECT_DOUBLE_EQ(b.location.latitudeDeg, GeoLocation{}.latitudeDeg);
     EXPECT_GT(b.sectors.size(), 0u);
     nlohmann::json j = nlohmann::json::parse(readTextFile(*dir_ / "stats.json"));
@@ -92,7 +92,7 @@ TEST_F(BakeCli, InfoPrintsTheSummary) {
 
 TEST_F(BakeCli, ExportPngAndDds) {
     ASSERT_EQ(bakeExit_, 0);
-    bake::Bake b = bake::readBake(file());
+    probes::Bake b = probes::readBake(file());
     fs::path png = *dir_ / "png", dds = *dir_ / "dds";
     CommandResult r =
         runMeridian(fmt::format("export --bake {} --dir {}", file().string(), png.string()));
@@ -102,7 +102,7 @@ TEST_F(BakeCli, ExportPngAndDds) {
     EXPECT_EQ(m["texture"]["width"], 48);
     EXPECT_EQ(m["basis"].size(), 4u);
     // The PNG holds the stored bytes unchanged.
-    const bake::Sector& s = b.sectors.front();
+    const probes::Sector& s = b.sectors.front();
     Image8 img = readPng(png / m["sectors"][0]["image"].get<std::string>());
     EXPECT_EQ(img.width, 48u);
     EXPECT_EQ(img.height, 128u);
@@ -121,7 +121,7 @@ TEST_F(BakeCli, ExportPngAndDds) {
     for (uint32_t by = 0; by < 32; ++by)
         for (uint32_t bx = 0; bx < 12; ++bx) {
             uint8_t texels[64];
-            bake::decodeBc3Block(&d[128 + (by * 12 + bx) * 16], texels);
+            probes::decodeBc3Block(&d[128 + (by * 12 + bx) * 16], texels);
             for (int y = 0; y < 4; ++y)
                 for (int x = 0; x < 4; ++x)
                     for (int c = 0; c < 4; ++c)
@@ -159,12 +159,12 @@ TEST_F(BakeCli, ProbeJsonHasTheDocumentedKeys) {
         EXPECT_NEAR(j["normal_irradiance"][c].get<float>(), mean, 1e-5f);
     }
     // 10.5 h lies half-way between the baked 9 h and 12 h: the blend of the two.
-    bake::Bake b = bake::readBake(file());
+    probes::Bake b = probes::readBake(file());
     const int s = b.findSector(ivec2(j["sector"][0].get<int>(), j["sector"][1].get<int>()));
     ASSERT_GE(s, 0);
     const uint32_t u = j["index"][0], v = j["index"][1];
-    bake::ProbeIrradiance e9 = bake::decodeProbe(b.sectors[size_t(s)], 16, u, v, 3);
-    bake::ProbeIrradiance e12 = bake::decodeProbe(b.sectors[size_t(s)], 16, u, v, 4);
+    probes::ProbeIrradiance e9 = probes::decodeProbe(b.sectors[size_t(s)], 16, u, v, 3);
+    probes::ProbeIrradiance e12 = probes::decodeProbe(b.sectors[size_t(s)], 16, u, v, 4);
     for (int i = 0; i < 4; ++i)
         EXPECT_NEAR(j["irradiance"][i][0].get<float>(), 0.5f * (e9.basis[i].x + e12.basis[i].x),
                     1e-5f);
@@ -184,10 +184,10 @@ TEST_F(BakeCli, UpdateLeavesOtherSectorsByteIdentical) {
     // Another seed's world in the region: only sectors that meet the region may change.
     r = runMeridian("bake --update " + copy.string() + " --seed 4 --region -10,-10,10,10 --quiet");
     ASSERT_EQ(r.exitCode, 0) << r.output;
-    bake::Bake a = bake::readBake(file()), b = bake::readBake(copy);
+    probes::Bake a = probes::readBake(file()), b = probes::readBake(copy);
     const float size = a.sectorSize();
     int same = 0;
-    for (const bake::Sector& s : a.sectors) {
+    for (const probes::Sector& s : a.sectors) {
         const vec2 lo = a.grid.origin + vec2(s.index) * size, hi = lo + vec2(size);
         if (lo.x <= 10 && hi.x >= -10 && lo.y <= 10 && hi.y >= -10) continue;
         const int i = b.findSector(s.index);

@@ -2,7 +2,7 @@
 // worker without a window.
 #include "bake/baker.h"
 #include "core/image.h"
-#include "runtime/rebake.h"
+#include "tools/rebake.h"
 #include "scene/scene.h"
 #include "support/cli.h"
 
@@ -197,7 +197,7 @@ void addBox(World& w, vec3 centre, vec3 half, float base) {
     w.instances.push_back(inst);
 }
 
-bool sameSector(const bake::Sector& a, const bake::Sector& b) {
+bool sameSector(const probes::Sector& a, const probes::Sector& b) {
     if (a.index != b.index || a.texture != b.texture || a.probes.size() != b.probes.size())
         return false;
     for (size_t i = 0; i < a.probes.size(); ++i)
@@ -207,8 +207,8 @@ bool sameSector(const bake::Sector& a, const bake::Sector& b) {
     return true;
 }
 
-bake::Bake offlineBake(std::shared_ptr<const World> world, const bake::BakeSettings& settings) {
-    auto inputs = runtime::makeBakeInputs(world, world->location);
+probes::Bake offlineBake(std::shared_ptr<const World> world, const probes::BakeSettings& settings) {
+    auto inputs = tools::makeBakeInputs(world, world->location);
     bake::BakeRunOptions run;
     run.quiet = true;
     run.threads = 2;
@@ -217,9 +217,9 @@ bake::Bake offlineBake(std::shared_ptr<const World> world, const bake::BakeSetti
 
 // Records what the streamer uploads.
 struct RecordingSink final : runtime::SectorSink {
-    std::vector<std::pair<int, bake::Sector>> uploads;
+    std::vector<std::pair<int, probes::Sector>> uploads;
     int clears = 0;
-    void uploadSector(int slot, const bake::Sector& s) override { uploads.push_back({slot, s}); }
+    void uploadSector(int slot, const probes::Sector& s) override { uploads.push_back({slot, s}); }
     void clearSlot(int) override { ++clears; }
 };
 
@@ -228,20 +228,20 @@ struct RecordingSink final : runtime::SectorSink {
 // its old bytes, and the streamer re-uploads that one sector only.
 TEST(RebakeWorker, RebakesOneSectorLikeAnOfflineBake) {
     auto before = std::make_shared<const World>(loadScene(SceneSpec{"town", 80.0f, 3}));
-    bake::BakeSettings settings;
+    probes::BakeSettings settings;
     settings.spacing = 4.0f;
-    const bake::Bake original = offlineBake(before, settings);
+    const probes::Bake original = offlineBake(before, settings);
     ASSERT_GE(original.sectors.size(), 2u);
 
     // The edit: a 3 m box in the street beside the sector's middle probe (the centroid of the
     // probes may fall inside a block, where no probe would see it).
-    const bake::Sector& target = original.sectors[0];
+    const probes::Sector& target = original.sectors[0];
     std::vector<vec3> probes;
     for (uint32_t v = 0; v < settings.sectorProbes; ++v)
         for (uint32_t u = 0; u < settings.sectorProbes; ++u) {
-            const bake::ProbeInfo& p = target.probes[v * settings.sectorProbes + u];
-            if (p.state != bake::ProbeState::Baked) continue;
-            probes.push_back(bake::columnPosition(
+            const probes::ProbeInfo& p = target.probes[v * settings.sectorProbes + u];
+            if (p.state != probes::ProbeState::Baked) continue;
+            probes.push_back(probes::columnPosition(
                 original, target.index * int(settings.sectorProbes) + ivec2(int(u), int(v)), p.z));
         }
     ASSERT_GT(probes.size(), 0u);
@@ -251,7 +251,7 @@ TEST(RebakeWorker, RebakesOneSectorLikeAnOfflineBake) {
     addBox(changed, centroid, vec3(1.5f, 1.5f, 1.5f), centroid.z - settings.probeHeight - 0.5f);
     changed.identity.contentHash = hashWorld(changed);
     auto after = std::make_shared<const World>(changed);
-    const bake::Bake reference = offlineBake(after, settings);
+    const probes::Bake reference = offlineBake(after, settings);
     const int refAt = reference.findSector(target.index);
     ASSERT_GE(refAt, 0);
     ASSERT_FALSE(sameSector(reference.sectors[size_t(refAt)], target))
@@ -260,17 +260,17 @@ TEST(RebakeWorker, RebakesOneSectorLikeAnOfflineBake) {
         << before->triangleCount() << " -> " << after->triangleCount() << "; sectors "
         << original.sectors.size() << " -> " << reference.sectors.size();
 
-    auto shared = std::make_shared<const bake::Bake>(original);
-    runtime::EditableSectorSource source(shared);
+    auto shared = std::make_shared<const probes::Bake>(original);
+    tools::EditableSectorSource source(shared);
     RecordingSink sink;
     runtime::SectorStreamer streamer(source, sink);
-    streamer.update(vec3(vec2(runtime::sectorRegion(original, target.index).min) + 1.0f, 0.0f));
+    streamer.update(vec3(vec2(tools::sectorRegion(original, target.index).min) + 1.0f, 0.0f));
     sink.uploads.clear();
     sink.clears = 0;
 
-    runtime::RebakeWorker worker(after, original.location, 2);
+    tools::RebakeWorker worker(after, original.location, 2);
     worker.request(source.bake(), target.index);
-    std::optional<runtime::RebakeResult> r = worker.wait();
+    std::optional<tools::RebakeResult> r = worker.wait();
     ASSERT_TRUE(r.has_value());
     ASSERT_EQ(r->error, "");
     EXPECT_TRUE(r->changed);
@@ -279,10 +279,10 @@ TEST(RebakeWorker, RebakesOneSectorLikeAnOfflineBake) {
     EXPECT_EQ(source.edits(), 1u);
     EXPECT_TRUE(streamer.reloadSector(r->sector));
 
-    const bake::Bake& now = *source.bake();
+    const probes::Bake& now = *source.bake();
     ASSERT_EQ(now.sectors.size(), original.sectors.size());
     for (size_t i = 0; i < now.sectors.size(); ++i) {
-        const bake::Sector& s = now.sectors[i];
+        const probes::Sector& s = now.sectors[i];
         if (s.index == target.index)
             EXPECT_TRUE(sameSector(s, reference.sectors[size_t(refAt)]))
                 << "the rebaked sector differs from the offline bake of the changed world";
@@ -298,10 +298,10 @@ TEST(RebakeWorker, RebakesOneSectorLikeAnOfflineBake) {
     // The bake handed to the worker was not modified (copy on write).
     EXPECT_TRUE(sameSector(shared->sectors[0], target));
 
-    // Saving the edit (atomically, bake::writeBake) and reading it back gives the same bake.
+    // Saving the edit (atomically, probes::writeBake) and reading it back gives the same bake.
     const fs::path file = testOutDir("rebake") / "edited.mbake";
-    bake::writeBake(file, now);
-    const bake::Bake back = bake::readBake(file);
+    probes::writeBake(file, now);
+    const probes::Bake back = probes::readBake(file);
     ASSERT_EQ(back.sectors.size(), now.sectors.size());
     for (size_t i = 0; i < back.sectors.size(); ++i)
         EXPECT_TRUE(sameSector(back.sectors[i], now.sectors[i]));
@@ -312,13 +312,13 @@ TEST(RebakeWorker, RebakesOneSectorLikeAnOfflineBake) {
 // Rebaking against the world the bake was made from changes nothing: no edit, no upload.
 TEST(RebakeWorker, UnchangedWorldMeansNoSwap) {
     auto world = std::make_shared<const World>(loadScene(SceneSpec{"town", 80.0f, 3}));
-    bake::BakeSettings settings;
+    probes::BakeSettings settings;
     settings.spacing = 4.0f;
-    auto original = std::make_shared<const bake::Bake>(offlineBake(world, settings));
-    runtime::EditableSectorSource source(original);
-    runtime::RebakeWorker worker(world, original->location, 1);
+    auto original = std::make_shared<const probes::Bake>(offlineBake(world, settings));
+    tools::EditableSectorSource source(original);
+    tools::RebakeWorker worker(world, original->location, 1);
     worker.request(source.bake(), original->sectors.back().index);
-    std::optional<runtime::RebakeResult> r = worker.wait();
+    std::optional<tools::RebakeResult> r = worker.wait();
     ASSERT_TRUE(r.has_value());
     ASSERT_EQ(r->error, "");
     EXPECT_FALSE(r->changed);

@@ -1,5 +1,5 @@
 // The 8-bit irradiance encoding and the time-of-day blend (shaders/shared/encoding.h).
-#include "bake/bakefile.h"
+#include "probes/bakefile.h"
 #include "shaders/shared/encoding.h"
 
 #include <gtest/gtest.h>
@@ -56,7 +56,7 @@ TEST(TimeBlend, BetweenAndAroundMidnight) {
     EXPECT_EQ(b.hi, 0);
     EXPECT_FLOAT_EQ(b.t, 0.0f);
     // The C++ wrapper takes the bake's vector.
-    TimeBlend c = bake::blendTimes({6.0f, 12.0f, 20.0f}, 2.0);
+    TimeBlend c = probes::blendTimes({6.0f, 12.0f, 20.0f}, 2.0);
     EXPECT_EQ(c.lo, 2);
     EXPECT_FLOAT_EQ(c.t, 0.6f);
 }

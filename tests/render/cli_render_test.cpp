@@ -1,7 +1,7 @@
 // `meridian render` as a user runs it: a bake file alone rebuilds its world; outputs, layers and
 // stats are written; a --scene that is not the bake's world and bad options are refused with one
 // clear line and the right exit code, and no output is left behind.
-#include "bake/bakefile.h"
+#include "probes/bakefile.h"
 #include "core/file.h"
 #include "core/image.h"
 #include "scene/town.h"
@@ -23,7 +23,7 @@ fs::path townBake() {
         const fs::path dir = test::testOutDir("CliRender.bake");
         const Town town = generateTownWithInfo(TownParams{3, 96.0f});
         const fs::path p = dir / "town96.mbake";
-        bake::writeBake(p, test::townSyntheticBake(town));
+        probes::writeBake(p, test::townSyntheticBake(town));
         return p;
     }();
     return path;

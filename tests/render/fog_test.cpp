@@ -4,6 +4,7 @@
 // homogeneous medium gives exp(-sigma_t d) and (sigma_s / sigma_t) L_in (1 - exp(-sigma_t d));
 // 64 and 128 slices agree; the density follows the height fog, noise, wind and boxes; a box casts
 // a volumetric shadow where the geometry says; point and spot lights light their froxels).
+#include "bake/maps.h"
 #include "render/cascades.h"
 #include "render/fog_pass.h"
 #include "render/frame.h"
@@ -641,19 +642,21 @@ TEST_F(Fog, FrameComposeAppliesTheVolumeAtEveryPixel) {
     // and the combined image is exactly the unfogged one through fogApply with that texel.
     const World world = test::planeAndWall(0.8f, 0.6f);
     const FlatScene flat = flatten(world);
-    const bake::Bake b = test::syntheticBake(
+    const probes::Bake b = test::syntheticBake(
         vec2(-64.0f, -64.0f), ivec2(4, 4), 16, 2.0f,
-        [](ivec2, uint32_t) { return bake::ProbeIrradiance{}; },
+        [](ivec2, uint32_t) { return probes::ProbeIrradiance{}; },
         [](ivec2) {
-            bake::ProbeInfo info;
-            info.state = bake::ProbeState::Baked;
+            probes::ProbeInfo info;
+            info.state = probes::ProbeState::Baked;
             info.z = 1.5f;
             return info;
         });
     FrameSettings settings;
     settings.cascades.mapSize = 512;
     settings.fog.shadows = false;
-    FrameRenderer renderer(ctx(), world, flat, 16, b.timeCount(), settings);
+    const RayScene rays(flat);
+    FrameRenderer renderer(ctx(), world, flat, bake::buildWorldMaps(rays, flat.bounds), 16,
+                           b.timeCount(), settings);
     Camera cam;
     cam.position = vec3(-20.0f, -40.0f, 6.0f);
     cam.target = vec3(0.0f, 0.0f, 4.0f); // the horizon is in view: sky pixels too

@@ -2,6 +2,7 @@
 // the CPU evaluation of the same shared header with the same probe data and blending (within
 // 1/255), so does the sky layer (ambient cube x world AO), and a closed-form scene (a lit plane and
 // a wall) renders its direct, sky and indirect layers within 2% of the analytic values.
+#include "bake/maps.h"
 #include "render/frame.h"
 #include "render/probe_gi.h"
 #include "render/probe_gi_reference.h"
@@ -52,10 +53,10 @@ TEST_F(Frame, IndirectAndSkyLayersMatchTheCpuEvaluation) {
     const FlatScene flat = flatten(world);
     // 4 x 4 probes of 2 m per sector (8 m sectors), so that the 5 x 5 window's edge and several
     // sectors are in view; a few probes are empty and heights vary.
-    const bake::Bake b = test::syntheticBake(
+    const probes::Bake b = test::syntheticBake(
         vec2(-48.0f, -48.0f), ivec2(12, 12), 4, 2.0f,
         [](ivec2 col, uint32_t t) {
-            bake::ProbeIrradiance p;
+            probes::ProbeIrradiance p;
             for (int k = 0; k < 4; ++k)
                 p.basis[size_t(k)] = vec3(0.9f * hash01(col.x, col.y, int(t) * 8 + k),
                                           0.7f * hash01(col.y, int(t) * 8 + k, col.x),
@@ -63,17 +64,20 @@ TEST_F(Frame, IndirectAndSkyLayersMatchTheCpuEvaluation) {
             return p;
         },
         [](ivec2 col) {
-            bake::ProbeInfo info;
-            info.state =
-                hash01(col.x, col.y, 99) < 0.1f ? bake::ProbeState::Empty : bake::ProbeState::Baked;
-            info.z = info.state == bake::ProbeState::Empty ? 0.0f
-                                                           : 1.5f + 4.0f * hash01(col.y, col.x, 7);
+            probes::ProbeInfo info;
+            info.state = hash01(col.x, col.y, 99) < 0.1f ? probes::ProbeState::Empty
+                                                         : probes::ProbeState::Baked;
+            info.z = info.state == probes::ProbeState::Empty
+                         ? 0.0f
+                         : 1.5f + 4.0f * hash01(col.y, col.x, 7);
             return info;
         });
 
     FrameSettings settings;
     settings.cascades.mapSize = 256;
-    FrameRenderer renderer(ctx(), world, flat, b.settings.sectorProbes, b.timeCount(), settings);
+    const RayScene rays(flat);
+    FrameRenderer renderer(ctx(), world, flat, bake::buildWorldMaps(rays, flat.bounds),
+                           b.settings.sectorProbes, b.timeCount(), settings);
     Camera cam;
     cam.position = vec3(-4.0f, -5.0f, 11.0f);
     cam.target = vec3(0.0f, 6.0f, 0.0f);
@@ -82,7 +86,7 @@ TEST_F(Frame, IndirectAndSkyLayersMatchTheCpuEvaluation) {
     ProbeGiSettings gi;
     gi.distanceFadeStart = 12.0f;
     gi.distanceFadeEnd = 17.0f;
-    const shared::TimeBlend blend = bake::blendTimes(b.settings.times, 10.25);
+    const shared::TimeBlend blend = probes::blendTimes(b.settings.times, 10.25);
     EXPECT_EQ(blend.lo, 3);
     EXPECT_EQ(blend.hi, 4);
     const vec3 light(1.8f, 1.6f, 1.4f);
@@ -150,22 +154,24 @@ TEST_F(Frame, PlaneAndWallMatchClosedForm) {
     // Closed form for an infinite Lambertian plane of albedo rho lit by irradiance l.z (main light
     // normalized to 1): its radiance is rho l.z / pi everywhere, so a surface with normal b sees
     // it with the view factor (1 - b.z) / 2 and receives rho l.z (1 - b.z) / 2.
-    bake::ProbeIrradiance plane;
+    probes::ProbeIrradiance plane;
     for (int k = 0; k < 4; ++k)
         plane.basis[size_t(k)] =
             vec3(rhoGround * l.z * (1.0f - shared::basisDirection(k).z) * 0.5f);
-    const bake::Bake b = test::syntheticBake(
+    const probes::Bake b = test::syntheticBake(
         vec2(-64.0f, -64.0f), ivec2(4, 4), 16, 2.0f, [&](ivec2, uint32_t) { return plane; },
         [](ivec2) {
-            bake::ProbeInfo info;
-            info.state = bake::ProbeState::Baked;
+            probes::ProbeInfo info;
+            info.state = probes::ProbeState::Baked;
             info.z = 1.5f;
             return info;
         });
 
     FrameSettings settings;
     settings.cascades.mapSize = 512;
-    FrameRenderer renderer(ctx(), world, flat, 16, b.timeCount(), settings);
+    const RayScene rays(flat);
+    FrameRenderer renderer(ctx(), world, flat, bake::buildWorldMaps(rays, flat.bounds), 16,
+                           b.timeCount(), settings);
     Camera cam;
     // From the south-west and above: the west face, the open ground and the shadow east of the
     // wall are all in view.

@@ -6,6 +6,7 @@
 //
 // The probes are synthetic (a closed-form ground bounce per baked hour, below), so the images test
 // the renderer alone and do not move when the baker changes.
+#include "bake/maps.h"
 #include "core/file.h"
 #include "core/image.h"
 #include "core/weather.h"
@@ -77,11 +78,13 @@ TEST_F(Golden, TownUnderTwoWeathers) {
     const TownInfo& info = town.info;
 
     const uint32_t n = 16;
-    const bake::Bake b = test::townSyntheticBake(town);
+    const probes::Bake b = test::townSyntheticBake(town);
 
     FrameSettings settings;
     settings.cascades.mapSize = 512;
-    FrameRenderer renderer(ctx(), world, flat, n, b.timeCount(), settings);
+    const RayScene rays(flat);
+    FrameRenderer renderer(ctx(), world, flat, bake::buildWorldMaps(rays, flat.bounds), n,
+                           b.timeCount(), settings);
     Camera cam;
     cam.position = vec3(-18.0f, -30.0f, 16.0f);
     cam.target = vec3(0.0f, 0.0f, info.groundHeight(0.0f) + 2.0f);
@@ -103,8 +106,8 @@ TEST_F(Golden, TownUnderTwoWeathers) {
         const WeatherState weather = evaluate(loadWeather(c.weather), c.hour);
         const FrameLighting lighting = frameLighting(world.location, c.hour, weather);
         const shared::ProbeGiConstants constants = makeProbeGiConstants(
-            ProbeGiSettings{}, b.settings, b.grid, tags, bake::blendTimes(b.settings.times, c.hour),
-            cam.position, lighting.lightIrradiance);
+            ProbeGiSettings{}, b.settings, b.grid, tags,
+            probes::blendTimes(b.settings.times, c.hour), cam.position, lighting.lightIrradiance);
         renderer.render(cam, {160, 90}, lighting, constants);
         const Image8 actual = renderer.readFinal();
         const auto golden = goldenDir / (std::string(c.name) + ".png");

@@ -3,13 +3,14 @@
 // recorded for a camera, and read-backs.
 #pragma once
 
+#include "bake/maps.h"
 #include "core/image.h"
 #include "gfx/gfx.h"
 #include "render/camera.h"
 #include "render/gbuffer.h"
 #include "render/scene_gpu.h"
 #include "render/world_ao.h"
-#include "scene/world.h"
+#include "scene/raytrace.h"
 
 namespace meridian::test {
 
@@ -39,11 +40,13 @@ struct GBufferHarness {
     }
     // Resizes the targets; call before recording.
     void prepare(VkExtent2D e) { render::resize(ctx, gbuffer, e); }
-    // Builds the world-AO texture as the frame does (render/world_ao.h), for record().
+    // Builds the world maps as the baker does (bake/maps.h) and uploads them as the frame does
+    // (render/world_ao.h), for record().
     void useWorldAo(const render::WorldAoSettings& settings = {}) {
         render::destroy(ctx, worldAo);
         worldAoSettings = settings;
-        worldAo = render::createWorldAo(ctx, flat, settings);
+        const RayScene rays(flat);
+        worldAo = render::createWorldAo(ctx, bake::buildWorldMaps(rays, flat.bounds), settings);
     }
     void record(VkCommandBuffer cmd, const render::Camera& cam, float wetness = 0.0f) {
         shared::GBufferPush push{viewProj(cam, gbuffer.extent), vec4(cam.position, wetness)};

@@ -4,7 +4,7 @@
 // docs/ssao.md), temporal accumulation converges, and on a town view the mean squared error
 // against the Embree ground truth (src/render/ssao_reference.cpp) stays within a bound.
 #include "render/ssao_pass.h"
-#include "render/ssao_reference.h"
+#include "reference/ssao_reference.h"
 #include "scene/raytrace.h"
 #include "scene/town.h"
 
@@ -18,6 +18,8 @@
 
 using namespace meridian;
 using namespace meridian::render;
+using meridian::reference::aoMeanSquaredError;
+using meridian::reference::referenceAo;
 
 namespace {
 

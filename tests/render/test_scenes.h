@@ -1,11 +1,11 @@
 // Small worlds and synthetic bakes whose answers are known, for the render tests.
 #pragma once
 
-#include "bake/bakefile.h"
+#include "probes/bakefile.h"
 #include "render/probe_atlas.h"
 #include "render/probe_gi.h"
 #include "scene/town.h"
-#include "scene/world.h"
+#include "core/world.h"
 #include "shaders/shared/basis.h"
 
 #include <cmath>
@@ -80,9 +80,9 @@ inline World planeAndWall(float ground, float wall) {
 // A bake skeleton covering [origin, origin + sectors * N * spacing) with every probe baked at
 // height z; `value(column, time)` gives each probe's 4 basis irradiances.
 template <typename ValueFn, typename StateFn>
-bake::Bake syntheticBake(vec2 origin, ivec2 sectors, uint32_t n, float spacing, ValueFn value,
+probes::Bake syntheticBake(vec2 origin, ivec2 sectors, uint32_t n, float spacing, ValueFn value,
                          StateFn state) {
-    bake::Bake b;
+    probes::Bake b;
     b.settings.sectorProbes = n;
     b.settings.spacing = spacing;
     b.grid.origin = origin;
@@ -91,18 +91,18 @@ bake::Bake syntheticBake(vec2 origin, ivec2 sectors, uint32_t n, float spacing, 
     const uint32_t times = b.timeCount();
     for (int j = 0; j < sectors.y; ++j)
         for (int i = 0; i < sectors.x; ++i) {
-            bake::Sector s;
+            probes::Sector s;
             s.index = ivec2(i, j);
-            s.texture.assign(bake::sectorTextureBytes(n, times), 0);
+            s.texture.assign(probes::sectorTextureBytes(n, times), 0);
             s.probes.resize(size_t(n) * n);
             for (uint32_t v = 0; v < n; ++v)
                 for (uint32_t u = 0; u < n; ++u) {
                     ivec2 col(i * int(n) + int(u), j * int(n) + int(v));
-                    bake::ProbeInfo& info = s.probes[size_t(v) * n + u];
+                    probes::ProbeInfo& info = s.probes[size_t(v) * n + u];
                     info = state(col);
-                    if (info.state == bake::ProbeState::Empty) continue;
+                    if (info.state == probes::ProbeState::Empty) continue;
                     for (uint32_t t = 0; t < times; ++t)
-                        bake::encodeProbe(s, n, u, v, t, value(col, t));
+                        probes::encodeProbe(s, n, u, v, t, value(col, t));
                 }
             b.sectors.push_back(std::move(s));
         }
@@ -113,19 +113,19 @@ bake::Bake syntheticBake(vec2 origin, ivec2 sectors, uint32_t n, float spacing, 
 // street, holding the irradiance of a ground of albedo 0.35 lit by each baked hour's main light
 // (view factor (1 - b.z) / 2, as in the radiometry test), slightly warm. The images it gives test
 // the renderer alone and do not move when the baker changes. The world identity is filled in.
-inline bake::Bake townSyntheticBake(const Town& town) {
+inline probes::Bake townSyntheticBake(const Town& town) {
     const TownInfo& info = town.info;
     const uint32_t n = 16;
     const float spacing = 2.0f;
     const int sectors = int(std::ceil(2.0f * info.halfSize / (float(n) * spacing)));
-    bake::BakeSettings defaults;
+    probes::BakeSettings defaults;
     std::vector<vec3> lightDirs;
     for (float h : defaults.times) lightDirs.push_back(mainLight(town.world.location, h).direction);
     const vec2 origin(-info.halfSize, -info.halfSize);
-    bake::Bake b = syntheticBake(
+    probes::Bake b = syntheticBake(
         origin, ivec2(sectors), n, spacing,
         [&](ivec2, uint32_t t) {
-            bake::ProbeIrradiance p;
+            probes::ProbeIrradiance p;
             const float lz = std::max(lightDirs[t].z, 0.0f);
             for (int k = 0; k < 4; ++k)
                 p.basis[size_t(k)] = vec3(1.0f, 0.93f, 0.82f) *
@@ -133,8 +133,8 @@ inline bake::Bake townSyntheticBake(const Town& town) {
             return p;
         },
         [&](ivec2 col) {
-            bake::ProbeInfo pi;
-            pi.state = bake::ProbeState::Baked;
+            probes::ProbeInfo pi;
+            pi.state = probes::ProbeState::Baked;
             const float y = origin.y + (float(col.y) + 0.5f) * spacing;
             pi.z = info.groundHeight(y) + 1.5f;
             return pi;
@@ -146,7 +146,7 @@ inline bake::Bake townSyntheticBake(const Town& town) {
 
 // Puts the 5 x 5 sectors around `camera` into the atlas the way the streamer does
 // (runtime/streamer.h), and returns the slot tags.
-inline render::SlotTags residentWindow(render::ProbeAtlas& atlas, const bake::Bake& b,
+inline render::SlotTags residentWindow(render::ProbeAtlas& atlas, const probes::Bake& b,
                                        vec3 camera) {
     render::SlotTags tags;
     const float size = b.sectorSize();

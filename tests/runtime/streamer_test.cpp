@@ -17,8 +17,8 @@ namespace {
 
 // A bake of 8 x 6 sectors (N = 4 probes of 2 m: sectors of 8 m) storing every sector except a
 // few, so that missing sectors inside the grid are exercised too.
-std::shared_ptr<bake::Bake> makeBake() {
-    auto b = std::make_shared<bake::Bake>();
+std::shared_ptr<probes::Bake> makeBake() {
+    auto b = std::make_shared<probes::Bake>();
     b->settings.sectorProbes = 4;
     b->settings.spacing = 2.0f;
     b->grid.origin = vec2(-20.0f, -10.0f);
@@ -28,12 +28,12 @@ std::shared_ptr<bake::Bake> makeBake() {
     for (int j = 0; j < 6; ++j)
         for (int i = 0; i < 8; ++i) {
             if ((i == 3 && j == 2) || (i == 6 && j == 0) || (i == 0 && j == 5)) continue;
-            bake::Sector s;
+            probes::Sector s;
             s.index = ivec2(i, j);
-            s.texture.assign(bake::sectorTextureBytes(n, b->timeCount()), uint8_t(10 * i + j));
+            s.texture.assign(probes::sectorTextureBytes(n, b->timeCount()), uint8_t(10 * i + j));
             s.probes.resize(size_t(n) * n);
             for (auto& p : s.probes) {
-                p.state = bake::ProbeState::Baked;
+                p.state = probes::ProbeState::Baked;
                 p.z = 1.5f;
             }
             b->sectors.push_back(std::move(s));
@@ -44,27 +44,28 @@ std::shared_ptr<bake::Bake> makeBake() {
 // Counts reads per sector.
 class CountingSource final : public SectorSource {
   public:
-    explicit CountingSource(std::shared_ptr<const bake::Bake> b) : bake_(std::move(b)) {}
-    const bake::BakeSettings& settings() const override { return bake_->settings; }
-    const bake::SectorGrid& grid() const override { return bake_->grid; }
+    explicit CountingSource(std::shared_ptr<const probes::Bake> b) : bake_(std::move(b)) {}
+    const probes::BakeSettings& settings() const override { return bake_->settings; }
+    const probes::SectorGrid& grid() const override { return bake_->grid; }
     const WorldIdentity& world() const override { return bake_->world; }
     const GeoLocation& location() const override { return bake_->location; }
     int find(ivec2 sector) const override { return bake_->findSector(sector); }
-    bake::Sector read(int entry) override {
-        const bake::Sector& s = bake_->sectors[size_t(entry)];
+    probes::Sector read(int entry) override {
+        const probes::Sector& s = bake_->sectors[size_t(entry)];
         ++reads[{s.index.x, s.index.y}];
         return s;
     }
+    probes::WorldMaps maps() const override { return bake_->maps; }
     std::map<std::pair<int, int>, int> reads;
 
   private:
-    std::shared_ptr<const bake::Bake> bake_;
+    std::shared_ptr<const probes::Bake> bake_;
 };
 
 // Models the GPU atlas: what each slot holds.
 class RecordingSink final : public SectorSink {
   public:
-    void uploadSector(int slot, const bake::Sector& sector) override {
+    void uploadSector(int slot, const probes::Sector& sector) override {
         ASSERT_GE(slot, 0);
         ASSERT_LT(slot, kWindowSlots);
         EXPECT_EQ(slot, slotOfSector(sector.index)) << "sector placed outside its toroidal slot";
@@ -94,7 +95,7 @@ class RecordingSink final : public SectorSink {
 };
 
 // The sectors that must be resident for a camera at xy.
-std::set<std::pair<int, int>> expectedResident(const bake::Bake& b, vec2 xy) {
+std::set<std::pair<int, int>> expectedResident(const probes::Bake& b, vec2 xy) {
     ivec2 c = sectorOfPoint(b.settings, b.grid, xy);
     std::set<std::pair<int, int>> out;
     for (int dy = -2; dy <= 2; ++dy)
@@ -265,7 +266,7 @@ TEST(Streamer, StreamsFromABakeFile) {
     auto b = makeBake();
     auto dir = test::testOutDir("Streamer.StreamsFromABakeFile");
     const auto path = dir / "grid.mbake";
-    bake::writeBake(path, *b);
+    probes::writeBake(path, *b);
     FileSectorSource source(path);
     RecordingSink sink;
     SectorStreamer streamer(source, sink);

@@ -1,4 +1,4 @@
-#include "scene/world.h"
+#include "core/world.h"
 
 #include <cmath>
 

@@ -1,15 +1,15 @@
 // The .mbake format: round trip, and one clear error for every kind of damage (every truncation
 // length, a flipped byte in each sector and in the header, wrong magic, wrong version).
-#include "bake/bakefile.h"
 #include "core/error.h"
 #include "core/file.h"
+#include "probes/bakefile.h"
 #include "support/cli.h"
 
 #include <gtest/gtest.h>
 
 #include <cstring>
 
-namespace meridian::bake {
+namespace meridian::probes {
 namespace {
 
 // A small bake: 2 x 2 probes per sector, 3 times, 2 sectors, every probe state present.
@@ -66,9 +66,13 @@ TEST(BakeFile, RoundTrip) {
     EXPECT_EQ(r.sectors[0].probes[1].linkDx, -1);
     EXPECT_EQ(serializeBake(r), bytes);
 
-    // The documented layout: magic, version, header size; the first sector right after it.
+    // The documented layout (docs/bake-format.md): magic, version 2, header size, file size; the
+    // sector blocks last, the final one ending the file (no maps in this bake).
     EXPECT_EQ(std::memcmp(bytes.data(), "MRDNBAKE", 8), 0);
-    EXPECT_EQ(bytes[8], 1);
+    EXPECT_EQ(bytes[8], 2);
+    uint64_t declared = 0;
+    for (int i = 0; i < 8; ++i) declared |= uint64_t(bytes[16 + i]) << (8 * i);
+    EXPECT_EQ(declared, bytes.size());
     BakeHeader h = parseBakeHeader(bytes, "mem");
     ASSERT_EQ(h.sectors.size(), 2u);
     const size_t secBytes = sectorTextureBytes(2, 3) + 4 * 8;
@@ -135,10 +139,16 @@ TEST(BakeFile, FlippedByteNamesTheSector) {
             EXPECT_NE(err.find("CRC"), std::string::npos) << err;
         }
     }
-    // A flipped byte in the header (the town seed) is caught by the header CRC.
+    // A flipped byte in the section directory is caught by the header CRC, one in the INFO
+    // section (the town seed, 8 bytes in) by that section's CRC.
     std::vector<uint8_t> bad = bytes;
-    bad[24] ^= 0x01;
+    bad[36] ^= 0x01;
     EXPECT_NE(errorOf(bad).find("header is corrupt"), std::string::npos) << errorOf(bad);
+    bad = bytes;
+    uint64_t infoAt = 0;
+    for (int i = 0; i < 8; ++i) infoAt |= uint64_t(bytes[40 + i]) << (8 * i);
+    bad[infoAt + 8] ^= 0x01;
+    EXPECT_NE(errorOf(bad).find("section INFO is corrupt"), std::string::npos) << errorOf(bad);
 }
 
 TEST(BakeFile, WrongMagicAndVersion) {
@@ -147,8 +157,11 @@ TEST(BakeFile, WrongMagicAndVersion) {
     bad[0] = 'X';
     EXPECT_NE(errorOf(bad).find("bad magic"), std::string::npos) << errorOf(bad);
     bad = bytes;
-    bad[8] = 2;
-    EXPECT_NE(errorOf(bad).find("unsupported bake file version 2"), std::string::npos)
+    bad[8] = 3;
+    EXPECT_NE(errorOf(bad).find("unsupported bake file version 3"), std::string::npos)
+        << errorOf(bad);
+    bad[8] = 1;
+    EXPECT_NE(errorOf(bad).find("re-bake: version 1 is no longer read"), std::string::npos)
         << errorOf(bad);
     std::string text = "hello, this is not a bake file at all";
     EXPECT_NE(errorOf(std::vector<uint8_t>(text.begin(), text.end())).find("bad magic"),
@@ -209,4 +222,4 @@ TEST(BakeFile, DecodeHelpersAndNearestProbe) {
 }
 
 } // namespace
-} // namespace meridian::bake
+} // namespace meridian::probes

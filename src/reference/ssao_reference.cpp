@@ -1,4 +1,4 @@
-#include "render/ssao_reference.h"
+#include "reference/ssao_reference.h"
 
 #include "core/error.h"
 #include "shaders/shared/ssao.h"
@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace meridian::render {
+namespace meridian::reference {
 
 namespace {
 
@@ -98,4 +98,4 @@ double aoMeanSquaredError(const ImageF& a, const ImageF& b, const ImageF& positi
     return sum / double(n);
 }
 
-} // namespace meridian::render
+} // namespace meridian::reference

@@ -3,13 +3,13 @@
 // encoding, basis, times, grid, per-probe heights and states). docs/bake-format.md, "Export".
 #pragma once
 
-#include "bake/bakefile.h"
+#include "probes/bakefile.h"
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
-namespace meridian::bake {
+namespace meridian::probes {
 
 enum class ExportFormat { Png, Dds };
 
@@ -30,4 +30,4 @@ std::vector<uint8_t> encodeDdsBc3(const uint8_t* rgba, uint32_t width, uint32_t 
 // Decodes one BC3 block (16 bytes) into 4x4 RGBA8 texels (row-major), for tests and tools.
 void decodeBc3Block(const uint8_t* block, uint8_t out[64]);
 
-} // namespace meridian::bake
+} // namespace meridian::probes

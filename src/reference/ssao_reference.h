@@ -9,7 +9,7 @@
 
 #include <cstdint>
 
-namespace meridian::render {
+namespace meridian::reference {
 
 // Per pixel of a read-back G-buffer (position: xyz world + w distance, 0 = no geometry;
 // normal: xyz world): `rays` cosine-distributed directions (stratified on the unit disc,
@@ -23,4 +23,4 @@ ImageF referenceAo(const RayScene& scene, const ImageF& position, const ImageF& 
 // the sizes differ or there is no such pixel.
 double aoMeanSquaredError(const ImageF& a, const ImageF& b, const ImageF& position);
 
-} // namespace meridian::render
+} // namespace meridian::reference

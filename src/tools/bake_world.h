@@ -3,13 +3,13 @@
 // to render; a --scene that is not that world is refused.
 #pragma once
 
-#include "bake/bakefile.h"
+#include "probes/bakefile.h"
 #include "scene/scene.h"
 
 #include <optional>
 #include <string>
 
-namespace meridian::runtime {
+namespace meridian::tools {
 
 // "town (size 200 m, seed 1)" or "glTF harbour.glb (hash 0123456789abcdef)".
 std::string describeIdentity(const WorldIdentity& identity);
@@ -21,4 +21,4 @@ std::string describeIdentity(const WorldIdentity& identity);
 World loadBakeWorld(const WorldIdentity& identity, const std::string& bakeName,
                     const std::optional<SceneSpec>& requested = std::nullopt);
 
-} // namespace meridian::runtime
+} // namespace meridian::tools

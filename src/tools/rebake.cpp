@@ -1,4 +1,4 @@
-#include "runtime/rebake.h"
+#include "tools/rebake.h"
 
 #include "core/error.h"
 #include "core/log.h"
@@ -7,18 +7,18 @@
 #include <algorithm>
 #include <chrono>
 
-namespace meridian::runtime {
+namespace meridian::tools {
 
-EditableSectorSource::EditableSectorSource(std::shared_ptr<const bake::Bake> bake)
+EditableSectorSource::EditableSectorSource(std::shared_ptr<const probes::Bake> bake)
     : bake_(std::move(bake)) {
     if (!bake_) fail("viewer: no bake to edit");
 }
 
-void EditableSectorSource::replaceSector(ivec2 index, const std::optional<bake::Sector>& data) {
-    const bake::Bake& b = *bake_;
+void EditableSectorSource::replaceSector(ivec2 index, const std::optional<probes::Sector>& data) {
+    const probes::Bake& b = *bake_;
     const uint32_t n = b.settings.sectorProbes;
     if (data && (data->index != index ||
-                 data->texture.size() != bake::sectorTextureBytes(n, b.timeCount()) ||
+                 data->texture.size() != probes::sectorTextureBytes(n, b.timeCount()) ||
                  data->probes.size() != size_t(n) * n))
         fail("viewer: rebaked sector ({}, {}) does not fit the bake ({} texture bytes, {} probes)",
              index.x, index.y, data->texture.size(), data->probes.size());
@@ -26,13 +26,14 @@ void EditableSectorSource::replaceSector(ivec2 index, const std::optional<bake::
     if (at < 0 && !data) return;
     if (at >= 0 && data && b.sectors[size_t(at)].texture == data->texture &&
         std::equal(b.sectors[size_t(at)].probes.begin(), b.sectors[size_t(at)].probes.end(),
-                   data->probes.begin(), [](const bake::ProbeInfo& x, const bake::ProbeInfo& y) {
+                   data->probes.begin(),
+                   [](const probes::ProbeInfo& x, const probes::ProbeInfo& y) {
                        return x.z == y.z && x.state == y.state && x.linkDx == y.linkDx &&
                               x.linkDy == y.linkDy;
                    }))
         return; // same bytes: nothing to swap
     // Copy on write: the worker and earlier frames may still hold the old bake.
-    auto next = std::make_shared<bake::Bake>(b);
+    auto next = std::make_shared<probes::Bake>(b);
     if (at >= 0 && data) {
         next->sectors[size_t(at)] = *data;
     } else if (at >= 0) {
@@ -40,7 +41,7 @@ void EditableSectorSource::replaceSector(ivec2 index, const std::optional<bake::
     } else {
         // Keep the (j, i) order the file format and findSector rely on.
         auto pos = std::lower_bound(next->sectors.begin(), next->sectors.end(), index,
-                                    [](const bake::Sector& s, ivec2 k) {
+                                    [](const probes::Sector& s, ivec2 k) {
                                         return s.index.y != k.y ? s.index.y < k.y : s.index.x < k.x;
                                     });
         next->sectors.insert(pos, *data);
@@ -49,17 +50,17 @@ void EditableSectorSource::replaceSector(ivec2 index, const std::optional<bake::
     ++edits_;
 }
 
-bake::Region sectorRegion(const bake::Bake& bake, ivec2 sector) {
+bake::Region sectorRegion(const probes::Bake& bake, ivec2 sector) {
     const float size = bake.sectorSize();
     const vec2 min = bake.grid.origin + vec2(sector) * size;
     // Closed interval, but column centres lie half a spacing inside: no neighbour's column is in.
     return bake::Region{min, min + vec2(size)};
 }
 
-std::optional<bake::Sector> rebakeSector(const bake::Bake& bake, const bake::BakeScene& scene,
-                                         ivec2 index, const bake::BakeRunOptions& run,
-                                         bake::BakeStats* stats) {
-    bake::Bake copy = bake;
+std::optional<probes::Sector> rebakeSector(const probes::Bake& bake, const bake::BakeScene& scene,
+                                           ivec2 index, const bake::BakeRunOptions& run,
+                                           bake::BakeStats* stats) {
+    probes::Bake copy = bake;
     bake::BakeStats s = bake::updateBake(copy, scene, sectorRegion(bake, index), run);
     if (stats) *stats = s;
     const int at = copy.findSector(index);
@@ -105,7 +106,7 @@ RebakeWorker::~RebakeWorker() {
     thread_.join();
 }
 
-void RebakeWorker::request(std::shared_ptr<const bake::Bake> base, ivec2 sector) {
+void RebakeWorker::request(std::shared_ptr<const probes::Bake> base, ivec2 sector) {
     {
         std::lock_guard<std::mutex> lock(mutex_);
         for (Job& j : queue_)
@@ -192,4 +193,4 @@ void RebakeWorker::run() {
     }
 }
 
-} // namespace meridian::runtime
+} // namespace meridian::tools

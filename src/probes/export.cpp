@@ -1,4 +1,4 @@
-#include "bake/export.h"
+#include "probes/export.h"
 
 #include "core/error.h"
 #include "core/file.h"
@@ -10,7 +10,7 @@
 
 #include <cstring>
 
-namespace meridian::bake {
+namespace meridian::probes {
 
 namespace {
 
@@ -181,4 +181,4 @@ ExportResult exportBake(const Bake& bake, const std::filesystem::path& dir, Expo
     return result;
 }
 
-} // namespace meridian::bake
+} // namespace meridian::probes

@@ -20,39 +20,40 @@
 #include <string>
 #include <thread>
 
-namespace meridian::runtime {
+namespace meridian::tools {
 
 // A bake in memory whose sectors the viewer replaces while the streamer reads from it.
-class EditableSectorSource final : public SectorSource {
+class EditableSectorSource final : public runtime::SectorSource {
   public:
-    explicit EditableSectorSource(std::shared_ptr<const bake::Bake> bake);
-    const bake::BakeSettings& settings() const override { return bake_->settings; }
-    const bake::SectorGrid& grid() const override { return bake_->grid; }
+    explicit EditableSectorSource(std::shared_ptr<const probes::Bake> bake);
+    const probes::BakeSettings& settings() const override { return bake_->settings; }
+    const probes::SectorGrid& grid() const override { return bake_->grid; }
     const WorldIdentity& world() const override { return bake_->world; }
     const GeoLocation& location() const override { return bake_->location; }
     int find(ivec2 sector) const override { return bake_->findSector(sector); }
-    bake::Sector read(int entry) override { return bake_->sectors[size_t(entry)]; }
+    probes::Sector read(int entry) override { return bake_->sectors[size_t(entry)]; }
+    probes::WorldMaps maps() const override { return bake_->maps; }
 
-    const std::shared_ptr<const bake::Bake>& bake() const { return bake_; }
+    const std::shared_ptr<const probes::Bake>& bake() const { return bake_; }
     // Stores `data` as sector `index` (nullopt: the sector no longer holds probes), copy on
     // write: earlier bake() pointers keep the old bake. Throws Error when `data` is not sized for
     // the bake's settings or names another sector.
-    void replaceSector(ivec2 index, const std::optional<bake::Sector>& data);
+    void replaceSector(ivec2 index, const std::optional<probes::Sector>& data);
     uint64_t edits() const { return edits_; } // replaceSector calls that changed bytes
 
   private:
-    std::shared_ptr<const bake::Bake> bake_;
+    std::shared_ptr<const probes::Bake> bake_;
     uint64_t edits_ = 0;
 };
 
 // The XY rectangle of sector (i, j): exactly its probe columns' centres (bake/bakefile.h).
-bake::Region sectorRegion(const bake::Bake& bake, ivec2 sector);
+bake::Region sectorRegion(const probes::Bake& bake, ivec2 sector);
 
 // Sector `index` of `bake` with the probes of its region rebaked against `scene` (updateBake on
 // a copy); nullopt when the rebaked sector holds no probe.
-std::optional<bake::Sector> rebakeSector(const bake::Bake& bake, const bake::BakeScene& scene,
-                                         ivec2 index, const bake::BakeRunOptions& run,
-                                         bake::BakeStats* stats = nullptr);
+std::optional<probes::Sector> rebakeSector(const probes::Bake& bake, const bake::BakeScene& scene,
+                                           ivec2 index, const bake::BakeRunOptions& run,
+                                           bake::BakeStats* stats = nullptr);
 
 // What updateBake reads, built once from the world: flattened triangles, Embree scene, navmesh.
 struct BakeInputs {
@@ -68,8 +69,8 @@ std::unique_ptr<BakeInputs> makeBakeInputs(std::shared_ptr<const World> world,
 
 struct RebakeResult {
     ivec2 sector{0};
-    std::optional<bake::Sector> data; // nullopt: the sector holds no probe now
-    bool changed = false;             // differs from the bake the job started from
+    std::optional<probes::Sector> data; // nullopt: the sector holds no probe now
+    bool changed = false;               // differs from the bake the job started from
     double seconds = 0.0;
     std::string error; // non-empty: the job failed (data is then meaningless)
 };
@@ -84,7 +85,7 @@ class RebakeWorker {
 
     // Queues a rebake of `sector` against `base` (the bake as the render thread has it now). A
     // sector already queued is not queued twice.
-    void request(std::shared_ptr<const bake::Bake> base, ivec2 sector);
+    void request(std::shared_ptr<const probes::Bake> base, ivec2 sector);
     // A finished job, if any (never blocks).
     std::optional<RebakeResult> poll();
     // Blocks for the next finished job (tests); nullopt when nothing is queued or running.
@@ -96,7 +97,7 @@ class RebakeWorker {
 
   private:
     struct Job {
-        std::shared_ptr<const bake::Bake> base;
+        std::shared_ptr<const probes::Bake> base;
         ivec2 sector;
     };
     void run();
@@ -115,4 +116,4 @@ class RebakeWorker {
     std::thread thread_;
 };
 
-} // namespace meridian::runtime
+} // namespace meridian::tools

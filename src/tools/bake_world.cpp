@@ -1,10 +1,10 @@
-#include "runtime/bake_world.h"
+#include "tools/bake_world.h"
 
 #include "core/error.h"
 
 #include <fmt/format.h>
 
-namespace meridian::runtime {
+namespace meridian::tools {
 
 std::string describeIdentity(const WorldIdentity& id) {
     if (id.kind == "town") return fmt::format("town (size {} m, seed {})", id.size, id.seed);
@@ -54,4 +54,4 @@ World loadBakeWorld(const WorldIdentity& id, const std::string& bakeName,
     return world;
 }
 
-} // namespace meridian::runtime
+} // namespace meridian::tools

@@ -1,9 +1,11 @@
-// The bake in memory and the .mbake file (docs/bake-format.md documents the file byte by byte).
+// The bake in memory and the .mbake file (format version 2; docs/bake-format.md documents the file
+// byte by byte). Reading goes through include/meridian/mbake.h, the one reader of the format (the
+// engine header); this module converts to the program's types and writes files.
 //
 // A bake is a grid of probe columns (spacing `settings.spacing`, one probe per column) cut into
 // sectors of N x N columns (N = settings.sectorProbes, default 16). Each stored sector holds one
 // RGBA8 texture of (3N) x (T*N) texels (48 x 128 for N = 16 and T = 8 baked times), laid out as
-// DESIGN.md says:
+// docs/bake-format.md, "Sector block" says:
 //   x = probe_u * 3 + channel   (channel 0 = red, 1 = green, 2 = blue)
 //   y = time * N + probe_v
 //   texel RGBA = that colour channel of the irradiance in basis directions 0, 1, 2, 3
@@ -16,9 +18,10 @@
 // at the height ProbeInfo::z.
 #pragma once
 
+#include "core/heightfield.h"
 #include "core/math.h"
 #include "core/sun.h"
-#include "scene/world.h"
+#include "core/world.h"
 #include "shaders/shared/encoding.h"
 
 #include <array>
@@ -29,11 +32,11 @@
 #include <string>
 #include <vector>
 
-namespace meridian::bake {
+namespace meridian::probes {
 
-// "MRDNBAKE" followed by version 1 (docs/bake-format.md).
+// "MRDNBAKE" followed by version 2 (docs/bake-format.md).
 inline constexpr char kBakeMagic[8] = {'M', 'R', 'D', 'N', 'B', 'A', 'K', 'E'};
-inline constexpr uint32_t kBakeVersion = 1;
+inline constexpr uint32_t kBakeVersion = 2;
 
 enum class Placement : uint32_t {
     Navmesh = 0, // grid columns kept only over the reachable navmesh (default)
@@ -51,6 +54,30 @@ struct BakeSettings {
     float shadowTexel = 0.25f;     // metres per shadow-map texel (one map per sector and time)
     float ambient = 0.0f;          // constant extra irradiance on captured surfaces (off)
     std::vector<float> times{0.0f, 3.0f, 6.0f, 9.0f, 12.0f, 15.0f, 18.0f, 21.0f}; // sorted hours
+    uint32_t bounces = 1; // light bounces in the probes (docs/baker.md)
+};
+
+// What lights the world at one baked time (the file's LITE section): the renderer and an engine
+// de-normalize the probes by the weather's main-light colour x intensity x intensityScale.
+enum class LightKind : uint32_t { Sun = 0, Moon = 1, StandIn = 2, Other = 3 };
+struct BakedLight {
+    vec3 direction{0.0f, 0.0f, 1.0f}; // unit, towards the light
+    LightKind kind = LightKind::Sun;
+    float intensityScale = 1.0f; // core/sun.h MainLight::intensityScale at that hour
+    float sunWeight = 1.0f;      // core/sun.h MainLight::sunWeight
+};
+
+// The main light of each of `times` for a place and date (core/sun.h mainLight).
+std::vector<BakedLight> lightsFor(const GeoLocation& location, const std::vector<float>& times);
+
+// The world's top-down maps that the renderer uploads (docs/heightfield.md): world AO's blurred
+// height and the unblurred top height on one grid (WAOM section), and the rain-occlusion map
+// (RAIN section). Made by the baker; empty grids when a bake has none.
+struct WorldMaps {
+    HeightField aoBlurred; // the top height blurred 7x7 (world AO)
+    HeightField aoTop;     // the topmost surface, same grid (rain exposure of wet surfaces)
+    HeightField rain;      // the rain-occlusion height map
+    bool empty() const { return aoBlurred.heights.empty() && rain.heights.empty(); }
 };
 
 // Where the probe columns are: sector (i, j) covers
@@ -85,7 +112,9 @@ struct Bake {
     WorldIdentity world;  // scene kind, generator arguments, content hash
     GeoLocation location; // the world's place and date: the sun and moon path of the bake
     SectorGrid grid;
-    std::vector<Sector> sectors; // sorted by (j, i); only sectors with at least one probe
+    std::vector<BakedLight> lights; // one per baked time (empty: computed from location on write)
+    std::vector<Sector> sectors;    // sorted by (j, i); only sectors with at least one probe
+    WorldMaps maps;
 
     uint32_t timeCount() const { return uint32_t(settings.times.size()); }
     float sectorSize() const { return settings.spacing * float(settings.sectorProbes); }
@@ -151,41 +180,46 @@ struct SectorEntry {
     uint32_t crc = 0;    // CRC-32 of those bytes (core/file.h crc32)
 };
 
-// Everything before the sector data: cheap to read, enough to plan streaming.
+// Everything but the sector data and the maps: cheap to read, enough to plan streaming.
 struct BakeHeader {
     BakeSettings settings;
     WorldIdentity world;
     GeoLocation location;
     SectorGrid grid;
+    std::vector<BakedLight> lights;
     std::vector<SectorEntry> sectors; // sorted by (j, i)
     uint64_t fileBytes = 0;
+    bool hasWorldAo = false, hasRainMap = false;
 
     int findSector(ivec2 index) const;
 };
 
-// Reads and validates the header and the sector table (magic, version, header CRC, field ranges,
-// every sector inside the file). Throws Error "PATH: what is wrong".
-BakeHeader readBakeHeader(const std::filesystem::path& path);
-BakeHeader parseBakeHeader(const std::vector<uint8_t>& bytes, const std::string& what);
-
-// Reads one sector (by index into header.sectors) from an open file and checks its CRC; throws
-// Error naming the file and the sector (i, j) when it does not match or cannot be read.
-Sector readSector(std::ifstream& file, const BakeHeader& header, size_t index,
-                  const std::string& what);
-
-// A file opened for streaming: header read once, sectors on demand.
+// A file opened for reading: header, lights and sector table read and validated once (memory
+// independent of the file's size), sectors and maps on demand. Throws Error "PATH: what is wrong".
 class BakeReader {
   public:
     explicit BakeReader(const std::filesystem::path& path);
+    // Over bytes in memory (kept by the reader); `what` names them in errors.
+    BakeReader(std::vector<uint8_t> bytes, const std::string& what);
+    ~BakeReader();
+    BakeReader(BakeReader&&) noexcept;
     const BakeHeader& header() const { return header_; }
-    Sector readSector(size_t index);
-    const std::filesystem::path& path() const { return path_; }
+    // One sector (index into header().sectors), CRC-checked; Error names the file and (i, j).
+    Sector readSector(size_t index) const;
+    // Reads every sector once, checking its CRC and records (one sector in memory at a time).
+    void verifySectors() const;
+    WorldMaps readMaps() const;
+    const std::string& name() const { return name_; }
 
   private:
-    std::filesystem::path path_;
-    std::ifstream file_;
+    std::string name_;
+    std::vector<uint8_t> memory_;
+    std::unique_ptr<struct BakeReaderFile> file_;
     BakeHeader header_;
 };
+
+BakeHeader readBakeHeader(const std::filesystem::path& path);
+BakeHeader parseBakeHeader(const std::vector<uint8_t>& bytes, const std::string& what);
 
 // Reads the whole file, every sector CRC-checked and every field validated.
 Bake readBake(const std::filesystem::path& path);
@@ -196,4 +230,4 @@ std::vector<uint8_t> serializeBake(const Bake& bake);
 // Writes it atomically (temporary file + rename, core/file.h).
 void writeBake(const std::filesystem::path& path, const Bake& bake);
 
-} // namespace meridian::bake
+} // namespace meridian::probes

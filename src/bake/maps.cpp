@@ -1,0 +1,60 @@
+#include "bake/maps.h"
+
+#include "bake/baker.h"
+#include "core/error.h"
+#include "scene/heightfield.h"
+
+#include <algorithm>
+
+namespace meridian::bake {
+
+namespace {
+
+// Grid over the bounds plus 4 texels each side; the texel grows to keep 4096 texels a side.
+void mapGrid(const Aabb& bounds, float texelSize, vec2* origin, vec2* size, float* texel) {
+    Aabb b = bounds;
+    if (!b.valid()) b.extend(vec3(0.0f));
+    float t = texelSize;
+    const float side = std::max(b.extent().x, b.extent().y) + 8.0f * t;
+    if (side / t > 4096.0f) t = side / 4096.0f;
+    *origin = vec2(b.min) - vec2(4.0f * t);
+    *size = vec2(b.extent()) + vec2(8.0f * t);
+    *texel = t;
+}
+
+} // namespace
+
+probes::WorldMaps buildWorldMaps(const RayScene& rays, const Aabb& bounds,
+                                 const MapSettings& settings) {
+    if (!(settings.worldAoTexel >= 0.05f && settings.worldAoTexel <= 64.0f))
+        fail("bake: world-AO texel {} m is outside 0.05..64", settings.worldAoTexel);
+    if (!(settings.rainTexel >= 0.05f && settings.rainTexel <= 64.0f))
+        fail("bake: rain-map texel {} m is outside 0.05..64", settings.rainTexel);
+    probes::WorldMaps maps;
+    vec2 origin, size;
+    float texel;
+    mapGrid(bounds, settings.worldAoTexel, &origin, &size, &texel);
+    maps.aoTop = buildHeightField(rays, origin, size, texel);
+    maps.aoBlurred = blurHeightField7x7(maps.aoTop);
+    mapGrid(bounds, settings.rainTexel, &origin, &size, &texel);
+    maps.rain = buildRainOcclusion(rays, origin, size, texel);
+    return maps;
+}
+
+std::vector<probes::BakedLight> bakedLights(const BakeScene& scene,
+                                            const probes::BakeSettings& settings) {
+    const GeoLocation location = scene.world ? scene.world->location : GeoLocation{};
+    std::vector<probes::BakedLight> lights = probes::lightsFor(location, settings.times);
+    for (size_t t = 0; t < lights.size(); ++t) {
+        const vec3 used = bakeLightDirection(scene, settings.times[t]);
+        if (glm::length(used - lights[t].direction) > 1e-4f) {
+            lights[t].direction = used;
+            lights[t].kind = probes::LightKind::Other;
+            lights[t].intensityScale = 1.0f;
+            lights[t].sunWeight = 1.0f;
+        }
+    }
+    return lights;
+}
+
+} // namespace meridian::bake

@@ -1,0 +1,27 @@
+// The world's top-down maps that the bake file carries for the renderer (docs/heightfield.md):
+// world AO's height field (top and 7x7-blurred) and the rain-occlusion map. Cast with Embree by
+// the baker so that the renderer uploads data and traces nothing.
+#pragma once
+
+#include "probes/bakefile.h"
+#include "scene/raytrace.h"
+
+namespace meridian::bake {
+
+struct MapSettings {
+    float worldAoTexel = 1.0f; // metres per world-AO texel (before the blur)
+    float rainTexel = 0.5f;    // metres per rain-map texel
+};
+
+// Both maps over `bounds`' XY plus a margin of 4 texels, at most 4096 texels a side (the texel
+// grows for larger worlds).
+probes::WorldMaps buildWorldMaps(const RayScene& rays, const Aabb& bounds,
+                                 const MapSettings& settings = {});
+
+// The main light of each baked time: the direction the bake used (BakeScene::lightDirection),
+// with the kind and intensity scale of core/sun.h mainLight when that is where the direction came
+// from, else kind Other at full intensity (an art-directed light).
+std::vector<probes::BakedLight> bakedLights(const struct BakeScene& scene,
+                                            const probes::BakeSettings& settings);
+
+} // namespace meridian::bake

@@ -1,0 +1,550 @@
+// The .mbake reader and writer. Layout: docs/bake-format.md (every offset there is the one here).
+#include "probes/bakefile.h"
+
+#include "core/error.h"
+#include "core/file.h"
+#include "meridian/mbake.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace meridian::probes {
+
+namespace {
+
+// Little-endian writer.
+class Writer {
+  public:
+    std::vector<uint8_t> bytes;
+    void u8(uint8_t v) { bytes.push_back(v); }
+    void u32(uint32_t v) {
+        for (int i = 0; i < 4; ++i) bytes.push_back(uint8_t(v >> (8 * i)));
+    }
+    void i32(int32_t v) { u32(uint32_t(v)); }
+    void u64(uint64_t v) {
+        for (int i = 0; i < 8; ++i) bytes.push_back(uint8_t(v >> (8 * i)));
+    }
+    void f32(float v) {
+        uint32_t u;
+        std::memcpy(&u, &v, 4);
+        u32(u);
+    }
+    void f64(double v) {
+        uint64_t u;
+        std::memcpy(&u, &v, 8);
+        u64(u);
+    }
+    void raw(const void* p, size_t n) {
+        const uint8_t* b = static_cast<const uint8_t*>(p);
+        bytes.insert(bytes.end(), b, b + n);
+    }
+    void putU32At(size_t offset, uint32_t v) {
+        for (int i = 0; i < 4; ++i) bytes[offset + i] = uint8_t(v >> (8 * i));
+    }
+    void putU64At(size_t offset, uint64_t v) {
+        for (int i = 0; i < 8; ++i) bytes[offset + i] = uint8_t(v >> (8 * i));
+    }
+};
+
+bool sectorLess(ivec2 a, ivec2 b) {
+    return a.y != b.y ? a.y < b.y : a.x < b.x;
+}
+
+size_t sectorBytes(const BakeSettings& s) {
+    return sectorTextureBytes(s.sectorProbes, uint32_t(s.times.size())) +
+           size_t(s.sectorProbes) * s.sectorProbes * mbake::kProbeRecordBytes;
+}
+
+// mbake.h reports with its own exception type; the program's is meridian::Error.
+template <typename F>
+auto guarded(F&& f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const mbake::Error& e) {
+        throw Error(e.what());
+    }
+}
+
+mbake::Settings toMbake(const BakeSettings& s) {
+    mbake::Settings m;
+    m.placement = mbake::Placement(uint32_t(s.placement));
+    m.spacing = s.spacing;
+    m.sectorProbes = s.sectorProbes;
+    m.probeHeight = s.probeHeight;
+    m.faceResolution = s.faceResolution;
+    m.captureDistance = s.captureDistance;
+    m.shadowTexel = s.shadowTexel;
+    m.ambient = s.ambient;
+    m.bounces = s.bounces;
+    m.times = s.times;
+    return m;
+}
+
+BakeSettings fromMbake(const mbake::Settings& m) {
+    BakeSettings s;
+    s.placement = Placement(uint32_t(m.placement));
+    s.spacing = m.spacing;
+    s.sectorProbes = m.sectorProbes;
+    s.probeHeight = m.probeHeight;
+    s.faceResolution = m.faceResolution;
+    s.captureDistance = m.captureDistance;
+    s.shadowTexel = m.shadowTexel;
+    s.ambient = m.ambient;
+    s.bounces = m.bounces;
+    s.times = m.times;
+    return s;
+}
+
+BakeHeader fromMbake(const mbake::Header& m) {
+    BakeHeader h;
+    h.settings = fromMbake(m.settings);
+    h.world.kind = m.world.kind;
+    h.world.path = m.world.path;
+    h.world.seed = m.world.seed;
+    h.world.size = m.world.size;
+    h.world.contentHash = m.world.contentHash;
+    h.location.latitudeDeg = m.location.latitudeDeg;
+    h.location.longitudeDeg = m.location.longitudeDeg;
+    h.location.timezoneHours = m.location.timezoneHours;
+    h.location.year = m.location.year;
+    h.location.month = m.location.month;
+    h.location.day = m.location.day;
+    h.grid.origin = vec2(m.grid.originX, m.grid.originY);
+    h.grid.sectorsX = m.grid.sectorsX;
+    h.grid.sectorsY = m.grid.sectorsY;
+    for (const mbake::TimeLight& l : m.lights) {
+        BakedLight b;
+        b.direction = vec3(l.direction[0], l.direction[1], l.direction[2]);
+        b.kind = LightKind(uint32_t(l.kind));
+        b.intensityScale = l.intensityScale;
+        b.sunWeight = l.sunWeight;
+        h.lights.push_back(b);
+    }
+    for (const mbake::SectorEntry& e : m.sectors)
+        h.sectors.push_back(SectorEntry{ivec2(e.i, e.j), e.offset, e.bytes, e.crc});
+    h.fileBytes = m.fileBytes;
+    h.hasWorldAo = m.section(mbake::kTagWorldAo) != nullptr;
+    h.hasRainMap = m.section(mbake::kTagRain) != nullptr;
+    return h;
+}
+
+Sector fromMbake(const mbake::SectorData& d) {
+    Sector s;
+    s.index = ivec2(d.i, d.j);
+    s.texture = d.texture;
+    s.probes.resize(d.probes.size());
+    for (size_t i = 0; i < d.probes.size(); ++i)
+        s.probes[i] = ProbeInfo{d.probes[i].z, ProbeState(uint8_t(d.probes[i].state)),
+                                d.probes[i].linkDx, d.probes[i].linkDy};
+    return s;
+}
+
+HeightField channelOf(const mbake::HeightGrid& g, uint32_t channel) {
+    HeightField f;
+    f.width = g.width;
+    f.height = g.height;
+    f.origin = vec2(g.originX, g.originY);
+    f.texelSize = g.texelSize;
+    f.minZ = g.minZ;
+    f.heights.resize(size_t(g.width) * g.height);
+    for (size_t i = 0; i < f.heights.size(); ++i) f.heights[i] = g.values[i * g.channels + channel];
+    return f;
+}
+
+} // namespace
+
+int Bake::findSector(ivec2 index) const {
+    auto it = std::lower_bound(sectors.begin(), sectors.end(), index,
+                               [](const Sector& s, ivec2 v) { return sectorLess(s.index, v); });
+    if (it == sectors.end() || it->index != index) return -1;
+    return int(it - sectors.begin());
+}
+
+int BakeHeader::findSector(ivec2 index) const {
+    auto it =
+        std::lower_bound(sectors.begin(), sectors.end(), index,
+                         [](const SectorEntry& s, ivec2 v) { return sectorLess(s.index, v); });
+    if (it == sectors.end() || it->index != index) return -1;
+    return int(it - sectors.begin());
+}
+
+void validateSettings(const BakeSettings& s, const std::string& what) {
+    guarded([&] { mbake::validateSettings(toMbake(s), what); });
+}
+
+std::vector<BakedLight> lightsFor(const GeoLocation& location, const std::vector<float>& times) {
+    std::vector<BakedLight> out;
+    for (float hour : times) {
+        const MainLight ml = mainLight(location, hour);
+        BakedLight l;
+        l.direction = ml.direction;
+        // The night light is the moon while it is up, else the stand-in (core/sun.h).
+        l.kind = ml.isSun                                              ? LightKind::Sun
+                 : ml.moon.elevationDeg > MainLightModel::kMoonDownDeg ? LightKind::Moon
+                                                                       : LightKind::StandIn;
+        l.intensityScale = ml.intensityScale;
+        l.sunWeight = ml.sunWeight;
+        out.push_back(l);
+    }
+    return out;
+}
+
+vec3 columnPosition(const Bake& bake, ivec2 column, float z) {
+    float sp = bake.settings.spacing;
+    return vec3(bake.grid.origin.x + (float(column.x) + 0.5f) * sp,
+                bake.grid.origin.y + (float(column.y) + 0.5f) * sp, z);
+}
+
+ProbeIrradiance decodeProbe(const Sector& sector, uint32_t n, uint32_t u, uint32_t v,
+                            uint32_t time) {
+    ProbeIrradiance out;
+    for (uint32_t c = 0; c < 3; ++c) {
+        const uint8_t* texel = &sector.texture[sectorTexelOffset(n, u, v, c, time)];
+        for (int b = 0; b < 4; ++b) out.basis[b][c] = shared::decodeIrradiance(texel[b]);
+    }
+    return out;
+}
+
+void encodeProbe(Sector& sector, uint32_t n, uint32_t u, uint32_t v, uint32_t time,
+                 const ProbeIrradiance& value) {
+    for (uint32_t c = 0; c < 3; ++c) {
+        uint8_t* texel = &sector.texture[sectorTexelOffset(n, u, v, c, time)];
+        for (int b = 0; b < 4; ++b) texel[b] = uint8_t(shared::encodeIrradiance(value.basis[b][c]));
+    }
+}
+
+shared::TimeBlend blendTimes(const std::vector<float>& times, double hour) {
+    float hours[shared::kMaxBakeTimes] = {};
+    int count = int(std::min(times.size(), size_t(shared::kMaxBakeTimes)));
+    for (int i = 0; i < count; ++i) hours[i] = times[i];
+    return shared::timeBlend(hours, count, float(hour));
+}
+
+ProbeIrradiance probeAtHour(const Bake& bake, const Sector& sector, uint32_t u, uint32_t v,
+                            double hour) {
+    shared::TimeBlend tb = blendTimes(bake.settings.times, hour);
+    uint32_t n = bake.settings.sectorProbes;
+    ProbeIrradiance a = decodeProbe(sector, n, u, v, uint32_t(tb.lo));
+    ProbeIrradiance b = decodeProbe(sector, n, u, v, uint32_t(tb.hi));
+    ProbeIrradiance out;
+    for (int i = 0; i < 4; ++i) out.basis[i] = (1.0f - tb.t) * a.basis[i] + tb.t * b.basis[i];
+    return out;
+}
+
+ProbeLocation nearestProbe(const Bake& bake, vec3 p) {
+    ProbeLocation best;
+    float bestD = 0.0f;
+    const uint32_t n = bake.settings.sectorProbes;
+    for (size_t s = 0; s < bake.sectors.size(); ++s) {
+        const Sector& sec = bake.sectors[s];
+        for (uint32_t v = 0; v < n; ++v)
+            for (uint32_t u = 0; u < n; ++u) {
+                const ProbeInfo& info = sec.probes[v * n + u];
+                if (info.state == ProbeState::Empty) continue;
+                ivec2 col(sec.index.x * int(n) + int(u), sec.index.y * int(n) + int(v));
+                vec3 pos = columnPosition(bake, col, info.z);
+                vec3 d = pos - p;
+                float d2 = glm::dot(d, d);
+                // Sectors are sorted by (j, i) and probes by (v, u), so the strict < keeps the
+                // first in that order on ties... except across sector rows; compare columns too.
+                bool better = best.sector < 0 || d2 < bestD ||
+                              (d2 == bestD && (col.y < best.column.y ||
+                                               (col.y == best.column.y && col.x < best.column.x)));
+                if (better) {
+                    best.sector = int(s);
+                    best.sectorIndex = sec.index;
+                    best.probe = uvec2(u, v);
+                    best.column = col;
+                    best.position = pos;
+                    bestD = d2;
+                }
+            }
+    }
+    return best;
+}
+
+// ---- Writing (docs/bake-format.md: the layout mbake.h reads) ----
+
+namespace {
+
+std::vector<uint8_t> infoSection(const Bake& bake) {
+    const BakeSettings& s = bake.settings;
+    const WorldIdentity& w = bake.world;
+    Writer out;
+    out.u64(w.contentHash);
+    out.u32(w.seed);
+    out.f32(w.size);
+    out.f64(bake.location.latitudeDeg);
+    out.f64(bake.location.longitudeDeg);
+    out.f64(bake.location.timezoneHours);
+    out.i32(bake.location.year);
+    out.i32(bake.location.month);
+    out.i32(bake.location.day);
+    out.u32(uint32_t(s.placement));
+    out.f32(s.spacing);
+    out.u32(s.sectorProbes);
+    out.f32(s.probeHeight);
+    out.u32(s.faceResolution);
+    out.f32(s.captureDistance);
+    out.f32(s.shadowTexel);
+    out.f32(s.ambient);
+    out.f32(shared::kIrradianceMax);
+    out.u32(mbake::kEncodingSquare);
+    out.u32(s.bounces);
+    out.u32(0); // basis: the 4 directions of shaders/shared/basis.h
+    out.f32(bake.grid.origin.x);
+    out.f32(bake.grid.origin.y);
+    out.u32(bake.grid.sectorsX);
+    out.u32(bake.grid.sectorsY);
+    out.u32(uint32_t(s.times.size()));
+    out.u32(uint32_t(w.kind.size()));
+    out.u32(uint32_t(w.path.size()));
+    for (int i = 0; i < 5; ++i) out.u32(0); // reserved
+    for (float time : s.times) out.f32(time);
+    out.raw(w.kind.data(), w.kind.size());
+    out.raw(w.path.data(), w.path.size());
+    return std::move(out.bytes);
+}
+
+std::vector<uint8_t> lightSection(const Bake& bake) {
+    const std::vector<BakedLight> lights =
+        bake.lights.empty() ? lightsFor(bake.location, bake.settings.times) : bake.lights;
+    if (lights.size() != bake.settings.times.size())
+        fail("bake: {} main lights for {} baked times", lights.size(), bake.settings.times.size());
+    Writer out;
+    for (size_t t = 0; t < lights.size(); ++t) {
+        out.f32(bake.settings.times[t]);
+        out.f32(lights[t].direction.x);
+        out.f32(lights[t].direction.y);
+        out.f32(lights[t].direction.z);
+        out.u32(uint32_t(lights[t].kind));
+        out.f32(lights[t].intensityScale);
+        out.f32(lights[t].sunWeight);
+        out.u32(0);
+    }
+    return std::move(out.bytes);
+}
+
+// A height-map section: header, then width x height x channels f32, channels interleaved.
+std::vector<uint8_t> gridSection(std::initializer_list<const HeightField*> channels,
+                                 const char* what) {
+    const HeightField& g = **channels.begin();
+    for (const HeightField* c : channels)
+        if (c->width != g.width || c->height != g.height ||
+            c->heights.size() != size_t(g.width) * g.height)
+            fail("bake: the {} maps do not share one grid", what);
+    Writer out;
+    out.u32(g.width);
+    out.u32(g.height);
+    out.u32(uint32_t(channels.size()));
+    out.f32(g.origin.x);
+    out.f32(g.origin.y);
+    out.f32(g.texelSize);
+    out.f32(g.minZ);
+    out.u32(0);
+    for (size_t i = 0; i < g.heights.size(); ++i)
+        for (const HeightField* c : channels) out.f32(c->heights[i]);
+    return std::move(out.bytes);
+}
+
+size_t align8(size_t n) {
+    return (n + 7) & ~size_t(7);
+}
+
+} // namespace
+
+std::vector<uint8_t> serializeBake(const Bake& bake) {
+    validateSettings(bake.settings, "bake");
+    const BakeSettings& s = bake.settings;
+    const WorldIdentity& w = bake.world;
+    if (w.kind.size() > mbake::kMaxStringBytes || w.path.size() > mbake::kMaxStringBytes)
+        fail("bake: world kind or path longer than {} bytes", mbake::kMaxStringBytes);
+    const uint32_t n = s.sectorProbes;
+    const uint32_t t = uint32_t(s.times.size());
+    const size_t secBytes = sectorBytes(s);
+    for (size_t i = 0; i < bake.sectors.size(); ++i) {
+        const Sector& sec = bake.sectors[i];
+        if (sec.texture.size() != sectorTextureBytes(n, t) || sec.probes.size() != size_t(n) * n)
+            fail("bake: sector ({}, {}) has the wrong size for {} probes and {} times", sec.index.x,
+                 sec.index.y, n, t);
+        if (i > 0 && !sectorLess(bake.sectors[i - 1].index, sec.index))
+            fail("bake: sectors are not sorted by (j, i) at ({}, {})", sec.index.x, sec.index.y);
+        if (sec.index.x < 0 || sec.index.y < 0 || uint32_t(sec.index.x) >= bake.grid.sectorsX ||
+            uint32_t(sec.index.y) >= bake.grid.sectorsY)
+            fail("bake: sector ({}, {}) is outside the {} x {} sector grid", sec.index.x,
+                 sec.index.y, bake.grid.sectorsX, bake.grid.sectorsY);
+    }
+
+    struct Part {
+        uint32_t tag;
+        uint32_t flags;
+        std::vector<uint8_t> bytes;
+        uint64_t offset = 0;
+        uint64_t size = 0;
+    };
+    std::vector<Part> parts;
+    parts.push_back({mbake::kTagInfo, mbake::kSectionRequired, infoSection(bake)});
+    parts.push_back({mbake::kTagLights, mbake::kSectionRequired, lightSection(bake)});
+    parts.push_back({mbake::kTagSectors, mbake::kSectionRequired, {}});
+    parts.push_back({mbake::kTagData, mbake::kSectionRequired, {}});
+    if (!bake.maps.aoBlurred.heights.empty())
+        parts.push_back({mbake::kTagWorldAo, 0,
+                         gridSection({&bake.maps.aoBlurred, &bake.maps.aoTop}, "world-AO")});
+    if (!bake.maps.rain.heights.empty())
+        parts.push_back({mbake::kTagRain, 0, gridSection({&bake.maps.rain}, "rain")});
+    parts[2].size = bake.sectors.size() * mbake::kSectorEntryBytes;
+    parts[3].size = bake.sectors.size() * secBytes;
+    const size_t headerBytes =
+        mbake::kFixedHeaderBytes + parts.size() * mbake::kSectionEntryBytes + 4;
+    uint64_t at = align8(headerBytes);
+    for (Part& p : parts) {
+        if (p.tag != mbake::kTagSectors && p.tag != mbake::kTagData) p.size = p.bytes.size();
+        p.offset = at;
+        at = align8(at + p.size);
+    }
+    const uint64_t fileBytes = parts.back().offset + parts.back().size;
+
+    // The sector table and blocks (the table holds each block's CRC).
+    Writer data;
+    data.bytes.reserve(parts[3].size);
+    Writer table;
+    for (const Sector& sec : bake.sectors) {
+        const size_t start = data.bytes.size();
+        data.raw(sec.texture.data(), sec.texture.size());
+        for (const ProbeInfo& p : sec.probes) {
+            data.f32(p.z);
+            data.u8(uint8_t(p.state));
+            data.u8(uint8_t(p.linkDx));
+            data.u8(uint8_t(p.linkDy));
+            data.u8(0);
+        }
+        table.i32(sec.index.x);
+        table.i32(sec.index.y);
+        table.u64(parts[3].offset + start);
+        table.u32(uint32_t(secBytes));
+        table.u32(crc32(std::span<const uint8_t>(data.bytes.data() + start, secBytes)));
+    }
+    parts[2].bytes = std::move(table.bytes);
+    parts[3].bytes = std::move(data.bytes);
+
+    Writer out;
+    out.bytes.reserve(size_t(fileBytes));
+    out.raw(kBakeMagic, 8);
+    out.u32(kBakeVersion);
+    out.u32(uint32_t(headerBytes));
+    out.u64(fileBytes);
+    out.u32(uint32_t(parts.size()));
+    out.u32(0);
+    for (const Part& p : parts) {
+        out.u32(p.tag);
+        out.u32(p.flags);
+        out.u64(p.offset);
+        out.u64(p.size);
+        // SDAT's blocks are covered by their own CRCs in STAB (a streaming reader never reads
+        // the whole section); its directory CRC is 0.
+        out.u32(p.tag == mbake::kTagData ? 0u : crc32(std::span<const uint8_t>(p.bytes)));
+        out.u32(0);
+    }
+    out.u32(crc32(std::span<const uint8_t>(out.bytes.data(), out.bytes.size())));
+    for (const Part& p : parts) {
+        while (out.bytes.size() < p.offset) out.u8(0);
+        out.raw(p.bytes.data(), p.bytes.size());
+    }
+    return std::move(out.bytes);
+}
+
+void writeBake(const std::filesystem::path& path, const Bake& bake) {
+    writeFileAtomic(path, serializeBake(bake));
+}
+
+// ---- Reading: through mbake.h ----
+
+struct BakeReaderFile {
+    mbake::File file;
+};
+
+BakeReader::BakeReader(const std::filesystem::path& path) : name_(path.string()) {
+    guarded([&] {
+        file_ = std::make_unique<BakeReaderFile>(BakeReaderFile{mbake::File::open(name_)});
+        return 0;
+    });
+    header_ = fromMbake(file_->file.header());
+}
+
+BakeReader::BakeReader(std::vector<uint8_t> bytes, const std::string& what)
+    : name_(what), memory_(std::move(bytes)) {
+    guarded([&] {
+        file_ = std::make_unique<BakeReaderFile>(
+            BakeReaderFile{mbake::File::openMemory(memory_.data(), memory_.size(), name_)});
+        return 0;
+    });
+    header_ = fromMbake(file_->file.header());
+}
+
+BakeReader::~BakeReader() = default;
+BakeReader::BakeReader(BakeReader&&) noexcept = default;
+
+Sector BakeReader::readSector(size_t index) const {
+    return guarded([&] { return fromMbake(file_->file.readSector(index)); });
+}
+
+void BakeReader::verifySectors() const {
+    guarded([&] {
+        file_->file.verifyAllSectors();
+        return 0;
+    });
+}
+
+WorldMaps BakeReader::readMaps() const {
+    return guarded([&] {
+        WorldMaps maps;
+        mbake::HeightGrid g;
+        if (file_->file.readGrid(mbake::kTagWorldAo, &g)) {
+            if (g.channels != 2) throw mbake::Error(name_ + ": section WAOM needs 2 channels");
+            maps.aoBlurred = channelOf(g, 0);
+            maps.aoTop = channelOf(g, 1);
+        }
+        if (file_->file.readGrid(mbake::kTagRain, &g)) {
+            if (g.channels != 1) throw mbake::Error(name_ + ": section RAIN needs 1 channel");
+            maps.rain = channelOf(g, 0);
+        }
+        return maps;
+    });
+}
+
+BakeHeader readBakeHeader(const std::filesystem::path& path) {
+    return BakeReader(path).header();
+}
+
+BakeHeader parseBakeHeader(const std::vector<uint8_t>& bytes, const std::string& what) {
+    return BakeReader(bytes, what).header();
+}
+
+namespace {
+
+Bake readAll(const BakeReader& reader) {
+    const BakeHeader& h = reader.header();
+    Bake bake;
+    bake.settings = h.settings;
+    bake.world = h.world;
+    bake.location = h.location;
+    bake.grid = h.grid;
+    bake.lights = h.lights;
+    bake.sectors.reserve(h.sectors.size());
+    for (size_t i = 0; i < h.sectors.size(); ++i) bake.sectors.push_back(reader.readSector(i));
+    bake.maps = reader.readMaps();
+    return bake;
+}
+
+} // namespace
+
+Bake parseBake(const std::vector<uint8_t>& bytes, const std::string& what) {
+    return readAll(BakeReader(bytes, what));
+}
+
+Bake readBake(const std::filesystem::path& path) {
+    return readAll(BakeReader(path));
+}
+
+} // namespace meridian::probes

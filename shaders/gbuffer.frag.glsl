@@ -36,17 +36,11 @@ layout(push_constant) uniform Push {
     GBufferPush push;
 };
 
-// Rain exposure (shared/worldao.h): the lowest topmost height of the 4-texel footprint.
+// Rain exposure (shared/worldao.h rainExposureEvaluate); without rain the wetness is 0 anyway.
 float rainExposure(vec3 p) {
-    if (push.camera.w <= 0.0 || push.exposure.z < 0.5) return 1.0;
-    ivec2 size = push.worldAoSize.xy;
-    ivec2 g0 = worldAoFootprint(p.xy, push.worldAoField, size);
-    ivec2 hi = size - 1;
-    float t = texelFetch(worldAoHeight, clamp(g0, ivec2(0), hi), 0).g;
-    t = min(t, texelFetch(worldAoHeight, clamp(g0 + ivec2(1, 0), ivec2(0), hi), 0).g);
-    t = min(t, texelFetch(worldAoHeight, clamp(g0 + ivec2(0, 1), ivec2(0), hi), 0).g);
-    t = min(t, texelFetch(worldAoHeight, clamp(g0 + ivec2(1, 1), ivec2(0), hi), 0).g);
-    return rainExposureFromHeight(t, p.z, push.exposure);
+    if (push.camera.w <= 0.0) return 1.0;
+    return rainExposureEvaluate(worldAoHeight, push.worldAoSize.xy, push.worldAoField,
+                                push.exposure, p);
 }
 
 void main() {

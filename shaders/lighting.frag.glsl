@@ -52,73 +52,9 @@ float shadowMask(vec3 p, vec3 n) {
     return 1.0; // beyond the last cascade: unshadowed
 }
 
-// ---- World AO: bilinear fetch of the blurred height (the same weights as HeightField::sample) --
-float blurredHeight(vec2 xy) {
-    ivec2 size = L.worldAoSize.xy;
-    vec2 texel = L.worldAoField.zw / vec2(size);
-    vec2 g = (xy - L.worldAoField.xy) / texel - 0.5;
-    ivec2 g0 = ivec2(floor(g));
-    vec2 f = g - vec2(g0);
-    ivec2 hi = size - 1;
-    float h00 = texelFetch(worldAoHeight, clamp(g0, ivec2(0), hi), 0).r;
-    float h10 = texelFetch(worldAoHeight, clamp(g0 + ivec2(1, 0), ivec2(0), hi), 0).r;
-    float h01 = texelFetch(worldAoHeight, clamp(g0 + ivec2(0, 1), ivec2(0), hi), 0).r;
-    float h11 = texelFetch(worldAoHeight, clamp(g0 + ivec2(1, 1), ivec2(0), hi), 0).r;
-    return mix(mix(h00, h10, f.x), mix(h01, h11, f.x), f.y);
-}
-
-float worldAo(vec3 p, vec3 n) {
-    if (L.worldAoSize.z == 0) return 1.0;
-    vec2 xy = worldAoLookup(p, n, L.worldAoParams.x);
-    return worldAoFromHeight(blurredHeight(xy), p.z, L.worldAoParams);
-}
-
-// ---- Probe GI: mirrored line for line by evaluateProbeIrradiance (probe_gi_reference.cpp) ----
-vec4 probeGi(vec3 p, vec3 n) {
-    vec3 neutral = gi.neutral.rgb;
-    if (gi.fade.w < 0.5) return vec4(neutral, 0.0);
-    int nProbes = gi.sizes.x;
-    int times = gi.sizes.y;
-    vec2 g = probeGridCoord(p.xy, gi.grid.xy, gi.grid.z);
-    ivec2 g0 = ivec2(floor(g));
-    vec2 f = g - vec2(g0);
-    vec4 sumR = vec4(0.0), sumG = vec4(0.0), sumB = vec4(0.0);
-    float sumW = 0.0;
-    for (int k = 0; k < 4; ++k) {
-        ivec2 col = g0 + ivec2(k & 1, k >> 1);
-        ivec2 sector = ivec2(probeFloorDiv(col.x, nProbes), probeFloorDiv(col.y, nProbes));
-        int slot = probeSlotOfSector(sector);
-        ivec4 tag = gi.slotTag[slot];
-        if (tag.z != kSlotLoaded || tag.x != sector.x || tag.y != sector.y) continue;
-        int u = col.x - sector.x * nProbes;
-        int v = col.y - sector.y * nProbes;
-        vec2 inf = texelFetch(probeInfo, probeInfoTexel(slot, u, v, nProbes), 0).rg;
-        if (inf.y < 0.5) continue;
-        float w = probeBilinearWeight(k, f) *
-                  probeHeightWeight(p.z, inf.x, gi.blend.y, gi.blend.z, gi.blend.w);
-        if (w <= 0.0) continue;
-        vec4 r = probeBlendChannel(
-            texelFetch(probeAtlas, probeAtlasTexel(slot, u, v, 0, gi.sizes.z, nProbes, times), 0),
-            texelFetch(probeAtlas, probeAtlasTexel(slot, u, v, 0, gi.sizes.w, nProbes, times), 0),
-            gi.blend.x);
-        vec4 gch = probeBlendChannel(
-            texelFetch(probeAtlas, probeAtlasTexel(slot, u, v, 1, gi.sizes.z, nProbes, times), 0),
-            texelFetch(probeAtlas, probeAtlasTexel(slot, u, v, 1, gi.sizes.w, nProbes, times), 0),
-            gi.blend.x);
-        vec4 b = probeBlendChannel(
-            texelFetch(probeAtlas, probeAtlasTexel(slot, u, v, 2, gi.sizes.z, nProbes, times), 0),
-            texelFetch(probeAtlas, probeAtlasTexel(slot, u, v, 2, gi.sizes.w, nProbes, times), 0),
-            gi.blend.x);
-        sumR += w * r;
-        sumG += w * gch;
-        sumB += w * b;
-        sumW += w;
-    }
-    vec3 e = probeReconstruct(n, sumR, sumG, sumB, sumW);
-    float fade = probeDistanceFade(p.xy, gi.camera.xy, gi.fade.x, gi.fade.y);
-    float confidence = saturateF(sumW * gi.fade.z) * fade;
-    return vec4(probeFadeToNeutral(e, sumW, gi.fade.z, fade, neutral), confidence);
-}
+// World AO and probe GI are whole kernels in the shared headers (shaders/shared/worldao.h
+// worldAoEvaluate, shaders/shared/probe_gi.h probeGiIrradiance); the tests run the same functions
+// on the CPU over the same texels.
 
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
@@ -139,12 +75,12 @@ void main() {
     float mask = nl > 0.0 ? shadowMask(p, n) : 0.0;
     vec3 direct = albedo * invPi * L.lightIrradiance.rgb * (nl * mask);
 
-    float ao = worldAo(p, n);
+    float ao = worldAoEvaluate(worldAoHeight, L.worldAoSize, L.worldAoField, L.worldAoParams, p, n);
     vec3 sky = albedo * invPi * ao *
                skyAmbientCube(n, L.sky[0].rgb, L.sky[1].rgb, L.sky[2].rgb, L.sky[3].rgb,
                               L.sky[4].rgb, L.sky[5].rgb);
 
-    vec4 e = probeGi(p, n);
+    vec4 e = probeGiIrradiance(probeAtlas, probeInfo, gi, p, n);
     vec3 indirect = probeIndirectRadiance(e.rgb, gi.light.rgb, albedo);
 
     outDirect = vec4(direct * L.terms.x, mask);

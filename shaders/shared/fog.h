@@ -33,6 +33,7 @@ struct FogConstants {
     vec4 shadow;          // 576: x map size (texels); y depth bias; zw unused
     ivec4 counts;         // 592: x punctual lights; y fog boxes; zw unused
 };
+SHARED_SIZE_CHECK(FogConstants, 608);
 
 // A point or spot light as the lighting pass reads it (std430 storage buffer, 64 bytes).
 struct FogLight {

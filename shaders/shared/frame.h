@@ -26,6 +26,7 @@ struct LightingConstants {
     ivec4 worldAoSize;    // 544: xy height-field texels; z: 1 world AO on
     vec4 terms;           // 560: x direct on, y sky on, z indirect on, w unused
 };
+SHARED_SIZE_CHECK(LightingConstants, 576);
 
 // Push constants of the G-buffer pass (vertex + fragment; 128 bytes, the guaranteed minimum).
 // Left zero past `camera` (exposure.z = 0), every up-facing surface counts as exposed to the rain.
@@ -36,11 +37,13 @@ struct GBufferPush {
     vec4 exposure;     //  96: x rain-exposure bias (m), y fade (m), z 1: mask wetness by exposure
     ivec4 worldAoSize; // 112: xy world-AO texels
 };
+SHARED_SIZE_CHECK(GBufferPush, 128);
 
 // Push constants of the tone-map pass.
 struct ToneMapPush {
     vec4 params; // x exposure multiplier, yzw unused
 };
+SHARED_SIZE_CHECK(ToneMapPush, 16);
 
 MERIDIAN_SHARED_END
 

@@ -1,6 +1,7 @@
 // Probe GI: the indirect light of a pixel from the streamed probe sectors. C++ and GLSL both
-// compile this file (shaders/shared/common.h); docs/renderer.md ("Probe GI") walks through it and
-// src/render/probe_gi_reference.cpp is the CPU evaluation the tests compare the shader against.
+// compile this file (shaders/shared/common.h); docs/renderer.md ("Probe GI") walks through it.
+// probeGiIrradiance() below is the whole evaluation: shaders/lighting.frag.glsl calls it with its
+// textures, src/render/probe_gi_reference.cpp calls it with the CPU copy of the same atlas.
 //
 // Per pixel (world position p, unit normal n, albedo a):
 //  1. The 4 probe columns around p.xy (column centres at origin + (g + 0.5) * spacing) get bilinear
@@ -50,6 +51,7 @@ struct ProbeGiConstants {
     vec4 light;   // rgb: main-light colour * intensity (de-normalization)
     ivec4 slotTag[25]; // per slot: xy sector (i, j) it stands for, z state (kSlot*), w unused
 };
+SHARED_SIZE_CHECK(ProbeGiConstants, 7 * 16 + 25 * 16);
 
 // Non-negative integer modulo (GLSL's % is undefined for negative operands).
 SHARED_FN int probeModPositive(int a, int m) {
@@ -135,6 +137,62 @@ SHARED_FN vec3 probeFadeToNeutral(vec3 probeIrradiance, float sumW, float confid
 SHARED_FN vec3 probeIndirectRadiance(vec3 e, vec3 lightColorIntensity, vec3 albedo) {
     float invPi = 1.0 / kSharedPi;
     return albedo * invPi * e * lightColorIntensity;
+}
+
+// Steps 1 to 4 for a pixel at world position p with unit normal n: rgb the normalized irradiance
+// after the fades, a the confidence times the distance fade (the indirect layer's alpha).
+// atlas: the probe atlas (R8G8B8A8_UNORM); info: the info atlas (R32G32_SFLOAT: probe z, valid).
+SHARED_FN vec4 probeGiIrradiance(SharedTexture2D atlas, SharedTexture2D info, ProbeGiConstants c,
+                                 vec3 p, vec3 n) {
+    vec3 neutral = vec3(c.neutral);
+    if (c.fade.w < 0.5) return vec4(neutral, 0.0);
+    int nProbes = c.sizes.x;
+    int times = c.sizes.y;
+    vec2 g = probeGridCoord(vec2(p), vec2(c.grid), c.grid.z);
+    ivec2 g0 = ivec2(floor(g));
+    vec2 f = g - vec2(g0);
+    vec4 sumR = vec4(0.0);
+    vec4 sumG = vec4(0.0);
+    vec4 sumB = vec4(0.0);
+    float sumW = 0.0;
+    for (int k = 0; k < 4; ++k) {
+        // Step 1: the column, its sector, the slot the streamer put that sector in.
+        ivec2 col = g0 + ivec2(k & 1, k >> 1);
+        ivec2 sector = ivec2(probeFloorDiv(col.x, nProbes), probeFloorDiv(col.y, nProbes));
+        int slot = probeSlotOfSector(sector);
+        ivec4 tag = c.slotTag[slot];
+        if (tag.z != kSlotLoaded || tag.x != sector.x || tag.y != sector.y) continue;
+        int u = col.x - sector.x * nProbes;
+        int v = col.y - sector.y * nProbes;
+        vec4 inf = sharedFetch(info, probeInfoTexel(slot, u, v, nProbes));
+        if (inf.y < 0.5) continue;
+        // Step 2.
+        float w = probeBilinearWeight(k, f) *
+                  probeHeightWeight(p.z, inf.x, c.blend.y, c.blend.z, c.blend.w);
+        if (w <= 0.0) continue;
+        // Step 3: per colour channel, the 4 basis values at the two times around the hour.
+        vec4 r = probeBlendChannel(
+            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 0, c.sizes.z, nProbes, times)),
+            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 0, c.sizes.w, nProbes, times)),
+            c.blend.x);
+        vec4 gch = probeBlendChannel(
+            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 1, c.sizes.z, nProbes, times)),
+            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 1, c.sizes.w, nProbes, times)),
+            c.blend.x);
+        vec4 b = probeBlendChannel(
+            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 2, c.sizes.z, nProbes, times)),
+            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 2, c.sizes.w, nProbes, times)),
+            c.blend.x);
+        sumR += w * r;
+        sumG += w * gch;
+        sumB += w * b;
+        sumW += w;
+    }
+    vec3 e = probeReconstruct(n, sumR, sumG, sumB, sumW);
+    // Step 4.
+    float fade = probeDistanceFade(vec2(p), vec2(c.camera), c.fade.x, c.fade.y);
+    float confidence = saturateF(sumW * c.fade.z) * fade;
+    return vec4(probeFadeToNeutral(e, sumW, c.fade.z, fade, neutral), confidence);
 }
 
 MERIDIAN_SHARED_END

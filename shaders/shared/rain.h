@@ -63,6 +63,7 @@ struct RainConstants {
     mat4 cascade[4];      // 416: world -> (u, v, depth) of each main-light shadow cascade
     vec4 shadow;          // 672: x map size (texels), y depth bias, z 1 shadows on; w unused
 };
+SHARED_SIZE_CHECK(RainConstants, 688);
 
 // Counters, statistics and indirect arguments, all in one storage buffer that the GPU alone
 // writes (std430; uint offsets): the CPU never reads it to drive the simulation.

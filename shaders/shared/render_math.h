@@ -22,6 +22,18 @@ SHARED_FN float minF(float a, float b) {
     return a < b ? a : b;
 }
 
+// Linear interpolation of two scalars (GLSL's mix; in C++ glm's, named explicitly, since an
+// unqualified mix(float, float, float) could find another namespace's mix first).
+#ifdef __cplusplus
+inline float mixF(float a, float b, float t) {
+    return glm::mix(a, b, t);
+}
+#else
+float mixF(float a, float b, float t) {
+    return mix(a, b, t);
+}
+#endif
+
 // (x - a) / (b - a) clamped to [0, 1]; a guarded against b <= a.
 SHARED_FN float linearStepF(float a, float b, float x) {
     return saturateF((x - a) / maxF(b - a, 1e-6));

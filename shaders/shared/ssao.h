@@ -33,6 +33,7 @@ struct SsaoConstants {
     ivec4 size;        // 192: xy full-resolution extent, zw work extent (full or half)
     vec4 blur;         // 208: x blur radius (work texels), y plane tolerance, z normal power, w scale
 };
+SHARED_SIZE_CHECK(SsaoConstants, 224);
 
 SHARED_CONST float kSsaoTwoPi = 6.28318530717958647692;
 

@@ -21,6 +21,7 @@ struct SsrConstants {
     ivec4 size;     // 224: xy full extent, zw half extent
     ivec4 tiles;    // 240: xy tile count (full-resolution tiles of kSsrTileSize), zw unused
 };
+SHARED_SIZE_CHECK(SsrConstants, 256);
 
 // A tile of the reflection mask: 16 x 16 full-resolution pixels = 8 x 8 half-resolution pixels,
 // one workgroup of the ray march.

@@ -45,6 +45,32 @@ SHARED_FN float worldAoFromHeight(float blurredHeight, float pixelZ, vec4 params
     return 1.0 - params.w * saturateF(depth / maxF(params.z, 1e-4));
 }
 
+// The blurred height at xy: bilinear over the 4 texel centres around it, texels clamped to the
+// grid (the weights of HeightField::sample). heights: the world-AO texture (r = blurred height),
+// size: its texels, field: WorldAoConstants::field.
+SHARED_FN float worldAoBlurredHeight(SharedTexture2D heights, ivec2 size, vec4 field, vec2 xy) {
+    vec2 texel = vec2(field.z, field.w) / vec2(size);
+    vec2 g = (xy - vec2(field.x, field.y)) / texel - vec2(0.5);
+    ivec2 g0 = ivec2(floor(g));
+    vec2 f = g - vec2(g0);
+    ivec2 hi = size - ivec2(1);
+    float h00 = sharedFetch(heights, clamp(g0, ivec2(0), hi)).x;
+    float h10 = sharedFetch(heights, clamp(g0 + ivec2(1, 0), ivec2(0), hi)).x;
+    float h01 = sharedFetch(heights, clamp(g0 + ivec2(0, 1), ivec2(0), hi)).x;
+    float h11 = sharedFetch(heights, clamp(g0 + ivec2(1, 1), ivec2(0), hi)).x;
+    return mixF(mixF(h00, h10, f.x), mixF(h01, h11, f.x), f.y);
+}
+
+// The whole world-AO lookup of a pixel at p with unit normal n (the lighting pass's sky term).
+// size: xy the texture's texels, z 1 when world AO is on (0: the result is 1).
+SHARED_FN float worldAoEvaluate(SharedTexture2D heights, ivec4 size, vec4 field, vec4 params,
+                                vec3 p, vec3 n) {
+    if (size.z == 0) return 1.0;
+    vec2 xy = worldAoLookup(p, n, params.x);
+    return worldAoFromHeight(worldAoBlurredHeight(heights, ivec2(size.x, size.y), field, xy), p.z,
+                             params);
+}
+
 // ---- Rain exposure (the wet look of docs/ssr.md) ----
 // Rain falls (nearly) straight down, so a surface is out of the rain when the world's topmost
 // surface above its XY lies higher than it: under an arcade, an awning or eaves. The world-AO
@@ -70,6 +96,22 @@ SHARED_FN ivec2 worldAoFootprint(vec2 xy, vec4 field, ivec2 size) {
 SHARED_FN float rainExposureFromHeight(float topHeight, float pixelZ, vec4 params) {
     float cover = topHeight - pixelZ - params.x;
     return 1.0 - saturateF(cover / maxF(params.y, 1e-4));
+}
+
+// The whole rain-exposure lookup of a surface at p (the G-buffer's wetness mask): the lowest
+// topmost height of the 4-texel footprint (texels clamped to the grid), then
+// rainExposureFromHeight. heights: the world-AO texture (g = topmost height), size: its texels,
+// field: WorldAoConstants::field; exposure: x bias, y fade, z 1 when the masking is on (0: 1).
+SHARED_FN float rainExposureEvaluate(SharedTexture2D heights, ivec2 size, vec4 field, vec4 exposure,
+                                     vec3 p) {
+    if (exposure.z < 0.5) return 1.0;
+    ivec2 g0 = worldAoFootprint(vec2(p), field, size);
+    ivec2 hi = size - ivec2(1);
+    float t = sharedFetch(heights, clamp(g0, ivec2(0), hi)).y;
+    t = minF(t, sharedFetch(heights, clamp(g0 + ivec2(1, 0), ivec2(0), hi)).y);
+    t = minF(t, sharedFetch(heights, clamp(g0 + ivec2(0, 1), ivec2(0), hi)).y);
+    t = minF(t, sharedFetch(heights, clamp(g0 + ivec2(1, 1), ivec2(0), hi)).y);
+    return rainExposureFromHeight(t, p.z, exposure);
 }
 
 // Wetness of a surface (Lagarde, "Water drop 2a - Dynamic rain and its effects", 2013): up-facing

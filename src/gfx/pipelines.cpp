@@ -49,6 +49,10 @@ std::vector<ShaderBinding> mergeBindings(const std::vector<const Shader*>& shade
                      "{}",
                      name, b.set, b.binding, descriptorTypeName(m.type), m.count,
                      descriptorTypeName(b.type), b.count, shader->name);
+            if (m.blockSize != b.blockSize)
+                fail("pipeline {}: uniform block '{}' (set {} binding {}) is {} bytes in one stage "
+                     "and {} bytes in {}",
+                     name, b.name, b.set, b.binding, m.blockSize, b.blockSize, shader->name);
             m.stages |= b.stages;
         }
     }
@@ -303,7 +307,10 @@ void destroyPipeline(Context& ctx, Pipeline& p) {
 
 Bindings& Bindings::buffer(uint32_t binding, const Buffer& b, VkDeviceSize offset,
                            VkDeviceSize range, uint32_t arrayElement) {
-    return buffer(binding, b.buffer, offset, range, arrayElement);
+    buffer(binding, b.buffer, offset, range, arrayElement);
+    // The bytes the shader can see, so that pushBindings can check them against the block size.
+    entries.back().bytes = range == VK_WHOLE_SIZE ? (b.size > offset ? b.size - offset : 0) : range;
+    return *this;
 }
 
 Bindings& Bindings::buffer(uint32_t binding, VkBuffer b, VkDeviceSize offset, VkDeviceSize range,
@@ -313,6 +320,7 @@ Bindings& Bindings::buffer(uint32_t binding, VkBuffer b, VkDeviceSize offset, Vk
     e.arrayElement = arrayElement;
     e.isBuffer = true;
     e.buffer = {b, offset, range};
+    e.bytes = range; // VK_WHOLE_SIZE: unknown here (a raw VkBuffer carries no size)
     entries.push_back(e);
     return *this;
 }
@@ -368,6 +376,12 @@ void pushBindings(VkCommandBuffer cmd, const Pipeline& pipeline, const Bindings&
         if (bufferType != e.isBuffer)
             fail("pipeline {}: binding {} ('{}') is a {}, not a {}", pipeline.name, e.binding,
                  it->name, descriptorTypeName(it->type), e.isBuffer ? "buffer" : "image/sampler");
+        // A uniform block bigger than what is bound reads past the C++ struct: the two layouts
+        // disagree (the C++ side also checks sizeof at compile time, SHARED_SIZE_CHECK).
+        if (e.isBuffer && it->type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER &&
+            e.bytes != VK_WHOLE_SIZE && e.bytes < it->blockSize)
+            fail("pipeline {}: binding {} ('{}') is a {}-byte uniform block, {} bytes were bound",
+                 pipeline.name, e.binding, it->name, it->blockSize, e.bytes);
         if (!e.isBuffer) {
             bool needsView = it->type != VK_DESCRIPTOR_TYPE_SAMPLER;
             bool needsSampler = it->type == VK_DESCRIPTOR_TYPE_SAMPLER ||

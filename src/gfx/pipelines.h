@@ -90,6 +90,7 @@ struct Bindings {
         VkDescriptorBufferInfo buffer{};
         VkDescriptorImageInfo image{};
         bool isBuffer = false;
+        VkDeviceSize bytes = VK_WHOLE_SIZE; // buffers: bytes visible to the shader, if known
     };
     std::vector<Entry> entries;
 
@@ -108,8 +109,8 @@ struct Bindings {
                       uint32_t arrayElement = 0);
 };
 
-// vkCmdPushDescriptorSetKHR for set 0 of `pipeline`. Throws if a binding is not in set 0 or its
-// type does not match what was pushed.
+// vkCmdPushDescriptorSetKHR for set 0 of `pipeline`. Throws if a binding is not in set 0, its
+// type does not match what was pushed, or a uniform buffer is smaller than the reflected block.
 void pushBindings(VkCommandBuffer cmd, const Pipeline& pipeline, const Bindings& bindings);
 
 // vkCmdPushConstants for the pipeline's range: `size` is the reflected block size, or the same

@@ -105,16 +105,8 @@ VkFormat inputFormat(spvc_type type, const std::string& shader, const char* inpu
     }
 }
 
-} // namespace
-
-ShaderReflection reflectShader(std::span<const uint32_t> spirv, std::string_view shaderName) {
-    Reflector r(spirv, shaderName);
-    ShaderReflection out;
-    out.stage = stageOf(spvc_compiler_get_execution_model(r.compiler), r.name);
-
-    spvc_resources resources = nullptr;
-    r.check(spvc_compiler_create_shader_resources(r.compiler, &resources), "resource reflection");
-
+// Descriptor bindings of every kind, sorted by (set, binding); uniform blocks with their size.
+void reflectBindings(Reflector& r, spvc_resources resources, ShaderReflection& out) {
     struct Kind {
         spvc_resource_type resource;
         VkDescriptorType descriptor;
@@ -151,6 +143,13 @@ ShaderReflection reflectShader(std::span<const uint32_t> spirv, std::string_view
                                  ? VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER
                                  : VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
             }
+            if (kind.resource == SPVC_RESOURCE_TYPE_UNIFORM_BUFFER) {
+                size_t size = 0;
+                spvc_type block = spvc_compiler_get_type_handle(r.compiler, list[i].base_type_id);
+                r.check(spvc_compiler_get_declared_struct_size(r.compiler, block, &size),
+                        "uniform block size");
+                b.blockSize = uint32_t(size);
+            }
             b.count = 1;
             for (unsigned d = 0; d < spvc_type_get_num_array_dimensions(type); ++d) {
                 if (!spvc_type_array_dimension_is_literal(type, d))
@@ -175,7 +174,9 @@ ShaderReflection reflectShader(std::span<const uint32_t> spirv, std::string_view
             fail("shader {}: '{}' and '{}' share set {} binding {}", r.name,
                  out.bindings[i - 1].name, out.bindings[i].name, out.bindings[i].set,
                  out.bindings[i].binding);
+}
 
+void reflectPushConstants(Reflector& r, spvc_resources resources, ShaderReflection& out) {
     const spvc_reflected_resource* push = nullptr;
     size_t pushCount = 0;
     r.check(spvc_resources_get_resource_list_for_type(resources, SPVC_RESOURCE_TYPE_PUSH_CONSTANT,
@@ -188,7 +189,9 @@ ShaderReflection reflectShader(std::span<const uint32_t> spirv, std::string_view
                 "push-constant size");
         out.pushConstantSize = std::max(out.pushConstantSize, uint32_t(size));
     }
+}
 
+void reflectVertexInputs(Reflector& r, spvc_resources resources, ShaderReflection& out) {
     if (out.stage == VK_SHADER_STAGE_VERTEX_BIT) {
         const spvc_reflected_resource* inputs = nullptr;
         size_t inputCount = 0;
@@ -207,7 +210,9 @@ ShaderReflection reflectShader(std::span<const uint32_t> spirv, std::string_view
         std::sort(out.inputs.begin(), out.inputs.end(),
                   [](const auto& a, const auto& b) { return a.location < b.location; });
     }
+}
 
+void reflectLocalSize(Reflector& r, ShaderReflection& out) {
     if (out.stage == VK_SHADER_STAGE_COMPUTE_BIT) {
         const SpvExecutionMode* modes = nullptr;
         size_t modeCount = 0;
@@ -231,6 +236,21 @@ ShaderReflection reflectShader(std::span<const uint32_t> spirv, std::string_view
                 fail("shader {}: local size is 0 on axis {}", r.name, axis);
         }
     }
+}
+
+} // namespace
+
+ShaderReflection reflectShader(std::span<const uint32_t> spirv, std::string_view shaderName) {
+    Reflector r(spirv, shaderName);
+    ShaderReflection out;
+    out.stage = stageOf(spvc_compiler_get_execution_model(r.compiler), r.name);
+
+    spvc_resources resources = nullptr;
+    r.check(spvc_compiler_create_shader_resources(r.compiler, &resources), "resource reflection");
+    reflectBindings(r, resources, out);
+    reflectPushConstants(r, resources, out);
+    reflectVertexInputs(r, resources, out);
+    reflectLocalSize(r, out);
     return out;
 }
 

@@ -27,6 +27,9 @@ struct ShaderBinding {
     uint32_t count = 1; // array size
     VkShaderStageFlags stages = 0;
     std::string name;
+    // Uniform buffers: the declared size of the block in bytes (std140), as push constants have
+    // pushConstantSize; 0 for every other type. The C++ struct bound there must be this size.
+    uint32_t blockSize = 0;
 };
 
 struct ShaderInput {

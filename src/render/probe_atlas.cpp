@@ -7,6 +7,63 @@
 
 namespace meridian::render {
 
+ProbeAtlasImage::ProbeAtlasImage(uint32_t n, uint32_t timeCount)
+    : probesPerSide(n), times(timeCount) {
+    irradiance.assign(size_t(irradianceWidth()) * irradianceHeight() * 4, 0);
+    info.assign(size_t(infoSide()) * infoSide() * 2, 0.0f);
+}
+
+void ProbeAtlasImage::uploadSector(int slot, const bake::Sector& sector) {
+    const uint32_t n = probesPerSide;
+    if (slot < 0 || slot >= 25) fail("probe atlas: slot {} is outside 0..24", slot);
+    if (sector.texture.size() != bake::sectorTextureBytes(n, times) ||
+        sector.probes.size() != size_t(n) * n)
+        fail("probe atlas: sector ({}, {}) is not sized for {} probes per side and {} times",
+             sector.index.x, sector.index.y, n, times);
+    const uint32_t rowBytes = bake::sectorTextureWidth(n) * 4;
+    for (uint32_t y = 0; y < bake::sectorTextureHeight(n, times); ++y) {
+        // Row y of the sector texture is time * N + v: the atlas keeps the same order.
+        ivec2 t = shared::probeAtlasTexel(slot, 0, 0, 0, 0, int(n), int(times));
+        size_t dst = (size_t(t.y) + y) * irradianceWidth() * 4 + size_t(t.x) * 4;
+        std::memcpy(&irradiance[dst], &sector.texture[size_t(y) * rowBytes], rowBytes);
+    }
+    for (uint32_t v = 0; v < n; ++v)
+        for (uint32_t u = 0; u < n; ++u) {
+            const bake::ProbeInfo& p = sector.probes[size_t(v) * n + u];
+            ivec2 t = shared::probeInfoTexel(slot, int(u), int(v), int(n));
+            float* dst = &info[(size_t(t.y) * infoSide() + size_t(t.x)) * 2];
+            dst[0] = p.z;
+            dst[1] = p.state == bake::ProbeState::Empty ? 0.0f : 1.0f;
+        }
+}
+
+void ProbeAtlasImage::clearSlot(int slot) {
+    const uint32_t n = probesPerSide;
+    if (slot < 0 || slot >= 25) fail("probe atlas: slot {} is outside 0..24", slot);
+    const uint32_t rowBytes = bake::sectorTextureWidth(n) * 4;
+    for (uint32_t y = 0; y < bake::sectorTextureHeight(n, times); ++y) {
+        ivec2 t = shared::probeAtlasTexel(slot, 0, 0, 0, 0, int(n), int(times));
+        size_t dst = (size_t(t.y) + y) * irradianceWidth() * 4 + size_t(t.x) * 4;
+        std::memset(&irradiance[dst], 0, rowBytes);
+    }
+    for (uint32_t v = 0; v < n; ++v)
+        for (uint32_t u = 0; u < n; ++u) {
+            ivec2 t = shared::probeInfoTexel(slot, int(u), int(v), int(n));
+            float* dst = &info[(size_t(t.y) * infoSide() + size_t(t.x)) * 2];
+            dst[0] = 0.0f;
+            dst[1] = 0.0f;
+        }
+}
+
+shared::SharedTexture2D ProbeAtlasImage::irradianceTexture() const {
+    return shared::sharedTextureUnorm8(irradiance.data(), int(irradianceWidth()),
+                                       int(irradianceHeight()), 4);
+}
+
+shared::SharedTexture2D ProbeAtlasImage::infoTexture() const {
+    return shared::sharedTextureFloat(info.data(), int(infoSide()), int(infoSide()), 2);
+}
+
 ProbeAtlas createProbeAtlas(gfx::Context& ctx, uint32_t n, uint32_t times) {
     if (n == 0 || times == 0) fail("probe atlas: {} probes per side and {} times", n, times);
     ProbeAtlas atlas;
@@ -40,20 +97,12 @@ void clearSlot(ProbeAtlas& atlas, int slot) {
     atlas.dirty[size_t(slot)] = true;
 }
 
-void recordUploads(VkCommandBuffer cmd, ProbeAtlas& atlas) {
-    using namespace gfx;
-    atlas.uploadsRecorded = 0;
-    bool any = !atlas.initialized;
-    for (bool d : atlas.dirty) any = any || d;
-    if (!any) return;
-
+StagedUploads stageUploads(ProbeAtlas& atlas) {
+    StagedUploads out;
     const uint32_t n = atlas.cpu.probesPerSide;
     const uint32_t t = atlas.cpu.times;
-    const VkImageLayout oldLayout =
-        atlas.initialized ? VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL : VK_IMAGE_LAYOUT_UNDEFINED;
     uint8_t* staging = static_cast<uint8_t*>(atlas.staging.data);
     const size_t infoOffset = atlas.cpu.irradiance.size();
-    std::vector<VkBufferImageCopy> irradianceCopies, infoCopies;
     for (int slot = 0; slot < 25; ++slot) {
         if (!atlas.dirty[size_t(slot)] && atlas.initialized) continue;
         // The staging buffer holds both images whole, in their own row layout, so one slot is
@@ -71,7 +120,7 @@ void recordUploads(VkCommandBuffer cmd, ProbeAtlas& atlas) {
         c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         c.imageOffset = {o.x, o.y, 0};
         c.imageExtent = {w, h, 1};
-        irradianceCopies.push_back(c);
+        out.irradiance.push_back(c);
 
         const ivec2 io = shared::probeInfoTexel(slot, 0, 0, int(n));
         for (uint32_t y = 0; y < n; ++y) {
@@ -87,9 +136,24 @@ void recordUploads(VkCommandBuffer cmd, ProbeAtlas& atlas) {
         ci.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         ci.imageOffset = {io.x, io.y, 0};
         ci.imageExtent = {n, n, 1};
-        infoCopies.push_back(ci);
-        ++atlas.uploadsRecorded;
+        out.info.push_back(ci);
     }
+    return out;
+}
+
+void recordUploads(VkCommandBuffer cmd, ProbeAtlas& atlas) {
+    using namespace gfx;
+    atlas.uploadsRecorded = 0;
+    bool any = !atlas.initialized;
+    for (bool d : atlas.dirty) any = any || d;
+    if (!any) return;
+
+    const VkImageLayout oldLayout =
+        atlas.initialized ? VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL : VK_IMAGE_LAYOUT_UNDEFINED;
+    const StagedUploads staged = stageUploads(atlas);
+    const std::vector<VkBufferImageCopy>& irradianceCopies = staged.irradiance;
+    const std::vector<VkBufferImageCopy>& infoCopies = staged.info;
+    atlas.uploadsRecorded = uint32_t(irradianceCopies.size());
     // Host writes to coherent mapped memory are made visible to the transfer by the submission
     // itself (Vulkan spec, "Host Write Ordering Guarantees"); the barrier orders the copy after
     // the previous frame's fragment reads of the same images.

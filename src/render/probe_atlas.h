@@ -6,12 +6,39 @@
 // changed.
 #pragma once
 
+#include "bake/bakefile.h"
 #include "gfx/gfx.h"
-#include "render/probe_gi_reference.h"
+#include "shaders/shared/probe_gi.h"
 
 #include <array>
+#include <cstdint>
+#include <vector>
 
 namespace meridian::render {
+
+// The CPU copy of the probe atlas and the info atlas (layout: shaders/shared/probe_gi.h): what
+// the GPU images hold, byte for byte. The GPU atlas uploads from it; the CPU evaluation
+// (render/probe_gi_reference.h) reads it through the same shared kernel as the shader.
+struct ProbeAtlasImage {
+    uint32_t probesPerSide = 16;     // N
+    uint32_t times = 8;              // T
+    std::vector<uint8_t> irradiance; // (5 * 3N) x (5 * T N) RGBA8, row y at y * width * 4
+    std::vector<float> info;         // (5N) x (5N) x 2 floats: probe z, valid
+
+    ProbeAtlasImage() = default;
+    ProbeAtlasImage(uint32_t n, uint32_t times);
+    uint32_t irradianceWidth() const { return 5 * 3 * probesPerSide; }
+    uint32_t irradianceHeight() const { return 5 * times * probesPerSide; }
+    uint32_t infoSide() const { return 5 * probesPerSide; }
+
+    // The same operations the GPU atlas performs (below).
+    void uploadSector(int slot, const bake::Sector& sector);
+    void clearSlot(int slot);
+
+    // The two images as the shared kernel reads them (R8G8B8A8_UNORM, R32G32_SFLOAT).
+    shared::SharedTexture2D irradianceTexture() const;
+    shared::SharedTexture2D infoTexture() const;
+};
 
 struct ProbeAtlas {
     gfx::Image irradiance; // (5 * 3N) x (5 * T N), R8G8B8A8_UNORM
@@ -26,6 +53,13 @@ struct ProbeAtlas {
 ProbeAtlas createProbeAtlas(gfx::Context& ctx, uint32_t probesPerSide, uint32_t times);
 void uploadSector(ProbeAtlas& atlas, int slot, const bake::Sector& sector);
 void clearSlot(ProbeAtlas& atlas, int slot);
+// The CPU half of recordUploads: copies the changed slots' texels from the CPU copy into the
+// staging buffer and returns the copy regions (irradiance image, info image) to record. The
+// dirty marks stay set (recordUploads clears them once the copies are recorded).
+struct StagedUploads {
+    std::vector<VkBufferImageCopy> irradiance, info;
+};
+StagedUploads stageUploads(ProbeAtlas& atlas);
 // Copies the changed slots; leaves both images in SHADER_READ_ONLY_OPTIMAL for the fragment
 // stage. The staging buffer is rewritten here, so the previous frame using it must have finished
 // (the renderer keeps one frame in flight).

@@ -67,11 +67,17 @@ shared::WorldAoConstants makeWorldAoConstants(const WorldAoTexture& ao, const Wo
     return c;
 }
 
-float evaluateWorldAo(const HeightField& blurred, const WorldAoSettings& s, vec3 p, vec3 n) {
-    if (!s.enabled) return 1.0f;
-    const vec2 xy = shared::worldAoLookup(p, n, s.normalOffset);
-    return shared::worldAoFromHeight(blurred.sample(xy), p.z,
-                                     vec4(s.normalOffset, s.bias, s.falloff, s.strength));
+shared::SharedTexture2D worldAoTexels(const WorldAoTexture& ao) {
+    // The GPU image interleaves (blurred, top) per texel; the CPU keeps them as two grids of the
+    // same size, which the kernel reads as the r and g components.
+    return shared::sharedTexturePlanes(ao.blurred.heights.data(), ao.top.heights.data(),
+                                       int(ao.blurred.width), int(ao.blurred.height));
+}
+
+float evaluateWorldAo(const WorldAoTexture& ao, const WorldAoSettings& s, vec3 p, vec3 n) {
+    const shared::WorldAoConstants c = makeWorldAoConstants(ao, s);
+    const glm::ivec4 size(int(ao.blurred.width), int(ao.blurred.height), s.enabled ? 1 : 0, 0);
+    return shared::worldAoEvaluate(worldAoTexels(ao), size, c.field, c.params, p, n);
 }
 
 void setRainExposure(shared::GBufferPush& push, const WorldAoTexture& ao,
@@ -81,17 +87,11 @@ void setRainExposure(shared::GBufferPush& push, const WorldAoTexture& ao,
     push.worldAoSize = glm::ivec4(int(ao.top.width), int(ao.top.height), 0, 0);
 }
 
-float evaluateRainExposure(const HeightField& top, const WorldAoSettings& s, vec3 p) {
-    if (!s.rainExposure) return 1.0f;
-    const vec4 field(top.origin, float(top.width) * top.texelSize,
-                     float(top.height) * top.texelSize);
-    const glm::ivec2 g0 =
-        shared::worldAoFootprint(vec2(p), field, glm::ivec2(int(top.width), int(top.height)));
-    float lowest = top.at(g0.x, g0.y);
-    lowest = std::min(lowest, top.at(g0.x + 1, g0.y));
-    lowest = std::min(lowest, top.at(g0.x, g0.y + 1));
-    lowest = std::min(lowest, top.at(g0.x + 1, g0.y + 1));
-    return shared::rainExposureFromHeight(lowest, p.z, vec4(s.rainBias, s.rainFade, 0.0f, 0.0f));
+float evaluateRainExposure(const WorldAoTexture& ao, const WorldAoSettings& s, vec3 p) {
+    shared::GBufferPush push{};
+    setRainExposure(push, ao, s);
+    return shared::rainExposureEvaluate(worldAoTexels(ao), glm::ivec2(push.worldAoSize),
+                                        push.worldAoField, push.exposure, p);
 }
 
 } // namespace meridian::render

@@ -42,15 +42,19 @@ void destroy(gfx::Context& ctx, WorldAoTexture& ao);
 shared::WorldAoConstants makeWorldAoConstants(const WorldAoTexture& ao,
                                               const WorldAoSettings& settings);
 
-// The CPU evaluation (the same shared formula and bilinear weights as the shader).
-float evaluateWorldAo(const HeightField& blurred, const WorldAoSettings& settings, vec3 p, vec3 n);
+// The texture as the shared kernels read it: r = blurred, g = top (the CPU copies of its texels).
+shared::SharedTexture2D worldAoTexels(const WorldAoTexture& ao);
+
+// The CPU evaluation of the lighting pass's world AO: the shader's own function
+// (shared/worldao.h worldAoEvaluate) over the same texels; 1 when world AO is off.
+float evaluateWorldAo(const WorldAoTexture& ao, const WorldAoSettings& settings, vec3 p, vec3 n);
 
 // The G-buffer's rain-exposure constants (GBufferPush worldAoField, exposure, worldAoSize) for
 // this texture; exposure.z is 0 when the settings turn the masking off.
 void setRainExposure(shared::GBufferPush& push, const WorldAoTexture& ao,
                      const WorldAoSettings& settings);
-// The CPU evaluation of the G-buffer's rain exposure at p (shared/worldao.h: the lowest of the 4
-// texels of the footprint, then rainExposureFromHeight); 1 when the masking is off.
-float evaluateRainExposure(const HeightField& top, const WorldAoSettings& settings, vec3 p);
+// The CPU evaluation of the G-buffer's rain exposure at p: the shader's own function
+// (shared/worldao.h rainExposureEvaluate) over the same texels; 1 when the masking is off.
+float evaluateRainExposure(const WorldAoTexture& ao, const WorldAoSettings& settings, vec3 p);
 
 } // namespace meridian::render

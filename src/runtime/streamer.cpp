@@ -12,12 +12,6 @@ ivec2 sectorOfPoint(const bake::BakeSettings& settings, const bake::SectorGrid& 
     return ivec2(int(std::floor(s.x)), int(std::floor(s.y)));
 }
 
-int slotOfSector(ivec2 sector) {
-    int x = ((sector.x % kWindowSide) + kWindowSide) % kWindowSide;
-    int y = ((sector.y % kWindowSide) + kWindowSide) % kWindowSide;
-    return x + kWindowSide * y;
-}
-
 SectorStreamer::SectorStreamer(SectorSource& source, SectorSink& sink, StreamerSettings settings)
     : source_(source), sink_(sink), settings_(settings) {}
 

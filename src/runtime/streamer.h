@@ -14,6 +14,7 @@
 
 #include "bake/bakefile.h"
 #include "core/math.h"
+#include "shaders/shared/probe_gi.h"
 
 #include <array>
 #include <cstdint>
@@ -115,8 +116,12 @@ struct StreamerStats {
 
 // Sector (i, j) of the grid containing world point xy (may be outside the grid).
 ivec2 sectorOfPoint(const bake::BakeSettings& settings, const bake::SectorGrid& grid, vec2 xy);
-// Toroidal slot of a sector: (i mod 5) + 5 (j mod 5), mod taken non-negative.
-int slotOfSector(ivec2 sector);
+// Toroidal slot of a sector: (i mod 5) + 5 (j mod 5), mod taken non-negative — the very function
+// the lighting shader uses to find a sector (shaders/shared/probe_gi.h probeSlotOfSector).
+inline int slotOfSector(ivec2 sector) {
+    return shared::probeSlotOfSector(sector);
+}
+static_assert(kWindowSide == shared::kProbeWindowSide && kWindowSlots == shared::kProbeWindowSlots);
 
 class SectorStreamer {
   public:

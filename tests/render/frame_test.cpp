@@ -118,7 +118,7 @@ TEST_F(Frame, IndirectAndSkyLayersMatchTheCpuEvaluation) {
                 EXPECT_LE(d, 1.0f / 255.0f) << "pixel " << x << "," << y << " channel " << c;
             }
             // The sky layer: the same ambient cube and world-AO formula on the CPU.
-            const float ao = evaluateWorldAo(renderer.worldAo().blurred, settings.worldAo, p, n);
+            const float ao = evaluateWorldAo(renderer.worldAo(), settings.worldAo, p, n);
             const vec3 cube =
                 shared::skyAmbientCube(n, lighting.sky[0], lighting.sky[1], lighting.sky[2],
                                        lighting.sky[3], lighting.sky[4], lighting.sky[5]);

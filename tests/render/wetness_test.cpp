@@ -68,7 +68,7 @@ TEST_F(Wetness, ExposedStreetIsWetAndTheFloorUnderAnArcadeIsDry) {
             const float wet = albedo.pixel(x, y)[3];
             const float rough = normal.pixel(x, y)[3];
             // The CPU evaluation of the same formula: every pixel of the frame.
-            const float exposure = evaluateRainExposure(g.worldAo.top, g.worldAoSettings, p);
+            const float exposure = evaluateRainExposure(g.worldAo, g.worldAoSettings, p);
             const float expected = shared::surfaceWetness(rain.wetness, n.z, exposure);
             ++compared;
             if (std::abs(wet - expected) > 1.5f / 255.0f) ++mismatched;

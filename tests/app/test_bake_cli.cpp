@@ -9,12 +9,95 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <cstdint>
 #include <fstream>
 
 namespace meridian::test {
 namespace {
 
 namespace fs = std::filesystem;
+
+// A BC3 (DXT5) block decoder written here from the format specification, independent of the
+// exporter's own (Khronos Data Format Specification 1.3, "S3TC Compressed Texture Image
+// Formats", BC1 and BC3 sections; the same as Microsoft's "Block Compression (Direct3D 10)"):
+//  - bytes 0, 1: alpha endpoints a0, a1; bytes 2..7: 16 3-bit alpha codes, little-endian,
+//    texel i (row-major in the 4x4 block) at bits 3i..3i+2;
+//    a0 > a1: code 0 = a0, 1 = a1, 2..7 = ((8 - c) a0 + (c - 1) a1) / 7;
+//    otherwise: 2..5 = ((6 - c) a0 + (c - 1) a1) / 5, 6 = 0, 7 = 255.
+//  - bytes 8..11: colour endpoints c0, c1 as RGB565, little-endian; a 5/6-bit component is
+//    expanded to 8 bits by bit replication ((v << 3) | (v >> 2), (v << 2) | (v >> 4));
+//    bytes 12..15: 16 2-bit codes, texel i at bits 2i..2i+1; BC3 always uses the 4-colour mode:
+//    0 = c0, 1 = c1, 2 = (2 c0 + c1) / 3, 3 = (c0 + 2 c1) / 3.
+// The specification defines the interpolated values as real numbers; they are rounded here to
+// the nearest 8-bit value (an implementation may differ by one step).
+void specDecodeBc3(const uint8_t* b, uint8_t out[64]) {
+    const int a0 = b[0], a1 = b[1];
+    double alpha[8];
+    alpha[0] = a0;
+    alpha[1] = a1;
+    for (int c = 2; c < 8; ++c)
+        alpha[c] = a0 > a1  ? ((8 - c) * a0 + (c - 1) * a1) / 7.0
+                   : c < 6  ? ((6 - c) * a0 + (c - 1) * a1) / 5.0
+                   : c == 6 ? 0.0
+                            : 255.0;
+    uint64_t alphaBits = 0;
+    for (int i = 0; i < 6; ++i) alphaBits |= uint64_t(b[2 + i]) << (8 * i);
+    auto endpoint = [](uint16_t v, double rgb[3]) {
+        const int r = (v >> 11) & 31, g = (v >> 5) & 63, bl = v & 31;
+        rgb[0] = (r << 3) | (r >> 2);
+        rgb[1] = (g << 2) | (g >> 4);
+        rgb[2] = (bl << 3) | (bl >> 2);
+    };
+    double colour[4][3];
+    endpoint(uint16_t(b[8] | (b[9] << 8)), colour[0]);
+    endpoint(uint16_t(b[10] | (b[11] << 8)), colour[1]);
+    for (int k = 0; k < 3; ++k) {
+        colour[2][k] = (2.0 * colour[0][k] + colour[1][k]) / 3.0;
+        colour[3][k] = (colour[0][k] + 2.0 * colour[1][k]) / 3.0;
+    }
+    const uint32_t colourBits = uint32_t(b[12]) | (uint32_t(b[13]) << 8) | (uint32_t(b[14]) << 16) |
+                                (uint32_t(b[15]) << 24);
+    for (int i = 0; i < 16; ++i) {
+        const int ci = int((colourBits >> (2 * i)) & 3);
+        for (int k = 0; k < 3; ++k) out[i * 4 + k] = uint8_t(std::lround(colour[ci][k]));
+        out[i * 4 + 3] = uint8_t(std::lround(alpha[(alphaBits >> (3 * i)) & 7]));
+    }
+}
+
+TEST(Bc3Decoder, DecodesHandMadeBlocksAsTheSpecificationSays) {
+    // 8-alpha mode (a0 = 255 > a1 = 0), texel 0 code 0, texel 1 code 1, texel 2 code 2, texel 3
+    // code 7; colour c0 = pure red, c1 = pure blue, texel 0 code 0, 1 code 1, 2 code 2, 3 code 3.
+    uint8_t block[16] = {255, 0, 0, 0, 0, 0, 0, 0, 0x00, 0xF8, 0x1F, 0x00, 0, 0, 0, 0};
+    const uint64_t alphaCodes = 0u | (1u << 3) | (2u << 6) | (7u << 9);
+    for (int i = 0; i < 6; ++i) block[2 + i] = uint8_t(alphaCodes >> (8 * i));
+    block[12] = uint8_t(0 | (1 << 2) | (2 << 4) | (3 << 6));
+    uint8_t t[64];
+    specDecodeBc3(block, t);
+    EXPECT_EQ(t[0 * 4 + 3], 255);
+    EXPECT_EQ(t[1 * 4 + 3], 0);
+    EXPECT_EQ(t[2 * 4 + 3], 219); // (6 * 255 + 0) / 7 = 218.57
+    EXPECT_EQ(t[3 * 4 + 3], 36);  // (1 * 255 + 6 * 0) / 7 = 36.43
+    EXPECT_EQ(t[0], 255);         // red endpoint, 31 -> 255 by bit replication
+    EXPECT_EQ(t[2], 0);
+    EXPECT_EQ(t[1 * 4 + 2], 255); // blue endpoint
+    EXPECT_EQ(t[2 * 4 + 0], 170); // (2 * 255 + 0) / 3
+    EXPECT_EQ(t[2 * 4 + 2], 85);
+    EXPECT_EQ(t[3 * 4 + 0], 85);
+    EXPECT_EQ(t[3 * 4 + 2], 170);
+    EXPECT_EQ(t[15 * 4 + 0], 255); // the rest use code 0
+    // 6-alpha mode (a0 = 10 <= a1 = 60): code 2 = (4 * 10 + 60) / 5 = 20, 6 = 0, 7 = 255; a
+    // mid-range 565 value: r = 16 -> (16 << 3) | (16 >> 2) = 132.
+    uint8_t six[16] = {10, 60, 0, 0, 0, 0, 0, 0, 0x00, 0x80, 0x00, 0x80, 0, 0, 0, 0};
+    const uint64_t sixCodes = 2u | (6u << 3) | (7u << 6);
+    for (int i = 0; i < 6; ++i) six[2 + i] = uint8_t(sixCodes >> (8 * i));
+    specDecodeBc3(six, t);
+    EXPECT_EQ(t[0 * 4 + 3], 20);
+    EXPECT_EQ(t[1 * 4 + 3], 0);
+    EXPECT_EQ(t[2 * 4 + 3], 255);
+    EXPECT_EQ(t[3 * 4 + 3], 10);
+    EXPECT_EQ(t[0], 132);
+}
 
 // A small town (80 m, 4 m spacing: a few hundred probes), baked once for the whole suite.
 class BakeCli : public ::testing::Test {
@@ -116,12 +199,13 @@ TEST_F(BakeCli, ExportPngAndDds) {
     ASSERT_EQ(d.size(), 128u + 12 * 32 * 16); // header + 12 x 32 BC3 blocks
     EXPECT_EQ(std::string(d.begin(), d.begin() + 4), "DDS ");
     EXPECT_EQ(std::string(d.begin() + 84, d.begin() + 88), "DXT5");
-    // Every block decodes close to the stored texels (BC3: alpha exact-ish, colour 565-ish).
+    // Every block decodes (with the specification's decoder above, not the exporter's) close to
+    // the stored texels (BC3: alpha to within its 8 levels, colour to 565 and 4 levels).
     double err = 0.0;
     for (uint32_t by = 0; by < 32; ++by)
         for (uint32_t bx = 0; bx < 12; ++bx) {
             uint8_t texels[64];
-            bake::decodeBc3Block(&d[128 + (by * 12 + bx) * 16], texels);
+            specDecodeBc3(&d[128 + (by * 12 + bx) * 16], texels);
             for (int y = 0; y < 4; ++y)
                 for (int x = 0; x < 4; ++x)
                     for (int c = 0; c < 4; ++c)

@@ -1,12 +1,15 @@
 // The baker against the brute-force Monte Carlo reference (src/bake/reference.cpp): the same
-// single bounce, path traced with exact shadow rays and no cube. The tolerance is argued in
-// docs/baker.md ("Checking the numbers"): the capture resolution and the shadow map, not noise.
+// single bounce, path traced with exact shadow rays and no cube. The tolerance, per basis
+// direction and colour channel, is argued in docs/baker.md ("Checking the numbers"): the capture
+// resolution and the shadow map, not noise.
 #include "bake/reference.h"
 #include "worlds.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 namespace meridian::bake::test {
 namespace {
@@ -38,7 +41,10 @@ TEST(Reference, BakerMatchesMonteCarloAtChosenProbes) {
     BakeResult r = bakeWorld(ts.scene(), s, run);
     // Probes in the open, between the buildings, under the overhang's edge, near the wall.
     const vec2 chosen[] = {vec2(-1, -5), vec2(1, 1), vec2(3, 9), vec2(13, -1), vec2(-15, 3)};
-    double worst = 0.0;
+    // Per-value tolerance (see the loop); kFloor is in normalized irradiance (per unit
+    // irradiance of the main light).
+    const double kRelative = 0.05, kFloor = 0.002;
+    double worst = 0.0, worstRelative = 0.0;
     for (vec2 xy : chosen) {
         const ProbeFloat* p = nullptr;
         for (const ProbeFloat& f : r.irradiance)
@@ -46,23 +52,24 @@ TEST(Reference, BakerMatchesMonteCarloAtChosenProbes) {
         ASSERT_NE(p, nullptr) << xy.x << ", " << xy.y;
         ASSERT_EQ(p->state, ProbeState::Baked);
         ReferenceResult ref = referenceIrradiance(ts.scene(), s, p->position, ts.light, 1 << 18);
-        double scale = 0.0;
-        for (int b = 0; b < 4; ++b)
-            for (int c = 0; c < 3; ++c) scale = std::max(scale, double(ref.irradiance[b][c]));
-        ASSERT_GT(scale, 0.05);
         for (int b = 0; b < 4; ++b)
             for (int c = 0; c < 3; ++c) {
                 const double e = p->times[0].basis[b][c], m = ref.irradiance[b][c];
-                // 4 % of the probe's irradiance scale (capture resolution and shadow-map edges,
-                // docs/baker.md) plus 4 standard errors of the estimate.
-                const double tol = 0.04 * scale + 4.0 * ref.stdError[b][c];
-                EXPECT_NEAR(e, m, tol)
-                    << "probe (" << xy.x << ", " << xy.y << ") basis " << b << " channel " << c;
-                worst = std::max(worst, std::abs(e - m) / scale);
+                // Each basis direction and colour channel on its own (docs/baker.md, "Checking
+                // the numbers"): kRelative of that value (the method's error: capture texels
+                // and shadow-map edges scale with the light they misplace), plus kFloor for
+                // values near zero, plus 4 standard errors of that value's estimate.
+                const double tol = kRelative * std::abs(m) + kFloor + 4.0 * ref.stdError[b][c];
+                EXPECT_NEAR(e, m, tol) << "probe (" << xy.x << ", " << xy.y << ") basis " << b
+                                       << " channel " << c << ": tolerance " << tol;
+                worst = std::max(worst, std::abs(e - m) / tol);
+                if (std::abs(m) > 10.0 * kFloor)
+                    worstRelative = std::max(worstRelative, std::abs(e - m) / std::abs(m));
             }
     }
-    std::printf("largest baker - reference difference: %.2f %% of the probe's scale\n",
-                100 * worst);
+    std::printf("largest baker - reference difference: %.2f of its tolerance; largest relative "
+                "difference of a value above %.3f: %.2f %%\n",
+                worst, 10.0 * kFloor, 100.0 * worstRelative);
 }
 
 TEST(Reference, ReferenceOnThePlaneIsTheClosedForm) {

@@ -127,4 +127,8 @@ TEST_F(Golden, TownUnderTwoWeathers) {
                         << "), pixels off by > 24: " << 100.0 * cmp.badFraction << "% (max "
                         << 100.0 * kMaxBadFraction << "%); actual and diff images in " << outDir;
     }
+    // Writing the goldens compared nothing: report it as skipped, never as a pass.
+    if (update)
+        GTEST_SKIP() << "MERIDIAN_UPDATE_GOLDEN=1: wrote " << std::size(cases) << " goldens to "
+                     << goldenDir << ", compared none";
 }

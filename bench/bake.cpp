@@ -2,7 +2,9 @@
 // 30,000 navmesh probes (spacing 2 m, 8 times of day), then a brute-force grid-placement bake of a
 // town of about 110,000 probes. Prints probes, seconds per stage and the total.
 //   bench_bake [--navmesh-size M] [--grid-size M] [--threads N] [--seed N] [--only navmesh|grid]
+//              [--json]
 #include "bake/baker.h"
+#include "bench/bench_report.h"
 #include "core/sun.h"
 #include "scene/navmesh.h"
 #include "scene/scene.h"
@@ -25,7 +27,8 @@ double since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-void run(const char* label, float size, uint32_t seed, bake::Placement placement, int threads) {
+void run(const char* label, float size, uint32_t seed, bake::Placement placement, int threads,
+         bench::Report& report) {
     auto t0 = Clock::now();
     World world = generateTown(TownParams{seed, size});
     const double generate = since(t0);
@@ -75,11 +78,18 @@ void run(const char* label, float size, uint32_t seed, bake::Placement placement
                "{:.0f} probes/s\n",
                s.total, total, s.probes / std::max(1e-9, s.total));
     std::fflush(stdout);
+    const std::string l = label;
+    report.add(l + ": probes", double(s.probes), "probes");
+    report.add(l + ": bake", s.total, "s");
+    report.add(l + ": total", total, "s");
+    report.add(l + ": throughput", s.probes / std::max(1e-9, s.total), "probes/s");
 }
 
 } // namespace
 
 int main(int argc, char** argv) {
+    bench::Report report("bench_bake", argc, argv);
+    report.device("CPU (Embree + oneTBB)");
     float navSize = 500.0f, gridSize = 664.0f;
     uint32_t seed = 1;
     int threads = 0;
@@ -97,10 +107,12 @@ int main(int argc, char** argv) {
             only = argv[i + 1];
         else {
             fmt::print(stderr, "bench_bake: unknown option {}\n", argv[i]);
-            return 2;
+            return report.finish(2);
         }
     }
-    if (only != "grid") run("navmesh placement", navSize, seed, bake::Placement::Navmesh, threads);
-    if (only != "navmesh") run("grid placement", gridSize, seed, bake::Placement::Grid, threads);
-    return 0;
+    if (only != "grid")
+        run("navmesh placement", navSize, seed, bake::Placement::Navmesh, threads, report);
+    if (only != "navmesh")
+        run("grid placement", gridSize, seed, bake::Placement::Grid, threads, report);
+    return report.finish(0);
 }

@@ -1,18 +1,22 @@
-// The volumetric fog's GPU cost at two output resolutions, 640x360 and 2560x1440: the three
-// froxel passes (density, lighting, accumulate) work on the froxel grid (default 160x90x64),
-// so their milliseconds should not depend on the output resolution (a ratio near 1). The apply
-// (one fetch and a blend per pixel, fog_apply.comp) is printed apart: it is the only part that
-// scales with the pixels, and in the frame it rides inside compose.
+// The volumetric fog's GPU cost in the frame, at two output resolutions, 640x360 and 2560x1440:
+// the harbour town rendered by the renderer itself (runtime::Renderer, the same passes and the
+// same order as `meridian render`), and the frame's own timer scopes read back. The three froxel
+// passes (fog density, fog lighting, fog accumulate) work on the froxel grid (default
+// 160x90x64), so their milliseconds should not depend on the output resolution (a ratio near 1).
+// The fog is applied per pixel inside the compose pass (compose.frag.glsl), which is printed
+// beside them: it is the only part of the fog's cost that scales with the pixels, and it is shared
+// with compose's other work.
 //
-//   bench_fog [--frames N] [--froxels WxHxD] [--weather NAME] [--hour H]
+//   bench_fog [--frames N] [--froxels WxHxD] [--weather NAME] [--hour H] [--size M] [--json]
 //
 // The fog is the weather's (default: the "fog" preset at 6.5 h, morning mist), lit by the main
-// light of the hour, the sky and 64 point lights around the camera, with temporal reprojection.
-#include "core/sun.h"
+// light of the hour, the sky and the town's lights, with temporal reprojection (the frames of one
+// resolution follow each other, so the history is valid after the first).
+#include "bench/bench_report.h"
+#include "bench/bench_town.h"
 #include "core/weather.h"
 #include "gfx/gfx.h"
-#include "render/fog_pass.h"
-#include "render/frame_lighting.h"
+#include "runtime/renderer.h"
 
 #include <fmt/format.h>
 
@@ -20,6 +24,8 @@
 #include <cstdio>
 #include <cstring>
 #include <malloc.h>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,123 +39,44 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
+const char* const kFogPasses[] = {"fog density", "fog lighting", "fog accumulate"};
+
 struct Result {
-    double passes = 0.0; // density + lighting + accumulate
-    std::vector<std::pair<std::string, double>> perPass;
-    double apply = 0.0;
+    std::map<std::string, double> ms; // median per timer scope of the frame
+    double fogPasses = 0.0;           // density + lighting + accumulate
 };
 
-// The surfaces of one output resolution: 40 m away in every pixel (the apply's cost does not
-// depend on where they are).
-struct Target {
-    uint32_t width = 0, height = 0;
-    gfx::Image positions, colours, result, fogOut;
-};
-
-Target createTarget(gfx::Context& ctx, const render::FogInputs& in, uint32_t width,
-                    uint32_t height) {
-    Target t{width, height};
-    auto image = [&](const char* name) {
-        return gfx::createImage(ctx, {.format = VK_FORMAT_R32G32B32A32_SFLOAT,
-                                      .width = width,
-                                      .height = height,
-                                      .usage = VK_IMAGE_USAGE_STORAGE_BIT,
-                                      .name = name});
-    };
-    t.positions = image("positions");
-    t.colours = image("colours");
-    t.result = image("fogged");
-    t.fogOut = image("fog texel");
-    gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
-        using namespace gfx;
-        std::vector<VkImageMemoryBarrier2> b;
-        for (const Image* img : {&t.positions, &t.colours, &t.result, &t.fogOut})
-            b.push_back(imageBarrier(*img, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                                     VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                     VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL));
-        pipelineBarrier(cmd, b);
-        const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-        const vec3 p = in.camera.position + 40.0f * in.camera.forward();
-        const VkClearColorValue pos{{p.x, p.y, p.z, 1.0f}}, grey{{0.5f, 0.5f, 0.5f, 1.0f}};
-        vkCmdClearColorImage(cmd, t.positions.image, VK_IMAGE_LAYOUT_GENERAL, &pos, 1, &range);
-        vkCmdClearColorImage(cmd, t.colours.image, VK_IMAGE_LAYOUT_GENERAL, &grey, 1, &range);
-        b.clear();
-        for (const Image* img : {&t.positions, &t.colours, &t.result, &t.fogOut})
-            b.push_back(imageBarrier(
-                *img, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                VK_IMAGE_LAYOUT_GENERAL));
-        pipelineBarrier(cmd, b);
-    });
-    return t;
-}
-
-void destroyTarget(gfx::Context& ctx, Target& t) {
-    for (gfx::Image* img : {&t.positions, &t.colours, &t.result, &t.fogOut})
-        gfx::destroyImage(ctx, *img);
-}
-
-// Frames alternate between the resolutions (small, large, small, ...), so that a machine whose
-// speed drifts (a shared CPU running lavapipe) slows both alike and the ratio stays meaningful.
-std::vector<Result> run(gfx::Context& ctx, render::FogPass& pass, const render::FogInputs& base,
-                        std::vector<Target>& targets, int frames) {
-    struct Samples {
-        std::vector<double> passes, apply;
-        std::vector<std::vector<double>> perPass = std::vector<std::vector<double>>(3);
-        std::vector<std::string> names;
-    };
-    std::vector<Samples> samples(targets.size());
-    gfx::GpuTimer timer = gfx::createGpuTimer(ctx, 8);
-    render::FogInputs in = base;
-    for (int f = 0; f <= frames; ++f) {
-        for (size_t ti = 0; ti < targets.size(); ++ti) {
-            Target& t = targets[ti];
-            in.aspect = float(t.width) / float(t.height);
-            // The noise drifts as in a running game (1/30 s a frame: the history is kept).
-            in.time = 23400.0 + 0.033 * double(f * int(targets.size()) + int(ti));
-            gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
-                gfx::timerReset(cmd, timer);
-                render::record(cmd, pass, in, &timer);
-                gfx::timerBegin(cmd, timer, "fog apply");
-                render::recordApply(cmd, pass, t.positions, t.colours, t.result, t.fogOut);
-                gfx::timerEnd(cmd, timer);
-            });
-            if (f == 0) continue; // warm-up
-            Samples& s = samples[ti];
-            double sum = 0.0;
-            s.names.clear();
-            for (const auto& [name, ms] : gfx::timerResults(ctx, timer)) {
-                if (name == "fog apply") {
-                    s.apply.push_back(ms);
-                    continue;
-                }
-                s.perPass[s.names.size()].push_back(ms);
-                s.names.push_back(name);
-                sum += ms;
-            }
-            s.passes.push_back(sum);
+// `frames` frames after one warm-up at width x height; the medians of the frame's scopes.
+Result run(runtime::Renderer& renderer, const runtime::FrameRequest& request, uint32_t width,
+           uint32_t height, int frames) {
+    runtime::FrameOptions options{width, height, false, false};
+    renderer.renderFrame(request, options); // warm-up: pipelines compiled, history filled
+    std::map<std::string, std::vector<double>> samples;
+    std::vector<double> fog;
+    for (int f = 0; f < frames; ++f) {
+        const runtime::FrameOutput out = renderer.renderFrame(request, options);
+        double sum = 0.0;
+        for (const auto& t : out.stats.gpuMs) {
+            samples[t.name].push_back(t.ms);
+            for (const char* p : kFogPasses)
+                if (t.name == p) sum += t.ms;
         }
+        fog.push_back(sum);
     }
-    gfx::destroyGpuTimer(ctx, timer);
-    std::vector<Result> out;
-    for (const Samples& s : samples) {
-        Result r;
-        r.passes = median(s.passes);
-        for (size_t i = 0; i < s.names.size(); ++i)
-            r.perPass.push_back({s.names[i], median(s.perPass[i])});
-        r.apply = median(s.apply);
-        out.push_back(r);
-    }
-    return out;
+    Result res;
+    for (const auto& [name, v] : samples) res.ms[name] = median(v);
+    res.fogPasses = median(fog);
+    return res;
 }
 
 } // namespace
 
 int main(int argc, char** argv) {
+    bench::Report report("bench_fog", argc, argv);
     mallopt(M_MMAP_THRESHOLD, 32 << 20); // DEPENDENCIES.md: steadier lavapipe frame times
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    int frames = 5;
+    int frames = 3;
+    float size = 96.0f;
     render::FogSettings settings;
     std::string weather = "fog";
     double hour = 6.5;
@@ -163,55 +90,48 @@ int main(int argc, char** argv) {
             weather = argv[i + 1];
         else if (!std::strcmp(argv[i], "--hour"))
             hour = std::atof(argv[i + 1]);
+        else if (!std::strcmp(argv[i], "--size"))
+            size = float(std::atof(argv[i + 1]));
     }
     try {
+        Town town;
+        const std::string bakePath = bench::writeSyntheticTown(size, 1, town);
+        auto world = std::make_shared<World>(std::move(town.world));
         gfx::ContextPtr ctx = gfx::createContext({});
-        const WeatherState w = evaluate(loadWeather(weather), hour);
-        const render::FrameLighting light = render::frameLighting(GeoLocation{}, hour, w);
-        render::FogInputs in;
-        in.camera.position = vec3(-30.0f, -40.0f, 6.0f);
-        in.camera.target = vec3(0.0f, 0.0f, 3.0f);
-        in.fog = w.fog;
-        in.lightDirection = light.lightDirection;
-        in.lightIrradiance = light.lightIrradiance;
-        in.sky = light.sky;
-        std::vector<Light> lights;
-        for (int i = 0; i < 64; ++i) {
-            Light l;
-            l.position = vec3(-40.0f + 10.0f * float(i % 8), -40.0f + 10.0f * float(i / 8), 4.0f);
-            l.intensity = 80.0f;
-            l.range = 12.0f;
-            l.nightOnly = false;
-            lights.push_back(l);
-        }
-        in.lights = lights;
-        render::FogPass pass = render::createFogPass(*ctx, settings);
-        std::vector<Target> targets = {createTarget(*ctx, in, 640, 360),
-                                       createTarget(*ctx, in, 2560, 1440)};
-        const std::vector<Result> results = run(*ctx, pass, in, targets, frames);
-        const Result& small = results[0];
-        const Result& large = results[1];
-        for (Target& t : targets) destroyTarget(*ctx, t);
-        render::destroy(*ctx, pass);
+        auto renderer = runtime::Renderer::create(
+            *ctx, world, std::make_unique<runtime::FileSectorSource>(bakePath));
+        renderer->frame().settings().fog = settings; // applied (and validated) by the next frame
 
+        runtime::FrameRequest request;
+        request.camera = runtime::defaultCamera(*world);
+        request.hour = hour;
+        request.weather = evaluate(loadWeather(weather), hour);
+        const Result small = run(*renderer, request, 640, 360, frames);
+        const Result large = run(*renderer, request, 2560, 1440, frames);
+
+        report.device(gfx::describeDevice(ctx->info));
         fmt::print("device: {}\n", gfx::describeDevice(ctx->info));
-        fmt::print("fog '{}' at {} h, {}x{}x{} froxels, {} m, 64 point lights, median of {} "
-                   "frames (alternating resolutions)\n",
-                   weather, hour, settings.width, settings.height, settings.slices, settings.range,
-                   frames);
-        for (size_t i = 0; i < small.perPass.size(); ++i)
-            fmt::print("  gpu {:<15} {:9.3f} ms at 640x360  {:9.3f} ms at 2560x1440\n",
-                       small.perPass[i].first, small.perPass[i].second, large.perPass[i].second);
-        fmt::print("  gpu {:<15} {:9.3f} ms at 640x360  {:9.3f} ms at 2560x1440\n", "fog passes",
-                   small.passes, large.passes);
+        fmt::print("fog '{}' at {} h in the town's frame ({} m), {}x{}x{} froxels, {} m, median "
+                   "of {} frames per resolution\n",
+                   weather, hour, size, settings.width, settings.height, settings.slices,
+                   settings.range, frames);
+        auto line = [&](const std::string& name, double a, double b, const char* note) {
+            fmt::print("  gpu {:<15} {:9.3f} ms at 640x360  {:9.3f} ms at 2560x1440{}\n", name, a,
+                       b, note);
+            report.add("gpu " + name + " 640x360", a, "ms");
+            report.add("gpu " + name + " 2560x1440", b, "ms");
+        };
+        for (const char* p : kFogPasses) line(p, small.ms.at(p), large.ms.at(p), "");
+        line("fog passes", small.fogPasses, large.fogPasses, "");
+        const double ratio = large.fogPasses / std::max(small.fogPasses, 1e-9);
         fmt::print("  ratio 2560x1440 / 640x360 of the fog passes: {:.3f} (16x the pixels)\n",
-                   large.passes / std::max(small.passes, 1e-9));
-        fmt::print("  gpu {:<15} {:9.3f} ms at 640x360  {:9.3f} ms at 2560x1440 (per pixel; "
-                   "in the frame it is part of compose)\n",
-                   "apply", small.apply, large.apply);
-        return 0;
+                   ratio);
+        report.add("fog passes ratio 2560x1440 / 640x360", ratio, "");
+        line("compose", small.ms.at("compose"), large.ms.at("compose"),
+             " (applies the fog per pixel, with the rest of compose)");
+        return report.finish(0);
     } catch (const std::exception& e) {
         fmt::print(stderr, "bench_fog: error: {}\n", e.what());
-        return 1;
+        return report.finish(1);
     }
 }

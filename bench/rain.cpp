@@ -3,11 +3,12 @@
 // vertex-shader instancing) drawn over the same drops, in a street of the procedural town with
 // its rain map, depth-tested against the town's G-buffer.
 //
-//   bench_rain [--frames N] [--resolution WxH] [--drops N[,N...]]
+//   bench_rain [--frames N] [--resolution WxH] [--drops N[,N...]] [--json]
 //
 // Each size fills the window on its first frame (warm start), then runs N timed frames (default
 // 3: lavapipe is slow) and prints the median GPU milliseconds of each part, the simulated drops
 // and the drops in the clusters that were drawn.
+#include "bench/bench_report.h"
 #include "gfx/gfx.h"
 #include "render/rain_pass.h"
 #include "scene/town.h"
@@ -35,6 +36,7 @@ double median(std::vector<double> v) {
 } // namespace
 
 int main(int argc, char** argv) {
+    bench::Report report("bench_rain", argc, argv);
     uint32_t width = 640, height = 360, frames = 3;
     std::vector<uint32_t> sizes = {100000, 1000000};
     for (int i = 1; i < argc; ++i) {
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
             if (std::sscanf(argv[++i], "%ux%u", &width, &height) != 2 || width == 0 ||
                 height == 0) {
                 std::fprintf(stderr, "bench_rain: --resolution '%s': expected WxH\n", argv[i]);
-                return 2;
+                return report.finish(2);
             }
         } else if (a == "--frames" && more) {
             frames = uint32_t(std::max(1, std::atoi(argv[++i])));
@@ -55,8 +57,9 @@ int main(int argc, char** argv) {
                 sizes.push_back(uint32_t(std::max(9, std::atoi(n.c_str()))));
         } else {
             std::fprintf(stderr,
-                         "usage: bench_rain [--frames N] [--resolution WxH] [--drops N[,N...]]\n");
-            return 2;
+                         "usage: bench_rain [--frames N] [--resolution WxH] [--drops N[,N...]] "
+                         "[--json]\n");
+            return report.finish(2);
         }
     }
     try {
@@ -75,6 +78,7 @@ int main(int argc, char** argv) {
 
         fmt::print("bench_rain: {}x{}, {} timed frames, device {}\n", width, height, frames,
                    gfx::describeDevice(ctx.info));
+        report.device(gfx::describeDevice(ctx.info));
         fmt::print("{:>10} {:>10} {:>10} {:>14} {:>14} {:>14}\n", "target", "simulated", "drawn",
                    "simulate ms", "gs draw ms", "instanced ms");
         for (uint32_t n : sizes) {
@@ -129,12 +133,18 @@ int main(int argc, char** argv) {
                        ctx.features.geometryShader ? fmt::format("{:.3f}", median(gs))
                                                    : std::string("n/a"),
                        median(inst));
+            const std::string at = fmt::format("{} drops, {}x{}: ", n, width, height);
+            report.add(at + "simulated", double(st.simulated), "drops");
+            report.add(at + "simulate", median(sim), "ms");
+            if (ctx.features.geometryShader)
+                report.add(at + "geometry-shader draw", median(gs), "ms");
+            report.add(at + "instanced draw", median(inst), "ms");
             gfx::destroyGpuTimer(ctx, timer);
             render::destroy(ctx, pass);
         }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_rain: %s\n", e.what());
-        return 1;
+        return report.finish(1);
     }
-    return 0;
+    return report.finish(0);
 }

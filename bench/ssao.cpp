@@ -4,7 +4,8 @@
 // with the same radius and estimator (src/render/ssao_reference.cpp). Prints the mean squared
 // error per view, its mean, what "AO = 1 everywhere" would score, and the GPU ms of the pass.
 //
-//   bench_ssao [--resolution WxH] [--frames N] [--rays N] [--half] [--size M] [--seed N]
+//   bench_ssao [--resolution WxH] [--frames N] [--rays N] [--half] [--size M] [--seed N] [--json]
+#include "bench/bench_report.h"
 #include "gfx/gfx.h"
 #include "render/ssao_pass.h"
 #include "render/ssao_reference.h"
@@ -39,6 +40,7 @@ const View kViews[] = {{"street", {-0.12f, -0.20f, 2.0f}, {0.05f, 0.05f, 1.0f}},
 } // namespace
 
 int main(int argc, char** argv) {
+    bench::Report report("bench_ssao", argc, argv);
     uint32_t width = 320, height = 180, frames = 16, rays = 256, seed = 1;
     float size = 96.0f;
     bool half = false;
@@ -46,9 +48,10 @@ int main(int argc, char** argv) {
         const std::string a = argv[i];
         const bool more = i + 1 < argc;
         if (a == "--resolution" && more) {
-            if (std::sscanf(argv[++i], "%ux%u", &width, &height) != 2 || width == 0 || height == 0) {
+            if (std::sscanf(argv[++i], "%ux%u", &width, &height) != 2 || width == 0 ||
+                height == 0) {
                 std::fprintf(stderr, "bench_ssao: --resolution '%s': expected WxH\n", argv[i]);
-                return 2;
+                return report.finish(2);
             }
         } else if (a == "--frames" && more) {
             frames = uint32_t(std::max(1, std::atoi(argv[++i])));
@@ -63,8 +66,8 @@ int main(int argc, char** argv) {
         } else {
             std::fprintf(stderr,
                          "usage: bench_ssao [--resolution WxH] [--frames N] [--rays N] [--half] "
-                         "[--size M] [--seed N]\n");
-            return 2;
+                         "[--size M] [--seed N] [--json]\n");
+            return report.finish(2);
         }
     }
     try {
@@ -84,6 +87,7 @@ int main(int argc, char** argv) {
                    "per pixel, radius {} m, device {}\n",
                    size, seed, width, height, half ? " (half-resolution SSAO)" : "", frames, rays,
                    settings.radius, ctx.info.name);
+        report.device(gfx::describeDevice(ctx.info));
         double sumMse = 0.0, sumOne = 0.0, sumMs = 0.0;
         int msCount = 0;
         const float hs = town.info.halfSize;
@@ -116,6 +120,7 @@ int main(int argc, char** argv) {
             const double one =
                 render::aoMeanSquaredError(makeImageF(width, height, vec4(1.0f)), ref, pos);
             fmt::print("  {:8s} MSE {:.5f}   (AO = 1 everywhere: {:.5f})\n", v.name, mse, one);
+            report.add(fmt::format("{} view MSE", v.name), mse, "");
             sumMse += mse;
             sumOne += one;
         }
@@ -123,11 +128,15 @@ int main(int argc, char** argv) {
         fmt::print("  mean     MSE {:.5f}   (AO = 1 everywhere: {:.5f})\n", sumMse / n, sumOne / n);
         fmt::print("  GPU      {:.3f} ms per SSAO frame (mean of {})\n",
                    msCount ? sumMs / msCount : 0.0, msCount);
+        report.add("mean MSE", sumMse / n, "");
+        report.add("mean MSE of AO = 1", sumOne / n, "");
+        report.add(fmt::format("SSAO pass {}x{}{}", width, height, half ? " (half)" : ""),
+                   msCount ? sumMs / msCount : 0.0, "ms");
         gfx::destroyGpuTimer(ctx, timer);
         render::destroy(ctx, ssao);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_ssao: error: %s\n", e.what());
-        return 1;
+        return report.finish(1);
     }
-    return 0;
+    return report.finish(0);
 }

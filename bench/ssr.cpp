@@ -4,7 +4,8 @@
 // G-buffer's albedo (the cost does not depend on what is reflected). Prints the mean GPU ms per
 // step and in total for each view and wetness (docs/ssr.md "Cost").
 //
-//   bench_ssr [--resolution WxH] [--frames N] [--size M] [--seed N]
+//   bench_ssr [--resolution WxH] [--frames N] [--size M] [--seed N] [--json]
+#include "bench/bench_report.h"
 #include "gfx/gfx.h"
 #include "render/ssr_pass.h"
 #include "scene/town.h"
@@ -35,6 +36,7 @@ const View kViews[] = {{"above", {-0.5f, -0.6667f, 18.0f}, {0.0f, 0.0f, 0.0f}},
 } // namespace
 
 int main(int argc, char** argv) {
+    bench::Report report("bench_ssr", argc, argv);
     uint32_t width = 320, height = 180, frames = 8, seed = 3;
     float size = 96.0f;
     for (int i = 1; i < argc; ++i) {
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
             if (std::sscanf(argv[++i], "%ux%u", &width, &height) != 2 || width == 0 ||
                 height == 0) {
                 std::fprintf(stderr, "bench_ssr: --resolution '%s': expected WxH\n", argv[i]);
-                return 2;
+                return report.finish(2);
             }
         } else if (a == "--frames" && more) {
             frames = uint32_t(std::max(1, std::atoi(argv[++i])));
@@ -53,9 +55,9 @@ int main(int argc, char** argv) {
         } else if (a == "--seed" && more) {
             seed = uint32_t(std::atoi(argv[++i]));
         } else {
-            std::fprintf(
-                stderr, "usage: bench_ssr [--resolution WxH] [--frames N] [--size M] [--seed N]\n");
-            return 2;
+            std::fprintf(stderr, "usage: bench_ssr [--resolution WxH] [--frames N] [--size M] "
+                                 "[--seed N] [--json]\n");
+            return report.finish(2);
         }
     }
     try {
@@ -72,6 +74,7 @@ int main(int argc, char** argv) {
             "SSR cost: town {} m (seed {}), {}x{} ({} tiles), {} frames per case, device {}\n",
             size, seed, width, height, ssr.tileCount.width * ssr.tileCount.height, frames,
             ctx.info.name);
+        report.device(gfx::describeDevice(ctx.info));
         const float hs = town.info.halfSize;
         for (const float wetness : {0.0f, 1.0f}) {
             for (const View& v : kViews) {
@@ -110,13 +113,16 @@ int main(int argc, char** argv) {
                            "upsample {:6.3f}   total {:6.3f} ms\n",
                            wetness > 0.0f ? "wet" : "dry", v.name, tiles, pixels, ms("ssr tiles"),
                            ms("ssr march"), ms("ssr blur"), ms("ssr upsample"), total / frames);
+                report.add(fmt::format("{} {} {}x{}: total", wetness > 0.0f ? "wet" : "dry", v.name,
+                                       width, height),
+                           total / frames, "ms");
             }
         }
         gfx::destroyGpuTimer(ctx, timer);
         render::destroy(ctx, ssr);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_ssr: error: %s\n", e.what());
-        return 1;
+        return report.finish(1);
     }
-    return 0;
+    return report.finish(0);
 }

@@ -14,6 +14,7 @@ packages=(
   libglfw3-dev libimgui-dev xvfb xauth
   assimp-testmodels
   clang libclang-rt-14-dev
+  python3
 )
 
 missing=()

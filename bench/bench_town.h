@@ -1,0 +1,72 @@
+// The town the GPU benchmarks render, with synthetic probes (the GPU cost does not depend on
+// their values): a closed-form ground bounce per baked hour, written to a bake file in a
+// temporary folder and streamed from it as the viewer would.
+#pragma once
+
+#include "bake/bakefile.h"
+#include "core/sun.h"
+#include "scene/town.h"
+#include "shaders/shared/basis.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace meridian::bench {
+
+inline bake::Bake syntheticTownBake(const Town& town) {
+    const TownInfo& info = town.info;
+    const uint32_t n = 16;
+    const float spacing = 2.0f;
+    bake::Bake b;
+    b.settings.sectorProbes = n;
+    b.settings.spacing = spacing;
+    b.world = town.world.identity;
+    b.location = town.world.location;
+    const int sectors = int(std::ceil(2.0f * info.halfSize / (float(n) * spacing)));
+    b.grid.origin = vec2(-info.halfSize);
+    b.grid.sectorsX = b.grid.sectorsY = uint32_t(sectors);
+    std::vector<vec3> dirs;
+    for (float h : b.settings.times) dirs.push_back(mainLight(b.location, h).direction);
+    for (int j = 0; j < sectors; ++j)
+        for (int i = 0; i < sectors; ++i) {
+            bake::Sector s;
+            s.index = ivec2(i, j);
+            s.texture.assign(bake::sectorTextureBytes(n, b.timeCount()), 0);
+            s.probes.resize(size_t(n) * n);
+            for (uint32_t v = 0; v < n; ++v)
+                for (uint32_t u = 0; u < n; ++u) {
+                    auto& p = s.probes[size_t(v) * n + u];
+                    p.state = bake::ProbeState::Baked;
+                    p.z = info.groundHeight(b.grid.origin.y +
+                                            (float(j * int(n) + int(v)) + 0.5f) * spacing) +
+                          1.5f;
+                    for (uint32_t t = 0; t < b.timeCount(); ++t) {
+                        bake::ProbeIrradiance e;
+                        for (int k = 0; k < 4; ++k)
+                            e.basis[size_t(k)] = vec3(0.35f * std::max(dirs[t].z, 0.0f) *
+                                                      (1.0f - shared::basisDirection(k).z) * 0.5f);
+                        bake::encodeProbe(s, n, u, v, t, e);
+                    }
+                }
+            b.sectors.push_back(std::move(s));
+        }
+    return b;
+}
+
+// Generates the town (size m, seed), writes its synthetic bake to the temporary folder and
+// returns the file's path; `town` receives the world.
+inline std::string writeSyntheticTown(float size, uint32_t seed, Town& town) {
+    town = generateTownWithInfo(TownParams{seed, size});
+    const auto dir = std::filesystem::temp_directory_path() / "meridian-bench-render";
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / fmt::format("town{}-{}.mbake", int(size), seed)).string();
+    bake::writeBake(path, syntheticTownBake(town));
+    return path;
+}
+
+} // namespace meridian::bench

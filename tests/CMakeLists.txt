@@ -36,3 +36,10 @@ meridian_test_folder(gfx meridian_gfx)
 meridian_test_folder(render meridian_render)
 meridian_test_folder(runtime meridian_runtime)
 meridian_test_folder(app meridian_runtime)
+
+# No function over ~120 lines outside tests (issue 12): scripts/check-function-length.py, with
+# the known long functions still to be split listed in scripts/function-length-allow.txt.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME FunctionLength
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check-function-length.py
+          --allow ${CMAKE_SOURCE_DIR}/scripts/function-length-allow.txt ${CMAKE_SOURCE_DIR})

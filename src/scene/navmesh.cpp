@@ -314,8 +314,13 @@ NavMesh NavMesh::build(const World& world, const NavAgent& agent) {
     return build(flatten(world), a);
 }
 
-NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
-    const auto start = std::chrono::steady_clock::now();
+namespace {
+
+// NavMesh::build, stage by stage (docs/navmesh.md): agent check, Recast configuration and tile
+// grid, triangles to Recast space, triangles binned into tiles, tiles built in parallel, tiles
+// assembled into a Detour navmesh, polygons gathered, connected components labelled.
+
+void validateAgent(const NavAgent& agent) {
     if (!(agent.cellSize > 0.0f) || !(agent.cellHeight > 0.0f))
         fail("navmesh: cell size {} m and cell height {} m must be positive", agent.cellSize,
              agent.cellHeight);
@@ -325,12 +330,16 @@ NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
     if (!(agent.slopeDeg > 0.0f && agent.slopeDeg < 90.0f))
         fail("navmesh: slope {} degrees is not in (0, 90)", agent.slopeDeg);
     if (agent.tileCells < 16) fail("navmesh: tile size {} voxels is below 16", agent.tileCells);
+}
 
-    NavMesh mesh;
-    const size_t triangleCount = scene.indices.size() / 3;
-    if (triangleCount == 0 || !scene.bounds.valid()) return mesh;
+// Bits of a 32-bit polygon reference for the tile index and for the polygon within its tile.
+struct ReferenceBits {
+    int tile = 0;
+    int poly = 0;
+};
 
-    BuildInput in;
+// The Recast configuration shared by every tile and the tile grid over the scene's bounds.
+ReferenceBits configure(const FlatScene& scene, const NavAgent& agent, BuildInput& in) {
     // Vertical extent: everything in the scene plus headroom above the highest surface.
     in.rbmin[0] = scene.bounds.min.x;
     in.rbmin[1] = scene.bounds.min.z - 1.0f;
@@ -378,16 +387,22 @@ NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
         if (ceilLog2(uint32_t(in.tilesX * in.tilesZ)) <= 12 || tileCells >= 4096) break;
         tileCells *= 2;
     }
-    const int tileBits = ceilLog2(uint32_t(in.tilesX * in.tilesZ));
-    const int polyBits = 22 - tileBits;
-    if (polyBits < 8)
+    ReferenceBits bits;
+    bits.tile = ceilLog2(uint32_t(in.tilesX * in.tilesZ));
+    bits.poly = 22 - bits.tile;
+    if (bits.poly < 8)
         fail("navmesh: the world ({:.0f} x {:.0f} m) needs {} tiles, too many for 32-bit polygon "
              "references; use a larger cell size",
              extentX, extentZ, in.tilesX * in.tilesZ);
     cfg.tileSize = tileCells;
     cfg.width = tileCells + 2 * cfg.borderSize;
     cfg.height = tileCells + 2 * cfg.borderSize;
+    return bits;
+}
 
+// Vertices to Recast space; triangles classified once by slope.
+void prepareTriangles(const FlatScene& scene, const NavAgent& agent, BuildInput& in) {
+    const size_t triangleCount = scene.indices.size() / 3;
     // Vertices to Recast space; triangles classified once by slope. |n.z| is used so that a
     // surface modelled with the other winding (single-sided ground seen from below) still counts.
     in.verts.resize(scene.positions.size() * 3);
@@ -412,8 +427,12 @@ NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
         in.areas[t] =
             (len > 0.0f && std::abs(n.z) / len >= cosSlope) ? RC_WALKABLE_AREA : RC_NULL_AREA;
     }
+}
 
-    // Bin triangles into the tiles their XY bounds (grown by the border) overlap.
+// Each triangle goes to every tile its XY bounds (grown by the border) overlap.
+void binTriangles(BuildInput& in) {
+    const size_t triangleCount = in.tris.size() / 3;
+    const rcConfig& cfg = in.base;
     in.tileTriangles.resize(size_t(in.tilesX) * in.tilesZ);
     const float border = float(cfg.borderSize) * cfg.cs;
     for (size_t t = 0; t < triangleCount; ++t) {
@@ -436,47 +455,49 @@ NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
             for (int x = x0; x <= x1; ++x)
                 in.tileTriangles[size_t(z) * in.tilesX + x].push_back(int(t));
     }
+}
 
-    std::unique_ptr<RayScene> rays;
-    if (agent.solidInteriors) {
-        rays = std::make_unique<RayScene>(scene);
-        in.rays = rays.get();
-    }
+void freeTiles(std::vector<TileResult>& results) {
+    for (TileResult& r : results)
+        if (r.data) dtFree(r.data);
+}
 
-    // Each tile has its own context and heightfields, so tiles build independently.
+// Each tile has its own context and heightfields, so tiles build independently.
+std::vector<TileResult> buildTiles(const BuildInput& in) {
     std::vector<TileResult> results(size_t(in.tilesX) * in.tilesZ);
     tbb::parallel_for(0, int(results.size()), [&](int i) {
         results[size_t(i)] = buildTile(in, i % in.tilesX, i / in.tilesX);
     });
-    auto freeResults = [&] {
-        for (TileResult& r : results)
-            if (r.data) dtFree(r.data);
-    };
     for (const TileResult& r : results) {
         if (!r.error.empty()) {
             std::string message = r.error;
-            freeResults();
+            freeTiles(results);
             throw Error(message);
         }
     }
+    return results;
+}
 
-    Impl& impl = *mesh.impl_;
-    impl.nav = dtAllocNavMesh();
-    if (!impl.nav) {
-        freeResults();
+// The built tiles into a Detour navmesh, which owns them from then on. Returns the tiles added.
+int assembleTiles(std::vector<TileResult>& results, const BuildInput& in, ReferenceBits bits,
+                  dtNavMesh*& nav) {
+    nav = dtAllocNavMesh();
+    if (!nav) {
+        freeTiles(results);
         fail("navmesh: dtAllocNavMesh: out of memory");
     }
     dtNavMeshParams navParams{};
     rcVcopy(navParams.orig, in.rbmin);
     navParams.tileWidth = in.tileWorld;
     navParams.tileHeight = in.tileWorld;
-    navParams.maxTiles = 1 << tileBits;
-    navParams.maxPolys = 1 << polyBits;
-    if (dtStatusFailed(impl.nav->init(&navParams))) {
-        freeResults();
+    navParams.maxTiles = 1 << bits.tile;
+    navParams.maxPolys = 1 << bits.poly;
+    if (dtStatusFailed(nav->init(&navParams))) {
+        freeTiles(results);
         fail("navmesh: dtNavMesh::init failed ({} tiles, {} polygons per tile)", navParams.maxTiles,
              navParams.maxPolys);
     }
+    int tiles = 0;
     for (size_t i = 0; i < results.size(); ++i) {
         TileResult& r = results[i];
         if (!r.data) continue;
@@ -487,29 +508,32 @@ NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
                 "references allow with {} tiles; lower NavAgent::tileCells",
                 i % in.tilesX, i / in.tilesX, header->polyCount, navParams.maxPolys,
                 in.tilesX * in.tilesZ);
-            freeResults();
+            freeTiles(results);
             throw Error(message);
         }
         // From here the navmesh owns the data (DT_TILE_FREE_DATA), also on failure below.
         unsigned char* data = r.data;
         r.data = nullptr;
-        if (dtStatusFailed(impl.nav->addTile(data, r.size, DT_TILE_FREE_DATA, 0, nullptr))) {
+        if (dtStatusFailed(nav->addTile(data, r.size, DT_TILE_FREE_DATA, 0, nullptr))) {
             dtFree(data);
-            freeResults();
+            freeTiles(results);
             fail("navmesh: dtNavMesh::addTile failed for tile ({}, {})", i % in.tilesX,
                  i / in.tilesX);
         }
-        ++impl.tiles;
+        ++tiles;
     }
+    return tiles;
+}
 
-    // Gather the polygons, remembering where each tile's polygons start in the flat list.
-    const dtNavMesh& nav = *impl.nav;
-    std::vector<int> tileStart(size_t(nav.getMaxTiles()), -1);
-    std::vector<dtPolyRef> refs;
+// The polygons of every tile in one list, with their references, remembering where each tile's
+// polygons start in the list.
+void gatherPolygons(const dtNavMesh& nav, std::vector<NavPolygon>& polygons,
+                    std::vector<dtPolyRef>& refs, std::vector<int>& tileStart) {
+    tileStart.assign(size_t(nav.getMaxTiles()), -1);
     for (int ti = 0; ti < nav.getMaxTiles(); ++ti) {
         const dtMeshTile* tile = nav.getTile(ti);
         if (!tile || !tile->header) continue;
-        tileStart[size_t(ti)] = int(impl.polygons.size());
+        tileStart[size_t(ti)] = int(polygons.size());
         const dtPolyRef base = nav.getPolyRefBase(tile);
         for (int pi = 0; pi < tile->header->polyCount; ++pi) {
             const dtPoly& poly = tile->polys[pi];
@@ -519,13 +543,23 @@ NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
                     out.vertices.push_back(fromRecast(&tile->verts[size_t(poly.verts[k]) * 3]));
                 out.area = polygonAreaXY(out.vertices);
             }
-            impl.polygons.push_back(std::move(out));
+            polygons.push_back(std::move(out));
             refs.push_back(base | dtPolyRef(pi));
         }
     }
+}
 
-    // Connected components over polygon links (internal and across tiles), by union-find.
-    const size_t count = impl.polygons.size();
+struct Components {
+    int count = 0;
+    double walkable = 0.0, reachable = 0.0; // m²
+};
+
+// Connected components over polygon links (internal and across tiles), by union-find, numbered
+// by decreasing area; component 0 is the reachable one (its polygons get kFlagReachable).
+Components labelComponents(dtNavMesh& navMesh, std::vector<NavPolygon>& polygons,
+                           const std::vector<dtPolyRef>& refs, const std::vector<int>& tileStart) {
+    const dtNavMesh& nav = navMesh;
+    const size_t count = polygons.size();
     std::vector<int> parent(count);
     std::iota(parent.begin(), parent.end(), 0);
     auto find = [&](int i) {
@@ -561,7 +595,7 @@ NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
             componentArea.push_back(0.0);
         }
         rawComponent[i] = rootComponent[size_t(r)];
-        componentArea[size_t(rawComponent[i])] += impl.polygons[i].area;
+        componentArea[size_t(rawComponent[i])] += polygons[i].area;
     }
     // Number components by decreasing area (ties by first polygon, so the order is stable).
     std::vector<int> order(componentArea.size());
@@ -571,19 +605,51 @@ NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
     });
     std::vector<int> rank(order.size());
     for (size_t r = 0; r < order.size(); ++r) rank[size_t(order[r])] = int(r);
-    impl.components = int(componentArea.size());
+    Components out;
+    out.count = int(componentArea.size());
 
     double walkable = 0.0, reachable = 0.0;
     for (size_t i = 0; i < count; ++i) {
-        NavPolygon& p = impl.polygons[i];
+        NavPolygon& p = polygons[i];
         p.component = rank[size_t(rawComponent[i])];
         p.reachable = p.component == 0;
-        impl.nav->setPolyFlags(refs[i], p.reachable ? kFlagReachable : kFlagUnreachable);
+        navMesh.setPolyFlags(refs[i], p.reachable ? kFlagReachable : kFlagUnreachable);
         walkable += p.area;
         if (p.reachable) reachable += p.area;
     }
-    impl.walkable = float(walkable);
-    impl.reachable = float(reachable);
+    out.walkable = walkable;
+    out.reachable = reachable;
+    return out;
+}
+
+} // namespace
+
+NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
+    const auto start = std::chrono::steady_clock::now();
+    validateAgent(agent);
+    NavMesh mesh;
+    if (scene.indices.size() / 3 == 0 || !scene.bounds.valid()) return mesh;
+
+    BuildInput in;
+    const ReferenceBits bits = configure(scene, agent, in);
+    prepareTriangles(scene, agent, in);
+    binTriangles(in);
+    std::unique_ptr<RayScene> rays;
+    if (agent.solidInteriors) {
+        rays = std::make_unique<RayScene>(scene);
+        in.rays = rays.get();
+    }
+    std::vector<TileResult> results = buildTiles(in);
+
+    Impl& impl = *mesh.impl_;
+    impl.tiles = assembleTiles(results, in, bits, impl.nav);
+    std::vector<dtPolyRef> refs;
+    std::vector<int> tileStart;
+    gatherPolygons(*impl.nav, impl.polygons, refs, tileStart);
+    const Components c = labelComponents(*impl.nav, impl.polygons, refs, tileStart);
+    impl.components = c.count;
+    impl.walkable = float(c.walkable);
+    impl.reachable = float(c.reachable);
 
     impl.query = dtAllocNavMeshQuery();
     if (!impl.query || dtStatusFailed(impl.query->init(impl.nav, 256)))
@@ -592,7 +658,8 @@ NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
     impl.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     logDebug("navmesh: {} tiles of {:.1f} m, {} polygons, {} components, {:.0f} m² walkable, "
              "{:.0f} m² reachable, {:.2f} s",
-             impl.tiles, in.tileWorld, count, impl.components, walkable, reachable, impl.seconds);
+             impl.tiles, in.tileWorld, impl.polygons.size(), impl.components, c.walkable,
+             c.reachable, impl.seconds);
     return mesh;
 }
 

@@ -1,0 +1,177 @@
+// The viewer's parts (viewer.h, docs/viewer.md), internal to src/viewer: the GPU side and its
+// window (window.cpp), the debug overlays drawn over the frame (overlays.cpp), the ImGui panel
+// (panel.cpp) and the loop that ties them together (viewer.cpp).
+#pragma once
+
+#include "viewer/viewer.h"
+
+#include "bake/baker.h"
+#include "core/error.h"
+#include "core/image.h"
+#include "core/log.h"
+#include "core/weather.h"
+#include "gfx/gfx.h"
+#include "gfx/swapchain.h"
+#include "runtime/bake_world.h"
+#include "runtime/rebake.h"
+#include "runtime/renderer.h"
+
+// volk (through gfx) first: the ImGui backend is compiled with IMGUI_IMPL_VULKAN_NO_PROTOTYPES.
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_vulkan.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace meridian::viewer::detail {
+
+using Clock = std::chrono::steady_clock;
+
+// The renderer owns its SectorSource; the viewer's editable source must outlive a renderer that
+// is rebuilt after a device loss, so the renderer gets this forwarding handle.
+class SourceRef final : public runtime::SectorSource {
+  public:
+    explicit SourceRef(runtime::SectorSource& s) : s_(s) {}
+    const bake::BakeSettings& settings() const override { return s_.settings(); }
+    const bake::SectorGrid& grid() const override { return s_.grid(); }
+    const WorldIdentity& world() const override { return s_.world(); }
+    const GeoLocation& location() const override { return s_.location(); }
+    int find(ivec2 sector) const override { return s_.find(sector); }
+    bake::Sector read(int entry) override { return s_.read(entry); }
+
+  private:
+    runtime::SectorSource& s_;
+};
+
+struct GlfwSession {
+    GlfwSession() {
+        glfwSetErrorCallback(
+            [](int code, const char* text) { logWarn("glfw: error {}: {}", code, text); });
+        if (!glfwInit())
+            fail("view: cannot open a window: glfwInit failed (no X11 display? DISPLAY='{}'; "
+                 "on a machine without one run `xvfb-run -a meridian view ...`)",
+                 std::getenv("DISPLAY") ? std::getenv("DISPLAY") : "");
+    }
+    ~GlfwSession() { glfwTerminate(); }
+};
+
+inline void checkVk(VkResult r) {
+    if (r < 0) gfx::vkFail("ImGui Vulkan backend", r);
+}
+
+inline bool isDeviceLost(const std::exception& e) {
+    return std::strstr(e.what(), "VK_ERROR_DEVICE_LOST") != nullptr;
+}
+
+// Everything that lives and dies with the Vulkan device.
+struct Gpu {
+    gfx::ContextPtr ctx;
+    gfx::Swapchain swapchain;
+    bool haveSwapchain = false;
+    std::unique_ptr<runtime::Renderer> renderer;
+    VkRenderPass uiPass = VK_NULL_HANDLE; // ImGui 1.86's backend needs a render pass
+    VkFormat uiFormat = VK_FORMAT_UNDEFINED;
+    std::vector<VkFramebuffer> framebuffers;
+    VkDescriptorPool pool = VK_NULL_HANDLE;
+    gfx::Frame frame;
+    gfx::Buffer readback; // --screenshot
+    bool imgui = false;
+};
+
+// The Vulkan objects of the window (window.cpp).
+void destroyFramebuffers(Gpu& g);
+void createUiPass(Gpu& g);
+void createFramebuffers(Gpu& g);
+void initImguiBackend(Gpu& g);
+// Tears the GPU side down; tolerant of a lost device (errors are logged, not thrown).
+void destroyGpu(Gpu& g);
+
+// ---- Debug drawing: world points projected onto ImGui's background draw list (overlays.cpp) ----
+
+struct View {
+    mat4 viewProj{1.0f};
+    vec2 size{1.0f};
+    float focalPx = 1.0f; // pixels per unit at distance 1
+};
+
+bool project(const View& v, vec3 p, vec2* screen, float* w);
+// A world segment clipped to the near plane (w > 0.05) and drawn.
+void drawSegment(ImDrawList* dl, const View& v, vec3 a, vec3 b, ImU32 colour, float thickness);
+// A sector's box (XY rectangle, scene height range) against the frustum in clip space: outside
+// when all 8 corners lie beyond one clip plane.
+bool boxVisible(const View& v, vec3 lo, vec3 hi);
+
+// Panel helpers (panel.cpp).
+std::string cameraString(const render::Camera& c);
+ImVec4 irradianceSwatch(vec3 e);
+
+class Viewer {
+  public:
+    explicit Viewer(const ViewerOptions& o) : o_(o) {}
+    int run();
+
+  private:
+    void loadBake();
+    void createGpu();
+    bool recreateSwapchain();
+    bool renderOneFrame(bool screenshot);
+    // renderOneFrame's steps (window.cpp): the offscreen frame, the panel, the commands that put
+    // both on the swapchain image (and copy it for a screenshot), the screenshot file.
+    runtime::FrameOutput renderOffscreen(VkExtent2D extent);
+    void recordPresent(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent);
+    bool recordScreenshotCopy(VkCommandBuffer cmd, uint32_t index, VkExtent2D extent);
+    void saveScreenshot(bool copied, VkExtent2D extent, const runtime::FrameOutput& out);
+    void updateCamera(float dt);
+    void buildUi();
+    void drawOverlays(const View& view);
+    void drawFroxelSlice(const View& view);
+    void serviceRebake(const View& view);
+    void saveBake();
+
+    ViewerOptions o_;
+    GLFWwindow* window_ = nullptr;
+    std::shared_ptr<const World> world_;
+    std::unique_ptr<runtime::EditableSectorSource> source_;
+    std::unique_ptr<runtime::RebakeWorker> worker_;
+    Gpu gpu_;
+    bool resized_ = false;
+
+    // State the panel edits.
+    render::Camera camera_;
+    double hour_ = 12.0;
+    float playSpeed_ = 0.0f;
+    std::vector<std::string> weatherNames_;
+    int weatherIndex_ = 0;
+    WeatherPreset preset_;
+    bool showUi_ = true;
+    bool showProbes_ = true, showSectors_ = true, showPicked_ = true;
+    // The froxel slice debug view (docs/viewer.md): which slice, which quantity, how opaque.
+    bool showFroxels_ = false;
+    int froxelSlice_ = 8;
+    int froxelQuantity_ = 0; // 0 in-scattering, 1 transmittance, 2 density
+    float froxelOpacity_ = 0.85f;
+    bool rebakeVisible_ = false, autosave_ = false;
+    ivec2 selected_{0};
+    size_t rebakeCursor_ = 0;
+    uint64_t rebakesDone_ = 0, rebakesChanged_ = 0;
+    double lastRebakeSeconds_ = 0.0;
+    std::string lastSave_;
+    float moveSpeed_ = 8.0f;
+    double lastCursorX_ = 0.0, lastCursorY_ = 0.0;
+    bool looking_ = false;
+    runtime::FrameStats stats_;
+    std::optional<bake::ProbeLocation> picked_;
+    int deviceLosses_ = 0;
+};
+
+} // namespace meridian::viewer::detail

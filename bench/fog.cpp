@@ -62,25 +62,15 @@ Target createTarget(gfx::Context& ctx, const render::FogInputs& in, uint32_t wid
     t.fogOut = image("fog texel");
     gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
         using namespace gfx;
-        std::vector<VkImageMemoryBarrier2> b;
-        for (const Image* img : {&t.positions, &t.colours, &t.result, &t.fogOut})
-            b.push_back(imageBarrier(*img, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                                     VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                     VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL));
-        pipelineBarrier(cmd, b);
+        Barriers(cmd)
+            .use(t.positions, transferWrite(VK_IMAGE_LAYOUT_GENERAL).discarding())
+            .use(t.colours, transferWrite(VK_IMAGE_LAYOUT_GENERAL).discarding());
         const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
         const vec3 p = in.camera.position + 40.0f * in.camera.forward();
         const VkClearColorValue pos{{p.x, p.y, p.z, 1.0f}}, grey{{0.5f, 0.5f, 0.5f, 1.0f}};
         vkCmdClearColorImage(cmd, t.positions.image, VK_IMAGE_LAYOUT_GENERAL, &pos, 1, &range);
         vkCmdClearColorImage(cmd, t.colours.image, VK_IMAGE_LAYOUT_GENERAL, &grey, 1, &range);
-        b.clear();
-        for (const Image* img : {&t.positions, &t.colours, &t.result, &t.fogOut})
-            b.push_back(imageBarrier(
-                *img, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                VK_IMAGE_LAYOUT_GENERAL));
-        pipelineBarrier(cmd, b);
+        // recordApply declares its uses of all four from their records.
     });
     return t;
 }
@@ -186,6 +176,7 @@ int main(int argc, char** argv) {
         }
         in.lights = lights;
         render::FogPass pass = render::createFogPass(*ctx, settings);
+        render::enableFogApply(*ctx, pass);
         std::vector<Target> targets = {createTarget(*ctx, in, 640, 360),
                                        createTarget(*ctx, in, 2560, 1440)};
         const std::vector<Result> results = run(*ctx, pass, in, targets, frames);

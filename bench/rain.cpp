@@ -87,6 +87,10 @@ int main(int argc, char** argv) {
             s.density =
                 1.1f * float(n) / (9.0f * s.clusterSize * s.clusterSize * (s.above + s.below));
             render::RainPass pass = render::createRainPass(ctx, s, &map);
+            // Both streak paths draw the same drops (the frame's pass makes only its own).
+            render::addRainRenderPath(ctx, pass, render::RainRenderPath::Instanced);
+            if (ctx.features.geometryShader)
+                render::addRainRenderPath(ctx, pass, render::RainRenderPath::GeometryShader);
             render::resize(ctx, pass, extent);
             render::RainInputs in;
             in.camera = cam;

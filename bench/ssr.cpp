@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
                     render::record(cmd, ssr, g.gbuffer, render::SsrInputs{layer, layer, layer},
                                    view);
                 });
+                ssr.stepScopes = true; // one scope per step
                 for (uint32_t f = 0; f < frames; ++f) {
                     gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
                         gfx::timerReset(cmd, timer);

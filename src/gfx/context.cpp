@@ -168,7 +168,8 @@ void keepDriverLibrariesLoaded() {
 
 VkInstance createInstance(bool validation, bool* debugUtils,
                           const VkDebugUtilsMessengerCreateInfoEXT* messengerInfo,
-                          const std::vector<std::string>& extraExtensions = {}) {
+                          const std::vector<std::string>& extraExtensions = {},
+                          bool synchronizationValidation = false) {
     loadVulkan();
     std::vector<const char*> layers;
     std::vector<const char*> extensions;
@@ -187,6 +188,9 @@ VkInstance createInstance(bool validation, bool* debugUtils,
                  kValidationLayer);
         layers.push_back(kValidationLayer);
         extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+        // The validation layer provides it; VkValidationFeaturesEXT below belongs to it.
+        if (synchronizationValidation)
+            extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
     }
     if (debugUtils) *debugUtils = validation;
 
@@ -197,6 +201,17 @@ VkInstance createInstance(bool validation, bool* debugUtils,
     VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
     // Chaining the messenger's create info reports messages from vkCreate/DestroyInstance too.
     info.pNext = validation ? messengerInfo : nullptr;
+    // Synchronization validation (the layer's hazard tracking across commands, command buffers
+    // and submissions) is off in the layer by default; it is switched on per instance here.
+    const VkValidationFeatureEnableEXT enables[] = {
+        VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+    VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+    features.enabledValidationFeatureCount = 1;
+    features.pEnabledValidationFeatures = enables;
+    if (validation && synchronizationValidation) {
+        features.pNext = info.pNext;
+        info.pNext = &features;
+    }
     info.pApplicationInfo = &app;
     info.enabledLayerCount = uint32_t(layers.size());
     info.ppEnabledLayerNames = layers.data();
@@ -331,8 +346,8 @@ ContextPtr createContext(const ContextDesc& desc) {
         messengerInfo.pfnUserCallback = debugCallback;
         messengerInfo.pUserData = ctx->validation.get();
     }
-    ctx->instance =
-        createInstance(desc.validation, &ctx->debugUtils, &messengerInfo, desc.instanceExtensions);
+    ctx->instance = createInstance(desc.validation, &ctx->debugUtils, &messengerInfo,
+                                   desc.instanceExtensions, desc.synchronizationValidation);
     if (desc.validation)
         VK_CHECK(vkCreateDebugUtilsMessengerEXT(ctx->instance, &messengerInfo, nullptr,
                                                 &ctx->messenger));

@@ -27,6 +27,11 @@ namespace meridian::gfx {
 struct ContextDesc {
     // VK_LAYER_KHRONOS_validation + a debug-utils messenger that counts and logs every message.
     bool validation = false;
+    // With validation: also the layer's synchronization validation
+    // (VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT), which reports missing or
+    // too weak barriers (read-after-write, write-after-read, ... hazards, "SYNC-HAZARD-*") as
+    // errors, counted like every other message.
+    bool synchronizationValidation = true;
     // Substring (case-insensitive) of the device name to use; empty: $MERIDIAN_DEVICE, else the
     // automatic choice.
     std::string device;
@@ -73,9 +78,9 @@ struct Context {
     VkCommandPool commandPool = VK_NULL_HANDLE; // for one-shot submissions (commands.h)
     DeviceInfo info;
     VkPhysicalDeviceProperties properties{};
-    VkPhysicalDeviceFeatures features{}; // the core features enabled (geometryShader, ...)
-    double timestampPeriodNs = 1.0;      // VkPhysicalDeviceLimits::timestampPeriod
-    bool debugUtils = false;             // VK_EXT_debug_utils enabled: objects get debug names
+    VkPhysicalDeviceFeatures features{};   // the core features enabled (geometryShader, ...)
+    double timestampPeriodNs = 1.0;        // VkPhysicalDeviceLimits::timestampPeriod
+    bool debugUtils = false;               // VK_EXT_debug_utils enabled: objects get debug names
     VkSurfaceKHR surface = VK_NULL_HANDLE; // ContextDesc::createSurface's; VK_KHR_swapchain on
     Allocator allocator;
     std::unique_ptr<ValidationLog> validation; // null when validation is off

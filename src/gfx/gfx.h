@@ -7,6 +7,7 @@
 #include "gfx/pipelines.h"
 #include "gfx/resources.h"
 #include "gfx/shaders.h"
+#include "gfx/sync.h"
 #include "gfx/timer.h"
 #include "gfx/transfer.h"
 #include "gfx/vulkan.h"

@@ -1,6 +1,7 @@
 // Buffers, images, image views and samplers: plain structs and free functions. Every resource
 // gets its memory from the context's allocator (memory.h). Images are created in
-// VK_IMAGE_LAYOUT_UNDEFINED; layouts are the caller's to track and change with barriers.
+// VK_IMAGE_LAYOUT_UNDEFINED. Each image and buffer carries the record of its last use (SyncState),
+// from which gfx/sync.h use() writes the next barrier.
 #pragma once
 
 #include "gfx/context.h"
@@ -8,6 +9,24 @@
 #include <cstdint>
 
 namespace meridian::gfx {
+
+// How a resource was last used in the command stream recorded so far (synchronization2 terms).
+// The next use() waits on it and updates it (docs/gfx.md, "Synchronization"). It describes the
+// recording order: it is right as long as command buffers are submitted in the order they were
+// recorded, which is how Meridian uses its single queue.
+struct SyncState {
+    VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED; // images only
+    // The last write: the stages a barrier must wait on to follow it and the accesses it made.
+    // After a layout transition done for a read, the "write" is the transition and its stage is
+    // the stage the barrier released (a later barrier chains from there).
+    VkPipelineStageFlags2 writeStages = VK_PIPELINE_STAGE_2_NONE;
+    VkAccessFlags2 writeAccess = VK_ACCESS_2_NONE;
+    // The stages and accesses the last write was made visible to (a read there needs no barrier).
+    VkPipelineStageFlags2 visibleStages = VK_PIPELINE_STAGE_2_NONE;
+    VkAccessFlags2 visibleAccess = VK_ACCESS_2_NONE;
+    // The stages that read it since the last write: a later write must wait for them.
+    VkPipelineStageFlags2 readStages = VK_PIPELINE_STAGE_2_NONE;
+};
 
 struct BufferDesc {
     VkDeviceSize size = 0;
@@ -21,6 +40,9 @@ struct Buffer {
     Allocation allocation;
     VkDeviceSize size = 0;
     void* data = nullptr; // mapped pointer for Upload/Readback memory (and host-visible GpuOnly)
+    // Last use (gfx/sync.h). Mutable: it follows the command stream, not the buffer's contents,
+    // so a pass that only reads a buffer it was handed const still records the read.
+    mutable SyncState sync;
 };
 
 // Throws meridian::Error naming the failed call (vkCreateBuffer, vkAllocateMemory, ...).
@@ -56,6 +78,8 @@ struct Image {
     uint32_t mips = 1;
     uint32_t layers = 1;
     VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
+    // Last use and layout of every mip and layer (gfx/sync.h). Mutable for the reason Buffer's is.
+    mutable SyncState sync;
 };
 
 Image createImage(Context& ctx, const ImageDesc& desc);

@@ -5,8 +5,10 @@
 //   TEST_F(MyPass, Works) { auto& c = ctx(); ... }
 //
 // One context with validation on is made per test suite (device creation with validation costs
-// ~0.1 s on lavapipe) and shared by its tests. Each test fails if the validation layer reported
-// any error or warning while it ran; the suite fails if destroying the context did. Header-only,
+// ~0.1 s on lavapipe) and shared by its tests, with the layer's synchronization validation on
+// (ContextDesc::synchronizationValidation). Each test fails if the validation layer reported any
+// error or warning while it ran, a synchronization hazard (SYNC-HAZARD-*) included; the suite
+// fails if destroying the context did. Header-only,
 // so meridian_gfx itself does not depend on GoogleTest.
 #pragma once
 
@@ -31,6 +33,7 @@ class GpuTest : public ::testing::Test {
     static void SetUpTestSuite() {
         ContextDesc desc;
         desc.validation = true;
+        desc.synchronizationValidation = true; // hazards fail the test like any other message
         context() = createContext(desc);
     }
     static void TearDownTestSuite() {

@@ -3,6 +3,7 @@
 
 #include "core/error.h"
 #include "gfx/commands.h"
+#include "gfx/sync.h"
 
 #include "core/math.h"
 
@@ -14,11 +15,6 @@
 namespace meridian::gfx {
 
 namespace {
-
-// After a copy: make the transfer's writes available to whatever the caller does next. A
-// blocking helper cannot know the next use, so the destination scope is everything.
-constexpr VkPipelineStageFlags2 kAnyStage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-constexpr VkAccessFlags2 kAnyAccess = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
 
 VkExtent3D mipExtent(const Image& image, uint32_t mip) {
     return {std::max(image.extent.width >> mip, 1u), std::max(image.extent.height >> mip, 1u),
@@ -60,11 +56,12 @@ void uploadBuffer(Context& ctx, const Buffer& dst, const void* data, VkDeviceSiz
     std::memcpy(staging.data, data, size);
     try {
         submitOnce(ctx, [&](VkCommandBuffer cmd) {
+            // After whatever used `dst` before (its record); the host write of the staging buffer
+            // is visible to the copy through the submission itself.
+            use(cmd, dst, transferWrite());
             VkBufferCopy region{0, offset, size};
             vkCmdCopyBuffer(cmd, staging.buffer, dst.buffer, 1, &region);
-            pipelineBarrier(cmd, bufferBarrier(dst.buffer, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                               VK_ACCESS_2_TRANSFER_WRITE_BIT, kAnyStage,
-                                               kAnyAccess, offset, size));
+            publish(cmd, dst);
         });
     } catch (...) {
         destroyBuffer(ctx, staging);
@@ -93,24 +90,20 @@ std::vector<uint8_t> readBuffer(Context& ctx, const Buffer& src, VkDeviceSize of
     std::vector<uint8_t> out(size);
     if (size == 0) return out;
     if (src.data) {
-        // Work already submitted may still write it.
-        VK_CHECK(vkQueueWaitIdle(ctx.queue));
+        // The device's writes (its record) made visible to the host; the fence wait of
+        // submitOnce orders the memcpy after them.
+        submitOnce(ctx, [&](VkCommandBuffer cmd) { use(cmd, src, hostRead()); });
         std::memcpy(out.data(), static_cast<const uint8_t*>(src.data) + offset, size);
         return out;
     }
     Buffer staging = createBuffer(ctx, {size, 0, MemoryUsage::Readback, "staging readback"});
     try {
         submitOnce(ctx, [&](VkCommandBuffer cmd) {
-            // Earlier submissions' writes (any stage) must land before the copy reads.
-            pipelineBarrier(cmd, bufferBarrier(src.buffer, kAnyStage, VK_ACCESS_2_MEMORY_WRITE_BIT,
-                                               VK_PIPELINE_STAGE_2_COPY_BIT,
-                                               VK_ACCESS_2_TRANSFER_READ_BIT, offset, size));
+            use(cmd, src, transferRead());
+            use(cmd, staging, transferWrite());
             VkBufferCopy region{offset, 0, size};
             vkCmdCopyBuffer(cmd, src.buffer, staging.buffer, 1, &region);
-            pipelineBarrier(cmd,
-                            bufferBarrier(staging.buffer, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                          VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT));
+            use(cmd, staging, hostRead());
         });
         std::memcpy(out.data(), staging.data, size);
     } catch (...) {
@@ -121,8 +114,31 @@ std::vector<uint8_t> readBuffer(Context& ctx, const Buffer& src, VkDeviceSize of
     return out;
 }
 
+namespace {
+
+// A barrier for one mip of `image` from its record to `next` (the record is the whole image's:
+// see uploadImage and readImage for why that stays true).
+void useMip(VkCommandBuffer cmd, const Image& image, uint32_t mip, const Use& next) {
+    VkImageMemoryBarrier2 b{};
+    if (!planImageUse(image.sync, next, b)) return;
+    b.image = image.image;
+    b.subresourceRange = {image.aspect, mip, 1, 0, VK_REMAINING_ARRAY_LAYERS};
+    pipelineBarrier(cmd, b);
+}
+
+// The last barrier of a blocking helper: the mip's writes visible to any later access, in
+// `layout` (the helper cannot know the next use).
+void publishMip(VkCommandBuffer cmd, const Image& image, uint32_t mip, VkImageLayout layout) {
+    useMip(cmd, image, mip,
+           {VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+            VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, layout});
+    image.sync = visibleToAll(layout);
+}
+
+} // namespace
+
 void uploadImage(Context& ctx, const Image& image, const void* data, size_t size,
-                 VkImageLayout oldLayout, VkImageLayout newLayout, uint32_t mip) {
+                 VkImageLayout layout, uint32_t mip) {
     checkMip(image, mip, "uploadImage");
     size_t expected = imageMipBytes(image, mip);
     if (size != expected)
@@ -130,22 +146,18 @@ void uploadImage(Context& ctx, const Image& image, const void* data, size_t size
              "bytes",
              size, mip, image.extent.width, image.extent.height, image.extent.depth,
              formatName(image.format), image.layers, expected);
+    if (layout == VK_IMAGE_LAYOUT_UNDEFINED)
+        fail("uploadImage: VK_IMAGE_LAYOUT_UNDEFINED is not a layout to leave data in");
     Buffer staging = createBuffer(ctx, {size, 0, MemoryUsage::Upload, "staging image upload"});
     std::memcpy(staging.data, data, size);
     try {
         submitOnce(ctx, [&](VkCommandBuffer cmd) {
-            VkImageAspectFlags aspect = image.aspect;
-            pipelineBarrier(
-                cmd, imageBarrier(image.image, kAnyStage, VK_ACCESS_2_MEMORY_WRITE_BIT, oldLayout,
-                                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, aspect, mip, 1));
+            // The whole mip is replaced: its old contents are dropped, after its earlier uses.
+            useMip(cmd, image, mip, transferWrite().discarding());
             VkBufferImageCopy region = mipCopy(image, mip);
             vkCmdCopyBufferToImage(cmd, staging.buffer, image.image,
                                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-            pipelineBarrier(cmd, imageBarrier(image.image, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                              VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kAnyStage,
-                                              kAnyAccess, newLayout, aspect, mip, 1));
+            publishMip(cmd, image, mip, layout);
         });
     } catch (...) {
         destroyBuffer(ctx, staging);
@@ -154,9 +166,9 @@ void uploadImage(Context& ctx, const Image& image, const void* data, size_t size
     destroyBuffer(ctx, staging);
 }
 
-std::vector<uint8_t> readImage(Context& ctx, const Image& image, VkImageLayout layout,
-                               uint32_t mip) {
+std::vector<uint8_t> readImage(Context& ctx, const Image& image, uint32_t mip) {
     checkMip(image, mip, "readImage");
+    const VkImageLayout layout = image.sync.layout;
     if (layout == VK_IMAGE_LAYOUT_UNDEFINED)
         fail("readImage: the image is in VK_IMAGE_LAYOUT_UNDEFINED, its contents are undefined");
     size_t size = imageMipBytes(image, mip);
@@ -164,23 +176,14 @@ std::vector<uint8_t> readImage(Context& ctx, const Image& image, VkImageLayout l
     std::vector<uint8_t> out(size);
     try {
         submitOnce(ctx, [&](VkCommandBuffer cmd) {
-            VkImageAspectFlags aspect = image.aspect;
-            pipelineBarrier(
-                cmd, imageBarrier(image.image, kAnyStage, VK_ACCESS_2_MEMORY_WRITE_BIT, layout,
-                                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, aspect, mip, 1));
+            useMip(cmd, image, mip, transferRead());
+            use(cmd, staging, transferWrite());
             VkBufferImageCopy region = mipCopy(image, mip);
             vkCmdCopyImageToBuffer(cmd, image.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                    staging.buffer, 1, &region);
-            VkImageMemoryBarrier2 back =
-                imageBarrier(image.image, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
-                             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, kAnyStage, kAnyAccess, layout,
-                             aspect, mip, 1);
-            VkBufferMemoryBarrier2 host = bufferBarrier(
-                staging.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-            pipelineBarrier(cmd, std::span<const VkImageMemoryBarrier2>(&back, 1),
-                            std::span<const VkBufferMemoryBarrier2>(&host, 1));
+            // Back in the layout it was found in, for whoever binds it next.
+            publishMip(cmd, image, mip, layout);
+            use(cmd, staging, hostRead());
         });
         std::memcpy(out.data(), staging.data, size);
     } catch (...) {
@@ -270,14 +273,12 @@ std::vector<uint8_t> encodeTexels(VkFormat format, std::span<const float> values
     return out;
 }
 
-std::vector<float> readImageFloat(Context& ctx, const Image& image, VkImageLayout layout,
-                                  uint32_t mip) {
-    std::vector<uint8_t> bytes = readImage(ctx, image, layout, mip);
+std::vector<float> readImageFloat(Context& ctx, const Image& image, uint32_t mip) {
+    std::vector<uint8_t> bytes = readImage(ctx, image, mip);
     return decodeTexels(image.format, bytes);
 }
 
-std::vector<uint32_t> readImageUint(Context& ctx, const Image& image, VkImageLayout layout,
-                                    uint32_t mip) {
+std::vector<uint32_t> readImageUint(Context& ctx, const Image& image, uint32_t mip) {
     FormatInfo f = formatInfo(image.format);
     bool integer =
         f.type == ChannelType::Uint || f.type == ChannelType::Sint ||
@@ -285,7 +286,7 @@ std::vector<uint32_t> readImageUint(Context& ctx, const Image& image, VkImageLay
     if (!integer)
         fail("readImageUint: {} is not an integer or 8-bit format; use readImageFloat",
              formatName(image.format));
-    std::vector<uint8_t> bytes = readImage(ctx, image, layout, mip);
+    std::vector<uint8_t> bytes = readImage(ctx, image, mip);
     std::vector<uint32_t> out(bytes.size() / f.bytesPerChannel);
     for (size_t i = 0; i < out.size(); ++i) {
         uint32_t v = 0;

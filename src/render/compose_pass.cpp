@@ -1,4 +1,5 @@
 #include "render/compose_pass.h"
+#include "render/pass.h"
 #include "render/targets.h"
 
 namespace meridian::render {
@@ -29,10 +30,22 @@ void resize(gfx::Context& ctx, ComposePass& pass, VkExtent2D extent) {
 
 void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
             const LightingPass& lighting, const gfx::Image& ssao, const gfx::Image& ssr,
-            const FogPass& fog, const gfx::Image& rain) {
+            const FogPass& fog, const gfx::Image& rain, gfx::GpuTimer* timer) {
     using namespace gfx;
-    pipelineBarrier(cmd, {beginColorTarget(pass.combined), beginColorTarget(pass.lit),
-                          beginColorTarget(pass.fog)});
+    const PassScope scope(cmd, timer, "compose");
+    constexpr VkPipelineStageFlags2 fs = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    Barriers(cmd)
+        .use(lighting.direct, sampled(fs))
+        .use(lighting.sky, sampled(fs))
+        .use(lighting.indirect, sampled(fs))
+        .use(gbuffer.position, sampled(fs))
+        .use(ssao, sampled(fs))
+        .use(ssr, sampled(fs))
+        .use(fog.integrated, sampled(fs))
+        .use(rain, sampled(fs))
+        .use(pass.combined, colorAttachment().discarding())
+        .use(pass.lit, colorAttachment().discarding())
+        .use(pass.fog, colorAttachment().discarding());
     beginRendering(cmd, pass.extent,
                    {ColorTarget{.view = pass.combined.view}, ColorTarget{.view = pass.lit.view},
                     ColorTarget{.view = pass.fog.view}});
@@ -51,8 +64,6 @@ void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
                      .sampled(9, rain.view, lighting.pointSampler));
     vkCmdDraw(cmd, 3, 1, 0, 0);
     endRendering(cmd);
-    pipelineBarrier(cmd, {colorTargetToSampled(pass.combined), colorTargetToSampled(pass.lit),
-                          colorTargetToSampled(pass.fog)});
 }
 
 void destroy(gfx::Context& ctx, ComposePass& pass) {

@@ -22,14 +22,15 @@ struct ComposePass {
 ComposePass createComposePass(gfx::Context& ctx);
 void resize(gfx::Context& ctx, ComposePass& pass, VkExtent2D extent);
 // Reads the lighting pass's layers and its constants buffer, the SSAO image (r = AO) and the SSR
-// image (rgb reflected radiance, a reflectance), both in SHADER_READ_ONLY_OPTIMAL; leaves
-// `combined` and `lit` in SHADER_READ_ONLY_OPTIMAL. `fog`: the FogPass recorded before (its
-// integrated volume in SHADER_READ_ONLY_OPTIMAL, its constants); `pass.fog` ends like the others.
-// `rain`: RainPass::target (premultiplied, already fogged; SHADER_READ_ONLY_OPTIMAL), laid over
-// the fogged image: combined = combined (1 - rain.a) + rain.rgb.
+// image (rgb reflected radiance, a reflectance), declaring each read (gfx/sync.h: whatever wrote
+// them, the barrier comes from their records); writes `combined`, `lit` and `fog`. `fog`: the
+// FogPass recorded before (its integrated volume, its constants). `rain`: RainPass::target
+// (premultiplied, already fogged), laid over the fogged image: combined = combined (1 - rain.a) +
+// rain.rgb.
 void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
             const LightingPass& lighting, const gfx::Image& ssao, const gfx::Image& ssr,
-            const FogPass& fog, const gfx::Image& rain);
+            const FogPass& fog, const gfx::Image& rain,
+            gfx::GpuTimer* timer = nullptr); // timer scope "compose"
 void destroy(gfx::Context& ctx, ComposePass& pass);
 
 } // namespace meridian::render

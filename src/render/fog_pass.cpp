@@ -13,11 +13,6 @@ namespace {
 constexpr VkFormat kDensityFormat = VK_FORMAT_R16_SFLOAT;
 constexpr VkFormat kVolumeFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkImageUsageFlags kVolumeUsage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-// Every stage that may sample the integrated volume after record(): compose, transparent
-// surfaces, particles (fragment) and fog_apply / particle simulation (compute).
-constexpr VkPipelineStageFlags2 kReaderStages =
-    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-
 gfx::Image createVolume(gfx::Context& ctx, VkFormat format, const FogSettings& s,
                         const char* name) {
     return gfx::createImage(ctx, {.kind = gfx::ImageKind::Image3D,
@@ -37,10 +32,9 @@ void destroyVolumes(gfx::Context& ctx, FogPass& pass) {
     gfx::destroyBuffer(ctx, pass.boxesSsbo);
 }
 
-// Volumes, light and box buffers for the pass's settings. The density and light volumes live in
-// GENERAL from here on; the integrated one starts as "no fog" (in-scattering 0, transmittance 1)
-// in SHADER_READ_ONLY_OPTIMAL, so a frame that applies it before any fog was computed (or with
-// the fog disabled) sees clear air.
+// Volumes, light and box buffers for the pass's settings. The integrated volume starts as "no fog"
+// (in-scattering 0, transmittance 1), so a frame that applies it before any fog was computed (or
+// with the fog disabled) sees clear air.
 void createVolumes(gfx::Context& ctx, FogPass& pass) {
     const FogSettings& s = pass.settings;
     pass.densityVolume = createVolume(ctx, kDensityFormat, s, "fog density");
@@ -68,29 +62,19 @@ void createVolumes(gfx::Context& ctx, FogPass& pass) {
         using namespace gfx;
         const std::array<const Image*, 4> volumes = {&pass.densityVolume, &pass.lightVolumes[0],
                                                      &pass.lightVolumes[1], &pass.integrated};
-        std::vector<VkImageMemoryBarrier2> toGeneral;
-        for (const Image* v : volumes)
-            toGeneral.push_back(
-                imageBarrier(*v, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                             VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                             VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL));
-        pipelineBarrier(cmd, toGeneral);
+        {
+            Barriers before(cmd);
+            for (const Image* v : volumes)
+                before.use(*v, transferWrite(VK_IMAGE_LAYOUT_GENERAL).discarding());
+        }
         const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
         const VkClearColorValue zero{{0.0f, 0.0f, 0.0f, 0.0f}};
         const VkClearColorValue clearAir{{0.0f, 0.0f, 0.0f, 1.0f}};
         for (const Image* v : volumes)
             vkCmdClearColorImage(cmd, v->image, VK_IMAGE_LAYOUT_GENERAL,
                                  v == &pass.integrated ? &clearAir : &zero, 1, &range);
-        std::vector<VkImageMemoryBarrier2> ready;
-        for (const Image* v : volumes)
-            ready.push_back(imageBarrier(
-                *v, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                VK_IMAGE_LAYOUT_GENERAL,
-                v == &pass.integrated ? kReaderStages : VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                v == &pass.integrated ? VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL
-                                      : VK_IMAGE_LAYOUT_GENERAL));
-        pipelineBarrier(cmd, ready);
+        // The next uses (this pass's dispatches, compose's read) wait on the clears from the
+        // volumes' records.
     });
     pass.historyValid = false;
     pass.frameIndex = 0;
@@ -170,11 +154,9 @@ FogPass createFogPass(gfx::Context& ctx, const FogSettings& settings) {
     pass.densityCs = gfx::loadShader(ctx, "fog_density.comp");
     pass.lightingCs = gfx::loadShader(ctx, "fog_lighting.comp");
     pass.accumulateCs = gfx::loadShader(ctx, "fog_accumulate.comp");
-    pass.applyCs = gfx::loadShader(ctx, "fog_apply.comp");
     pass.density = gfx::createComputePipeline(ctx, pass.densityCs);
     pass.lighting = gfx::createComputePipeline(ctx, pass.lightingCs);
     pass.accumulate = gfx::createComputePipeline(ctx, pass.accumulateCs);
-    pass.apply = gfx::createComputePipeline(ctx, pass.applyCs);
     pass.constantsUbo = gfx::createBuffer(ctx, {.size = sizeof(shared::FogConstants),
                                                 .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                                 .memory = gfx::MemoryUsage::Upload,
@@ -192,6 +174,14 @@ FogPass createFogPass(gfx::Context& ctx, const FogSettings& settings) {
     return pass;
 }
 
+void resize(gfx::Context&, FogPass&, VkExtent2D) {}
+
+void enableFogApply(gfx::Context& ctx, FogPass& pass) {
+    if (pass.apply.pipeline) return;
+    pass.applyCs = gfx::loadShader(ctx, "fog_apply.comp");
+    pass.apply = gfx::createComputePipeline(ctx, pass.applyCs);
+}
+
 void configure(gfx::Context& ctx, FogPass& pass, const FogSettings& settings) {
     validate(settings);
     const FogSettings& old = pass.settings;
@@ -200,8 +190,8 @@ void configure(gfx::Context& ctx, FogPass& pass, const FogSettings& settings) {
                          old.boxes.size() != settings.boxes.size() || !pass.integrated.image ||
                          // Turned off: the rebuilt volume holds clear air for the readers.
                          (old.enabled && !settings.enabled);
-    // The volumes may still be read by a submitted frame.
-    VK_CHECK(vkQueueWaitIdle(ctx.queue));
+    // No wait here: the caller's frame has finished (FrameRenderer::render waits for its frame
+    // once, before it configures or resizes any pass), so nothing submitted still reads them.
     pass.settings = settings;
     if (rebuild) {
         destroyVolumes(ctx, pass);
@@ -298,29 +288,17 @@ void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTim
     const Image& history = pass.lightVolumes[1u - cur];
     const bool shadows = c.lightDirection.w > 0.5f;
 
-    // Before: the previous frame's reads of the density and light volumes (compute), its
-    // writes of the history volume (compute storage writes, now sampled), and the readers of
-    // the integrated volume (compose, ...). The shadow maps' depth writes (ShadowPass::record
-    // made them visible to fragment shaders only) must be visible to this compute pass too.
-    const VkAccessFlags2 anyRead =
-        VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT;
+    // Each volume after its previous use (last frame's reads, the history's writes, compose's
+    // read of the integrated volume, the clears of createVolumes): their records say which.
     const VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-    const std::array<VkImageMemoryBarrier2, 4> before = {
-        imageBarrier(pass.densityVolume, cs, anyRead, VK_IMAGE_LAYOUT_GENERAL, cs,
-                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL),
-        imageBarrier(lightOut, cs, anyRead, VK_IMAGE_LAYOUT_GENERAL, cs,
-                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL),
-        imageBarrier(history, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, cs,
-                     VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_GENERAL),
-        imageBarrier(pass.integrated, kReaderStages, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, cs,
-                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL)};
-    const VkMemoryBarrier2 shadowWrites = memoryBarrier(
-        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-        VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, cs, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-    pipelineBarrier(cmd, before, {},
-                    shadows ? std::span<const VkMemoryBarrier2>(&shadowWrites, 1)
-                            : std::span<const VkMemoryBarrier2>{});
+    {
+        Barriers before(cmd);
+        before.use(pass.densityVolume, storageWrite(cs))
+            .use(lightOut, storageWrite(cs))
+            .use(history, sampled(cs, VK_IMAGE_LAYOUT_GENERAL))
+            .use(pass.integrated, storageWrite(cs));
+        if (shadows) before.use(in.shadows->maps, sampled(cs));
+    }
 
     // Pass 1: density.
     if (timer) timerBegin(cmd, *timer, "fog density");
@@ -332,10 +310,7 @@ void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTim
                      .buffer(2, pass.boxesSsbo));
     dispatchThreads(cmd, pass.density, s.width, s.height, s.slices);
     if (timer) timerEnd(cmd, *timer);
-    pipelineBarrier(cmd,
-                    imageBarrier(pass.densityVolume, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                 VK_IMAGE_LAYOUT_GENERAL, cs, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                                 VK_IMAGE_LAYOUT_GENERAL));
+    use(cmd, pass.densityVolume, storageRead(cs));
 
     // Pass 2: lighting (+ temporal blend with the other light volume).
     if (timer) timerBegin(cmd, *timer, "fog lighting");
@@ -353,10 +328,7 @@ void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTim
                      .buffer(5, pass.lightsSsbo));
     dispatchThreads(cmd, pass.lighting, s.width, s.height, s.slices);
     if (timer) timerEnd(cmd, *timer);
-    pipelineBarrier(cmd,
-                    imageBarrier(lightOut, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                 VK_IMAGE_LAYOUT_GENERAL, cs, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                                 VK_IMAGE_LAYOUT_GENERAL));
+    use(cmd, lightOut, storageRead(cs));
 
     // Pass 3: front-to-back accumulation, one thread per froxel column.
     if (timer) timerBegin(cmd, *timer, "fog accumulate");
@@ -368,10 +340,6 @@ void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTim
                      .buffer(2, pass.constantsUbo));
     dispatchThreads(cmd, pass.accumulate, s.width, s.height);
     if (timer) timerEnd(cmd, *timer);
-    pipelineBarrier(cmd, imageBarrier(pass.integrated, cs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                      VK_IMAGE_LAYOUT_GENERAL, kReaderStages,
-                                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
 
     pass.current = cur;
     pass.historyValid = s.temporal;
@@ -381,6 +349,14 @@ void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTim
 void recordApply(VkCommandBuffer cmd, const FogPass& pass, const gfx::Image& positions,
                  const gfx::Image& colours, const gfx::Image& result, const gfx::Image& fogOut) {
     using namespace gfx;
+    if (!pass.apply.pipeline) fail("fog: recordApply without enableFogApply");
+    const VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    Barriers(cmd)
+        .use(positions, storageRead(cs))
+        .use(colours, storageRead(cs))
+        .use(result, storageWrite(cs))
+        .use(fogOut, storageWrite(cs))
+        .use(pass.integrated, sampled(cs));
     bindPipeline(cmd, pass.apply);
     pushBindings(cmd, pass.apply,
                  Bindings()
@@ -401,18 +377,17 @@ void resetHistory(FogPass& pass) {
 std::vector<float> readFogVolume(gfx::Context& ctx, const FogPass& pass, FogVolume volume) {
     switch (volume) {
     case FogVolume::Density:
-        return gfx::readImageFloat(ctx, pass.densityVolume, VK_IMAGE_LAYOUT_GENERAL);
+        return gfx::readImageFloat(ctx, pass.densityVolume);
     case FogVolume::Lighting:
-        return gfx::readImageFloat(ctx, pass.lightVolumes[pass.current], VK_IMAGE_LAYOUT_GENERAL);
+        return gfx::readImageFloat(ctx, pass.lightVolumes[pass.current]);
     case FogVolume::Integrated:
-        return gfx::readImageFloat(ctx, pass.integrated, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+        return gfx::readImageFloat(ctx, pass.integrated);
     }
     fail("fog: unknown volume");
 }
 
 ImageF readFogSlice(gfx::Context& ctx, const FogPass& pass, FogVolume volume, uint32_t slice) {
     const gfx::Image* image = nullptr;
-    VkImageLayout layout = VK_IMAGE_LAYOUT_GENERAL;
     switch (volume) {
     case FogVolume::Density:
         image = &pass.densityVolume;
@@ -422,7 +397,6 @@ ImageF readFogSlice(gfx::Context& ctx, const FogPass& pass, FogVolume volume, ui
         break;
     case FogVolume::Integrated:
         image = &pass.integrated;
-        layout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
         break;
     }
     if (!image || !image->image) fail("fog: the volume does not exist (no fog pass created)");
@@ -435,27 +409,18 @@ ImageF readFogSlice(gfx::Context& ctx, const FogPass& pass, FogVolume volume, ui
     std::vector<uint8_t> bytes(size);
     try {
         gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
-            // The volume may have been written by any earlier pass of the finished frame.
-            gfx::pipelineBarrier(
-                cmd, gfx::imageBarrier(*image, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                       VK_ACCESS_2_MEMORY_WRITE_BIT, layout,
-                                       VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                                       VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL));
+            // After the volume's last use (its record), and back in the layout it was in.
+            const VkImageLayout layout = image->sync.layout;
+            gfx::use(cmd, *image, gfx::transferRead());
+            gfx::use(cmd, staging, gfx::transferWrite());
             VkBufferImageCopy region{};
             region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
             region.imageOffset = {0, 0, int32_t(z)};
             region.imageExtent = {e.width, e.height, 1};
             vkCmdCopyImageToBuffer(cmd, image->image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                    staging.buffer, 1, &region);
-            const VkImageMemoryBarrier2 back = gfx::imageBarrier(
-                *image, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
-                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT, layout);
-            const VkBufferMemoryBarrier2 host = gfx::bufferBarrier(
-                staging.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-            gfx::pipelineBarrier(cmd, std::span<const VkImageMemoryBarrier2>(&back, 1),
-                                 std::span<const VkBufferMemoryBarrier2>(&host, 1));
+            gfx::publish(cmd, *image, layout);
+            gfx::use(cmd, staging, gfx::hostRead());
         });
         std::memcpy(bytes.data(), staging.data, size);
     } catch (...) {

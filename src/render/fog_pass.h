@@ -14,7 +14,8 @@
 // fogVolumeCoord + fogApply) by compose, transparent surfaces and particles. Its cost depends on
 // the froxel count, not on the output resolution.
 //
-// Lifecycle, like the other passes: createFogPass, record (per frame), destroy. One frame in
+// Lifecycle, the pass contract (render/pass.h): createFogPass, configure, resize (nothing to do),
+// record (per frame), destroy. One frame in
 // flight: record() rewrites the mapped constant and light buffers, so the previous frame must
 // have finished.
 #pragma once
@@ -101,11 +102,11 @@ struct FogPass {
     gfx::Pipeline density, lighting, accumulate, apply;
     gfx::Image densityVolume;               // R16F: density (x the sea-level medium)
     std::array<gfx::Image, 2> lightVolumes; // RGBA16F: rgb sigma_s L_in, a density; ping-pong
-    gfx::Image integrated;    // RGBA16F: rgb in-scattering, a transmittance; SHADER_READ_ONLY
-    UnshadowedMap noShadow;   // bound when no shadow map is given
-    gfx::Buffer constantsUbo; // FogConstants, Upload memory
-    gfx::Buffer lightsSsbo;   // FogLight[maxLights], Upload memory
-    gfx::Buffer boxesSsbo;    // FogBox[boxes], Upload memory
+    gfx::Image integrated;                  // RGBA16F: rgb in-scattering, a transmittance
+    UnshadowedMap noShadow;                 // bound when no shadow map is given
+    gfx::Buffer constantsUbo;               // FogConstants, Upload memory
+    gfx::Buffer lightsSsbo;                 // FogLight[maxLights], Upload memory
+    gfx::Buffer boxesSsbo;                  // FogBox[boxes], Upload memory
     VkSampler linearSampler = VK_NULL_HANDLE;
     shared::FogConstants constants{}; // of the last recorded frame
     uint32_t frameIndex = 0;
@@ -118,23 +119,31 @@ struct FogPass {
 // Builds the pipelines and volumes (the integrated volume starts as "no fog"). Throws Error for
 // invalid settings.
 FogPass createFogPass(gfx::Context& ctx, const FogSettings& settings = {});
-// Changes the settings; rebuilds the volumes when the grid changes and forgets the history.
+// The froxel grid is set by the settings, not by the output extent: nothing to do (the pass
+// contract's resize, render/pass.h).
+void resize(gfx::Context& ctx, FogPass& pass, VkExtent2D extent);
+// Creates the pipeline of recordApply (the frame never dispatches it: compose applies the fog
+// itself, so createFogPass does not make it). Idempotent.
+void enableFogApply(gfx::Context& ctx, FogPass& pass);
+// Changes the settings; rebuilds the volumes when the grid changes and forgets the history. The
+// pass's last submitted frame must have finished (it does not wait: the frame waits once).
 void configure(gfx::Context& ctx, FogPass& pass, const FogSettings& settings);
 // The frame's constants (the history fields say "no history"; record() fills them).
 shared::FogConstants makeFogConstants(const FogSettings& settings, const FogInputs& in,
                                       uint32_t frameIndex);
 // Writes the constants and lights (the previous frame must have finished) and records the three
 // passes, with a timer scope each ("fog density", "fog lighting", "fog accumulate") when a timer
-// is given. Leaves `integrated` in SHADER_READ_ONLY_OPTIMAL for fragment and compute shaders.
+// is given. Writes `integrated`; its readers declare their use (gfx/sync.h).
 // When the fog is disabled only the constants are written (the readers' volume coordinate
 // stays defined) and nothing is recorded.
 void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in,
             gfx::GpuTimer* timer = nullptr);
 // Fog applied to an image of surfaces with the shared apply function (fog_apply.comp.glsl):
-// `positions` RGBA32F (xyz world, w > 0 for a surface, else sky), `colours` RGBA32F, both in
-// GENERAL and written before this call; writes `result` (fogged colour) and `fogOut` (the fetched
-// froxel: rgb in-scattering, a transmittance), RGBA32F storage images of the same size, in
-// GENERAL. Call after record() in the same or a later submission.
+// `positions` RGBA32F (xyz world, w > 0 for a surface, else sky), `colours` RGBA32F, both read
+// as storage images; writes `result` (fogged colour) and `fogOut` (the fetched froxel: rgb
+// in-scattering, a transmittance), RGBA32F storage images of the same size. Every use is declared
+// (gfx/sync.h), so they may come from any earlier use. Call after record() in the same or a later
+// submission. Needs enableFogApply first.
 void recordApply(VkCommandBuffer cmd, const FogPass& pass, const gfx::Image& positions,
                  const gfx::Image& colours, const gfx::Image& result, const gfx::Image& fogOut);
 // Forgets the temporal history: the next frame is computed from scratch (slice centres).

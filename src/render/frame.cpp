@@ -2,8 +2,15 @@
 
 #include "core/colour.h"
 #include "core/error.h"
+#include "render/pass.h"
 
 namespace meridian::render {
+
+// Every pass keeps the one contract (render/pass.h).
+static_assert(FramePass<GBufferPass> && FramePass<ShadowPass> && FramePass<LightingPass> &&
+              FramePass<ComposePass> && FramePass<ToneMapPass>);
+static_assert(ConfigurablePass<SsaoPass, SsaoSettings> && ConfigurablePass<SsrPass, SsrSettings> &&
+              ConfigurablePass<FogPass, FogSettings> && ConfigurablePass<RainPass, RainSettings>);
 
 FrameRenderer::FrameRenderer(gfx::Context& ctx, const World& world, const FlatScene& flat,
                              uint32_t probesPerSide, uint32_t times, const FrameSettings& settings)
@@ -50,27 +57,21 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
                            const shared::ProbeGiConstants& probes) {
     if (extent.width < 1 || extent.height < 1 || extent.width > 8192 || extent.height > 8192)
         fail("render: resolution {}x{} is outside 1..8192 a side", extent.width, extent.height);
-    // The previous frame must be done before its targets and uniform buffers are reused.
+    // The frame waits once, here: the previous frame must be done before its targets and uniform
+    // buffers are reused and before any pass is reconfigured or resized (no pass waits itself).
     gfx::waitFrame(ctx_, frame_);
+    // Settings may change between frames (the viewer's toggles); each pass validates its own.
+    configure(ctx_, ssao_, settings_.ssao);
+    configure(ctx_, ssr_, settings_.ssr);
+    if (!(fog_.settings == settings_.fog)) configure(ctx_, fog_, settings_.fog);
+    configure(ctx_, rain_, settings_.rain);
     resize(ctx_, gbuffer_, extent);
+    resize(ctx_, shadow_, extent);
     resize(ctx_, lightingPass_, extent);
-    // Settings may change between frames (the viewer's toggles). A new SSAO resolution recreates
-    // its targets; any SSAO change drops the accumulated history, which no longer matches.
-    if (!(ssao_.settings == settings_.ssao)) {
-        validate(settings_.ssao);
-        if (ssao_.settings.halfResolution != settings_.ssao.halfResolution) ssao_.extent = {0, 0};
-        ssao_.settings = settings_.ssao;
-        resetHistory(ssao_);
-    }
-    if (!(ssr_.settings == settings_.ssr)) {
-        validate(settings_.ssr);
-        ssr_.settings = settings_.ssr;
-    }
-    if (!(fog_.settings == settings_.fog)) configure(ctx_, fog_, settings_.fog); // validates
     resize(ctx_, ssao_, extent);
     resize(ctx_, ssr_, extent);
+    resize(ctx_, fog_, extent);
     resize(ctx_, rain_, extent);
-    rain_.settings.enabled = settings_.rain.enabled;
     resize(ctx_, compose_, extent);
     resize(ctx_, tonemap_, extent);
     extent_ = extent;
@@ -102,34 +103,23 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     L.terms = vec4(settings_.direct ? 1.0f : 0.0f, settings_.sky ? 1.0f : 0.0f,
                    settings_.indirect ? 1.0f : 0.0f, 0.0f);
 
+    // Every pass opens its own timer scope(s) and declares its uses (render/pass.h).
     VkCommandBuffer cmd = gfx::beginFrame(ctx_, frame_);
     gfx::timerReset(cmd, timer_);
-    gfx::timerBegin(cmd, timer_, "upload");
-    recordUploads(cmd, atlas_);
-    gfx::timerEnd(cmd, timer_);
-    gfx::timerBegin(cmd, timer_, "gbuffer");
+    recordUploads(cmd, atlas_, &timer_);
     {
         // Wetness masked by rain exposure from the world-AO texture (docs/ssr.md "Wetness").
         shared::GBufferPush push{viewProj,
                                  vec4(camera.position, glm::clamp(light.wetness, 0.0f, 1.0f))};
         setRainExposure(push, worldAo_, settings_.worldAo);
-        record(cmd, gbuffer_, scene_, push, &worldAo_.height);
+        record(cmd, gbuffer_, scene_, push, &worldAo_.height, &timer_);
     }
-    gfx::timerEnd(cmd, timer_);
-    gfx::timerBegin(cmd, timer_, "shadows");
-    record(cmd, shadow_, scene_, cascades_);
-    gfx::timerEnd(cmd, timer_);
-    gfx::timerBegin(cmd, timer_, "lighting");
-    record(cmd, lightingPass_, gbuffer_, shadow_, atlas_, worldAo_, L, probes);
-    gfx::timerEnd(cmd, timer_);
-    gfx::timerBegin(cmd, timer_, "ssao");
-    record(cmd, ssao_, gbuffer_, SsaoCamera{viewProj, camera.position});
-    gfx::timerEnd(cmd, timer_);
-    gfx::timerBegin(cmd, timer_, "ssr");
+    record(cmd, shadow_, scene_, cascades_, &timer_);
+    record(cmd, lightingPass_, gbuffer_, shadow_, atlas_, worldAo_, L, probes, &timer_);
+    record(cmd, ssao_, gbuffer_, SsaoCamera{viewProj, camera.position}, &timer_);
     record(cmd, ssr_, gbuffer_,
            SsrInputs{&lightingPass_.direct, &lightingPass_.sky, &lightingPass_.indirect, &ssao_.ao},
-           SsrView{viewProj, camera.position, light.sky});
-    gfx::timerEnd(cmd, timer_);
+           SsrView{viewProj, camera.position, light.sky}, &timer_);
     // Volumetric fog (docs/fog.md): the froxel volume of this view, lit by the main light
     // through the cascades just rendered, the sky and the world's lights; its own timer scopes
     // ("fog density", "fog lighting", "fog accumulate"). Compose applies it; rain reads it.
@@ -159,18 +149,14 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     rainIn.lightIrradiance = light.lightIrradiance;
     rainIn.sky = light.sky;
     rainIn.fog = &fog_;
-    // The drops' main light through the cascades rendered above (rain_pass.cpp makes their
-    // depth writes visible to the streaks' vertex / geometry stage).
+    // The drops' main light through the cascades rendered above (recordDraw declares their read
+    // by the streaks' vertex / geometry stage).
     rainIn.shadows = settings_.shadows ? &shadow_ : nullptr;
     rainIn.cascades = settings_.shadows ? &cascades_ : nullptr;
     recordSimulate(cmd, rain_, rainIn, gbuffer_.position, &timer_);
     recordDraw(cmd, rain_, gbuffer_.depth, &timer_);
-    gfx::timerBegin(cmd, timer_, "compose");
-    record(cmd, compose_, gbuffer_, lightingPass_, ssao_.ao, ssr_.ssr, fog_, rain_.target);
-    gfx::timerEnd(cmd, timer_);
-    gfx::timerBegin(cmd, timer_, "tonemap");
-    record(cmd, tonemap_, compose_, light.exposure);
-    gfx::timerEnd(cmd, timer_);
+    record(cmd, compose_, gbuffer_, lightingPass_, ssao_.ao, ssr_.ssr, fog_, rain_.target, &timer_);
+    record(cmd, tonemap_, compose_, light.exposure, &timer_);
     gfx::submitFrame(ctx_, frame_);
     gfx::waitFrame(ctx_, frame_);
 
@@ -219,8 +205,7 @@ ImageF FrameRenderer::readLayer(Layer layer) {
         break;
     }
     if (!image || !image->image) fail("render: no frame has been rendered yet");
-    std::vector<float> values =
-        gfx::readImageFloat(ctx_, *image, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    std::vector<float> values = gfx::readImageFloat(ctx_, *image);
     ImageF out;
     out.width = image->extent.width;
     out.height = image->extent.height;
@@ -236,7 +221,7 @@ Image8 FrameRenderer::readFinal() {
     Image8 out;
     out.width = tonemap_.final.extent.width;
     out.height = tonemap_.final.extent.height;
-    out.rgba = gfx::readImage(ctx_, tonemap_.final, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    out.rgba = gfx::readImage(ctx_, tonemap_.final);
     return out;
 }
 

@@ -122,8 +122,8 @@ class FrameRenderer {
     // normal xyz + roughness; position xyz + distance in metres, 0 where there is no geometry).
     ImageF readLayer(Layer layer);
     Image8 readFinal(); // the tone-mapped 8-bit sRGB image
-    // The tone-mapped R8G8B8A8_SRGB image of the last frame, left in SHADER_READ_ONLY_OPTIMAL
-    // (the viewer blits it to the swapchain; no image until the first render()).
+    // The tone-mapped R8G8B8A8_SRGB image of the last frame (the viewer blits it to the
+    // swapchain, declaring the read with gfx::use; no image until the first render()).
     const gfx::Image& finalImage() const { return tonemap_.final; }
 
   private:

@@ -1,4 +1,5 @@
 #include "render/gbuffer.h"
+#include "render/pass.h"
 #include "render/targets.h"
 
 #include "core/error.h"
@@ -37,8 +38,7 @@ GBufferPass createGBufferPass(gfx::Context& ctx) {
                                             .usage = VK_IMAGE_USAGE_SAMPLED_BIT,
                                             .name = "gbuffer no world AO"});
     const float zero[2] = {0.0f, 0.0f};
-    gfx::uploadImage(ctx, pass.noWorldAo, zero, sizeof(zero), VK_IMAGE_LAYOUT_UNDEFINED,
-                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    gfx::uploadImage(ctx, pass.noWorldAo, zero, sizeof(zero));
     pass.pointSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_NEAREST,
                                                  .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
                                                  .maxLod = 0.0f,
@@ -66,23 +66,18 @@ void resize(gfx::Context& ctx, GBufferPass& pass, VkExtent2D extent) {
 }
 
 void record(VkCommandBuffer cmd, GBufferPass& pass, const SceneGpu& scene,
-            const shared::GBufferPush& push, const gfx::Image* worldAo) {
+            const shared::GBufferPush& push, const gfx::Image* worldAo, gfx::GpuTimer* timer) {
     using namespace gfx;
+    const PassScope scope(cmd, timer, "gbuffer");
     if (!worldAo && push.exposure.z > 0.5f)
         fail("gbuffer: rain exposure is on but no world-AO texture is bound");
-    // Last frame's contents are not needed: start every target from UNDEFINED. The previous
-    // frame's readers (lighting, compose) finished before this frame began (one frame in flight).
-    pipelineBarrier(cmd, {beginColorTarget(pass.albedo), beginColorTarget(pass.normal),
-                          beginColorTarget(pass.position),
-                          imageBarrier(pass.depth,
-                                       VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                                           VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                                       VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                                       VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                                           VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                                       VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
-                                           VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                                       VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL)});
+    // Last frame's contents are not needed: every target is rewritten from scratch, after the
+    // previous frame's readers (their records say which).
+    Barriers(cmd)
+        .use(pass.albedo, colorAttachment().discarding())
+        .use(pass.normal, colorAttachment().discarding())
+        .use(pass.position, colorAttachment().discarding())
+        .use(pass.depth, depthAttachment().discarding());
     beginRendering(cmd, pass.extent,
                    {ColorTarget{.view = pass.albedo.view}, ColorTarget{.view = pass.normal.view},
                     ColorTarget{.view = pass.position.view}},
@@ -101,8 +96,6 @@ void record(VkCommandBuffer cmd, GBufferPass& pass, const SceneGpu& scene,
     vkCmdBindIndexBuffer(cmd, scene.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
     vkCmdDrawIndexed(cmd, scene.indexCount, 1, 0, 0, 0);
     endRendering(cmd);
-    pipelineBarrier(cmd, {colorTargetToSampled(pass.albedo), colorTargetToSampled(pass.normal),
-                          colorTargetToSampled(pass.position)});
 }
 
 void destroy(gfx::Context& ctx, GBufferPass& pass) {

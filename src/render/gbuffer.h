@@ -1,6 +1,6 @@
 // G-buffer pass: rasterizes the scene once into albedo, normal (with normal maps) + roughness,
 // world position + distance, and depth (shaders/gbuffer.*.glsl). Every pass of the frame has the
-// same lifecycle: create, resize (targets for an extent), record, destroy.
+// same lifecycle (render/pass.h): create, resize (targets for an extent), record, destroy.
 #pragma once
 
 #include "gfx/gfx.h"
@@ -28,12 +28,14 @@ inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
 GBufferPass createGBufferPass(gfx::Context& ctx);
 void resize(gfx::Context& ctx, GBufferPass& pass, VkExtent2D extent);
-// Leaves albedo, normal and position in SHADER_READ_ONLY_OPTIMAL (fragment reads), depth in
-// DEPTH_ATTACHMENT_OPTIMAL. `worldAo` (render/world_ao.h WorldAoTexture::height, in
+// Writes albedo, normal, position and depth (their records say so: readers declare their use).
+// `worldAo` (render/world_ao.h WorldAoTexture::height, in
 // SHADER_READ_ONLY_OPTIMAL) masks the rain's wetness by exposure when push.exposure.z is 1
 // (setRainExposure); without it push.exposure.z must be 0.
+// Timer scope "gbuffer".
 void record(VkCommandBuffer cmd, GBufferPass& pass, const SceneGpu& scene,
-            const shared::GBufferPush& push, const gfx::Image* worldAo = nullptr);
+            const shared::GBufferPush& push, const gfx::Image* worldAo = nullptr,
+            gfx::GpuTimer* timer = nullptr);
 void destroy(gfx::Context& ctx, GBufferPass& pass);
 
 } // namespace meridian::render

@@ -1,4 +1,5 @@
 #include "render/lighting_pass.h"
+#include "render/pass.h"
 #include "render/targets.h"
 
 #include <cstring>
@@ -43,12 +44,24 @@ void resize(gfx::Context& ctx, LightingPass& pass, VkExtent2D extent) {
 
 void record(VkCommandBuffer cmd, LightingPass& pass, const GBufferPass& gbuffer,
             const ShadowPass& shadows, const ProbeAtlas& atlas, const WorldAoTexture& ao,
-            const shared::LightingConstants& lighting, const shared::ProbeGiConstants& probes) {
+            const shared::LightingConstants& lighting, const shared::ProbeGiConstants& probes,
+            gfx::GpuTimer* timer) {
     using namespace gfx;
+    const PassScope scope(cmd, timer, "lighting");
     std::memcpy(pass.lightingUbo.data, &lighting, sizeof(lighting));
     std::memcpy(pass.probeUbo.data, &probes, sizeof(probes));
-    pipelineBarrier(cmd, {beginColorTarget(pass.direct), beginColorTarget(pass.sky),
-                          beginColorTarget(pass.indirect)});
+    constexpr VkPipelineStageFlags2 fs = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    Barriers(cmd)
+        .use(gbuffer.albedo, sampled(fs))
+        .use(gbuffer.normal, sampled(fs))
+        .use(gbuffer.position, sampled(fs))
+        .use(shadows.maps, sampled(fs))
+        .use(atlas.irradiance, sampled(fs))
+        .use(atlas.info, sampled(fs))
+        .use(ao.height, sampled(fs))
+        .use(pass.direct, colorAttachment().discarding())
+        .use(pass.sky, colorAttachment().discarding())
+        .use(pass.indirect, colorAttachment().discarding());
     beginRendering(cmd, pass.extent,
                    {ColorTarget{.view = pass.direct.view}, ColorTarget{.view = pass.sky.view},
                     ColorTarget{.view = pass.indirect.view}});
@@ -66,8 +79,6 @@ void record(VkCommandBuffer cmd, LightingPass& pass, const GBufferPass& gbuffer,
                      .buffer(8, pass.probeUbo));
     vkCmdDraw(cmd, 3, 1, 0, 0);
     endRendering(cmd);
-    pipelineBarrier(cmd, {colorTargetToSampled(pass.direct), colorTargetToSampled(pass.sky),
-                          colorTargetToSampled(pass.indirect)});
 }
 
 void destroy(gfx::Context& ctx, LightingPass& pass) {

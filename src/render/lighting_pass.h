@@ -30,10 +30,12 @@ struct LightingPass {
 LightingPass createLightingPass(gfx::Context& ctx);
 void resize(gfx::Context& ctx, LightingPass& pass, VkExtent2D extent);
 // Writes the constants into the mapped uniform buffers (the previous frame must have finished)
-// and records the pass. Leaves the three layers in SHADER_READ_ONLY_OPTIMAL.
+// and records the pass: its inputs' reads and its three layers' writes are declared with
+// gfx::use (the layers' readers declare theirs).
 void record(VkCommandBuffer cmd, LightingPass& pass, const GBufferPass& gbuffer,
             const ShadowPass& shadows, const ProbeAtlas& atlas, const WorldAoTexture& ao,
-            const shared::LightingConstants& lighting, const shared::ProbeGiConstants& probes);
+            const shared::LightingConstants& lighting, const shared::ProbeGiConstants& probes,
+            gfx::GpuTimer* timer = nullptr); // timer scope "lighting"
 void destroy(gfx::Context& ctx, LightingPass& pass);
 
 } // namespace meridian::render

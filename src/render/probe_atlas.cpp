@@ -1,6 +1,7 @@
 #include "render/probe_atlas.h"
 
 #include "core/error.h"
+#include "render/pass.h"
 
 #include <cstring>
 #include <vector>
@@ -40,8 +41,9 @@ void clearSlot(ProbeAtlas& atlas, int slot) {
     atlas.dirty[size_t(slot)] = true;
 }
 
-void recordUploads(VkCommandBuffer cmd, ProbeAtlas& atlas) {
+void recordUploads(VkCommandBuffer cmd, ProbeAtlas& atlas, gfx::GpuTimer* timer) {
     using namespace gfx;
+    const render::PassScope scope(cmd, timer, "upload");
     atlas.uploadsRecorded = 0;
     bool any = !atlas.initialized;
     for (bool d : atlas.dirty) any = any || d;
@@ -49,8 +51,6 @@ void recordUploads(VkCommandBuffer cmd, ProbeAtlas& atlas) {
 
     const uint32_t n = atlas.cpu.probesPerSide;
     const uint32_t t = atlas.cpu.times;
-    const VkImageLayout oldLayout =
-        atlas.initialized ? VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL : VK_IMAGE_LAYOUT_UNDEFINED;
     uint8_t* staging = static_cast<uint8_t*>(atlas.staging.data);
     const size_t infoOffset = atlas.cpu.irradiance.size();
     std::vector<VkBufferImageCopy> irradianceCopies, infoCopies;
@@ -91,31 +91,17 @@ void recordUploads(VkCommandBuffer cmd, ProbeAtlas& atlas) {
         ++atlas.uploadsRecorded;
     }
     // Host writes to coherent mapped memory are made visible to the transfer by the submission
-    // itself (Vulkan spec, "Host Write Ordering Guarantees"); the barrier orders the copy after
-    // the previous frame's fragment reads of the same images.
-    pipelineBarrier(
-        cmd, {imageBarrier(atlas.irradiance, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                           VK_ACCESS_2_NONE, oldLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
-                           VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL),
-              imageBarrier(atlas.info, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE,
-                           oldLayout, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL)});
+    // itself (Vulkan spec, "Host Write Ordering Guarantees"); the copies wait for the previous
+    // frame's reads of the same images (their records). The first upload writes every slot, so
+    // the (undefined) old contents are dropped.
+    const Use write = atlas.initialized ? transferWrite() : transferWrite().discarding();
+    Barriers(cmd).use(atlas.irradiance, write).use(atlas.info, write);
     vkCmdCopyBufferToImage(cmd, atlas.staging.buffer, atlas.irradiance.image,
                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, uint32_t(irradianceCopies.size()),
                            irradianceCopies.data());
     vkCmdCopyBufferToImage(cmd, atlas.staging.buffer, atlas.info.image,
                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, uint32_t(infoCopies.size()),
                            infoCopies.data());
-    pipelineBarrier(
-        cmd,
-        {imageBarrier(atlas.irradiance, VK_PIPELINE_STAGE_2_COPY_BIT,
-                      VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
-         imageBarrier(atlas.info, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)});
     atlas.dirty.fill(false);
     atlas.initialized = true;
 }

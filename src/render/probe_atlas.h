@@ -26,10 +26,11 @@ struct ProbeAtlas {
 ProbeAtlas createProbeAtlas(gfx::Context& ctx, uint32_t probesPerSide, uint32_t times);
 void uploadSector(ProbeAtlas& atlas, int slot, const bake::Sector& sector);
 void clearSlot(ProbeAtlas& atlas, int slot);
-// Copies the changed slots; leaves both images in SHADER_READ_ONLY_OPTIMAL for the fragment
-// stage. The staging buffer is rewritten here, so the previous frame using it must have finished
-// (the renderer keeps one frame in flight).
-void recordUploads(VkCommandBuffer cmd, ProbeAtlas& atlas);
+// Copies the changed slots (the readers of both images declare their use, gfx/sync.h). The staging
+// buffer is rewritten here, so the previous frame using it must have finished (the renderer keeps
+// one frame in flight).
+// Timer scope "upload" (opened even when nothing is uploaded, so the frame's scopes do not vary).
+void recordUploads(VkCommandBuffer cmd, ProbeAtlas& atlas, gfx::GpuTimer* timer = nullptr);
 void destroy(gfx::Context& ctx, ProbeAtlas& atlas);
 
 } // namespace meridian::render

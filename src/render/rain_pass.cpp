@@ -122,26 +122,7 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
     p.spawn = gfx::createComputePipeline(ctx, p.spawnCs);
     p.update = gfx::createComputePipeline(ctx, p.updateCs);
     p.finalize = gfx::createComputePipeline(ctx, p.finalizeCs);
-    p.instancedVs = gfx::loadShader(ctx, "rain_streak_instanced.vert");
-    p.streakFs = gfx::loadShader(ctx, "rain_streak.frag");
-    gfx::GraphicsDesc g{.colorFormats = {kRainFormat},
-                        .depthFormat = kDepthFormat,
-                        .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP,
-                        .depthTest = true,
-                        .depthWrite = false,
-                        .depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL,
-                        .blend = {gfx::blendAlpha()}};
-    g.shaders = {&p.instancedVs, &p.streakFs};
-    g.name = "rain streaks (instanced)";
-    p.drawInstanced = gfx::createGraphicsPipeline(ctx, g);
-    if (ctx.features.geometryShader) {
-        p.pointsVs = gfx::loadShader(ctx, "rain_streak_points.vert");
-        p.streakGs = gfx::loadShader(ctx, "rain_streak.geom");
-        g.shaders = {&p.pointsVs, &p.streakGs, &p.streakFs};
-        g.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
-        g.name = "rain streaks (geometry shader)";
-        p.drawGeometry = gfx::createGraphicsPipeline(ctx, g);
-    }
+    addRainRenderPath(ctx, p, p.path);
 
     const VkDeviceSize dropBytes = VkDeviceSize(p.segment) * 9 * sizeof(sh::RainDrop);
     for (int i = 0; i < 2; ++i)
@@ -185,8 +166,7 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
                                      .name = "rain no fog"});
     const float none[4] = {0.0f, 0.0f, 0.0f, 1.0f};
     const std::vector<uint8_t> texel = gfx::encodeTexels(VK_FORMAT_R16G16B16A16_SFLOAT, none);
-    gfx::uploadImage(ctx, p.noFog, texel.data(), texel.size(), VK_IMAGE_LAYOUT_UNDEFINED,
-                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    gfx::uploadImage(ctx, p.noFog, texel.data(), texel.size());
     p.pointSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_NEAREST,
                                               .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
                                               .name = "rain point"});
@@ -197,8 +177,41 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
     return p;
 }
 
+void addRainRenderPath(gfx::Context& ctx, RainPass& p, RainRenderPath path) {
+    if (path == RainRenderPath::GeometryShader && !ctx.features.geometryShader)
+        fail("rain: the geometry-shader path needs a device with geometry shaders");
+    gfx::Pipeline& target =
+        path == RainRenderPath::GeometryShader ? p.drawGeometry : p.drawInstanced;
+    if (target.pipeline) return;
+    if (!p.streakFs.module) p.streakFs = gfx::loadShader(ctx, "rain_streak.frag");
+    gfx::GraphicsDesc g{.colorFormats = {kRainFormat},
+                        .depthFormat = kDepthFormat,
+                        .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP,
+                        .depthTest = true,
+                        .depthWrite = false,
+                        .depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL,
+                        .blend = {gfx::blendAlpha()}};
+    if (path == RainRenderPath::Instanced) {
+        p.instancedVs = gfx::loadShader(ctx, "rain_streak_instanced.vert");
+        g.shaders = {&p.instancedVs, &p.streakFs};
+        g.name = "rain streaks (instanced)";
+    } else {
+        p.pointsVs = gfx::loadShader(ctx, "rain_streak_points.vert");
+        p.streakGs = gfx::loadShader(ctx, "rain_streak.geom");
+        g.shaders = {&p.pointsVs, &p.streakGs, &p.streakFs};
+        g.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+        g.name = "rain streaks (geometry shader)";
+    }
+    target = gfx::createGraphicsPipeline(ctx, g);
+}
+
+void configure(gfx::Context&, RainPass& pass, const RainSettings& settings) {
+    pass.settings.enabled = settings.enabled;
+}
+
 void setRainMap(gfx::Context& ctx, RainPass& pass, const HeightField& occlusion) {
-    vkDeviceWaitIdle(ctx.device);
+    // No wait: the caller's last frame has finished (the frame waits once, before it changes
+    // any pass).
     uploadRainMap(ctx, pass, &occlusion);
 }
 
@@ -217,7 +230,7 @@ void resize(gfx::Context& ctx, RainPass& pass, VkExtent2D extent) {
     if (pass.extent.width == extent.width && pass.extent.height == extent.height &&
         pass.target.image)
         return;
-    vkDeviceWaitIdle(ctx.device);
+    // No wait: like every pass's resize, called once the previous frame has finished.
     gfx::destroyImage(ctx, pass.target);
     pass.target = gfx::createImage(
         ctx, {.format = kRainFormat,
@@ -348,17 +361,9 @@ void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
 
     if (timer) timerBegin(cmd, *timer, "rain simulate");
     const uint32_t src = pass.current, dst = 1u - pass.current;
-    // The previous step's readers (indirect draws and dispatches, the streak shaders, the
-    // statistics copy) are done with the counters and the destination drops before they are
-    // cleared and rewritten.
-    pipelineBarrier(
-        cmd, memoryBarrier(
-                 VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
-                     VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT |
-                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
-                 VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
-                     VK_ACCESS_2_TRANSFER_READ_BIT,
-                 VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT));
+    // The counters are cleared after the previous step's readers (indirect draws and dispatches,
+    // the streak shaders, the statistics copy): their record says which.
+    use(cmd, pass.counters, transferWrite());
     if (pass.clearCounters) {
         // A reset: no drops on either side, an empty update dispatch.
         vkCmdFillBuffer(cmd, pass.counters.buffer, 0, counterOffset(sh::kRainDispatchBase), 0);
@@ -369,23 +374,15 @@ void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
         vkCmdFillBuffer(cmd, pass.counters.buffer, counterOffset(sh::kRainStatsBase),
                         16 * sizeof(uint32_t), 0);
     }
-    pipelineBarrier(
-        cmd, memoryBarrier(
-                 VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
-                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT |
-                     VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT));
-    // The G-buffer's position layer was made visible to fragment shaders; the update reads it in
-    // compute (same layout: no transition).
-    pipelineBarrier(cmd, imageBarrier(positions, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                      VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
-    const auto computeToCompute =
-        memoryBarrier(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    // The update reads the source drops and the G-buffer's positions (this frame's), appends to
+    // the destination drops (after last frame's streak reads of them) and counts in the counters,
+    // which also hold its indirect dispatch arguments.
+    const VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    Barriers(cmd)
+        .use(pass.counters, storageReadWrite(cs) | indirectRead())
+        .use(pass.drops[src], storageRead(cs))
+        .use(pass.drops[dst], storageWrite(cs))
+        .use(positions, sampled(cs));
 
     // 1. update: the source side's drops, indirect over its largest cluster.
     bindPipeline(cmd, pass.update);
@@ -399,10 +396,12 @@ void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
                      .sampled(5, positions.view, pass.pointSampler));
     pushConstants(cmd, pass.update, SidePush{src, dst});
     vkCmdDispatchIndirect(cmd, pass.counters.buffer, counterOffset(sh::kRainDispatchBase));
-    pipelineBarrier(cmd, computeToCompute);
 
     // 2. spawn on top of the 9 clusters.
     if (plan.perCluster > 0) {
+        Barriers(cmd)
+            .use(pass.counters, storageReadWrite(cs))
+            .use(pass.drops[dst], storageWrite(cs));
         bindPipeline(cmd, pass.spawn);
         pushBindings(cmd, pass.spawn,
                      Bindings()
@@ -413,28 +412,20 @@ void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
                          .buffer(4, pass.rainMap));
         pushConstants(cmd, pass.spawn, DstPush{dst});
         dispatchThreads(cmd, pass.spawn, plan.perCluster, 9);
-        pipelineBarrier(cmd, computeToCompute);
     }
 
     // 3. finalize: clamp, indirect arguments.
+    use(cmd, pass.counters, storageReadWrite(cs));
     bindPipeline(cmd, pass.finalize);
     pushBindings(cmd, pass.finalize,
                  Bindings().buffer(0, pass.constantsUbo).buffer(1, pass.counters));
     pushConstants(cmd, pass.finalize, DstPush{dst});
     vkCmdDispatch(cmd, 1, 1, 1);
-    pipelineBarrier(
-        cmd, memoryBarrier(
-                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                 VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
-                     VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT |
-                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
-                 VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
-                     VK_ACCESS_2_TRANSFER_READ_BIT));
     // Statistics only: a copy into mapped memory, read by rainStats() after the frame.
+    Barriers(cmd).use(pass.counters, transferRead()).use(pass.statsReadback, transferWrite());
     const VkBufferCopy copy{0, 0, pass.counters.size};
     vkCmdCopyBuffer(cmd, pass.counters.buffer, pass.statsReadback.buffer, 1, &copy);
-    pipelineBarrier(cmd, memoryBarrier(VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                       VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT));
+    use(cmd, pass.statsReadback, hostRead());
     if (timer) timerEnd(cmd, *timer);
 
     pass.current = dst;
@@ -452,33 +443,20 @@ void recordDraw(VkCommandBuffer cmd, RainPass& pass, const gfx::Image& depth,
         fail("rain: depth buffer {}x{} does not match the rain layer {}x{}", depth.extent.width,
              depth.extent.height, pass.extent.width, pass.extent.height);
     if (timer) timerBegin(cmd, *timer, "rain draw");
-    pipelineBarrier(cmd, {imageBarrier(pass.target,
-                                       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
-                                           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                       VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                                       VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                       VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                                       VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL),
-                          // The G-buffer's depth writes, before the streaks' depth tests (no
-                          // writes, no transition).
-                          imageBarrier(depth, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                                       VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                                       VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                                       VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                                           VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                                       VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
-                                       VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL)});
-    if (pass.shadows && pass.settings.enabled) {
-        // ShadowPass::record made its depth writes visible to fragment shaders only, and its
-        // layout transition happened before that stage; the drops are lit earlier, in the vertex
-        // (instanced) or geometry stage. The source scope includes the fragment shader stage so
-        // that this barrier chains after the transition.
-        pipelineBarrier(cmd, memoryBarrier(VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                                               VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT |
-                                               VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                           VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                                           VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT,
-                                           VK_ACCESS_2_SHADER_SAMPLED_READ_BIT));
+    {
+        // The layer is cleared and blended into; the G-buffer's depth is loaded and tested
+        // (stored back unchanged: a store is a write). The drops are read and lit in the vertex
+        // (instanced) or geometry stage, through the shadow maps; the fragments are fogged.
+        const VkPipelineStageFlags2 preRaster = VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT;
+        Barriers before(cmd);
+        before.use(pass.target, colorAttachment(true).discarding()).use(depth, depthAttachment());
+        if (pass.settings.enabled) {
+            before.use(pass.counters, indirectRead())
+                .use(pass.drops[pass.current], storageRead(preRaster));
+            if (pass.shadows) before.use(pass.shadows->maps, sampled(preRaster));
+            if (pass.fog)
+                before.use(pass.fog->integrated, sampled(VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT));
+        }
     }
     beginRendering(cmd, pass.extent, {ColorTarget{.view = pass.target.view}},
                    DepthTarget{.view = depth.view,
@@ -487,6 +465,9 @@ void recordDraw(VkCommandBuffer cmd, RainPass& pass, const gfx::Image& depth,
     if (pass.settings.enabled) {
         const bool gs = pass.path == RainRenderPath::GeometryShader;
         const Pipeline& pipeline = gs ? pass.drawGeometry : pass.drawInstanced;
+        if (!pipeline.pipeline)
+            fail("rain: no pipeline for the {} path (addRainRenderPath)",
+                 rainRenderPathName(pass.path));
         bindPipeline(cmd, pipeline);
         const VkImageView fogView = pass.fog ? pass.fog->integrated.view : pass.noFog.view;
         const VkImageView shadowView =
@@ -506,12 +487,6 @@ void recordDraw(VkCommandBuffer cmd, RainPass& pass, const gfx::Image& depth,
                                   sizeof(VkDrawIndirectCommand));
     }
     endRendering(cmd);
-    pipelineBarrier(
-        cmd, imageBarrier(
-                 pass.target, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                 VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
     if (timer) timerEnd(cmd, *timer);
 }
 

@@ -16,8 +16,9 @@
 // (RainSettings::path). Counts and indirect arguments never leave the GPU to drive anything; a
 // copy of the counters goes to mapped memory only for the statistics (rainStats).
 //
-// Lifecycle, like the other passes: createRainPass, resize, recordSimulate + recordDraw (per
-// frame), destroy. One frame in flight: the mapped constants are rewritten by recordSimulate.
+// Lifecycle, the pass contract (render/pass.h): createRainPass, configure, resize, recordSimulate
+// + recordDraw (per frame), destroy. One frame in flight: the mapped constants are rewritten by
+// recordSimulate.
 #pragma once
 
 #include "core/math.h"
@@ -89,12 +90,11 @@ struct RainInputs {
     vec3 lightDirection{0.0f, 0.0f, 1.0f};
     vec3 lightIrradiance{0.0f};
     std::array<vec3, 6> sky{};
-    // The fog volume as FogPass::record leaves it (SHADER_READ_ONLY); null: no fog on the rain.
+    // The fog volume FogPass::record wrote; null: no fog on the rain.
     const FogPass* fog = nullptr;
-    // The main light's cascaded shadow maps as ShadowPass::record leaves them (SHADER_READ_ONLY,
-    // after their depth writes; recordDraw makes them visible to the vertex / geometry stage
-    // that lights each drop) and their matrices; either null: the drops are lit unshadowed.
-    // Both must outlive recordDraw's recording.
+    // The main light's cascaded shadow maps ShadowPass::record wrote (recordDraw declares their
+    // read by the vertex / geometry stage that lights each drop) and their matrices; either null:
+    // the drops are lit unshadowed. Both must outlive recordDraw's recording.
     const ShadowPass* shadows = nullptr;
     const Cascades* cascades = nullptr;
 };
@@ -126,7 +126,7 @@ struct RainPass {
     gfx::Buffer rainMap;              // float[width * height] occluder heights
     gfx::Buffer constantsUbo;         // RainConstants, Upload memory
     gfx::Buffer statsReadback;        // copy of `counters` after each frame, Readback memory
-    gfx::Image target;                // RGBA16F premultiplied rain layer; SHADER_READ_ONLY
+    gfx::Image target;                // RGBA16F premultiplied rain layer
     gfx::Image noFog;                 // 1 x 1 x 1 RGBA16F (0, 0, 0, 1): "no fog"
     UnshadowedMap noShadow;           // bound when the frame has no shadow maps
     VkSampler pointSampler = VK_NULL_HANDLE;
@@ -148,10 +148,16 @@ struct RainPass {
 // `occlusion`: the rain map (scene/heightfield.h buildRainOcclusion); null: nothing is covered.
 RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings = {},
                         const HeightField* occlusion = nullptr);
-// Replaces the rain map (waits for the device).
+// Replaces the rain map. The pass's last submitted frame must have finished (no wait here).
 void setRainMap(gfx::Context& ctx, RainPass& pass, const HeightField& occlusion);
 // The rain map FrameRenderer builds: the world's height field over its bounds (plus a margin).
 HeightField buildWorldRainMap(const FlatScene& flat, float texelSize);
+// Takes `settings.enabled` (the viewer's toggle); the rest is fixed at creation.
+void configure(gfx::Context& ctx, RainPass& pass, const RainSettings& settings);
+// Creates the streak pipeline of another path (createRainPass makes only the one of pass.path,
+// the one the frame draws with), so that bench/rain.cpp can draw the same drops both ways by
+// setting pass.path. The device must have geometry shaders for GeometryShader.
+void addRainRenderPath(gfx::Context& ctx, RainPass& pass, RainRenderPath path);
 // Recreates the rain layer for a new draw extent.
 void resize(gfx::Context& ctx, RainPass& pass, VkExtent2D extent);
 // Kills every drop; the next frame fills the window anew (a camera cut).
@@ -159,13 +165,13 @@ void reset(RainPass& pass);
 
 // One simulation step: update, spawn, finalize, plus the statistics copy. `positions` is the
 // G-buffer's position layer (xyz world, w distance from the camera, 0 where there is none) of
-// this frame's camera in SHADER_READ_ONLY_OPTIMAL, written before this call (GBufferPass::record
-// leaves it so); its size is the collision resolution. Timer scope "rain simulate".
+// this frame's camera, written before this call (its read is declared here, gfx/sync.h); its size
+// is the collision resolution. Timer scope "rain simulate".
 void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
                     const gfx::Image& positions, gfx::GpuTimer* timer = nullptr);
 // Draws the streaks of the visible clusters into `target` (cleared first), depth-tested against
-// `depth` (the G-buffer's D32 in DEPTH_ATTACHMENT_OPTIMAL, the draw extent; not written). Leaves
-// `target` in SHADER_READ_ONLY_OPTIMAL for fragment and compute reads. Timer scope "rain draw".
+// `depth` (the G-buffer's D32, the draw extent; its values are not changed). Writes `target`
+// (its readers declare their use). Timer scope "rain draw".
 void recordDraw(VkCommandBuffer cmd, RainPass& pass, const gfx::Image& depth,
                 gfx::GpuTimer* timer = nullptr);
 

@@ -70,7 +70,7 @@ gfx::Image uploadArray(gfx::Context& ctx, const World& world, const std::vector<
         for (uint32_t l = 0; l < layers; ++l)
             for (size_t i = 0; i < size_t(s) * s * 4; ++i)
                 bytes.push_back(encode(level[l][i], srgb, int(i % 4)));
-        gfx::uploadImage(ctx, image, bytes.data(), bytes.size(), VK_IMAGE_LAYOUT_UNDEFINED,
+        gfx::uploadImage(ctx, image, bytes.data(), bytes.size(),
                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, mip);
         if (s == 1) break;
         const uint32_t h = s / 2;

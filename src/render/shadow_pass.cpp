@@ -1,6 +1,7 @@
 #include "render/shadow_pass.h"
 
 #include "core/error.h"
+#include "render/pass.h"
 
 namespace meridian::render {
 
@@ -48,17 +49,14 @@ ShadowPass createShadowPass(gfx::Context& ctx, uint32_t mapSize) {
     return pass;
 }
 
-void record(VkCommandBuffer cmd, ShadowPass& pass, const SceneGpu& scene,
-            const Cascades& cascades) {
+void resize(gfx::Context&, ShadowPass&, VkExtent2D) {}
+
+void record(VkCommandBuffer cmd, ShadowPass& pass, const SceneGpu& scene, const Cascades& cascades,
+            gfx::GpuTimer* timer) {
     using namespace gfx;
-    pipelineBarrier(cmd, imageBarrier(pass.maps.image, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                      VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                                      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                                          VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
-                                          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                                      VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                                      VK_IMAGE_ASPECT_DEPTH_BIT));
+    const PassScope scope(cmd, timer, "shadows");
+    // Every cascade is redrawn: the old depths are dropped, after last frame's readers.
+    use(cmd, pass.maps, depthAttachment().discarding());
     for (size_t i = 0; i < cascades.size(); ++i) {
         beginRendering(cmd, {pass.size, pass.size}, std::span<const ColorTarget>{},
                        DepthTarget{.view = pass.layerViews[i]});
@@ -71,15 +69,6 @@ void record(VkCommandBuffer cmd, ShadowPass& pass, const SceneGpu& scene,
         vkCmdDrawIndexed(cmd, scene.indexCount, 1, 0, 0, 0);
         endRendering(cmd);
     }
-    pipelineBarrier(cmd, imageBarrier(pass.maps.image,
-                                      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                                          VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                                      VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                                      VK_IMAGE_ASPECT_DEPTH_BIT));
 }
 
 void destroy(gfx::Context& ctx, ShadowPass& pass) {
@@ -111,21 +100,13 @@ UnshadowedMap createUnshadowedMap(gfx::Context& ctx, const char* name) {
                                        .name = name});
     gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
         using namespace gfx;
-        pipelineBarrier(cmd, imageBarrier(map.image, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                                          VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
+        use(cmd, map.image, transferWrite().discarding());
         const VkClearDepthStencilValue far{1.0f, 0};
         const VkImageSubresourceRange range{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
         vkCmdClearDepthStencilImage(cmd, map.image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                                     &far, 1, &range);
-        // A one-time submit: waiting in every shader stage costs nothing here.
-        pipelineBarrier(cmd, imageBarrier(map.image, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                          VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                          VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
+        // Made once and bound by passes that never write it: visible to every later read.
+        publish(cmd, map.image, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     });
     return map;
 }

@@ -23,8 +23,14 @@ struct ShadowPass {
 };
 
 ShadowPass createShadowPass(gfx::Context& ctx, uint32_t mapSize);
-// Leaves the maps in SHADER_READ_ONLY_OPTIMAL for the fragment stage.
-void record(VkCommandBuffer cmd, ShadowPass& pass, const SceneGpu& scene, const Cascades& cascades);
+// Writes the maps (depth attachment); readers declare their use (gfx/sync.h), e.g.
+// gfx::sampled(FRAGMENT) for the lighting pass.
+// Timer scope "shadows".
+void record(VkCommandBuffer cmd, ShadowPass& pass, const SceneGpu& scene, const Cascades& cascades,
+            gfx::GpuTimer* timer = nullptr);
+// The maps are sized at creation (CascadeSettings::mapSize), not by the output extent: nothing to
+// do (the pass contract's resize, render/pass.h).
+void resize(gfx::Context& ctx, ShadowPass& pass, VkExtent2D extent);
 void destroy(gfx::Context& ctx, ShadowPass& pass);
 
 // What a pass that samples the shadow maps binds when the frame has none (shadows off, or a test

@@ -1,6 +1,7 @@
 #include "render/ssao_pass.h"
 
 #include "core/error.h"
+#include "render/pass.h"
 
 #include <cstring>
 
@@ -9,21 +10,6 @@ namespace meridian::render {
 namespace {
 
 constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-constexpr VkAccessFlags2 kWrite = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-constexpr VkAccessFlags2 kRead = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
-
-// A storage image written by one dispatch, then sampled by the next (both in GENERAL).
-VkImageMemoryBarrier2 writeToRead(const gfx::Image& img) {
-    return gfx::imageBarrier(img, kCompute, kWrite, VK_IMAGE_LAYOUT_GENERAL, kCompute, kRead,
-                             VK_IMAGE_LAYOUT_GENERAL);
-}
-
-// Discards an image's contents and makes it writable by a dispatch. `srcStages` are the stages
-// that last read it (the previous frame, or an earlier pass of this one).
-VkImageMemoryBarrier2 discardForWrite(const gfx::Image& img, VkPipelineStageFlags2 srcStages) {
-    return gfx::imageBarrier(img, srcStages, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED, kCompute,
-                             kWrite, VK_IMAGE_LAYOUT_GENERAL);
-}
 
 gfx::Image workImage(gfx::Context& ctx, VkExtent2D e, const char* name) {
     return gfx::createImage(ctx, {.format = kSsaoFormat,
@@ -78,6 +64,14 @@ SsaoPass createSsaoPass(gfx::Context& ctx, const SsaoSettings& settings) {
     return pass;
 }
 
+void configure(gfx::Context&, SsaoPass& pass, const SsaoSettings& settings) {
+    if (pass.settings == settings) return;
+    validate(settings);
+    if (pass.settings.halfResolution != settings.halfResolution) pass.extent = {0, 0};
+    pass.settings = settings;
+    resetHistory(pass);
+}
+
 void resize(gfx::Context& ctx, SsaoPass& pass, VkExtent2D extent) {
     if (pass.extent.width == extent.width && pass.extent.height == extent.height && pass.ao.image)
         return;
@@ -90,7 +84,6 @@ void resize(gfx::Context& ctx, SsaoPass& pass, VkExtent2D extent) {
     pass.blurTemp = workImage(ctx, pass.work, "ssao blur");
     pass.ao = workImage(ctx, extent, "ssao");
     pass.extent = extent;
-    pass.layoutsReady = false;
     resetHistory(pass);
 }
 
@@ -109,8 +102,8 @@ shared::SsaoConstants makeSsaoConstants(const SsaoPass& pass, const SsaoCamera& 
                     shared::ssaoFrameRotation(pass.frame));
     // Step jitter: the golden-ratio sequence over frames, so no two nearby frames repeat.
     const float jitter = float(pass.frame) * 0.61803398875f;
-    c.sampling = vec4(float(s.taps), float(s.steps), jitter - std::floor(jitter),
-                      float(s.historyFrames));
+    c.sampling =
+        vec4(float(s.taps), float(s.steps), jitter - std::floor(jitter), float(s.historyFrames));
     c.size = glm::ivec4(int(pass.extent.width), int(pass.extent.height), int(pass.work.width),
                         int(pass.work.height));
     // Blur: radius (work texels); a tap 1 % of the view distance (+ 1 cm) off the centre's tangent
@@ -120,23 +113,17 @@ shared::SsaoConstants makeSsaoConstants(const SsaoPass& pass, const SsaoCamera& 
 }
 
 void record(VkCommandBuffer cmd, SsaoPass& pass, const GBufferPass& gbuffer,
-            const SsaoCamera& camera) {
+            const SsaoCamera& camera, gfx::GpuTimer* timer) {
     using namespace gfx;
+    const PassScope scope(cmd, timer, "ssao");
     if (pass.extent.width != gbuffer.extent.width || pass.extent.height != gbuffer.extent.height)
         fail("ssao: pass extent {}x{} differs from the G-buffer's {}x{} (call resize first)",
              pass.extent.width, pass.extent.height, gbuffer.extent.width, gbuffer.extent.height);
-    const VkPipelineStageFlags2 readers = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | kCompute;
     if (!pass.settings.enabled) {
         const VkClearColorValue one{{1.0f, 1.0f, 1.0f, 1.0f}};
         const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-        pipelineBarrier(cmd, imageBarrier(pass.ao, readers, VK_ACCESS_2_NONE,
-                                          VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                          VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL));
+        use(cmd, pass.ao, transferWrite(VK_IMAGE_LAYOUT_GENERAL).discarding());
         vkCmdClearColorImage(cmd, pass.ao.image, VK_IMAGE_LAYOUT_GENERAL, &one, 1, &range);
-        pipelineBarrier(cmd, imageBarrier(pass.ao, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                                          VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL,
-                                          readers, kRead,
-                                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
         pass.historyValid = false;
         ++pass.frame;
         return;
@@ -147,28 +134,19 @@ void record(VkCommandBuffer cmd, SsaoPass& pass, const GBufferPass& gbuffer,
 
     const Image& prev = pass.history[pass.current ^ 1u];
     const Image& cur = pass.history[pass.current];
-    // The G-buffer's record() made its targets visible to fragment reads; these dispatches read
-    // them from compute. The history written last frame is read now; this frame's history and
-    // the scratch targets are rewritten from scratch.
-    const auto gbufferToCompute = [](const Image& img) {
-        return imageBarrier(img, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, kCompute, kRead,
-                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    };
-    VkImageMemoryBarrier2 prevBarrier =
-        pass.layoutsReady
-            ? imageBarrier(prev, kCompute, kWrite, VK_IMAGE_LAYOUT_GENERAL, kCompute, kRead,
-                           VK_IMAGE_LAYOUT_GENERAL)
-            : imageBarrier(prev, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                           VK_IMAGE_LAYOUT_UNDEFINED, kCompute, kRead, VK_IMAGE_LAYOUT_GENERAL);
-    pipelineBarrier(cmd, {gbufferToCompute(gbuffer.position), gbufferToCompute(gbuffer.normal),
-                          discardForWrite(pass.rawAo, kCompute), prevBarrier,
-                          discardForWrite(cur, kCompute), discardForWrite(pass.blurTemp, kCompute),
-                          discardForWrite(pass.ao, readers)});
-    pass.layoutsReady = true;
-
+    // The G-buffer is read from compute. The history written last frame is read now (before its
+    // first frame it is only made GENERAL: historyValid is false, nothing of it is used); this
+    // frame's history and the scratch targets are rewritten from scratch.
     const VkImageLayout general = VK_IMAGE_LAYOUT_GENERAL;
+    Barriers(cmd)
+        .use(gbuffer.position, sampled(kCompute))
+        .use(gbuffer.normal, sampled(kCompute))
+        .use(pass.rawAo, storageWrite(kCompute).discarding())
+        .use(prev, sampled(kCompute, general))
+        .use(cur, storageWrite(kCompute).discarding())
+        .use(pass.blurTemp, storageWrite(kCompute).discarding())
+        .use(pass.ao, storageWrite(kCompute).discarding());
+
     const VkImageLayout readOnly = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
     const VkSampler s = pass.pointSampler;
 
@@ -180,7 +158,7 @@ void record(VkCommandBuffer cmd, SsaoPass& pass, const GBufferPass& gbuffer,
                      .buffer(2, pass.ubo)
                      .image(3, pass.rawAo.view, general));
     dispatchThreads(cmd, pass.raw, pass.work.width, pass.work.height);
-    pipelineBarrier(cmd, writeToRead(pass.rawAo));
+    use(cmd, pass.rawAo, sampled(kCompute, general));
 
     bindPipeline(cmd, pass.temporal);
     pushBindings(cmd, pass.temporal,
@@ -191,7 +169,7 @@ void record(VkCommandBuffer cmd, SsaoPass& pass, const GBufferPass& gbuffer,
                      .buffer(3, pass.ubo)
                      .image(4, cur.view, general));
     dispatchThreads(cmd, pass.temporal, pass.work.width, pass.work.height);
-    pipelineBarrier(cmd, writeToRead(cur));
+    use(cmd, cur, sampled(kCompute, general));
 
     bindPipeline(cmd, pass.blur);
     pushBindings(cmd, pass.blur,
@@ -203,7 +181,7 @@ void record(VkCommandBuffer cmd, SsaoPass& pass, const GBufferPass& gbuffer,
                      .image(4, pass.blurTemp.view, general));
     pushConstants(cmd, pass.blur, glm::ivec4(1, 0, 0, 0));
     dispatchThreads(cmd, pass.blur, pass.work.width, pass.work.height);
-    pipelineBarrier(cmd, writeToRead(pass.blurTemp));
+    use(cmd, pass.blurTemp, sampled(kCompute, general));
 
     pushBindings(cmd, pass.blur,
                  Bindings()
@@ -214,7 +192,6 @@ void record(VkCommandBuffer cmd, SsaoPass& pass, const GBufferPass& gbuffer,
                      .image(4, pass.ao.view, general));
     pushConstants(cmd, pass.blur, glm::ivec4(0, 1, 1, 0));
     dispatchThreads(cmd, pass.blur, pass.extent.width, pass.extent.height);
-    pipelineBarrier(cmd, imageBarrier(pass.ao, kCompute, kWrite, general, readers, kRead, readOnly));
 
     pass.previous = camera;
     pass.historyValid = pass.settings.historyFrames > 1;

@@ -3,8 +3,9 @@
 // rotated by 0, 120 and 240 degrees on successive frames and accumulated over time with
 // reprojection and history rejection, then an edge-aware (depth + normal) separable blur that
 // also upsamples from half resolution. The result multiplies the ambient terms (sky and probe
-// GI), never direct light. Same lifecycle as every pass of the frame: create, resize, record,
-// destroy. Three compute dispatches (shaders/ssao_raw, ssao_temporal, ssao_blur x 2).
+// GI), never direct light. Same lifecycle as every pass of the frame (render/pass.h): create,
+// configure, resize, record, destroy. Three compute dispatches (shaders/ssao_raw, ssao_temporal,
+// ssao_blur x 2).
 #pragma once
 
 #include "gfx/gfx.h"
@@ -42,7 +43,7 @@ struct SsaoPass {
     gfx::Image rawAo;      // work resolution, r = this frame's estimate
     gfx::Image history[2]; // work resolution, ping-pong: r AO, g frames, b distance
     gfx::Image blurTemp;   // work resolution, after the first blur pass
-    gfx::Image ao;         // full resolution, r = AO; SHADER_READ_ONLY_OPTIMAL after record()
+    gfx::Image ao;         // full resolution, r = AO
     gfx::Buffer ubo;       // SsaoConstants, Upload memory
     VkSampler pointSampler = VK_NULL_HANDLE;
     SsaoSettings settings;
@@ -51,7 +52,6 @@ struct SsaoPass {
     uint32_t frame = 0;   // advances each record(): kernel rotation and step jitter
     uint32_t current = 0; // history image written this frame
     bool historyValid = false;
-    bool layoutsReady = false;
     SsaoCamera previous{};
     shared::SsaoConstants constants{};
 };
@@ -59,17 +59,21 @@ struct SsaoPass {
 inline constexpr VkFormat kSsaoFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 SsaoPass createSsaoPass(gfx::Context& ctx, const SsaoSettings& settings = {});
+// Changes the settings (validated): a new resolution recreates the targets at the next resize,
+// and any change drops the accumulated history, which no longer matches.
+void configure(gfx::Context& ctx, SsaoPass& pass, const SsaoSettings& settings);
 // Recreates the targets for a new extent (and drops the history).
 void resize(gfx::Context& ctx, SsaoPass& pass, VkExtent2D extent);
 // Forgets the history (after a camera cut): the next frame starts the accumulation anew.
 void resetHistory(SsaoPass& pass);
 // The constants of the next record() for this camera (exposed for tests and the CPU reference).
 shared::SsaoConstants makeSsaoConstants(const SsaoPass& pass, const SsaoCamera& camera);
-// Reads the G-buffer's position and normal (left by its record() in SHADER_READ_ONLY_OPTIMAL)
-// and writes `ao`, left in SHADER_READ_ONLY_OPTIMAL for fragment and compute reads. With
-// settings.enabled false `ao` is cleared to 1. Advances the frame counter and the history.
+// Reads the G-buffer's position and normal and writes `ao` (each use declared, gfx/sync.h; the
+// readers of `ao` declare theirs). With settings.enabled false `ao` is cleared to 1. Advances the
+// frame counter and the history.
+// Timer scope "ssao".
 void record(VkCommandBuffer cmd, SsaoPass& pass, const GBufferPass& gbuffer,
-            const SsaoCamera& camera);
+            const SsaoCamera& camera, gfx::GpuTimer* timer = nullptr);
 void destroy(gfx::Context& ctx, SsaoPass& pass);
 
 } // namespace meridian::render

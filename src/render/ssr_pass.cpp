@@ -1,6 +1,7 @@
 #include "render/ssr_pass.h"
 
 #include "core/error.h"
+#include "render/pass.h"
 
 #include <cstring>
 
@@ -9,9 +10,6 @@ namespace meridian::render {
 namespace {
 
 constexpr VkPipelineStageFlags2 kCompute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-constexpr VkAccessFlags2 kWrite = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-constexpr VkAccessFlags2 kRead = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
-constexpr VkPipelineStageFlags2 kReaders = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | kCompute;
 
 gfx::Image target(gfx::Context& ctx, VkExtent2D e, const char* name) {
     return gfx::createImage(ctx, {.format = kSsrFormat,
@@ -28,23 +26,6 @@ void destroyTargets(gfx::Context& ctx, SsrPass& pass) {
     gfx::destroyImage(ctx, pass.ssr);
     gfx::destroyBuffer(ctx, pass.tileList);
     gfx::destroyBuffer(ctx, pass.pixelList);
-}
-
-VkImageMemoryBarrier2 writeToRead(const gfx::Image& img) {
-    return gfx::imageBarrier(img, kCompute, kWrite, VK_IMAGE_LAYOUT_GENERAL, kCompute, kRead,
-                             VK_IMAGE_LAYOUT_GENERAL);
-}
-
-// Inputs written by a render pass, a compute pass or a transfer before this pass, already in
-// SHADER_READ_ONLY_OPTIMAL: make them visible to compute reads.
-VkImageMemoryBarrier2 inputToCompute(const gfx::Image& img) {
-    return gfx::imageBarrier(img,
-                             VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | kCompute |
-                                 VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                             VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | kWrite |
-                                 VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, kCompute, kRead,
-                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
 }
 
 void clearImage(VkCommandBuffer cmd, const gfx::Image& img, float value) {
@@ -96,6 +77,12 @@ SsrPass createSsrPass(gfx::Context& ctx, const SsrSettings& settings) {
     return pass;
 }
 
+void configure(gfx::Context&, SsrPass& pass, const SsrSettings& settings) {
+    if (pass.settings == settings) return;
+    validate(settings);
+    pass.settings = settings;
+}
+
 void resize(gfx::Context& ctx, SsrPass& pass, VkExtent2D extent) {
     if (pass.extent.width == extent.width && pass.extent.height == extent.height && pass.ssr.image)
         return;
@@ -142,12 +129,14 @@ shared::SsrConstants makeSsrConstants(const SsrPass& pass, const SsrView& view, 
 void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, const SsrInputs& in,
             const SsrView& view, gfx::GpuTimer* timer) {
     using namespace gfx;
-    // Optional per-step scopes (bench/ssr.cpp); the frame times the pass as one scope instead.
+    // The pass's scope, or with stepScopes one per step (bench/ssr.cpp).
+    const PassScope scope(cmd, pass.stepScopes ? nullptr : timer, "ssr");
+    gfx::GpuTimer* const stepTimer = pass.stepScopes ? timer : nullptr;
     const auto begin = [&](const char* name) {
-        if (timer) timerBegin(cmd, *timer, name);
+        if (stepTimer) timerBegin(cmd, *stepTimer, name);
     };
     const auto end = [&] {
-        if (timer) timerEnd(cmd, *timer);
+        if (stepTimer) timerEnd(cmd, *stepTimer);
     };
     if (pass.extent.width != gbuffer.extent.width || pass.extent.height != gbuffer.extent.height)
         fail("ssr: pass extent {}x{} differs from the G-buffer's {}x{} (call resize first)",
@@ -156,19 +145,11 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
     const VkImageLayout general = VK_IMAGE_LAYOUT_GENERAL;
     const VkImageLayout readOnly = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
     if (!pass.settings.enabled) {
-        pipelineBarrier(
-            cmd,
-            {imageBarrier(pass.ssr, kReaders, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                          VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, general),
-             imageBarrier(pass.hit, kReaders, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                          VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, general)});
+        Barriers(cmd)
+            .use(pass.ssr, transferWrite(general).discarding())
+            .use(pass.hit, transferWrite(general).discarding());
         clearImage(cmd, pass.ssr, 0.0f);
         clearImage(cmd, pass.hit, 0.0f);
-        const auto done = [&](const Image& img) {
-            return imageBarrier(img, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                general, kReaders, kRead, readOnly);
-        };
-        pipelineBarrier(cmd, {done(pass.ssr), done(pass.hit)});
         ++pass.frame;
         return;
     }
@@ -176,44 +157,33 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
     std::memcpy(pass.ubo.data, &pass.constants, sizeof(pass.constants));
     begin("ssr tiles");
 
-    // Reset the lists' indirect arguments to (0, 1, 1, 0); the previous frame's indirect reads
-    // and compute reads of the lists are done before the transfers rewrite them.
-    const auto listToTransfer = [](const Buffer& b) {
-        return bufferBarrier(b.buffer, VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute,
-                             VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                             VK_ACCESS_2_TRANSFER_WRITE_BIT);
-    };
-    const VkBufferMemoryBarrier2 reset[2] = {listToTransfer(pass.tileList),
-                                             listToTransfer(pass.pixelList)};
-    pipelineBarrier(cmd, {}, reset);
+    // Reset the lists' indirect arguments to (0, 1, 1, 0), after the previous frame's indirect
+    // and compute reads of them (their records).
+    Barriers(cmd).use(pass.tileList, transferWrite()).use(pass.pixelList, transferWrite());
     const uint32_t args[4] = {0, 1, 1, 0};
     vkCmdUpdateBuffer(cmd, pass.tileList.buffer, 0, sizeof(args), args);
     vkCmdUpdateBuffer(cmd, pass.pixelList.buffer, 0, sizeof(args), args);
     // The march writes only the listed pixels, the blur and the upsampling only the listed
     // tiles: the rest of every target must read as "not reflective" (0), so all are cleared
     // first (what the passes would have written there; a clear costs far less than a dispatch).
-    const auto toClear = [](const Image& img) {
-        return imageBarrier(img, kReaders, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                            VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                            VK_IMAGE_LAYOUT_GENERAL);
-    };
-    pipelineBarrier(cmd, {toClear(pass.hit), toClear(pass.color), toClear(pass.blurred),
-                          toClear(pass.ssr), inputToCompute(gbuffer.position),
-                          inputToCompute(gbuffer.normal), inputToCompute(*in.direct),
-                          inputToCompute(*in.sky), inputToCompute(*in.indirect)});
-    // in.ssao needs no barrier: the SSAO pass's record() leaves it visible to compute reads.
+    Barriers(cmd)
+        .use(pass.hit, transferWrite(general).discarding())
+        .use(pass.color, transferWrite(general).discarding())
+        .use(pass.blurred, transferWrite(general).discarding())
+        .use(pass.ssr, transferWrite(general).discarding())
+        .use(gbuffer.position, sampled(kCompute))
+        .use(gbuffer.normal, sampled(kCompute))
+        .use(*in.direct, sampled(kCompute))
+        .use(*in.sky, sampled(kCompute))
+        .use(*in.indirect, sampled(kCompute))
+        .use(in.ssao ? *in.ssao : *in.sky, sampled(kCompute));
     clearImage(cmd, pass.hit, 0.0f);
     clearImage(cmd, pass.color, 0.0f);
     clearImage(cmd, pass.blurred, 0.0f);
     clearImage(cmd, pass.ssr, 0.0f);
-    const auto listToCompute = [](const Buffer& b) {
-        return bufferBarrier(
-            b.buffer, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, kCompute,
-            VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-    };
-    const VkBufferMemoryBarrier2 cleared[2] = {listToCompute(pass.tileList),
-                                               listToCompute(pass.pixelList)};
-    pipelineBarrier(cmd, {}, cleared);
+    Barriers(cmd)
+        .use(pass.tileList, storageReadWrite(kCompute))
+        .use(pass.pixelList, storageReadWrite(kCompute));
 
     const VkSampler s = pass.pointSampler;
     bindPipeline(cmd, pass.tiles);
@@ -228,21 +198,13 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
     end();
     begin("ssr march");
 
-    const auto clearedToWrite = [](const Image& img) {
-        return imageBarrier(img, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                            VK_IMAGE_LAYOUT_GENERAL, kCompute, kWrite, VK_IMAGE_LAYOUT_GENERAL);
-    };
-    const VkImageMemoryBarrier2 images[4] = {clearedToWrite(pass.hit), clearedToWrite(pass.color),
-                                             clearedToWrite(pass.blurred),
-                                             clearedToWrite(pass.ssr)};
-    const auto listed = [](const Buffer& b) {
-        return bufferBarrier(b.buffer, kCompute, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                             VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute,
-                             VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT |
-                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-    };
-    const VkBufferMemoryBarrier2 lists[2] = {listed(pass.tileList), listed(pass.pixelList)};
-    pipelineBarrier(cmd, images, lists);
+    // The lists as the tiles pass left them, read as indirect arguments and by the shaders.
+    const Use listed = indirectRead() | storageRead(kCompute);
+    Barriers(cmd)
+        .use(pass.hit, storageWrite(kCompute))
+        .use(pass.color, storageWrite(kCompute))
+        .use(pass.pixelList, listed)
+        .use(pass.tileList, listed);
 
     bindPipeline(cmd, pass.march);
     pushBindings(cmd, pass.march,
@@ -261,7 +223,9 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
     vkCmdDispatchIndirect(cmd, pass.pixelList.buffer, 0);
     end();
     begin("ssr blur");
-    pipelineBarrier(cmd, {writeToRead(pass.color)});
+    Barriers(cmd)
+        .use(pass.color, sampled(kCompute, general))
+        .use(pass.blurred, storageWrite(kCompute));
 
     bindPipeline(cmd, pass.blur);
     pushBindings(cmd, pass.blur,
@@ -275,7 +239,9 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
     vkCmdDispatchIndirect(cmd, pass.tileList.buffer, 0);
     end();
     begin("ssr upsample");
-    pipelineBarrier(cmd, {writeToRead(pass.blurred)});
+    Barriers(cmd)
+        .use(pass.blurred, sampled(kCompute, general))
+        .use(pass.ssr, storageWrite(kCompute));
 
     bindPipeline(cmd, pass.upsample);
     pushBindings(cmd, pass.upsample,
@@ -288,9 +254,6 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
                      .image(5, pass.ssr.view, general)
                      .buffer(6, pass.tileList));
     vkCmdDispatchIndirect(cmd, pass.tileList.buffer, 0);
-    pipelineBarrier(cmd,
-                    {imageBarrier(pass.ssr, kCompute, kWrite, general, kReaders, kRead, readOnly),
-                     imageBarrier(pass.hit, kCompute, kWrite, general, kReaders, kRead, readOnly)});
     end();
     ++pass.frame;
 }

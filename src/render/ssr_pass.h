@@ -33,9 +33,9 @@ struct SsrSettings {
 void validate(const SsrSettings& settings);
 
 // What SSR reflects: the lighting layers of this frame (render/lighting_pass.h), linear
-// radiance in SHADER_READ_ONLY_OPTIMAL; `sky` carries world AO in alpha. With `ssao` (the SSAO
-// pass's full-resolution AO) the reflected radiance is direct + AO x (sky + indirect), the lit
-// image compose builds; without it, direct + sky + indirect.
+// radiance (any state: the pass declares its reads, gfx/sync.h); `sky` carries world AO in alpha.
+// With `ssao` (the SSAO pass's full-resolution AO) the reflected radiance is direct + AO x (sky +
+// indirect), the lit image compose builds; without it, direct + sky + indirect.
 struct SsrInputs {
     const gfx::Image* direct = nullptr;
     const gfx::Image* sky = nullptr;
@@ -65,19 +65,24 @@ struct SsrPass {
     VkExtent2D half{0, 0};
     VkExtent2D tileCount{0, 0};
     uint32_t frame = 0;
+    // With a timer: one scope per step ("ssr tiles", "ssr march", "ssr blur", "ssr upsample",
+    // bench/ssr.cpp) instead of the one scope "ssr" the frame reports.
+    bool stepScopes = false;
     shared::SsrConstants constants{};
 };
 
 inline constexpr VkFormat kSsrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 SsrPass createSsrPass(gfx::Context& ctx, const SsrSettings& settings = {});
+// Changes the settings (validated); they apply from the next record().
+void configure(gfx::Context& ctx, SsrPass& pass, const SsrSettings& settings);
 void resize(gfx::Context& ctx, SsrPass& pass, VkExtent2D extent);
 shared::SsrConstants makeSsrConstants(const SsrPass& pass, const SsrView& view,
                                       bool ssaoBound = false);
-// Reads the G-buffer (SHADER_READ_ONLY_OPTIMAL) and the lighting layers; leaves `ssr` (and
-// `hit`, for tests) in SHADER_READ_ONLY_OPTIMAL for fragment and compute reads. With
-// settings.enabled false `ssr` is cleared to 0 (nothing reflects). With `timer`, the steps get
-// their own scopes ("ssr tiles", "ssr march", "ssr blur", "ssr upsample"; no scope may be open).
+// Reads the G-buffer and the lighting layers and writes `ssr` (and `hit`, for tests), every use
+// declared with gfx::use (the readers of `ssr` declare theirs). With
+// settings.enabled false `ssr` is cleared to 0 (nothing reflects). With `timer`, the scope "ssr",
+// or with stepScopes one scope per step (no scope may be open).
 void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, const SsrInputs& in,
             const SsrView& view, gfx::GpuTimer* timer = nullptr);
 // After the frame finished: how many tiles the last record() listed (blurred and upsampled), and

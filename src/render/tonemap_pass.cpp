@@ -1,4 +1,5 @@
 #include "render/tonemap_pass.h"
+#include "render/pass.h"
 #include "render/targets.h"
 
 #include "shaders/shared/frame.h"
@@ -28,9 +29,13 @@ void resize(gfx::Context& ctx, ToneMapPass& pass, VkExtent2D extent) {
     pass.extent = extent;
 }
 
-void record(VkCommandBuffer cmd, ToneMapPass& pass, const ComposePass& compose, float exposure) {
+void record(VkCommandBuffer cmd, ToneMapPass& pass, const ComposePass& compose, float exposure,
+            gfx::GpuTimer* timer) {
     using namespace gfx;
-    pipelineBarrier(cmd, beginColorTarget(pass.final));
+    const PassScope scope(cmd, timer, "tonemap");
+    Barriers(cmd)
+        .use(compose.combined, sampled(VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT))
+        .use(pass.final, colorAttachment().discarding());
     beginRendering(cmd, pass.extent, {ColorTarget{.view = pass.final.view}});
     bindPipeline(cmd, pass.pipeline);
     pushBindings(cmd, pass.pipeline,
@@ -39,7 +44,6 @@ void record(VkCommandBuffer cmd, ToneMapPass& pass, const ComposePass& compose, 
     pushConstants(cmd, pass.pipeline, push);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     endRendering(cmd);
-    pipelineBarrier(cmd, colorTargetToSampled(pass.final));
 }
 
 void destroy(gfx::Context& ctx, ToneMapPass& pass) {

@@ -16,8 +16,10 @@ struct ToneMapPass {
 
 ToneMapPass createToneMapPass(gfx::Context& ctx);
 void resize(gfx::Context& ctx, ToneMapPass& pass, VkExtent2D extent);
-// Leaves `final` in SHADER_READ_ONLY_OPTIMAL.
-void record(VkCommandBuffer cmd, ToneMapPass& pass, const ComposePass& compose, float exposure);
+// Writes `final` (its readers, the read-back and the viewer's blit, declare their use).
+// Timer scope "tonemap".
+void record(VkCommandBuffer cmd, ToneMapPass& pass, const ComposePass& compose, float exposure,
+            gfx::GpuTimer* timer = nullptr);
 void destroy(gfx::Context& ctx, ToneMapPass& pass);
 
 } // namespace meridian::render

@@ -49,8 +49,7 @@ WorldAoTexture createWorldAo(gfx::Context& ctx, const FlatScene& flat,
                                        .name = "world AO height"});
     // Row 0 of the field is the south edge and becomes image row 0 (v = 0): the shader fetches
     // by texel index, so no flip is involved.
-    gfx::uploadImage(ctx, ao.height, texels.data(), texels.size() * sizeof(float),
-                     VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    gfx::uploadImage(ctx, ao.height, texels.data(), texels.size() * sizeof(float));
     return ao;
 }
 

@@ -763,16 +763,15 @@ bool Viewer::renderOneFrame(bool screenshot) {
     const gfx::Image& final = gpu_.renderer->frame().finalImage();
     const VkImage target = gpu_.swapchain.images[index];
     VkCommandBuffer cmd = gfx::beginFrame(*gpu_.ctx, gpu_.frame);
-    // renderFrame waited for its frame, so the final image needs only its layout changed.
-    gfx::pipelineBarrier(
-        cmd,
-        {gfx::imageBarrier(final, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_BLIT_BIT,
-                           VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL),
-         // Chained to the acquire semaphore's wait at the blit stage.
-         gfx::imageBarrier(target, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_NONE,
-                           VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_BLIT_BIT,
-                           VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL)});
+    // The final image after the tone map's write (its record); the swapchain image is not a
+    // gfx::Image, its barrier is written here, chained to the acquire semaphore's wait at the
+    // blit stage.
+    gfx::use(cmd, final, gfx::transferRead());
+    gfx::pipelineBarrier(cmd,
+                         gfx::imageBarrier(target, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_NONE,
+                                           VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_BLIT_BIT,
+                                           VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL));
     VkImageBlit blit{};
     blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     blit.srcOffsets[1] = {int32_t(final.extent.width), int32_t(final.extent.height), 1};
@@ -781,17 +780,14 @@ bool Viewer::renderOneFrame(bool screenshot) {
     // Same size and both 8-bit sRGB: NEAREST copies the encoded values (the BGRA swizzle aside).
     vkCmdBlitImage(cmd, final.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_NEAREST);
-    gfx::pipelineBarrier(
-        cmd,
-        {gfx::imageBarrier(
-             final, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_NONE,
-             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-             VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
-         gfx::imageBarrier(
-             target, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-             VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-             VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL)});
+    // The next frame's tone map waits on the blit's read from the final image's record.
+    gfx::pipelineBarrier(cmd, gfx::imageBarrier(target, VK_PIPELINE_STAGE_2_BLIT_BIT,
+                                                VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                                VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                                VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT |
+                                                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                                                VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL));
     VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
     rp.renderPass = gpu_.uiPass;
     rp.framebuffer = gpu_.framebuffers[index];

@@ -32,6 +32,7 @@ TEST_F(Compute, MillionValuesMatchCpu) {
     Buffer out = createBuffer(
         c, {count * 8ull, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUsage::GpuOnly, "fill output"});
     submitOnce(c, [&](VkCommandBuffer cmd) {
+        use(cmd, out, storageWrite(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT));
         bindPipeline(cmd, fill);
         pushBindings(cmd, fill, Bindings().buffer(0, out));
         pushConstants(cmd, fill, FillParams{count, seed});
@@ -111,6 +112,7 @@ TEST_F(Compute, TimestampsGiveNonNegativeMilliseconds) {
         VkCommandBuffer cmd = beginFrame(c, frame);
         timerReset(cmd, timer);
         timerBegin(cmd, timer, "fill");
+        use(cmd, out, storageWrite(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT));
         bindPipeline(cmd, fill);
         pushBindings(cmd, fill, Bindings().buffer(0, out));
         pushConstants(cmd, fill, FillParams{count, 1u});

@@ -58,19 +58,14 @@ TEST_F(Graphics, TriangleCoverageMatchesEdgeFunctions) {
         ndc[i] = glm::vec4(corners[i] / float(kSize) * 2.0f - 1.0f, 0.0f, 0.0f);
 
     submitOnce(c, [&](VkCommandBuffer cmd) {
-        pipelineBarrier(cmd, imageBarrier(target, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                                          VK_IMAGE_LAYOUT_UNDEFINED,
-                                          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                                          VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL));
+        use(cmd, target, colorAttachment().discarding());
         beginRendering(cmd, {kSize, kSize}, {ColorTarget{.view = target.view}});
         bindPipeline(cmd, pipeline);
         pushConstants(cmd, pipeline, ndc);
         vkCmdDraw(cmd, 3, 1, 0, 0);
         endRendering(cmd);
     });
-    std::vector<uint32_t> pixels =
-        readImageUint(c, target, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    std::vector<uint32_t> pixels = readImageUint(c, target);
     ASSERT_EQ(pixels.size(), size_t(kSize) * kSize * 4);
     uint32_t wrong = 0;
     for (uint32_t i = 0; i < kSize * kSize; ++i) {
@@ -102,8 +97,7 @@ TEST_F(Graphics, FullScreenPassSamplesTexture) {
         for (uint32_t x = 0; x < size; ++x)
             texels.insert(texels.end(), {float(x) / 16.0f, float(y) / 16.0f, 0.5f, 1.0f});
     std::vector<uint8_t> bytes = encodeTexels(source.format, texels);
-    uploadImage(c, source, bytes.data(), bytes.size(), VK_IMAGE_LAYOUT_UNDEFINED,
-                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    uploadImage(c, source, bytes.data(), bytes.size());
     Image target = createImage(c, {ImageKind::Image2D, VK_FORMAT_R32G32B32A32_SFLOAT, size, size, 1,
                                    1, 1, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "tint target"});
     VkSampler sampler =
@@ -116,11 +110,8 @@ TEST_F(Graphics, FullScreenPassSamplesTexture) {
 
     Frame frame = createFrame(c);
     VkCommandBuffer cmd = beginFrame(c, frame);
-    pipelineBarrier(cmd, {imageBarrier(target, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                                       VK_IMAGE_LAYOUT_UNDEFINED,
-                                       VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                       VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                                       VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL)});
+    use(cmd, source, sampled(VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT));
+    use(cmd, target, colorAttachment().discarding());
     beginRendering(cmd, {size, size}, {ColorTarget{.view = target.view}});
     bindPipeline(cmd, tint);
     pushBindings(cmd, tint, Bindings().sampled(0, source.view, sampler));
@@ -130,7 +121,7 @@ TEST_F(Graphics, FullScreenPassSamplesTexture) {
     submitFrame(c, frame);
     waitFrame(c, frame);
 
-    std::vector<float> rgba = readImageFloat(c, target, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    std::vector<float> rgba = readImageFloat(c, target);
     ASSERT_EQ(rgba.size(), texels.size());
     for (size_t i = 0; i < rgba.size(); ++i)
         ASSERT_NEAR(rgba[i], texels[i] * tintColor[int(i % 4)], 1e-3f) << "channel " << i;

@@ -30,9 +30,10 @@ void roundTrip(Context& c, ImageDesc desc, uint32_t mip = 0) {
     } else {
         for (uint8_t& v : data) v = uint8_t(rng());
     }
-    uploadImage(c, a, data.data(), data.size(), VK_IMAGE_LAYOUT_UNDEFINED,
-                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, mip);
+    uploadImage(c, a, data.data(), data.size(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, mip);
     submitOnce(c, [&](VkCommandBuffer cmd) {
+        // Only this mip of b is written and read back: a barrier of its own (b's record is the
+        // whole image's, so it is set by hand to what the copy leaves).
         pipelineBarrier(cmd, imageBarrier(b.image, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
                                           VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT,
                                           VK_ACCESS_2_TRANSFER_WRITE_BIT,
@@ -44,14 +45,12 @@ void roundTrip(Context& c, ImageDesc desc, uint32_t mip = 0) {
                          std::max(a.extent.depth >> mip, 1u)};
         vkCmdCopyImage(cmd, a.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, b.image,
                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-        // The read-back below reads b in TRANSFER_DST layout after this copy has written it.
-        pipelineBarrier(
-            cmd, imageBarrier(b.image, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                              VK_ACCESS_2_TRANSFER_READ_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                              b.aspect, mip, 1));
     });
-    std::vector<uint8_t> back = readImage(c, b, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, mip);
+    b.sync = SyncState{.layout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                       .writeStages = VK_PIPELINE_STAGE_2_COPY_BIT,
+                       .writeAccess = VK_ACCESS_2_TRANSFER_WRITE_BIT};
+    // readImage waits for the copy's write from b's record.
+    std::vector<uint8_t> back = readImage(c, b, mip);
     ASSERT_EQ(back.size(), data.size());
     EXPECT_TRUE(back == data) << "round trip changed the texels";
     destroyImage(c, b);
@@ -109,10 +108,8 @@ TEST_F(Images, UploadSizeMismatchThrows) {
     Context& c = ctx();
     Image img = createImage(c, {ImageKind::Image2D, VK_FORMAT_R8G8B8A8_UNORM, 4, 4});
     std::vector<uint8_t> data(4 * 4 * 4 - 1);
-    EXPECT_THROW(uploadImage(c, img, data.data(), data.size(), VK_IMAGE_LAYOUT_UNDEFINED,
-                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
-                 Error);
-    EXPECT_THROW(readImage(c, img, VK_IMAGE_LAYOUT_UNDEFINED), Error);
+    EXPECT_THROW(uploadImage(c, img, data.data(), data.size()), Error);
+    EXPECT_THROW(readImage(c, img), Error); // never written: UNDEFINED
     destroyImage(c, img);
 }
 

@@ -52,6 +52,9 @@ TEST_F(SharedHeader, BasisReconstructionMatchesCpp) {
         createBuffer(c, {count * sizeof(BasisTestOutput), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                          MemoryUsage::GpuOnly, "basis outputs"});
     submitOnce(c, [&](VkCommandBuffer cmd) {
+        Barriers(cmd)
+            .use(in, storageRead(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT))
+            .use(out, storageWrite(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT));
         bindPipeline(cmd, pipeline);
         pushBindings(cmd, pipeline, Bindings().buffer(0, in).buffer(1, out));
         pushConstants(cmd, pipeline, count);

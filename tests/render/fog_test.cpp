@@ -268,22 +268,16 @@ TEST_F(Fog, HomogeneousMediumMatchesTheClosedFormAtFroxelsAndPixels) {
     gfx::Image posImage = image("positions"), colourImage = image("colours");
     gfx::Image result = image("fogged"), fogOut = image("fog texel");
     gfx::uploadImage(ctx(), posImage, positions.data(), positions.size() * 4,
-                     VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
+                     VK_IMAGE_LAYOUT_GENERAL);
     gfx::uploadImage(ctx(), colourImage, colours.data(), colours.size() * 4,
-                     VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
+                     VK_IMAGE_LAYOUT_GENERAL);
+    // recordApply declares its uses of the four images (gfx/sync.h).
+    enableFogApply(ctx(), pass);
     gfx::submitOnce(ctx(), [&](VkCommandBuffer cmd) {
-        using namespace gfx;
-        pipelineBarrier(
-            cmd, {imageBarrier(result, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                               VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL),
-                  imageBarrier(fogOut, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                               VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL)});
         recordApply(cmd, pass, posImage, colourImage, result, fogOut);
     });
-    const std::vector<float> fogged = gfx::readImageFloat(ctx(), result, VK_IMAGE_LAYOUT_GENERAL);
-    const std::vector<float> texels = gfx::readImageFloat(ctx(), fogOut, VK_IMAGE_LAYOUT_GENERAL);
+    const std::vector<float> fogged = gfx::readImageFloat(ctx(), result);
+    const std::vector<float> texels = gfx::readImageFloat(ctx(), fogOut);
     float worstPixel = 0.0f, worstPixelT = 0.0f;
     int checked = 0;
     for (uint32_t py = 0; py < h; ++py)

@@ -13,6 +13,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 using namespace meridian;
 using namespace meridian::render;
 
@@ -263,4 +267,75 @@ TEST_F(Frame, PlaneAndWallMatchClosedForm) {
         }
     EXPECT_GT(shadowPixels, 20);
     EXPECT_GT(litPixels, 200);
+}
+
+// Three frames in a row with nothing read back between them (a read-back's barriers would hide
+// cross-frame hazards): every target rewritten each frame, the SSAO and fog histories, the rain's
+// drop buffers and counters, the atlas upload, under rain and fog with the camera moving. The
+// fixture fails the test on any validation message, synchronization hazards included; the second
+// frame has SSAO and SSR off, so the third reads targets that a skipped pass did not touch.
+TEST_F(Frame, ThreeFramesInARowUnderRainAndFog) {
+    const World world = blocks();
+    const FlatScene flat = flatten(world);
+    const bake::Bake b = test::syntheticBake(
+        vec2(-64.0f, -64.0f), ivec2(4, 4), 16, 2.0f,
+        [](ivec2, uint32_t) {
+            bake::ProbeIrradiance p;
+            for (vec3& v : p.basis) v = vec3(0.2f);
+            return p;
+        },
+        [](ivec2) {
+            bake::ProbeInfo info;
+            info.state = bake::ProbeState::Baked;
+            info.z = 1.5f;
+            return info;
+        });
+    FrameSettings settings;
+    settings.cascades.mapSize = 256;
+    settings.fog.width = 32;
+    settings.fog.height = 18;
+    settings.fog.slices = 16;
+    settings.rain.capacity = 9 * 1024;
+    FrameRenderer renderer(ctx(), world, flat, 16, b.timeCount(), settings);
+    Camera cam;
+    cam.position = vec3(-20.0f, -30.0f, 10.0f);
+    cam.target = vec3(0.0f, 0.0f, 2.0f);
+    const SlotTags tags = test::residentWindow(renderer.atlas(), b, cam.position);
+    FrameLighting lighting;
+    lighting.lightDirection = glm::normalize(vec3(0.3f, -0.4f, 0.8f));
+    lighting.lightIrradiance = vec3(1.5f);
+    lighting.sky = {vec3(0.3f), vec3(0.3f), vec3(0.3f), vec3(0.3f), vec3(0.5f), vec3(0.05f)};
+    lighting.wetness = 0.8f;
+    lighting.rain = 1.0f;
+    lighting.wind = vec3(1.0f, 0.5f, 0.0f);
+    lighting.fog.scattering = vec3(0.02f);
+    lighting.fog.heightFalloff = 0.1f;
+
+    const std::vector<std::string> scopes = {"upload",  "gbuffer", "shadows",       "lighting",
+                                             "ssao",    "ssr",     "rain simulate", "rain draw",
+                                             "compose", "tonemap"};
+    Image8 first;
+    for (int frame = 0; frame < 3; ++frame) {
+        SCOPED_TRACE(frame);
+        renderer.settings().ssao.enabled = frame != 1;
+        renderer.settings().ssr.enabled = frame != 1;
+        cam.position.x += 6.0f;
+        lighting.time = 0.1 * frame;
+        const shared::ProbeGiConstants constants = makeProbeGiConstants(
+            ProbeGiSettings{}, b.settings, b.grid, tags, shared::TimeBlend{4, 4, 0.0f},
+            cam.position, lighting.lightIrradiance);
+        renderer.render(cam, {96, 64}, lighting, constants);
+        std::vector<std::string> names;
+        for (const PassTiming& t : renderer.timings()) names.push_back(t.name);
+        for (const std::string& s : scopes)
+            EXPECT_NE(std::find(names.begin(), names.end(), s), names.end()) << s;
+        if (frame == 0) first = renderer.readFinal(); // read-backs only after frames 1 and 3
+    }
+    const Image8 last = renderer.readFinal();
+    ASSERT_EQ(last.rgba.size(), first.rgba.size());
+    // The camera moved 12 m: the frames differ (the last frame is not a stale one).
+    size_t differing = 0;
+    for (size_t i = 0; i < last.rgba.size(); ++i) differing += last.rgba[i] != first.rgba[i];
+    EXPECT_GT(differing, last.rgba.size() / 100);
+    EXPECT_GT(renderer.rainStats().simulated, 0u);
 }

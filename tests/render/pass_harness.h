@@ -54,7 +54,7 @@ struct GBufferHarness {
         ImageF out;
         out.width = img.extent.width;
         out.height = img.extent.height;
-        out.rgba = gfx::readImageFloat(ctx, img, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+        out.rgba = gfx::readImageFloat(ctx, img);
         return out;
     }
 };

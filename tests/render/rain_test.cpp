@@ -82,7 +82,7 @@ gfx::Image emptyPositions(gfx::Context& ctx) {
                                             .name = "no positions"});
     std::vector<float> zeros(size_t(kExtent.width) * kExtent.height * 4, 0.0f);
     gfx::uploadImage(ctx, img, zeros.data(), zeros.size() * sizeof(float),
-                     VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     return img;
 }
 
@@ -251,8 +251,7 @@ TEST_F(Rain, EveryCollisionMakesSixSplashesWhereTheCpuFindsIt) {
     GroundRig rig(c);
     RainPass pass = createRainPass(c, smallSettings());
     const RainInputs in = rainInputs(1.0f);
-    const std::vector<float> pos =
-        gfx::readImageFloat(c, rig.g.gbuffer.position, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    const std::vector<float> pos = gfx::readImageFloat(c, rig.g.gbuffer.position);
     const RainSettings& s = pass.settings;
     const vec3 cam = in.camera.position;
     const vec2 origin = sh::rainWindowOrigin(cam, s.clusterSize);

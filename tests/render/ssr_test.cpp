@@ -81,7 +81,7 @@ gfx::Image uploadLayer(gfx::Context& ctx, uint32_t w, uint32_t h, const std::vec
     gfx::Image img = gfx::createImage(
         ctx, {.format = VK_FORMAT_R16G16B16A16_SFLOAT, .width = w, .height = h, .name = name});
     const std::vector<uint8_t> bytes = gfx::encodeTexels(img.format, rgba);
-    gfx::uploadImage(ctx, img, bytes.data(), bytes.size(), VK_IMAGE_LAYOUT_UNDEFINED,
+    gfx::uploadImage(ctx, img, bytes.data(), bytes.size(),
                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     return img;
 }
@@ -102,8 +102,7 @@ SsrRun runSsr(gfx::Context& ctx, const World& world, const Camera& cam, VkExtent
     SsrRun run;
     run.position = g.read(g.gbuffer.position);
     run.normal = g.read(g.gbuffer.normal);
-    std::vector<float> albedo =
-        gfx::readImageFloat(ctx, g.gbuffer.albedo, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    std::vector<float> albedo = gfx::readImageFloat(ctx, g.gbuffer.albedo);
     // The albedo target is sRGB-encoded and the read-back returns the stored (encoded) values:
     // decode them, as FrameRenderer::readLayer does, so that direct = the linear albedo.
     for (size_t i = 0; i < albedo.size(); ++i)

@@ -86,12 +86,17 @@ int main(int argc, char** argv) {
             // a tenth more for the spawns the rain map refuses under roofs.
             s.density =
                 1.1f * float(n) / (9.0f * s.clusterSize * s.clusterSize * (s.above + s.below));
-            render::RainPass pass = render::createRainPass(ctx, s, &map);
-            // Both streak paths draw the same drops (the frame's pass makes only its own).
-            render::addRainRenderPath(ctx, pass, render::RainRenderPath::Instanced);
-            if (ctx.features.geometryShader)
-                render::addRainRenderPath(ctx, pass, render::RainRenderPath::GeometryShader);
+            render::RainSimulatePass pass = render::createRainSimulatePass(ctx, s, &map);
+            // Both streak paths draw the same drops: one draw pass per path.
+            render::RainDrawPass instanced =
+                render::createRainDrawPass(ctx, s, render::RainRenderPath::Instanced);
+            render::RainDrawPass gsDraw;
+            if (ctx.features.geometryShader) {
+                gsDraw = render::createRainDrawPass(ctx, s, render::RainRenderPath::GeometryShader);
+                render::resize(ctx, gsDraw, extent);
+            }
             render::resize(ctx, pass, extent);
+            render::resize(ctx, instanced, extent);
             render::RainInputs in;
             in.camera = cam;
             in.aspect = float(width) / float(height);
@@ -107,17 +112,15 @@ int main(int argc, char** argv) {
                 gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
                     gfx::timerReset(cmd, timer);
                     gfx::timerBegin(cmd, timer, "simulate");
-                    render::recordSimulate(cmd, pass, in, g.gbuffer.position);
+                    render::record(cmd, pass, in, g.gbuffer.position);
                     gfx::timerEnd(cmd, timer);
                     if (ctx.features.geometryShader) {
-                        pass.path = render::RainRenderPath::GeometryShader;
                         gfx::timerBegin(cmd, timer, "gs");
-                        render::recordDraw(cmd, pass, g.gbuffer.depth);
+                        render::record(cmd, gsDraw, pass, g.gbuffer.depth);
                         gfx::timerEnd(cmd, timer);
                     }
-                    pass.path = render::RainRenderPath::Instanced;
                     gfx::timerBegin(cmd, timer, "instanced");
-                    render::recordDraw(cmd, pass, g.gbuffer.depth);
+                    render::record(cmd, instanced, pass, g.gbuffer.depth);
                     gfx::timerEnd(cmd, timer);
                 });
                 st = render::rainStats(pass);
@@ -134,6 +137,8 @@ int main(int argc, char** argv) {
                                                    : std::string("n/a"),
                        median(inst));
             gfx::destroyGpuTimer(ctx, timer);
+            render::destroy(ctx, instanced);
+            render::destroy(ctx, gsDraw);
             render::destroy(ctx, pass);
         }
     } catch (const std::exception& e) {

@@ -24,7 +24,7 @@ void resize(gfx::Context& ctx, ComposePass& pass, VkExtent2D extent);
 // Reads the lighting pass's layers and its constants buffer, the SSAO image (r = AO) and the SSR
 // image (rgb reflected radiance, a reflectance), declaring each read (gfx/sync.h: whatever wrote
 // them, the barrier comes from their records); writes `combined`, `lit` and `fog`. `fog`: the
-// FogPass recorded before (its integrated volume, its constants). `rain`: RainPass::target
+// FogPass recorded before (its integrated volume, its constants). `rain`: RainDrawPass::target
 // (premultiplied, already fogged), laid over the fogged image: combined = combined (1 - rain.a) +
 // rain.rgb.
 void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,

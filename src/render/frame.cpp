@@ -10,7 +10,9 @@ namespace meridian::render {
 static_assert(FramePass<GBufferPass> && FramePass<ShadowPass> && FramePass<LightingPass> &&
               FramePass<ComposePass> && FramePass<ToneMapPass>);
 static_assert(ConfigurablePass<SsaoPass, SsaoSettings> && ConfigurablePass<SsrPass, SsrSettings> &&
-              ConfigurablePass<FogPass, FogSettings> && ConfigurablePass<RainPass, RainSettings>);
+              ConfigurablePass<FogPass, FogSettings> &&
+              ConfigurablePass<RainSimulatePass, RainSettings> &&
+              ConfigurablePass<RainDrawPass, RainSettings>);
 
 FrameRenderer::FrameRenderer(gfx::Context& ctx, const World& world, const FlatScene& flat,
                              uint32_t probesPerSide, uint32_t times, const FrameSettings& settings)
@@ -27,8 +29,9 @@ FrameRenderer::FrameRenderer(gfx::Context& ctx, const World& world, const FlatSc
     fog_ = createFogPass(ctx, settings.fog);
     {
         const HeightField rainMap = buildWorldRainMap(flat, settings.rain.rainMapTexel);
-        rain_ = createRainPass(ctx, settings.rain, &rainMap);
+        rainSim_ = createRainSimulatePass(ctx, settings.rain, &rainMap);
     }
+    rainDraw_ = createRainDrawPass(ctx, settings.rain);
     lights_ = world.lights;
     compose_ = createComposePass(ctx);
     tonemap_ = createToneMapPass(ctx);
@@ -41,7 +44,8 @@ FrameRenderer::~FrameRenderer() {
     gfx::destroyGpuTimer(ctx_, timer_);
     destroy(ctx_, tonemap_);
     destroy(ctx_, compose_);
-    destroy(ctx_, rain_);
+    destroy(ctx_, rainDraw_);
+    destroy(ctx_, rainSim_);
     destroy(ctx_, fog_);
     destroy(ctx_, ssr_);
     destroy(ctx_, ssao_);
@@ -64,14 +68,16 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     configure(ctx_, ssao_, settings_.ssao);
     configure(ctx_, ssr_, settings_.ssr);
     if (!(fog_.settings == settings_.fog)) configure(ctx_, fog_, settings_.fog);
-    configure(ctx_, rain_, settings_.rain);
+    configure(ctx_, rainSim_, settings_.rain);
+    configure(ctx_, rainDraw_, settings_.rain);
     resize(ctx_, gbuffer_, extent);
     resize(ctx_, shadow_, extent);
     resize(ctx_, lightingPass_, extent);
     resize(ctx_, ssao_, extent);
     resize(ctx_, ssr_, extent);
     resize(ctx_, fog_, extent);
-    resize(ctx_, rain_, extent);
+    resize(ctx_, rainSim_, extent);
+    resize(ctx_, rainDraw_, extent);
     resize(ctx_, compose_, extent);
     resize(ctx_, tonemap_, extent);
     extent_ = extent;
@@ -136,7 +142,8 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     fogIn.nightLights = light.nightLights;
     fogIn.time = light.time;
     record(cmd, fog_, fogIn, &timer_);
-    // Rain (docs/rain.md): one simulation step against this frame's G-buffer, then the streaks
+    // Rain (docs/rain.md), two passes: one simulation step against this frame's G-buffer, then the
+    // streaks
     // into the rain layer, lit by the main light (through its shadow cascades) and sky and fogged
     // by the volume just built; compose lays the layer over the fogged frame. Scopes "rain
     // simulate" and "rain draw".
@@ -149,13 +156,14 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     rainIn.lightIrradiance = light.lightIrradiance;
     rainIn.sky = light.sky;
     rainIn.fog = &fog_;
-    // The drops' main light through the cascades rendered above (recordDraw declares their read
-    // by the streaks' vertex / geometry stage).
+    // The drops' main light through the cascades rendered above (the draw pass declares their
+    // read by the streaks' vertex / geometry stage).
     rainIn.shadows = settings_.shadows ? &shadow_ : nullptr;
     rainIn.cascades = settings_.shadows ? &cascades_ : nullptr;
-    recordSimulate(cmd, rain_, rainIn, gbuffer_.position, &timer_);
-    recordDraw(cmd, rain_, gbuffer_.depth, &timer_);
-    record(cmd, compose_, gbuffer_, lightingPass_, ssao_.ao, ssr_.ssr, fog_, rain_.target, &timer_);
+    record(cmd, rainSim_, rainIn, gbuffer_.position, &timer_);
+    record(cmd, rainDraw_, rainSim_, gbuffer_.depth, &timer_);
+    record(cmd, compose_, gbuffer_, lightingPass_, ssao_.ao, ssr_.ssr, fog_, rainDraw_.target,
+           &timer_);
     record(cmd, tonemap_, compose_, light.exposure, &timer_);
     gfx::submitFrame(ctx_, frame_);
     gfx::waitFrame(ctx_, frame_);
@@ -201,7 +209,7 @@ ImageF FrameRenderer::readLayer(Layer layer) {
         image = &compose_.fog;
         break;
     case Layer::Rain:
-        image = &rain_.target;
+        image = &rainDraw_.target;
         break;
     }
     if (!image || !image->image) fail("render: no frame has been rendered yet");

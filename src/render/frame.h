@@ -111,9 +111,10 @@ class FrameRenderer {
     // The volumetric fog of the last frame (its integrated volume and constants: what transparent
     // surfaces and particles apply with shared/fog.h).
     const FogPass& fog() const { return fog_; }
-    // GPU rain (docs/rain.md): its pass and the counts of the last frame.
-    const RainPass& rain() const { return rain_; }
-    RainStats rainStats() const { return render::rainStats(rain_); }
+    // GPU rain (docs/rain.md): its two passes and the counts of the last frame.
+    const RainSimulatePass& rainSimulate() const { return rainSim_; }
+    const RainDrawPass& rainDraw() const { return rainDraw_; }
+    RainStats rainStats() const { return render::rainStats(rainSim_); }
     const shared::LightingConstants& lightingConstants() const { return lighting_; }
     VkExtent2D extent() const { return extent_; }
     uint32_t lastAtlasUploads() const { return atlas_.uploadsRecorded; }
@@ -138,7 +139,8 @@ class FrameRenderer {
     SsaoPass ssao_;
     SsrPass ssr_;
     FogPass fog_;
-    RainPass rain_;
+    RainSimulatePass rainSim_;
+    RainDrawPass rainDraw_;
     std::vector<Light> lights_; // the world's point and spot lights, for the fog
     ComposePass compose_;
     ToneMapPass tonemap_;

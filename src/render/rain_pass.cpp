@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "render/fog_pass.h"
 #include "render/gbuffer.h"
+#include "render/pass.h"
 #include "scene/raytrace.h"
 
 #include <algorithm>
@@ -92,7 +93,7 @@ RainRenderPath defaultRainRenderPath(const gfx::Context& ctx) {
 
 namespace {
 
-void uploadRainMap(gfx::Context& ctx, RainPass& pass, const HeightField* occlusion) {
+void uploadRainMap(gfx::Context& ctx, RainSimulatePass& pass, const HeightField* occlusion) {
     gfx::destroyBuffer(ctx, pass.rainMap);
     pass.occlusion = occlusion ? *occlusion : HeightField{};
     std::vector<float> heights = pass.occlusion.heights;
@@ -106,14 +107,11 @@ void uploadRainMap(gfx::Context& ctx, RainPass& pass, const HeightField* occlusi
 
 } // namespace
 
-RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
-                        const HeightField* occlusion) {
+RainSimulatePass createRainSimulatePass(gfx::Context& ctx, const RainSettings& settings,
+                                        const HeightField* occlusion) {
     validate(settings);
-    RainPass p;
+    RainSimulatePass p;
     p.settings = settings;
-    p.path = settings.path.value_or(defaultRainRenderPath(ctx));
-    if (p.path == RainRenderPath::GeometryShader && !ctx.features.geometryShader)
-        p.path = RainRenderPath::Instanced; // the device has none: fall back
     p.segment = settings.capacity / 9;
 
     p.spawnCs = gfx::loadShader(ctx, "rain_spawn.comp");
@@ -122,7 +120,6 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
     p.spawn = gfx::createComputePipeline(ctx, p.spawnCs);
     p.update = gfx::createComputePipeline(ctx, p.updateCs);
     p.finalize = gfx::createComputePipeline(ctx, p.finalizeCs);
-    addRainRenderPath(ctx, p, p.path);
 
     const VkDeviceSize dropBytes = VkDeviceSize(p.segment) * 9 * sizeof(sh::RainDrop);
     for (int i = 0; i < 2; ++i)
@@ -160,30 +157,22 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
                                              .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                              .memory = gfx::MemoryUsage::Upload,
                                              .name = "rain constants"});
-
-    p.noFog = gfx::createImage(ctx, {.kind = gfx::ImageKind::Image3D,
-                                     .format = VK_FORMAT_R16G16B16A16_SFLOAT,
-                                     .name = "rain no fog"});
-    const float none[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-    const std::vector<uint8_t> texel = gfx::encodeTexels(VK_FORMAT_R16G16B16A16_SFLOAT, none);
-    gfx::uploadImage(ctx, p.noFog, texel.data(), texel.size());
     p.pointSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_NEAREST,
                                               .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
                                               .name = "rain point"});
-    p.linearSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR, .name = "rain linear"});
-    // Without shadow maps the streak shaders still need a shadow map bound (they skip the
-    // lookup, RainConstants::shadow.z = 0).
-    p.noShadow = createUnshadowedMap(ctx, "rain no shadow");
     return p;
 }
 
-void addRainRenderPath(gfx::Context& ctx, RainPass& p, RainRenderPath path) {
-    if (path == RainRenderPath::GeometryShader && !ctx.features.geometryShader)
-        fail("rain: the geometry-shader path needs a device with geometry shaders");
-    gfx::Pipeline& target =
-        path == RainRenderPath::GeometryShader ? p.drawGeometry : p.drawInstanced;
-    if (target.pipeline) return;
-    if (!p.streakFs.module) p.streakFs = gfx::loadShader(ctx, "rain_streak.frag");
+RainDrawPass createRainDrawPass(gfx::Context& ctx, const RainSettings& settings,
+                                std::optional<RainRenderPath> path) {
+    validate(settings);
+    RainDrawPass p;
+    p.enabled = settings.enabled;
+    p.path = path.value_or(settings.path.value_or(defaultRainRenderPath(ctx)));
+    if (p.path == RainRenderPath::GeometryShader && !ctx.features.geometryShader)
+        p.path = RainRenderPath::Instanced; // the device has none: fall back
+    // Only the pipeline of this path: the pass never draws with the other.
+    p.fs = gfx::loadShader(ctx, "rain_streak.frag");
     gfx::GraphicsDesc g{.colorFormats = {kRainFormat},
                         .depthFormat = kDepthFormat,
                         .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP,
@@ -191,25 +180,40 @@ void addRainRenderPath(gfx::Context& ctx, RainPass& p, RainRenderPath path) {
                         .depthWrite = false,
                         .depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL,
                         .blend = {gfx::blendAlpha()}};
-    if (path == RainRenderPath::Instanced) {
-        p.instancedVs = gfx::loadShader(ctx, "rain_streak_instanced.vert");
-        g.shaders = {&p.instancedVs, &p.streakFs};
+    if (p.path == RainRenderPath::Instanced) {
+        p.vs = gfx::loadShader(ctx, "rain_streak_instanced.vert");
+        g.shaders = {&p.vs, &p.fs};
         g.name = "rain streaks (instanced)";
     } else {
-        p.pointsVs = gfx::loadShader(ctx, "rain_streak_points.vert");
-        p.streakGs = gfx::loadShader(ctx, "rain_streak.geom");
-        g.shaders = {&p.pointsVs, &p.streakGs, &p.streakFs};
+        p.vs = gfx::loadShader(ctx, "rain_streak_points.vert");
+        p.gs = gfx::loadShader(ctx, "rain_streak.geom");
+        g.shaders = {&p.vs, &p.gs, &p.fs};
         g.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
         g.name = "rain streaks (geometry shader)";
     }
-    target = gfx::createGraphicsPipeline(ctx, g);
+    p.pipeline = gfx::createGraphicsPipeline(ctx, g);
+    p.noFog = gfx::createImage(ctx, {.kind = gfx::ImageKind::Image3D,
+                                     .format = VK_FORMAT_R16G16B16A16_SFLOAT,
+                                     .name = "rain no fog"});
+    const float none[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+    const std::vector<uint8_t> texel = gfx::encodeTexels(VK_FORMAT_R16G16B16A16_SFLOAT, none);
+    gfx::uploadImage(ctx, p.noFog, texel.data(), texel.size());
+    p.linearSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR, .name = "rain linear"});
+    // Without shadow maps the streak shaders still need a shadow map bound (they skip the
+    // lookup, RainConstants::shadow.z = 0).
+    p.noShadow = createUnshadowedMap(ctx, "rain no shadow");
+    return p;
 }
 
-void configure(gfx::Context&, RainPass& pass, const RainSettings& settings) {
+void configure(gfx::Context&, RainSimulatePass& pass, const RainSettings& settings) {
     pass.settings.enabled = settings.enabled;
 }
 
-void setRainMap(gfx::Context& ctx, RainPass& pass, const HeightField& occlusion) {
+void configure(gfx::Context&, RainDrawPass& pass, const RainSettings& settings) {
+    pass.enabled = settings.enabled;
+}
+
+void setRainMap(gfx::Context& ctx, RainSimulatePass& pass, const HeightField& occlusion) {
     // No wait: the caller's last frame has finished (the frame waits once, before it changes
     // any pass).
     uploadRainMap(ctx, pass, &occlusion);
@@ -226,7 +230,11 @@ HeightField buildWorldRainMap(const FlatScene& flat, float texelSize) {
                               vec2(b.extent()) + vec2(8.0f * texel), texel);
 }
 
-void resize(gfx::Context& ctx, RainPass& pass, VkExtent2D extent) {
+void resize(gfx::Context&, RainSimulatePass& pass, VkExtent2D extent) {
+    pass.drawExtent = extent;
+}
+
+void resize(gfx::Context& ctx, RainDrawPass& pass, VkExtent2D extent) {
     if (pass.extent.width == extent.width && pass.extent.height == extent.height &&
         pass.target.image)
         return;
@@ -241,13 +249,13 @@ void resize(gfx::Context& ctx, RainPass& pass, VkExtent2D extent) {
     pass.extent = extent;
 }
 
-void reset(RainPass& pass) {
+void reset(RainSimulatePass& pass) {
     pass.clearCounters = true;
     pass.warm = false;
     pass.spawnCarry = 0.0;
 }
 
-RainSpawnPlan planRainSpawn(const RainPass& pass, const RainInputs& in) {
+RainSpawnPlan planRainSpawn(const RainSimulatePass& pass, const RainInputs& in) {
     const RainSettings& s = pass.settings;
     RainSpawnPlan plan;
     const float top = in.camera.position.z + s.above;
@@ -308,8 +316,8 @@ std::array<bool, 9> rainVisibleClusters(const sh::RainConstants& c) {
     return visible;
 }
 
-void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
-                    const gfx::Image& positions, gfx::GpuTimer* timer) {
+void record(VkCommandBuffer cmd, RainSimulatePass& pass, const RainInputs& in,
+            const gfx::Image& positions, gfx::GpuTimer* timer) {
     using namespace gfx;
     const RainSettings& s = pass.settings;
     const RainSpawnPlan plan = planRainSpawn(pass, in);
@@ -333,7 +341,7 @@ void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
         glm::ivec4(int(map.width), int(map.height), int(s.randomCount - 1), int(pass.frameIndex));
     c.splash = vec4(s.splashUpSpeed, s.splashOutSpeed, s.splashMassFraction, kSplashLift);
     c.drops = vec4(s.minRadius, s.maxRadius, 0.0f, 0.0f);
-    const VkExtent2D draw = pass.extent.width ? pass.extent : VkExtent2D{1, 1};
+    const VkExtent2D draw = pass.drawExtent.width ? pass.drawExtent : VkExtent2D{1, 1};
     c.extent = vec4(float(positions.extent.width), float(positions.extent.height),
                     float(draw.width), float(draw.height));
     c.streak = vec4(s.dropWidth, s.splashWidth, s.exposure, s.minLength);
@@ -435,14 +443,15 @@ void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
     ++pass.frameIndex;
 }
 
-void recordDraw(VkCommandBuffer cmd, RainPass& pass, const gfx::Image& depth,
-                gfx::GpuTimer* timer) {
+void record(VkCommandBuffer cmd, RainDrawPass& pass, const RainSimulatePass& sim,
+            const gfx::Image& depth, gfx::GpuTimer* timer) {
     using namespace gfx;
-    if (!pass.target.image) fail("rain: recordDraw before resize()");
+    if (!pass.target.image) fail("rain: the draw pass is recorded before resize()");
     if (depth.extent.width != pass.extent.width || depth.extent.height != pass.extent.height)
         fail("rain: depth buffer {}x{} does not match the rain layer {}x{}", depth.extent.width,
              depth.extent.height, pass.extent.width, pass.extent.height);
-    if (timer) timerBegin(cmd, *timer, "rain draw");
+    const PassScope scope(cmd, timer, "rain draw");
+    const bool draw = pass.enabled && sim.settings.enabled;
     {
         // The layer is cleared and blended into; the G-buffer's depth is loaded and tested
         // (stored back unchanged: a store is a write). The drops are read and lit in the vertex
@@ -450,47 +459,42 @@ void recordDraw(VkCommandBuffer cmd, RainPass& pass, const gfx::Image& depth,
         const VkPipelineStageFlags2 preRaster = VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT;
         Barriers before(cmd);
         before.use(pass.target, colorAttachment(true).discarding()).use(depth, depthAttachment());
-        if (pass.settings.enabled) {
-            before.use(pass.counters, indirectRead())
-                .use(pass.drops[pass.current], storageRead(preRaster));
-            if (pass.shadows) before.use(pass.shadows->maps, sampled(preRaster));
-            if (pass.fog)
-                before.use(pass.fog->integrated, sampled(VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT));
+        if (draw) {
+            before.use(sim.counters, indirectRead())
+                .use(sim.drops[sim.current], storageRead(preRaster));
+            if (sim.shadows) before.use(sim.shadows->maps, sampled(preRaster));
+            if (sim.fog)
+                before.use(sim.fog->integrated, sampled(VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT));
         }
     }
     beginRendering(cmd, pass.extent, {ColorTarget{.view = pass.target.view}},
                    DepthTarget{.view = depth.view,
                                .load = VK_ATTACHMENT_LOAD_OP_LOAD,
                                .store = VK_ATTACHMENT_STORE_OP_STORE});
-    if (pass.settings.enabled) {
+    if (draw) {
         const bool gs = pass.path == RainRenderPath::GeometryShader;
-        const Pipeline& pipeline = gs ? pass.drawGeometry : pass.drawInstanced;
-        if (!pipeline.pipeline)
-            fail("rain: no pipeline for the {} path (addRainRenderPath)",
-                 rainRenderPathName(pass.path));
-        bindPipeline(cmd, pipeline);
-        const VkImageView fogView = pass.fog ? pass.fog->integrated.view : pass.noFog.view;
+        bindPipeline(cmd, pass.pipeline);
+        const VkImageView fogView = sim.fog ? sim.fog->integrated.view : pass.noFog.view;
         const VkImageView shadowView =
-            pass.shadows ? pass.shadows->maps.view : pass.noShadow.image.view;
+            sim.shadows ? sim.shadows->maps.view : pass.noShadow.image.view;
         const VkSampler shadowSampler =
-            pass.shadows ? pass.shadows->compareSampler : pass.noShadow.compareSampler;
-        pushBindings(cmd, pipeline,
+            sim.shadows ? sim.shadows->compareSampler : pass.noShadow.compareSampler;
+        pushBindings(cmd, pass.pipeline,
                      Bindings()
-                         .buffer(0, pass.constantsUbo)
-                         .buffer(1, pass.drops[pass.current])
+                         .buffer(0, sim.constantsUbo)
+                         .buffer(1, sim.drops[sim.current])
                          .sampled(2, fogView, pass.linearSampler)
                          .sampled(3, shadowView, shadowSampler));
         const int base = gs ? sh::kRainDrawPointBase : sh::kRainDrawInstBase;
         for (int k = 0; k < 9; ++k)
-            if (pass.visible[size_t(k)])
-                vkCmdDrawIndirect(cmd, pass.counters.buffer, counterOffset(base + 4 * k), 1,
+            if (sim.visible[size_t(k)])
+                vkCmdDrawIndirect(cmd, sim.counters.buffer, counterOffset(base + 4 * k), 1,
                                   sizeof(VkDrawIndirectCommand));
     }
     endRendering(cmd);
-    if (timer) timerEnd(cmd, *timer);
 }
 
-RainStats rainStats(const RainPass& pass) {
+RainStats rainStats(const RainSimulatePass& pass) {
     RainStats s;
     s.capacity = pass.segment * 9;
     const auto* w = static_cast<const uint32_t*>(pass.statsReadback.data);
@@ -515,7 +519,7 @@ RainStats rainStats(const RainPass& pass) {
     return s;
 }
 
-std::vector<sh::RainDrop> readRainDrops(gfx::Context& ctx, const RainPass& pass) {
+std::vector<sh::RainDrop> readRainDrops(gfx::Context& ctx, const RainSimulatePass& pass) {
     const std::vector<uint32_t> words = gfx::readBufferAs<uint32_t>(ctx, pass.counters);
     const std::vector<uint8_t> bytes = gfx::readBuffer(ctx, pass.drops[pass.current]);
     std::vector<sh::RainDrop> out;
@@ -531,24 +535,29 @@ std::vector<sh::RainDrop> readRainDrops(gfx::Context& ctx, const RainPass& pass)
     return out;
 }
 
-void destroy(gfx::Context& ctx, RainPass& pass) {
+void destroy(gfx::Context& ctx, RainSimulatePass& pass) {
     for (gfx::Buffer& b : pass.drops) gfx::destroyBuffer(ctx, b);
     gfx::destroyBuffer(ctx, pass.counters);
     gfx::destroyBuffer(ctx, pass.randoms);
     gfx::destroyBuffer(ctx, pass.rainMap);
     gfx::destroyBuffer(ctx, pass.constantsUbo);
     gfx::destroyBuffer(ctx, pass.statsReadback);
+    gfx::destroySampler(ctx, pass.pointSampler);
+    for (gfx::Pipeline* p : {&pass.spawn, &pass.update, &pass.finalize})
+        gfx::destroyPipeline(ctx, *p);
+    for (gfx::Shader* s : {&pass.spawnCs, &pass.updateCs, &pass.finalizeCs})
+        gfx::destroyShader(ctx, *s);
+    pass = {};
+}
+
+void destroy(gfx::Context& ctx, RainDrawPass& pass) {
     gfx::destroyImage(ctx, pass.target);
     gfx::destroyImage(ctx, pass.noFog);
     destroy(ctx, pass.noShadow);
-    gfx::destroySampler(ctx, pass.pointSampler);
     gfx::destroySampler(ctx, pass.linearSampler);
-    for (gfx::Pipeline* p :
-         {&pass.spawn, &pass.update, &pass.finalize, &pass.drawInstanced, &pass.drawGeometry})
-        gfx::destroyPipeline(ctx, *p);
-    for (gfx::Shader* s : {&pass.spawnCs, &pass.updateCs, &pass.finalizeCs, &pass.instancedVs,
-                           &pass.pointsVs, &pass.streakGs, &pass.streakFs})
-        gfx::destroyShader(ctx, *s);
+    gfx::destroyPipeline(ctx, pass.pipeline);
+    for (gfx::Shader* s : {&pass.vs, &pass.gs, &pass.fs}) gfx::destroyShader(ctx, *s);
+    pass = {};
 }
 
 } // namespace meridian::render

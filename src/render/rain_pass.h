@@ -16,9 +16,10 @@
 // (RainSettings::path). Counts and indirect arguments never leave the GPU to drive anything; a
 // copy of the counters goes to mapped memory only for the statistics (rainStats).
 //
-// Lifecycle, the pass contract (render/pass.h): createRainPass, configure, resize, recordSimulate
-// + recordDraw (per frame), destroy. One frame in flight: the mapped constants are rewritten by
-// recordSimulate.
+// Two passes, each with the pass contract (render/pass.h): RainSimulatePass (update, spawn,
+// finalize) and RainDrawPass (the streaks of one path), each created, configured, resized,
+// // recorded (per frame: the simulation, then the draw that reads it) and destroyed. One frame in
+// flight: the simulation rewrites the mapped constants.
 #pragma once
 
 #include "core/math.h"
@@ -92,9 +93,9 @@ struct RainInputs {
     std::array<vec3, 6> sky{};
     // The fog volume FogPass::record wrote; null: no fog on the rain.
     const FogPass* fog = nullptr;
-    // The main light's cascaded shadow maps ShadowPass::record wrote (recordDraw declares their
-    // read by the vertex / geometry stage that lights each drop) and their matrices; either null:
-    // the drops are lit unshadowed. Both must outlive recordDraw's recording.
+    // The main light's cascaded shadow maps ShadowPass::record wrote (the draw pass declares
+    // their read by the vertex / geometry stage that lights each drop) and their matrices; either
+    // null: the drops are lit unshadowed. Both must outlive the draw pass's recording.
     const ShadowPass* shadows = nullptr;
     const Cascades* cascades = nullptr;
 };
@@ -114,66 +115,80 @@ struct RainStats {
     std::array<uint32_t, 9> perCluster{};
 };
 
-struct RainPass {
+// The simulation pass: the drops, their counters and indirect arguments, the rain map and the
+// frame's constants (which the draw pass binds too).
+struct RainSimulatePass {
     RainSettings settings;
-    RainRenderPath path = RainRenderPath::Instanced;
     uint32_t segment = 0; // drops per cluster segment (capacity / 9)
-    gfx::Shader spawnCs, updateCs, finalizeCs, instancedVs, pointsVs, streakGs, streakFs;
-    gfx::Pipeline spawn, update, finalize, drawInstanced, drawGeometry;
+    gfx::Shader spawnCs, updateCs, finalizeCs;
+    gfx::Pipeline spawn, update, finalize;
     std::array<gfx::Buffer, 2> drops; // RainDrop[9 * segment] each; ping-pong
     gfx::Buffer counters;             // uint[kRainCounterWords]: counts, stats, indirect args
     gfx::Buffer randoms;              // vec4[randomCount], uniform in [0, 1)
     gfx::Buffer rainMap;              // float[width * height] occluder heights
     gfx::Buffer constantsUbo;         // RainConstants, Upload memory
     gfx::Buffer statsReadback;        // copy of `counters` after each frame, Readback memory
-    gfx::Image target;                // RGBA16F premultiplied rain layer
-    gfx::Image noFog;                 // 1 x 1 x 1 RGBA16F (0, 0, 0, 1): "no fog"
-    UnshadowedMap noShadow;           // bound when the frame has no shadow maps
     VkSampler pointSampler = VK_NULL_HANDLE;
-    VkSampler linearSampler = VK_NULL_HANDLE;
-    HeightField occlusion; // the rain map (CPU copy)
-    VkExtent2D extent{0, 0};
-    uint32_t current = 0;      // the side the last frame wrote
-    uint64_t spawnKey = 0;     // spawn key of the next spawn
-    double spawnCarry = 0.0;   // fraction of a spawn carried to the next frame
-    bool warm = false;         // the window has been filled since the last reset
-    bool clearCounters = true; // the next frame starts from no drops
+    HeightField occlusion;       // the rain map (CPU copy)
+    VkExtent2D drawExtent{0, 0}; // the extent the streaks are drawn at (resize)
+    uint32_t current = 0;        // the side the last frame wrote
+    uint64_t spawnKey = 0;       // spawn key of the next spawn
+    double spawnCarry = 0.0;     // fraction of a spawn carried to the next frame
+    bool warm = false;           // the window has been filled since the last reset
+    bool clearCounters = true;   // the next frame starts from no drops
     uint32_t frameIndex = 0;
-    std::array<bool, 9> visible{};
+    std::array<bool, 9> visible{}; // clusters in the frustum of the last step
     shared::RainConstants constants{};
-    const FogPass* fog = nullptr;        // of the last recordSimulate
-    const ShadowPass* shadows = nullptr; // of the last recordSimulate; null: unshadowed
+    const FogPass* fog = nullptr;        // of the last step
+    const ShadowPass* shadows = nullptr; // of the last step; null: unshadowed
+};
+
+// The draw pass: the streaks of the simulated drops into the rain layer, with the pipeline of
+// one path (the one it draws with, and no other).
+struct RainDrawPass {
+    RainRenderPath path = RainRenderPath::Instanced;
+    bool enabled = true;
+    gfx::Shader vs, gs, fs; // gs only on the geometry-shader path
+    gfx::Pipeline pipeline;
+    gfx::Image target;      // RGBA16F premultiplied rain layer
+    gfx::Image noFog;       // 1 x 1 x 1 RGBA16F (0, 0, 0, 1): "no fog"
+    UnshadowedMap noShadow; // bound when the frame has no shadow maps
+    VkSampler linearSampler = VK_NULL_HANDLE;
+    VkExtent2D extent{0, 0};
 };
 
 // `occlusion`: the rain map (scene/heightfield.h buildRainOcclusion); null: nothing is covered.
-RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings = {},
-                        const HeightField* occlusion = nullptr);
+RainSimulatePass createRainSimulatePass(gfx::Context& ctx, const RainSettings& settings = {},
+                                        const HeightField* occlusion = nullptr);
+// The path: `path`, else settings.path, else the default (defaultRainRenderPath); the
+// geometry-shader path falls back to instancing on a device without geometry shaders.
+RainDrawPass createRainDrawPass(gfx::Context& ctx, const RainSettings& settings = {},
+                                std::optional<RainRenderPath> path = std::nullopt);
+// Both take `settings.enabled` (the viewer's toggle); the rest is fixed at creation.
+void configure(gfx::Context& ctx, RainSimulatePass& pass, const RainSettings& settings);
+void configure(gfx::Context& ctx, RainDrawPass& pass, const RainSettings& settings);
+// The simulation keeps the draw extent for its constants (streaks at least one pixel wide);
+// the draw pass recreates the rain layer.
+void resize(gfx::Context& ctx, RainSimulatePass& pass, VkExtent2D extent);
+void resize(gfx::Context& ctx, RainDrawPass& pass, VkExtent2D extent);
 // Replaces the rain map. The pass's last submitted frame must have finished (no wait here).
-void setRainMap(gfx::Context& ctx, RainPass& pass, const HeightField& occlusion);
+void setRainMap(gfx::Context& ctx, RainSimulatePass& pass, const HeightField& occlusion);
 // The rain map FrameRenderer builds: the world's height field over its bounds (plus a margin).
 HeightField buildWorldRainMap(const FlatScene& flat, float texelSize);
-// Takes `settings.enabled` (the viewer's toggle); the rest is fixed at creation.
-void configure(gfx::Context& ctx, RainPass& pass, const RainSettings& settings);
-// Creates the streak pipeline of another path (createRainPass makes only the one of pass.path,
-// the one the frame draws with), so that bench/rain.cpp can draw the same drops both ways by
-// setting pass.path. The device must have geometry shaders for GeometryShader.
-void addRainRenderPath(gfx::Context& ctx, RainPass& pass, RainRenderPath path);
-// Recreates the rain layer for a new draw extent.
-void resize(gfx::Context& ctx, RainPass& pass, VkExtent2D extent);
 // Kills every drop; the next frame fills the window anew (a camera cut).
-void reset(RainPass& pass);
+void reset(RainSimulatePass& pass);
 
 // One simulation step: update, spawn, finalize, plus the statistics copy. `positions` is the
 // G-buffer's position layer (xyz world, w distance from the camera, 0 where there is none) of
 // this frame's camera, written before this call (its read is declared here, gfx/sync.h); its size
 // is the collision resolution. Timer scope "rain simulate".
-void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
-                    const gfx::Image& positions, gfx::GpuTimer* timer = nullptr);
-// Draws the streaks of the visible clusters into `target` (cleared first), depth-tested against
-// `depth` (the G-buffer's D32, the draw extent; its values are not changed). Writes `target`
-// (its readers declare their use). Timer scope "rain draw".
-void recordDraw(VkCommandBuffer cmd, RainPass& pass, const gfx::Image& depth,
-                gfx::GpuTimer* timer = nullptr);
+void record(VkCommandBuffer cmd, RainSimulatePass& pass, const RainInputs& in,
+            const gfx::Image& positions, gfx::GpuTimer* timer = nullptr);
+// Draws the streaks of `sim`'s last step (its visible clusters) into `target` (cleared first),
+// depth-tested against `depth` (the G-buffer's D32, the draw extent; its values are not changed).
+// Writes `target` (its readers declare their use). Timer scope "rain draw".
+void record(VkCommandBuffer cmd, RainDrawPass& pass, const RainSimulatePass& sim,
+            const gfx::Image& depth, gfx::GpuTimer* timer = nullptr);
 
 // Which of the 9 clusters (row-major from the south-west) intersect the frustum of viewProj.
 std::array<bool, 9> rainVisibleClusters(const shared::RainConstants& c);
@@ -183,12 +198,13 @@ struct RainSpawnPlan {
     float slabLow = 0.0f, slabHigh = 0.0f;
     double carry = 0.0; // the fraction of a spawn left for the next frame
 };
-RainSpawnPlan planRainSpawn(const RainPass& pass, const RainInputs& in);
+RainSpawnPlan planRainSpawn(const RainSimulatePass& pass, const RainInputs& in);
 
 // Counts of the last finished frame.
-RainStats rainStats(const RainPass& pass);
+RainStats rainStats(const RainSimulatePass& pass);
 // Blocking read-back of the live drops of the last frame, cluster by cluster (tests).
-std::vector<shared::RainDrop> readRainDrops(gfx::Context& ctx, const RainPass& pass);
-void destroy(gfx::Context& ctx, RainPass& pass);
+std::vector<shared::RainDrop> readRainDrops(gfx::Context& ctx, const RainSimulatePass& pass);
+void destroy(gfx::Context& ctx, RainSimulatePass& pass);
+void destroy(gfx::Context& ctx, RainDrawPass& pass);
 
 } // namespace meridian::render

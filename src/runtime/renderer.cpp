@@ -126,7 +126,7 @@ FrameOutput Renderer::renderFrame(const FrameRequest& request, const FrameOption
     s.lightDirection = lighting.lightDirection;
     s.lightIrradiance = lighting.lightIrradiance;
     s.rain = frame_->rainStats();
-    s.rainPath = render::rainRenderPathName(frame_->rain().path);
+    s.rainPath = render::rainRenderPathName(frame_->rainDraw().path);
     return out;
 }
 

@@ -86,8 +86,9 @@ gfx::Image emptyPositions(gfx::Context& ctx) {
     return img;
 }
 
-void step(gfx::Context& ctx, RainPass& pass, const RainInputs& in, const gfx::Image& positions) {
-    gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) { recordSimulate(cmd, pass, in, positions); });
+void step(gfx::Context& ctx, RainSimulatePass& pass, const RainInputs& in,
+          const gfx::Image& positions) {
+    gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) { record(cmd, pass, in, positions); });
 }
 
 bool sameKey(const sh::RainDrop& a, const sh::RainDrop& b) {
@@ -158,7 +159,7 @@ TEST(RainMath, SettingsAreValidated) {
 
 TEST_F(Rain, DropsMoveAsTheSharedIntegratorSays) {
     gfx::Context& c = ctx();
-    RainPass pass = createRainPass(c, smallSettings());
+    RainSimulatePass pass = createRainSimulatePass(c, smallSettings());
     gfx::Image none = emptyPositions(c);
     const vec3 wind(2.0f, 1.0f, 0.0f);
     step(c, pass, rainInputs(1.0f, wind), none); // fills the window
@@ -219,7 +220,7 @@ TEST_F(Rain, NoDropOrSplashEverAppearsUnderCover) {
             if (t.x > lo.x && t.x < hi.x && t.y > lo.y && t.y < hi.y)
                 map.heights[size_t(y) * map.width + x] = 1000.0f;
         }
-    RainPass pass = createRainPass(c, smallSettings(), &map);
+    RainSimulatePass pass = createRainSimulatePass(c, smallSettings(), &map);
     const RainInputs in = rainInputs(1.0f, vec3(3.0f, 2.0f, 0.0f)); // blown towards the roof
     uint32_t collided = 0, masked = 0, outside = 0, splashes = 0;
     for (int f = 0; f < 30; ++f) {
@@ -249,7 +250,7 @@ TEST_F(Rain, NoDropOrSplashEverAppearsUnderCover) {
 TEST_F(Rain, EveryCollisionMakesSixSplashesWhereTheCpuFindsIt) {
     gfx::Context& c = ctx();
     GroundRig rig(c);
-    RainPass pass = createRainPass(c, smallSettings());
+    RainSimulatePass pass = createRainSimulatePass(c, smallSettings());
     const RainInputs in = rainInputs(1.0f);
     const std::vector<float> pos = gfx::readImageFloat(c, rig.g.gbuffer.position);
     const RainSettings& s = pass.settings;
@@ -332,7 +333,7 @@ TEST_F(Rain, LiveDropsNeverExceedTheCapacity) {
     RainSettings s = smallSettings();
     s.capacity = 9 * 300;
     s.density = 2.0f; // ~5000 drops per cluster wanted, 300 room
-    RainPass pass = createRainPass(c, s);
+    RainSimulatePass pass = createRainSimulatePass(c, s);
     uint32_t overflow = 0;
     for (int f = 0; f < 8; ++f) {
         step(c, pass, rainInputs(1.0f), rig.g.gbuffer.position);
@@ -359,7 +360,7 @@ TEST_F(Rain, DeterministicForASeed) {
     auto run = [&](uint32_t seed) {
         RainSettings s = smallSettings();
         s.seed = seed;
-        RainPass pass = createRainPass(c, s);
+        RainSimulatePass pass = createRainSimulatePass(c, s);
         for (int f = 0; f < 20; ++f)
             step(c, pass, rainInputs(1.0f, vec3(1.5f, 0.5f, 0.0f)), rig.g.gbuffer.position);
         std::vector<sh::RainDrop> drops = sorted(readRainDrops(c, pass));
@@ -386,15 +387,17 @@ TEST_F(Rain, OnlyClustersInTheFrustumAreDrawnAndBothPathsAgree) {
         RainSettings s = smallSettings();
         s.path = path;
         s.density = 1.0f;
-        RainPass pass = createRainPass(c, s);
-        EXPECT_EQ(pass.path, path == RainRenderPath::GeometryShader && !c.features.geometryShader
+        RainSimulatePass pass = createRainSimulatePass(c, s);
+        RainDrawPass draw = createRainDrawPass(c, s);
+        EXPECT_EQ(draw.path, path == RainRenderPath::GeometryShader && !c.features.geometryShader
                                  ? RainRenderPath::Instanced
                                  : path);
         resize(c, pass, kExtent);
+        resize(c, draw, kExtent);
         const RainInputs in = rainInputs(1.0f);
         gfx::submitOnce(c, [&](VkCommandBuffer cmd) {
-            recordSimulate(cmd, pass, in, rig.g.gbuffer.position);
-            recordDraw(cmd, pass, rig.g.gbuffer.depth);
+            record(cmd, pass, in, rig.g.gbuffer.position);
+            record(cmd, draw, pass, rig.g.gbuffer.depth);
         });
         // Looking north from the middle of the centre cluster: the south row is behind.
         EXPECT_FALSE(pass.visible[0] || pass.visible[1] || pass.visible[2]);
@@ -404,7 +407,8 @@ TEST_F(Rain, OnlyClustersInTheFrustumAreDrawnAndBothPathsAgree) {
         EXPECT_LT(st.drawn, st.simulated);
         EXPECT_GT(st.drawn, 0u);
         EXPECT_LE(st.clustersDrawn, 6u);
-        images.push_back(rig.g.read(pass.target));
+        images.push_back(rig.g.read(draw.target));
+        destroy(c, draw);
         destroy(c, pass);
     }
     // The same drops (same seed) drawn both ways: the same coverage, up to the GS's culling of
@@ -464,18 +468,20 @@ TEST_F(Rain, DropsInABoxsShadowLoseTheMainLight) {
             s.dropWidth = 0.03f; // more covered pixels
             s.skyWeight = 0.0f;
             s.path = path;
-            RainPass pass = createRainPass(c, s);
+            RainSimulatePass pass = createRainSimulatePass(c, s);
+            RainDrawPass draw = createRainDrawPass(c, s);
             resize(c, pass, kExtent);
+            resize(c, draw, kExtent);
             RainInputs frame = in;
             frame.shadows = withShadows ? &shadows : nullptr;
             frame.cascades = withShadows ? &cascades : nullptr;
             gfx::submitOnce(c, [&](VkCommandBuffer cmd) {
                 record(cmd, shadows, scene, cascades);
-                recordSimulate(cmd, pass, frame, rig.g.gbuffer.position);
-                recordDraw(cmd, pass, rig.g.gbuffer.depth);
+                record(cmd, pass, frame, rig.g.gbuffer.position);
+                record(cmd, draw, pass, rig.g.gbuffer.depth);
             });
             EXPECT_EQ(rainStats(pass).overflow, 0u);
-            const ImageF img = rig.g.read(pass.target);
+            const ImageF img = rig.g.read(draw.target);
             // Left (sun) and right (shadow) of the centre column, 8 pixels clear of it (the
             // shadow map's texels and the streaks' one-pixel widening blur the edge).
             int litN = 0, shadeN = 0;
@@ -514,6 +520,7 @@ TEST_F(Rain, DropsInABoxsShadowLoseTheMainLight) {
             } else {
                 EXPECT_NEAR(shade, 1.0, 0.03) << "without shadow maps every drop is in the sun";
             }
+            destroy(c, draw);
             destroy(c, pass);
         }
     }

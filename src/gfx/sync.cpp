@@ -96,6 +96,13 @@ bool planBufferUse(SyncState& state, const Use& next, VkBufferMemoryBarrier2& ou
 Barriers& Barriers::use(const Image& image, const Use& next) {
     VkImageMemoryBarrier2 b{};
     if (planImageUse(image.sync, next, b)) {
+        // The barriers of one vkCmdPipelineBarrier2 form no dependency with each other: a second
+        // use of the same image in a batch is issued in a barrier command after the first.
+        for (const VkImageMemoryBarrier2& earlier : images_)
+            if (earlier.image == image.image) {
+                flush();
+                break;
+            }
         b.image = image.image;
         b.subresourceRange = {image.aspect, 0, VK_REMAINING_MIP_LEVELS, 0,
                               VK_REMAINING_ARRAY_LAYERS};
@@ -107,6 +114,11 @@ Barriers& Barriers::use(const Image& image, const Use& next) {
 Barriers& Barriers::use(const Buffer& buffer, const Use& next) {
     VkBufferMemoryBarrier2 b{};
     if (planBufferUse(buffer.sync, next, b)) {
+        for (const VkBufferMemoryBarrier2& earlier : buffers_)
+            if (earlier.buffer == buffer.buffer) {
+                flush();
+                break;
+            }
         b.buffer = buffer.buffer;
         buffers_.push_back(b);
     }

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "render/fog_pass.h"
 #include "render/gbuffer.h"
+#include "render/pass.h"
 
 #include <algorithm>
 #include <cmath>
@@ -89,7 +90,7 @@ RainRenderPath defaultRainRenderPath(const gfx::Context& ctx) {
 
 namespace {
 
-void uploadRainMap(gfx::Context& ctx, RainPass& pass, const HeightField* occlusion) {
+void uploadRainMap(gfx::Context& ctx, RainSimulatePass& pass, const HeightField* occlusion) {
     gfx::destroyBuffer(ctx, pass.rainMap);
     pass.occlusion = occlusion ? *occlusion : HeightField{};
     std::vector<float> heights = pass.occlusion.heights;
@@ -103,14 +104,11 @@ void uploadRainMap(gfx::Context& ctx, RainPass& pass, const HeightField* occlusi
 
 } // namespace
 
-RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
-                        const HeightField* occlusion) {
+RainSimulatePass createRainSimulatePass(gfx::Context& ctx, const RainSettings& settings,
+                                        const HeightField* occlusion) {
     validate(settings);
-    RainPass p;
+    RainSimulatePass p;
     p.settings = settings;
-    p.path = settings.path.value_or(defaultRainRenderPath(ctx));
-    if (p.path == RainRenderPath::GeometryShader && !ctx.features.geometryShader)
-        p.path = RainRenderPath::Instanced; // the device has none: fall back
     p.segment = settings.capacity / 9;
 
     p.spawnCs = gfx::loadShader(ctx, "rain_spawn.comp");
@@ -119,26 +117,6 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
     p.spawn = gfx::createComputePipeline(ctx, p.spawnCs);
     p.update = gfx::createComputePipeline(ctx, p.updateCs);
     p.finalize = gfx::createComputePipeline(ctx, p.finalizeCs);
-    p.instancedVs = gfx::loadShader(ctx, "rain_streak_instanced.vert");
-    p.streakFs = gfx::loadShader(ctx, "rain_streak.frag");
-    gfx::GraphicsDesc g{.colorFormats = {kRainFormat},
-                        .depthFormat = kDepthFormat,
-                        .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP,
-                        .depthTest = true,
-                        .depthWrite = false,
-                        .depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL,
-                        .blend = {gfx::blendAlpha()}};
-    g.shaders = {&p.instancedVs, &p.streakFs};
-    g.name = "rain streaks (instanced)";
-    p.drawInstanced = gfx::createGraphicsPipeline(ctx, g);
-    if (ctx.features.geometryShader) {
-        p.pointsVs = gfx::loadShader(ctx, "rain_streak_points.vert");
-        p.streakGs = gfx::loadShader(ctx, "rain_streak.geom");
-        g.shaders = {&p.pointsVs, &p.streakGs, &p.streakFs};
-        g.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
-        g.name = "rain streaks (geometry shader)";
-        p.drawGeometry = gfx::createGraphicsPipeline(ctx, g);
-    }
 
     const VkDeviceSize dropBytes = VkDeviceSize(p.segment) * 9 * sizeof(sh::RainDrop);
     for (int i = 0; i < 2; ++i)
@@ -176,17 +154,47 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
                                              .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                              .memory = gfx::MemoryUsage::Upload,
                                              .name = "rain constants"});
+    p.pointSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_NEAREST,
+                                              .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                                              .name = "rain point"});
+    return p;
+}
 
+RainDrawPass createRainDrawPass(gfx::Context& ctx, const RainSettings& settings,
+                                std::optional<RainRenderPath> path) {
+    validate(settings);
+    RainDrawPass p;
+    p.enabled = settings.enabled;
+    p.path = path.value_or(settings.path.value_or(defaultRainRenderPath(ctx)));
+    if (p.path == RainRenderPath::GeometryShader && !ctx.features.geometryShader)
+        p.path = RainRenderPath::Instanced; // the device has none: fall back
+    // Only the pipeline of this path: the pass never draws with the other.
+    p.fs = gfx::loadShader(ctx, "rain_streak.frag");
+    gfx::GraphicsDesc g{.colorFormats = {kRainFormat},
+                        .depthFormat = kDepthFormat,
+                        .topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP,
+                        .depthTest = true,
+                        .depthWrite = false,
+                        .depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL,
+                        .blend = {gfx::blendAlpha()}};
+    if (p.path == RainRenderPath::Instanced) {
+        p.vs = gfx::loadShader(ctx, "rain_streak_instanced.vert");
+        g.shaders = {&p.vs, &p.fs};
+        g.name = "rain streaks (instanced)";
+    } else {
+        p.vs = gfx::loadShader(ctx, "rain_streak_points.vert");
+        p.gs = gfx::loadShader(ctx, "rain_streak.geom");
+        g.shaders = {&p.vs, &p.gs, &p.fs};
+        g.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+        g.name = "rain streaks (geometry shader)";
+    }
+    p.pipeline = gfx::createGraphicsPipeline(ctx, g);
     p.noFog = gfx::createImage(ctx, {.kind = gfx::ImageKind::Image3D,
                                      .format = VK_FORMAT_R16G16B16A16_SFLOAT,
                                      .name = "rain no fog"});
     const float none[4] = {0.0f, 0.0f, 0.0f, 1.0f};
     const std::vector<uint8_t> texel = gfx::encodeTexels(VK_FORMAT_R16G16B16A16_SFLOAT, none);
-    gfx::uploadImage(ctx, p.noFog, texel.data(), texel.size(), VK_IMAGE_LAYOUT_UNDEFINED,
-                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    p.pointSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_NEAREST,
-                                              .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
-                                              .name = "rain point"});
+    gfx::uploadImage(ctx, p.noFog, texel.data(), texel.size());
     p.linearSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR, .name = "rain linear"});
     // Without shadow maps the streak shaders still need a shadow map bound (they skip the
     // lookup, RainConstants::shadow.z = 0).
@@ -194,16 +202,29 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
     return p;
 }
 
-void setRainMap(gfx::Context& ctx, RainPass& pass, const HeightField& occlusion) {
-    vkDeviceWaitIdle(ctx.device);
+void configure(gfx::Context&, RainSimulatePass& pass, const RainSettings& settings) {
+    pass.settings.enabled = settings.enabled;
+}
+
+void configure(gfx::Context&, RainDrawPass& pass, const RainSettings& settings) {
+    pass.enabled = settings.enabled;
+}
+
+void setRainMap(gfx::Context& ctx, RainSimulatePass& pass, const HeightField& occlusion) {
+    // No wait: the caller's last frame has finished (the frame waits once, before it changes
+    // any pass).
     uploadRainMap(ctx, pass, &occlusion);
 }
 
-void resize(gfx::Context& ctx, RainPass& pass, VkExtent2D extent) {
+void resize(gfx::Context&, RainSimulatePass& pass, VkExtent2D extent) {
+    pass.drawExtent = extent;
+}
+
+void resize(gfx::Context& ctx, RainDrawPass& pass, VkExtent2D extent) {
     if (pass.extent.width == extent.width && pass.extent.height == extent.height &&
         pass.target.image)
         return;
-    vkDeviceWaitIdle(ctx.device);
+    // No wait: like every pass's resize, called once the previous frame has finished.
     gfx::destroyImage(ctx, pass.target);
     pass.target = gfx::createImage(
         ctx, {.format = kRainFormat,
@@ -214,13 +235,13 @@ void resize(gfx::Context& ctx, RainPass& pass, VkExtent2D extent) {
     pass.extent = extent;
 }
 
-void reset(RainPass& pass) {
+void reset(RainSimulatePass& pass) {
     pass.clearCounters = true;
     pass.warm = false;
     pass.spawnCarry = 0.0;
 }
 
-RainSpawnPlan planRainSpawn(const RainPass& pass, const RainInputs& in) {
+RainSpawnPlan planRainSpawn(const RainSimulatePass& pass, const RainInputs& in) {
     const RainSettings& s = pass.settings;
     RainSpawnPlan plan;
     const float top = in.camera.position.z + s.above;
@@ -281,8 +302,8 @@ std::array<bool, 9> rainVisibleClusters(const sh::RainConstants& c) {
     return visible;
 }
 
-void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
-                    const gfx::Image& positions, gfx::GpuTimer* timer) {
+void record(VkCommandBuffer cmd, RainSimulatePass& pass, const RainInputs& in,
+            const gfx::Image& positions, gfx::GpuTimer* timer) {
     using namespace gfx;
     const RainSettings& s = pass.settings;
     const RainSpawnPlan plan = planRainSpawn(pass, in);
@@ -306,7 +327,7 @@ void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
         glm::ivec4(int(map.width), int(map.height), int(s.randomCount - 1), int(pass.frameIndex));
     c.splash = vec4(s.splashUpSpeed, s.splashOutSpeed, s.splashMassFraction, kSplashLift);
     c.drops = vec4(s.minRadius, s.maxRadius, 0.0f, 0.0f);
-    const VkExtent2D draw = pass.extent.width ? pass.extent : VkExtent2D{1, 1};
+    const VkExtent2D draw = pass.drawExtent.width ? pass.drawExtent : VkExtent2D{1, 1};
     c.extent = vec4(float(positions.extent.width), float(positions.extent.height),
                     float(draw.width), float(draw.height));
     c.streak = vec4(s.dropWidth, s.splashWidth, s.exposure, s.minLength);
@@ -334,17 +355,9 @@ void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
 
     if (timer) timerBegin(cmd, *timer, "rain simulate");
     const uint32_t src = pass.current, dst = 1u - pass.current;
-    // The previous step's readers (indirect draws and dispatches, the streak shaders, the
-    // statistics copy) are done with the counters and the destination drops before they are
-    // cleared and rewritten.
-    pipelineBarrier(
-        cmd, memoryBarrier(
-                 VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
-                     VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT |
-                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
-                 VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
-                     VK_ACCESS_2_TRANSFER_READ_BIT,
-                 VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT));
+    // The counters are cleared after the previous step's readers (indirect draws and dispatches,
+    // the streak shaders, the statistics copy): their record says which.
+    use(cmd, pass.counters, transferWrite());
     if (pass.clearCounters) {
         // A reset: no drops on either side, an empty update dispatch.
         vkCmdFillBuffer(cmd, pass.counters.buffer, 0, counterOffset(sh::kRainDispatchBase), 0);
@@ -355,23 +368,15 @@ void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
         vkCmdFillBuffer(cmd, pass.counters.buffer, counterOffset(sh::kRainStatsBase),
                         16 * sizeof(uint32_t), 0);
     }
-    pipelineBarrier(
-        cmd, memoryBarrier(
-                 VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
-                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT |
-                     VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT));
-    // The G-buffer's position layer was made visible to fragment shaders; the update reads it in
-    // compute (same layout: no transition).
-    pipelineBarrier(cmd, imageBarrier(positions, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                      VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
-    const auto computeToCompute =
-        memoryBarrier(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    // The update reads the source drops and the G-buffer's positions (this frame's), appends to
+    // the destination drops (after last frame's streak reads of them) and counts in the counters,
+    // which also hold its indirect dispatch arguments.
+    const VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    Barriers(cmd)
+        .use(pass.counters, storageReadWrite(cs) | indirectRead())
+        .use(pass.drops[src], storageRead(cs))
+        .use(pass.drops[dst], storageWrite(cs))
+        .use(positions, sampled(cs));
 
     // 1. update: the source side's drops, indirect over its largest cluster.
     bindPipeline(cmd, pass.update);
@@ -385,10 +390,12 @@ void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
                      .sampled(5, positions.view, pass.pointSampler));
     pushConstants(cmd, pass.update, SidePush{src, dst});
     vkCmdDispatchIndirect(cmd, pass.counters.buffer, counterOffset(sh::kRainDispatchBase));
-    pipelineBarrier(cmd, computeToCompute);
 
     // 2. spawn on top of the 9 clusters.
     if (plan.perCluster > 0) {
+        Barriers(cmd)
+            .use(pass.counters, storageReadWrite(cs))
+            .use(pass.drops[dst], storageWrite(cs));
         bindPipeline(cmd, pass.spawn);
         pushBindings(cmd, pass.spawn,
                      Bindings()
@@ -399,28 +406,20 @@ void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
                          .buffer(4, pass.rainMap));
         pushConstants(cmd, pass.spawn, DstPush{dst});
         dispatchThreads(cmd, pass.spawn, plan.perCluster, 9);
-        pipelineBarrier(cmd, computeToCompute);
     }
 
     // 3. finalize: clamp, indirect arguments.
+    use(cmd, pass.counters, storageReadWrite(cs));
     bindPipeline(cmd, pass.finalize);
     pushBindings(cmd, pass.finalize,
                  Bindings().buffer(0, pass.constantsUbo).buffer(1, pass.counters));
     pushConstants(cmd, pass.finalize, DstPush{dst});
     vkCmdDispatch(cmd, 1, 1, 1);
-    pipelineBarrier(
-        cmd, memoryBarrier(
-                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                 VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
-                     VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT |
-                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
-                 VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
-                     VK_ACCESS_2_TRANSFER_READ_BIT));
     // Statistics only: a copy into mapped memory, read by rainStats() after the frame.
+    Barriers(cmd).use(pass.counters, transferRead()).use(pass.statsReadback, transferWrite());
     const VkBufferCopy copy{0, 0, pass.counters.size};
     vkCmdCopyBuffer(cmd, pass.counters.buffer, pass.statsReadback.buffer, 1, &copy);
-    pipelineBarrier(cmd, memoryBarrier(VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                       VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT));
+    use(cmd, pass.statsReadback, hostRead());
     if (timer) timerEnd(cmd, *timer);
 
     pass.current = dst;
@@ -430,78 +429,58 @@ void recordSimulate(VkCommandBuffer cmd, RainPass& pass, const RainInputs& in,
     ++pass.frameIndex;
 }
 
-void recordDraw(VkCommandBuffer cmd, RainPass& pass, const gfx::Image& depth,
-                gfx::GpuTimer* timer) {
+void record(VkCommandBuffer cmd, RainDrawPass& pass, const RainSimulatePass& sim,
+            const gfx::Image& depth, gfx::GpuTimer* timer) {
     using namespace gfx;
-    if (!pass.target.image) fail("rain: recordDraw before resize()");
+    if (!pass.target.image) fail("rain: the draw pass is recorded before resize()");
     if (depth.extent.width != pass.extent.width || depth.extent.height != pass.extent.height)
         fail("rain: depth buffer {}x{} does not match the rain layer {}x{}", depth.extent.width,
              depth.extent.height, pass.extent.width, pass.extent.height);
-    if (timer) timerBegin(cmd, *timer, "rain draw");
-    pipelineBarrier(cmd, {imageBarrier(pass.target,
-                                       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
-                                           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                       VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED,
-                                       VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                       VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                                       VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL),
-                          // The G-buffer's depth writes, before the streaks' depth tests (no
-                          // writes, no transition).
-                          imageBarrier(depth, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                                       VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                                       VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                                       VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                                           VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                                       VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
-                                       VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL)});
-    if (pass.shadows && pass.settings.enabled) {
-        // ShadowPass::record made its depth writes visible to fragment shaders only, and its
-        // layout transition happened before that stage; the drops are lit earlier, in the vertex
-        // (instanced) or geometry stage. The source scope includes the fragment shader stage so
-        // that this barrier chains after the transition.
-        pipelineBarrier(cmd, memoryBarrier(VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                                               VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT |
-                                               VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                           VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                                           VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT,
-                                           VK_ACCESS_2_SHADER_SAMPLED_READ_BIT));
+    const PassScope scope(cmd, timer, "rain draw");
+    const bool draw = pass.enabled && sim.settings.enabled;
+    {
+        // The layer is cleared and blended into; the G-buffer's depth is loaded and tested
+        // (stored back unchanged: a store is a write). The drops are read and lit in the vertex
+        // (instanced) or geometry stage, through the shadow maps; the fragments are fogged.
+        const VkPipelineStageFlags2 preRaster = VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT;
+        Barriers before(cmd);
+        before.use(pass.target, colorAttachment(true).discarding()).use(depth, depthAttachment());
+        if (draw) {
+            before.use(sim.counters, indirectRead())
+                .use(sim.drops[sim.current], storageRead(preRaster));
+            if (sim.shadows) before.use(sim.shadows->maps, sampled(preRaster));
+            if (sim.fog)
+                before.use(sim.fog->integrated, sampled(VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT));
+        }
     }
     beginRendering(cmd, pass.extent, {ColorTarget{.view = pass.target.view}},
                    DepthTarget{.view = depth.view,
                                .load = VK_ATTACHMENT_LOAD_OP_LOAD,
                                .store = VK_ATTACHMENT_STORE_OP_STORE});
-    if (pass.settings.enabled) {
+    if (draw) {
         const bool gs = pass.path == RainRenderPath::GeometryShader;
-        const Pipeline& pipeline = gs ? pass.drawGeometry : pass.drawInstanced;
-        bindPipeline(cmd, pipeline);
-        const VkImageView fogView = pass.fog ? pass.fog->integrated.view : pass.noFog.view;
+        bindPipeline(cmd, pass.pipeline);
+        const VkImageView fogView = sim.fog ? sim.fog->integrated.view : pass.noFog.view;
         const VkImageView shadowView =
-            pass.shadows ? pass.shadows->maps.view : pass.noShadow.image.view;
+            sim.shadows ? sim.shadows->maps.view : pass.noShadow.image.view;
         const VkSampler shadowSampler =
-            pass.shadows ? pass.shadows->compareSampler : pass.noShadow.compareSampler;
-        pushBindings(cmd, pipeline,
+            sim.shadows ? sim.shadows->compareSampler : pass.noShadow.compareSampler;
+        pushBindings(cmd, pass.pipeline,
                      Bindings()
-                         .buffer(0, pass.constantsUbo)
-                         .buffer(1, pass.drops[pass.current])
+                         .buffer(0, sim.constantsUbo)
+                         .buffer(1, sim.drops[sim.current])
                          .sampled(2, fogView, pass.linearSampler)
                          .sampled(3, shadowView, shadowSampler));
         const int base = gs ? sh::kRainDrawPointBase : sh::kRainDrawInstBase;
         for (int k = 0; k < 9; ++k)
-            if (pass.visible[size_t(k)])
-                vkCmdDrawIndirect(cmd, pass.counters.buffer, counterOffset(base + 4 * k), 1,
+            if (sim.visible[size_t(k)])
+                vkCmdDrawIndirect(cmd, sim.counters.buffer, counterOffset(base + 4 * k), 1,
                                   sizeof(VkDrawIndirectCommand));
     }
     endRendering(cmd);
-    pipelineBarrier(
-        cmd, imageBarrier(
-                 pass.target, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                 VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
-    if (timer) timerEnd(cmd, *timer);
 }
 
-RainStats rainStats(const RainPass& pass) {
+RainStats rainStats(const RainSimulatePass& pass) {
     RainStats s;
     s.capacity = pass.segment * 9;
     const auto* w = static_cast<const uint32_t*>(pass.statsReadback.data);
@@ -526,7 +505,7 @@ RainStats rainStats(const RainPass& pass) {
     return s;
 }
 
-std::vector<sh::RainDrop> readRainDrops(gfx::Context& ctx, const RainPass& pass) {
+std::vector<sh::RainDrop> readRainDrops(gfx::Context& ctx, const RainSimulatePass& pass) {
     const std::vector<uint32_t> words = gfx::readBufferAs<uint32_t>(ctx, pass.counters);
     const std::vector<uint8_t> bytes = gfx::readBuffer(ctx, pass.drops[pass.current]);
     std::vector<sh::RainDrop> out;
@@ -542,24 +521,29 @@ std::vector<sh::RainDrop> readRainDrops(gfx::Context& ctx, const RainPass& pass)
     return out;
 }
 
-void destroy(gfx::Context& ctx, RainPass& pass) {
+void destroy(gfx::Context& ctx, RainSimulatePass& pass) {
     for (gfx::Buffer& b : pass.drops) gfx::destroyBuffer(ctx, b);
     gfx::destroyBuffer(ctx, pass.counters);
     gfx::destroyBuffer(ctx, pass.randoms);
     gfx::destroyBuffer(ctx, pass.rainMap);
     gfx::destroyBuffer(ctx, pass.constantsUbo);
     gfx::destroyBuffer(ctx, pass.statsReadback);
+    gfx::destroySampler(ctx, pass.pointSampler);
+    for (gfx::Pipeline* p : {&pass.spawn, &pass.update, &pass.finalize})
+        gfx::destroyPipeline(ctx, *p);
+    for (gfx::Shader* s : {&pass.spawnCs, &pass.updateCs, &pass.finalizeCs})
+        gfx::destroyShader(ctx, *s);
+    pass = {};
+}
+
+void destroy(gfx::Context& ctx, RainDrawPass& pass) {
     gfx::destroyImage(ctx, pass.target);
     gfx::destroyImage(ctx, pass.noFog);
     destroy(ctx, pass.noShadow);
-    gfx::destroySampler(ctx, pass.pointSampler);
     gfx::destroySampler(ctx, pass.linearSampler);
-    for (gfx::Pipeline* p :
-         {&pass.spawn, &pass.update, &pass.finalize, &pass.drawInstanced, &pass.drawGeometry})
-        gfx::destroyPipeline(ctx, *p);
-    for (gfx::Shader* s : {&pass.spawnCs, &pass.updateCs, &pass.finalizeCs, &pass.instancedVs,
-                           &pass.pointsVs, &pass.streakGs, &pass.streakFs})
-        gfx::destroyShader(ctx, *s);
+    gfx::destroyPipeline(ctx, pass.pipeline);
+    for (gfx::Shader* s : {&pass.vs, &pass.gs, &pass.fs}) gfx::destroyShader(ctx, *s);
+    pass = {};
 }
 
 } // namespace meridian::render

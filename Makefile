@@ -29,15 +29,17 @@ test-asan: deps
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
 
-# The glTF loader's libFuzzer target, for a bounded time (FUZZ_SECONDS).
+# The libFuzzer targets (glTF loader, weather loader), each for a bounded time (FUZZ_SECONDS).
 FUZZ_SECONDS ?= 60
 fuzz: deps
 	CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DMERIDIAN_FUZZ=ON -DMERIDIAN_TESTS=OFF -DMERIDIAN_BENCH=OFF
-	cmake --build build-fuzz -j $(JOBS) --target fuzz_gltf
-	mkdir -p build-fuzz/corpus
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_gltf fuzz_weather
+	mkdir -p build-fuzz/corpus build-fuzz/corpus-weather
 	cp -n tests/data/gltf/*.gl* build-fuzz/corpus/ 2>/dev/null || true
 	build-fuzz/tests/fuzz/fuzz_gltf -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 -max_len=65536 build-fuzz/corpus
+	cp -n data/weather/*.json build-fuzz/corpus-weather/ 2>/dev/null || true
+	build-fuzz/tests/fuzz/fuzz_weather -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 -max_len=65536 build-fuzz/corpus-weather
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.h' '*.glsl')

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/file.h"
+#include "core/json.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -142,24 +143,7 @@ constexpr Range kPositive{0.0, kInf, true, true};
 constexpr Range kAnyFinite{-kInf, kInf, true, true};
 
 const char* typeName(const json& j) {
-    switch (j.type()) {
-    case json::value_t::null:
-        return "null";
-    case json::value_t::boolean:
-        return "a boolean";
-    case json::value_t::string:
-        return "a string";
-    case json::value_t::array:
-        return "an array";
-    case json::value_t::object:
-        return "an object";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned:
-    case json::value_t::number_float:
-        return "a number";
-    default:
-        return "something else";
-    }
+    return jsonTypeName(j);
 }
 
 class Parser {
@@ -180,7 +164,8 @@ class Parser {
             if (!known) {
                 std::string list;
                 for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-                bad(where, fmt::format("unknown field '{}' (expected: {})", it.key(), list));
+                bad(where,
+                    fmt::format("unknown field {} (expected: {})", quoteShort(it.key()), list));
             }
         }
         return j;
@@ -200,8 +185,11 @@ class Parser {
                   const char* what) const {
         if (!j.is_number()) bad(where, fmt::format("expected a number, got {}", typeName(j)));
         const double v = j.get<double>();
-        if (!range.contains(v)) bad(where, fmt::format("{} {} outside {}", what, v, range.text()));
-        return v;
+        // Checked as the float it is stored as: 1e300 is a finite double but an infinite float.
+        float f = 0.0f;
+        if (!toFiniteFloat(v, f) || !range.contains(double(f)))
+            bad(where, fmt::format("{} {} outside {} (as a float)", what, v, range.text()));
+        return double(f);
     }
 
     float scalarValue(const json& j, const std::string& where, const Range& range) const {
@@ -278,15 +266,8 @@ class Parser {
 
 WeatherPreset parseWeather(const std::string& text, const std::string& source) {
     Parser p(source);
-    json root;
-    try {
-        root = json::parse(text);
-    } catch (const json::parse_error& e) {
-        // nlohmann prefixes "[json.exception.parse_error.N] "; the rest says where and what.
-        std::string what = e.what();
-        if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
-        p.bad("", "invalid JSON: " + what);
-    }
+    // Size and depth limits, duplicate keys, short messages (core/json.h).
+    const json root = parseJsonStrict(text, source);
     p.object(root, "",
              {"version", "name", "description", "main_light", "sky", "fog", "rain", "exposure_ev"});
     WeatherPreset w;
@@ -294,8 +275,8 @@ WeatherPreset parseWeather(const std::string& text, const std::string& source) {
 
     const json& version = p.field(root, "", "version");
     if (!version.is_number_integer() || version.get<int64_t>() != 1)
-        p.bad("version",
-              fmt::format("unsupported version {} (this build reads version 1)", version.dump()));
+        p.bad("version", fmt::format("unsupported version {} (this build reads version 1)",
+                                     version.is_number() ? version.dump() : typeName(version)));
     const json& name = p.field(root, "", "name");
     if (!name.is_string() || name.get<std::string>().empty())
         p.bad("name", "expected a non-empty string");
@@ -312,7 +293,9 @@ WeatherPreset parseWeather(const std::string& text, const std::string& source) {
 
     // Sky: either the three-band form (up, horizon, ground) or all six cube faces.
     const json& sky = p.field(root, "", "sky");
-    if (sky.is_object() && sky.contains("up")) {
+    // Any of the three bands picks the three-band form, so that a missing band is named as such.
+    if (sky.is_object() &&
+        (sky.contains("up") || sky.contains("horizon") || sky.contains("ground"))) {
         p.object(sky, "sky", {"up", "horizon", "ground"});
         const ColourCurve up = p.colour(sky, "sky", "up", kNonNegative);
         const ColourCurve horizon = p.colour(sky, "sky", "horizon", kNonNegative);
@@ -371,7 +354,7 @@ WeatherPreset loadWeather(const std::string& nameOrPath) {
                  nameOrPath, fmt::join(names, ", "));
         path = dataPath("weather/" + nameOrPath + ".json");
     }
-    return parseWeather(readTextFile(path), path.string());
+    return parseWeather(readJsonText(path), path.string());
 }
 
 std::vector<std::string> weatherPresetNames() {

@@ -13,3 +13,5 @@ endforeach()
 # The loader itself must carry the sanitizers and the coverage instrumentation, or libFuzzer
 # explores blindly and out-of-bounds reads inside it go unseen.
 target_compile_options(meridian_scene PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+# The weather loader and the strict JSON front end (fuzz_weather) live in core.
+target_compile_options(meridian_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined)

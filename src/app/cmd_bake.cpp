@@ -1,9 +1,11 @@
 // `meridian bake`: bakes the probes of a world into a .mbake file (docs/baker.md), or with
 // --update rebakes the probes of one region of an existing file in place.
+#include "app/cli_checks.h"
 #include "app/command.h"
 #include "bake/baker.h"
 #include "core/error.h"
 #include "core/file.h"
+#include "core/lock.h"
 #include "core/log.h"
 #include "core/sun.h"
 #include "scene/navmesh.h"
@@ -14,6 +16,7 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -39,6 +42,7 @@ struct BakeOptions {
     std::string stats;
     std::string update;
     std::string region;
+    double lockWait = 600.0;
     bool quiet = false;
     // Which options were given (CLI11 fills these after parsing).
     bool haveLat = false, haveLon = false, haveTz = false, haveScene = false, haveSize = false,
@@ -141,6 +145,16 @@ int runUpdate(BakeOptions& o) {
         throw CLI::ValidationError("--region", fmt::format("'{}' is not X0,Y0,X1,Y1 with X0 <= X1 "
                                                            "and Y0 <= Y1",
                                                            o.region));
+    const std::string out = o.out.empty() ? o.update : o.out;
+    checkOutputFile(out, o.out.empty() ? "--update" : "--out");
+    checkOutputFile(o.stats, "--stats");
+    // Read, rebake and write under the lock, so that a second update waits for this one and
+    // starts from its result: no update is lost. The output gets its own lock when it is
+    // another file (it is written, not read).
+    WriterLock lock(o.update, o.lockWait);
+    std::optional<WriterLock> outLock;
+    if (out != o.update) outLock.emplace(out, o.lockWait);
+    removeStaleTemporaries(out);
     bake::Bake existing = bake::readBake(o.update);
     // The world: as the file names it, unless the command line says otherwise.
     SceneSpec spec;
@@ -161,7 +175,6 @@ int runUpdate(BakeOptions& o) {
     run.quiet = o.quiet;
     bake::Region region{vec2(r[0], r[1]), vec2(r[2], r[3])};
     bake::BakeStats stats = bake::updateBake(existing, sceneOf(*w), region, run);
-    const std::string out = o.out.empty() ? o.update : o.out;
     auto t0 = Clock::now();
     std::vector<uint8_t> bytes = bake::serializeBake(existing);
     writeFileAtomic(out, bytes);
@@ -177,6 +190,8 @@ int runBake(BakeOptions& o) {
     if (!o.update.empty()) return runUpdate(o);
     if (o.out.empty()) throw CLI::ValidationError("--out", "is required (FILE.mbake)");
     if (!o.region.empty()) throw CLI::ValidationError("--region", "only goes with --update FILE");
+    checkOutputFile(o.out, "--out");
+    checkOutputFile(o.stats, "--stats");
     bake::BakeSettings& s = o.settings;
     s.placement = o.placement == "grid" ? bake::Placement::Grid : bake::Placement::Navmesh;
     if (!o.times.empty()) {
@@ -192,6 +207,9 @@ int runBake(BakeOptions& o) {
     GeoLocation probeLocation;
     applyLocation(o, probeLocation);
 
+    // One writer at a time (docs/baker.md); a dead writer's temporary file goes.
+    WriterLock lock(o.out, o.lockWait);
+    removeStaleTemporaries(o.out);
     auto w = loadWorld(o.spec, s.placement == bake::Placement::Navmesh);
     applyLocation(o, w->world.location);
     bake::BakeRunOptions run;
@@ -219,7 +237,7 @@ MERIDIAN_COMMAND(
                 ->capture_default_str();
         auto* size = cmd.add_option("--size", o->spec.size, "Town: side of the square in metres")
                          ->capture_default_str()
-                         ->check(CLI::Range(20.0f, 10000.0f));
+                         ->check(CLI::Range(40.0f, 5000.0f)); // what the town generator takes
         auto* seed =
             cmd.add_option("--seed", o->spec.seed, "Town: generator seed")->capture_default_str();
         cmd.add_option("--spacing", s.spacing, "Metres between probe columns")
@@ -261,6 +279,10 @@ MERIDIAN_COMMAND(
         cmd.add_option("--stats", o->stats, "Write statistics (counts, seconds per stage) as JSON");
         cmd.add_option("--update", o->update, "Rebake the --region of this .mbake file in place");
         cmd.add_option("--region", o->region, "X0,Y0,X1,Y1 in metres (with --update)");
+        cmd.add_option("--lock-wait", o->lockWait,
+                       "Seconds to wait while another bake writes the same file (0: fail at once)")
+            ->capture_default_str()
+            ->check(CLI::Range(0.0, 86400.0));
         return [o, scene, size, seed, lat, lon, tz] {
             o->haveScene = scene->count() > 0;
             o->haveSize = size->count() > 0;

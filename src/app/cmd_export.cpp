@@ -1,5 +1,6 @@
 // `meridian export --bake FILE --dir DIR [--format png|dds]`: the sector textures as images and a
 // JSON manifest (docs/bake-format.md, "Export") — what an engine imports.
+#include "app/cli_checks.h"
 #include "app/command.h"
 #include "bake/export.h"
 #include "core/log.h"
@@ -19,6 +20,7 @@ struct ExportOptions {
 };
 
 int runExport(const ExportOptions& o) {
+    checkOutputFolder(o.dir, "--dir");
     const bake::Bake b = bake::readBake(o.bake);
     const bake::ExportFormat format =
         o.format == "dds" ? bake::ExportFormat::Dds : bake::ExportFormat::Png;

@@ -1,6 +1,7 @@
 // `meridian export-scene`: writes a world (the town, or a glTF file read back in Meridian's axes)
 // as glTF 2.0, .glb or .gltf by the output's extension, so it can be opened in any viewer or DCC
 // tool. Y-up on disk, as glTF requires (docs/gltf.md).
+#include "app/cli_checks.h"
 #include "app/command.h"
 #include "core/error.h"
 #include "core/log.h"
@@ -31,6 +32,7 @@ int runExportScene(const ExportOptions& o) {
     if (ext != ".glb" && ext != ".gltf")
         throw CLI::ValidationError("--out", fmt::format("'{}' must end in .glb or .gltf", o.out));
     const World world = loadScene(o.spec);
+    checkOutputFile(o.out, "--out");
     saveGltf(world, o.out);
     const Aabb box = world.bounds();
     logInfo("export-scene: {} ({} triangles, {} meshes, {} instances, {} materials, {} textures, "

@@ -2,6 +2,7 @@
 // can walk in it (navmesh walkable, reachable and unreachable area), printed, optionally written as
 // JSON, and optionally drawn from above: the height field hill-shaded in grey, the sea in blue,
 // reachable navmesh polygons green and unreachable ones red.
+#include "app/cli_checks.h"
 #include "app/command.h"
 #include "core/error.h"
 #include "core/file.h"
@@ -132,6 +133,8 @@ std::string positiveMetres(const std::string& text) {
 }
 
 int runInspect(const InspectOptions& o) {
+    checkOutputFile(o.statsPath, "--stats");
+    checkOutputFile(o.topdownPath, "--topdown");
     World world = loadScene(o.spec);
     const FlatScene flat = flatten(world);
     const Aabb bounds = flat.bounds;

@@ -1,5 +1,6 @@
 // `meridian render`: one frame of a baked world at an hour and weather, with its layers and
 // timings (docs/renderer.md).
+#include "app/cli_checks.h"
 #include "app/command.h"
 #include "bake/bakefile.h"
 #include "core/error.h"
@@ -50,22 +51,26 @@ struct RenderOptions {
 };
 
 VkExtent2D parseResolution(const std::string& text) {
-    unsigned w = 0, h = 0;
-    char x = 0;
-    int consumed = 0;
-    if (std::sscanf(text.c_str(), "%u%c%u%n", &w, &x, &h, &consumed) != 3 ||
-        (x != 'x' && x != 'X') || size_t(consumed) != text.size())
-        throw CLI::ValidationError("--resolution", "'" + text + "' is not WIDTHxHEIGHT");
-    if (w < 1 || h < 1 || w > 8192 || h > 8192)
-        throw CLI::ValidationError("--resolution", "'" + text + "': each side must be 1..8192");
+    const auto [w, h] = parseExtent2(text, "--resolution", 8192);
     return {w, h};
 }
 
 int runRender(const RenderOptions& o, bool sceneGiven) {
+    // Every usage error before any work: the values, then the places the outputs go.
     const VkExtent2D extent = parseResolution(o.resolution);
     if (!std::isfinite(o.hour)) throw CLI::ValidationError("--time", "must be a finite hour");
-    const render::Camera camera =
-        o.camera.empty() ? render::Camera{} : render::parseCamera(o.camera);
+    render::Camera camera;
+    try {
+        if (!o.camera.empty()) camera = render::parseCamera(o.camera);
+    } catch (const Error& e) {
+        throw CLI::ValidationError(e.what()); // the message names --camera
+    }
+    unsigned fx = 0, fy = 0, fz = 0;
+    parseExtent3(o.fogFroxels, "--fog-froxels", 512, fx, fy, fz);
+    checkOutputFile(o.out, "--out");
+    checkOutputFile(o.exr, "--exr");
+    checkOutputFile(o.stats, "--stats");
+    checkOutputFolder(o.layers, "--layers");
 
     // The bake names its world; --scene, when given, must be that world.
     auto source = std::make_unique<runtime::FileSectorSource>(o.bake);
@@ -82,16 +87,9 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     settings.frame.ssao.halfResolution = o.ssao == "half";
     settings.frame.ssr.enabled = o.ssr;
     settings.frame.fog.enabled = o.fog;
-    {
-        unsigned fx = 0, fy = 0, fz = 0;
-        int consumed = 0;
-        if (std::sscanf(o.fogFroxels.c_str(), "%ux%ux%u%n", &fx, &fy, &fz, &consumed) != 3 ||
-            size_t(consumed) != o.fogFroxels.size())
-            throw CLI::ValidationError("--fog-froxels", "'" + o.fogFroxels + "' is not WxHxD");
-        settings.frame.fog.width = fx;
-        settings.frame.fog.height = fy;
-        settings.frame.fog.slices = fz;
-    }
+    settings.frame.fog.width = fx;
+    settings.frame.fog.height = fy;
+    settings.frame.fog.slices = fz;
     settings.frame.fog.range = o.fogRange;
     settings.frame.fog.anisotropy = o.fogAnisotropy;
     render::validate(settings.frame.fog); // names the field and its range
@@ -217,8 +215,9 @@ MERIDIAN_COMMAND(
                        "Henyey-Greenstein g of the fog (default: the weather's)")
             ->check(CLI::Range(-0.99f, 0.99f));
         cmd.add_flag("!--no-rain", o->rain, "GPU rain off (docs/rain.md)");
-        cmd.add_option("--rain-path", o->rainPath,
-                       "Rain streaks by geometry shader or instancing (default: gs where supported)")
+        cmd.add_option(
+               "--rain-path", o->rainPath,
+               "Rain streaks by geometry shader or instancing (default: gs where supported)")
             ->check(CLI::IsMember({"gs", "instanced"}));
         cmd.add_flag("--validation", o->validation,
                      "Enable the Vulkan validation layer; any message is an error");

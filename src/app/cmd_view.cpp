@@ -1,6 +1,7 @@
 // `meridian view`: the interactive viewer (docs/viewer.md). The window loop lives in src/viewer
 // (the only module that links GLFW and Dear ImGui); a build without them still has the command,
 // which then says why it cannot run.
+#include "app/cli_checks.h"
 #include "app/command.h"
 #include "core/error.h"
 
@@ -38,12 +39,7 @@ struct ViewCliOptions {
 };
 
 void parseExtent(const std::string& text, const char* option, uint32_t* w, uint32_t* h) {
-    unsigned a = 0, b = 0;
-    char x = 0;
-    int used = 0;
-    if (std::sscanf(text.c_str(), "%u%c%u%n", &a, &x, &b, &used) != 3 || (x != 'x' && x != 'X') ||
-        size_t(used) != text.size() || a < 1 || b < 1 || a > 8192 || b > 8192)
-        throw CLI::ValidationError(option, "'" + text + "' is not WIDTHxHEIGHT (1..8192 a side)");
+    const auto [a, b] = parseExtent2(text, option, 8192);
     *w = a;
     *h = b;
 }
@@ -77,6 +73,7 @@ int runView(const ViewCliOptions& o, bool sceneGiven) {
     }
     if (!o.screenshot.empty() && o.frames <= 0)
         throw CLI::ValidationError("--screenshot", "needs --frames N (the image of frame N)");
+    checkOutputFile(o.screenshot, "--screenshot");
     return viewer::runViewer(v);
 #else
     (void)o;

@@ -1,5 +1,6 @@
 // The `meridian` command: parses the subcommand, runs it, and turns every error into one line on
 // stderr and a non-zero exit code (1 for runtime errors, 2 for usage errors).
+#include "app/cli_checks.h"
 #include "app/command.h"
 #include "core/error.h"
 #include "core/log.h"
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
         CLI::App* sub = cli.add_subcommand(info.name, info.description);
         sub->fallthrough();
         actions.emplace_back(sub, info.setup(*sub));
+        hardenOptions(*sub); // no empty values, no NaN (app/cli_checks.h)
     }
 
     try {

@@ -122,7 +122,7 @@ TEST(CliRender, BadInputGetsOneClearLine) {
     EXPECT_EQ(r.exitCode, 2) << r.output;
     r = test::runMeridian("render --bake " + townBake().string() + " --time 3 --camera 1,2,3" +
                           out);
-    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_EQ(r.exitCode, 2) << r.output; // a malformed option is a usage error
     EXPECT_NE(r.output.find("X,Y,Z:TX,TY,TZ"), std::string::npos) << r.output;
     r = test::runMeridian("render --bake " + townBake().string() + " --time 3 --weather nosuch" +
                           out);

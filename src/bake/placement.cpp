@@ -54,16 +54,32 @@ PlacementResult placeProbes(const BakeScene& scene, const BakeSettings& settings
     const int n = int(settings.sectorProbes);
     const int cols = int(grid.sectorsX) * n, rows = int(grid.sectorsY) * n;
 
-    // The columns to place, row by row.
+    // The columns to place, row by row. With a region, the packets of 16 are still those of the
+    // whole grid (a block is traced whole when any of its columns is in the region, and only the
+    // region's columns are kept): Embree's packet traversal may resolve a ray that grazes an edge
+    // differently next to other rays, and an update must place exactly what a full bake places.
+    auto inRegion = [&](int gx, int gy) {
+        const vec2 c = grid.origin + (vec2(float(gx), float(gy)) + 0.5f) * sp;
+        return !region || !(c.x < region->min.x || c.x > region->max.x || c.y < region->min.y ||
+                            c.y > region->max.y);
+    };
     std::vector<ivec2> columns;
-    for (int gy = 0; gy < rows; ++gy)
-        for (int gx = 0; gx < cols; ++gx) {
-            vec2 c = grid.origin + (vec2(float(gx), float(gy)) + 0.5f) * sp;
-            if (region && (c.x < region->min.x || c.x > region->max.x || c.y < region->min.y ||
-                           c.y > region->max.y))
-                continue;
-            columns.push_back({gx, gy});
+    std::vector<uint8_t> keep;
+    {
+        const size_t total = size_t(cols) * size_t(rows);
+        for (size_t first = 0; first < total; first += 16) {
+            const size_t end = std::min(total, first + 16);
+            bool any = false;
+            for (size_t i = first; i < end && !any; ++i)
+                any = inRegion(int(i % size_t(cols)), int(i / size_t(cols)));
+            if (!any) continue;
+            for (size_t i = first; i < end; ++i) {
+                const int gx = int(i % size_t(cols)), gy = int(i / size_t(cols));
+                columns.push_back({gx, gy});
+                keep.push_back(inRegion(gx, gy) ? 1 : 0);
+            }
         }
+    }
 
     struct ColumnResult {
         uint8_t grid = 0, chosen = 0;
@@ -162,6 +178,7 @@ PlacementResult placeProbes(const BakeScene& scene, const BakeSettings& settings
     PlacementResult out;
     out.rays = rayCount.load();
     for (size_t i = 0; i < columns.size(); ++i) {
+        if (!keep[i]) continue;
         out.gridProbes += results[i].grid;
         if (!results[i].chosen) continue;
         out.probes.push_back({columns[i], results[i].position});

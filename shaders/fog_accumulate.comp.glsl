@@ -9,7 +9,9 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 layout(set = 0, binding = 0, rgba16f) uniform readonly image3D lightIn;
 layout(set = 0, binding = 1, rgba16f) uniform writeonly image3D integrated;
-layout(std140, set = 0, binding = 2) uniform FogBlock {
+// Read-only storage, not uniform: lavapipe would recompile the shader for every new value
+// of a uniform that steers a branch or a loop, and keep each copy (docs/gfx.md).
+layout(std140, set = 0, binding = 2) readonly buffer FogBlock {
     FogConstants F;
 };
 

@@ -13,7 +13,9 @@ layout(set = 0, binding = 1, rgba32f) uniform readonly image2D colours;
 layout(set = 0, binding = 2, rgba32f) uniform writeonly image2D result;
 layout(set = 0, binding = 3, rgba32f) uniform writeonly image2D fogOut;
 layout(set = 0, binding = 4) uniform sampler3D integrated;
-layout(std140, set = 0, binding = 5) uniform FogBlock {
+// Read-only storage, not uniform: lavapipe would recompile the shader for every new value
+// of a uniform that steers a branch or a loop, and keep each copy (docs/gfx.md).
+layout(std140, set = 0, binding = 5) readonly buffer FogBlock {
     FogConstants F;
 };
 

@@ -7,7 +7,9 @@
 layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
 
 layout(set = 0, binding = 0, r16f) uniform writeonly image3D densityOut;
-layout(std140, set = 0, binding = 1) uniform FogBlock {
+// Read-only storage, not uniform: lavapipe would recompile the shader for every new value
+// of a uniform that steers a branch or a loop, and keep each copy (docs/gfx.md).
+layout(std140, set = 0, binding = 1) readonly buffer FogBlock {
     FogConstants F;
 };
 layout(std430, set = 0, binding = 2) readonly buffer BoxBlock {

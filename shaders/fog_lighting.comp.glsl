@@ -15,7 +15,9 @@ layout(set = 0, binding = 0, r16f) uniform readonly image3D densityIn;
 layout(set = 0, binding = 1, rgba16f) uniform writeonly image3D lightOut;
 layout(set = 0, binding = 2) uniform sampler3D history;
 layout(set = 0, binding = 3) uniform sampler2DArrayShadow shadowMaps;
-layout(std140, set = 0, binding = 4) uniform FogBlock {
+// Read-only storage, not uniform: lavapipe would recompile the shader for every new value
+// of a uniform that steers a branch or a loop, and keep each copy (docs/gfx.md).
+layout(std140, set = 0, binding = 4) readonly buffer FogBlock {
     FogConstants F;
 };
 layout(std430, set = 0, binding = 5) readonly buffer LightBlock {

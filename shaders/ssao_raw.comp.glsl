@@ -10,7 +10,9 @@ layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = 0, binding = 0) uniform sampler2D gPosition; // xyz world position, w distance (0: sky)
 layout(set = 0, binding = 1) uniform sampler2D gNormal;   // xyz world normal
-layout(std140, set = 0, binding = 2) uniform SsaoBlock {
+// Read-only storage, not uniform: lavapipe would recompile the shader for every new value
+// of a uniform that steers a branch or a loop, and keep each copy (docs/gfx.md).
+layout(std140, set = 0, binding = 2) readonly buffer SsaoBlock {
     SsaoConstants C;
 };
 layout(set = 0, binding = 3, rgba16f) uniform writeonly image2D rawAo;

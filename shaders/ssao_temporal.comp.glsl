@@ -12,7 +12,9 @@ layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform sampler2D rawAo;
 layout(set = 0, binding = 1) uniform sampler2D gPosition;
 layout(set = 0, binding = 2) uniform sampler2D history; // the previous frame's output
-layout(std140, set = 0, binding = 3) uniform SsaoBlock {
+// Read-only storage, not uniform: lavapipe would recompile the shader for every new value
+// of a uniform that steers a branch or a loop, and keep each copy (docs/gfx.md).
+layout(std140, set = 0, binding = 3) readonly buffer SsaoBlock {
     SsaoConstants C;
 };
 layout(set = 0, binding = 4, rgba16f) uniform writeonly image2D accumulated;

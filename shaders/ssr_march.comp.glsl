@@ -21,7 +21,9 @@ layout(set = 0, binding = 1) uniform sampler2D gNormal;
 layout(set = 0, binding = 2) uniform sampler2D direct;
 layout(set = 0, binding = 3) uniform sampler2D skyLayer; // rgb sky radiance, a world AO
 layout(set = 0, binding = 4) uniform sampler2D indirect;
-layout(std140, set = 0, binding = 5) uniform SsrBlock {
+// Read-only storage, not uniform: lavapipe would recompile the shader for every new value
+// of a uniform that steers a branch or a loop, and keep each copy (docs/gfx.md).
+layout(std140, set = 0, binding = 5) readonly buffer SsrBlock {
     SsrConstants C;
 };
 layout(std430, set = 0, binding = 6) readonly buffer PixelList {

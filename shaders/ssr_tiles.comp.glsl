@@ -13,7 +13,9 @@ layout(local_size_x = 16, local_size_y = 16) in;
 
 layout(set = 0, binding = 0) uniform sampler2D gPosition;
 layout(set = 0, binding = 1) uniform sampler2D gNormal; // xyz normal, w roughness
-layout(std140, set = 0, binding = 2) uniform SsrBlock {
+// Read-only storage, not uniform: lavapipe would recompile the shader for every new value
+// of a uniform that steers a branch or a loop, and keep each copy (docs/gfx.md).
+layout(std140, set = 0, binding = 2) readonly buffer SsrBlock {
     SsrConstants C;
 };
 // dispatch: the indirect arguments (x = tiles listed, 1, 1); tiles: x | y << 16 per listed tile.

@@ -16,7 +16,9 @@ layout(set = 0, binding = 0) uniform sampler2D blurred;
 layout(set = 0, binding = 1) uniform sampler2D gPosition;
 layout(set = 0, binding = 2) uniform sampler2D gNormal;
 layout(set = 0, binding = 3) uniform sampler2D skyLayer; // a: world AO
-layout(std140, set = 0, binding = 4) uniform SsrBlock {
+// Read-only storage, not uniform: lavapipe would recompile the shader for every new value
+// of a uniform that steers a branch or a loop, and keep each copy (docs/gfx.md).
+layout(std140, set = 0, binding = 4) readonly buffer SsrBlock {
     SsrConstants C;
 };
 // The tiles the mask listed (ssr_tiles.comp.glsl); one workgroup per listed tile.

@@ -175,10 +175,12 @@ FogPass createFogPass(gfx::Context& ctx, const FogSettings& settings) {
     pass.lighting = gfx::createComputePipeline(ctx, pass.lightingCs);
     pass.accumulate = gfx::createComputePipeline(ctx, pass.accumulateCs);
     pass.apply = gfx::createComputePipeline(ctx, pass.applyCs);
-    pass.constantsUbo = gfx::createBuffer(ctx, {.size = sizeof(shared::FogConstants),
-                                                .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                                                .memory = gfx::MemoryUsage::Upload,
-                                                .name = "fog constants"});
+    // Storage too: the compute shaders read it as a read-only storage buffer (docs/gfx.md).
+    pass.constantsUbo = gfx::createBuffer(
+        ctx, {.size = sizeof(shared::FogConstants),
+              .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+              .memory = gfx::MemoryUsage::Upload,
+              .name = "fog constants"});
     // Defined constants before the first frame (a default camera; the volume is clear air).
     pass.constants = makeFogConstants(settings, FogInputs{}, 0);
     std::memcpy(pass.constantsUbo.data, &pass.constants, sizeof(pass.constants));

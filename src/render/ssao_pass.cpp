@@ -67,10 +67,12 @@ SsaoPass createSsaoPass(gfx::Context& ctx, const SsaoSettings& settings) {
     pass.raw = gfx::createComputePipeline(ctx, pass.rawShader);
     pass.temporal = gfx::createComputePipeline(ctx, pass.temporalShader);
     pass.blur = gfx::createComputePipeline(ctx, pass.blurShader);
-    pass.ubo = gfx::createBuffer(ctx, {.size = sizeof(shared::SsaoConstants),
-                                       .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                                       .memory = gfx::MemoryUsage::Upload,
-                                       .name = "ssao constants"});
+    // Storage too: the compute shaders read it as a read-only storage buffer (docs/gfx.md).
+    pass.ubo = gfx::createBuffer(
+        ctx, {.size = sizeof(shared::SsaoConstants),
+              .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+              .memory = gfx::MemoryUsage::Upload,
+              .name = "ssao constants"});
     pass.pointSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_NEAREST,
                                                  .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
                                                  .maxLod = 0.0f,

@@ -85,10 +85,12 @@ SsrPass createSsrPass(gfx::Context& ctx, const SsrSettings& settings) {
     pass.march = gfx::createComputePipeline(ctx, pass.marchShader);
     pass.blur = gfx::createComputePipeline(ctx, pass.blurShader);
     pass.upsample = gfx::createComputePipeline(ctx, pass.upsampleShader);
-    pass.ubo = gfx::createBuffer(ctx, {.size = sizeof(shared::SsrConstants),
-                                       .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                                       .memory = gfx::MemoryUsage::Upload,
-                                       .name = "ssr constants"});
+    // Storage too: the compute shaders read it as a read-only storage buffer (docs/gfx.md).
+    pass.ubo = gfx::createBuffer(
+        ctx, {.size = sizeof(shared::SsrConstants),
+              .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+              .memory = gfx::MemoryUsage::Upload,
+              .name = "ssr constants"});
     pass.pointSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_NEAREST,
                                                  .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
                                                  .maxLod = 0.0f,

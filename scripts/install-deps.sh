@@ -12,6 +12,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libglfw3-dev libimgui-dev xvfb xauth
+  time
   assimp-testmodels
   clang libclang-rt-14-dev
 )

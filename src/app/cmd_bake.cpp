@@ -15,10 +15,13 @@
 #include <fmt/ranges.h>
 
 #include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <regex>
 #include <sstream>
+#include <unistd.h>
 
 namespace meridian::app {
 
@@ -43,6 +46,7 @@ struct BakeOptions {
     std::string update;
     std::string region;
     double lockWait = 600.0;
+    std::string memoryLimit; // "" = half the physical memory
     bool quiet = false;
     // Which options were given (CLI11 fills these after parsing).
     bool haveLat = false, haveLon = false, haveTz = false, haveScene = false, haveSize = false,
@@ -64,6 +68,91 @@ std::vector<float> parseList(const std::string& text, const char* option) {
         }
     }
     return values;
+}
+
+// ---- memory budget (docs/baker.md "Memory budget") ----------------------------------------
+
+// "8G", "512M", "300K" or plain bytes; "" is the default, half the physical memory.
+double memoryLimitBytes(const std::string& text) {
+    if (text.empty()) {
+        const double physical = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGESIZE));
+        return 0.5 * physical;
+    }
+    size_t used = 0;
+    double v = 0.0;
+    try {
+        v = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    double unit = 1.0;
+    const std::string suffix = text.substr(used);
+    if (suffix == "K" || suffix == "k")
+        unit = 1024.0;
+    else if (suffix == "M" || suffix == "m")
+        unit = 1024.0 * 1024.0;
+    else if (suffix == "G" || suffix == "g")
+        unit = 1024.0 * 1024.0 * 1024.0;
+    else if (!suffix.empty() || used == 0)
+        throw CLI::ValidationError(
+            "--memory-limit", fmt::format("'{}' is not BYTES, or a number with K, M or G", text));
+    if (!std::isfinite(v) || !(v > 0.0))
+        throw CLI::ValidationError("--memory-limit", fmt::format("'{}' must be > 0", text));
+    return v * unit;
+}
+
+struct MemoryEstimate {
+    double world = 0.0;   // geometry, ray scene (BVH), navmesh
+    double probes = 0.0;  // per column: placement, irradiance of every probe, sectors, file bytes
+    double batches = 0.0; // capture + shade arrays of one batch (kBatchBudgetBytes, baker.cpp)
+    double total() const { return world + probes + batches; }
+};
+
+std::string gib(double bytes) {
+    if (bytes < 1024.0 * 1024.0 * 1024.0)
+        return fmt::format("{:.1f} MiB", bytes / (1024.0 * 1024.0));
+    return fmt::format("{:.2f} GiB", bytes / (1024.0 * 1024.0 * 1024.0));
+}
+
+// Peak memory of a bake, from the options alone (before the world exists). The world term is
+// measured on the town generator: peak RSS of `bake --spacing 4 --face-resolution 4 --times 12`
+// at 100, 200 and 400 m was 23, 46 and 135 MB, i.e. ~0.75 KB per square metre over a base;
+// 0.8 KB and 32 MiB keep a margin. A glTF world is estimated from its file size (16 bytes of
+// geometry, BVH and navmesh per byte of file: a rough factor). The probe and batch terms count
+// the baker's own arrays (baker.cpp, stages.h) for every column of the grid (an upper bound).
+MemoryEstimate estimateBake(const SceneSpec& spec, const bake::BakeSettings& s) {
+    MemoryEstimate e;
+    double side = spec.size;
+    if (spec.scene == "town") {
+        e.world = 32.0 * 1024 * 1024 + 800.0 * double(spec.size) * double(spec.size);
+    } else {
+        std::error_code ec;
+        const double bytes = double(std::filesystem::file_size(spec.scene, ec));
+        e.world = 32.0 * 1024 * 1024 + (ec ? 0.0 : 16.0 * bytes);
+        side = 0.0; // unknown before loading: the probe terms are checked after the load
+    }
+    const double times = double(s.times.size());
+    const double columns = std::ceil(side / s.spacing) * std::ceil(side / s.spacing);
+    const double perColumn = sizeof(ivec2) + sizeof(vec3) + // the placed probe
+                             times * sizeof(bake::ProbeIrradiance) + sizeof(bake::ProbeInfo) + 1.0 +
+                             2.0 * 3.0 * times * 4.0; // the sector texels, and the file's copy
+    e.probes = columns * perColumn;
+    const double tpp = 6.0 * double(s.faceResolution) * double(s.faceResolution);
+    const double perProbe =
+        tpp * (sizeof(uint32_t) + 3 * sizeof(vec3) + times * sizeof(float) + 12 * sizeof(float));
+    const double sector = double(s.sectorProbes) * double(s.sectorProbes) * perProbe;
+    e.batches = std::min(columns * perProbe, std::max(256.0 * 1024 * 1024, sector));
+    return e;
+}
+
+void checkMemory(const MemoryEstimate& e, double limit, const std::string& what) {
+    if (e.total() <= limit) {
+        logDebug("{}: estimated peak memory {} (limit {})", what, gib(e.total()), gib(limit));
+        return;
+    }
+    fail("{}: refused: the estimated peak memory {} (world {}, probes {}, capture batches {}) is "
+         "over the memory limit {} (--memory-limit; the default is half the physical memory)",
+         what, gib(e.total()), gib(e.world), gib(e.probes), gib(e.batches), gib(limit));
 }
 
 // The world the options name, its flattened triangles, ray scene and (when needed) navmesh.
@@ -207,6 +296,10 @@ int runBake(BakeOptions& o) {
     GeoLocation probeLocation;
     applyLocation(o, probeLocation);
 
+    // Bounded memory: refused up front when the estimate is over the budget.
+    checkMemory(estimateBake(o.spec, s), memoryLimitBytes(o.memoryLimit),
+                fmt::format("bake {} {}", o.spec.scene,
+                            o.spec.scene == "town" ? fmt::format("{} m", o.spec.size) : ""));
     // One writer at a time (docs/baker.md); a dead writer's temporary file goes.
     WriterLock lock(o.out, o.lockWait);
     removeStaleTemporaries(o.out);
@@ -283,6 +376,9 @@ MERIDIAN_COMMAND(
                        "Seconds to wait while another bake writes the same file (0: fail at once)")
             ->capture_default_str()
             ->check(CLI::Range(0.0, 86400.0));
+        cmd.add_option("--memory-limit", o->memoryLimit,
+                       "Refuse a bake whose estimated peak memory is over this (BYTES or e.g. 8G; "
+                       "default: half the physical memory)");
         return [o, scene, size, seed, lat, lon, tz] {
             o->haveScene = scene->count() > 0;
             o->haveSize = size->count() > 0;

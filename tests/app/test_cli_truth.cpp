@@ -107,5 +107,34 @@ TEST(CliTruth, OutputTargetsAreCheckedBeforeAnyWork) {
         EXPECT_EQ(e.path().filename().string().find(".meridian-write-test"), std::string::npos);
 }
 
+// Bounded memory (docs/baker.md "Memory budget"): the 5000 m town grew to 8.7 GB within a minute
+// before it logged anything, and was never refused. Now the estimate refuses it at once.
+TEST(CliTruth, ABakeOverTheMemoryBudgetIsRefusedUpFront) {
+    const fs::path dir = testOutDir("cli_truth_memory");
+    const std::string out = (dir / "b.mbake").string();
+    const auto t0 = std::chrono::steady_clock::now();
+    CommandResult r = runMeridian("bake --scene town --size 5000 --memory-limit 8G --out " + out);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_LT(seconds, 1.0) << r.output;
+    EXPECT_NE(r.output.find("bake town 5000 m: refused: the estimated peak memory"),
+              std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("over the memory limit 8.00 GiB"), std::string::npos) << r.output;
+    EXPECT_EQ(lineCount(r.output), 1u) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+    // A small town under a tiny limit is refused too; under a normal one it bakes.
+    const std::string small =
+        "bake --scene town --size 80 --spacing 8 --face-resolution 4 --times 12 --threads 2 ";
+    r = runMeridian(small + "--memory-limit 1M --out " + out);
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("over the memory limit 1.0 MiB"), std::string::npos) << r.output;
+    r = runMeridian(small + "--memory-limit 2G --out " + out);
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    expectUsage(small + "--memory-limit 12X --out " + out, "--memory-limit");
+    expectUsage(small + "--memory-limit -1G --out " + out, "--memory-limit");
+}
+
 } // namespace
 } // namespace meridian::test

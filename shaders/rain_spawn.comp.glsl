@@ -7,7 +7,9 @@
 
 layout(local_size_x = 64) in;
 
-layout(std140, set = 0, binding = 0) uniform RainBlock {
+// Read-only storage, not uniform: lavapipe would recompile the shader for every new value
+// of a uniform that steers a branch or a loop, and keep each copy (docs/gfx.md).
+layout(std140, set = 0, binding = 0) readonly buffer RainBlock {
     RainConstants C;
 };
 layout(std430, set = 0, binding = 1) readonly buffer Randoms {

@@ -175,10 +175,12 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings,
                                            .name = "rain randoms"},
                                           randoms.data());
     uploadRainMap(ctx, p, occlusion);
-    p.constantsUbo = gfx::createBuffer(ctx, {.size = sizeof(sh::RainConstants),
-                                             .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                                             .memory = gfx::MemoryUsage::Upload,
-                                             .name = "rain constants"});
+    // Storage too: the compute shaders read it as a read-only storage buffer (docs/gfx.md).
+    p.constantsUbo = gfx::createBuffer(
+        ctx, {.size = sizeof(sh::RainConstants),
+              .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+              .memory = gfx::MemoryUsage::Upload,
+              .name = "rain constants"});
 
     p.noFog = gfx::createImage(ctx, {.kind = gfx::ImageKind::Image3D,
                                      .format = VK_FORMAT_R16G16B16A16_SFLOAT,

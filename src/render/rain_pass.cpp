@@ -150,10 +150,12 @@ RainSimulatePass createRainSimulatePass(gfx::Context& ctx, const RainSettings& s
                                            .name = "rain randoms"},
                                           randoms.data());
     uploadRainMap(ctx, p, occlusion);
-    p.constantsUbo = gfx::createBuffer(ctx, {.size = sizeof(sh::RainConstants),
-                                             .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                                             .memory = gfx::MemoryUsage::Upload,
-                                             .name = "rain constants"});
+    // Storage too: the compute shaders read it as a read-only storage buffer (docs/gfx.md).
+    p.constantsUbo = gfx::createBuffer(
+        ctx, {.size = sizeof(sh::RainConstants),
+              .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+              .memory = gfx::MemoryUsage::Upload,
+              .name = "rain constants"});
     p.pointSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_NEAREST,
                                               .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
                                               .name = "rain point"});

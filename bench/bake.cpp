@@ -1,7 +1,10 @@
 // Bake benchmark (docs/baker.md, "Performance"): the generated town at a size that gives about
 // 30,000 navmesh probes (spacing 2 m, 8 times of day), then a brute-force grid-placement bake of a
 // town of about 110,000 probes. Prints probes, seconds per stage and the total.
-//   bench_bake [--navmesh-size M] [--grid-size M] [--threads N] [--seed N] [--only navmesh|grid]
+// `--only bounces` bakes the navmesh town with 1 bounce and with --bounces N (default 3) and
+// prints the ratio of their bake times (wall clock and process CPU time).
+//   bench_bake [--navmesh-size M] [--grid-size M] [--threads N] [--seed N] [--bounces N]
+//              [--only navmesh|grid|bounces]
 #include "bake/baker.h"
 #include "core/sun.h"
 #include "scene/navmesh.h"
@@ -12,6 +15,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <memory>
 #include <string>
 
@@ -25,7 +29,12 @@ double since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-void run(const char* label, float size, uint32_t seed, bake::Placement placement, int threads) {
+struct RunResult {
+    double bakeSeconds = 0.0, cpuSeconds = 0.0;
+};
+
+RunResult run(const char* label, float size, uint32_t seed, bake::Placement placement, int threads,
+              uint32_t bounces = bake::kDefaultBounces) {
     auto t0 = Clock::now();
     World world = generateTown(TownParams{seed, size});
     const double generate = since(t0);
@@ -52,14 +61,17 @@ void run(const char* label, float size, uint32_t seed, bake::Placement placement
     bake::BakeRunOptions opts;
     opts.threads = threads;
     opts.quiet = true;
+    opts.bounces = bounces;
+    const std::clock_t cpu0 = std::clock();
     bake::BakeResult r = bake::bakeWorld(scene, settings, opts);
+    const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
     t0 = Clock::now();
     const std::vector<uint8_t> bytes = bake::serializeBake(r.bake);
     const double serialize = since(t0);
     const bake::BakeStats& s = r.stats;
     const double total = generate + bvh + navSeconds + s.total + serialize;
-    fmt::print("{}: town {} m, {} triangles, {} threads\n", label, size, flat->indices.size() / 3,
-               s.threads);
+    fmt::print("{}: town {} m, {} triangles, {} threads, {} bounces\n", label, size,
+               flat->indices.size() / 3, s.threads, bounces);
     fmt::print("  probes: {} placed (grid {}, navmesh {}, collided {}, replaced {}), {} sectors, "
                "{} bytes\n",
                s.probes, s.gridProbes, s.navmeshProbes, s.collided, s.replaced, s.sectors,
@@ -74,7 +86,9 @@ void run(const char* label, float size, uint32_t seed, bake::Placement placement
     fmt::print("  bake {:.2f} s (placement to pack), total {:.2f} s (world included), "
                "{:.0f} probes/s\n",
                s.total, total, s.probes / std::max(1e-9, s.total));
+    fmt::print("  bake CPU time {:.2f} s (all threads)\n", cpu);
     std::fflush(stdout);
+    return RunResult{s.total, cpu};
 }
 
 } // namespace
@@ -83,6 +97,7 @@ int main(int argc, char** argv) {
     float navSize = 500.0f, gridSize = 664.0f;
     uint32_t seed = 1;
     int threads = 0;
+    uint32_t bounces = bake::kDefaultBounces;
     std::string only;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!std::strcmp(argv[i], "--navmesh-size"))
@@ -93,6 +108,8 @@ int main(int argc, char** argv) {
             threads = std::atoi(argv[i + 1]);
         else if (!std::strcmp(argv[i], "--seed"))
             seed = uint32_t(std::atoi(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--bounces"))
+            bounces = uint32_t(std::atoi(argv[i + 1]));
         else if (!std::strcmp(argv[i], "--only"))
             only = argv[i + 1];
         else {
@@ -100,7 +117,24 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
-    if (only != "grid") run("navmesh placement", navSize, seed, bake::Placement::Navmesh, threads);
-    if (only != "navmesh") run("grid placement", gridSize, seed, bake::Placement::Grid, threads);
+    if (bounces < 1 || bounces > bake::kMaxBounces) {
+        fmt::print(stderr, "bench_bake: --bounces {} is not in [1, {}]\n", bounces,
+                   bake::kMaxBounces);
+        return 2;
+    }
+    if (only == "bounces") {
+        const RunResult one =
+            run("navmesh placement", navSize, seed, bake::Placement::Navmesh, threads, 1);
+        const RunResult many =
+            run("navmesh placement", navSize, seed, bake::Placement::Navmesh, threads, bounces);
+        fmt::print("bake time {} bounces / 1 bounce: {:.3f} (wall clock), {:.3f} (CPU time)\n",
+                   bounces, many.bakeSeconds / std::max(1e-9, one.bakeSeconds),
+                   many.cpuSeconds / std::max(1e-9, one.cpuSeconds));
+        return 0;
+    }
+    if (only != "grid")
+        run("navmesh placement", navSize, seed, bake::Placement::Navmesh, threads, bounces);
+    if (only != "navmesh")
+        run("grid placement", gridSize, seed, bake::Placement::Grid, threads, bounces);
     return 0;
 }

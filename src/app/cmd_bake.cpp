@@ -35,6 +35,7 @@ struct BakeOptions {
     double lat = 0.0, lon = 0.0, tz = 0.0;
     std::string date;
     int threads = 0;
+    uint32_t bounces = bake::kDefaultBounces;
     std::string out;
     std::string stats;
     std::string update;
@@ -159,6 +160,7 @@ int runUpdate(BakeOptions& o) {
     bake::BakeRunOptions run;
     run.threads = o.threads;
     run.quiet = o.quiet;
+    run.bounces = o.bounces;
     bake::Region region{vec2(r[0], r[1]), vec2(r[2], r[3])};
     bake::BakeStats stats = bake::updateBake(existing, sceneOf(*w), region, run);
     const std::string out = o.out.empty() ? o.update : o.out;
@@ -197,6 +199,7 @@ int runBake(BakeOptions& o) {
     bake::BakeRunOptions run;
     run.threads = o.threads;
     run.quiet = o.quiet;
+    run.bounces = o.bounces;
     bake::BakeResult result = bake::bakeWorld(sceneOf(*w), s, run);
     auto t0 = Clock::now();
     std::vector<uint8_t> bytes = bake::serializeBake(result.bake);
@@ -254,6 +257,10 @@ MERIDIAN_COMMAND(
         auto* tz =
             cmd.add_option("--tz", o->tz, "Time zone, hours from UTC (default: the world's)");
         cmd.add_option("--date", o->date, "Date YYYY-MM-DD (default: the world's)");
+        cmd.add_option("--bounces", o->bounces,
+                       "Surfaces on a light path to the probe (1 = the single bounce)")
+            ->capture_default_str()
+            ->check(CLI::Range(1u, bake::kMaxBounces));
         cmd.add_option("--threads", o->threads, "Worker threads (0 = all cores)")
             ->capture_default_str()
             ->check(CLI::Range(0, 1024));

@@ -33,6 +33,7 @@ constexpr size_t kBatchBudgetBytes = size_t(256) << 20;
 // What the per-probe stages give for a list of placed probes.
 struct ProbeResults {
     std::vector<ProbeIrradiance> irradiance; // [probe * T + t]
+    std::vector<ProbeIrradiance> sky;        // [probe]
     std::vector<uint8_t> collided;           // per probe
 };
 
@@ -46,7 +47,8 @@ bool sectorLess(ivec2 a, ivec2 b) {
 
 // Capture, shadow maps, relight and projection for `probes`, batch by batch of whole sectors.
 ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
-                        const std::vector<PlacedProbe>& probes, BakeStats& stats, bool quiet) {
+                        const std::vector<PlacedProbe>& probes, uint32_t bounces, BakeStats& stats,
+                        bool quiet) {
     const int n = int(settings.sectorProbes);
     const size_t times = settings.times.size();
     const CubeLayout cube = makeCubeLayout(settings.faceResolution);
@@ -65,9 +67,11 @@ ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
 
     ProbeResults out;
     out.irradiance.assign(probes.size() * times, ProbeIrradiance{});
+    out.sky.assign(probes.size(), ProbeIrradiance{});
     out.collided.assign(probes.size(), 0);
-    const size_t perProbeBytes = size_t(tpp) * (sizeof(uint32_t) + 3 * sizeof(vec3) +
-                                                times * sizeof(float) + 12 * sizeof(float));
+    // Capture (texel, hit, continuation), shade of both per time, projection products.
+    const size_t perProbeBytes = size_t(tpp) * (sizeof(uint32_t) + 6 * sizeof(vec3) + 1 +
+                                                2 * times * sizeof(float) + 78 * sizeof(float));
     const size_t batchProbes = std::max<size_t>(1, kBatchBudgetBytes / perProbeBytes);
     const float collisionLimit = kCollisionBackfaceFraction * 4.0f * kPi;
 
@@ -97,8 +101,10 @@ ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
             Aabb box;
             for (size_t s = batches[bi].first; s < batches[bi].end; ++s)
                 for (uint32_t i : sectorProbes[s]) box.extend(probes[i].position);
-            box.min -= vec3(settings.captureDistance + 1.0f);
-            box.max += vec3(settings.captureDistance + 1.0f);
+            // Hits lie within the capture distance of a probe, their continuations within twice.
+            const float reach = (bounces >= 2 ? 2.0f : 1.0f) * settings.captureDistance + 1.0f;
+            box.min -= vec3(reach);
+            box.max += vec3(reach);
             const ShadowTiles::Rect r = tiles[t]->cover(box);
             if (r.texels() > kMaxShadowMapTexels * 4) continue; // such maps are traced directly
             for (int64_t ty = ShadowTiles::tileOf(r.y0); ty <= ShadowTiles::tileOf(r.y1 - 1); ++ty)
@@ -110,8 +116,8 @@ ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
 
     Progress progress("bake", probes.size(), quiet);
     CaptureBatch batch;
-    std::vector<float> shade;
-    std::vector<ProbeIrradiance> projected;
+    std::vector<float> shade, shadeNext;
+    std::vector<ProbeIrradiance> projected, projectedSky;
     for (size_t bi = 0; bi < batches.size(); ++bi) {
         const size_t nextSector = batches[bi].first, endSector = batches[bi].end;
         std::vector<PlacedProbe> batchList;
@@ -125,7 +131,7 @@ ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
         const size_t sectorsInBatch = endSector - nextSector;
 
         auto t0 = Clock::now();
-        captureProbes(scene, settings, cube, batchList, batch);
+        captureProbes(scene, settings, bounces, cube, batchList, batch);
         stats.raysCapture += batch.rays;
         stats.capture += secondsSince(t0);
 
@@ -141,6 +147,9 @@ ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
             const size_t base = p * tpp;
             pts.insert(pts.end(), batch.position.begin() + long(base),
                        batch.position.begin() + long(base + batch.hitCount[p]));
+            if (bounces >= 2) // the continuations are lit only from 2 bounces on
+                for (size_t k = base; k < base + batch.hitCount[p]; ++k)
+                    if (batch.next[k] == kNextHit) pts.push_back(batch.nextPosition[k]);
         }
         std::vector<std::vector<ShadowMap>> maps(sectorsInBatch, std::vector<ShadowMap>(times));
         std::vector<std::vector<ShadowTiles::Rect>> rects(
@@ -176,14 +185,16 @@ ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
         stats.shadows += secondsSince(t0);
 
         t0 = Clock::now();
-        relightProbes(settings, batch, probeSector, maps, lights, shade);
+        relightProbes(settings, bounces, batch, probeSector, maps, lights, shade, shadeNext);
         stats.relight += secondsSince(t0);
 
         t0 = Clock::now();
-        projectProbes(settings, cube, batch, shade, projected);
-        for (size_t p = 0; p < batchList.size(); ++p)
+        projectProbes(settings, bounces, cube, batch, shade, shadeNext, projected, projectedSky);
+        for (size_t p = 0; p < batchList.size(); ++p) {
             for (size_t t = 0; t < times; ++t)
                 out.irradiance[batchIndex[p] * times + t] = projected[p * times + t];
+            out.sky[batchIndex[p]] = projectedSky[p];
+        }
         stats.projection += secondsSince(t0);
         progress.advance(batchList.size());
     }
@@ -251,6 +262,8 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
                      const BakeRunOptions& run) {
     if (!scene.world || !scene.flat || !scene.rays) fail("bake: no world to bake");
     validateSettings(settings, "bake");
+    if (run.bounces < 1 || run.bounces > kMaxBounces)
+        fail("bake: bounces {} is not in [1, {}]", run.bounces, kMaxBounces);
     const auto start = Clock::now();
     BakeResult result;
     BakeStats& stats = result.stats;
@@ -273,7 +286,8 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
         stats.navmeshProbes = placed.navmeshProbes;
         stats.probes = placed.probes.size();
 
-        ProbeResults res = bakeProbes(scene, settings, placed.probes, stats, run.quiet);
+        ProbeResults res =
+            bakeProbes(scene, settings, placed.probes, run.bounces, stats, run.quiet);
 
         t0 = Clock::now();
         // Column -> probe index, for neighbour lookups.
@@ -306,6 +320,7 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
                 info[i] = ProbeInfo{};
                 for (size_t t = 0; t < times; ++t)
                     res.irradiance[i * times + t] = ProbeIrradiance{};
+                res.sky[i] = ProbeIrradiance{};
                 continue;
             }
             ++stats.replaced;
@@ -315,6 +330,7 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
             const size_t src = size_t(indexAt(placed.probes[i].column + link));
             for (size_t t = 0; t < times; ++t)
                 res.irradiance[i * times + t] = res.irradiance[src * times + t];
+            res.sky[i] = res.sky[src];
         }
 
         // Pack: sectors in (j, i) order, probes encoded into their texels.
@@ -348,12 +364,53 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
                 f.state = info[i].state;
                 f.times.assign(res.irradiance.begin() + long(i * times),
                                res.irradiance.begin() + long((i + 1) * times));
+                f.sky = res.sky[i];
             }
         }
         stats.pack = secondsSince(t0);
     });
     stats.total = secondsSince(start);
     return result;
+}
+
+ProbeFloat bakeProbeAt(const BakeScene& scene, const BakeSettings& settings, vec3 position,
+                       const BakeRunOptions& run) {
+    if (!scene.world || !scene.flat || !scene.rays) fail("bake: no world to bake");
+    validateSettings(settings, "bake");
+    if (run.bounces < 1 || run.bounces > kMaxBounces)
+        fail("bake: bounces {} is not in [1, {}]", run.bounces, kMaxBounces);
+    ProbeFloat out;
+    BakeStats stats;
+    runWithThreads(run.threads, stats, [&] {
+        const CubeLayout cube = makeCubeLayout(settings.faceResolution);
+        const size_t times = settings.times.size();
+        CaptureBatch batch;
+        captureProbes(scene, settings, run.bounces, cube, {PlacedProbe{ivec2(0), position}}, batch);
+        std::vector<vec3> points{position};
+        points.insert(points.end(), batch.position.begin(),
+                      batch.position.begin() + long(batch.hitCount[0]));
+        if (run.bounces >= 2)
+            for (size_t k = 0; k < batch.hitCount[0]; ++k)
+                if (batch.next[k] == kNextHit) points.push_back(batch.nextPosition[k]);
+        std::vector<std::vector<ShadowMap>> maps(1, std::vector<ShadowMap>(times));
+        std::vector<vec3> lights(times);
+        for (size_t t = 0; t < times; ++t) {
+            lights[t] = bakeLightDirection(scene, settings.times[t]);
+            buildShadowMap(*scene.rays, scene.flat->bounds, lights[t], settings.shadowTexel, points,
+                           maps[0][t]);
+        }
+        std::vector<float> shade, shadeNext;
+        relightProbes(settings, run.bounces, batch, {0u}, maps, lights, shade, shadeNext);
+        std::vector<ProbeIrradiance> projected, sky;
+        projectProbes(settings, run.bounces, cube, batch, shade, shadeNext, projected, sky);
+        out.position = position;
+        out.state = batch.backfaceSolidAngle[0] > kCollisionBackfaceFraction * 4.0f * kPi
+                        ? ProbeState::Empty
+                        : ProbeState::Baked;
+        out.times = projected;
+        out.sky = sky[0];
+    });
+    return out;
 }
 
 BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
@@ -364,6 +421,8 @@ BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
              region.max.x, region.max.y);
     const BakeSettings settings = bake.settings;
     validateSettings(settings, "bake update");
+    if (run.bounces < 1 || run.bounces > kMaxBounces)
+        fail("bake update: bounces {} is not in [1, {}]", run.bounces, kMaxBounces);
     const auto start = Clock::now();
     BakeStats stats;
     const int n = int(settings.sectorProbes);
@@ -380,7 +439,8 @@ BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
         stats.navmeshProbes = placed.navmeshProbes;
         stats.probes = placed.probes.size();
 
-        ProbeResults res = bakeProbes(scene, settings, placed.probes, stats, run.quiet);
+        ProbeResults res =
+            bakeProbes(scene, settings, placed.probes, run.bounces, stats, run.quiet);
 
         t0 = Clock::now();
         auto inRegion = [&](ivec2 c) {

@@ -37,8 +37,15 @@ struct Region {
     vec2 max{0.0f};
 };
 
+// Default number of light bounces (docs/baker.md, "Bounces": chosen by measurement).
+inline constexpr uint32_t kDefaultBounces = 3;
+inline constexpr uint32_t kMaxBounces = 16;
+
 struct BakeRunOptions {
-    int threads = 0;        // 0 = all cores (oneTBB default)
+    int threads = 0; // 0 = all cores (oneTBB default)
+    // Surfaces on a light path from the main light (or the sky) to the probe; 1 is the single
+    // bounce of the seed (its bytes unchanged). Held here until the bake file records it.
+    uint32_t bounces = kDefaultBounces;
     bool quiet = false;     // no progress output
     bool keepFloat = false; // BakeResult::irradiance: the unquantized values of every probe
     // bakeWorld only: place probes only in columns whose centre lies in this region (the grid
@@ -71,6 +78,7 @@ struct ProbeFloat {
     vec3 position{0.0f};
     ProbeState state = ProbeState::Empty;
     std::vector<ProbeIrradiance> times;
+    ProbeIrradiance sky; // irradiance from a sky of unit radiance / pi (one set, any hour)
 };
 
 struct BakeResult {
@@ -89,6 +97,13 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
 // probe of the region are left untouched. The bake's world identity is replaced by the scene's.
 BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
                      const BakeRunOptions& run = {});
+
+// One probe baked at a given position exactly as bakeWorld bakes each probe (capture, one shadow
+// map per time over its own hit points, relight, projection, bounces, sky), without placement,
+// collision or packing (state Empty when the probe is inside geometry). For tests and benchmarks
+// that compare chosen points with the reference.
+ProbeFloat bakeProbeAt(const BakeScene& scene, const BakeSettings& settings, vec3 position,
+                       const BakeRunOptions& run = {});
 
 // The light direction the bake uses for an hour (normalized; straight up if the function gives a
 // zero vector).

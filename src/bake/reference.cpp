@@ -5,6 +5,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <atomic>
 #include <cmath>
 
 namespace meridian::bake {
@@ -34,105 +35,145 @@ void frame(vec3 n, vec3* t, vec3* b) {
     *b = vec3(c, sign + n.y * n.y * a, -n.y);
 }
 
+// A cosine-weighted direction about unit n (Malley's method: a uniform point on the disk lifted
+// to the hemisphere; pdf = cos / pi).
+vec3 cosineDirection(vec3 n, float u1, float u2) {
+    vec3 tx, ty;
+    frame(n, &tx, &ty);
+    const float rad = std::sqrt(u1), phi = 2.0f * kPi * u2;
+    const float z = std::sqrt(std::max(0.0f, 1.0f - u1));
+    return glm::normalize(tx * (rad * std::cos(phi)) + ty * (rad * std::sin(phi)) + n * z);
+}
+
 } // namespace
 
 ReferenceResult referenceIrradiance(const BakeScene& scene, const BakeSettings& settings,
                                     vec3 probe, vec3 lightDirection, uint32_t samples,
-                                    uint64_t seed) {
+                                    uint64_t seed, uint32_t bounces) {
     const RayScene& rays = *scene.rays;
     const World& world = *scene.world;
     const bool hasUv = !scene.flat->uvs.empty();
     const vec3 l = glm::normalize(lightDirection);
     const uint32_t side = std::max(1u, uint32_t(std::sqrt(double(samples))));
     const uint32_t total = side * side;
+    const uint32_t maxSurfaces = std::max(1u, bounces);
     ReferenceResult result;
+    std::atomic<uint64_t> rayCount{0};
     for (int bi = 0; bi < 4; ++bi) {
         const vec3 bdir = shared::basisDirection(bi);
-        vec3 tx, ty;
-        frame(bdir, &tx, &ty);
-        // Per stratum row: sum and sum of squares of the radiance estimate (RGB).
-        std::vector<double> sum(size_t(side) * 3, 0.0), sum2(size_t(side) * 3, 0.0);
+        // Per stratum row: sum and sum of squares of the estimates (RGB; sun then sky).
+        std::vector<double> sum(size_t(side) * 6, 0.0), sum2(size_t(side) * 6, 0.0);
         tbb::parallel_for(
             tbb::blocked_range<uint32_t>(0, side), [&](const tbb::blocked_range<uint32_t>& r) {
+                uint64_t localRays = 0;
                 for (uint32_t row = r.begin(); row != r.end(); ++row) {
                     SplitMix64 rng{seed * 0x9E3779B97F4A7C15ull + uint64_t(bi) * 1000003ull + row};
-                    double s[3] = {0, 0, 0}, s2[3] = {0, 0, 0};
+                    // The continuations draw from their own stream, so that the first bounce
+                    // uses the very samples it did before bounces existed.
+                    SplitMix64 walk{rng.state ^ 0xD1B54A32D192ED03ull};
+                    double s[6] = {}, s2[6] = {};
                     for (uint32_t first = 0; first < side; first += 16) {
                         const int count = int(std::min<uint32_t>(16, side - first));
-                        vec3 o[16], d[16];
+                        vec3 o[16], d[16], beta[16], sun[16], sky[16];
+                        int lane[16], active = count;
                         for (int i = 0; i < count; ++i) {
-                            // Cosine-weighted about b (Malley's method): a uniform point on the
-                            // disk lifted to the hemisphere; pdf = cos / pi, so E = pi * mean(L).
                             const float u1 =
                                 (float(first + uint32_t(i)) + rng.uniform()) / float(side);
                             const float u2 = (float(row) + rng.uniform()) / float(side);
-                            const float rad = std::sqrt(u1), phi = 2.0f * kPi * u2;
-                            const float x = rad * std::cos(phi), y = rad * std::sin(phi);
-                            const float z = std::sqrt(std::max(0.0f, 1.0f - u1));
                             o[i] = probe;
-                            d[i] = glm::normalize(tx * x + ty * y + bdir * z);
+                            d[i] = cosineDirection(bdir, u1, u2);
+                            beta[i] = vec3(1.0f);
+                            sun[i] = sky[i] = vec3(0.0f);
+                            lane[i] = i;
                         }
-                        RayHit hits[16];
-                        rays.intersect16(count, o, d, 0.0f, settings.captureDistance, hits);
-                        vec3 so[16], sd[16], radiance[16];
-                        float ndl[16];
-                        int lane[16], m = 0;
-                        for (int i = 0; i < count; ++i) {
-                            radiance[i] = vec3(0.0f);
-                            if (!hits[i].hit()) continue;
-                            vec3 ng = hits[i].geometricNormal;
-                            if (glm::dot(ng, d[i]) > 0.0f) ng = -ng;
-                            vec3 sn = rays.shadingNormal(hits[i]);
-                            if (glm::dot(sn, ng) < 0.0f) sn = -sn;
-                            const uint32_t mat = rays.material(hits[i]);
-                            const vec3 albedo = hasUv
-                                                    ? sampleBaseColor(world, mat, rays.uv(hits[i]))
-                                                    : sampleBaseColor(world, mat, vec2(0.0f));
-                            const vec3 p = probe + d[i] * hits[i].t;
-                            radiance[i] = albedo / kPi; // times the irradiance, below
-                            ndl[i] = glm::dot(sn, l);
-                            if (ndl[i] > 0.0f) {
-                                so[m] = p + ng * 1e-3f;
-                                sd[m] = l;
-                                lane[m++] = i;
-                            } else {
-                                radiance[i] *= settings.ambient;
+                        // Segment k leaves the (k-1)-th surface; a path that escapes upwards
+                        // after at most maxSurfaces surfaces sees the sky.
+                        for (uint32_t seg = 0; seg <= maxSurfaces && active > 0; ++seg) {
+                            vec3 po[16], pd[16];
+                            for (int a = 0; a < active; ++a) po[a] = o[lane[a]], pd[a] = d[lane[a]];
+                            RayHit hits[16];
+                            rays.intersect16(active, po, pd, 0.0f, settings.captureDistance, hits);
+                            localRays += uint64_t(active);
+                            vec3 so[16], sd[16];
+                            float ndl[16];
+                            int shadowLane[16], m = 0, next = 0, nextLane[16];
+                            for (int a = 0; a < active; ++a) {
+                                const int i = lane[a];
+                                if (!hits[a].hit()) {
+                                    if (pd[a].z > 0.0f) sky[i] += beta[i];
+                                    continue;
+                                }
+                                if (seg == maxSurfaces) continue;
+                                vec3 g = hits[a].geometricNormal;
+                                if (glm::dot(g, pd[a]) > 0.0f) g = -g;
+                                vec3 n = rays.shadingNormal(hits[a]);
+                                if (glm::dot(n, g) < 0.0f) n = -n;
+                                const uint32_t mat = rays.material(hits[a]);
+                                const vec3 albedo =
+                                    hasUv ? sampleBaseColor(world, mat, rays.uv(hits[a]))
+                                          : sampleBaseColor(world, mat, vec2(0.0f));
+                                const vec3 p = po[a] + pd[a] * hits[a].t;
+                                // pi * (albedo / pi) * E at this surface, times what the path
+                                // picked up before: each cosine-weighted continuation is an
+                                // estimate of E / pi, so the throughput is the albedo product.
+                                beta[i] *= albedo;
+                                sun[i] += beta[i] * settings.ambient;
+                                const float nl = glm::dot(n, l);
+                                if (nl > 0.0f) {
+                                    so[m] = p + g * 1e-3f;
+                                    sd[m] = l;
+                                    ndl[m] = nl;
+                                    shadowLane[m++] = i;
+                                }
+                                o[i] = p + g * 1e-3f;
+                                d[i] = cosineDirection(n, walk.uniform(), walk.uniform());
+                                nextLane[next++] = i;
                             }
-                        }
-                        bool blocked[16] = {};
-                        if (m > 0) rays.occluded16(m, so, sd, 1e-4f, 1e30f, blocked);
-                        for (int k = 0; k < m; ++k) {
-                            const int i = lane[k];
-                            radiance[i] *= (blocked[k] ? 0.0f : ndl[i]) + settings.ambient;
+                            bool blocked[16] = {};
+                            if (m > 0) rays.occluded16(m, so, sd, 1e-4f, 1e30f, blocked);
+                            localRays += uint64_t(m);
+                            for (int k = 0; k < m; ++k)
+                                if (!blocked[k]) sun[shadowLane[k]] += beta[shadowLane[k]] * ndl[k];
+                            std::copy(nextLane, nextLane + next, lane);
+                            active = next;
                         }
                         for (int i = 0; i < count; ++i)
                             for (int c = 0; c < 3; ++c) {
-                                const double e = double(kPi) * radiance[i][c];
+                                const double e = sun[i][c], k = sky[i][c];
                                 s[c] += e;
                                 s2[c] += e * e;
+                                s[3 + c] += k;
+                                s2[3 + c] += k * k;
                             }
                     }
-                    for (int c = 0; c < 3; ++c) {
-                        sum[size_t(row) * 3 + c] = s[c];
-                        sum2[size_t(row) * 3 + c] = s2[c];
+                    for (int c = 0; c < 6; ++c) {
+                        sum[size_t(row) * 6 + c] = s[c];
+                        sum2[size_t(row) * 6 + c] = s2[c];
                     }
                 }
+                rayCount += localRays;
             });
-        double s[3] = {0, 0, 0}, s2[3] = {0, 0, 0};
+        double s[6] = {}, s2[6] = {};
         for (uint32_t row = 0; row < side; ++row)
-            for (int c = 0; c < 3; ++c) {
-                s[c] += sum[size_t(row) * 3 + c];
-                s2[c] += sum2[size_t(row) * 3 + c];
+            for (int c = 0; c < 6; ++c) {
+                s[c] += sum[size_t(row) * 6 + c];
+                s2[c] += sum2[size_t(row) * 6 + c];
             }
-        for (int c = 0; c < 3; ++c) {
+        for (int c = 0; c < 6; ++c) {
             const double mean = s[c] / total;
             const double var = std::max(0.0, s2[c] / total - mean * mean);
-            result.irradiance[bi][c] = float(mean);
             // Stratification only lowers the variance, so this is an upper bound.
-            result.stdError[bi][c] = float(std::sqrt(var / total));
+            const float se = float(std::sqrt(var / total));
+            if (c < 3) {
+                result.irradiance[bi][c] = float(mean);
+                result.stdError[bi][c] = se;
+            } else {
+                result.sky[bi][c - 3] = float(mean);
+                result.skyStdError[bi][c - 3] = se;
+            }
         }
-        result.rays += uint64_t(total) * 2;
     }
+    result.rays = rayCount.load();
     return result;
 }
 

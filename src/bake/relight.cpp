@@ -17,7 +17,6 @@ namespace meridian::bake::detail {
 
 namespace {
 
-
 // Light-space axes: u and v span the plane perpendicular to the light.
 void lightFrame(vec3 l, vec3* u, vec3* v) {
     const vec3 ref = std::abs(l.z) < 0.9f ? vec3(0, 0, 1) : vec3(1, 0, 0);
@@ -144,7 +143,6 @@ void ShadowTiles::assemble(const Rect& r, ShadowMap& map) const {
     }
 }
 
-
 uint64_t buildShadowMap(const RayScene& rays, const Aabb& worldBounds, vec3 light, float texel,
                         const std::vector<vec3>& points, ShadowMap& map) {
     // The same lattice as ShadowTiles, with the texel doubled until the map fits
@@ -181,15 +179,17 @@ uint64_t buildShadowMap(const RayScene& rays, const Aabb& worldBounds, vec3 ligh
     return r.texels();
 }
 
-void relightProbes(const BakeSettings& settings, const CaptureBatch& batch,
+void relightProbes(const BakeSettings& settings, uint32_t bounces, const CaptureBatch& batch,
                    const std::vector<uint32_t>& probeSector,
                    const std::vector<std::vector<ShadowMap>>& maps, const std::vector<vec3>& lights,
-                   std::vector<float>& shade) {
+                   std::vector<float>& shade, std::vector<float>& shadeNext) {
     const size_t probes = batch.hitCount.size();
     const size_t times = lights.size();
     const size_t tpp = batch.texelsPerProbe;
     shade.resize(probes * times * tpp);
+    shadeNext.assign(probes * times * tpp, 0.0f);
     const float ambient = settings.ambient;
+    const bool lightNext = bounces >= 2;
     // Blocks of probes (consecutive probes share a sector), time by time, so that one shadow map
     // stays in cache for the whole block.
     tbb::parallel_for(
@@ -201,6 +201,7 @@ void relightProbes(const BakeSettings& settings, const CaptureBatch& batch,
                     const size_t base = p * tpp;
                     const uint32_t hits = batch.hitCount[p];
                     float* out = &shade[(p * times + t) * tpp];
+                    float* outNext = &shadeNext[(p * times + t) * tpp];
                     for (uint32_t k = 0; k < hits; ++k) {
                         const vec3 n = batch.normal[base + k];
                         const float ndotl = glm::dot(n, l);
@@ -208,50 +209,218 @@ void relightProbes(const BakeSettings& settings, const CaptureBatch& batch,
                         if (ndotl > 0.0f)
                             e += ndotl * map.visibility(batch.position[base + k], n, ndotl);
                         out[k] = e;
+                        float en = 0.0f;
+                        if (lightNext && batch.next[base + k] == kNextHit) {
+                            const vec3 nn = batch.nextNormal[base + k];
+                            const float nl = glm::dot(nn, l);
+                            en = ambient;
+                            if (nl > 0.0f)
+                                en += nl * map.visibility(batch.nextPosition[base + k], nn, nl);
+                        }
+                        outNext[k] = en;
                     }
                 }
             }
         });
 }
 
-void projectProbes(const BakeSettings& settings, const CubeLayout& cube, const CaptureBatch& batch,
-                   const std::vector<float>& shade, std::vector<ProbeIrradiance>& out) {
+namespace {
+
+// Real spherical harmonics up to l = 2 (Ramamoorthi and Hanrahan, "An efficient representation
+// for irradiance environment maps", SIGGRAPH 2001, eq. 3), for a unit direction d.
+void shBasis(vec3 d, float y[9]) {
+    y[0] = 0.282095f;
+    y[1] = 0.488603f * d.y;
+    y[2] = 0.488603f * d.z;
+    y[3] = 0.488603f * d.x;
+    y[4] = 1.092548f * d.x * d.y;
+    y[5] = 1.092548f * d.y * d.z;
+    y[6] = 0.315392f * (3.0f * d.z * d.z - 1.0f);
+    y[7] = 1.092548f * d.x * d.z;
+    y[8] = 0.546274f * (d.x * d.x - d.y * d.y);
+}
+
+// The clamped-cosine kernel's SH coefficients (same paper, eq. 8): irradiance for normal n is
+// E(n) = sum_lm A_l L_lm Y_lm(n) with A_0 = pi, A_1 = 2 pi / 3, A_2 = pi / 4.
+constexpr float kShCosine[9] = {kPi,     2.0f * kPi / 3, 2.0f * kPi / 3, 2.0f * kPi / 3, kPi / 4,
+                                kPi / 4, kPi / 4,        kPi / 4,        kPi / 4};
+
+// c <- T c for one colour channel's 9 x 9 transfer matrix.
+void applyTransfer(const float* t, const float* c, float* out) {
+    for (int i = 0; i < 9; ++i) {
+        float s = 0.0f;
+        for (int j = 0; j < 9; ++j) s += t[i * 9 + j] * c[j];
+        out[i] = s;
+    }
+}
+
+} // namespace
+
+void projectProbes(const BakeSettings& settings, uint32_t bounces, const CubeLayout& cube,
+                   const CaptureBatch& batch, const std::vector<float>& shade,
+                   const std::vector<float>& shadeNext, std::vector<ProbeIrradiance>& out,
+                   std::vector<ProbeIrradiance>& sky) {
     const size_t probes = batch.hitCount.size();
     const size_t times = settings.times.size();
     const size_t tpp = batch.texelsPerProbe;
+    const uint32_t n = std::max(1u, bounces);
     out.assign(probes * times, ProbeIrradiance{});
-    // Per thread: the 12 products albedo_c * weight_b / pi of each hit texel (channel-major), so
-    // that each time is one pass of 12 multiply-adds per texel.
+    sky.assign(probes, ProbeIrradiance{});
+    // Per hit k, the products that one pass per time multiplies by shade_k (the first 39) and by
+    // shadeNext_k (the next 39), channel-major (a = albedo / pi, a' = the continuation's albedo):
+    //   [0, 12)  a_c w_b          -> bounce 1 in the basis
+    //   [12, 39) a_c Y_i dOmega   -> bounce 1 as an SH field F1 (needed from 3 bounces)
+    //   [39, 51) a_c a'_c w_b     -> bounce 2 in the basis (from 2 bounces)
+    //   [51, 78) a_c a'_c Y_i dOmega -> bounce 2 as an SH field F2 (from 4 bounces)
+    constexpr size_t kStride = 78;
+    const bool needF1 = n >= 3, needL2 = n >= 2, needF2 = n >= 4;
+    const bool needG = n >= 5; // F_j, S_j = G X_{j-2} from j = 3 (n >= 5)
     tbb::enumerable_thread_specific<std::vector<float>> scratch;
     const float invPi = 1.0f / kPi;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, probes, 4),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                          std::vector<float>& aw = scratch.local();
-                          aw.resize(tpp * 12);
-                          for (size_t p = r.begin(); p != r.end(); ++p) {
-                              const size_t base = p * tpp;
-                              const uint32_t hits = batch.hitCount[p];
-                              for (uint32_t k = 0; k < hits; ++k) {
-                                  const vec3 a = batch.albedo[base + k] * invPi;
-                                  const vec4 w = cube.basisWeight[batch.texel[base + k]];
-                                  float* dst = &aw[size_t(k) * 12];
-                                  for (int c = 0; c < 3; ++c)
-                                      for (int b = 0; b < 4; ++b) dst[c * 4 + b] = a[c] * w[b];
-                              }
-                              for (size_t t = 0; t < times; ++t) {
-                                  const float* s = &shade[(p * times + t) * tpp];
-                                  float acc[12] = {};
-                                  for (uint32_t k = 0; k < hits; ++k) {
-                                      const float sk = s[k];
-                                      const float* src = &aw[size_t(k) * 12];
-                                      for (int j = 0; j < 12; ++j) acc[j] += sk * src[j];
-                                  }
-                                  ProbeIrradiance& e = out[p * times + t];
-                                  for (int c = 0; c < 3; ++c)
-                                      for (int b = 0; b < 4; ++b) e.basis[b][c] = acc[c * 4 + b];
-                              }
-                          }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, probes, 4), [&](const tbb::blocked_range<size_t>& r) {
+            std::vector<float>& aw = scratch.local();
+            aw.resize(tpp * kStride);
+            for (size_t p = r.begin(); p != r.end(); ++p) {
+                const size_t base = p * tpp;
+                const uint32_t hits = batch.hitCount[p];
+                // Surfaces beyond the second (docs/baker.md, "Bounces"): the continuation point s
+                // of hit k receives, from paths of j surfaces, the irradiance z(n_s) . F_j of the
+                // probe's own captured field F_j (SH, 9 per channel; z = A_l Y_lm, the cosine
+                // lobe), and sends L = a_k a'_k z(n_s) . F_j back along texel k. In the basis that
+                // is B F_j with B_c[b][j] = sum_k a_kc a'_kc w_b(k) z_j(n_s); as a field, G F_j
+                // with G_c[i][j] = sum_k a_kc a'_kc Y_i(w_k) dOmega_k z_j(n_s).
+                float bm[3][36] = {}, gm[3][81] = {};
+                // The sky of unit radiance: seen directly (texels that hit nothing and look up), in
+                // the basis; after one surface (the continuation left upwards), in the basis and as
+                // the field S_1.
+                float skyDirect[4] = {};
+                float sky1[3][4] = {}, s1[3][9] = {};
+                // Two surfaces away (the continuation's own ray left upwards): the basis and S_2.
+                float sky2[3][4] = {}, s2[3][9] = {};
+                uint32_t k = 0;
+                for (uint32_t t = 0; t < tpp; ++t) {
+                    const bool isHit = k < hits && batch.texel[base + k] == t;
+                    float y[9];
+                    shBasis(cube.direction[t], y);
+                    for (float& v : y) v *= cube.solidAngle[t];
+                    const vec4 wb = cube.basisWeight[t];
+                    if (!isHit) {
+                        if (cube.direction[t].z > 0.0f)
+                            for (int b = 0; b < 4; ++b) skyDirect[b] += wb[b];
+                        continue;
+                    }
+                    const size_t h = base + k;
+                    const vec3 albedo = batch.albedo[h];
+                    const vec3 a = albedo * invPi;
+                    const uint8_t next = batch.next[h];
+                    const vec3 a2 = next == kNextHit ? a * batch.nextAlbedo[h] : vec3(0.0f);
+                    float* dst = &aw[size_t(k) * kStride];
+                    for (int c = 0; c < 3; ++c) {
+                        for (int b = 0; b < 4; ++b) {
+                            dst[c * 4 + b] = a[c] * wb[b];
+                            dst[39 + c * 4 + b] = a2[c] * wb[b];
+                        }
+                        for (int i = 0; i < 9; ++i) {
+                            dst[12 + c * 9 + i] = a[c] * y[i];
+                            dst[51 + c * 9 + i] = a2[c] * y[i];
+                        }
+                    }
+                    if (next == kNextSky)
+                        for (int c = 0; c < 3; ++c) {
+                            for (int b = 0; b < 4; ++b) sky1[c][b] += albedo[c] * wb[b];
+                            for (int i = 0; i < 9; ++i) s1[c][i] += albedo[c] * y[i];
+                        }
+                    if (next == kNextHit && batch.thirdSky[h])
+                        for (int c = 0; c < 3; ++c) {
+                            // L = a a' pi: the continuation's sky irradiance estimated as pi.
+                            for (int b = 0; b < 4; ++b) sky2[c][b] += kPi * a2[c] * wb[b];
+                            for (int i = 0; i < 9; ++i) s2[c][i] += kPi * a2[c] * y[i];
+                        }
+                    if (next == kNextHit) {
+                        float z[9];
+                        shBasis(batch.nextNormal[h], z);
+                        for (int j = 0; j < 9; ++j) z[j] *= kShCosine[j];
+                        for (int c = 0; c < 3; ++c) {
+                            for (int b = 0; b < 4; ++b)
+                                for (int j = 0; j < 9; ++j)
+                                    bm[c][b * 9 + j] += dst[39 + c * 4 + b] * z[j];
+                            if (needG)
+                                for (int i = 0; i < 9; ++i)
+                                    for (int j = 0; j < 9; ++j)
+                                        gm[c][i * 9 + j] += dst[51 + c * 9 + i] * z[j];
+                        }
+                    }
+                    ++k;
+                }
+                // E_b += B (sum of the fields F_first .. F_last), with F_j = G F_{j-2} beyond the
+                // two given ones (per channel).
+                auto addFields = [&](const float f0[3][9], const float f1[3][9], uint32_t count,
+                                     vec3* e) {
+                    for (int c = 0; c < 3; ++c) {
+                        float prev2[9], prev1[9], sum[9] = {};
+                        std::copy(f0[c], f0[c] + 9, prev2);
+                        std::copy(f1[c], f1[c] + 9, prev1);
+                        for (uint32_t m = 0; m < count; ++m) {
+                            const float* cur = m == 0 ? prev2 : prev1;
+                            for (int i = 0; i < 9; ++i) sum[i] += cur[i];
+                            if (m >= 1) {
+                                float next[9];
+                                applyTransfer(gm[c], prev2, next);
+                                std::copy(prev1, prev1 + 9, prev2);
+                                std::copy(next, next + 9, prev1);
+                            }
+                        }
+                        for (int b = 0; b < 4; ++b) {
+                            float v = 0.0f;
+                            for (int j = 0; j < 9; ++j) v += bm[c][b * 9 + j] * sum[j];
+                            e[b][c] += v;
+                        }
+                    }
+                };
+
+                // The sky set, divided by pi (an unoccluded surface facing straight up gets 1):
+                // direct, one surface (traced), two surfaces (traced), then B (S_1 + ... +
+                // S_{n-2}).
+                ProbeIrradiance& sk = sky[p];
+                for (int b = 0; b < 4; ++b) {
+                    sk.basis[b] = vec3(skyDirect[b]) + vec3(sky1[0][b], sky1[1][b], sky1[2][b]);
+                    if (n >= 2) sk.basis[b] += vec3(sky2[0][b], sky2[1][b], sky2[2][b]);
+                }
+                if (n >= 3) addFields(s1, s2, n - 2, sk.basis.data());
+                for (int b = 0; b < 4; ++b) sk.basis[b] *= invPi;
+
+                for (size_t t = 0; t < times; ++t) {
+                    const float* s = &shade[(p * times + t) * tpp];
+                    const float* sn = &shadeNext[(p * times + t) * tpp];
+                    float acc[kStride] = {};
+                    for (uint32_t hk = 0; hk < hits; ++hk) {
+                        const float* src = &aw[size_t(hk) * kStride];
+                        const float a1 = s[hk], a2 = sn[hk];
+                        for (size_t j = 0; j < 12; ++j) acc[j] += a1 * src[j];
+                        if (needF1)
+                            for (size_t j = 12; j < 39; ++j) acc[j] += a1 * src[j];
+                        if (needL2)
+                            for (size_t j = 39; j < 51; ++j) acc[j] += a2 * src[j];
+                        if (needF2)
+                            for (size_t j = 51; j < 78; ++j) acc[j] += a2 * src[j];
+                    }
+                    ProbeIrradiance& e = out[p * times + t];
+                    for (int c = 0; c < 3; ++c)
+                        for (int b = 0; b < 4; ++b)
+                            e.basis[b][c] = acc[c * 4 + b] + (needL2 ? acc[39 + c * 4 + b] : 0.0f);
+                    if (!needF1) continue;
+                    // Surfaces 3..n: B (F_1 + ... + F_{n-2}).
+                    float f1[3][9], f2[3][9];
+                    for (int c = 0; c < 3; ++c)
+                        for (int i = 0; i < 9; ++i) {
+                            f1[c][i] = acc[12 + c * 9 + i];
+                            f2[c][i] = acc[51 + c * 9 + i];
+                        }
+                    addFields(f1, f2, n - 2, e.basis.data());
+                }
+            }
+        });
 }
 
 ivec2 chooseReplacement(ivec2 column, vec3 position, const std::function<bool(ivec2)>& usable,

@@ -43,14 +43,27 @@ struct CaptureBatch {
     std::vector<vec3> normal;              // shading normal, turned to face the probe
     std::vector<vec3> albedo;              // linear base colour
     std::vector<float> backfaceSolidAngle; // per probe: steradians of single-sided back faces
+    // Per hit: where one cosine-weighted ray from the hit about its normal lands (docs/baker.md,
+    // "Bounces"): the second surface of a light path, or the sky.
+    std::vector<uint8_t> next; // kNextNone, kNextHit or kNextSky
+    std::vector<vec3> nextPosition, nextNormal, nextAlbedo;
+    // Per hit, with 2 or more bounces: 1 when one cosine-weighted ray from the continuation point
+    // leaves the capture distance upwards (the sky two surfaces away), else 0.
+    std::vector<uint8_t> thirdSky;
     uint64_t rays = 0;
 
     void resize(size_t probes, uint32_t texelsPerProbe);
 };
 
-// Traces the cube of every probe in `probes` into `batch` (resized to them).
-void captureProbes(const BakeScene& scene, const BakeSettings& settings, const CubeLayout& cube,
-                   const std::vector<PlacedProbe>& probes, CaptureBatch& batch);
+constexpr uint8_t kNextNone = 0; // left the capture distance downwards or sideways: nothing
+constexpr uint8_t kNextHit = 1;  // hit a surface (normal turned towards the hit it came from)
+constexpr uint8_t kNextSky = 2;  // left the capture distance upwards: the sky
+
+// Traces the cube of every probe in `probes` into `batch` (resized to them), then one continuation
+// ray from every hit (deterministic directions: a hash of the probe position and the texel).
+void captureProbes(const BakeScene& scene, const BakeSettings& settings, uint32_t bounces,
+                   const CubeLayout& cube, const std::vector<PlacedProbe>& probes,
+                   CaptureBatch& batch);
 
 // A probe is inside geometry when single-sided back faces cover more than this fraction of the
 // sphere around it (docs/baker.md).
@@ -184,16 +197,24 @@ class ShadowTiles {
 constexpr uint64_t kMaxShadowMapTexels = uint64_t(2048) * 2048;
 
 // Per probe, per time: the irradiance each hit texel receives from the normalized light
-// (max(0, n.l) * visibility + ambient), written to shade[(probe * T + t) * texelsPerProbe + k].
-void relightProbes(const BakeSettings& settings, const CaptureBatch& batch,
+// (max(0, n.l) * visibility + ambient), written to shade[(probe * T + t) * texelsPerProbe + k],
+// and, from 2 bounces on, the same at each hit's continuation point in shadeNext (0 where it hit
+// nothing; all 0 for 1 bounce).
+void relightProbes(const BakeSettings& settings, uint32_t bounces, const CaptureBatch& batch,
                    const std::vector<uint32_t>& probeSector,        // index into maps (per probe)
                    const std::vector<std::vector<ShadowMap>>& maps, // [sector][time]
-                   const std::vector<vec3>& lights, std::vector<float>& shade);
+                   const std::vector<vec3>& lights, std::vector<float>& shade,
+                   std::vector<float>& shadeNext);
 
 // Per probe, per time: the 4 basis irradiances E_b = sum_k (albedo_k / pi) * shade_k *
-// max(0, b . w_k) * dOmega_k (exact texel solid angles).
-void projectProbes(const BakeSettings& settings, const CubeLayout& cube, const CaptureBatch& batch,
-                   const std::vector<float>& shade, std::vector<ProbeIrradiance>& out);
+// max(0, b . w_k) * dOmega_k (exact texel solid angles), plus, with `bounces` > 1, the further
+// bounces through the probe's own captured radiance in SH (docs/baker.md, "Bounces"). `sky`, per
+// probe: the irradiance from a sky of unit radiance, direct and with up to `bounces` surfaces on
+// the way, divided by pi.
+void projectProbes(const BakeSettings& settings, uint32_t bounces, const CubeLayout& cube,
+                   const CaptureBatch& batch, const std::vector<float>& shade,
+                   const std::vector<float>& shadeNext, std::vector<ProbeIrradiance>& out,
+                   std::vector<ProbeIrradiance>& sky);
 
 // Chooses, for each collided probe, the nearest usable neighbour within 2 columns; returns the
 // offset (0, 0) when there is none. `usable(column)` says whether a column holds a baked probe,

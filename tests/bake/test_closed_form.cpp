@@ -103,6 +103,7 @@ TEST(ClosedForm, DoublingAlbedoDoublesIrradiance) {
         BakeRunOptions run;
         run.quiet = true;
         run.keepFloat = true;
+        run.bounces = 1; // linear in the albedo only for a single bounce
         BakeSettings s = planeSettings();
         s.spacing = 4.0f;
         s.sectorProbes = 4;
@@ -151,6 +152,7 @@ TEST(ClosedForm, ProbeInShadowedStreet) {
     BakeRunOptions run;
     run.quiet = true;
     run.keepFloat = true;
+    run.bounces = 1; // the quadrature below is the single bounce
     run.onlyRegion = Region{vec2(0.0f, 0.0f), vec2(2.0f, 2.0f)};
     BakeResult r = bakeWorld(ts.scene(), s, run);
     const ProbeFloat& p = probeNear(r, vec2(1.0f, 1.0f));

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 namespace meridian::bake::test {
 namespace {
@@ -34,6 +36,7 @@ TEST(Reference, BakerMatchesMonteCarloAtChosenProbes) {
     BakeRunOptions run;
     run.quiet = true;
     run.keepFloat = true;
+    run.bounces = 1; // the single bounce the reference traces by default
     run.onlyRegion = Region{vec2(-16.0f), vec2(16.0f)};
     BakeResult r = bakeWorld(ts.scene(), s, run);
     // Probes in the open, between the buildings, under the overhang's edge, near the wall.
@@ -63,6 +66,57 @@ TEST(Reference, BakerMatchesMonteCarloAtChosenProbes) {
     }
     std::printf("largest baker - reference difference: %.2f %% of the probe's scale\n",
                 100 * worst);
+}
+
+// Three bounces and the sky: the baker's SH transfer through the probe's own capture against the
+// path-traced paths with the same number of surfaces (docs/baker.md, "Bounces").
+TEST(Reference, ThreeBouncesAndSkyMatchMonteCarloAtChosenProbes) {
+    TestScene ts;
+    buildYard(ts);
+    BakeSettings s;
+    s.times = {12.0f};
+    BakeRunOptions run;
+    run.quiet = true;
+    run.bounces = 3;
+    const vec2 chosen[] = {vec2(-1, -5), vec2(1, 1), vec2(3, 9), vec2(13, -1), vec2(-15, 3)};
+    double worstSun = 0.0, worstSky = 0.0, sse = 0.0, sseSky = 0.0;
+    int count = 0;
+    for (vec2 xy : chosen) {
+        const ProbeFloat p = bakeProbeAt(ts.scene(), s, vec3(xy, 1.5f), run);
+        ASSERT_EQ(p.state, ProbeState::Baked);
+        ReferenceResult ref =
+            referenceIrradiance(ts.scene(), s, p.position, ts.light, 1 << 16, 1, 3);
+        double scale = 0.0, skyScale = 0.0;
+        for (int b = 0; b < 4; ++b)
+            for (int c = 0; c < 3; ++c) {
+                scale = std::max(scale, double(ref.irradiance[b][c]));
+                skyScale = std::max(skyScale, double(ref.sky[b][c]));
+            }
+        for (int b = 0; b < 4; ++b)
+            for (int c = 0; c < 3; ++c) {
+                const double e = p.times[0].basis[b][c], m = ref.irradiance[b][c];
+                const double k = p.sky.basis[b][c], mk = ref.sky[b][c];
+                // One bounce's 4 % (docs/baker.md) plus 1 % for the surfaces beyond the second,
+                // which see the probe's own field instead of their own surroundings.
+                EXPECT_NEAR(e, m, 0.05 * scale + 4.0 * ref.stdError[b][c])
+                    << "sun: probe (" << xy.x << ", " << xy.y << ") basis " << b << " channel "
+                    << c;
+                EXPECT_NEAR(k, mk, 0.05 * skyScale + 4.0 * ref.skyStdError[b][c])
+                    << "sky: probe (" << xy.x << ", " << xy.y << ") basis " << b << " channel "
+                    << c;
+                worstSun = std::max(worstSun, std::abs(e - m) / scale);
+                worstSky = std::max(worstSky, std::abs(k - mk) / skyScale);
+                sse += (e - m) * (e - m) / (scale * scale);
+                sseSky += (k - mk) * (k - mk) / (skyScale * skyScale);
+                ++count;
+            }
+    }
+    const double rmsSun = std::sqrt(sse / count), rmsSky = std::sqrt(sseSky / count);
+    std::printf("3 bounces: sun worst %.2f %%, RMS %.2f %%; sky worst %.2f %%, RMS %.2f %% of the "
+                "probe's scale\n",
+                100 * worstSun, 100 * rmsSun, 100 * worstSky, 100 * rmsSky);
+    EXPECT_LT(rmsSun, 0.03);
+    EXPECT_LT(rmsSky, 0.03);
 }
 
 TEST(Reference, ReferenceOnThePlaneIsTheClosedForm) {

@@ -2,9 +2,11 @@
 // 30,000 navmesh probes (spacing 2 m, 8 times of day), then a brute-force grid-placement bake of a
 // town of about 110,000 probes. Prints probes, seconds per stage and the total.
 // `--only bounces` bakes the navmesh town with 1 bounce and with --bounces N (default 3) and
-// prints the ratio of their bake times (wall clock and process CPU time).
+// prints the ratio of their bake times (wall clock and process CPU time). `--only encoding` bakes
+// the navmesh town and prints the 8-bit encoding error over all its probes for the seed's
+// encoding and the scaled cube-root one (shaders/shared/encoding.h).
 //   bench_bake [--navmesh-size M] [--grid-size M] [--threads N] [--seed N] [--bounces N]
-//              [--only navmesh|grid|bounces]
+//              [--only navmesh|grid|bounces|encoding]
 #include "bake/baker.h"
 #include "core/sun.h"
 #include "scene/navmesh.h"
@@ -12,12 +14,15 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <memory>
 #include <string>
+#include <vector>
 
 using namespace meridian;
 
@@ -31,10 +36,62 @@ double since(Clock::time_point t0) {
 
 struct RunResult {
     double bakeSeconds = 0.0, cpuSeconds = 0.0;
+    std::vector<bake::ProbeFloat> irradiance;
 };
 
+// Encoding error over every baked probe: per probe, the RMS of (decoded - true) over all its
+// values relative to the probe's largest value M, and the largest relative error of any value
+// >= 1 % of M.
+void encodingReport(const std::vector<bake::ProbeFloat>& probes) {
+    struct Scheme {
+        const char* name;
+        double worstRms = 0.0, sumRms = 0.0, worstRel = 0.0;
+    };
+    Scheme schemes[2] = {{"seed: 2 (q/255)^2"}, {"scaled: M (q/255)^3, M per probe"}};
+    size_t count = 0;
+    for (const bake::ProbeFloat& p : probes) {
+        if (p.state != bake::ProbeState::Baked) continue;
+        float m = 0.0f;
+        for (const bake::ProbeIrradiance& t : p.times)
+            for (int b = 0; b < 4; ++b)
+                for (int c = 0; c < 3; ++c) m = std::max(m, t.basis[b][c]);
+        if (!(m > 0.0f)) continue;
+        ++count;
+        for (int s = 0; s < 2; ++s) {
+            double sse = 0.0;
+            size_t n = 0;
+            for (const bake::ProbeIrradiance& t : p.times)
+                for (int b = 0; b < 4; ++b)
+                    for (int c = 0; c < 3; ++c) {
+                        const float e = t.basis[b][c];
+                        const float back =
+                            s == 0 ? shared::decodeIrradiance(shared::encodeIrradiance(e))
+                                   : shared::decodeIrradianceScaled(
+                                         shared::encodeIrradianceScaled(e, m), m);
+                        const double err = double(back - e);
+                        sse += err * err;
+                        ++n;
+                        if (e >= 0.01f * m)
+                            schemes[s].worstRel =
+                                std::max(schemes[s].worstRel, std::abs(err) / double(e));
+                    }
+            const double rms = std::sqrt(sse / double(n)) / double(m);
+            schemes[s].worstRms = std::max(schemes[s].worstRms, rms);
+            schemes[s].sumRms += rms;
+        }
+    }
+    fmt::print("encoding over {} baked probes (requirement: RMS <= 0.5 % of the probe's largest, "
+               "<= 3 % for values >= 1 % of it):\n",
+               count);
+    for (const Scheme& s : schemes)
+        fmt::print("  {:34s} RMS of the probe's largest: mean {:.3f} %, worst {:.3f} %; values "
+                   ">= 1 %: worst {:.2f} %\n",
+                   s.name, 100.0 * s.sumRms / double(std::max<size_t>(1, count)),
+                   100.0 * s.worstRms, 100.0 * s.worstRel);
+}
+
 RunResult run(const char* label, float size, uint32_t seed, bake::Placement placement, int threads,
-              uint32_t bounces = bake::kDefaultBounces) {
+              uint32_t bounces = bake::kDefaultBounces, bool keepFloat = false) {
     auto t0 = Clock::now();
     World world = generateTown(TownParams{seed, size});
     const double generate = since(t0);
@@ -62,6 +119,7 @@ RunResult run(const char* label, float size, uint32_t seed, bake::Placement plac
     opts.threads = threads;
     opts.quiet = true;
     opts.bounces = bounces;
+    opts.keepFloat = keepFloat;
     const std::clock_t cpu0 = std::clock();
     bake::BakeResult r = bake::bakeWorld(scene, settings, opts);
     const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
@@ -88,7 +146,7 @@ RunResult run(const char* label, float size, uint32_t seed, bake::Placement plac
                s.total, total, s.probes / std::max(1e-9, s.total));
     fmt::print("  bake CPU time {:.2f} s (all threads)\n", cpu);
     std::fflush(stdout);
-    return RunResult{s.total, cpu};
+    return RunResult{s.total, cpu, std::move(r.irradiance)};
 }
 
 } // namespace
@@ -121,6 +179,12 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "bench_bake: --bounces {} is not in [1, {}]\n", bounces,
                    bake::kMaxBounces);
         return 2;
+    }
+    if (only == "encoding") {
+        const RunResult r = run("navmesh placement", navSize, seed, bake::Placement::Navmesh,
+                                threads, bounces, true);
+        encodingReport(r.irradiance);
+        return 0;
     }
     if (only == "bounces") {
         const RunResult one =

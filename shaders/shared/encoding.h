@@ -54,6 +54,31 @@ SHARED_FN float irradianceEncodingErrorBound(float e) {
     return kIrradianceMax * (2.0 * s * h + h * h);
 }
 
+// The scaled encoding proposed for the bake file's version 2 (docs/bake-format.md): each probe
+// stores its largest value M (a float in its probe record, beside its height) and every byte q
+// means E = M (q / 255)^3. The cube-root curve relative to the probe's own largest value keeps dark
+// probes: one code step is 3 (q / 255)^2 / 255 of M, so the rounding error is at most
+// 0.59 % of M (0.34 % RMS for uniformly spread rounding) and, for a value of 1 % of M
+// (u = 0.215), at most ((u + h)^3 - u^3) / u^3 = 2.73 % of the value (h = 0.5 / 255). The square
+// curve with the same scale would be 3.9 % there. Decoding stays one texel fetch per channel set:
+// u^3 * M, with M read once per probe from the probe-info texel the renderer fetches anyway.
+// Measured over the town bake by `bench_bake --only encoding`.
+SHARED_FN uint encodeIrradianceScaled(float e, float scale) {
+    if (!(scale > 0.0)) return 0u;
+    float x = encodingSaturate(e / scale);
+    float u = x > 0.0 ? pow(x, float(1.0 / 3.0)) : 0.0;
+    return uint(floor(u * 255.0 + 0.5));
+}
+SHARED_FN float decodeIrradianceScaledUnorm(float u, float scale) {
+    return scale * u * u * u;
+}
+SHARED_FN vec4 decodeIrradianceScaledUnorm4(vec4 u, float scale) {
+    return scale * u * u * u;
+}
+SHARED_FN float decodeIrradianceScaled(uint q, float scale) {
+    return decodeIrradianceScaledUnorm(float(q) / 255.0, scale);
+}
+
 // Time-of-day blending. The baked hours are sorted ascending, distinct, in [0, 24). For an hour h
 // (any value; wrapped into [0, 24)) the result names the two baked times around h, going forward
 // in time from `lo` to `hi` (wrapping through midnight), and the weight `t` of `hi`:

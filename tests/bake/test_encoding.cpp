@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace meridian::shared {
 namespace {
 
@@ -24,6 +27,27 @@ TEST(Encoding, RoundTripErrorWithinBound) {
     EXPECT_EQ(encodeIrradiance(5.0f), 255u);
     EXPECT_FLOAT_EQ(decodeIrradiance(255), kIrradianceMax);
     EXPECT_FLOAT_EQ(decodeIrradianceUnorm(0.5f), 0.5f);
+}
+
+TEST(Encoding, ScaledCubeRootKeepsDarkValues) {
+    // Against the bound the header states: at most 0.59 % of the scale anywhere, at most 2.7 % of
+    // the value (2.73 %) from 1 % of the scale up; bytes survive decode -> encode.
+    for (float scale : {1e-4f, 0.03f, 0.5f, 1.7f}) {
+        double worstAbs = 0.0, worstRel = 0.0;
+        for (int i = 0; i <= 100000; ++i) {
+            const float e = scale * float(i) / 100000.0f;
+            const float back = decodeIrradianceScaled(encodeIrradianceScaled(e, scale), scale);
+            worstAbs = std::max(worstAbs, double(std::abs(back - e)) / scale);
+            if (e >= 0.01f * scale) worstRel = std::max(worstRel, double(std::abs(back - e)) / e);
+        }
+        EXPECT_LT(worstAbs, 0.0059) << scale;
+        EXPECT_LT(worstRel, 0.0275) << scale;
+        for (uint32_t q = 0; q < 256; ++q)
+            EXPECT_EQ(encodeIrradianceScaled(decodeIrradianceScaled(q, scale), scale), q) << scale;
+    }
+    EXPECT_EQ(encodeIrradianceScaled(1.0f, 0.0f), 0u);
+    EXPECT_EQ(encodeIrradianceScaled(-1.0f, 1.0f), 0u);
+    EXPECT_EQ(encodeIrradianceScaled(2.0f, 1.0f), 255u);
 }
 
 TEST(TimeBlend, BetweenAndAroundMidnight) {

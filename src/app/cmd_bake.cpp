@@ -249,7 +249,7 @@ MERIDIAN_COMMAND(
             ->capture_default_str()
             ->check(CLI::Range(0.01f, 100.0f));
         cmd.add_option("--ambient", s.ambient,
-                       "Constant irradiance added on captured surfaces (fakes further bounces)")
+                       "Constant irradiance added on captured surfaces (bounced like the light)")
             ->capture_default_str()
             ->check(CLI::Range(0.0f, 10.0f));
         auto* lat = cmd.add_option("--lat", o->lat, "Latitude in degrees (default: the world's)");

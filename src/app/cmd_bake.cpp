@@ -41,6 +41,7 @@ struct BakeOptions {
     double lat = 0.0, lon = 0.0, tz = 0.0;
     std::string date;
     int threads = 0;
+    uint32_t bounces = bake::kDefaultBounces;
     std::string out;
     std::string stats;
     std::string update;
@@ -262,6 +263,7 @@ int runUpdate(BakeOptions& o) {
     bake::BakeRunOptions run;
     run.threads = o.threads;
     run.quiet = o.quiet;
+    run.bounces = o.bounces;
     bake::Region region{vec2(r[0], r[1]), vec2(r[2], r[3])};
     bake::BakeStats stats = bake::updateBake(existing, sceneOf(*w), region, run);
     auto t0 = Clock::now();
@@ -308,6 +310,7 @@ int runBake(BakeOptions& o) {
     bake::BakeRunOptions run;
     run.threads = o.threads;
     run.quiet = o.quiet;
+    run.bounces = o.bounces;
     bake::BakeResult result = bake::bakeWorld(sceneOf(*w), s, run);
     auto t0 = Clock::now();
     std::vector<uint8_t> bytes = probes::serializeBake(result.bake);
@@ -357,7 +360,7 @@ MERIDIAN_COMMAND(
             ->capture_default_str()
             ->check(CLI::Range(0.01f, 100.0f));
         cmd.add_option("--ambient", s.ambient,
-                       "Constant irradiance added on captured surfaces (fakes further bounces)")
+                       "Constant irradiance added on captured surfaces (bounced like the light)")
             ->capture_default_str()
             ->check(CLI::Range(0.0f, 10.0f));
         auto* lat = cmd.add_option("--lat", o->lat, "Latitude in degrees (default: the world's)");
@@ -365,6 +368,10 @@ MERIDIAN_COMMAND(
         auto* tz =
             cmd.add_option("--tz", o->tz, "Time zone, hours from UTC (default: the world's)");
         cmd.add_option("--date", o->date, "Date YYYY-MM-DD (default: the world's)");
+        cmd.add_option("--bounces", o->bounces,
+                       "Surfaces on a light path to the probe (1 = the single bounce)")
+            ->capture_default_str()
+            ->check(CLI::Range(1u, bake::kMaxBounces));
         cmd.add_option("--threads", o->threads, "Worker threads (0 = all cores)")
             ->capture_default_str()
             ->check(CLI::Range(0, 1024));

@@ -1,6 +1,7 @@
 // `meridian bake`: bakes the probes of a world into a .mbake file (docs/baker.md), or with
 // --update rebakes the probes of one region of an existing file in place.
 #include "app/command.h"
+#include "app/walk_seeds.h"
 #include "bake/baker.h"
 #include "core/error.h"
 #include "core/file.h"
@@ -39,6 +40,7 @@ struct BakeOptions {
     std::string stats;
     std::string update;
     std::string region;
+    std::vector<std::string> walkFrom; // --walk-from X,Y,Z, repeatable
     bool quiet = false;
     // Which options were given (CLI11 fills these after parsing).
     bool haveLat = false, haveLon = false, haveTz = false, haveScene = false, haveSize = false,
@@ -71,14 +73,15 @@ struct LoadedWorld {
     double seconds = 0.0;
 };
 
-std::unique_ptr<LoadedWorld> loadWorld(const SceneSpec& spec, bool navmesh) {
+std::unique_ptr<LoadedWorld> loadWorld(const SceneSpec& spec, bool navmesh,
+                                       const std::vector<WalkSeed>& seeds = {}) {
     auto t0 = Clock::now();
     auto w = std::make_unique<LoadedWorld>();
     w->world = loadScene(spec);
     w->flat = std::make_unique<FlatScene>(flatten(w->world));
     if (w->flat->indices.empty()) fail("{}: the world has no triangles to bake", spec.scene);
-    w->rays = std::make_unique<RayScene>(*w->flat);
-    if (navmesh) w->navmesh = std::make_unique<NavMesh>(NavMesh::build(w->world));
+    w->rays = std::make_unique<RayScene>(*w->flat, &w->world);
+    if (navmesh) w->navmesh = buildNavmesh(w->world, w->flat->bounds, spec.scene, seeds, true);
     w->seconds = secondsSince(t0);
     logInfo("world: {} triangles, {:.1f} x {:.1f} m, loaded in {:.2f} s",
             w->flat->indices.size() / 3, w->flat->bounds.extent().x, w->flat->bounds.extent().y,
@@ -150,7 +153,8 @@ int runUpdate(BakeOptions& o) {
     if (o.haveScene) spec.scene = o.spec.scene;
     if (o.haveSize) spec.size = o.spec.size;
     if (o.haveSeed) spec.seed = o.spec.seed;
-    auto w = loadWorld(spec, existing.settings.placement == bake::Placement::Navmesh);
+    auto w = loadWorld(spec, existing.settings.placement == bake::Placement::Navmesh,
+                       parseSeeds(o.walkFrom));
     // The sun path stays the file's: the other sectors were relit for it.
     w->world.location = existing.location;
     if (w->world.identity.contentHash != existing.world.contentHash)
@@ -188,11 +192,14 @@ int runBake(BakeOptions& o) {
     } catch (const Error& e) {
         throw CLI::ValidationError(e.what());
     }
-    // Check the place before spending time on the world.
+    // Check the place and the seeds before spending time on the world.
     GeoLocation probeLocation;
     applyLocation(o, probeLocation);
+    const std::vector<WalkSeed> seeds = parseSeeds(o.walkFrom);
+    if (!seeds.empty() && s.placement != bake::Placement::Navmesh)
+        throw CLI::ValidationError("--walk-from", "only goes with --placement navmesh");
 
-    auto w = loadWorld(o.spec, s.placement == bake::Placement::Navmesh);
+    auto w = loadWorld(o.spec, s.placement == bake::Placement::Navmesh, seeds);
     applyLocation(o, w->world.location);
     bake::BakeRunOptions run;
     run.threads = o.threads;
@@ -261,6 +268,10 @@ MERIDIAN_COMMAND(
         cmd.add_option("--stats", o->stats, "Write statistics (counts, seconds per stage) as JSON");
         cmd.add_option("--update", o->update, "Rebake the --region of this .mbake file in place");
         cmd.add_option("--region", o->region, "X0,Y0,X1,Y1 in metres (with --update)");
+        cmd.add_option("--walk-from", o->walkFrom,
+                       "X,Y,Z where people walk (repeatable): navmesh placement keeps the regions "
+                       "that hold these points instead of the glTF's spawn nodes or the default")
+            ->take_all();
         return [o, scene, size, seed, lat, lon, tz] {
             o->haveScene = scene->count() > 0;
             o->haveSize = size->count() > 0;

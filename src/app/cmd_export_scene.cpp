@@ -4,6 +4,7 @@
 #include "app/command.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "scene/courtyard.h"
 #include "scene/scene.h"
 
 #include <fmt/format.h>
@@ -30,7 +31,9 @@ int runExportScene(const ExportOptions& o) {
                    [](unsigned char c) { return char(std::tolower(c)); });
     if (ext != ".glb" && ext != ".gltf")
         throw CLI::ValidationError("--out", fmt::format("'{}' must end in .glb or .gltf", o.out));
-    const World world = loadScene(o.spec);
+    // "courtyard" is the generated two-level test world (scene/courtyard.h); it is only exported
+    // (scripts/make-test-courtyard.sh), and read back as the glTF it becomes.
+    const World world = o.spec.scene == "courtyard" ? generateCourtyard().world : loadScene(o.spec);
     saveGltf(world, o.out);
     const Aabb box = world.bounds();
     logInfo("export-scene: {} ({} triangles, {} meshes, {} instances, {} materials, {} textures, "
@@ -44,7 +47,9 @@ int runExportScene(const ExportOptions& o) {
 const CommandRegistrar registrar(
     "export-scene", "Write a world (the town or a glTF file) as .glb or .gltf", [](CLI::App& cmd) {
         auto o = std::make_shared<ExportOptions>();
-        cmd.add_option("--scene", o->spec.scene, "'town' or a .gltf/.glb file (default town)");
+        cmd.add_option("--scene", o->spec.scene,
+                       "'town', 'courtyard' (the two-level test world) or a .gltf/.glb file "
+                       "(default town)");
         cmd.add_option("--size", o->spec.size, "Town side in metres (default 200)")
             ->check(CLI::Range(1.0f, 100000.0f));
         cmd.add_option("--seed", o->spec.seed, "Town seed (default 1)");

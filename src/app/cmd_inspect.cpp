@@ -1,8 +1,9 @@
 // `meridian inspect`: what a world holds (triangles, materials, lights, bounds) and where an agent
 // can walk in it (navmesh walkable, reachable and unreachable area), printed, optionally written as
 // JSON, and optionally drawn from above: the height field hill-shaded in grey, the sea in blue,
-// reachable navmesh polygons green and unreachable ones red.
+// the navmesh's regions in shades of green where kept (reachable) and of red where not.
 #include "app/command.h"
+#include "app/walk_seeds.h"
 #include "core/error.h"
 #include "core/file.h"
 #include "core/image.h"
@@ -15,6 +16,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -28,6 +30,7 @@ struct InspectOptions {
     std::string statsPath;
     std::string topdownPath;
     float resolution = 0.0f; // metres per texel; 0 = chosen from the world's size
+    std::vector<std::string> walkFrom;
 };
 
 // Alpha-blends an sRGB colour over a pixel (in sRGB, which is what a viewer sees).
@@ -74,7 +77,7 @@ Image8 drawTopdown(const World& world, const HeightField& field, const NavMesh& 
 
     // The highest polygon over each pixel decides its colour, as seen from above.
     std::vector<float> topZ(size_t(w) * h, -1e30f);
-    std::vector<int8_t> state(size_t(w) * h, 0); // 0 none, 1 reachable, 2 unreachable
+    std::vector<int> state(size_t(w) * h, -1); // the region of the top polygon, -1 none
     auto toPixel = [&](vec3 p) { return (vec2(p) - field.origin) / field.texelSize; };
     for (const NavPolygon& poly : nav.polygons()) {
         const size_t n = poly.vertices.size();
@@ -105,17 +108,25 @@ Image8 drawTopdown(const World& world, const HeightField& field, const NavMesh& 
                 const size_t k = size_t(y) * w + x;
                 if (meanZ > topZ[k]) {
                     topZ[k] = meanZ;
-                    state[k] = poly.reachable ? 1 : 2;
+                    state[k] = poly.component;
                 }
             }
         }
     }
-    static const uint8_t kGreen[3] = {40, 210, 70};
-    static const uint8_t kRed[3] = {235, 45, 45};
+    // Neighbouring regions get different shades (by region number), kept ones green, the others
+    // red; every shade stays clearly green or red.
+    static const uint8_t kGreens[4][3] = {
+        {40, 210, 70}, {110, 230, 40}, {20, 170, 110}, {70, 150, 30}};
+    static const uint8_t kReds[4][3] = {
+        {235, 45, 45}, {230, 110, 40}, {200, 30, 120}, {160, 40, 40}};
+    const std::vector<NavRegion>& regions = nav.regions();
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const int8_t s = state[size_t(y) * w + x];
-            if (s) blend(img.pixel(uint32_t(x), uint32_t(h - 1 - y)), s == 1 ? kGreen : kRed, 0.5f);
+            const int s = state[size_t(y) * w + x];
+            if (s < 0) continue;
+            const bool kept = regions[size_t(s)].kept;
+            blend(img.pixel(uint32_t(x), uint32_t(h - 1 - y)), kept ? kGreens[s % 4] : kReds[s % 4],
+                  0.5f);
         }
     return img;
 }
@@ -136,7 +147,9 @@ int runInspect(const InspectOptions& o) {
     const FlatScene flat = flatten(world);
     const Aabb bounds = flat.bounds;
 
-    NavMesh nav = NavMesh::build(world);
+    std::unique_ptr<NavMesh> navmesh =
+        buildNavmesh(world, bounds, o.spec.scene, parseSeeds(o.walkFrom), false);
+    const NavMesh& nav = *navmesh;
     const float walkable = nav.walkableArea();
     const float reachable = nav.reachableArea();
 
@@ -154,6 +167,18 @@ int runInspect(const InspectOptions& o) {
                nav.polygons().size(), nav.tileCount(), nav.componentCount(), nav.buildSeconds());
     fmt::print("walkable area: {:.1f} m²\nreachable area: {:.1f} m²\nunreachable area: {:.1f} m²\n",
                walkable, reachable, walkable - reachable);
+    // The regions, largest first, and which were kept (docs/navmesh.md, "Reachability").
+    const std::vector<NavRegion>& regions = nav.regions();
+    const size_t shown = std::min<size_t>(regions.size(), 20);
+    fmt::print(
+        "regions: {} ({} kept)\n", regions.size(),
+        std::count_if(regions.begin(), regions.end(), [](const NavRegion& r) { return r.kept; }));
+    for (size_t i = 0; i < shown; ++i) {
+        const NavRegion& r = regions[i];
+        fmt::print("  region {:3}: {:9.1f} m², z {:7.2f} to {:7.2f} m, {:4} polygons, {}: {}\n", i,
+                   r.area, r.minZ, r.maxZ, r.polygons, r.kept ? "kept" : "not kept", r.why);
+    }
+    if (shown < regions.size()) fmt::print("  ... {} smaller regions\n", regions.size() - shown);
 
     if (!o.statsPath.empty()) {
         nlohmann::ordered_json j;
@@ -181,6 +206,16 @@ int runInspect(const InspectOptions& o) {
         j["walkable_area_m2"] = walkable;
         j["reachable_area_m2"] = reachable;
         j["unreachable_area_m2"] = walkable - reachable;
+        nlohmann::ordered_json list = nlohmann::ordered_json::array();
+        for (const NavRegion& r : regions)
+            list.push_back({{"area_m2", r.area},
+                            {"min_z", r.minZ},
+                            {"max_z", r.maxZ},
+                            {"polygons", r.polygons},
+                            {"large", r.large},
+                            {"kept", r.kept},
+                            {"why", r.why}});
+        j["regions"] = std::move(list);
         writeFileAtomic(o.statsPath, j.dump(2) + "\n");
         fmt::print("stats: {}\n", o.statsPath);
     }
@@ -191,7 +226,7 @@ int runInspect(const InspectOptions& o) {
         // About 1024 texels along the longer side unless asked, but never finer than 0.25 m.
         const float res = o.resolution > 0.0f ? o.resolution
                                               : std::max(0.25f, std::max(size.x, size.y) / 1024.0f);
-        RayScene rays(flat);
+        RayScene rays(flat, &world);
         HeightField field = buildHeightField(rays, vec2(bounds.min), size, res);
         writePng(o.topdownPath, drawTopdown(world, field, nav));
         fmt::print("topdown: {} ({} x {} at {:.3g} m per texel)\n", o.topdownPath, field.width,
@@ -217,6 +252,10 @@ MERIDIAN_COMMAND(inspect, "Statistics and a top-down picture of a world and its 
                                     "Metres per texel of the top-down picture (default: about "
                                     "1024 texels along the longer side)")
                          ->check(positiveMetres);
+                     cmd.add_option("--walk-from", o->walkFrom,
+                                    "X,Y,Z where people walk (repeatable): the regions holding "
+                                    "these points are kept instead of the default")
+                         ->take_all();
                      return [o] { return runInspect(*o); };
                  });
 

@@ -48,7 +48,7 @@ DemoWorld makeDemoWorld(const TownParams& params) {
     w.generateSeconds = secondsSince(t0);
     t0 = Clock::now();
     w.flat = std::make_unique<FlatScene>(flatten(w.town.world));
-    w.rays = std::make_unique<RayScene>(*w.flat);
+    w.rays = std::make_unique<RayScene>(*w.flat, &w.town.world);
     w.flattenSeconds = secondsSince(t0);
     return w;
 }

@@ -10,7 +10,7 @@ FrameRenderer::FrameRenderer(gfx::Context& ctx, const World& world, const FlatSc
     : ctx_(ctx), settings_(settings) {
     validate(settings.worldAo);
     scene_ = createSceneGpu(ctx, world, flat);
-    worldAo_ = createWorldAo(ctx, flat, settings.worldAo);
+    worldAo_ = createWorldAo(ctx, flat, settings.worldAo, &world);
     atlas_ = createProbeAtlas(ctx, probesPerSide, times);
     gbuffer_ = createGBufferPass(ctx);
     shadow_ = createShadowPass(ctx, settings.cascades.mapSize);
@@ -19,7 +19,7 @@ FrameRenderer::FrameRenderer(gfx::Context& ctx, const World& world, const FlatSc
     ssr_ = createSsrPass(ctx, settings.ssr);
     fog_ = createFogPass(ctx, settings.fog);
     {
-        const HeightField rainMap = buildWorldRainMap(flat, settings.rain.rainMapTexel);
+        const HeightField rainMap = buildWorldRainMap(flat, settings.rain.rainMapTexel, &world);
         rain_ = createRainPass(ctx, settings.rain, &rainMap);
     }
     lights_ = world.lights;

@@ -202,13 +202,13 @@ void setRainMap(gfx::Context& ctx, RainPass& pass, const HeightField& occlusion)
     uploadRainMap(ctx, pass, &occlusion);
 }
 
-HeightField buildWorldRainMap(const FlatScene& flat, float texelSize) {
+HeightField buildWorldRainMap(const FlatScene& flat, float texelSize, const World* alphaFrom) {
     Aabb b = flat.bounds;
     if (!b.valid()) b.extend(vec3(0.0f));
     float texel = texelSize;
     const float side = std::max(b.extent().x, b.extent().y) + 8.0f * texel;
     if (side / texel > 4096.0f) texel = side / 4096.0f; // at most 4096 texels a side
-    RayScene rays(flat);
+    RayScene rays(flat, alphaFrom);
     return buildRainOcclusion(rays, vec2(b.min) - vec2(4.0f * texel),
                               vec2(b.extent()) + vec2(8.0f * texel), texel);
 }

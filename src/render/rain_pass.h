@@ -150,8 +150,10 @@ RainPass createRainPass(gfx::Context& ctx, const RainSettings& settings = {},
                         const HeightField* occlusion = nullptr);
 // Replaces the rain map (waits for the device).
 void setRainMap(gfx::Context& ctx, RainPass& pass, const HeightField& occlusion);
-// The rain map FrameRenderer builds: the world's height field over its bounds (plus a margin).
-HeightField buildWorldRainMap(const FlatScene& flat, float texelSize);
+// The rain map FrameRenderer builds: the world's height field over its bounds (plus a margin);
+// alpha-masked surfaces of `alphaFrom` (the world `flat` came from) let the rain through.
+HeightField buildWorldRainMap(const FlatScene& flat, float texelSize,
+                              const World* alphaFrom = nullptr);
 // Recreates the rain layer for a new draw extent.
 void resize(gfx::Context& ctx, RainPass& pass, VkExtent2D extent);
 // Kills every drop; the next frame fills the window anew (a camera cut).

@@ -23,7 +23,7 @@ void validate(const WorldAoSettings& s) {
 }
 
 WorldAoTexture createWorldAo(gfx::Context& ctx, const FlatScene& flat,
-                             const WorldAoSettings& settings) {
+                             const WorldAoSettings& settings, const World* alphaFrom) {
     validate(settings);
     WorldAoTexture ao;
     Aabb b = flat.bounds;
@@ -34,7 +34,7 @@ WorldAoTexture createWorldAo(gfx::Context& ctx, const FlatScene& flat,
     if (side / texel > 4096.0f) texel = side / 4096.0f;
     const vec2 origin = vec2(b.min) - vec2(4.0f * texel);
     const vec2 size = vec2(b.extent()) + vec2(8.0f * texel);
-    RayScene rays(flat);
+    RayScene rays(flat, alphaFrom);
     ao.top = buildHeightField(rays, origin, size, texel);
     ao.blurred = blurHeightField7x7(ao.top);
     std::vector<float> texels(ao.top.heights.size() * 2);

@@ -34,9 +34,9 @@ struct WorldAoTexture {
 };
 
 // Casts the height field over the scene's XY bounds (plus a margin of 4 texels), blurs it and
-// uploads it.
+// uploads it. With `alphaFrom` (the world `flat` came from) alpha-masked surfaces are cut out.
 WorldAoTexture createWorldAo(gfx::Context& ctx, const FlatScene& flat,
-                             const WorldAoSettings& settings);
+                             const WorldAoSettings& settings, const World* alphaFrom = nullptr);
 void destroy(gfx::Context& ctx, WorldAoTexture& ao);
 
 shared::WorldAoConstants makeWorldAoConstants(const WorldAoTexture& ao,

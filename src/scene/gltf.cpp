@@ -46,8 +46,11 @@ constexpr uint32_t kGlbChunkJson = 0x4E4F534A; // "JSON"
 constexpr uint32_t kGlbChunkBin = 0x004E4942;  // "BIN\0"
 
 // Extensions this loader honours; any other in extensionsUsed/Required is reported once.
-const std::set<std::string> kSupportedExtensions = {"KHR_lights_punctual",
-                                                    "KHR_materials_emissive_strength"};
+// KHR_mesh_quantization only widens the component types an attribute may have (integers,
+// normalized or not), which readAccessor reads for every attribute anyway.
+const std::set<std::string> kSupportedExtensions = {
+    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_texture_transform",
+    "KHR_mesh_quantization"};
 
 uint32_t readU32(const uint8_t* p) {
     uint32_t v;
@@ -313,9 +316,20 @@ std::vector<vec4> generateTangents(const Mesh& mesh) {
     return out;
 }
 
+// Spawn points (docs/gltf.md): a node named "meridian_spawn..." or with extras
+// {"meridian": "spawn"} marks where people start walking.
+bool isSpawnNode(const tinygltf::Node& node) {
+    if (node.name.rfind("meridian_spawn", 0) == 0) return true;
+    if (!node.extras.IsObject() || !node.extras.Has("meridian")) return false;
+    const tinygltf::Value& v = node.extras.Get("meridian");
+    return v.IsString() && v.Get<std::string>() == "spawn";
+}
+
 class Loader {
   public:
-    Loader(const tinygltf::Model& model, std::string name) : m_(model), name_(std::move(name)) {}
+    // Takes the model by reference and moves decoded images out of it (so their pixels are held
+    // once, in the World).
+    Loader(tinygltf::Model& model, std::string name) : m_(model), name_(std::move(name)) {}
 
     World load() {
         reportUnsupported();
@@ -336,14 +350,17 @@ class Loader {
     }
 
   private:
-    const tinygltf::Model& m_;
+    tinygltf::Model& m_;
     std::string name_;
     World world_;
     std::set<std::string> warned_;
     std::map<int, std::vector<uint32_t>>
         meshCache_; // glTF mesh -> World meshes (one per primitive)
-    std::map<std::pair<int, bool>, int> textureCache_; // (glTF texture, sRGB) -> World texture
-    std::map<int, std::pair<uvec2, std::vector<uint8_t>>> imageCache_;
+    // Textures are shared per image, not per glTF texture entry: a file may have hundreds of
+    // entries over a few dozen images (samplers are not kept: Meridian always samples linear,
+    // mipmapped, repeat). One World texture per (image, colour space).
+    std::map<std::pair<int, bool>, int> textureCache_; // (glTF image, sRGB) -> World texture
+    std::map<int, int> imageTexture_; // glTF image -> the first World texture with its pixels
     int defaultMaterial_ = -1;
     size_t degenerate_ = 0;
     size_t skippedPrimitives_ = 0;
@@ -612,6 +629,13 @@ class Loader {
         if (int acc = attribute("TEXCOORD_0"); acc >= 0) {
             uvs = readVectors<vec2, 2>(acc, TINYGLTF_TYPE_VEC2, where, "TEXCOORD_0");
             checkCount(uvs.size(), "TEXCOORD_0");
+            // KHR_texture_transform, baked into this primitive's UVs (one material per mesh),
+            // before tangents are generated from them.
+            if (prim.material >= 0 && size_t(prim.material) < m_.materials.size()) {
+                const mat3 t = materialUvTransform(size_t(prim.material));
+                if (t != mat3(1.0f))
+                    for (vec2& uv : uvs) uv = vec2(t * vec3(uv, 1.0f));
+            }
         }
 
         std::vector<uint32_t> indices;
@@ -733,6 +757,66 @@ class Loader {
 
     // ---- materials and textures ------------------------------------------------------------
 
+    // KHR_texture_transform of one texture reference: uv' = T * R * S * (u, v, 1) with T the
+    // offset, R the rotation by r (the specification's GLSL mat3(cos r, sin r, 0, -sin r, cos r,
+    // 0, 0, 0, 1), column-major) and S the scale (the extension's README, "Overview"). Identity
+    // without the extension.
+    mat3 uvTransform(const tinygltf::ExtensionMap& extensions, const std::string& where) {
+        auto it = extensions.find("KHR_texture_transform");
+        if (it == extensions.end() || !it->second.IsObject()) return mat3(1.0f);
+        const tinygltf::Value& ext = it->second;
+        auto number = [&](const tinygltf::Value& v, const char* what) {
+            const double d = v.IsNumber() ? v.GetNumberAsDouble() : NAN;
+            if (!std::isfinite(d) || std::fabs(d) > 1e6)
+                fail("{}: {}: KHR_texture_transform {} is not a finite number", name_, where, what);
+            return float(d);
+        };
+        auto pair = [&](const char* key, vec2 fallback) {
+            if (!ext.Has(key)) return fallback;
+            const tinygltf::Value& v = ext.Get(key);
+            if (!v.IsArray() || v.ArrayLen() != 2)
+                fail("{}: {}: KHR_texture_transform {} is not two numbers", name_, where, key);
+            return vec2(number(v.Get(0), key), number(v.Get(1), key));
+        };
+        const vec2 offset = pair("offset", vec2(0.0f));
+        const vec2 scale = pair("scale", vec2(1.0f));
+        const float r = ext.Has("rotation") ? number(ext.Get("rotation"), "rotation") : 0.0f;
+        if (ext.Has("texCoord"))
+            warnOnce("ext:KHR_texture_transform:texCoord",
+                     "KHR_texture_transform texCoord is not supported (TEXCOORD_0 is used)");
+        // Column-major: columns are the images of (1,0,0), (0,1,0), (0,0,1).
+        const mat3 translation(vec3(1, 0, 0), vec3(0, 1, 0), vec3(offset, 1));
+        const mat3 rotation(vec3(std::cos(r), std::sin(r), 0), vec3(-std::sin(r), std::cos(r), 0),
+                            vec3(0, 0, 1));
+        const mat3 scaling(vec3(scale.x, 0, 0), vec3(0, scale.y, 0), vec3(0, 0, 1));
+        return translation * rotation * scaling;
+    }
+
+    // The UV transform of a material: its base colour texture's (else its normal texture's).
+    // Meridian has one UV set per mesh, so other textures of the material with a different
+    // transform use this one too (warned once).
+    mat3 materialUvTransform(size_t index) {
+        const tinygltf::Material& gm = m_.materials[index];
+        const std::string where = fmt::format("material {}", index);
+        const auto& base = gm.pbrMetallicRoughness.baseColorTexture;
+        const mat3 t = base.index >= 0
+                           ? uvTransform(base.extensions, where + " baseColorTexture")
+                           : uvTransform(gm.normalTexture.extensions, where + " normalTexture");
+        for (const tinygltf::ExtensionMap* e :
+             {&gm.normalTexture.extensions, &gm.emissiveTexture.extensions,
+              &gm.pbrMetallicRoughness.metallicRoughnessTexture.extensions}) {
+            const bool used = e == &gm.normalTexture.extensions ? gm.normalTexture.index >= 0
+                              : e == &gm.emissiveTexture.extensions
+                                  ? gm.emissiveTexture.index >= 0
+                                  : gm.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0;
+            if (used && uvTransform(*e, where) != t)
+                warnOnce("ext:KHR_texture_transform:differs",
+                         "KHR_texture_transform differs between the textures of a material: the "
+                         "base colour's transform is used for all of them");
+        }
+        return t;
+    }
+
     Material material(size_t index) {
         const tinygltf::Material& gm = m_.materials[index];
         const std::string where = fmt::format("material {}", index);
@@ -774,9 +858,19 @@ class Loader {
             }
         }
         mat.doubleSided = gm.doubleSided;
-        if (gm.alphaMode != "OPAQUE")
-            warnOnce("alpha:" + gm.alphaMode,
-                     fmt::format("alphaMode {} is not supported (rendered opaque)", gm.alphaMode));
+        // Alpha cut-out (shaders/shared/alpha.h). glTF's alphaCutoff defaults to 0.5 and only
+        // applies to MASK; BLEND (sorted transparency) is not rendered, so it is cut out at 0.5.
+        if (gm.alphaMode == "MASK") {
+            if (!std::isfinite(gm.alphaCutoff) || gm.alphaCutoff < 0.0)
+                fail("{}: {}: alphaCutoff {} is not a number >= 0", name_, where, gm.alphaCutoff);
+            mat.alphaCutoff = float(std::min(gm.alphaCutoff, 1.0));
+        } else if (gm.alphaMode == "BLEND") {
+            warnOnce("alpha:BLEND", "alphaMode BLEND is treated as MASK with alphaCutoff 0.5 "
+                                    "(no sorted transparency)");
+            mat.alphaCutoff = 0.5f;
+        } else if (gm.alphaMode != "OPAQUE") {
+            fail("{}: {}: alphaMode '{}' is not OPAQUE, MASK or BLEND", name_, where, gm.alphaMode);
+        }
         if (gm.occlusionTexture.index >= 0)
             warnOnce("occlusion", "occlusionTexture is not supported (ignored: the probes and "
                                   "SSAO provide occlusion)");
@@ -810,12 +904,6 @@ class Loader {
                                  texCoord));
             return -1;
         }
-        if (extensions.count("KHR_texture_transform"))
-            warnOnce("ext:KHR_texture_transform",
-                     "extension KHR_texture_transform is not supported (textures are used "
-                     "untransformed)");
-        auto cached = textureCache_.find({index, srgb});
-        if (cached != textureCache_.end()) return cached->second;
         const tinygltf::Texture& gt = m_.textures[index];
         if (gt.source < 0) {
             warnOnce("nosource", "textures without a PNG or JPEG source (e.g. KHR_texture_basisu) "
@@ -825,31 +913,41 @@ class Loader {
         if (size_t(gt.source) >= m_.images.size())
             fail("{}: texture {}: image {} does not exist ({} images)", name_, index, gt.source,
                  m_.images.size());
-        const auto& [size, rgba] = image(gt.source);
+        auto cached = textureCache_.find({gt.source, srgb});
+        if (cached != textureCache_.end()) return cached->second;
         Texture tex;
-        tex.name = !gt.name.empty() ? gt.name : m_.images[gt.source].name;
-        tex.width = size.x;
-        tex.height = size.y;
+        tex.name = !m_.images[gt.source].name.empty() ? m_.images[gt.source].name : gt.name;
         tex.srgb = srgb;
-        tex.rgba = rgba;
+        if (auto first = imageTexture_.find(gt.source); first != imageTexture_.end()) {
+            // The same image in the other colour space: a copy (the GPU needs both formats).
+            const Texture& other = world_.textures[size_t(first->second)];
+            tex.width = other.width;
+            tex.height = other.height;
+            tex.rgba = other.rgba;
+        } else {
+            uvec2 size;
+            takeImage(gt.source, size, tex.rgba);
+            tex.width = size.x;
+            tex.height = size.y;
+        }
         const int out = int(world_.textures.size());
         world_.textures.push_back(std::move(tex));
-        textureCache_[{index, srgb}] = out;
+        textureCache_[{gt.source, srgb}] = out;
+        imageTexture_.emplace(gt.source, out);
         return out;
     }
 
-    const std::pair<uvec2, std::vector<uint8_t>>& image(int index) {
-        auto cached = imageCache_.find(index);
-        if (cached != imageCache_.end()) return cached->second;
-        const tinygltf::Image& gi = m_.images[index];
-        std::pair<uvec2, std::vector<uint8_t>> out;
+    // The decoded RGBA8 pixels of an image, moved out of the model (called once per image).
+    void takeImage(int index, uvec2& size, std::vector<uint8_t>& rgba) {
+        tinygltf::Image& gi = m_.images[index];
         if (!gi.image.empty()) {
             // Decoded by loadImageCallback.
             if (gi.width <= 0 || gi.height <= 0 || gi.component != 4 || gi.bits != 8 ||
                 gi.image.size() != size_t(gi.width) * size_t(gi.height) * 4)
                 fail("{}: image {}: decoded data does not match its size", name_, index);
-            out.first = uvec2(uint32_t(gi.width), uint32_t(gi.height));
-            out.second = gi.image;
+            size = uvec2(uint32_t(gi.width), uint32_t(gi.height));
+            rgba = std::move(gi.image);
+            gi.image = {};
         } else if (gi.bufferView >= 0) {
             const std::string where = fmt::format("image {}", index);
             const size_t length = size_t(gi.bufferView) < m_.bufferViews.size()
@@ -859,9 +957,8 @@ class Loader {
                 viewData(gi.bufferView, 0, 1, length, length == 0 ? 1 : length, where);
             int w = 0, h = 0;
             std::string why;
-            if (!decodeRgba8(data, length, w, h, out.second, why))
-                fail("{}: {}: {}", name_, where, why);
-            out.first = uvec2(uint32_t(w), uint32_t(h));
+            if (!decodeRgba8(data, length, w, h, rgba, why)) fail("{}: {}: {}", name_, where, why);
+            size = uvec2(uint32_t(w), uint32_t(h));
         } else if (!gi.uri.empty()) {
             // tinygltf keeps the URI of an external image it could not read and only warns.
             fail("{}: image {}: cannot load '{}' (missing file, or an external URI when loading "
@@ -870,7 +967,6 @@ class Loader {
         } else {
             fail("{}: image {}: no image data", name_, index);
         }
-        return imageCache_.emplace(index, std::move(out)).first->second;
     }
 
     // ---- nodes, lights, scene --------------------------------------------------------------
@@ -1030,6 +1126,13 @@ class Loader {
             }
             if (auto it = node.extensions.find("KHR_lights_punctual"); it != node.extensions.end())
                 light(index, it->second, world);
+            if (isSpawnNode(node)) {
+                // The node's origin, in Meridian axes (docs/gltf.md, "Spawn points").
+                SpawnPoint spawn;
+                spawn.name = node.name.empty() ? fmt::format("node {}", index) : node.name;
+                spawn.position = vec3(kGltfToMeridian * world * vec4(0.0f, 0.0f, 0.0f, 1.0f));
+                world_.spawns.push_back(std::move(spawn));
+            }
             for (auto c = node.children.rbegin(); c != node.children.rend(); ++c)
                 stack.emplace_back(*c, world);
         }

@@ -46,6 +46,7 @@ class Writer {
         meshes();
         instances();
         lights();
+        spawns();
         if (!bin_.empty()) {
             tinygltf::Buffer buffer;
             buffer.data = std::move(bin_);
@@ -166,6 +167,10 @@ class Writer {
                 emissiveStrengthUsed_ = true;
             }
             out.doubleSided = mat.doubleSided;
+            if (mat.alphaCutoff > 0.0f) {
+                out.alphaMode = "MASK";
+                out.alphaCutoff = mat.alphaCutoff;
+            }
             m_.materials.push_back(std::move(out));
         }
         if (emissiveStrengthUsed_) m_.extensionsUsed.push_back("KHR_materials_emissive_strength");
@@ -315,6 +320,23 @@ class Writer {
             ext["light"] = tinygltf::Value(int(i));
             node.extensions["KHR_lights_punctual"] = tinygltf::Value(ext);
             addNode(std::move(node), frame);
+        }
+    }
+
+    // Spawn points as empty nodes named "meridian_spawn..." (docs/gltf.md), so they load back.
+    void spawns() {
+        for (size_t i = 0; i < w_.spawns.size(); ++i) {
+            const SpawnPoint& spawn = w_.spawns[i];
+            if (!finite(spawn.position)) fail("{}: spawn point {}: non-finite position", name_, i);
+            tinygltf::Node node;
+            node.name = spawn.name.rfind("meridian_spawn", 0) == 0
+                            ? spawn.name
+                            : fmt::format("meridian_spawn_{}",
+                                          spawn.name.empty() ? std::to_string(i) : spawn.name);
+            const vec3 p = toGltf(spawn.position);
+            node.translation = {p.x, p.y, p.z};
+            m_.scenes[0].nodes.push_back(int(m_.nodes.size()));
+            m_.nodes.push_back(std::move(node));
         }
     }
 };

@@ -271,6 +271,10 @@ struct NavMesh::Impl {
     dtNavMesh* nav = nullptr;
     dtNavMeshQuery* query = nullptr;
     std::vector<NavPolygon> polygons;
+    std::vector<dtPolyRef> refs; // per polygon
+    std::vector<int> tileStart;  // per Detour tile index: its first polygon in `polygons`
+    std::vector<NavRegion> regions;
+    float climb = 0.5f; // the agent's, for the default rule's levels
     float walkable = 0.0f;
     float reachable = 0.0f;
     int components = 0;
@@ -300,6 +304,9 @@ float NavMesh::reachableArea() const {
 int NavMesh::componentCount() const {
     return impl_->components;
 }
+const std::vector<NavRegion>& NavMesh::regions() const {
+    return impl_->regions;
+}
 int NavMesh::tileCount() const {
     return impl_->tiles;
 }
@@ -307,14 +314,18 @@ double NavMesh::buildSeconds() const {
     return impl_->seconds;
 }
 
-NavMesh NavMesh::build(const World& world, const NavAgent& agent) {
+NavMesh NavMesh::build(const World& world, const NavAgent& agent, const ReachRule& rule) {
     NavAgent a = agent;
     // A centimetre above the sea: the sea surface itself and anything under it is water.
     if (world.hasSea) a.minWalkableZ = std::max(a.minWalkableZ, world.seaLevel + 0.01f);
-    return build(flatten(world), a);
+    ReachRule r = rule;
+    if (r.seeds.empty() && r.useWorldSpawns)
+        for (const SpawnPoint& sp : world.spawns)
+            r.seeds.push_back({sp.position, fmt::format("spawn node '{}'", sp.name)});
+    return build(flatten(world), a, r);
 }
 
-NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
+NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent, const ReachRule& rule) {
     const auto start = std::chrono::steady_clock::now();
     if (!(agent.cellSize > 0.0f) || !(agent.cellHeight > 0.0f))
         fail("navmesh: cell size {} m and cell height {} m must be positive", agent.cellSize,
@@ -328,7 +339,10 @@ NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
 
     NavMesh mesh;
     const size_t triangleCount = scene.indices.size() / 3;
-    if (triangleCount == 0 || !scene.bounds.valid()) return mesh;
+    if (triangleCount == 0 || !scene.bounds.valid()) {
+        mesh.chooseRegions(rule); // no regions: a seed is an error
+        return mesh;
+    }
 
     BuildInput in;
     // Vertical extent: everything in the scene plus headroom above the highest surface.
@@ -573,27 +587,92 @@ NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
     for (size_t r = 0; r < order.size(); ++r) rank[size_t(order[r])] = int(r);
     impl.components = int(componentArea.size());
 
-    double walkable = 0.0, reachable = 0.0;
-    for (size_t i = 0; i < count; ++i) {
-        NavPolygon& p = impl.polygons[i];
-        p.component = rank[size_t(rawComponent[i])];
-        p.reachable = p.component == 0;
-        impl.nav->setPolyFlags(refs[i], p.reachable ? kFlagReachable : kFlagUnreachable);
-        walkable += p.area;
-        if (p.reachable) reachable += p.area;
-    }
-    impl.walkable = float(walkable);
-    impl.reachable = float(reachable);
+    for (size_t i = 0; i < count; ++i) impl.polygons[i].component = rank[size_t(rawComponent[i])];
+    impl.refs = std::move(refs);
+    impl.tileStart = std::move(tileStart);
+    impl.climb = float(cfg.walkableClimb) * cfg.ch;
 
     impl.query = dtAllocNavMeshQuery();
     if (!impl.query || dtStatusFailed(impl.query->init(impl.nav, 256)))
         fail("navmesh: dtNavMeshQuery::init failed");
 
+    mesh.chooseRegions(rule);
     impl.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     logDebug("navmesh: {} tiles of {:.1f} m, {} polygons, {} components, {:.0f} m² walkable, "
              "{:.0f} m² reachable, {:.2f} s",
-             impl.tiles, in.tileWorld, count, impl.components, walkable, reachable, impl.seconds);
+             impl.tiles, in.tileWorld, count, impl.components, impl.walkable, impl.reachable,
+             impl.seconds);
     return mesh;
+}
+
+void NavMesh::chooseRegions(const ReachRule& rule) {
+    Impl& impl = *impl_;
+    std::vector<NavRegion>& regions = impl.regions;
+    regions.assign(size_t(impl.components), NavRegion{});
+    std::vector<bool> seen(regions.size(), false);
+    double walkable = 0.0;
+    for (const NavPolygon& p : impl.polygons) {
+        NavRegion& r = regions[size_t(p.component)];
+        r.area += p.area;
+        ++r.polygons;
+        walkable += p.area;
+        for (const vec3& v : p.vertices) {
+            if (!seen[size_t(p.component)]) r.minZ = r.maxZ = v.z;
+            seen[size_t(p.component)] = true;
+            r.minZ = std::min(r.minZ, v.z);
+            r.maxZ = std::max(r.maxZ, v.z);
+        }
+    }
+    const float largest = regions.empty() ? 0.0f : regions[0].area; // numbered by area
+    for (NavRegion& r : regions) r.large = r.area > 0.0f && r.area >= rule.largeFraction * largest;
+
+    if (!rule.seeds.empty()) {
+        // The user says where people walk: exactly the regions that hold a seed.
+        std::vector<std::string> seededBy(regions.size());
+        for (const WalkSeed& seed : rule.seeds) {
+            const int c = regionNear(seed.point, rule.seedSearchXY, rule.seedSearchZ);
+            if (c < 0)
+                fail("{} ({:.2f}, {:.2f}, {:.2f}): no walkable ground within {} m horizontally and "
+                     "{} m vertically",
+                     seed.name, seed.point.x, seed.point.y, seed.point.z, rule.seedSearchXY,
+                     rule.seedSearchZ);
+            std::string& by = seededBy[size_t(c)];
+            by += by.empty() ? "seed: " + seed.name : ", " + seed.name;
+        }
+        for (size_t c = 0; c < regions.size(); ++c) {
+            regions[c].kept = !seededBy[c].empty();
+            regions[c].why = regions[c].kept ? seededBy[c] : "no seed";
+        }
+    } else {
+        // The default: the large regions that touch the lowest large level. The lowest large
+        // region is the large one whose lowest point is lowest; a large region touches its level
+        // when its own lowest point is no more than one climb above that region's highest point
+        // (their height bands overlap). Roofs are walkable but lie above the streets' band; the
+        // single largest region is not the answer when a scene's roof is larger than its floor.
+        int lowest = -1;
+        for (size_t c = 0; c < regions.size(); ++c)
+            if (regions[c].large && (lowest < 0 || regions[c].minZ < regions[size_t(lowest)].minZ))
+                lowest = int(c);
+        for (NavRegion& r : regions) {
+            if (!r.large) {
+                r.why = "small";
+                continue;
+            }
+            const NavRegion& low = regions[size_t(lowest)];
+            r.kept = r.minZ <= low.maxZ + impl.climb;
+            r.why = r.kept ? "large, at the lowest large level" : "large, above the lowest level";
+        }
+    }
+
+    double reachable = 0.0;
+    for (size_t i = 0; i < impl.polygons.size(); ++i) {
+        NavPolygon& p = impl.polygons[i];
+        p.reachable = regions[size_t(p.component)].kept;
+        impl.nav->setPolyFlags(impl.refs[i], p.reachable ? kFlagReachable : kFlagUnreachable);
+        if (p.reachable) reachable += p.area;
+    }
+    impl.walkable = float(walkable);
+    impl.reachable = float(reachable);
 }
 
 namespace {
@@ -621,6 +700,7 @@ class NearestInBox : public dtPolyQuery {
             if (!found || dist < bestDist) {
                 found = true;
                 bestDist = dist;
+                bestRef = refs[i];
                 rcVcopy(best, closest);
             }
         }
@@ -629,6 +709,7 @@ class NearestInBox : public dtPolyQuery {
     bool found = false;
     float bestDist = 0.0f;
     float best[3] = {};
+    dtPolyRef bestRef = 0;
 
   private:
     const dtNavMeshQuery& query_;
@@ -653,6 +734,24 @@ bool NavMesh::nearestPoint(vec3 p, float searchXY, float searchZ, bool reachable
         return false;
     if (nearest) *nearest = fromRecast(search.best);
     return true;
+}
+
+int NavMesh::regionNear(vec3 p, float searchXY, float searchZ) const {
+    if (!impl_->query) return -1;
+    if (!(searchXY >= 0.0f) || !(searchZ >= 0.0f)) return -1;
+    float center[3], half[3] = {searchXY, searchZ, searchXY};
+    toRecast(p, center);
+    dtQueryFilter filter;
+    filter.setIncludeFlags(kFlagReachable | kFlagUnreachable);
+    filter.setExcludeFlags(0);
+    NearestInBox search(*impl_->query, center, half);
+    if (dtStatusFailed(impl_->query->queryPolygons(center, half, &filter, &search)) ||
+        !search.found)
+        return -1;
+    unsigned int salt, tile, poly;
+    impl_->nav->decodePolyId(search.bestRef, salt, tile, poly);
+    const int index = impl_->tileStart[tile] + int(poly);
+    return impl_->polygons[size_t(index)].component;
 }
 
 bool NavMesh::isReachable(vec3 p, float searchXY, float searchZ) const {

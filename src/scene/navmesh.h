@@ -5,6 +5,7 @@
 #include "scene/world.h"
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace meridian {
@@ -34,21 +35,57 @@ struct NavAgent {
 struct NavPolygon {
     std::vector<vec3> vertices;
     float area = 0.0f;      // m², projected on XY
-    bool reachable = false; // connected to the main walkable region
+    bool reachable = false; // in a kept region (see ReachRule)
     // Connected component (over polygon links, across tiles); components are numbered by
-    // decreasing area, so 0 is the main region.
+    // decreasing area, so 0 is the largest. NavMesh::regions() is indexed by it.
     int component = -1;
 };
 
+// A point where people start walking (docs/navmesh.md, "Reachability"): a glTF spawn node, or
+// `--walk-from X,Y,Z`. `name` is what messages call it.
+struct WalkSeed {
+    vec3 point{0.0f};
+    std::string name;
+};
+
+// Which connected regions of the navmesh count as reachable.
+struct ReachRule {
+    // When not empty: exactly the regions that hold a seed (each seed must lie within
+    // seedSearchXY horizontally and seedSearchZ vertically of walkable ground, else Error).
+    std::vector<WalkSeed> seeds;
+    float seedSearchXY = 1.0f;
+    float seedSearchZ = 2.0f;
+    // Without seeds: a region is large when its area is at least this fraction of the largest
+    // region's; every large region that touches the lowest large level is kept (docs/navmesh.md).
+    float largeFraction = 0.2f;
+    // NavMesh::build(const World&, ...) takes World::spawns as the seeds when `seeds` is empty
+    // and this is true.
+    bool useWorldSpawns = true;
+};
+
+// One connected region (component) of the navmesh.
+struct NavRegion {
+    float area = 0.0f; // m², projected on XY
+    float minZ = 0.0f, maxZ = 0.0f;
+    int polygons = 0;
+    bool large = false;
+    bool kept = false;
+    std::string why; // one phrase: why it is kept or not
+};
+
 class NavMesh {
-public:
-    // Builds the navmesh over the flat scene. The main walkable region is the connected component
-    // of polygons with the largest area; a polygon is reachable when it belongs to it.
-    // Throws Error when Recast or Detour fails (out of memory, too many polygons in a tile).
-    static NavMesh build(const FlatScene& scene, const NavAgent& agent = {});
+  public:
+    // Builds the navmesh over the flat scene and keeps regions by `rule` (chooseRegions).
+    // Throws Error when Recast or Detour fails (out of memory, too many polygons in a tile), or
+    // when a seed lies on no walkable ground.
+    static NavMesh build(const FlatScene& scene, const NavAgent& agent = {},
+                         const ReachRule& rule = {});
     // The same over flatten(world); when the world has a sea, surfaces at sea level and below are
     // not walkable (agent.minWalkableZ is raised to 1 cm above sea level; one voxel tolerance).
-    static NavMesh build(const World& world, const NavAgent& agent = {});
+    // Without seeds in `rule`, the world's spawn points (World::spawns) are the seeds (unless
+    // rule.useWorldSpawns is false).
+    static NavMesh build(const World& world, const NavAgent& agent = {},
+                         const ReachRule& rule = {});
     NavMesh();
     ~NavMesh();
     NavMesh(NavMesh&&) noexcept;
@@ -58,20 +95,27 @@ public:
     float walkableArea() const;  // m², all polygons
     float reachableArea() const; // m², reachable polygons
     int componentCount() const;  // connected components of the polygon graph
+    // The components, by decreasing area (index = NavPolygon::component).
+    const std::vector<NavRegion>& regions() const;
+    // Chooses again which regions are reachable (polygon flags, reachable area, regions()).
+    void chooseRegions(const ReachRule& rule);
     int tileCount() const;       // tiles that hold polygons
     double buildSeconds() const; // wall-clock time of build()
 
     // Nearest point of the navmesh to p within `searchXY` metres horizontally and `searchZ`
     // vertically (the point returned lies inside that axis-aligned box); false when none.
-    // `reachableOnly` restricts to the main region. Thread-safe (the search keeps its state on
+    // `reachableOnly` restricts to the kept regions. Thread-safe (the search keeps its state on
     // the stack; the Detour query object is only read).
     bool nearestPoint(vec3 p, float searchXY, float searchZ, bool reachableOnly,
                       vec3* nearest) const;
 
+    // The component of the nearest polygon within the box (as nearestPoint), or -1.
+    int regionNear(vec3 p, float searchXY, float searchZ) const;
+
     // True when a reachable polygon lies under/around p (within the search box).
     bool isReachable(vec3 p, float searchXY = 0.5f, float searchZ = 2.0f) const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

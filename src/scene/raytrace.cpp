@@ -12,7 +12,37 @@ namespace {
 
 void embreeError(void*, RTCError code, const char* message) {
     // Embree reports configuration and memory errors here; they are fatal to the build.
-    if (code != RTC_ERROR_NONE) fail("Embree error {}: {}", static_cast<int>(code), message ? message : "");
+    if (code != RTC_ERROR_NONE)
+        fail("Embree error {}: {}", static_cast<int>(code), message ? message : "");
+}
+
+} // namespace
+
+namespace {
+
+// Alpha cut-out: the masked materials and their base-colour textures (the others left empty).
+struct AlphaData {
+    World alpha;
+    std::vector<uint8_t> maskedMaterial; // per material: 1 when alpha-masked
+    const FlatScene* flat = nullptr;
+};
+
+// Embree calls this for every candidate hit of the geometry (closest-hit and any-hit queries);
+// clearing valid[i] makes it ignore the hit and go on along the ray (Embree 3 manual,
+// rtcSetGeometryIntersectFilterFunction).
+void alphaFilter(const RTCFilterFunctionNArguments* args) {
+    const auto* impl = static_cast<const AlphaData*>(args->geometryUserPtr);
+    const FlatScene& s = *impl->flat;
+    for (unsigned int i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const uint32_t prim = RTCHitN_primID(args->hit, args->N, i);
+        const uint32_t material = s.triangleMaterial[prim];
+        if (material >= impl->maskedMaterial.size() || !impl->maskedMaterial[material]) continue;
+        const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
+        const uint32_t* tri = &s.indices[size_t(prim) * 3];
+        const vec2 uv = (1.0f - u - v) * s.uvs[tri[0]] + u * s.uvs[tri[1]] + v * s.uvs[tri[2]];
+        if (!alphaCovers(impl->alpha, material, uv)) args->valid[i] = 0;
+    }
 }
 
 } // namespace
@@ -20,11 +50,39 @@ void embreeError(void*, RTCError code, const char* message) {
 struct RayScene::Impl {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
+    AlphaData alphaData;
 };
 
-RayScene::RayScene(const FlatScene& scene) : scene_(&scene), impl_(std::make_unique<Impl>()) {
+bool RayScene::hasAlphaMasks() const {
+    return !impl_->alphaData.maskedMaterial.empty();
+}
+
+RayScene::RayScene(const FlatScene& scene, const World* alphaFrom)
+    : scene_(&scene), impl_(std::make_unique<Impl>()) {
+    AlphaData& ad = impl_->alphaData;
+    ad.flat = &scene;
+    if (alphaFrom) {
+        bool any = false;
+        for (const Material& m : alphaFrom->materials) any = any || m.alphaCutoff > 0.0f;
+        if (any) {
+            ad.alpha.materials = alphaFrom->materials;
+            ad.alpha.textures.resize(alphaFrom->textures.size());
+            ad.maskedMaterial.assign(alphaFrom->materials.size(), 0);
+            for (size_t i = 0; i < alphaFrom->materials.size(); ++i) {
+                const Material& m = alphaFrom->materials[i];
+                if (!(m.alphaCutoff > 0.0f)) continue;
+                ad.maskedMaterial[i] = 1;
+                if (m.baseColorTexture >= 0 &&
+                    size_t(m.baseColorTexture) < alphaFrom->textures.size())
+                    ad.alpha.textures[size_t(m.baseColorTexture)] =
+                        alphaFrom->textures[size_t(m.baseColorTexture)];
+            }
+        }
+    }
     impl_->device = rtcNewDevice(nullptr);
-    if (!impl_->device) fail("Embree: rtcNewDevice failed (error {})", static_cast<int>(rtcGetDeviceError(nullptr)));
+    if (!impl_->device)
+        fail("Embree: rtcNewDevice failed (error {})",
+             static_cast<int>(rtcGetDeviceError(nullptr)));
     rtcSetDeviceErrorFunction(impl_->device, embreeError, nullptr);
     impl_->scene = rtcNewScene(impl_->device);
     rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
@@ -35,9 +93,9 @@ RayScene::RayScene(const FlatScene& scene) : scene_(&scene), impl_(std::make_uni
         RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
         // Shared buffers: Embree reads our arrays in place (vertex buffer needs 16 bytes of slack
         // after the last vertex for SSE loads, so a copy with padding is made).
-        float* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, sizeof(float) * 3,
-            scene.positions.size() + 1));
+        float* vertices = static_cast<float*>(
+            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                    sizeof(float) * 3, scene.positions.size() + 1));
         for (size_t i = 0; i < scene.positions.size(); ++i) {
             vertices[3 * i + 0] = scene.positions[i].x;
             vertices[3 * i + 1] = scene.positions[i].y;
@@ -46,6 +104,11 @@ RayScene::RayScene(const FlatScene& scene) : scene_(&scene), impl_(std::make_uni
         uint32_t* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
             geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, sizeof(uint32_t) * 3, triangles));
         std::copy(scene.indices.begin(), scene.indices.end(), indices);
+        if (!ad.maskedMaterial.empty()) {
+            rtcSetGeometryUserData(geom, &ad);
+            rtcSetGeometryIntersectFilterFunction(geom, alphaFilter);
+            rtcSetGeometryOccludedFilterFunction(geom, alphaFilter);
+        }
         rtcCommitGeometry(geom);
         rtcAttachGeometry(impl_->scene, geom);
         rtcReleaseGeometry(geom);
@@ -108,8 +171,8 @@ bool RayScene::occluded(vec3 origin, vec3 dir, float tnear, float tfar) const {
     return ray.tfar < 0.0f; // Embree sets tfar to -inf on a hit
 }
 
-void RayScene::intersect16(int count, const vec3* origins, const vec3* dirs, float tnear, float tfar,
-                           RayHit* hits) const {
+void RayScene::intersect16(int count, const vec3* origins, const vec3* dirs, float tnear,
+                           float tfar, RayHit* hits) const {
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
     for (int i = 0; i < 16; ++i) {

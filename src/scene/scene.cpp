@@ -54,8 +54,8 @@ std::string lowercase(std::string s) {
 
 uint64_t hashWorld(const World& world) {
     // Order: meshes (material, positions, normals, tangents, uvs, indices), instances, materials,
-    // textures, lights, sea. Counts precede each array so that moving data between arrays
-    // changes the hash. Names and the identity are not hashed.
+    // textures, lights, sea, spawn points. Counts precede each array so that moving data between
+    // arrays changes the hash. Names and the identity are not hashed.
     Hasher h;
     h.u32(static_cast<uint32_t>(world.meshes.size()));
     for (const Mesh& m : world.meshes) {
@@ -112,6 +112,19 @@ uint64_t hashWorld(const World& world) {
     }
     h.f32(world.seaLevel);
     h.u32(world.hasSea ? 1u : 0u);
+    // Alpha cut-outs, likewise only when a material has one (the town has none).
+    uint32_t masked = 0;
+    for (const Material& m : world.materials) masked += m.alphaCutoff > 0.0f ? 1u : 0u;
+    if (masked > 0) {
+        h.u32(masked);
+        for (const Material& m : world.materials) h.f32(m.alphaCutoff);
+    }
+    // Spawn points decide where navmesh placement puts probes. Hashed only when there are some,
+    // so the hash of a world without them (the town) is what it was before they existed.
+    if (!world.spawns.empty()) {
+        h.u32(static_cast<uint32_t>(world.spawns.size()));
+        for (const SpawnPoint& s : world.spawns) h.vec(&s.position.x, 3);
+    }
     return h.finish();
 }
 

@@ -1,5 +1,7 @@
 #include "scene/world.h"
 
+#include "shaders/shared/alpha.h"
+
 #include <cmath>
 
 namespace meridian {
@@ -81,6 +83,32 @@ vec3 sampleBaseColor(const World& world, uint32_t material, vec2 uv) {
     vec3 c = glm::mix(glm::mix(texel(x0, y0), texel(x0 + 1, y0), fx),
                       glm::mix(texel(x0, y0 + 1), texel(x0 + 1, y0 + 1), fx), fy);
     return color * c;
+}
+
+bool alphaCovers(const World& world, uint32_t material, vec2 uv) {
+    if (material >= world.materials.size()) return true;
+    const Material& m = world.materials[material];
+    if (!(m.alphaCutoff > 0.0f)) return true;
+    float texAlpha = 1.0f;
+    if (m.baseColorTexture >= 0 && m.baseColorTexture < static_cast<int>(world.textures.size())) {
+        const Texture& tex = world.textures[m.baseColorTexture];
+        if (tex.width > 0 && tex.height > 0 &&
+            tex.rgba.size() == size_t(tex.width) * tex.height * 4) {
+            // Bilinear with wrap, texel centres at half-integers, as the GPU's linear sampler.
+            float x = (uv.x - std::floor(uv.x)) * tex.width - 0.5f;
+            float y = (uv.y - std::floor(uv.y)) * tex.height - 0.5f;
+            int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+            float fx = x - x0, fy = y - y0;
+            auto texel = [&](int xi, int yi) {
+                xi = ((xi % int(tex.width)) + int(tex.width)) % int(tex.width);
+                yi = ((yi % int(tex.height)) + int(tex.height)) % int(tex.height);
+                return tex.rgba[(size_t(yi) * tex.width + xi) * 4 + 3] / 255.0f;
+            };
+            texAlpha = glm::mix(glm::mix(texel(x0, y0), texel(x0 + 1, y0), fx),
+                                glm::mix(texel(x0, y0 + 1), texel(x0 + 1, y0 + 1), fx), fy);
+        }
+    }
+    return shared::alphaKeeps(m.baseColor.w, texAlpha, m.alphaCutoff);
 }
 
 } // namespace meridian

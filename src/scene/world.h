@@ -31,19 +31,23 @@ struct Material {
     float normalScale = 1.0f;
     float roughness = 0.8f;
     float metallic = 0.0f;
-    vec3 emissive{0.0f};         // linear RGB factor
+    vec3 emissive{0.0f};           // linear RGB factor
     float emissiveStrength = 1.0f; // KHR_materials_emissive_strength
     int emissiveTexture = -1;
     bool doubleSided = false;
+    // Alpha cut-out (glTF alphaMode MASK): a surface point is there only where baseColor.a times
+    // the base-colour texture's alpha is at least this (shaders/shared/alpha.h). 0 = opaque.
+    // BLEND loads as MASK at 0.5 (docs/gltf.md).
+    float alphaCutoff = 0.0f;
 };
 
 // Indexed triangles in the mesh's local frame; one material per mesh.
 struct Mesh {
     std::string name;
     std::vector<vec3> positions;
-    std::vector<vec3> normals;  // unit length, one per position
-    std::vector<vec4> tangents; // xyz tangent, w bitangent sign (glTF); one per position
-    std::vector<vec2> uvs;      // one per position
+    std::vector<vec3> normals;     // unit length, one per position
+    std::vector<vec4> tangents;    // xyz tangent, w bitangent sign (glTF); one per position
+    std::vector<vec2> uvs;         // one per position
     std::vector<uint32_t> indices; // 3 per triangle, counter-clockwise seen from the front
     uint32_t material = 0;
 };
@@ -61,10 +65,17 @@ struct Light {
     vec3 direction{0.0f, 0.0f, -1.0f}; // spot: the direction the light shines in
     vec3 color{1.0f};
     float intensity = 10.0f;
-    float range = 0.0f;              // 0 = infinite
-    float innerConeAngle = 0.0f;     // radians
+    float range = 0.0f;               // 0 = infinite
+    float innerConeAngle = 0.0f;      // radians
     float outerConeAngle = 0.785398f; // radians
-    bool nightOnly = true;           // lanterns and windows: lit from dusk to dawn
+    bool nightOnly = true;            // lanterns and windows: lit from dusk to dawn
+};
+
+// A place where people start walking (glTF nodes named `meridian_spawn...` or with extras
+// {"meridian": "spawn"}, docs/gltf.md): navmesh placement keeps the regions that hold one.
+struct SpawnPoint {
+    std::string name;
+    vec3 position{0.0f}; // world space
 };
 
 // What a world is, so a bake file can name it and the renderer can rebuild it.
@@ -84,7 +95,8 @@ struct World {
     std::vector<Light> lights;
     float seaLevel = 0.0f; // height of the sea surface (z), if the world has a sea
     bool hasSea = false;
-    GeoLocation location;  // where and when on Earth the world is (sun and moon path)
+    std::vector<SpawnPoint> spawns; // seeds of the walkable regions (docs/navmesh.md)
+    GeoLocation location;           // where and when on Earth the world is (sun and moon path)
     WorldIdentity identity;
 
     // World-space bounds of all instances.
@@ -94,11 +106,11 @@ struct World {
 
 // All instances flattened into world-space triangles, for ray tracing and rasterization.
 struct FlatScene {
-    std::vector<vec3> positions;   // world space
-    std::vector<vec3> normals;     // world space, unit
-    std::vector<vec4> tangents;    // world space
+    std::vector<vec3> positions; // world space
+    std::vector<vec3> normals;   // world space, unit
+    std::vector<vec4> tangents;  // world space
     std::vector<vec2> uvs;
-    std::vector<uint32_t> indices; // 3 per triangle
+    std::vector<uint32_t> indices;          // 3 per triangle
     std::vector<uint32_t> triangleMaterial; // one per triangle, into World::materials
     Aabb bounds;
 };
@@ -107,5 +119,10 @@ FlatScene flatten(const World& world);
 
 // Base colour (linear RGB) of a material at a UV, texture included (sRGB decoded, bilinear, wrap).
 vec3 sampleBaseColor(const World& world, uint32_t material, vec2 uv);
+
+// Whether an alpha-masked material's surface is there at a UV: baseColor.a times the base-colour
+// texture's alpha (bilinear, wrap) against Material::alphaCutoff (shaders/shared/alpha.h). Always
+// true for opaque materials and for materials out of range.
+bool alphaCovers(const World& world, uint32_t material, vec2 uv);
 
 } // namespace meridian

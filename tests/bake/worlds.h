@@ -61,7 +61,7 @@ struct TestScene {
 
     void build(bool withNavmesh = false) {
         flat = std::make_unique<FlatScene>(flatten(world));
-        rays = std::make_unique<RayScene>(*flat);
+        rays = std::make_unique<RayScene>(*flat, &world);
         if (withNavmesh) navmesh = std::make_unique<NavMesh>(NavMesh::build(*flat));
     }
     BakeScene scene() const {

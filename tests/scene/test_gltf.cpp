@@ -7,6 +7,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cctype>
 #include <cmath>
@@ -145,11 +146,11 @@ TEST(Gltf, UnsupportedFeaturesAreWarnedOnceEach) {
     EXPECT_EQ(skin.triangleCount(), 8u);
     EXPECT_EQ(occurrences(warnings, "skins are not supported"), 1u) << warnings;
 
-    // 9 materials use KHR_texture_transform: one warning.
+    // 6 materials use KHR_texture_transform, which is honoured: no warning.
     World tt = loadCapturing(sample("textureTransform/TextureTransformTest.gltf"), warnings);
     EXPECT_EQ(tt.materials.size(), 9u);
     EXPECT_EQ(tt.instances.size(), 12u);
-    EXPECT_EQ(occurrences(warnings, "KHR_texture_transform"), 1u) << warnings;
+    EXPECT_EQ(occurrences(warnings, "KHR_texture_transform"), 0u) << warnings;
 
     World cams = loadCapturing(sample("cameras/Cameras.gltf"), warnings);
     EXPECT_EQ(cams.triangleCount(), 2u);
@@ -274,6 +275,158 @@ TEST(Gltf, MaterialTexturesFromABufferView) {
         expectNear(vec3(mesh.tangents[i]), vec3(1, 0, 0));
     }
     EXPECT_EQ(mesh.uvs[2], vec2(1, 1));
+}
+
+TEST(Gltf, TexturesAreSharedPerImageNotPerTextureEntry) {
+    // textured.gltf with 12 more texture entries over its one image (other samplers too), each
+    // used by one more material: still one sRGB and one linear texture.
+    nlohmann::json j = nlohmann::json::parse(readTextFile(gltfData("textured.gltf")));
+    j["samplers"] = {{{"wrapS", 33071}}, {{"magFilter", 9728}}};
+    for (int e = 0; e < 12; ++e) {
+        j["textures"].push_back({{"source", 0}, {"sampler", e % 2}});
+        j["materials"].push_back(
+            {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", e + 1}}}}},
+             {"normalTexture", {{"index", 12 - e}}}});
+    }
+    const std::string text = j.dump();
+    const World w = loadGltfFromMemory(
+        std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size()),
+        "entries.gltf");
+    ASSERT_EQ(w.materials.size(), 13u);
+    ASSERT_EQ(w.textures.size(), 2u);
+    for (const Material& m : w.materials) {
+        EXPECT_EQ(m.baseColorTexture, w.materials[0].baseColorTexture);
+        EXPECT_EQ(m.normalTexture, w.materials[0].normalTexture);
+    }
+    EXPECT_TRUE(w.textures[size_t(w.materials[0].baseColorTexture)].srgb);
+    EXPECT_FALSE(w.textures[size_t(w.materials[0].normalTexture)].srgb);
+    EXPECT_EQ(w.textures[0].rgba, w.textures[1].rgba); // the same pixels in both colour spaces
+}
+
+TEST(Gltf, TextureTransformIsBakedIntoTheUvs) {
+    // textured.gltf with KHR_texture_transform on its base colour texture: uv' = T R S uv
+    // (KHR_texture_transform README), checked against the untransformed file's UVs.
+    const World plain = loadGltf(gltfData("textured.gltf"));
+    nlohmann::json j = nlohmann::json::parse(readTextFile(gltfData("textured.gltf")));
+    const float r = 0.3f;
+    const vec2 offset(-0.2f, 0.1f), scale(1.5f, 0.5f);
+    j["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {
+        {"KHR_texture_transform",
+         {{"offset", {offset.x, offset.y}}, {"rotation", r}, {"scale", {scale.x, scale.y}}}}};
+    j["extensionsUsed"].push_back("KHR_texture_transform");
+    const std::string text = j.dump();
+    std::string warnings;
+    testing::internal::CaptureStderr();
+    const World moved = loadGltfFromMemory(
+        std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size()),
+        "transform.gltf");
+    warnings = testing::internal::GetCapturedStderr();
+    // The other textures of the material have no transform: one warning that the base colour's
+    // is used for all of them.
+    EXPECT_EQ(occurrences(warnings, "KHR_texture_transform differs"), 1u) << warnings;
+    ASSERT_EQ(moved.meshes.size(), plain.meshes.size());
+    const Mesh& a = plain.meshes[0];
+    const Mesh& b = moved.meshes[0];
+    ASSERT_EQ(a.uvs.size(), b.uvs.size());
+    for (size_t i = 0; i < a.uvs.size(); ++i) {
+        const vec2 s = a.uvs[i] * scale;
+        const vec2 rotated(std::cos(r) * s.x - std::sin(r) * s.y,
+                           std::sin(r) * s.x + std::cos(r) * s.y);
+        EXPECT_NEAR(b.uvs[i].x, rotated.x + offset.x, 1e-5f) << i;
+        EXPECT_NEAR(b.uvs[i].y, rotated.y + offset.y, 1e-5f) << i;
+    }
+}
+
+TEST(Gltf, MeshQuantizationLoads) {
+    // KHR_mesh_quantization (required): int16 positions dequantized by the node's scale, int8
+    // normalized normals and uint16 normalized texture coordinates, for one quad.
+    std::vector<uint8_t> bin;
+    auto put16 = [&](int v) {
+        bin.push_back(uint8_t(v & 0xff));
+        bin.push_back(uint8_t((v >> 8) & 0xff));
+    };
+    const int pos[4][3] = {{0, 0, 0}, {1000, 0, 0}, {1000, 0, -1000}, {0, 0, -1000}};
+    for (const auto& p : pos) {
+        for (int c = 0; c < 3; ++c) put16(p[c]);
+        put16(0); // 4-byte alignment of each element (glTF 2.0, 3.6.2.4)
+    }
+    const size_t normalsAt = bin.size();
+    for (int i = 0; i < 4; ++i) {
+        for (int8_t c : {int8_t(0), int8_t(127), int8_t(0), int8_t(0)}) bin.push_back(uint8_t(c));
+    }
+    const size_t uvsAt = bin.size();
+    const int uv[4][2] = {{0, 0}, {65535, 0}, {65535, 65535}, {0, 65535}};
+    for (const auto& t : uv)
+        for (int c = 0; c < 2; ++c) put16(t[c]);
+    const size_t indicesAt = bin.size();
+    for (int i : {0, 1, 2, 0, 2, 3}) put16(i);
+    std::string b64;
+    {
+        static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        for (size_t i = 0; i < bin.size(); i += 3) {
+            uint32_t v = uint32_t(bin[i]) << 16;
+            if (i + 1 < bin.size()) v |= uint32_t(bin[i + 1]) << 8;
+            if (i + 2 < bin.size()) v |= bin[i + 2];
+            b64 += k[(v >> 18) & 63];
+            b64 += k[(v >> 12) & 63];
+            b64 += i + 1 < bin.size() ? k[(v >> 6) & 63] : '=';
+            b64 += i + 2 < bin.size() ? k[v & 63] : '=';
+        }
+    }
+    nlohmann::json j = {
+        {"asset", {{"version", "2.0"}}},
+        {"extensionsUsed", {"KHR_mesh_quantization"}},
+        {"extensionsRequired", {"KHR_mesh_quantization"}},
+        {"buffers",
+         {{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + b64}}}},
+        {"bufferViews",
+         {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", normalsAt}, {"byteStride", 8}},
+          {{"buffer", 0},
+           {"byteOffset", normalsAt},
+           {"byteLength", uvsAt - normalsAt},
+           {"byteStride", 4}},
+          {{"buffer", 0}, {"byteOffset", uvsAt}, {"byteLength", indicesAt - uvsAt}},
+          {{"buffer", 0}, {"byteOffset", indicesAt}, {"byteLength", bin.size() - indicesAt}}}},
+        {"accessors",
+         {{{"bufferView", 0},
+           {"componentType", 5122},
+           {"count", 4},
+           {"type", "VEC3"},
+           {"min", {0, 0, -1000}},
+           {"max", {1000, 0, 0}}},
+          {{"bufferView", 1},
+           {"componentType", 5120},
+           {"normalized", true},
+           {"count", 4},
+           {"type", "VEC3"}},
+          {{"bufferView", 2},
+           {"componentType", 5123},
+           {"normalized", true},
+           {"count", 4},
+           {"type", "VEC2"}},
+          {{"bufferView", 3}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}}}},
+        {"meshes",
+         {{{"primitives",
+            {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}}},
+              {"indices", 3}}}}}}},
+        {"nodes", {{{"mesh", 0}, {"scale", {0.01, 0.01, 0.01}}}}},
+        {"scenes", {{{"nodes", {0}}}}}};
+    const std::string text = j.dump();
+    std::string warnings;
+    testing::internal::CaptureStderr();
+    const World w = loadGltfFromMemory(
+        std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size()),
+        "quantized.gltf");
+    warnings = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(warnings.find("KHR_mesh_quantization"), std::string::npos) << warnings;
+    ASSERT_EQ(w.triangleCount(), 2u);
+    // 1000 units times the node's 0.01: a 10 m quad, glTF (x, 0, -z) is Meridian (x, z, 0).
+    const Aabb box = w.bounds();
+    expectNear(box.min, vec3(0, 0, 0), 1e-4f);
+    expectNear(box.max, vec3(10, 10, 0), 1e-4f);
+    expectNear(w.meshes[0].normals[0], vec3(0, 0, 1), 1e-5f);
+    EXPECT_NEAR(w.meshes[0].uvs[2].x, 1.0f, 1e-6f);
+    EXPECT_NEAR(w.meshes[0].uvs[2].y, 1.0f, 1e-6f);
 }
 
 TEST(Gltf, SparseAccessorsAndStridedViews) {

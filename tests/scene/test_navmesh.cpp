@@ -303,6 +303,98 @@ TEST(NavMesh, TownHasAMainRegionAndClosedCourtyardsAreUnreachable) {
     }
 }
 
+// An atrium-like scene whose walkable roof is larger than its floor: a 36 m square building on a
+// 44 m square of ground. The old rule (the single largest region) put every probe on the roof.
+FlatScene roofLargerThanGround() {
+    FlatScene s = plane(22.0f);
+    addBox(s, {-18, -18, -0.5f}, {18, 18, 6});
+    return s;
+}
+
+TEST(NavMesh, DefaultKeepsTheLowestLargeLevelNotTheLargestRegion) {
+    NavMesh nav = NavMesh::build(roofLargerThanGround());
+    const std::vector<NavRegion>& regions = nav.regions();
+    ASSERT_GE(regions.size(), 2u);
+    // Region 0 (the largest) is the roof; the ground ring is smaller but large enough.
+    EXPECT_GT(regions[0].minZ, 5.0f);
+    EXPECT_FALSE(regions[0].kept) << regions[0].why;
+    EXPECT_TRUE(regions[0].large);
+    EXPECT_TRUE(nav.isReachable({20, 0, 0}));
+    EXPECT_TRUE(nav.isReachable({-20, -20, 0}));
+    EXPECT_FALSE(nav.isReachable({0, 0, 6}, 0.5f, 0.5f));
+    float ground = 0.0f;
+    for (const NavRegion& r : regions)
+        if (r.maxZ < 1.0f) ground += r.area;
+    EXPECT_GT(ground, 0.2f * regions[0].area);
+    EXPECT_FLOAT_EQ(nav.reachableArea(), ground);
+}
+
+TEST(NavMesh, SeedsChooseTheRegions) {
+    ReachRule rule;
+    rule.seeds = {{vec3(0, 0, 6), "the roof seed"}};
+    NavMesh roofOnly = NavMesh::build(roofLargerThanGround(), NavAgent{}, rule);
+    EXPECT_TRUE(roofOnly.isReachable({0, 0, 6}, 0.5f, 0.5f));
+    EXPECT_FALSE(roofOnly.isReachable({20, 0, 0}));
+    EXPECT_NE(roofOnly.regions()[0].why.find("the roof seed"), std::string::npos);
+    // Two seeds: both levels.
+    rule.seeds.push_back({vec3(20, 0, 0.2f), "the ground seed"});
+    roofOnly.chooseRegions(rule);
+    EXPECT_TRUE(roofOnly.isReachable({0, 0, 6}, 0.5f, 0.5f));
+    EXPECT_TRUE(roofOnly.isReachable({20, 0, 0}));
+    EXPECT_NEAR(roofOnly.reachableArea(), roofOnly.walkableArea(), 1e-3f * roofOnly.walkableArea());
+    // A seed in mid-air, or off the world, is an error that names it.
+    rule.seeds = {{vec3(0, 0, 12), "--walk-from 0,0,12"}};
+    try {
+        roofOnly.chooseRegions(rule);
+        ADD_FAILURE() << "a seed 6 m above the roof was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("--walk-from 0,0,12"), std::string::npos) << e.what();
+    }
+    rule.seeds = {{vec3(100, 0, 0), "far"}};
+    EXPECT_THROW(NavMesh::build(roofLargerThanGround(), NavAgent{}, rule), Error);
+    EXPECT_THROW(NavMesh::build(FlatScene{}, NavAgent{}, rule), Error);
+}
+
+TEST(NavMesh, WorldSpawnPointsAreTheSeeds) {
+    World world;
+    Mesh m;
+    FlatScene s = roofLargerThanGround();
+    m.positions = s.positions;
+    m.normals = s.normals;
+    m.indices = s.indices;
+    world.meshes.push_back(m);
+    world.materials.push_back({});
+    world.instances.push_back({0, mat4(1.0f)});
+    world.spawns.push_back({"meridian_spawn_roof", vec3(0, 0, 6)});
+    NavMesh nav = NavMesh::build(world);
+    EXPECT_TRUE(nav.isReachable({0, 0, 6}, 0.5f, 0.5f));
+    EXPECT_FALSE(nav.isReachable({20, 0, 0}));
+    // Seeds given explicitly replace the spawn points; useWorldSpawns = false ignores them.
+    ReachRule rule;
+    rule.seeds = {{vec3(20, 0, 0), "ground"}};
+    EXPECT_TRUE(NavMesh::build(world, NavAgent{}, rule).isReachable({20, 0, 0}));
+    rule = {};
+    rule.useWorldSpawns = false;
+    EXPECT_FALSE(NavMesh::build(world, NavAgent{}, rule).isReachable({0, 0, 6}, 0.5f, 0.5f));
+}
+
+// The town keeps its result: the default rule keeps exactly the region the old rule kept (the
+// largest), so its probe counts do not change.
+TEST(NavMesh, TownDefaultKeepsOnlyItsMainRegion) {
+    for (uint32_t seed : {1u, 2u, 3u}) {
+        Town town = generateTownWithInfo({seed, 200.0f});
+        NavMesh nav = NavMesh::build(town.world);
+        ASSERT_FALSE(nav.regions().empty());
+        EXPECT_TRUE(nav.regions()[0].kept) << "seed " << seed;
+        for (size_t i = 1; i < nav.regions().size(); ++i)
+            EXPECT_FALSE(nav.regions()[i].kept)
+                << "seed " << seed << " region " << i << ": " << nav.regions()[i].area << " m², z "
+                << nav.regions()[i].minZ << " to " << nav.regions()[i].maxZ << ", "
+                << nav.regions()[i].why;
+        for (const NavPolygon& p : nav.polygons()) ASSERT_EQ(p.reachable, p.component == 0);
+    }
+}
+
 TEST(NavMesh, InspectWritesStatsAndATopdownPicture) {
     auto dir = test::testOutDir("inspect_town");
     auto stats = dir / "stats.json";
@@ -341,6 +433,15 @@ TEST(NavMesh, InspectWritesStatsAndATopdownPicture) {
     EXPECT_GT(green, 100);
     EXPECT_GT(red, 100);
     EXPECT_GT(blue, 100);
+    // The regions and which were kept, printed and in the JSON.
+    EXPECT_NE(r.output.find("region   0:"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("kept"), std::string::npos) << r.output;
+    const auto& regions = j.at("regions");
+    ASSERT_EQ(regions.size(), j.at("navmesh_components").get<size_t>());
+    float kept = 0.0f;
+    for (const auto& reg : regions)
+        if (reg.at("kept").get<bool>()) kept += reg.at("area_m2").get<float>();
+    EXPECT_NEAR(kept, reachable, 1.0f);
 }
 
 TEST(NavMesh, InspectRejectsNonsense) {
@@ -355,6 +456,15 @@ TEST(NavMesh, InspectRejectsNonsense) {
     EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_NE(r.output.find("missing.glb"), std::string::npos) << r.output;
     EXPECT_FALSE(std::filesystem::exists(dir / "s.json"));
+    // Seeds that are not X,Y,Z, or lie outside the world: usage errors, nothing written.
+    for (const char* seed : {"1,2", "a,b,c", "1e6,0,0"}) {
+        r = test::runMeridian(
+            fmt::format("inspect --scene town --size 60 --walk-from {} --stats {}", seed,
+                        (dir / "s.json").string()));
+        EXPECT_EQ(r.exitCode, 2) << seed << ": " << r.output;
+        EXPECT_NE(r.output.find("--walk-from"), std::string::npos) << r.output;
+        EXPECT_FALSE(std::filesystem::exists(dir / "s.json"));
+    }
 }
 
 } // namespace

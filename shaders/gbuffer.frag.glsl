@@ -4,6 +4,7 @@
 //   2 position RGBA32F:    world position, a = distance from the camera (0 = no geometry)
 #version 460
 #include "shared/frame.h"
+#include "shared/alpha.h"
 #include "shared/worldao.h"
 
 layout(location = 0) in vec3 inPosition;
@@ -18,7 +19,7 @@ layout(location = 2) out vec4 outPosition;
 // One record per material (src/render/scene_gpu.h GpuMaterial).
 struct Material {
     vec4 baseColor; // linear RGB, alpha
-    vec4 params;    // x roughness, y metallic, z normal scale, w unused
+    vec4 params;    // x roughness, y metallic, z normal scale, w alpha cutoff (0: opaque)
     ivec4 layers;   // x base-colour texture layer, y normal-map layer (-1: none)
 };
 layout(std430, set = 0, binding = 0) readonly buffer Materials {
@@ -52,7 +53,11 @@ float rainExposure(vec3 p) {
 void main() {
     Material m = materials[triangleMaterial[gl_PrimitiveID]];
     vec3 albedo = m.baseColor.rgb;
-    if (m.layers.x >= 0) albedo *= texture(baseColorTextures, vec3(inUv, float(m.layers.x))).rgb;
+    vec4 texel = vec4(1.0);
+    if (m.layers.x >= 0) texel = texture(baseColorTextures, vec3(inUv, float(m.layers.x)));
+    // Alpha cut-out (glTF MASK; shared/alpha.h, the test the baker's rays use).
+    if (!alphaKeeps(m.baseColor.a, texel.a, m.params.w)) discard;
+    albedo *= texel.rgb;
 
     vec3 n = normalize(inNormal);
     if (m.layers.y >= 0) {

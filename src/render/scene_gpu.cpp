@@ -137,8 +137,9 @@ SceneGpu createSceneGpu(gfx::Context& ctx, const World& world, const FlatScene& 
     for (size_t i = 0; i < world.materials.size(); ++i) {
         const Material& m = world.materials[i];
         materials[i].baseColor = m.baseColor;
-        materials[i].params =
-            vec4(std::clamp(m.roughness, 0.02f, 1.0f), m.metallic, m.normalScale, 0.0f);
+        materials[i].params = vec4(std::clamp(m.roughness, 0.02f, 1.0f), m.metallic, m.normalScale,
+                                   std::max(m.alphaCutoff, 0.0f));
+        scene.alphaMasked = scene.alphaMasked || m.alphaCutoff > 0.0f;
         materials[i].layers = glm::ivec4(layerOf(m.baseColorTexture, baseLayer, baseList),
                                          layerOf(m.normalTexture, normalLayer, normalList), 0, 0);
     }

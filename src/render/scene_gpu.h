@@ -21,7 +21,7 @@ static_assert(sizeof(GpuVertex) == 48);
 // std430 record of shaders/gbuffer.frag.glsl `Material`.
 struct GpuMaterial {
     vec4 baseColor;
-    vec4 params;       // roughness, metallic, normal scale, 0
+    vec4 params;       // roughness, metallic, normal scale, alpha cutoff (0: opaque)
     glm::ivec4 layers; // base-colour layer, normal-map layer (-1: none), 0, 0
 };
 static_assert(sizeof(GpuMaterial) == 48);
@@ -35,6 +35,7 @@ struct SceneGpu {
     gfx::Image normalTextures;          // Array2D, R8G8B8A8_UNORM
     VkSampler sampler = VK_NULL_HANDLE; // trilinear, repeat
     uint32_t indexCount = 0;
+    bool alphaMasked = false; // some material is alpha-masked (Material::alphaCutoff > 0)
     uint32_t textureSize = 0; // side of every layer
     Aabb bounds;
 };

@@ -2,6 +2,9 @@
 
 #include "core/error.h"
 
+#include <cstddef>
+#include <vector>
+
 namespace meridian::render {
 
 ShadowPass createShadowPass(gfx::Context& ctx, uint32_t mapSize) {
@@ -10,20 +13,28 @@ ShadowPass createShadowPass(gfx::Context& ctx, uint32_t mapSize) {
     ShadowPass pass;
     pass.size = mapSize;
     pass.vs = gfx::loadShader(ctx, "shadow.vert");
-    pass.pipeline = gfx::createGraphicsPipeline(
-        ctx, {.shaders = {&pass.vs},
-              .depthFormat = VK_FORMAT_D32_SFLOAT,
-              .cullMode = VK_CULL_MODE_NONE,
-              .depthTest = true,
-              .depthWrite = true,
-              .depthCompare = VK_COMPARE_OP_LESS,
-              // Casters between the light and the near plane are clamped, not clipped
-              // ("pancaking"), where the device can.
-              .depthClamp = ctx.features.depthClamp == VK_TRUE,
-              .depthBias = true,
-              .vertexBindings = {{0, sizeof(GpuVertex), VK_VERTEX_INPUT_RATE_VERTEX}},
-              .vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}},
-              .name = "shadow"});
+    pass.fs = gfx::loadShader(ctx, "shadow.frag");
+    for (bool masked : {false, true}) {
+        std::vector<const gfx::Shader*> shaders = {&pass.vs};
+        if (masked) shaders.push_back(&pass.fs);
+        (masked ? pass.maskedPipeline : pass.pipeline) = gfx::createGraphicsPipeline(
+            ctx, {.shaders = shaders,
+                  .depthFormat = VK_FORMAT_D32_SFLOAT,
+                  .cullMode = VK_CULL_MODE_NONE,
+                  .depthTest = true,
+                  .depthWrite = true,
+                  .depthCompare = VK_COMPARE_OP_LESS,
+                  // Casters between the light and the near plane are clamped, not clipped
+                  // ("pancaking"), where the device can.
+                  .depthClamp = ctx.features.depthClamp == VK_TRUE,
+                  .depthBias = true,
+                  .vertexBindings = {{0, sizeof(GpuVertex), VK_VERTEX_INPUT_RATE_VERTEX}},
+                  .vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT,
+                                        uint32_t(offsetof(GpuVertex, position))},
+                                       {1, 0, VK_FORMAT_R32G32_SFLOAT,
+                                        uint32_t(offsetof(GpuVertex, uv))}},
+                  .name = masked ? "shadow (alpha cut-out)" : "shadow"});
+    }
     pass.maps = gfx::createImage(
         ctx, {.kind = gfx::ImageKind::Array2D,
               .format = VK_FORMAT_D32_SFLOAT,
@@ -62,9 +73,16 @@ void record(VkCommandBuffer cmd, ShadowPass& pass, const SceneGpu& scene,
     for (size_t i = 0; i < cascades.size(); ++i) {
         beginRendering(cmd, {pass.size, pass.size}, std::span<const ColorTarget>{},
                        DepthTarget{.view = pass.layerViews[i]});
-        bindPipeline(cmd, pass.pipeline);
+        const Pipeline& pipeline = scene.alphaMasked ? pass.maskedPipeline : pass.pipeline;
+        bindPipeline(cmd, pipeline);
+        if (scene.alphaMasked)
+            pushBindings(cmd, pipeline,
+                         Bindings()
+                             .buffer(0, scene.materials)
+                             .buffer(1, scene.triangleMaterials)
+                             .sampled(2, scene.baseColorTextures.view, scene.sampler));
         vkCmdSetDepthBias(cmd, pass.constantBias, 0.0f, pass.slopeBias);
-        pushConstants(cmd, pass.pipeline, cascades[i].viewProj);
+        pushConstants(cmd, pipeline, cascades[i].viewProj);
         VkDeviceSize offset = 0;
         vkCmdBindVertexBuffers(cmd, 0, 1, &scene.vertices.buffer, &offset);
         vkCmdBindIndexBuffer(cmd, scene.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
@@ -87,7 +105,9 @@ void destroy(gfx::Context& ctx, ShadowPass& pass) {
     gfx::destroyImage(ctx, pass.maps);
     gfx::destroySampler(ctx, pass.compareSampler);
     gfx::destroyPipeline(ctx, pass.pipeline);
+    gfx::destroyPipeline(ctx, pass.maskedPipeline);
     gfx::destroyShader(ctx, pass.vs);
+    gfx::destroyShader(ctx, pass.fs);
     pass = {};
 }
 

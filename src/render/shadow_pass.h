@@ -13,8 +13,10 @@ namespace meridian::render {
 
 struct ShadowPass {
     gfx::Shader vs;
-    gfx::Pipeline pipeline;
-    gfx::Image maps; // Array2D D32_SFLOAT, 4 layers
+    gfx::Shader fs;               // alpha cut-out (shadow.frag)
+    gfx::Pipeline pipeline;       // depth only, no fragment shader: opaque scenes
+    gfx::Pipeline maskedPipeline; // with shadow.frag: scenes with alpha-masked materials
+    gfx::Image maps;              // Array2D D32_SFLOAT, 4 layers
     std::array<VkImageView, 4> layerViews{};
     VkSampler compareSampler = VK_NULL_HANDLE;
     uint32_t size = 0;
@@ -23,7 +25,8 @@ struct ShadowPass {
 };
 
 ShadowPass createShadowPass(gfx::Context& ctx, uint32_t mapSize);
-// Leaves the maps in SHADER_READ_ONLY_OPTIMAL for the fragment stage.
+// Leaves the maps in SHADER_READ_ONLY_OPTIMAL for the fragment stage. Scenes with alpha-masked
+// materials (SceneGpu::alphaMasked) are drawn with the cut-out fragment shader.
 void record(VkCommandBuffer cmd, ShadowPass& pass, const SceneGpu& scene, const Cascades& cascades);
 void destroy(gfx::Context& ctx, ShadowPass& pass);
 

@@ -891,7 +891,9 @@ class Loader {
         return mat;
     }
 
-    int texture(int index, int texCoord, const tinygltf::ExtensionMap& extensions, bool srgb,
+    // (The texture reference's extensions: KHR_texture_transform is baked into the mesh's UVs,
+    // materialUvTransform.)
+    int texture(int index, int texCoord, const tinygltf::ExtensionMap& /*extensions*/, bool srgb,
                 const std::string& where) {
         if (index < 0) return -1;
         if (size_t(index) >= m_.textures.size())

@@ -219,7 +219,10 @@ TEST(Town, ClosedCourtyardsAreWalledAllRound) {
 
 TEST(Town, ClosedCourtyardsAreNotReachable) {
     const TownFixture& f = fixture();
-    const NavMesh nav = NavMesh::build(f.flat);
+    // From the world, as the baker builds it: the sea is not walkable (World::hasSea). Built from
+    // the flat triangles alone the sea surface would be a large walkable region below the quay,
+    // and the default rule (docs/navmesh.md, "Reachability") would keep it instead of the streets.
+    const NavMesh nav = NavMesh::build(f.town.world);
     ASSERT_GT(nav.reachableArea(), 5000.0f);
     // The quay is reachable, the closed courtyards are not.
     const TownInfo& info = f.town.info;

@@ -2,6 +2,7 @@
 // --update rebakes the probes of one region of an existing file in place.
 #include "app/cli_checks.h"
 #include "app/command.h"
+#include "app/walk_seeds.h"
 #include "bake/baker.h"
 #include "core/error.h"
 #include "core/file.h"
@@ -48,6 +49,7 @@ struct BakeOptions {
     std::string region;
     double lockWait = 600.0;
     std::string memoryLimit; // "" = half the physical memory
+    std::vector<std::string> walkFrom; // --walk-from X,Y,Z, repeatable
     bool quiet = false;
     // Which options were given (CLI11 fills these after parsing).
     bool haveLat = false, haveLon = false, haveTz = false, haveScene = false, haveSize = false,
@@ -165,14 +167,15 @@ struct LoadedWorld {
     double seconds = 0.0;
 };
 
-std::unique_ptr<LoadedWorld> loadWorld(const SceneSpec& spec, bool navmesh) {
+std::unique_ptr<LoadedWorld> loadWorld(const SceneSpec& spec, bool navmesh,
+                                       const std::vector<WalkSeed>& seeds = {}) {
     auto t0 = Clock::now();
     auto w = std::make_unique<LoadedWorld>();
     w->world = loadScene(spec);
     w->flat = std::make_unique<FlatScene>(flatten(w->world));
     if (w->flat->indices.empty()) fail("{}: the world has no triangles to bake", spec.scene);
-    w->rays = std::make_unique<RayScene>(*w->flat);
-    if (navmesh) w->navmesh = std::make_unique<NavMesh>(NavMesh::build(w->world));
+    w->rays = std::make_unique<RayScene>(*w->flat, &w->world);
+    if (navmesh) w->navmesh = buildNavmesh(w->world, w->flat->bounds, spec.scene, seeds, true);
     w->seconds = secondsSince(t0);
     logInfo("world: {} triangles, {:.1f} x {:.1f} m, loaded in {:.2f} s",
             w->flat->indices.size() / 3, w->flat->bounds.extent().x, w->flat->bounds.extent().y,
@@ -254,7 +257,8 @@ int runUpdate(BakeOptions& o) {
     if (o.haveScene) spec.scene = o.spec.scene;
     if (o.haveSize) spec.size = o.spec.size;
     if (o.haveSeed) spec.seed = o.spec.seed;
-    auto w = loadWorld(spec, existing.settings.placement == probes::Placement::Navmesh);
+    auto w = loadWorld(spec, existing.settings.placement == probes::Placement::Navmesh,
+                       parseSeeds(o.walkFrom));
     // The sun path stays the file's: the other sectors were relit for it.
     w->world.location = existing.location;
     if (w->world.identity.contentHash != existing.world.contentHash)
@@ -294,9 +298,12 @@ int runBake(BakeOptions& o) {
     } catch (const Error& e) {
         throw CLI::ValidationError(e.what());
     }
-    // Check the place before spending time on the world.
+    // Check the place and the seeds before spending time on the world.
     GeoLocation probeLocation;
     applyLocation(o, probeLocation);
+    const std::vector<WalkSeed> seeds = parseSeeds(o.walkFrom);
+    if (!seeds.empty() && s.placement != probes::Placement::Navmesh)
+        throw CLI::ValidationError("--walk-from", "only goes with --placement navmesh");
 
     // Bounded memory: refused up front when the estimate is over the budget.
     checkMemory(estimateBake(o.spec, s), memoryLimitBytes(o.memoryLimit),
@@ -305,7 +312,7 @@ int runBake(BakeOptions& o) {
     // One writer at a time (docs/baker.md); a dead writer's temporary file goes.
     WriterLock lock(o.out, o.lockWait);
     removeStaleTemporaries(o.out);
-    auto w = loadWorld(o.spec, s.placement == probes::Placement::Navmesh);
+    auto w = loadWorld(o.spec, s.placement == probes::Placement::Navmesh, seeds);
     applyLocation(o, w->world.location);
     bake::BakeRunOptions run;
     run.threads = o.threads;
@@ -386,6 +393,10 @@ MERIDIAN_COMMAND(
         cmd.add_option("--memory-limit", o->memoryLimit,
                        "Refuse a bake whose estimated peak memory is over this (BYTES or e.g. 8G; "
                        "default: half the physical memory)");
+        cmd.add_option("--walk-from", o->walkFrom,
+                       "X,Y,Z where people walk (repeatable): navmesh placement keeps the regions "
+                       "that hold these points instead of the glTF's spawn nodes or the default")
+            ->take_all();
         return [o, scene, size, seed, lat, lon, tz] {
             o->haveScene = scene->count() > 0;
             o->haveSize = size->count() > 0;

@@ -143,11 +143,14 @@ void reflectBindings(Reflector& r, spvc_resources resources, ShaderReflection& o
                                  ? VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER
                                  : VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
             }
-            if (kind.resource == SPVC_RESOURCE_TYPE_UNIFORM_BUFFER) {
+            // Storage blocks too: constant blocks read as read-only storage buffers (docs/gfx.md,
+            // lavapipe's uniform inlining); a runtime-sized array counts as empty.
+            if (kind.resource == SPVC_RESOURCE_TYPE_UNIFORM_BUFFER ||
+                kind.resource == SPVC_RESOURCE_TYPE_STORAGE_BUFFER) {
                 size_t size = 0;
                 spvc_type block = spvc_compiler_get_type_handle(r.compiler, list[i].base_type_id);
                 r.check(spvc_compiler_get_declared_struct_size(r.compiler, block, &size),
-                        "uniform block size");
+                        "block size");
                 b.blockSize = uint32_t(size);
             }
             b.count = 1;

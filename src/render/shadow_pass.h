@@ -13,8 +13,10 @@ namespace meridian::render {
 
 struct ShadowPass {
     gfx::Shader vs;
-    gfx::Pipeline pipeline;
-    gfx::Image maps; // Array2D D32_SFLOAT, 4 layers
+    gfx::Shader fs;               // alpha cut-out (shadow.frag)
+    gfx::Pipeline pipeline;       // depth only, no fragment shader: opaque scenes
+    gfx::Pipeline maskedPipeline; // with shadow.frag: scenes with alpha-masked materials
+    gfx::Image maps;              // Array2D D32_SFLOAT, 4 layers
     std::array<VkImageView, 4> layerViews{};
     VkSampler compareSampler = VK_NULL_HANDLE;
     uint32_t size = 0;
@@ -23,6 +25,8 @@ struct ShadowPass {
 };
 
 ShadowPass createShadowPass(gfx::Context& ctx, uint32_t mapSize);
+// Scenes with alpha-masked materials (SceneGpu::alphaMasked) are drawn with the cut-out fragment
+// shader.
 // Writes the maps (depth attachment); readers declare their use (gfx/sync.h), e.g.
 // gfx::sampled(FRAGMENT) for the lighting pass.
 // Timer scope "shadows".

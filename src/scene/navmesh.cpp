@@ -271,6 +271,10 @@ struct NavMesh::Impl {
     dtNavMesh* nav = nullptr;
     dtNavMeshQuery* query = nullptr;
     std::vector<NavPolygon> polygons;
+    std::vector<dtPolyRef> refs; // per polygon
+    std::vector<int> tileStart;  // per Detour tile index: its first polygon in `polygons`
+    std::vector<NavRegion> regions;
+    float climb = 0.5f; // the agent's, for the default rule's levels
     float walkable = 0.0f;
     float reachable = 0.0f;
     int components = 0;
@@ -300,6 +304,9 @@ float NavMesh::reachableArea() const {
 int NavMesh::componentCount() const {
     return impl_->components;
 }
+const std::vector<NavRegion>& NavMesh::regions() const {
+    return impl_->regions;
+}
 int NavMesh::tileCount() const {
     return impl_->tiles;
 }
@@ -307,20 +314,19 @@ double NavMesh::buildSeconds() const {
     return impl_->seconds;
 }
 
-NavMesh NavMesh::build(const World& world, const NavAgent& agent) {
+NavMesh NavMesh::build(const World& world, const NavAgent& agent, const ReachRule& rule) {
     NavAgent a = agent;
     // A centimetre above the sea: the sea surface itself and anything under it is water.
     if (world.hasSea) a.minWalkableZ = std::max(a.minWalkableZ, world.seaLevel + 0.01f);
-    return build(flatten(world), a);
+    ReachRule r = rule;
+    if (r.seeds.empty() && r.useWorldSpawns)
+        for (const SpawnPoint& sp : world.spawns)
+            r.seeds.push_back({sp.position, fmt::format("spawn node '{}'", sp.name)});
+    return build(flatten(world), a, r);
 }
 
-namespace {
-
-// NavMesh::build, stage by stage (docs/navmesh.md): agent check, Recast configuration and tile
-// grid, triangles to Recast space, triangles binned into tiles, tiles built in parallel, tiles
-// assembled into a Detour navmesh, polygons gathered, connected components labelled.
-
-void validateAgent(const NavAgent& agent) {
+NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent, const ReachRule& rule) {
+    const auto start = std::chrono::steady_clock::now();
     if (!(agent.cellSize > 0.0f) || !(agent.cellHeight > 0.0f))
         fail("navmesh: cell size {} m and cell height {} m must be positive", agent.cellSize,
              agent.cellHeight);
@@ -330,16 +336,15 @@ void validateAgent(const NavAgent& agent) {
     if (!(agent.slopeDeg > 0.0f && agent.slopeDeg < 90.0f))
         fail("navmesh: slope {} degrees is not in (0, 90)", agent.slopeDeg);
     if (agent.tileCells < 16) fail("navmesh: tile size {} voxels is below 16", agent.tileCells);
-}
 
-// Bits of a 32-bit polygon reference for the tile index and for the polygon within its tile.
-struct ReferenceBits {
-    int tile = 0;
-    int poly = 0;
-};
+    NavMesh mesh;
+    const size_t triangleCount = scene.indices.size() / 3;
+    if (triangleCount == 0 || !scene.bounds.valid()) {
+        mesh.chooseRegions(rule); // no regions: a seed is an error
+        return mesh;
+    }
 
-// The Recast configuration shared by every tile and the tile grid over the scene's bounds.
-ReferenceBits configure(const FlatScene& scene, const NavAgent& agent, BuildInput& in) {
+    BuildInput in;
     // Vertical extent: everything in the scene plus headroom above the highest surface.
     in.rbmin[0] = scene.bounds.min.x;
     in.rbmin[1] = scene.bounds.min.z - 1.0f;
@@ -387,22 +392,16 @@ ReferenceBits configure(const FlatScene& scene, const NavAgent& agent, BuildInpu
         if (ceilLog2(uint32_t(in.tilesX * in.tilesZ)) <= 12 || tileCells >= 4096) break;
         tileCells *= 2;
     }
-    ReferenceBits bits;
-    bits.tile = ceilLog2(uint32_t(in.tilesX * in.tilesZ));
-    bits.poly = 22 - bits.tile;
-    if (bits.poly < 8)
+    const int tileBits = ceilLog2(uint32_t(in.tilesX * in.tilesZ));
+    const int polyBits = 22 - tileBits;
+    if (polyBits < 8)
         fail("navmesh: the world ({:.0f} x {:.0f} m) needs {} tiles, too many for 32-bit polygon "
              "references; use a larger cell size",
              extentX, extentZ, in.tilesX * in.tilesZ);
     cfg.tileSize = tileCells;
     cfg.width = tileCells + 2 * cfg.borderSize;
     cfg.height = tileCells + 2 * cfg.borderSize;
-    return bits;
-}
 
-// Vertices to Recast space; triangles classified once by slope.
-void prepareTriangles(const FlatScene& scene, const NavAgent& agent, BuildInput& in) {
-    const size_t triangleCount = scene.indices.size() / 3;
     // Vertices to Recast space; triangles classified once by slope. |n.z| is used so that a
     // surface modelled with the other winding (single-sided ground seen from below) still counts.
     in.verts.resize(scene.positions.size() * 3);
@@ -427,12 +426,8 @@ void prepareTriangles(const FlatScene& scene, const NavAgent& agent, BuildInput&
         in.areas[t] =
             (len > 0.0f && std::abs(n.z) / len >= cosSlope) ? RC_WALKABLE_AREA : RC_NULL_AREA;
     }
-}
 
-// Each triangle goes to every tile its XY bounds (grown by the border) overlap.
-void binTriangles(BuildInput& in) {
-    const size_t triangleCount = in.tris.size() / 3;
-    const rcConfig& cfg = in.base;
+    // Bin triangles into the tiles their XY bounds (grown by the border) overlap.
     in.tileTriangles.resize(size_t(in.tilesX) * in.tilesZ);
     const float border = float(cfg.borderSize) * cfg.cs;
     for (size_t t = 0; t < triangleCount; ++t) {
@@ -455,49 +450,47 @@ void binTriangles(BuildInput& in) {
             for (int x = x0; x <= x1; ++x)
                 in.tileTriangles[size_t(z) * in.tilesX + x].push_back(int(t));
     }
-}
 
-void freeTiles(std::vector<TileResult>& results) {
-    for (TileResult& r : results)
-        if (r.data) dtFree(r.data);
-}
+    std::unique_ptr<RayScene> rays;
+    if (agent.solidInteriors) {
+        rays = std::make_unique<RayScene>(scene);
+        in.rays = rays.get();
+    }
 
-// Each tile has its own context and heightfields, so tiles build independently.
-std::vector<TileResult> buildTiles(const BuildInput& in) {
+    // Each tile has its own context and heightfields, so tiles build independently.
     std::vector<TileResult> results(size_t(in.tilesX) * in.tilesZ);
     tbb::parallel_for(0, int(results.size()), [&](int i) {
         results[size_t(i)] = buildTile(in, i % in.tilesX, i / in.tilesX);
     });
+    auto freeResults = [&] {
+        for (TileResult& r : results)
+            if (r.data) dtFree(r.data);
+    };
     for (const TileResult& r : results) {
         if (!r.error.empty()) {
             std::string message = r.error;
-            freeTiles(results);
+            freeResults();
             throw Error(message);
         }
     }
-    return results;
-}
 
-// The built tiles into a Detour navmesh, which owns them from then on. Returns the tiles added.
-int assembleTiles(std::vector<TileResult>& results, const BuildInput& in, ReferenceBits bits,
-                  dtNavMesh*& nav) {
-    nav = dtAllocNavMesh();
-    if (!nav) {
-        freeTiles(results);
+    Impl& impl = *mesh.impl_;
+    impl.nav = dtAllocNavMesh();
+    if (!impl.nav) {
+        freeResults();
         fail("navmesh: dtAllocNavMesh: out of memory");
     }
     dtNavMeshParams navParams{};
     rcVcopy(navParams.orig, in.rbmin);
     navParams.tileWidth = in.tileWorld;
     navParams.tileHeight = in.tileWorld;
-    navParams.maxTiles = 1 << bits.tile;
-    navParams.maxPolys = 1 << bits.poly;
-    if (dtStatusFailed(nav->init(&navParams))) {
-        freeTiles(results);
+    navParams.maxTiles = 1 << tileBits;
+    navParams.maxPolys = 1 << polyBits;
+    if (dtStatusFailed(impl.nav->init(&navParams))) {
+        freeResults();
         fail("navmesh: dtNavMesh::init failed ({} tiles, {} polygons per tile)", navParams.maxTiles,
              navParams.maxPolys);
     }
-    int tiles = 0;
     for (size_t i = 0; i < results.size(); ++i) {
         TileResult& r = results[i];
         if (!r.data) continue;
@@ -508,32 +501,29 @@ int assembleTiles(std::vector<TileResult>& results, const BuildInput& in, Refere
                 "references allow with {} tiles; lower NavAgent::tileCells",
                 i % in.tilesX, i / in.tilesX, header->polyCount, navParams.maxPolys,
                 in.tilesX * in.tilesZ);
-            freeTiles(results);
+            freeResults();
             throw Error(message);
         }
         // From here the navmesh owns the data (DT_TILE_FREE_DATA), also on failure below.
         unsigned char* data = r.data;
         r.data = nullptr;
-        if (dtStatusFailed(nav->addTile(data, r.size, DT_TILE_FREE_DATA, 0, nullptr))) {
+        if (dtStatusFailed(impl.nav->addTile(data, r.size, DT_TILE_FREE_DATA, 0, nullptr))) {
             dtFree(data);
-            freeTiles(results);
+            freeResults();
             fail("navmesh: dtNavMesh::addTile failed for tile ({}, {})", i % in.tilesX,
                  i / in.tilesX);
         }
-        ++tiles;
+        ++impl.tiles;
     }
-    return tiles;
-}
 
-// The polygons of every tile in one list, with their references, remembering where each tile's
-// polygons start in the list.
-void gatherPolygons(const dtNavMesh& nav, std::vector<NavPolygon>& polygons,
-                    std::vector<dtPolyRef>& refs, std::vector<int>& tileStart) {
-    tileStart.assign(size_t(nav.getMaxTiles()), -1);
+    // Gather the polygons, remembering where each tile's polygons start in the flat list.
+    const dtNavMesh& nav = *impl.nav;
+    std::vector<int> tileStart(size_t(nav.getMaxTiles()), -1);
+    std::vector<dtPolyRef> refs;
     for (int ti = 0; ti < nav.getMaxTiles(); ++ti) {
         const dtMeshTile* tile = nav.getTile(ti);
         if (!tile || !tile->header) continue;
-        tileStart[size_t(ti)] = int(polygons.size());
+        tileStart[size_t(ti)] = int(impl.polygons.size());
         const dtPolyRef base = nav.getPolyRefBase(tile);
         for (int pi = 0; pi < tile->header->polyCount; ++pi) {
             const dtPoly& poly = tile->polys[pi];
@@ -543,23 +533,13 @@ void gatherPolygons(const dtNavMesh& nav, std::vector<NavPolygon>& polygons,
                     out.vertices.push_back(fromRecast(&tile->verts[size_t(poly.verts[k]) * 3]));
                 out.area = polygonAreaXY(out.vertices);
             }
-            polygons.push_back(std::move(out));
+            impl.polygons.push_back(std::move(out));
             refs.push_back(base | dtPolyRef(pi));
         }
     }
-}
 
-struct Components {
-    int count = 0;
-    double walkable = 0.0, reachable = 0.0; // m²
-};
-
-// Connected components over polygon links (internal and across tiles), by union-find, numbered
-// by decreasing area; component 0 is the reachable one (its polygons get kFlagReachable).
-Components labelComponents(dtNavMesh& navMesh, std::vector<NavPolygon>& polygons,
-                           const std::vector<dtPolyRef>& refs, const std::vector<int>& tileStart) {
-    const dtNavMesh& nav = navMesh;
-    const size_t count = polygons.size();
+    // Connected components over polygon links (internal and across tiles), by union-find.
+    const size_t count = impl.polygons.size();
     std::vector<int> parent(count);
     std::iota(parent.begin(), parent.end(), 0);
     auto find = [&](int i) {
@@ -595,7 +575,7 @@ Components labelComponents(dtNavMesh& navMesh, std::vector<NavPolygon>& polygons
             componentArea.push_back(0.0);
         }
         rawComponent[i] = rootComponent[size_t(r)];
-        componentArea[size_t(rawComponent[i])] += polygons[i].area;
+        componentArea[size_t(rawComponent[i])] += impl.polygons[i].area;
     }
     // Number components by decreasing area (ties by first polygon, so the order is stable).
     std::vector<int> order(componentArea.size());
@@ -605,62 +585,94 @@ Components labelComponents(dtNavMesh& navMesh, std::vector<NavPolygon>& polygons
     });
     std::vector<int> rank(order.size());
     for (size_t r = 0; r < order.size(); ++r) rank[size_t(order[r])] = int(r);
-    Components out;
-    out.count = int(componentArea.size());
+    impl.components = int(componentArea.size());
 
-    double walkable = 0.0, reachable = 0.0;
-    for (size_t i = 0; i < count; ++i) {
-        NavPolygon& p = polygons[i];
-        p.component = rank[size_t(rawComponent[i])];
-        p.reachable = p.component == 0;
-        navMesh.setPolyFlags(refs[i], p.reachable ? kFlagReachable : kFlagUnreachable);
-        walkable += p.area;
-        if (p.reachable) reachable += p.area;
-    }
-    out.walkable = walkable;
-    out.reachable = reachable;
-    return out;
-}
-
-} // namespace
-
-NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent) {
-    const auto start = std::chrono::steady_clock::now();
-    validateAgent(agent);
-    NavMesh mesh;
-    if (scene.indices.size() / 3 == 0 || !scene.bounds.valid()) return mesh;
-
-    BuildInput in;
-    const ReferenceBits bits = configure(scene, agent, in);
-    prepareTriangles(scene, agent, in);
-    binTriangles(in);
-    std::unique_ptr<RayScene> rays;
-    if (agent.solidInteriors) {
-        rays = std::make_unique<RayScene>(scene);
-        in.rays = rays.get();
-    }
-    std::vector<TileResult> results = buildTiles(in);
-
-    Impl& impl = *mesh.impl_;
-    impl.tiles = assembleTiles(results, in, bits, impl.nav);
-    std::vector<dtPolyRef> refs;
-    std::vector<int> tileStart;
-    gatherPolygons(*impl.nav, impl.polygons, refs, tileStart);
-    const Components c = labelComponents(*impl.nav, impl.polygons, refs, tileStart);
-    impl.components = c.count;
-    impl.walkable = float(c.walkable);
-    impl.reachable = float(c.reachable);
+    for (size_t i = 0; i < count; ++i) impl.polygons[i].component = rank[size_t(rawComponent[i])];
+    impl.refs = std::move(refs);
+    impl.tileStart = std::move(tileStart);
+    impl.climb = float(cfg.walkableClimb) * cfg.ch;
 
     impl.query = dtAllocNavMeshQuery();
     if (!impl.query || dtStatusFailed(impl.query->init(impl.nav, 256)))
         fail("navmesh: dtNavMeshQuery::init failed");
 
+    mesh.chooseRegions(rule);
     impl.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     logDebug("navmesh: {} tiles of {:.1f} m, {} polygons, {} components, {:.0f} m² walkable, "
              "{:.0f} m² reachable, {:.2f} s",
-             impl.tiles, in.tileWorld, impl.polygons.size(), impl.components, c.walkable,
-             c.reachable, impl.seconds);
+             impl.tiles, in.tileWorld, count, impl.components, impl.walkable, impl.reachable,
+             impl.seconds);
     return mesh;
+}
+
+void NavMesh::chooseRegions(const ReachRule& rule) {
+    Impl& impl = *impl_;
+    std::vector<NavRegion>& regions = impl.regions;
+    regions.assign(size_t(impl.components), NavRegion{});
+    std::vector<bool> seen(regions.size(), false);
+    double walkable = 0.0;
+    for (const NavPolygon& p : impl.polygons) {
+        NavRegion& r = regions[size_t(p.component)];
+        r.area += p.area;
+        ++r.polygons;
+        walkable += p.area;
+        for (const vec3& v : p.vertices) {
+            if (!seen[size_t(p.component)]) r.minZ = r.maxZ = v.z;
+            seen[size_t(p.component)] = true;
+            r.minZ = std::min(r.minZ, v.z);
+            r.maxZ = std::max(r.maxZ, v.z);
+        }
+    }
+    const float largest = regions.empty() ? 0.0f : regions[0].area; // numbered by area
+    for (NavRegion& r : regions) r.large = r.area > 0.0f && r.area >= rule.largeFraction * largest;
+
+    if (!rule.seeds.empty()) {
+        // The user says where people walk: exactly the regions that hold a seed.
+        std::vector<std::string> seededBy(regions.size());
+        for (const WalkSeed& seed : rule.seeds) {
+            const int c = regionNear(seed.point, rule.seedSearchXY, rule.seedSearchZ);
+            if (c < 0)
+                fail("{} ({:.2f}, {:.2f}, {:.2f}): no walkable ground within {} m horizontally and "
+                     "{} m vertically",
+                     seed.name, seed.point.x, seed.point.y, seed.point.z, rule.seedSearchXY,
+                     rule.seedSearchZ);
+            std::string& by = seededBy[size_t(c)];
+            by += by.empty() ? "seed: " + seed.name : ", " + seed.name;
+        }
+        for (size_t c = 0; c < regions.size(); ++c) {
+            regions[c].kept = !seededBy[c].empty();
+            regions[c].why = regions[c].kept ? seededBy[c] : "no seed";
+        }
+    } else {
+        // The default: the large regions that touch the lowest large level. The lowest large
+        // region is the large one whose lowest point is lowest; a large region touches its level
+        // when its own lowest point is no more than one climb above that region's highest point
+        // (their height bands overlap). Roofs are walkable but lie above the streets' band; the
+        // single largest region is not the answer when a scene's roof is larger than its floor.
+        int lowest = -1;
+        for (size_t c = 0; c < regions.size(); ++c)
+            if (regions[c].large && (lowest < 0 || regions[c].minZ < regions[size_t(lowest)].minZ))
+                lowest = int(c);
+        for (NavRegion& r : regions) {
+            if (!r.large) {
+                r.why = "small";
+                continue;
+            }
+            const NavRegion& low = regions[size_t(lowest)];
+            r.kept = r.minZ <= low.maxZ + impl.climb;
+            r.why = r.kept ? "large, at the lowest large level" : "large, above the lowest level";
+        }
+    }
+
+    double reachable = 0.0;
+    for (size_t i = 0; i < impl.polygons.size(); ++i) {
+        NavPolygon& p = impl.polygons[i];
+        p.reachable = regions[size_t(p.component)].kept;
+        impl.nav->setPolyFlags(impl.refs[i], p.reachable ? kFlagReachable : kFlagUnreachable);
+        if (p.reachable) reachable += p.area;
+    }
+    impl.walkable = float(walkable);
+    impl.reachable = float(reachable);
 }
 
 namespace {
@@ -688,6 +700,7 @@ class NearestInBox : public dtPolyQuery {
             if (!found || dist < bestDist) {
                 found = true;
                 bestDist = dist;
+                bestRef = refs[i];
                 rcVcopy(best, closest);
             }
         }
@@ -696,6 +709,7 @@ class NearestInBox : public dtPolyQuery {
     bool found = false;
     float bestDist = 0.0f;
     float best[3] = {};
+    dtPolyRef bestRef = 0;
 
   private:
     const dtNavMeshQuery& query_;
@@ -720,6 +734,24 @@ bool NavMesh::nearestPoint(vec3 p, float searchXY, float searchZ, bool reachable
         return false;
     if (nearest) *nearest = fromRecast(search.best);
     return true;
+}
+
+int NavMesh::regionNear(vec3 p, float searchXY, float searchZ) const {
+    if (!impl_->query) return -1;
+    if (!(searchXY >= 0.0f) || !(searchZ >= 0.0f)) return -1;
+    float center[3], half[3] = {searchXY, searchZ, searchXY};
+    toRecast(p, center);
+    dtQueryFilter filter;
+    filter.setIncludeFlags(kFlagReachable | kFlagUnreachable);
+    filter.setExcludeFlags(0);
+    NearestInBox search(*impl_->query, center, half);
+    if (dtStatusFailed(impl_->query->queryPolygons(center, half, &filter, &search)) ||
+        !search.found)
+        return -1;
+    unsigned int salt, tile, poly;
+    impl_->nav->decodePolyId(search.bestRef, salt, tile, poly);
+    const int index = impl_->tileStart[tile] + int(poly);
+    return impl_->polygons[size_t(index)].component;
 }
 
 bool NavMesh::isReachable(vec3 p, float searchXY, float searchZ) const {

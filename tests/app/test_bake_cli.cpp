@@ -298,7 +298,12 @@ TEST_F(BakeCli, BadFilesAndOptionsGiveOneClearError) {
         EXPECT_NE(r.output.find("truncated"), std::string::npos) << r.output;
         EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     }
-    bytes[bytes.size() - 10] ^= 0xff;
+    // A byte in the last sector block (format v2: the sector data, then the world maps).
+    {
+        const probes::BakeHeader h = probes::parseBakeHeader(bytes, "bytes");
+        ASSERT_FALSE(h.sectors.empty());
+        bytes[h.sectors.back().offset + h.sectors.back().bytes - 10] ^= 0xff;
+    }
     writeFileAtomic(bad, bytes);
     CommandResult r = runMeridian("info " + bad.string());
     EXPECT_EQ(r.exitCode, 1);

@@ -59,7 +59,11 @@ TEST(UniformLayout, EveryBlockMatchesItsCppStruct) {
         const std::string name = entry.path().stem().string(); // "lighting.frag"
         const gfx::ShaderReflection r = gfx::reflectShader(readSpirv(entry.path()), name);
         for (const gfx::ShaderBinding& b : r.bindings) {
-            if (b.type != VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER) continue;
+            // Constant blocks are uniform buffers, or read-only storage buffers in the shaders
+            // whose uniforms lavapipe would recompile for (docs/gfx.md): both are checked.
+            const bool constantStorage = b.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER &&
+                                         kUniformBlocks.count(b.name) != 0;
+            if (b.type != VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER && !constantStorage) continue;
             const auto it = kUniformBlocks.find(b.name);
             ASSERT_NE(it, kUniformBlocks.end())
                 << name << ": uniform block '" << b.name << "' (binding " << b.binding

@@ -1,22 +1,22 @@
 #include "bake/export.h"
 
+#include "bake/bc6h.h"
+#include "bake/texture_file.h"
+
 #include "core/error.h"
 #include "core/file.h"
 #include "core/image.h"
 #include "shaders/shared/basis.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
-#include <stb_dxt.h>
-
-#include <cstring>
+#include <span>
 
 namespace meridian::bake {
 
 namespace {
-
-void put32(std::vector<uint8_t>& b, uint32_t v) {
-    for (int i = 0; i < 4; ++i) b.push_back(uint8_t(v >> (8 * i)));
-}
 
 const char* stateName(ProbeState s) {
     switch (s) {
@@ -31,91 +31,117 @@ const char* stateName(ProbeState s) {
 
 } // namespace
 
-std::vector<uint8_t> encodeDdsBc3(const uint8_t* rgba, uint32_t width, uint32_t height) {
-    if (width == 0 || height == 0) fail("DDS: empty image");
-    const uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
-    std::vector<uint8_t> out;
-    out.reserve(128 + size_t(bw) * bh * 16);
-    // "DDS " and the 124-byte DDS_HEADER (Microsoft, "DDS_HEADER structure").
-    out.insert(out.end(), {'D', 'D', 'S', ' '});
-    put32(out, 124); // dwSize
-    put32(out,
-          0x1 | 0x2 | 0x4 | 0x1000 | 0x80000); // CAPS | HEIGHT | WIDTH | PIXELFORMAT | LINEARSIZE
-    put32(out, height);
-    put32(out, width);
-    put32(out, bw * bh * 16);                   // dwPitchOrLinearSize: bytes of the top level
-    put32(out, 0);                              // dwDepth
-    put32(out, 1);                              // dwMipMapCount
-    for (int i = 0; i < 11; ++i) put32(out, 0); // dwReserved1
-    put32(out, 32);                             // DDS_PIXELFORMAT.dwSize
-    put32(out, 0x4);                            // DDPF_FOURCC
-    out.insert(out.end(), {'D', 'X', 'T', '5'});
-    for (int i = 0; i < 5; ++i) put32(out, 0); // bit count and masks
-    put32(out, 0x1000);                        // DDSCAPS_TEXTURE
-    for (int i = 0; i < 4; ++i) put32(out, 0); // caps2, caps3, caps4, reserved2
-    uint8_t block[64];
-    uint8_t packed[16];
-    for (uint32_t by = 0; by < bh; ++by)
-        for (uint32_t bx = 0; bx < bw; ++bx) {
+uint32_t bc6hTile(uint32_t sectorProbes) {
+    return (sectorProbes + 3) / 4 * 4;
+}
+
+Bc6hSector compressSectorBc6h(const Bake& bake, const Sector& sector) {
+    const uint32_t n = bake.settings.sectorProbes, tile = bc6hTile(n), times = bake.timeCount();
+    Bc6hSector out;
+    out.width = 4 * tile;
+    out.height = times * tile;
+    out.blocks.reserve(size_t(out.width / 4) * (out.height / 4) * 16);
+    // Every probe decoded once per time, and its largest value over all times, basis directions
+    // and channels (the 1 % threshold's reference).
+    std::vector<ProbeIrradiance> values(size_t(n) * n * times);
+    std::vector<float> largestOfProbe(size_t(n) * n, 0.0f);
+    for (uint32_t t = 0; t < times; ++t)
+        for (uint32_t v = 0; v < n; ++v)
+            for (uint32_t u = 0; u < n; ++u) {
+                const size_t i = (size_t(t) * n + v) * n + u;
+                values[i] = decodeProbe(sector, n, u, v, t);
+                for (const vec3& b : values[i].basis)
+                    largestOfProbe[v * n + u] =
+                        std::max({largestOfProbe[v * n + u], b.x, b.y, b.z});
+            }
+    auto largest = [&](size_t i) { return largestOfProbe[i % (size_t(n) * n)]; };
+    for (uint32_t by = 0; by < out.height / 4; ++by)
+        for (uint32_t bx = 0; bx < out.width / 4; ++bx) {
+            Bc6hTexels rgb{}, weight{};
+            size_t probeOf[16];
+            const uint32_t basis = bx * 4 / tile, t = by * 4 / tile;
             for (uint32_t y = 0; y < 4; ++y)
                 for (uint32_t x = 0; x < 4; ++x) {
-                    const uint32_t sx = std::min(bx * 4 + x, width - 1);
-                    const uint32_t sy = std::min(by * 4 + y, height - 1);
-                    std::memcpy(&block[(y * 4 + x) * 4], &rgba[(size_t(sy) * width + sx) * 4], 4);
+                    const uint32_t u = bx * 4 + x - basis * tile, v = by * 4 + y - t * tile;
+                    const bool padding = u >= n || v >= n;
+                    const size_t i = (size_t(t) * n + std::min(v, n - 1)) * n + std::min(u, n - 1);
+                    const vec3 e = values[i].basis[basis];
+                    const int texel = int(y * 4 + x);
+                    rgb[texel] = {e.x, e.y, e.z};
+                    probeOf[texel] = padding ? SIZE_MAX : i;
+                    const bool empty =
+                        sector.probes[std::min(v, n - 1) * n + std::min(u, n - 1)].state ==
+                        ProbeState::Empty;
+                    for (int k = 0; k < 3; ++k)
+                        // Values below 1 % of the probe's largest count little: they are dark
+                        // beside the rest of the probe whatever their error. Empty probes and
+                        // padding hold no data.
+                        weight[texel][k] = (padding || empty)                    ? 0.0f
+                                           : rgb[texel][k] >= 0.01f * largest(i) ? 1.0f
+                                                                                 : 0.01f;
+                    if (empty) probeOf[texel] = SIZE_MAX;
                 }
-            stb_compress_dxt_block(packed, block, 1, STB_DXT_HIGHQUAL);
-            out.insert(out.end(), packed, packed + 16);
+            const Bc6hBlock block = encodeBc6hBlock(rgb, weight);
+            out.blocks.insert(out.blocks.end(), block.bytes.begin(), block.bytes.end());
+            for (int texel = 0; texel < 16; ++texel) {
+                if (probeOf[texel] == SIZE_MAX) continue;
+                for (int k = 0; k < 3; ++k) {
+                    const float stored = rgb[texel][k];
+                    if (stored <= 0.0f || stored < 0.01f * largest(probeOf[texel])) continue;
+                    out.relativeError.push_back(std::abs(block.decoded[texel][k] - stored) /
+                                                stored);
+                }
+            }
         }
     return out;
 }
 
-void decodeBc3Block(const uint8_t* b, uint8_t out[64]) {
-    // Alpha: two 8-bit endpoints and 16 3-bit indices (BC3 / DXT5, as in the DirectX docs).
-    uint8_t alpha[8];
-    alpha[0] = b[0];
-    alpha[1] = b[1];
-    if (alpha[0] > alpha[1])
-        for (int i = 1; i < 7; ++i) alpha[i + 1] = uint8_t(((7 - i) * alpha[0] + i * alpha[1]) / 7);
-    else {
-        for (int i = 1; i < 5; ++i) alpha[i + 1] = uint8_t(((5 - i) * alpha[0] + i * alpha[1]) / 5);
-        alpha[6] = 0;
-        alpha[7] = 255;
-    }
-    uint64_t abits = 0;
-    for (int i = 0; i < 6; ++i) abits |= uint64_t(b[2 + i]) << (8 * i);
-    // Colour: two RGB565 endpoints and 16 2-bit indices (always the 4-colour mode in BC3).
-    auto rgb565 = [](uint16_t c, int* rgb) {
-        rgb[0] = ((c >> 11) & 31) * 255 / 31;
-        rgb[1] = ((c >> 5) & 63) * 255 / 63;
-        rgb[2] = (c & 31) * 255 / 31;
+namespace {
+
+CompressionError summarize(std::vector<double> errors) {
+    CompressionError e;
+    e.values = errors.size();
+    if (errors.empty()) return e;
+    std::sort(errors.begin(), errors.end());
+    // Nearest-rank percentiles.
+    auto rank = [&](double p) {
+        return errors[std::min(errors.size() - 1, size_t(std::ceil(p * errors.size())) - 1)];
     };
-    const uint16_t c0 = uint16_t(b[8] | (b[9] << 8)), c1 = uint16_t(b[10] | (b[11] << 8));
-    int col[4][3];
-    rgb565(c0, col[0]);
-    rgb565(c1, col[1]);
-    for (int k = 0; k < 3; ++k) {
-        col[2][k] = (2 * col[0][k] + col[1][k]) / 3;
-        col[3][k] = (col[0][k] + 2 * col[1][k]) / 3;
-    }
-    const uint32_t cbits = uint32_t(b[12]) | (uint32_t(b[13]) << 8) | (uint32_t(b[14]) << 16) |
-                           (uint32_t(b[15]) << 24);
-    for (int i = 0; i < 16; ++i) {
-        const int ci = int((cbits >> (2 * i)) & 3);
-        for (int k = 0; k < 3; ++k) out[i * 4 + k] = uint8_t(col[ci][k]);
-        out[i * 4 + 3] = alpha[(abits >> (3 * i)) & 7];
-    }
+    e.median = rank(0.5);
+    e.p95 = rank(0.95);
+    e.max = errors.back();
+    return e;
 }
 
+} // namespace
+
 ExportResult exportBake(const Bake& bake, const std::filesystem::path& dir, ExportFormat format,
-                        const std::string& sourceName) {
+                        ExportCompression compression, const std::string& sourceName) {
+    const bool bc6h = compression == ExportCompression::Bc6h;
+    if (bc6h && format == ExportFormat::Png)
+        fail("export: --compress bc6h needs --format dds or ktx2 (PNG is lossless only)");
     ExportResult result;
     const uint32_t n = bake.settings.sectorProbes;
-    const uint32_t w = sectorTextureWidth(n), h = sectorTextureHeight(n, bake.timeCount());
-    const char* ext = format == ExportFormat::Png ? "png" : "dds";
+    const uint32_t w = bc6h ? 4 * bc6hTile(n) : sectorTextureWidth(n);
+    const uint32_t h =
+        bc6h ? bake.timeCount() * bc6hTile(n) : sectorTextureHeight(n, bake.timeCount());
+    const char* ext = format == ExportFormat::Png   ? "png"
+                      : format == ExportFormat::Dds ? "dds"
+                                                    : "ktx2";
+    const TexelFormat texel = bc6h ? TexelFormat::Bc6hUfloat : TexelFormat::Rgba8Unorm;
+    std::vector<double> errors;
     nlohmann::json sectors = nlohmann::json::array();
     for (const Sector& s : bake.sectors) {
         const std::string name = fmt::format("sector_{}_{}.{}", s.index.x, s.index.y, ext);
         const std::filesystem::path path = dir / name;
+        std::vector<uint8_t> bc6hBlocks;
+        if (bc6h) {
+            Bc6hSector c = compressSectorBc6h(bake, s);
+            errors.insert(errors.end(), c.relativeError.begin(), c.relativeError.end());
+            bc6hBlocks = std::move(c.blocks);
+        }
+        const std::span<const uint8_t> data =
+            bc6h ? std::span<const uint8_t>(bc6hBlocks) : std::span<const uint8_t>(s.texture);
         if (format == ExportFormat::Png) {
             // The stored bytes unchanged (encoded irradiance, not sRGB colour): row 0 = y 0.
             Image8 img;
@@ -123,8 +149,10 @@ ExportResult exportBake(const Bake& bake, const std::filesystem::path& dir, Expo
             img.height = h;
             img.rgba = s.texture;
             writePng(path, img);
+        } else if (format == ExportFormat::Dds) {
+            writeFileAtomic(path, ddsFile(texel, w, h, data));
         } else {
-            writeFileAtomic(path, encodeDdsBc3(s.texture.data(), w, h));
+            writeFileAtomic(path, ktx2File(texel, w, h, data));
         }
         result.images.push_back(path);
         nlohmann::json heights = nlohmann::json::array(), states = nlohmann::json::array(),
@@ -149,18 +177,44 @@ ExportResult exportBake(const Bake& bake, const std::filesystem::path& dir, Expo
     }
     nlohmann::json m;
     m["format"] = "meridian-bake-export";
-    m["version"] = 1;
+    m["version"] = 2; // 2: DDS is RGBA8 or BC6H (no more BC3), KTX2 added
     m["source"] = sourceName;
-    m["image_format"] = format == ExportFormat::Png ? "png-rgba8" : "dds-bc3";
-    m["texture"] = {{"width", w},
-                    {"height", h},
-                    {"x", "probe_u * 3 + channel (0 red, 1 green, 2 blue)"},
-                    {"y", "time * sector_probes + probe_v (row 0 first)"},
-                    {"rgba", "basis directions 0, 1, 2, 3"}};
-    m["encoding"] = {{"curve", "square"},
-                     {"max", shared::kIrradianceMax},
-                     {"decode", "E = max * (q / 255)^2"},
-                     {"units", "normalized irradiance (main light of irradiance 1)"}};
+    m["image_format"] = fmt::format("{}-{}", ext, bc6h ? "bc6h" : "rgba8");
+    if (bc6h) {
+        const uint32_t tile = bc6hTile(n);
+        m["texture"] = {{"width", w},
+                        {"height", h},
+                        {"format", "BC6H unsigned float (DXGI_FORMAT_BC6H_UF16, "
+                                   "VK_FORMAT_BC6H_UFLOAT_BLOCK)"},
+                        {"tile", tile},
+                        {"x", "basis * tile + probe_u (basis direction 0, 1, 2, 3)"},
+                        {"y", "time * tile + probe_v (row 0 first)"},
+                        {"rgb", "red, green, blue in that basis direction"},
+                        {"padding", "probe_u or probe_v >= sector_probes: no probe"}};
+        m["encoding"] = {{"curve", "none"},
+                         {"decode", "E = texel value (linear half float)"},
+                         {"units", "normalized irradiance (main light of irradiance 1)"}};
+        const CompressionError e = summarize(std::move(errors));
+        result.error = e;
+        m["compression"] = {
+            {"format", "bc6h"},
+            {"measured_on", "colour values >= 1 % of their probe's largest (any time, "
+                            "direction, channel), non-empty probes"},
+            {"values", e.values},
+            {"relative_error", {{"median", e.median}, {"p95", e.p95}, {"max", e.max}}}};
+    } else {
+        m["texture"] = {{"width", w},
+                        {"height", h},
+                        {"format", "RGBA8 unorm, linear (DXGI_FORMAT_R8G8B8A8_UNORM, "
+                                   "VK_FORMAT_R8G8B8A8_UNORM)"},
+                        {"x", "probe_u * 3 + channel (0 red, 1 green, 2 blue)"},
+                        {"y", "time * sector_probes + probe_v (row 0 first)"},
+                        {"rgba", "basis directions 0, 1, 2, 3"}};
+        m["encoding"] = {{"curve", "square"},
+                         {"max", shared::kIrradianceMax},
+                         {"decode", "E = max * (q / 255)^2"},
+                         {"units", "normalized irradiance (main light of irradiance 1)"}};
+    }
     m["basis"] = basis;
     m["times"] = bake.settings.times;
     m["spacing"] = bake.settings.spacing;

@@ -1,33 +1,54 @@
-// `meridian export --bake`: one image per stored sector (the sector texture exactly as stored,
-// PNG RGBA8 or DDS BC3/DXT5) and a JSON manifest with everything else an engine needs (layout,
-// encoding, basis, times, grid, per-probe heights and states). docs/bake-format.md, "Export".
+// `meridian export --bake`: one image per stored sector and a JSON manifest with everything else
+// an engine needs (layout, encoding, basis, times, grid, per-probe heights and states).
+// docs/export.md says what each file holds.
+//
+// Formats: PNG, DDS (DX10 header) or KTX2, lossless RGBA8 by default (the stored sector bytes
+// unchanged); with compression Bc6h, the sector is re-laid so that every 4x4 block holds one
+// basis direction of 4x4 neighbouring probes at one time (texel RGB = that direction's red,
+// green and blue, linear half float) and compressed to BC6H (bake/bc6h.h).
 #pragma once
 
 #include "bake/bakefile.h"
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace meridian::bake {
 
-enum class ExportFormat { Png, Dds };
+enum class ExportFormat { Png, Dds, Ktx2 };
+enum class ExportCompression { None, Bc6h };
+
+// Relative error of a compressed export, |decoded - stored| / stored, over every colour value of
+// a non-empty probe that is at least 1 % of that probe's largest value (over all times, basis
+// directions and channels).
+struct CompressionError {
+    size_t values = 0;
+    double median = 0.0, p95 = 0.0, max = 0.0;
+};
 
 struct ExportResult {
     std::vector<std::filesystem::path> images;
     std::filesystem::path manifest;
+    std::optional<CompressionError> error; // set for a compressed export
 };
 
-// Writes DIR/sector_I_J.png (or .dds) per sector and DIR/manifest.json, each atomically.
+// Writes DIR/sector_I_J.{png,dds,ktx2} per sector and DIR/manifest.json, each atomically.
+// Throws Error for Png with compression (PNG is lossless only).
 ExportResult exportBake(const Bake& bake, const std::filesystem::path& dir, ExportFormat format,
-                        const std::string& sourceName);
+                        ExportCompression compression, const std::string& sourceName);
 
-// A DDS file (DX9 header, FourCC "DXT5", one mip level) of an RGBA8 image, each 4x4 block
-// compressed with stb_dxt (high quality). Width and height need not be multiples of 4 (edge
-// blocks repeat their last row/column).
-std::vector<uint8_t> encodeDdsBc3(const uint8_t* rgba, uint32_t width, uint32_t height);
+// The BC6H layout of one sector: tile = sectorProbes rounded up to a multiple of 4; the image is
+// (4 * tile) x (T * tile) texels, texel (basis * tile + u, time * tile + v) = probe (u, v)'s
+// irradiance in that basis direction at that time (u, v >= sectorProbes repeat the last probe).
+uint32_t bc6hTile(uint32_t sectorProbes);
 
-// Decodes one BC3 block (16 bytes) into 4x4 RGBA8 texels (row-major), for tests and tools.
-void decodeBc3Block(const uint8_t* block, uint8_t out[64]);
+struct Bc6hSector {
+    uint32_t width = 0, height = 0;
+    std::vector<uint8_t> blocks;       // row-major 4x4 blocks, 16 bytes each
+    std::vector<double> relativeError; // one per measured value (see CompressionError)
+};
+Bc6hSector compressSectorBc6h(const Bake& bake, const Sector& sector);
 
 } // namespace meridian::bake

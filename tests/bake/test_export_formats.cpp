@@ -1,0 +1,163 @@
+// The export's texture files and BC6H encoder (src/bake/texture_file.*, src/bake/bc6h.*), read
+// back with the test's own readers written from the specifications (support/texture_check.h).
+#include "bake/bc6h.h"
+#include "bake/texture_file.h"
+#include "support/texture_check.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace meridian::test {
+namespace {
+
+using bake::Bc6hTexels;
+
+TEST(Half, EveryFiniteUnsignedHalfRoundTrips) {
+    for (uint32_t h = 0; h <= 0x7BFF; ++h) {
+        const float f = bake::halfToFloat(uint16_t(h));
+        ASSERT_EQ(f, halfBitsToFloat(uint16_t(h))) << h;
+        ASSERT_EQ(bake::floatToHalfUnsigned(f), h) << h;
+    }
+}
+
+TEST(Half, RoundsToNearestAndClamps) {
+    // 1 + 2^-11 is halfway between 1 and the next half (1 + 2^-10): ties go to the even (1.0).
+    EXPECT_EQ(bake::floatToHalfUnsigned(1.0f + std::ldexp(1.0f, -11)), 0x3C00);
+    EXPECT_EQ(bake::floatToHalfUnsigned(1.0f + 1.5f * std::ldexp(1.0f, -11)), 0x3C01);
+    EXPECT_EQ(bake::floatToHalfUnsigned(1e9f), 0x7BFF);
+    EXPECT_EQ(bake::floatToHalfUnsigned(-1.0f), 0);
+    EXPECT_EQ(bake::floatToHalfUnsigned(std::nanf("")), 0);
+    EXPECT_EQ(bake::floatToHalfUnsigned(std::ldexp(1.0f, -24)), 1); // smallest subnormal
+    EXPECT_EQ(bake::floatToHalfUnsigned(std::ldexp(1.0f, -26)), 0); // below half of it
+}
+
+// A block whose values lie within `octaves` of each other around a random colour.
+Bc6hTexels smoothBlock(std::mt19937& rng, float octaves) {
+    std::uniform_real_distribution<float> base(0.01f, 1.5f), tint(0.6f, 1.0f), t(0.0f, 1.0f);
+    const float b = base(rng);
+    const float c[3] = {tint(rng), tint(rng), tint(rng)};
+    Bc6hTexels v{};
+    for (auto& texel : v) {
+        const float s = std::exp2(octaves * t(rng));
+        for (int k = 0; k < 3; ++k) texel[k] = b * c[k] * s * std::exp2(0.01f * t(rng));
+    }
+    return v;
+}
+
+Bc6hTexels ones() {
+    Bc6hTexels w;
+    for (auto& t : w) t = {1.0f, 1.0f, 1.0f};
+    return w;
+}
+
+TEST(Bc6h, SpecDecoderReadsWhatTheEncoderSays) {
+    std::mt19937 rng(7);
+    for (int i = 0; i < 2000; ++i) {
+        const Bc6hTexels v = smoothBlock(rng, float(i % 5));
+        const bake::Bc6hBlock b = bake::encodeBc6hBlock(v, ones());
+        float out[16][3];
+        std::string why;
+        ASSERT_TRUE(decodeBc6hUnsigned(b.bytes.data(), out, &why)) << why;
+        for (int t = 0; t < 16; ++t)
+            for (int k = 0; k < 3; ++k) ASSERT_EQ(out[t][k], b.decoded[t][k]) << i << " " << t;
+    }
+}
+
+TEST(Bc6h, RelativeErrorOfSmoothBlocks) {
+    // Within one octave, 16 levels on the near-logarithmic half bit pattern (half a step: 34 of
+    // the 1024 patterns per octave, up to 3.3 % at the bottom of an exponent) and 10-bit
+    // endpoints (half a step: 15.5 patterns, up to 1.5 %) keep values within a few percent; the
+    // least-squares fit trades the extreme texels for the mean, so the maximum is looser.
+    std::mt19937 rng(11);
+    std::vector<double> errors;
+    for (int i = 0; i < 2000; ++i) {
+        const Bc6hTexels v = smoothBlock(rng, 1.0f);
+        const bake::Bc6hBlock b = bake::encodeBc6hBlock(v, ones());
+        for (int t = 0; t < 16; ++t)
+            for (int k = 0; k < 3; ++k)
+                errors.push_back(std::abs(b.decoded[t][k] - v[t][k]) / v[t][k]);
+    }
+    std::sort(errors.begin(), errors.end());
+    const double p95 = errors[errors.size() * 95 / 100], max = errors.back();
+    std::printf("BC6H smooth blocks (1 octave): p95 %.3f %%, max %.3f %%\n", 100 * p95, 100 * max);
+    EXPECT_LT(p95, 0.035);
+    EXPECT_LT(max, 0.08);
+}
+
+TEST(Bc6h, ZeroWeightTexelsDoNotSpoilTheOthers) {
+    // Half the block is zero (empty probes) and marked as not mattering: the rest is fitted as
+    // if alone. With weight 1 for the zeros the same block would be fitted from 0 up.
+    std::mt19937 rng(3);
+    Bc6hTexels v = smoothBlock(rng, 0.5f), w = ones();
+    for (int t = 0; t < 8; ++t) {
+        v[t] = {0.0f, 0.0f, 0.0f};
+        w[t] = {0.0f, 0.0f, 0.0f};
+    }
+    const bake::Bc6hBlock masked = bake::encodeBc6hBlock(v, w);
+    const bake::Bc6hBlock plain = bake::encodeBc6hBlock(v, ones());
+    double maskedMax = 0.0, plainMax = 0.0;
+    for (int t = 8; t < 16; ++t)
+        for (int k = 0; k < 3; ++k) {
+            maskedMax =
+                std::max(maskedMax, double(std::abs(masked.decoded[t][k] - v[t][k]) / v[t][k]));
+            plainMax =
+                std::max(plainMax, double(std::abs(plain.decoded[t][k] - v[t][k]) / v[t][k]));
+        }
+    EXPECT_LT(maskedMax, 0.03);
+    EXPECT_GT(plainMax, maskedMax);
+}
+
+TEST(TextureFiles, DdsRgba8RoundTrips) {
+    std::vector<uint8_t> data(6 * 5 * 4);
+    for (size_t i = 0; i < data.size(); ++i) data[i] = uint8_t(i * 7);
+    const ParsedTexture t = parseDds(bake::ddsFile(bake::TexelFormat::Rgba8Unorm, 6, 5, data));
+    EXPECT_TRUE(t.problems.empty()) << t.problems.front();
+    EXPECT_EQ(t.format, 28u);
+    EXPECT_EQ(t.width, 6u);
+    EXPECT_EQ(t.height, 5u);
+    EXPECT_EQ(t.data, data);
+}
+
+TEST(TextureFiles, Ktx2FollowsTheFileRules) {
+    std::vector<uint8_t> rgba(6 * 5 * 4, 9), blocks(2 * 2 * 16, 3);
+    const ParsedTexture a = parseKtx2(bake::ktx2File(bake::TexelFormat::Rgba8Unorm, 6, 5, rgba));
+    for (const std::string& p : a.problems) ADD_FAILURE() << "RGBA8: " << p;
+    EXPECT_EQ(a.format, 37u);
+    EXPECT_EQ(a.data, rgba);
+    const ParsedTexture b = parseKtx2(bake::ktx2File(bake::TexelFormat::Bc6hUfloat, 6, 5, blocks));
+    for (const std::string& p : b.problems) ADD_FAILURE() << "BC6H: " << p;
+    EXPECT_EQ(b.format, 143u);
+    EXPECT_EQ(b.width, 6u);
+    EXPECT_EQ(b.data, blocks);
+    const ParsedTexture d = parseDds(bake::ddsFile(bake::TexelFormat::Bc6hUfloat, 6, 5, blocks));
+    for (const std::string& p : d.problems) ADD_FAILURE() << "DDS BC6H: " << p;
+    EXPECT_EQ(d.format, 95u);
+}
+
+TEST(TextureFiles, ReadersCatchBrokenFiles) {
+    // The readers are not lenient: a damaged header is reported.
+    std::vector<uint8_t> f =
+        bake::ktx2File(bake::TexelFormat::Rgba8Unorm, 2, 2, std::vector<uint8_t>(16, 1));
+    f.push_back(0);
+    EXPECT_FALSE(parseKtx2(f).problems.empty());
+    f.pop_back();
+    f[48] += 4; // dfdByteOffset
+    EXPECT_FALSE(parseKtx2(f).problems.empty());
+    std::vector<uint8_t> d =
+        bake::ddsFile(bake::TexelFormat::Rgba8Unorm, 2, 2, std::vector<uint8_t>(16, 1));
+    d[84] = 'X';
+    EXPECT_FALSE(parseDds(d).problems.empty());
+}
+
+TEST(TextureFiles, WrongDataSizeIsAnError) {
+    EXPECT_THROW(bake::ddsFile(bake::TexelFormat::Rgba8Unorm, 2, 2, std::vector<uint8_t>(15)),
+                 std::exception);
+    EXPECT_THROW(bake::ktx2File(bake::TexelFormat::Bc6hUfloat, 0, 2, std::vector<uint8_t>()),
+                 std::exception);
+}
+
+} // namespace
+} // namespace meridian::test

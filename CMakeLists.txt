@@ -80,6 +80,7 @@ if(MERIDIAN_HAS_VIEWER)
 endif()
 meridian_warnings(meridian)
 add_dependencies(meridian meridian_shaders meridian_data)
+include(cmake/Install.cmake)
 
 # Data (weather presets, ...) next to the binary so that bin/../data is found from any build folder.
 file(GLOB_RECURSE MERIDIAN_DATA_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/*)

@@ -36,3 +36,12 @@ meridian_test_folder(gfx meridian_gfx)
 meridian_test_folder(render meridian_render)
 meridian_test_folder(runtime meridian_runtime)
 meridian_test_folder(app meridian_runtime)
+
+# The installed package (cmake/Install.cmake, docs/install.md): install into a temporary prefix,
+# copy it, run the copied program without MERIDIAN_* variables, and configure tests/consumer/
+# against it with find_package(Meridian CONFIG).
+add_test(NAME package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_BINARY_DIR}/test-out/package -DGENERATOR=${CMAKE_GENERATOR}
+          -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(package PROPERTIES TIMEOUT 600)

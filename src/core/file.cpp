@@ -64,8 +64,8 @@ void writeFileAtomic(const fs::path& path, std::span<const uint8_t> bytes) {
 }
 
 void writeFileAtomic(const fs::path& path, const std::string& text) {
-    writeFileAtomic(path, std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()),
-                                                   text.size()));
+    writeFileAtomic(
+        path, std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
 }
 
 fs::path dataPath(const std::string& relative) {
@@ -73,13 +73,17 @@ fs::path dataPath(const std::string& relative) {
     if (const char* env = std::getenv("MERIDIAN_DATA_DIR")) roots.emplace_back(env);
     std::error_code ec;
     fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) roots.push_back(exe.parent_path().parent_path() / "data");
+    if (!ec) {
+        roots.push_back(exe.parent_path().parent_path() / "data"); // build tree
+        roots.push_back(exe.parent_path().parent_path() / "share" / "meridian" / "data"); // install
+    }
     roots.push_back(fs::path(MERIDIAN_SOURCE_DIR) / "data");
     for (const fs::path& root : roots) {
         fs::path candidate = root / relative;
         if (fs::exists(candidate, ec)) return candidate;
     }
-    fail("data file '{}' not found (looked in $MERIDIAN_DATA_DIR, <bin>/../data and {}/data)",
+    fail("data file '{}' not found (looked in $MERIDIAN_DATA_DIR, <bin>/../data, "
+         "<bin>/../share/meridian/data and {}/data)",
          relative, MERIDIAN_SOURCE_DIR);
 }
 

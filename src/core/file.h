@@ -24,7 +24,8 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& text)
 void ensureParentDir(const std::filesystem::path& path);
 
 // Finds a file shipped in data/ (weather presets, ...): $MERIDIAN_DATA_DIR, then
-// <executable>/../data, then the source tree. Throws Error when not found.
+// <executable>/../data (build tree), <executable>/../share/meridian/data (installed tree), then the
+// source tree. Throws Error when not found.
 std::filesystem::path dataPath(const std::string& relative);
 
 // CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320), as zlib and PNG compute it.

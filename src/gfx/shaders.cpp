@@ -17,8 +17,13 @@ std::filesystem::path shaderDirectory() {
     std::error_code ec;
     std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
     if (!ec) {
-        std::filesystem::path dir = exe.parent_path().parent_path() / "shaders";
-        if (std::filesystem::is_directory(dir, ec)) return dir;
+        // The build tree (build/bin/../shaders), then an installed tree
+        // (<prefix>/bin/../share/meridian/shaders, CMakeLists.txt install rules), so that a copied
+        // install runs without environment variables.
+        const std::filesystem::path prefix = exe.parent_path().parent_path();
+        for (const std::filesystem::path& dir :
+             {prefix / "shaders", prefix / "share" / "meridian" / "shaders"})
+            if (std::filesystem::is_directory(dir, ec)) return dir;
     }
 #ifdef MERIDIAN_SHADER_DIR
     return MERIDIAN_SHADER_DIR;

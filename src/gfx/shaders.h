@@ -4,7 +4,8 @@
 //
 // loadShader(ctx, "fullscreen.vert") reads SHADER_DIR/fullscreen.vert.spv, compiled at build time
 // from shaders/fullscreen.vert.glsl. SHADER_DIR: $MERIDIAN_SHADER_DIR, else <exe>/../shaders
-// (every Meridian executable is in build/bin/), else the build folder compiled in (if defined).
+// (every Meridian executable is in build/bin/), else <exe>/../share/meridian/shaders (an
+// installed tree), else the build folder compiled in (if defined).
 #pragma once
 
 #include "gfx/context.h"

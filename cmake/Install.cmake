@@ -1,0 +1,44 @@
+# `cmake --install`: the program with its shaders and data, the engine headers under
+# include/meridian/, and a CMake package so that an engine's build can do
+#     find_package(Meridian CONFIG REQUIRED)
+#     target_link_libraries(game PRIVATE Meridian::mbake)
+# Installed layout (docs/install.md):
+#     <prefix>/bin/meridian
+#     <prefix>/share/meridian/shaders/*.spv    found from <exe>/../share/meridian (gfx/shaders.cpp)
+#     <prefix>/share/meridian/data/...         likewise (core/file.cpp dataPath)
+#     <prefix>/include/meridian/*.h
+#     <prefix>/lib/cmake/Meridian/MeridianConfig.cmake, ...Version.cmake, ...Targets.cmake
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Meridian::mbake: the dependency-free bake reader, header-only (an INTERFACE target). The same
+# target serves the build tree (Meridian::mbake is an alias) and the installed package.
+add_library(meridian_mbake INTERFACE)
+add_library(Meridian::mbake ALIAS meridian_mbake)
+target_include_directories(meridian_mbake INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(meridian_mbake INTERFACE cxx_std_17)
+set_target_properties(meridian_mbake PROPERTIES EXPORT_NAME mbake)
+
+install(TARGETS meridian RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${CMAKE_BINARY_DIR}/shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/meridian/shaders
+  FILES_MATCHING PATTERN "*.spv" PATTERN "test_*" EXCLUDE)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/meridian/data)
+if(EXISTS ${CMAKE_SOURCE_DIR}/include/meridian)
+  install(DIRECTORY ${CMAKE_SOURCE_DIR}/include/meridian DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+    FILES_MATCHING PATTERN "*.h")
+endif()
+
+install(TARGETS meridian_mbake EXPORT MeridianTargets)
+install(EXPORT MeridianTargets NAMESPACE Meridian::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Meridian)
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/MeridianConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/MeridianConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Meridian
+  PATH_VARS CMAKE_INSTALL_BINDIR)
+# The reader follows the file format: a newer minor version reads what an older one wrote.
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/MeridianConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_BINARY_DIR}/MeridianConfig.cmake ${CMAKE_BINARY_DIR}/MeridianConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Meridian)

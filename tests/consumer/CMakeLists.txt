@@ -1,0 +1,28 @@
+# A tiny engine-side project built against an installed Meridian (tests/consumer/run.cmake installs
+# it into a temporary prefix and configures this with CMAKE_PREFIX_PATH pointing there). It uses
+# only what an engine would: find_package(Meridian CONFIG) and the Meridian::mbake target.
+cmake_minimum_required(VERSION 3.20)
+project(meridian_consumer LANGUAGES CXX)
+
+find_package(Meridian 0.1 CONFIG REQUIRED)
+
+# The package gives a header-only target whose headers are the installed ones, and the program.
+if(NOT TARGET Meridian::mbake)
+  message(FATAL_ERROR "find_package(Meridian) did not define Meridian::mbake")
+endif()
+get_target_property(type Meridian::mbake TYPE)
+get_target_property(includes Meridian::mbake INTERFACE_INCLUDE_DIRECTORIES)
+get_target_property(features Meridian::mbake INTERFACE_COMPILE_FEATURES)
+if(NOT type STREQUAL "INTERFACE_LIBRARY")
+  message(FATAL_ERROR "Meridian::mbake is a ${type}, not header-only (INTERFACE)")
+endif()
+if(NOT includes STREQUAL "${EXPECTED_PREFIX}/include")
+  message(FATAL_ERROR "Meridian::mbake includes '${includes}', not ${EXPECTED_PREFIX}/include")
+endif()
+if(NOT "cxx_std_17" IN_LIST features)
+  message(FATAL_ERROR "Meridian::mbake does not ask for C++17 (features: ${features})")
+endif()
+if(NOT EXISTS "${Meridian_EXECUTABLE}")
+  message(FATAL_ERROR "Meridian_EXECUTABLE '${Meridian_EXECUTABLE}' does not exist")
+endif()
+message(STATUS "Meridian ${Meridian_VERSION}: Meridian::mbake from ${includes}")

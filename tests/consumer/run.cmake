@@ -1,0 +1,50 @@
+# CTest driver (tests/CMakeLists.txt, test "package"): `cmake --install` the build into a temporary
+# prefix, copy that tree elsewhere (the install must not depend on where it was put), then
+#  1. the copied `meridian` bakes and renders with no MERIDIAN_* variable set: shaders and data
+#     come from <prefix>/share/meridian;
+#  2. tests/consumer configures against the copied prefix with find_package(Meridian CONFIG).
+# Arguments: -DBUILD_DIR= -DSOURCE_DIR= -DWORK_DIR= -DGENERATOR= -DCXX=
+foreach(v BUILD_DIR SOURCE_DIR WORK_DIR GENERATOR CXX)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "run.cmake: -D${v}= missing")
+  endif()
+endforeach()
+
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  message(STATUS "${out}")
+endfunction()
+
+file(REMOVE_RECURSE ${WORK_DIR})
+set(installed ${WORK_DIR}/installed)
+set(prefix ${WORK_DIR}/copied)
+run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${installed})
+file(COPY ${installed}/ DESTINATION ${prefix})
+file(REMOVE_RECURSE ${installed})
+
+foreach(f bin/meridian share/meridian/shaders/lighting.frag.spv
+          share/meridian/data/weather/clear.json lib/cmake/Meridian/MeridianConfig.cmake
+          lib/cmake/Meridian/MeridianConfigVersion.cmake lib/cmake/Meridian/MeridianTargets.cmake)
+  if(NOT EXISTS ${prefix}/${f})
+    message(FATAL_ERROR "not installed: ${f}")
+  endif()
+endforeach()
+
+# 1. The copied program, without the variables that point into a build tree.
+set(env ${CMAKE_COMMAND} -E env --unset=MERIDIAN_SHADER_DIR --unset=MERIDIAN_DATA_DIR
+    --unset=MERIDIAN_BIN)
+run(${env} ${prefix}/bin/meridian bake --scene town --size 48 --spacing 4 --threads 2 --quiet
+    --out ${WORK_DIR}/town.mbake)
+run(${env} ${prefix}/bin/meridian render --bake ${WORK_DIR}/town.mbake --time 9.5 --weather clear
+    --resolution 64x36 --validation --out ${WORK_DIR}/frame.png)
+if(NOT EXISTS ${WORK_DIR}/frame.png)
+  message(FATAL_ERROR "render wrote no frame.png")
+endif()
+
+# 2. An engine's build against the copied prefix.
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/consumer -G ${GENERATOR}
+    -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${prefix} -DEXPECTED_PREFIX=${prefix})
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer)

@@ -1,7 +1,9 @@
 // The export's texture files and BC6H encoder (src/bake/texture_file.*, src/bake/bc6h.*), read
 // back with the test's own readers written from the specifications (support/texture_check.h).
 #include "bake/bc6h.h"
+#include "bake/export.h"
 #include "bake/texture_file.h"
+#include "core/error.h"
 #include "support/texture_check.h"
 
 #include <gtest/gtest.h>
@@ -157,6 +159,86 @@ TEST(TextureFiles, WrongDataSizeIsAnError) {
                  std::exception);
     EXPECT_THROW(bake::ktx2File(bake::TexelFormat::Bc6hUfloat, 0, 2, std::vector<uint8_t>()),
                  std::exception);
+}
+
+} // namespace
+} // namespace meridian::test
+
+namespace meridian::test {
+namespace {
+
+// A sector of N = 6 probes (tile 8: two padding columns and rows per basis tile), 2 times, some
+// empty probes, brightness varying smoothly (0.6 octave across the sector).
+bake::Bake sixProbeBake() {
+    bake::Bake b;
+    b.settings.sectorProbes = 6;
+    b.settings.times = {6.0f, 12.0f};
+    b.grid.sectorsX = b.grid.sectorsY = 1;
+    bake::Sector s;
+    s.texture.resize(bake::sectorTextureBytes(6, 2));
+    s.probes.resize(36);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    for (uint32_t v = 0; v < 6; ++v)
+        for (uint32_t u = 0; u < 6; ++u) {
+            const bool empty = (u + 2 * v) % 7 == 0;
+            s.probes[v * 6 + u].state = empty ? bake::ProbeState::Empty : bake::ProbeState::Baked;
+            if (empty) continue;
+            // Not symmetric in u and v, different per direction and time: a layout mix-up shows.
+            const float bright = 0.2f * std::exp2(0.6f * float(u + 2 * v) / 15.0f);
+            for (uint32_t t = 0; t < 2; ++t) {
+                bake::ProbeIrradiance p;
+                for (int k = 0; k < 4; ++k)
+                    p.basis[k] = bright * (1.0f + 0.4f * float(k)) * (1.0f + 0.5f * float(t)) *
+                                 vec3(0.95f + 0.05f * unit(rng), 0.95f + 0.05f * unit(rng),
+                                      0.95f + 0.05f * unit(rng));
+                bake::encodeProbe(s, 6, u, v, t, p);
+            }
+        }
+    b.sectors.push_back(std::move(s));
+    return b;
+}
+
+TEST(ExportBc6h, LayoutPaddingAndEmptyProbes) {
+    const bake::Bake b = sixProbeBake();
+    EXPECT_EQ(bake::bc6hTile(6), 8u);
+    EXPECT_EQ(bake::bc6hTile(16), 16u);
+    const bake::Bc6hSector c = bake::compressSectorBc6h(b, b.sectors[0]);
+    ASSERT_EQ(c.width, 32u);  // 4 basis directions x tile 8
+    ASSERT_EQ(c.height, 16u); // 2 times x tile 8
+    ASSERT_EQ(c.blocks.size(), size_t(8 * 4) * 16);
+    // Every stored value of a non-empty probe comes back (spec decoder) where the layout says.
+    size_t measured = 0;
+    std::vector<double> errors;
+    for (uint32_t t = 0; t < 2; ++t)
+        for (uint32_t v = 0; v < 6; ++v)
+            for (uint32_t u = 0; u < 6; ++u) {
+                if (b.sectors[0].probes[v * 6 + u].state == bake::ProbeState::Empty) continue;
+                const bake::ProbeIrradiance p = bake::decodeProbe(b.sectors[0], 6, u, v, t);
+                for (uint32_t k = 0; k < 4; ++k) {
+                    const uint32_t x = k * 8 + u, y = t * 8 + v;
+                    float texels[16][3];
+                    ASSERT_TRUE(
+                        decodeBc6hUnsigned(&c.blocks[((y / 4) * 8 + x / 4) * 16], texels, nullptr));
+                    for (int ch = 0; ch < 3; ++ch) {
+                        const float want = p.basis[k][ch];
+                        errors.push_back(std::abs(texels[(y % 4) * 4 + x % 4][ch] - want) / want);
+                        ++measured;
+                    }
+                }
+            }
+    // All values are far above 1 % of their probe's largest: each one is measured, once.
+    EXPECT_EQ(c.relativeError.size(), measured);
+    std::sort(errors.begin(), errors.end());
+    EXPECT_LT(errors[errors.size() * 95 / 100], 0.03); // smooth: well under one octave a block
+    EXPECT_LT(errors.back(), 0.06);
+}
+
+TEST(ExportBc6h, PngCannotBeCompressed) {
+    const bake::Bake b = sixProbeBake();
+    EXPECT_THROW(bake::exportBake(b, testing::TempDir(), bake::ExportFormat::Png,
+                                  bake::ExportCompression::Bc6h, "six"),
+                 Error);
 }
 
 } // namespace

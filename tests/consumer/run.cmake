@@ -38,8 +38,12 @@ set(env ${CMAKE_COMMAND} -E env --unset=MERIDIAN_SHADER_DIR --unset=MERIDIAN_DAT
     --unset=MERIDIAN_BIN)
 run(${env} ${prefix}/bin/meridian bake --scene town --size 48 --spacing 4 --threads 2 --quiet
     --out ${WORK_DIR}/town.mbake)
-run(${env} ${prefix}/bin/meridian render --bake ${WORK_DIR}/town.mbake --time 9.5 --weather clear
-    --resolution 64x36 --validation --out ${WORK_DIR}/frame.png)
+# A preset that exists only in the copied tree: found only if the program looks in
+# <exe>/../share/meridian/data (the source tree, its last fallback, does not have it).
+configure_file(${prefix}/share/meridian/data/weather/clear.json
+  ${prefix}/share/meridian/data/weather/installed_only.json COPYONLY)
+run(${env} ${prefix}/bin/meridian render --bake ${WORK_DIR}/town.mbake --time 9.5
+    --weather installed_only --resolution 64x36 --validation --out ${WORK_DIR}/frame.png)
 if(NOT EXISTS ${WORK_DIR}/frame.png)
   message(FATAL_ERROR "render wrote no frame.png")
 endif()

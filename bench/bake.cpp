@@ -1,4 +1,4 @@
-// Bake benchmark (docs/baker.md, "Performance"): the generated town at a size that gives about
+// Bake benchmark (docs/baker.md): the generated town at a size that gives about
 // 30,000 navmesh probes (spacing 2 m, 8 times of day), then a brute-force grid-placement bake of a
 // town of about 110,000 probes. Prints probes, seconds per stage and the total.
 // `--only bounces` bakes the navmesh town with 1 bounce and with --bounces N (default 3) and

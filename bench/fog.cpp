@@ -73,7 +73,7 @@ Result run(runtime::Renderer& renderer, const runtime::FrameRequest& request, ui
 
 int main(int argc, char** argv) {
     bench::Report report("bench_fog", argc, argv);
-    mallopt(M_MMAP_THRESHOLD, 32 << 20); // DEPENDENCIES.md: steadier lavapipe frame times
+    mallopt(M_MMAP_THRESHOLD, 32 << 20); // docs/design.md, "Dependencies": steadier lavapipe frame times
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     int frames = 3;
     float size = 96.0f;

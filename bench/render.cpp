@@ -166,7 +166,7 @@ void runtimeWalk(runtime::Renderer& renderer, float size, const std::string& bak
 
 int main(int argc, char** argv) {
     bench::Report report("bench_render", argc, argv);
-    mallopt(M_MMAP_THRESHOLD, 32 << 20); // DEPENDENCIES.md: steadier lavapipe frame times
+    mallopt(M_MMAP_THRESHOLD, 32 << 20); // docs/design.md, "Dependencies": steadier lavapipe frame times
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     std::string bakePath;
     int frames = 5;

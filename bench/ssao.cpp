@@ -1,7 +1,7 @@
 // The SSAO pass against its ground truth: on fixed views of the harbour town (scene/scene.h
 // loadScene), the renderer's G-buffer is rendered, SSAO accumulates N frames, and the result is
 // compared with ambient occlusion traced by Embree from the same pixels' positions and normals
-// with the same radius and estimator (src/render/ssao_reference.cpp). Prints the mean squared
+// with the same radius and estimator (src/reference/ssao_reference.cpp). Prints the mean squared
 // error per view, its mean, what "AO = 1 everywhere" would score, and the GPU ms of the pass.
 //
 //   bench_ssao [--resolution WxH] [--frames N] [--rays N] [--half] [--size M] [--seed N] [--json]

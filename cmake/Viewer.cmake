@@ -9,7 +9,7 @@ if(MERIDIAN_VIEWER)
   pkg_check_modules(IMGUI QUIET IMPORTED_TARGET imgui)
   # Debian's libimgui.a holds a Vulkan backend compiled against the plain vk* prototypes, which
   # clash with volk: the backend is compiled here with IMGUI_IMPL_VULKAN_NO_PROTOTYPES instead
-  # (DEPENDENCIES.md). The system source matches the installed headers; the vendored copy is the
+  # (docs/design.md, "Dependencies"). The system source matches the installed headers; the vendored copy is the
   # same file for 1.86 only.
   set(_imgui_vk_system /usr/share/doc/libimgui-dev/examples/backends/imgui_impl_vulkan.cpp)
   set(_imgui_vk_vendored ${CMAKE_SOURCE_DIR}/third_party/imgui-1.86/imgui_impl_vulkan.cpp)

@@ -41,6 +41,21 @@ meridian_test_folder(app meridian_tools)
 # No function over ~120 lines outside tests (issue 12): scripts/check-function-length.py, with
 # the known long functions still to be split listed in scripts/function-length-allow.txt.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# The repository explains itself (docs/design.md): no citation of a missing file or heading, and no
+# #include outside the module matrix (cmake/module-matrix.txt).
+add_test(NAME DocCitations
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check-citations.py ${CMAKE_SOURCE_DIR})
+add_test(NAME ModuleMatrix
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check-includes.py ${CMAKE_SOURCE_DIR})
 add_test(NAME FunctionLength
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check-function-length.py
           --allow ${CMAKE_SOURCE_DIR}/scripts/function-length-allow.txt ${CMAKE_SOURCE_DIR})
+
+# The installed package (cmake/Install.cmake, docs/install.md): install into a temporary prefix,
+# copy it, run the copied program without MERIDIAN_* variables, and configure tests/consumer/
+# against it with find_package(Meridian CONFIG).
+add_test(NAME package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_BINARY_DIR}/test-out/package -DGENERATOR=${CMAKE_GENERATOR}
+          -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(package PROPERTIES TIMEOUT 600)

@@ -43,13 +43,13 @@
 
 namespace meridian::mbake {
 
-// ---- Constants (docs/bake-format.md, "Limits") ----
+// ---- Constants (docs/bake-format.md, "Reader limits") ----
 
 inline constexpr char kMagic[8] = {'M', 'R', 'D', 'N', 'B', 'A', 'K', 'E'};
 inline constexpr uint32_t kVersion = 2;
 inline constexpr size_t kFixedHeaderBytes = 32;
 inline constexpr size_t kSectionEntryBytes = 32;
-inline constexpr size_t kInfoFixedBytes = 136;
+inline constexpr size_t kInfoFixedBytes = 148;
 inline constexpr size_t kLightRecordBytes = 32;
 inline constexpr size_t kSectorEntryBytes = 24;
 inline constexpr size_t kProbeRecordBytes = 8;
@@ -242,7 +242,7 @@ struct ProbeRecord {
 
 struct SectorData {
     int32_t i = 0, j = 0;
-    std::vector<uint8_t> texture;    // (3N) x (T N) RGBA8, docs/bake-format.md "Sector block"
+    std::vector<uint8_t> texture;    // (3N) x (T N) RGBA8, docs/bake-format.md "SDAT"
     std::vector<ProbeRecord> probes; // N * N, probes[v * N + u]
 };
 

@@ -24,6 +24,8 @@
 #define MERIDIAN_SHARED_END }
 #define SHARED_FN inline
 #define SHARED_CONST inline const
+#define SHARED_SIZE_CHECK(Type, bytes)                                                             \
+    static_assert(sizeof(Type) == (bytes), #Type " must match its std140/GLSL layout")
 #elif defined(__cplusplus)
 #define GLM_FORCE_XYZW_ONLY
 #include <cmath>
@@ -64,6 +66,11 @@ MERIDIAN_SHARED_END
 // robustImageAccess would.
 #ifdef __cplusplus
 namespace meridian::shared {
+#ifdef MERIDIAN_SHARED_NO_GLM
+using namespace meridian::minivec;
+#else
+using namespace glm;
+#endif
 
 struct SharedTexture2D {
     int width = 0;
@@ -112,10 +119,10 @@ inline SharedTexture2D sharedTexturePlanes(const float* r, const float* g, int w
     return t;
 }
 
-inline glm::vec4 sharedFetch(SharedTexture2D t, glm::ivec2 texel) {
-    glm::vec4 out(0.0f, 0.0f, 0.0f, 1.0f);
+inline vec4 sharedFetch(SharedTexture2D t, ivec2 texel) {
+    vec4 out(0.0f, 0.0f, 0.0f, 1.0f);
     if (texel.x < 0 || texel.y < 0 || texel.x >= t.width || texel.y >= t.height)
-        return glm::vec4(0.0f);
+        return vec4(0.0f);
     const std::size_t i = std::size_t(texel.y) * std::size_t(t.width) + std::size_t(texel.x);
     for (int c = 0; c < t.components && c < 4; ++c) {
         if (t.unorm8)

@@ -11,11 +11,28 @@
 namespace meridian::minivec {
 
 template <typename T>
+struct tvec2;
+template <typename T>
+struct tvec3;
+template <typename T>
+struct tvec4;
+
+// GLSL's constructors: from scalars, a scalar repeated, a wider vector truncated, a vector of
+// another component type converted, a narrower vector plus the missing components.
+template <typename T>
 struct tvec2 {
     T x, y;
     constexpr tvec2() : x(0), y(0) {}
     constexpr explicit tvec2(double s) : x(T(s)), y(T(s)) {}
     constexpr tvec2(double a, double b) : x(T(a)), y(T(b)) {}
+    template <typename U>
+    constexpr explicit tvec2(tvec2<U> v) : x(T(v.x)), y(T(v.y)) {}
+    template <typename U>
+    constexpr explicit tvec2(tvec3<U> v) : x(T(v.x)), y(T(v.y)) {}
+    template <typename U>
+    constexpr explicit tvec2(tvec4<U> v) : x(T(v.x)), y(T(v.y)) {}
+    T& operator[](int i) { return i == 0 ? x : y; }
+    const T& operator[](int i) const { return i == 0 ? x : y; }
 };
 template <typename T>
 struct tvec3 {
@@ -23,6 +40,12 @@ struct tvec3 {
     constexpr tvec3() : x(0), y(0), z(0) {}
     constexpr explicit tvec3(double s) : x(T(s)), y(T(s)), z(T(s)) {}
     constexpr tvec3(double a, double b, double c) : x(T(a)), y(T(b)), z(T(c)) {}
+    template <typename U>
+    constexpr explicit tvec3(tvec3<U> v) : x(T(v.x)), y(T(v.y)), z(T(v.z)) {}
+    template <typename U>
+    constexpr explicit tvec3(tvec4<U> v) : x(T(v.x)), y(T(v.y)), z(T(v.z)) {}
+    template <typename U>
+    constexpr tvec3(tvec2<U> v, double c) : x(T(v.x)), y(T(v.y)), z(T(c)) {}
     T& operator[](int i) { return i == 0 ? x : i == 1 ? y : z; }
     const T& operator[](int i) const { return i == 0 ? x : i == 1 ? y : z; }
 };
@@ -32,6 +55,10 @@ struct tvec4 {
     constexpr tvec4() : x(0), y(0), z(0), w(0) {}
     constexpr explicit tvec4(double s) : x(T(s)), y(T(s)), z(T(s)), w(T(s)) {}
     constexpr tvec4(double a, double b, double c, double d) : x(T(a)), y(T(b)), z(T(c)), w(T(d)) {}
+    template <typename U>
+    constexpr explicit tvec4(tvec4<U> v) : x(T(v.x)), y(T(v.y)), z(T(v.z)), w(T(v.w)) {}
+    template <typename U>
+    constexpr tvec4(tvec3<U> v, double d) : x(T(v.x)), y(T(v.y)), z(T(v.z)), w(T(d)) {}
     T& operator[](int i) { return i == 0 ? x : i == 1 ? y : i == 2 ? z : w; }
     const T& operator[](int i) const { return i == 0 ? x : i == 1 ? y : i == 2 ? z : w; }
 };
@@ -82,6 +109,24 @@ MERIDIAN_MINIVEC_OPS(tvec4, *)
 MERIDIAN_MINIVEC_OPS(tvec4, /)
 #undef MERIDIAN_MINIVEC_OPS
 
+// Compound assignment, as in GLSL.
+template <typename V>
+constexpr V& operator+=(V& a, V b) {
+    return a = a + b;
+}
+template <typename V>
+constexpr V& operator-=(V& a, V b) {
+    return a = a - b;
+}
+template <typename V>
+constexpr V& operator*=(V& a, V b) {
+    return a = a * b;
+}
+template <typename V>
+constexpr V& operator*=(V& a, float s) {
+    return a = a * s;
+}
+
 inline float dot(vec2 a, vec2 b) {
     return a.x * b.x + a.y * b.y;
 }
@@ -103,6 +148,12 @@ inline vec3 normalize(vec3 a) {
 using std::abs;
 using std::floor;
 using std::sqrt;
+inline vec2 floor(vec2 a) {
+    return vec2(std::floor(a.x), std::floor(a.y));
+}
+inline vec3 floor(vec3 a) {
+    return vec3(std::floor(a.x), std::floor(a.y), std::floor(a.z));
+}
 inline float max(float a, float b) {
     return a > b ? a : b;
 }

@@ -19,7 +19,7 @@
 //     fadeEnd, |p.xy - camera.xy|), which reaches 0 before the edge of the 5 x 5 window. The
 //     normalized irradiance is mix(neutral, probe value, c * f).
 //  5. De-normalization and albedo: outgoing radiance L = a / pi * E * (main-light colour *
-//     intensity) — the probes hold irradiance for a main light of irradiance 1 (DESIGN.md).
+//     intensity) — the probes hold irradiance for a main light of irradiance 1 (docs/design.md).
 #ifndef MERIDIAN_SHARED_PROBE_GI_H
 #define MERIDIAN_SHARED_PROBE_GI_H
 

@@ -22,11 +22,11 @@ SHARED_FN float minF(float a, float b) {
     return a < b ? a : b;
 }
 
-// Linear interpolation of two scalars (GLSL's mix; in C++ glm's, named explicitly, since an
-// unqualified mix(float, float, float) could find another namespace's mix first).
+// Linear interpolation of two scalars (GLSL's mix; in C++ written out as glm's x (1 - a) + y a,
+// since an unqualified mix(float, float, float) could find another namespace's mix first).
 #ifdef __cplusplus
 inline float mixF(float a, float b, float t) {
-    return glm::mix(a, b, t);
+    return a * (1.0f - t) + b * t; // glm's and GLSL's mix, written out (also without glm)
 }
 #else
 float mixF(float a, float b, float t) {

@@ -1,6 +1,6 @@
 // Screen-space ambient occlusion: the constants and the formulas the SSAO shaders
 // (shaders/ssao_*.comp.glsl) and the CPU side (src/render/ssao_pass.cpp, the tests and the
-// Embree reference in src/render/ssao_reference.cpp) share. C++ and GLSL both compile this file
+// Embree reference in src/reference/ssao_reference.cpp) share. C++ and GLSL both compile this file
 // (shaders/shared/common.h); docs/ssao.md describes the technique.
 //
 // The quantity estimated is the cosine-weighted visibility within a radius r:

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     using namespace meridian::app;
 
     // lavapipe allocates large buffers every frame; keeping them mapped stops glibc from handing
-    // them back to the kernel each time (frame times swing by ~3x otherwise, DEPENDENCIES.md).
+    // them back to the kernel each time (frame times swing by ~3x otherwise; docs/design.md, "Dependencies").
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
 

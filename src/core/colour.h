@@ -1,5 +1,5 @@
 // Colour: the sRGB transfer function (IEC 61966-2-1:1999) and small helpers on linear RGB.
-// Every buffer and file holds linear RGB, except 8-bit images meant for viewing (DESIGN.md), which
+// Every buffer and file holds linear RGB, except 8-bit images meant for viewing (docs/design.md), which
 // go through these functions on the way in and out.
 #pragma once
 

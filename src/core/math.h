@@ -1,4 +1,4 @@
-// Math on glm. World axes: +X east, +Y north, +Z up, metres (DESIGN.md).
+// Math on glm. World axes: +X east, +Y north, +Z up, metres (docs/design.md).
 #pragma once
 
 #define GLM_FORCE_XYZW_ONLY

@@ -71,7 +71,7 @@ struct WeatherState {
     float wetness = 0.0f;    // 0..1: how wet surfaces look (darker albedo, glossier, SSR)
     float exposureEv = 0.0f; // exposure compensation in stops
     // The main light's irradiance on a surface facing it: what a normalized-irradiance probe
-    // value (DESIGN.md) is multiplied by.
+    // value (docs/design.md) is multiplied by.
     vec3 mainLightIrradiance() const { return mainLightColour * mainLightIntensity; }
     float exposureMultiplier() const;
 };

@@ -1,4 +1,4 @@
-// The world model that the baker and the renderer read (DESIGN.md: src/scene/).
+// The world model that the baker and the renderer read (docs/design.md): plain data, made by src/scene/.
 // Units metres, axes +X east, +Y north, +Z up. glTF's Y-up is converted on load.
 #pragma once
 

@@ -378,7 +378,7 @@ ContextPtr createContext(const ContextDesc& desc) {
     ctx->timestampPeriodNs = ctx->properties.limits.timestampPeriod;
 
     // Required features, then what a deferred renderer uses where the device has it (lavapipe
-    // has all of these; DEPENDENCIES.md).
+    // has all of these; docs/design.md, "Dependencies").
     FeatureChain supported;
     vkGetPhysicalDeviceFeatures2(ctx->physicalDevice, &supported.f2);
     FeatureChain enable;

@@ -5,7 +5,7 @@
 // A bake is a grid of probe columns (spacing `settings.spacing`, one probe per column) cut into
 // sectors of N x N columns (N = settings.sectorProbes, default 16). Each stored sector holds one
 // RGBA8 texture of (3N) x (T*N) texels (48 x 128 for N = 16 and T = 8 baked times), laid out as
-// docs/bake-format.md, "Sector block" says:
+// docs/bake-format.md, "SDAT" says:
 //   x = probe_u * 3 + channel   (channel 0 = red, 1 = green, 2 = blue)
 //   y = time * N + probe_v
 //   texel RGBA = that colour channel of the irradiance in basis directions 0, 1, 2, 3

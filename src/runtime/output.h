@@ -1,6 +1,6 @@
 // Writing what a frame produced: the layer decomposition as PNG + EXR, the labelled contact
 // sheet, and the --stats JSON. Shared by `meridian render` and anything else built on the
-// Renderer (docs/renderer.md, "Layers").
+// Renderer (docs/renderer.md, "meridian render").
 #pragma once
 
 #include "runtime/renderer.h"

@@ -42,7 +42,7 @@ struct FrameOptions {
     float exposureScale = 1.0f; // on top of the weather's exposure
 };
 
-// The image decomposition (docs/renderer.md, "Layers"); linear float RGBA each.
+// The image decomposition (docs/renderer.md, "meridian render"); linear float RGBA each.
 struct FrameLayers {
     ImageF direct;       // sun/moon light with its shadow
     ImageF sky;          // sky light times world AO ("sky_worldao")

@@ -208,7 +208,7 @@ TEST(BakeFile, DecodeHelpersAndNearestProbe) {
         for (int c = 0; c < 3; ++c)
             EXPECT_NEAR(d.basis[i][c], v.basis[i][c],
                         shared::irradianceEncodingErrorBound(v.basis[i][c]) + 1e-6f);
-    // The texel layout of DESIGN.md: x = u * 3 + channel, y = time * N + v; RGBA = basis 0..3.
+    // The texel layout of docs/bake-format.md: x = u * 3 + channel, y = time * N + v; RGBA = basis 0..3.
     const size_t off = sectorTexelOffset(2, 1, 0, 1, 2); // green of probe (1, 0) at time 2
     EXPECT_EQ(off, size_t((2 * 2 + 0) * 6 + 1 * 3 + 1) * 4);
     EXPECT_EQ(b.sectors[0].texture[off + 3], shared::encodeIrradiance(1.1f));

@@ -2,7 +2,7 @@
 // hand-made worlds: a flat plane is unoccluded (AO = 1), the floor and wall of a 90 degree
 // corner match the analytic AO of the estimator (shaders/shared/ssao.h ssaoCornerAo, derived in
 // docs/ssao.md), temporal accumulation converges, and on a town view the mean squared error
-// against the Embree ground truth (src/render/ssao_reference.cpp) stays within a bound.
+// against the Embree ground truth (src/reference/ssao_reference.cpp) stays within a bound.
 #include "render/ssao_pass.h"
 #include "reference/ssao_reference.h"
 #include "scene/raytrace.h"

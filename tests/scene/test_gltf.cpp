@@ -28,7 +28,7 @@ fs::path gltfData(const std::string& name) {
     return test::testDataDir() / "gltf" / name;
 }
 
-// Skips nothing silently: the samples are a declared test dependency (DEPENDENCIES.md).
+// Skips nothing silently: the samples are a declared test dependency (docs/design.md, "Dependencies").
 fs::path sample(const std::string& relative) {
     fs::path p = kAssimp / relative;
     EXPECT_TRUE(fs::exists(p)) << p << " is missing: install assimp-testmodels";

@@ -1,0 +1,87 @@
+// Golden compatibility of the bake file (docs/bake-format.md, "The example bake"): the example in
+// tests/data/example/ is re-made by the same command and must come out byte for byte, and the
+// engine reader (include/meridian/mbake.h, without glm) must give the values the document lists.
+// A code change that alters either without a new format version fails here.
+#include "core/file.h"
+#include "meridian/mbake.h"
+#include "probes/bakefile.h"
+#include "support/cli.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+
+namespace meridian {
+namespace {
+
+// The command that made tests/data/example/example.mbake (docs/bake-format.md lists it too).
+const char* kExampleArgs =
+    "bake --scene town --size 40 --seed 2 --spacing 4 --times 6,12,18 --face-resolution 8 "
+    "--threads 2 --quiet";
+
+std::filesystem::path examplePath() {
+    return test::testDataDir() / "example" / "example.mbake";
+}
+
+TEST(ExampleBake, RebakingGivesTheSameBytes) {
+    const auto dir = test::testOutDir("example_bake");
+    const auto out = dir / "example.mbake";
+    const test::CommandResult r =
+        test::runMeridian(std::string(kExampleArgs) + " --out " + out.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const char* update = std::getenv("MERIDIAN_UPDATE_GOLDEN");
+    if (update && std::string(update) == "1") {
+        std::filesystem::create_directories(examplePath().parent_path());
+        std::filesystem::copy_file(out, examplePath(),
+                                   std::filesystem::copy_options::overwrite_existing);
+        GTEST_SKIP() << "update mode: wrote " << examplePath() << " (compares nothing)";
+    }
+    const std::vector<uint8_t> made = readFile(out), golden = readFile(examplePath());
+    EXPECT_EQ(probes::kBakeVersion, 2u) << "a new format version needs a new example";
+    ASSERT_EQ(made.size(), golden.size()) << "the example's size changed without a version change";
+    size_t first = 0;
+    while (first < made.size() && made[first] == golden[first]) ++first;
+    EXPECT_EQ(first, made.size()) << "first differing byte at offset " << first
+                                  << ": the bake changed without a format version change";
+}
+
+// The values docs/bake-format.md lists for the example (normalized irradiance for the normal at
+// the point and hour): what an engine's reader must give.
+struct Expected {
+    float p[3], hour, n[3], e[3];
+};
+const Expected kExpected[] = {
+    {{-5.2f, -9.1f, 1.7f},
+     9.5f,
+     {0.0f, 0.0f, 1.0f},
+     {0.00576359592f, 0.00655987067f, 0.0064163357f}},
+    {{17.1f, 6.9f, 2.8f},
+     14.0f,
+     {0.6f, 0.0f, 0.8f},
+     {0.00932854507f, 0.00781496149f, 0.00680521131f}},
+    {{-10.6f, 17.3f, 3.5f},
+     17.25f,
+     {0.0f, -1.0f, 0.0f},
+     {0.0387574024f, 0.0678740963f, 0.0551526323f}},
+    {{18.0f, 6.0f, 2.5998497f},
+     3.0f,
+     {0.0f, 0.0f, -1.0f},
+     {0.0647981614f, 0.0298961978f, 0.0180853512f}},
+};
+
+TEST(ExampleBake, EngineReaderGivesTheDocumentedValues) {
+    const mbake::File file = mbake::File::open(examplePath().string());
+    EXPECT_EQ(file.header().version, 2u);
+    EXPECT_EQ(file.header().timeCount(), 3u);
+    const mbake::Sampler sampler(file);
+    for (const Expected& x : kExpected) {
+        const mbake::Sample s = sampler.sample(x.p, x.hour, x.n);
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(s.normalized[c], x.e[c], 1e-6f)
+                << "at (" << x.p[0] << ", " << x.p[1] << ", " << x.p[2] << ") hour " << x.hour;
+    }
+}
+
+} // namespace
+} // namespace meridian

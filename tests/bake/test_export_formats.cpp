@@ -1,0 +1,245 @@
+// The export's texture files and BC6H encoder (src/bake/texture_file.*, src/bake/bc6h.*), read
+// back with the test's own readers written from the specifications (support/texture_check.h).
+#include "probes/bc6h.h"
+#include "probes/export.h"
+#include "probes/texture_file.h"
+#include "core/error.h"
+#include "support/texture_check.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace meridian::test {
+namespace {
+
+using probes::Bc6hTexels;
+
+TEST(Half, EveryFiniteUnsignedHalfRoundTrips) {
+    for (uint32_t h = 0; h <= 0x7BFF; ++h) {
+        const float f = probes::halfToFloat(uint16_t(h));
+        ASSERT_EQ(f, halfBitsToFloat(uint16_t(h))) << h;
+        ASSERT_EQ(probes::floatToHalfUnsigned(f), h) << h;
+    }
+}
+
+TEST(Half, RoundsToNearestAndClamps) {
+    // 1 + 2^-11 is halfway between 1 and the next half (1 + 2^-10): ties go to the even (1.0).
+    EXPECT_EQ(probes::floatToHalfUnsigned(1.0f + std::ldexp(1.0f, -11)), 0x3C00);
+    EXPECT_EQ(probes::floatToHalfUnsigned(1.0f + 1.5f * std::ldexp(1.0f, -11)), 0x3C01);
+    EXPECT_EQ(probes::floatToHalfUnsigned(1e9f), 0x7BFF);
+    EXPECT_EQ(probes::floatToHalfUnsigned(-1.0f), 0);
+    EXPECT_EQ(probes::floatToHalfUnsigned(std::nanf("")), 0);
+    EXPECT_EQ(probes::floatToHalfUnsigned(std::ldexp(1.0f, -24)), 1); // smallest subnormal
+    EXPECT_EQ(probes::floatToHalfUnsigned(std::ldexp(1.0f, -26)), 0); // below half of it
+}
+
+// A block whose values lie within `octaves` of each other around a random colour.
+Bc6hTexels smoothBlock(std::mt19937& rng, float octaves) {
+    std::uniform_real_distribution<float> base(0.01f, 1.5f), tint(0.6f, 1.0f), t(0.0f, 1.0f);
+    const float b = base(rng);
+    const float c[3] = {tint(rng), tint(rng), tint(rng)};
+    Bc6hTexels v{};
+    for (auto& texel : v) {
+        const float s = std::exp2(octaves * t(rng));
+        for (int k = 0; k < 3; ++k) texel[k] = b * c[k] * s * std::exp2(0.01f * t(rng));
+    }
+    return v;
+}
+
+Bc6hTexels ones() {
+    Bc6hTexels w;
+    for (auto& t : w) t = {1.0f, 1.0f, 1.0f};
+    return w;
+}
+
+TEST(Bc6h, SpecDecoderReadsWhatTheEncoderSays) {
+    std::mt19937 rng(7);
+    for (int i = 0; i < 2000; ++i) {
+        const Bc6hTexels v = smoothBlock(rng, float(i % 5));
+        const probes::Bc6hBlock b = probes::encodeBc6hBlock(v, ones());
+        float out[16][3];
+        std::string why;
+        ASSERT_TRUE(decodeBc6hUnsigned(b.bytes.data(), out, &why)) << why;
+        for (int t = 0; t < 16; ++t)
+            for (int k = 0; k < 3; ++k) ASSERT_EQ(out[t][k], b.decoded[t][k]) << i << " " << t;
+    }
+}
+
+TEST(Bc6h, RelativeErrorOfSmoothBlocks) {
+    // Within one octave, 16 levels on the near-logarithmic half bit pattern (half a step: 34 of
+    // the 1024 patterns per octave, up to 3.3 % at the bottom of an exponent) and 10-bit
+    // endpoints (half a step: 15.5 patterns, up to 1.5 %) keep values within a few percent; the
+    // least-squares fit trades the extreme texels for the mean, so the maximum is looser.
+    std::mt19937 rng(11);
+    std::vector<double> errors;
+    for (int i = 0; i < 2000; ++i) {
+        const Bc6hTexels v = smoothBlock(rng, 1.0f);
+        const probes::Bc6hBlock b = probes::encodeBc6hBlock(v, ones());
+        for (int t = 0; t < 16; ++t)
+            for (int k = 0; k < 3; ++k)
+                errors.push_back(std::abs(b.decoded[t][k] - v[t][k]) / v[t][k]);
+    }
+    std::sort(errors.begin(), errors.end());
+    const double p95 = errors[errors.size() * 95 / 100], max = errors.back();
+    std::printf("BC6H smooth blocks (1 octave): p95 %.3f %%, max %.3f %%\n", 100 * p95, 100 * max);
+    EXPECT_LT(p95, 0.035);
+    EXPECT_LT(max, 0.08);
+}
+
+TEST(Bc6h, ZeroWeightTexelsDoNotSpoilTheOthers) {
+    // Half the block is zero (empty probes) and marked as not mattering: the rest is fitted as
+    // if alone. With weight 1 for the zeros the same block would be fitted from 0 up.
+    std::mt19937 rng(3);
+    Bc6hTexels v = smoothBlock(rng, 0.5f), w = ones();
+    for (int t = 0; t < 8; ++t) {
+        v[t] = {0.0f, 0.0f, 0.0f};
+        w[t] = {0.0f, 0.0f, 0.0f};
+    }
+    const probes::Bc6hBlock masked = probes::encodeBc6hBlock(v, w);
+    const probes::Bc6hBlock plain = probes::encodeBc6hBlock(v, ones());
+    double maskedMax = 0.0, plainMax = 0.0;
+    for (int t = 8; t < 16; ++t)
+        for (int k = 0; k < 3; ++k) {
+            maskedMax =
+                std::max(maskedMax, double(std::abs(masked.decoded[t][k] - v[t][k]) / v[t][k]));
+            plainMax =
+                std::max(plainMax, double(std::abs(plain.decoded[t][k] - v[t][k]) / v[t][k]));
+        }
+    EXPECT_LT(maskedMax, 0.03);
+    EXPECT_GT(plainMax, maskedMax);
+}
+
+TEST(TextureFiles, DdsRgba8RoundTrips) {
+    std::vector<uint8_t> data(6 * 5 * 4);
+    for (size_t i = 0; i < data.size(); ++i) data[i] = uint8_t(i * 7);
+    const ParsedTexture t = parseDds(probes::ddsFile(probes::TexelFormat::Rgba8Unorm, 6, 5, data));
+    EXPECT_TRUE(t.problems.empty()) << t.problems.front();
+    EXPECT_EQ(t.format, 28u);
+    EXPECT_EQ(t.width, 6u);
+    EXPECT_EQ(t.height, 5u);
+    EXPECT_EQ(t.data, data);
+}
+
+TEST(TextureFiles, Ktx2FollowsTheFileRules) {
+    std::vector<uint8_t> rgba(6 * 5 * 4, 9), blocks(2 * 2 * 16, 3);
+    const ParsedTexture a = parseKtx2(probes::ktx2File(probes::TexelFormat::Rgba8Unorm, 6, 5, rgba));
+    for (const std::string& p : a.problems) ADD_FAILURE() << "RGBA8: " << p;
+    EXPECT_EQ(a.format, 37u);
+    EXPECT_EQ(a.data, rgba);
+    const ParsedTexture b = parseKtx2(probes::ktx2File(probes::TexelFormat::Bc6hUfloat, 6, 5, blocks));
+    for (const std::string& p : b.problems) ADD_FAILURE() << "BC6H: " << p;
+    EXPECT_EQ(b.format, 143u);
+    EXPECT_EQ(b.width, 6u);
+    EXPECT_EQ(b.data, blocks);
+    const ParsedTexture d = parseDds(probes::ddsFile(probes::TexelFormat::Bc6hUfloat, 6, 5, blocks));
+    for (const std::string& p : d.problems) ADD_FAILURE() << "DDS BC6H: " << p;
+    EXPECT_EQ(d.format, 95u);
+}
+
+TEST(TextureFiles, ReadersCatchBrokenFiles) {
+    // The readers are not lenient: a damaged header is reported.
+    std::vector<uint8_t> f =
+        probes::ktx2File(probes::TexelFormat::Rgba8Unorm, 2, 2, std::vector<uint8_t>(16, 1));
+    f.push_back(0);
+    EXPECT_FALSE(parseKtx2(f).problems.empty());
+    f.pop_back();
+    f[48] += 4; // dfdByteOffset
+    EXPECT_FALSE(parseKtx2(f).problems.empty());
+    std::vector<uint8_t> d =
+        probes::ddsFile(probes::TexelFormat::Rgba8Unorm, 2, 2, std::vector<uint8_t>(16, 1));
+    d[84] = 'X';
+    EXPECT_FALSE(parseDds(d).problems.empty());
+}
+
+TEST(TextureFiles, WrongDataSizeIsAnError) {
+    EXPECT_THROW(probes::ddsFile(probes::TexelFormat::Rgba8Unorm, 2, 2, std::vector<uint8_t>(15)),
+                 std::exception);
+    EXPECT_THROW(probes::ktx2File(probes::TexelFormat::Bc6hUfloat, 0, 2, std::vector<uint8_t>()),
+                 std::exception);
+}
+
+} // namespace
+} // namespace meridian::test
+
+namespace meridian::test {
+namespace {
+
+// A sector of N = 6 probes (tile 8: two padding columns and rows per basis tile), 2 times, some
+// empty probes, brightness varying smoothly (0.6 octave across the sector).
+probes::Bake sixProbeBake() {
+    probes::Bake b;
+    b.settings.sectorProbes = 6;
+    b.settings.times = {6.0f, 12.0f};
+    b.grid.sectorsX = b.grid.sectorsY = 1;
+    probes::Sector s;
+    s.texture.resize(probes::sectorTextureBytes(6, 2));
+    s.probes.resize(36);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    for (uint32_t v = 0; v < 6; ++v)
+        for (uint32_t u = 0; u < 6; ++u) {
+            const bool empty = (u + 2 * v) % 7 == 0;
+            s.probes[v * 6 + u].state = empty ? probes::ProbeState::Empty : probes::ProbeState::Baked;
+            if (empty) continue;
+            // Not symmetric in u and v, different per direction and time: a layout mix-up shows.
+            const float bright = 0.2f * std::exp2(0.6f * float(u + 2 * v) / 15.0f);
+            for (uint32_t t = 0; t < 2; ++t) {
+                probes::ProbeIrradiance p;
+                for (int k = 0; k < 4; ++k)
+                    p.basis[k] = bright * (1.0f + 0.4f * float(k)) * (1.0f + 0.5f * float(t)) *
+                                 vec3(0.95f + 0.05f * unit(rng), 0.95f + 0.05f * unit(rng),
+                                      0.95f + 0.05f * unit(rng));
+                probes::encodeProbe(s, 6, u, v, t, p);
+            }
+        }
+    b.sectors.push_back(std::move(s));
+    return b;
+}
+
+TEST(ExportBc6h, LayoutPaddingAndEmptyProbes) {
+    const probes::Bake b = sixProbeBake();
+    EXPECT_EQ(probes::bc6hTile(6), 8u);
+    EXPECT_EQ(probes::bc6hTile(16), 16u);
+    const probes::Bc6hSector c = probes::compressSectorBc6h(b, b.sectors[0]);
+    ASSERT_EQ(c.width, 32u);  // 4 basis directions x tile 8
+    ASSERT_EQ(c.height, 16u); // 2 times x tile 8
+    ASSERT_EQ(c.blocks.size(), size_t(8 * 4) * 16);
+    // Every stored value of a non-empty probe comes back (spec decoder) where the layout says.
+    size_t measured = 0;
+    std::vector<double> errors;
+    for (uint32_t t = 0; t < 2; ++t)
+        for (uint32_t v = 0; v < 6; ++v)
+            for (uint32_t u = 0; u < 6; ++u) {
+                if (b.sectors[0].probes[v * 6 + u].state == probes::ProbeState::Empty) continue;
+                const probes::ProbeIrradiance p = probes::decodeProbe(b.sectors[0], 6, u, v, t);
+                for (uint32_t k = 0; k < 4; ++k) {
+                    const uint32_t x = k * 8 + u, y = t * 8 + v;
+                    float texels[16][3];
+                    ASSERT_TRUE(
+                        decodeBc6hUnsigned(&c.blocks[((y / 4) * 8 + x / 4) * 16], texels, nullptr));
+                    for (int ch = 0; ch < 3; ++ch) {
+                        const float want = p.basis[k][ch];
+                        errors.push_back(std::abs(texels[(y % 4) * 4 + x % 4][ch] - want) / want);
+                        ++measured;
+                    }
+                }
+            }
+    // All values are far above 1 % of their probe's largest: each one is measured, once.
+    EXPECT_EQ(c.relativeError.size(), measured);
+    std::sort(errors.begin(), errors.end());
+    EXPECT_LT(errors[errors.size() * 95 / 100], 0.03); // smooth: well under one octave a block
+    EXPECT_LT(errors.back(), 0.06);
+}
+
+TEST(ExportBc6h, PngCannotBeCompressed) {
+    const probes::Bake b = sixProbeBake();
+    EXPECT_THROW(probes::exportBake(b, testing::TempDir(), probes::ExportFormat::Png,
+                                  probes::ExportCompression::Bc6h, "six"),
+                 Error);
+}
+
+} // namespace
+} // namespace meridian::test

@@ -34,12 +34,15 @@ FUZZ_SECONDS ?= 60
 fuzz: deps
 	CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DMERIDIAN_FUZZ=ON -DMERIDIAN_TESTS=OFF -DMERIDIAN_BENCH=OFF
-	cmake --build build-fuzz -j $(JOBS) --target fuzz_gltf fuzz_weather
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_gltf fuzz_weather fuzz_bake
 	mkdir -p build-fuzz/corpus build-fuzz/corpus-weather
 	cp -n tests/data/gltf/*.gl* build-fuzz/corpus/ 2>/dev/null || true
 	build-fuzz/tests/fuzz/fuzz_gltf -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 -max_len=65536 build-fuzz/corpus
 	cp -n data/weather/*.json build-fuzz/corpus-weather/ 2>/dev/null || true
 	build-fuzz/tests/fuzz/fuzz_weather -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 -max_len=65536 build-fuzz/corpus-weather
+	mkdir -p build-fuzz/corpus-bake
+	cp -n tests/data/example/*.mbake build-fuzz/corpus-bake/ 2>/dev/null || true
+	build-fuzz/tests/fuzz/fuzz_bake -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=4096 -max_len=131072 build-fuzz/corpus-bake
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.h' '*.glsl')

@@ -2,16 +2,16 @@
 // timings (docs/renderer.md).
 #include "app/cli_checks.h"
 #include "app/command.h"
-#include "probes/bakefile.h"
 #include "core/error.h"
 #include "core/file.h"
 #include "core/image.h"
 #include "core/log.h"
 #include "core/weather.h"
 #include "gfx/gfx.h"
-#include "tools/bake_world.h"
+#include "probes/bakefile.h"
 #include "runtime/output.h"
 #include "runtime/renderer.h"
+#include "tools/bake_world.h"
 
 #include <cmath>
 #include <cstdio>
@@ -72,12 +72,14 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     checkOutputFile(o.stats, "--stats");
     checkOutputFolder(o.layers, "--layers");
 
+    // Every sector is checked before anything is rendered, not only those the camera streams: a
+    // damaged file is refused whole (one sector in memory at a time, mbake.h).
+    probes::BakeReader(o.bake).verifySectors();
     // The bake names its world; --scene, when given, must be that world.
     auto source = std::make_unique<runtime::FileSectorSource>(o.bake);
     std::optional<SceneSpec> requested;
     if (sceneGiven) requested = SceneSpec{o.scene, o.size, o.seed};
-    auto world =
-        std::make_shared<World>(tools::loadBakeWorld(source->world(), o.bake, requested));
+    auto world = std::make_shared<World>(tools::loadBakeWorld(source->world(), o.bake, requested));
     const WeatherPreset preset = loadWeather(o.weather);
 
     runtime::RendererSettings settings;

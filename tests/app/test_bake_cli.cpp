@@ -1,8 +1,8 @@
 // The bake commands as a user runs them: bake, info, export, probe, --update, and their errors.
-#include "probes/bakefile.h"
-#include "probes/export.h"
 #include "core/file.h"
 #include "core/image.h"
+#include "probes/bakefile.h"
+#include "probes/export.h"
 #include "support/cli.h"
 #include "support/texture_check.h"
 
@@ -10,9 +10,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
@@ -159,6 +159,27 @@ TEST_F(BakeCli, SameBytesWhateverTheThreads) {
     ASSERT_EQ(r.exitCode, 0) << r.output;
     EXPECT_EQ(r.output, ""); // --quiet: no progress, no summary
     EXPECT_EQ(readFile(one), readFile(file()));
+}
+
+// A damaged sector anywhere in the file, streamed or not, refuses the render before any work
+// (issue 15): one error line naming the file and the sector, exit 1, no image written.
+TEST_F(BakeCli, RenderRefusesAFileWithAnyBadSector) {
+    std::vector<uint8_t> bytes = readFile(file());
+    const probes::BakeHeader h = probes::parseBakeHeader(bytes, "bytes");
+    ASSERT_GE(h.sectors.size(), 2u);
+    bytes[h.sectors.back().offset + 5] ^= 0x01; // the last sector, far from the default camera
+    const fs::path bad = *dir_ / "one_bad_sector.mbake", out = *dir_ / "bad_render.png";
+    writeFileAtomic(bad, bytes);
+    const CommandResult r = runMeridian(fmt::format(
+        "render --bake {} --time 12 --resolution 16x9 --out {}", bad.string(), out.string()));
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find(bad.string()), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(fmt::format("sector ({}, {})", h.sectors.back().index.x,
+                                        h.sectors.back().index.y)),
+              std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("CRC"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(BakeCli, InfoPrintsTheSummary) {

@@ -1,5 +1,7 @@
 #include "core/file.h"
 
+#include "meridian/mbake.h"
+
 #include "core/error.h"
 
 #include <array>
@@ -88,18 +90,8 @@ fs::path dataPath(const std::string& relative) {
 }
 
 uint32_t crc32(std::span<const uint8_t> bytes, uint32_t crc) {
-    static const std::array<uint32_t, 256> table = [] {
-        std::array<uint32_t, 256> t{};
-        for (uint32_t i = 0; i < 256; ++i) {
-            uint32_t c = i;
-            for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-            t[i] = c;
-        }
-        return t;
-    }();
-    crc = ~crc;
-    for (uint8_t b : bytes) crc = table[(crc ^ b) & 0xFF] ^ (crc >> 8);
-    return ~crc;
+    // One CRC-32 for the program and the engine reader (include/meridian/mbake.h).
+    return mbake::crc32(bytes.data(), bytes.size(), crc);
 }
 
 uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t hash) {

@@ -108,9 +108,7 @@ TEST_F(Alpha, ShadowMapsLetTheSunThroughTheHolesOnly) {
     FrameSettings settings;
     settings.cascades.mapSize = 512;
     // The maps as the baker makes them (its rays cut alpha-masked surfaces out).
-    const RayScene rays(flat, &w);
-    FrameRenderer renderer(ctx(), w, flat, bake::buildWorldMaps(rays, flat.bounds), 16,
-                           b.timeCount(), settings);
+    FrameRenderer renderer = test::frameRenderer(ctx(), w, flat, 16, b.timeCount(), settings);
     Camera cam;
     cam.position = vec3(-16.0f, -9.0f, 9.0f);
     cam.target = vec3(-6.5f, 0.0f, 0.0f);
@@ -123,7 +121,7 @@ TEST_F(Alpha, ShadowMapsLetTheSunThroughTheHolesOnly) {
     lighting.lightDirection = l;
     lighting.lightIrradiance = light;
     lighting.sky = {vec3(0.0f), vec3(0.0f), vec3(0.0f), vec3(0.0f), vec3(0.0f), vec3(0.0f)};
-    renderer.render(cam, {128, 96}, lighting, constants);
+    test::renderFrames(renderer, cam, {128, 96}, lighting, constants);
     const ImageF direct = renderer.readLayer(Layer::Direct);
     const ImageF position = renderer.readLayer(Layer::Position);
     const float lit = 0.5f / kPi * light.x * l.z; // the ground's albedo is 0.5

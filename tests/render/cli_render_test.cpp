@@ -35,7 +35,7 @@ TEST(CliRender, WritesImageLayersAndStats) {
     const fs::path dir = test::testOutDir("CliRender.WritesImageLayersAndStats");
     const auto r = test::runMeridian(
         "render --bake " + townBake().string() +
-        " --time 9.5 --weather overcast --resolution 128x72" + " --out " +
+        " --time 9.5 --weather overcast --resolution 128x72 --frames 3" + " --out " +
         (dir / "frame.png").string() + " --exr " + (dir / "frame.exr").string() + " --layers " +
         (dir / "layers").string() + " --stats " + (dir / "stats.json").string() + " --validation");
     ASSERT_EQ(r.exitCode, 0) << r.output;
@@ -84,7 +84,11 @@ TEST(CliRender, WritesImageLayersAndStats) {
     for (const char* pass : {"gbuffer", "shadows", "lighting", "ssao", "ssr", "compose", "tonemap"})
         EXPECT_GE(stats["gpu_ms"][pass].get<double>(), 0.0) << pass;
     EXPECT_GT(stats["sectors"]["resident"].get<int>(), 0);
-    EXPECT_EQ(stats["sectors"]["uploaded"], stats["sectors"]["resident"]);
+    // Three frames of a still camera (frame tests render at least 3, so that cross-frame hazards
+    // show under synchronization validation): the first streamed every resident sector in, the
+    // last (the one reported) uploads none again.
+    EXPECT_EQ(stats["frames"], 3);
+    EXPECT_EQ(stats["sectors"]["uploaded"], 0);
     EXPECT_GE(stats["runtime_update_cpu_ms"].get<double>(), 0.0);
     // 9.5 h lies between the baked 9 h (index 3) and 12 h (index 4).
     EXPECT_EQ(stats["time_blend"]["lo"], 3);

@@ -4,7 +4,6 @@
 // homogeneous medium gives exp(-sigma_t d) and (sigma_s / sigma_t) L_in (1 - exp(-sigma_t d));
 // 64 and 128 slices agree; the density follows the height fog, noise, wind and boxes; a box casts
 // a volumetric shadow where the geometry says; point and spot lights light their froxels).
-#include "bake/maps.h"
 #include "render/cascades.h"
 #include "render/fog_pass.h"
 #include "render/frame.h"
@@ -648,9 +647,7 @@ TEST_F(Fog, FrameComposeAppliesTheVolumeAtEveryPixel) {
     FrameSettings settings;
     settings.cascades.mapSize = 512;
     settings.fog.shadows = false;
-    const RayScene rays(flat);
-    FrameRenderer renderer(ctx(), world, flat, bake::buildWorldMaps(rays, flat.bounds), 16,
-                           b.timeCount(), settings);
+    FrameRenderer renderer = test::frameRenderer(ctx(), world, flat, 16, b.timeCount(), settings);
     Camera cam;
     cam.position = vec3(-20.0f, -40.0f, 6.0f);
     cam.target = vec3(0.0f, 0.0f, 4.0f); // the horizon is in view: sky pixels too
@@ -664,7 +661,7 @@ TEST_F(Fog, FrameComposeAppliesTheVolumeAtEveryPixel) {
     const shared::ProbeGiConstants constants =
         makeProbeGiConstants(ProbeGiSettings{}, b.settings, b.grid, tags,
                              shared::TimeBlend{4, 4, 0.0f}, cam.position, lighting.lightIrradiance);
-    renderer.render(cam, {160, 96}, lighting, constants);
+    test::renderFrames(renderer, cam, {160, 96}, lighting, constants);
 
     const sh::FogConstants& c = renderer.fog().constants;
     const ImageF fog = renderer.readLayer(Layer::Fog);

@@ -2,7 +2,6 @@
 // the CPU evaluation of the same shared header with the same probe data and blending (within
 // 1/255), so does the sky layer (ambient cube x world AO), and a closed-form scene (a lit plane and
 // a wall) renders its direct, sky and indirect layers within 2% of the analytic values.
-#include "bake/maps.h"
 #include "render/frame.h"
 #include "render/probe_gi.h"
 #include "render/probe_gi_reference.h"
@@ -79,9 +78,8 @@ TEST_F(Frame, IndirectAndSkyLayersMatchTheCpuEvaluation) {
 
     FrameSettings settings;
     settings.cascades.mapSize = 256;
-    const RayScene rays(flat);
-    FrameRenderer renderer(ctx(), world, flat, bake::buildWorldMaps(rays, flat.bounds),
-                           b.settings.sectorProbes, b.timeCount(), settings);
+    FrameRenderer renderer =
+        test::frameRenderer(ctx(), world, flat, b.settings.sectorProbes, b.timeCount(), settings);
     Camera cam;
     cam.position = vec3(-4.0f, -5.0f, 11.0f);
     cam.target = vec3(0.0f, 6.0f, 0.0f);
@@ -101,7 +99,7 @@ TEST_F(Frame, IndirectAndSkyLayersMatchTheCpuEvaluation) {
     lighting.lightIrradiance = light;
     lighting.sky = {vec3(0.5f, 0.6f, 0.7f),  vec3(0.4f, 0.5f, 0.6f), vec3(0.45f, 0.5f, 0.65f),
                     vec3(0.35f, 0.4f, 0.5f), vec3(0.9f, 1.0f, 1.2f), vec3(0.05f)};
-    renderer.render(cam, {96, 64}, lighting, constants);
+    test::renderFrames(renderer, cam, {96, 64}, lighting, constants);
 
     const ImageF indirect = renderer.readLayer(Layer::Indirect);
     const ImageF sky = renderer.readLayer(Layer::Sky);
@@ -173,9 +171,7 @@ TEST_F(Frame, PlaneAndWallMatchClosedForm) {
 
     FrameSettings settings;
     settings.cascades.mapSize = 512;
-    const RayScene rays(flat);
-    FrameRenderer renderer(ctx(), world, flat, bake::buildWorldMaps(rays, flat.bounds), 16,
-                           b.timeCount(), settings);
+    FrameRenderer renderer = test::frameRenderer(ctx(), world, flat, 16, b.timeCount(), settings);
     Camera cam;
     // From the south-west and above: the west face, the open ground and the shadow east of the
     // wall are all in view.
@@ -191,7 +187,7 @@ TEST_F(Frame, PlaneAndWallMatchClosedForm) {
     lighting.lightIrradiance = light;
     const vec3 skyUp(0.6f, 0.7f, 0.9f);
     lighting.sky = {vec3(0.3f), vec3(0.3f), vec3(0.3f), vec3(0.3f), skyUp, vec3(0.0f)};
-    renderer.render(cam, {160, 96}, lighting, constants);
+    test::renderFrames(renderer, cam, {160, 96}, lighting, constants);
 
     const ImageF direct = renderer.readLayer(Layer::Direct);
     const ImageF sky = renderer.readLayer(Layer::Sky);
@@ -302,9 +298,7 @@ TEST_F(Frame, ThreeFramesInARowUnderRainAndFog) {
     settings.fog.height = 18;
     settings.fog.slices = 16;
     settings.rain.capacity = 9 * 1024;
-    const RayScene rays(flat);
-    FrameRenderer renderer(ctx(), world, flat, bake::buildWorldMaps(rays, flat.bounds), 16,
-                           b.timeCount(), settings);
+    FrameRenderer renderer = test::frameRenderer(ctx(), world, flat, 16, b.timeCount(), settings);
     Camera cam;
     cam.position = vec3(-20.0f, -30.0f, 10.0f);
     cam.target = vec3(0.0f, 0.0f, 2.0f);

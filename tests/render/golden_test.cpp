@@ -4,9 +4,12 @@
 // folder. A golden changes only through the explicit update command: MERIDIAN_UPDATE_GOLDEN=1
 // (see docs/renderer.md, "Golden images").
 //
+// The cases are five frames in a row on one renderer (each after the previous ones' SSAO and fog
+// histories, as the goldens were made), so the test renders more than the 3 frames a frame test
+// needs for synchronization validation to see cross-frame hazards.
+//
 // The probes are synthetic (a closed-form ground bounce per baked hour, below), so the images test
 // the renderer alone and do not move when the baker changes.
-#include "bake/maps.h"
 #include "core/file.h"
 #include "core/image.h"
 #include "core/weather.h"
@@ -82,9 +85,7 @@ TEST_F(Golden, TownUnderTwoWeathers) {
 
     FrameSettings settings;
     settings.cascades.mapSize = 512;
-    const RayScene rays(flat);
-    FrameRenderer renderer(ctx(), world, flat, bake::buildWorldMaps(rays, flat.bounds), n,
-                           b.timeCount(), settings);
+    FrameRenderer renderer = test::frameRenderer(ctx(), world, flat, n, b.timeCount(), settings);
     Camera cam;
     cam.position = vec3(-18.0f, -30.0f, 16.0f);
     cam.target = vec3(0.0f, 0.0f, info.groundHeight(0.0f) + 2.0f);

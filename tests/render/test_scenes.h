@@ -1,11 +1,14 @@
 // Small worlds and synthetic bakes whose answers are known, for the render tests.
 #pragma once
 
+#include "bake/maps.h"
+#include "core/world.h"
 #include "probes/bakefile.h"
+#include "render/frame.h"
 #include "render/probe_atlas.h"
 #include "render/probe_gi.h"
+#include "scene/raytrace.h"
 #include "scene/town.h"
-#include "core/world.h"
 #include "shaders/shared/basis.h"
 
 #include <cmath>
@@ -81,7 +84,7 @@ inline World planeAndWall(float ground, float wall) {
 // height z; `value(column, time)` gives each probe's 4 basis irradiances.
 template <typename ValueFn, typename StateFn>
 probes::Bake syntheticBake(vec2 origin, ivec2 sectors, uint32_t n, float spacing, ValueFn value,
-                         StateFn state) {
+                           StateFn state) {
     probes::Bake b;
     b.settings.sectorProbes = n;
     b.settings.spacing = spacing;
@@ -167,6 +170,30 @@ inline render::SlotTags residentWindow(render::ProbeAtlas& atlas, const probes::
             }
         }
     return tags;
+}
+
+// A FrameRenderer over `world` (flattened into `flat`) with the world maps as the baker makes
+// them (bake::buildWorldMaps over the world's rays, alpha-masked surfaces cut out, as
+// `meridian bake` builds its RayScene), its probe atlas sized for a bake of `probesPerSide`
+// probes a sector side and `times` baked hours.
+inline render::FrameRenderer frameRenderer(gfx::Context& ctx, const World& world,
+                                           const FlatScene& flat, uint32_t probesPerSide,
+                                           uint32_t times,
+                                           const render::FrameSettings& settings = {}) {
+    const RayScene rays(flat, &world);
+    return render::FrameRenderer(ctx, world, flat, bake::buildWorldMaps(rays, flat.bounds),
+                                 probesPerSide, times, settings);
+}
+
+// Renders `frames` frames of one view in a row with nothing read back between them (a
+// read-back's barriers would order what it reads), so that what a test reads afterwards comes
+// from a frame that followed others: a hazard between one frame and the next (a target, history
+// or buffer that a frame writes and the next reads or rewrites) is reported by synchronization
+// validation, which fails the test (gfx/testing.h). Every frame test renders at least 3 frames.
+inline void renderFrames(render::FrameRenderer& renderer, const render::Camera& camera,
+                         VkExtent2D extent, const render::FrameLighting& lighting,
+                         const shared::ProbeGiConstants& probes, int frames = 3) {
+    for (int f = 0; f < frames; ++f) renderer.render(camera, extent, lighting, probes);
 }
 
 } // namespace meridian::test

@@ -4,7 +4,7 @@
 //   2 position RGBA32F:    world position, a = distance from the camera (0 = no geometry)
 #version 460
 #include "shared/frame.h"
-#include "shared/alpha.h"
+#include "include/scene_material.glsl"
 #include "shared/worldao.h"
 
 layout(location = 0) in vec3 inPosition;
@@ -16,19 +16,8 @@ layout(location = 0) out vec4 outAlbedo;
 layout(location = 1) out vec4 outNormal;
 layout(location = 2) out vec4 outPosition;
 
-// One record per material (src/render/scene_gpu.h GpuMaterial).
-struct Material {
-    vec4 baseColor; // linear RGB, alpha
-    vec4 params;    // x roughness, y metallic, z normal scale, w alpha cutoff (0: opaque)
-    ivec4 layers;   // x base-colour texture layer, y normal-map layer (-1: none)
-};
-layout(std430, set = 0, binding = 0) readonly buffer Materials {
-    Material materials[];
-};
-layout(std430, set = 0, binding = 1) readonly buffer TriangleMaterials {
-    uint triangleMaterial[];
-};
-layout(set = 0, binding = 2) uniform sampler2DArray baseColorTextures;
+// Set 0 bindings 0-2 (materials, triangle materials, base-colour textures) and the alpha cut-out
+// come from shaders/include/scene_material.glsl, shared with the shadow pass.
 layout(set = 0, binding = 3) uniform sampler2DArray normalTextures;
 // The world-AO texture (render/world_ao.h): g = the topmost surface height, for rain exposure.
 layout(set = 0, binding = 4) uniform sampler2D worldAoHeight;
@@ -45,13 +34,10 @@ float rainExposure(vec3 p) {
 }
 
 void main() {
-    Material m = materials[triangleMaterial[gl_PrimitiveID]];
-    vec3 albedo = m.baseColor.rgb;
-    vec4 texel = vec4(1.0);
-    if (m.layers.x >= 0) texel = texture(baseColorTextures, vec3(inUv, float(m.layers.x)));
-    // Alpha cut-out (glTF MASK; shared/alpha.h, the test the baker's rays use).
-    if (!alphaKeeps(m.baseColor.a, texel.a, m.params.w)) discard;
-    albedo *= texel.rgb;
+    Material m = fragmentMaterial();
+    vec4 texel = baseColorTexel(m, inUv);
+    if (alphaCutsOut(m, texel.a)) discard;
+    vec3 albedo = m.baseColor.rgb * texel.rgb;
 
     vec3 n = normalize(inNormal);
     if (m.layers.y >= 0) {

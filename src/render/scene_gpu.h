@@ -18,7 +18,7 @@ struct GpuVertex {
 };
 static_assert(sizeof(GpuVertex) == 48);
 
-// std430 record of shaders/gbuffer.frag.glsl `Material`.
+// std430 record of `Material` in shaders/include/scene_material.glsl (G-buffer and shadow passes).
 struct GpuMaterial {
     vec4 baseColor;
     vec4 params;       // roughness, metallic, normal scale, alpha cutoff (0: opaque)

@@ -176,6 +176,11 @@ struct Block {
     bool arcadeS = false, arcadeN = false;
 };
 
+// A run of whole metres [a, b) on the grid: a row of blocks (y) or a column (x).
+struct Span {
+    int a, b;
+};
+
 struct Lot {
     Rect r;
     uint8_t sides = 0;
@@ -239,7 +244,19 @@ class TownGenerator {
     float ground(float y) const;
 
     void layout();
+    std::vector<Span> layoutRows(Pcg32& r, std::vector<int>& rowStreet) const;
+    std::vector<Span> layoutColumns(Pcg32& r) const;
+    int mainPlazaRow(const std::vector<Span>& rows, const std::vector<Span>& cols) const;
+    std::vector<Span> rowColumns(size_t ri, const std::vector<Span>& cols, bool plazaRow,
+                                 int* plazaCol) const;
+    int widenPlazaColumn(std::vector<Span>& rc) const;
+    void addDistrictPlazas(int mainPlaza);
+    void addArcadesAndCourtyards(Pcg32& r);
     void buildBlock(Block& block, uint32_t index);
+    std::vector<Lot> perimeterLots(const Block& block, Pcg32& r);
+    std::vector<Lot> solidLots(const Rect& b, Pcg32& r) const;
+    float buildLots(const std::vector<Lot>& lots, const Block& block, Pcg32& r);
+    void furnishCourtyard(const Garden& g, bool closed, Pcg32& r, float minEave);
     void addBuilding(const Lot& lot, const Block& block, Pcg32& rng, float* minEave);
     void addRoof(int type, uint32_t roofMat, uint32_t wallMat, float fx0, float fy0, float fx1,
                  float fy1, float eave);
@@ -292,15 +309,41 @@ float TownGenerator::ground(float y) const {
     return kQuayHeight + rise_ * (t * t * (3.0f - 2.0f * t));
 }
 
+// The town's layout in stages (docs/town.md). The random streams are those of the single
+// function it was: rng(1) for the rows, the columns and the pick of closed courtyards, in that
+// order; rng(100 + row) for a row's own streets; rng(5000 + block) for a block's arcades.
 void TownGenerator::layout() {
     Pcg32 r = rng(1);
-    // Block rows from the quay to the northern edge, each followed by an east-west street; the
-    // last street runs along the edge.
-    struct Span {
-        int a, b;
-    };
-    std::vector<Span> rows;
     std::vector<int> rowStreet; // width of the street north of each row
+    const std::vector<Span> rows = layoutRows(r, rowStreet);
+    const std::vector<Span> cols = layoutColumns(r);
+    const int plazaRow = mainPlazaRow(rows, cols);
+    int mainPlaza = -1;
+    for (size_t ri = 0; ri < rows.size(); ++ri) {
+        int plazaCol = -1;
+        const std::vector<Span> rc = rowColumns(ri, cols, int(ri) == plazaRow, &plazaCol);
+        for (size_t i = 0; i < rc.size(); ++i) {
+            Block b;
+            b.r = {rc[i].a, rows[ri].a, rc[i].b, rows[ri].b};
+            b.row = int(ri);
+            b.quayFront = ri == 0;
+            b.southStreet = ri == 0 ? quayWidth_ : rowStreet[ri - 1];
+            b.northStreet = rowStreet[ri];
+            if (int(i) == plazaCol) {
+                b.plaza = true;
+                mainPlaza = int(blocks_.size());
+            }
+            blocks_.push_back(b);
+        }
+    }
+    addDistrictPlazas(mainPlaza);
+    addArcadesAndCourtyards(r);
+}
+
+// Block rows from the quay to the northern edge, each followed by an east-west street (its width
+// in `rowStreet`); the last street runs along the edge.
+std::vector<Span> TownGenerator::layoutRows(Pcg32& r, std::vector<int>& rowStreet) const {
+    std::vector<Span> rows;
     int y = yTown_;
     while (si_ - y >= 16 + 5) {
         int depth = r.range(22, 34);
@@ -313,7 +356,11 @@ void TownGenerator::layout() {
         rowStreet.push_back(street);
         y += depth + street;
     }
-    // Column lines shared by all rows (north-south streets), jittered per row below.
+    return rows;
+}
+
+// Column lines shared by all rows (north-south streets), jittered per row by rowColumns().
+std::vector<Span> TownGenerator::layoutColumns(Pcg32& r) const {
     std::vector<Span> cols;
     int x = 5;
     while (si_ - x >= 16 + 5) {
@@ -326,7 +373,12 @@ void TownGenerator::layout() {
         cols.push_back({x, x + width});
         x += width + street;
     }
-    // The main plaza sits about 40% of the way up the hill, near the middle.
+    return cols;
+}
+
+// The main plaza's row: about 40% of the way up the hill; -1 for a tiny town with no room.
+int TownGenerator::mainPlazaRow(const std::vector<Span>& rows,
+                                const std::vector<Span>& cols) const {
     const float plazaY = static_cast<float>(yTown_) + 0.4f * static_cast<float>(si_ - yTown_);
     int plazaRow = -1;
     float best = 1e30f;
@@ -334,104 +386,102 @@ void TownGenerator::layout() {
         const float c = 0.5f * static_cast<float>(rows[i].a + rows[i].b);
         if (std::fabs(c - plazaY) < best) best = std::fabs(c - plazaY), plazaRow = int(i);
     }
-    if (rows.size() * cols.size() < 4) plazaRow = -1; // a tiny town has no room for one
+    if (rows.size() * cols.size() < 4) plazaRow = -1;
+    return plazaRow;
+}
 
-    int mainPlaza = -1;
-    for (size_t ri = 0; ri < rows.size(); ++ri) {
-        Pcg32 rr = rng(100 + ri);
-        std::vector<Span> rc = cols;
-        // Irregular grid: some north-south streets stop at this row (blocks merge), the others
-        // jog by a few metres at each east-west street.
-        for (size_t i = 0; i + 1 < rc.size();) {
-            if (rc[i + 1].b - rc[i].a <= 56 && rr.chance(1, 7)) {
-                rc[i].b = rc[i + 1].b;
-                rc.erase(rc.begin() + long(i) + 1);
-            } else {
+// Row `ri`'s blocks across: the shared columns made irregular, and in the plaza row the column
+// of the main plaza (in `plazaCol`, near the middle, widened for the market).
+std::vector<Span> TownGenerator::rowColumns(size_t ri, const std::vector<Span>& cols, bool plazaRow,
+                                            int* plazaCol) const {
+    Pcg32 rr = rng(100 + ri);
+    std::vector<Span> rc = cols;
+    // Irregular grid: some north-south streets stop at this row (blocks merge), the others
+    // jog by a few metres at each east-west street.
+    for (size_t i = 0; i + 1 < rc.size();) {
+        if (rc[i + 1].b - rc[i].a <= 56 && rr.chance(1, 7)) {
+            rc[i].b = rc[i + 1].b;
+            rc.erase(rc.begin() + long(i) + 1);
+        } else {
+            ++i;
+        }
+    }
+    for (size_t i = 0; i + 1 < rc.size(); ++i) {
+        const int shift = rr.range(-5, 5);
+        if (rc[i].b + shift - rc[i].a >= 16 && rc[i + 1].b - (rc[i + 1].a + shift) >= 16) {
+            rc[i].b += shift;
+            rc[i + 1].a += shift;
+        }
+    }
+    // Narrow alleys cut some wide blocks in two.
+    for (size_t i = 0; i < rc.size(); ++i) {
+        const int w = rc[i].b - rc[i].a;
+        if (w >= 36 && rr.chance(1, 3)) {
+            const int a = rc[i].a + w / 2 + rr.range(-4, 4) - 2;
+            const int alley = rr.range(3, 4);
+            if (a - rc[i].a >= 16 && rc[i].b - (a + alley) >= 16) {
+                rc.insert(rc.begin() + long(i) + 1, Span{a + alley, rc[i].b});
+                rc[i].b = a;
                 ++i;
             }
         }
-        for (size_t i = 0; i + 1 < rc.size(); ++i) {
-            const int shift = rr.range(-5, 5);
-            if (rc[i].b + shift - rc[i].a >= 16 && rc[i + 1].b - (rc[i + 1].a + shift) >= 16) {
-                rc[i].b += shift;
-                rc[i + 1].a += shift;
-            }
-        }
-        // Narrow alleys cut some wide blocks in two.
-        for (size_t i = 0; i < rc.size(); ++i) {
-            const int w = rc[i].b - rc[i].a;
-            if (w >= 36 && rr.chance(1, 3)) {
-                const int a = rc[i].a + w / 2 + rr.range(-4, 4) - 2;
-                const int alley = rr.range(3, 4);
-                if (a - rc[i].a >= 16 && rc[i].b - (a + alley) >= 16) {
-                    rc.insert(rc.begin() + long(i) + 1, Span{a + alley, rc[i].b});
-                    rc[i].b = a;
-                    ++i;
-                }
-            }
-        }
-        int plazaCol = -1;
-        if (int(ri) == plazaRow) {
-            float bestX = 1e30f;
-            for (size_t i = 0; i < rc.size(); ++i) {
-                const float c = 0.5f * static_cast<float>(rc[i].a + rc[i].b) - half_;
-                if (std::fabs(c) < bestX) bestX = std::fabs(c), plazaCol = int(i);
-            }
-            // Make room for the market: widen a narrow plaza block into the neighbour nearer
-            // the middle of the town.
-            if (rc[plazaCol].b - rc[plazaCol].a < 34 && rc.size() >= 2) {
-                const int mid = rc[plazaCol].a + rc[plazaCol].b;
-                const bool east = plazaCol + 1 < int(rc.size()) && (plazaCol == 0 || mid < si_);
-                const int lo = east ? plazaCol : plazaCol - 1, hi = lo + 1;
-                if (rc[hi].b - rc[lo].a <= 72) {
-                    rc[lo].b = rc[hi].b;
-                    rc.erase(rc.begin() + hi);
-                    plazaCol = lo;
-                }
-            }
-        }
-        for (size_t i = 0; i < rc.size(); ++i) {
-            Block b;
-            b.r = {rc[i].a, rows[ri].a, rc[i].b, rows[ri].b};
-            b.row = int(ri);
-            b.quayFront = ri == 0;
-            b.southStreet = ri == 0 ? quayWidth_ : rowStreet[ri - 1];
-            b.northStreet = rowStreet[ri];
-            if (int(ri) == plazaRow && int(i) == plazaCol) {
-                b.plaza = true;
-                mainPlaza = int(blocks_.size());
-            }
-            blocks_.push_back(b);
+    }
+    if (plazaRow) *plazaCol = widenPlazaColumn(rc);
+    return rc;
+}
+
+// The column nearest the middle of the town holds the main plaza. Makes room for the market:
+// a narrow plaza block is widened into the neighbour nearer the middle. Returns its index.
+int TownGenerator::widenPlazaColumn(std::vector<Span>& rc) const {
+    int plazaCol = -1;
+    float bestX = 1e30f;
+    for (size_t i = 0; i < rc.size(); ++i) {
+        const float c = 0.5f * static_cast<float>(rc[i].a + rc[i].b) - half_;
+        if (std::fabs(c) < bestX) bestX = std::fabs(c), plazaCol = int(i);
+    }
+    if (rc[plazaCol].b - rc[plazaCol].a < 34 && rc.size() >= 2) {
+        const int mid = rc[plazaCol].a + rc[plazaCol].b;
+        const bool east = plazaCol + 1 < int(rc.size()) && (plazaCol == 0 || mid < si_);
+        const int lo = east ? plazaCol : plazaCol - 1, hi = lo + 1;
+        if (rc[hi].b - rc[lo].a <= 72) {
+            rc[lo].b = rc[hi].b;
+            rc.erase(rc.begin() + hi);
+            plazaCol = lo;
         }
     }
+    return plazaCol;
+}
 
-    // Larger towns get a smaller square in each district of about 250 m.
+// Larger towns get a smaller square in each district of about 250 m (none near the main plaza,
+// block `mainPlaza`).
+void TownGenerator::addDistrictPlazas(int mainPlaza) {
     const int districts = si_ / 250;
-    if (districts >= 2 && mainPlaza >= 0) {
-        const Rect& m = blocks_[mainPlaza].r;
-        const float mx = 0.5f * float(m.x0 + m.x1), my = 0.5f * float(m.y0 + m.y1);
-        for (int dj = 0; dj < districts; ++dj) {
-            for (int di = 0; di < districts; ++di) {
-                const float cx = (float(di) + 0.5f) * float(si_) / float(districts);
-                const float cy = (float(dj) + 0.5f) * float(si_) / float(districts);
-                if (std::fabs(cx - mx) + std::fabs(cy - my) < 150.0f) continue;
-                int pick = -1;
-                float bestD = 1e30f;
-                for (size_t i = 0; i < blocks_.size(); ++i) {
-                    const Rect& br = blocks_[i].r;
-                    if (blocks_[i].plaza || br.w() < 18 || br.d() < 18 || blocks_[i].row == 0)
-                        continue;
-                    const float d = std::fabs(0.5f * float(br.x0 + br.x1) - cx) +
-                                    std::fabs(0.5f * float(br.y0 + br.y1) - cy);
-                    if (d < bestD) bestD = d, pick = int(i);
-                }
-                if (pick >= 0) blocks_[pick].plaza = true;
+    if (districts < 2 || mainPlaza < 0) return;
+    const Rect& m = blocks_[mainPlaza].r;
+    const float mx = 0.5f * float(m.x0 + m.x1), my = 0.5f * float(m.y0 + m.y1);
+    for (int dj = 0; dj < districts; ++dj) {
+        for (int di = 0; di < districts; ++di) {
+            const float cx = (float(di) + 0.5f) * float(si_) / float(districts);
+            const float cy = (float(dj) + 0.5f) * float(si_) / float(districts);
+            if (std::fabs(cx - mx) + std::fabs(cy - my) < 150.0f) continue;
+            int pick = -1;
+            float bestD = 1e30f;
+            for (size_t i = 0; i < blocks_.size(); ++i) {
+                const Rect& br = blocks_[i].r;
+                if (blocks_[i].plaza || br.w() < 18 || br.d() < 18 || blocks_[i].row == 0) continue;
+                const float d = std::fabs(0.5f * float(br.x0 + br.x1) - cx) +
+                                std::fabs(0.5f * float(br.y0 + br.y1) - cy);
+                if (d < bestD) bestD = d, pick = int(i);
             }
+            if (pick >= 0) blocks_[pick].plaza = true;
         }
     }
+}
 
-    // Arcades along the quay, on plaza fronts and on some wide streets; a few blocks close
-    // round a courtyard that no street reaches.
+// Arcades along the quay, on plaza fronts and on some wide streets; a few blocks close round a
+// courtyard that no street reaches (at least two wherever the town has room for them, picked
+// with `r`).
+void TownGenerator::addArcadesAndCourtyards(Pcg32& r) {
     auto facesPlaza = [&](const Block& b, bool south) {
         for (const Block& o : blocks_) {
             if (!o.plaza) continue;
@@ -454,7 +504,6 @@ void TownGenerator::layout() {
             if (br.chance(1, 4)) b.closed = true, ++closedCount;
         }
     }
-    // At least two closed courtyards wherever the town has room for them.
     if (!candidates.empty()) {
         const size_t start = size_t(r.range(0, int(candidates.size()) - 1));
         for (size_t k = 0; closedCount < 2 && k < candidates.size(); ++k) {
@@ -464,91 +513,110 @@ void TownGenerator::layout() {
     }
 }
 
+// A block in stages: its lots (a perimeter round a garden or courtyard, or a solid block), the
+// buildings and yards on them, the courtyard's furniture. One random stream, rng(10000 + index),
+// drawn from in that order.
 void TownGenerator::buildBlock(Block& block, uint32_t index) {
     Pcg32 r = rng(10000 + index);
+    const int minDim = std::min(block.r.w(), block.r.d());
+    const bool perimeter = minDim >= 22 && (block.closed || r.chance(4, 5));
+    const std::vector<Lot> lots = perimeter ? perimeterLots(block, r) : solidLots(block.r, r);
+    const float minEave = buildLots(lots, block, r);
+    if (perimeter) furnishCourtyard(gardens_.back(), block.closed, r, minEave);
+}
+
+// Lots round the block's edge, 8..12 m deep, and the garden (or closed courtyard) they enclose
+// (appended to gardens_). An open block leaves a few inner lots (not at a corner) empty.
+std::vector<Lot> TownGenerator::perimeterLots(const Block& block, Pcg32& r) {
     const Rect& b = block.r;
     std::vector<Lot> lots;
-    const int minDim = std::min(b.w(), b.d());
-    const bool perimeter = minDim >= 22 && (block.closed || r.chance(4, 5));
     std::vector<size_t> inner; // lots that may become gaps (not at a corner)
-    if (perimeter) {
-        const int maxDepth = std::min(12, (minDim - 6) / 2);
-        const int dS = r.range(8, maxDepth), dN = r.range(8, maxDepth);
-        const int dW = r.range(8, maxDepth), dE = r.range(8, maxDepth);
-        auto row = [&](int y0, int y1, uint8_t side) {
-            const std::vector<int> parts = splitFrontage(b.w(), r);
-            int x = b.x0;
-            for (size_t i = 0; i < parts.size(); ++i) {
-                Lot lot;
-                lot.r = {x, y0, x + parts[i], y1};
-                lot.sides = side;
+    const int minDim = std::min(b.w(), b.d());
+    const int maxDepth = std::min(12, (minDim - 6) / 2);
+    const int dS = r.range(8, maxDepth), dN = r.range(8, maxDepth);
+    const int dW = r.range(8, maxDepth), dE = r.range(8, maxDepth);
+    auto row = [&](int y0, int y1, uint8_t side) {
+        const std::vector<int> parts = splitFrontage(b.w(), r);
+        int x = b.x0;
+        for (size_t i = 0; i < parts.size(); ++i) {
+            Lot lot;
+            lot.r = {x, y0, x + parts[i], y1};
+            lot.sides = side;
+            if (i == 0) lot.sides |= kSideW;
+            if (i + 1 == parts.size()) lot.sides |= kSideE;
+            if (i != 0 && i + 1 != parts.size()) inner.push_back(lots.size());
+            lots.push_back(lot);
+            x += parts[i];
+        }
+    };
+    auto column = [&](int x0, int x1, uint8_t side) {
+        const int y0 = b.y0 + dS, y1 = b.y1 - dN;
+        const std::vector<int> parts = splitFrontage(y1 - y0, r);
+        int y = y0;
+        for (int p : parts) {
+            Lot lot;
+            lot.r = {x0, y, x1, y + p};
+            lot.sides = side;
+            inner.push_back(lots.size());
+            lots.push_back(lot);
+            y += p;
+        }
+    };
+    row(b.y0, b.y0 + dS, kSideS);
+    row(b.y1 - dN, b.y1, kSideN);
+    column(b.x0, b.x0 + dW, kSideW);
+    column(b.x1 - dE, b.x1, kSideE);
+    Garden g;
+    g.r = {b.x0 + dW, b.y0 + dS, b.x1 - dE, b.y1 - dN};
+    g.closed = block.closed;
+    gardens_.push_back(g);
+    if (!block.closed) {
+        bool any = false;
+        for (size_t i : inner)
+            if (r.chance(1, 6)) lots[i].building = false, any = true;
+        if (!any && !inner.empty())
+            lots[inner[size_t(r.range(0, int(inner.size()) - 1))]].building = false;
+    }
+    return lots;
+}
+
+// A solid block: one or two rows of lots along the longer side; a few inner lots stay empty.
+std::vector<Lot> TownGenerator::solidLots(const Rect& b, Pcg32& r) const {
+    std::vector<Lot> lots;
+    const bool alongX = b.w() >= b.d();
+    const int across = alongX ? b.d() : b.w();
+    const int bands = across > 16 ? 2 : 1;
+    for (int band = 0; band < bands; ++band) {
+        const int a0 = band == 0 ? 0 : across / 2;
+        const int a1 = bands == 1 ? across : (band == 0 ? across / 2 : across);
+        const std::vector<int> parts = splitFrontage(alongX ? b.w() : b.d(), r);
+        int p0 = 0;
+        for (size_t i = 0; i < parts.size(); ++i) {
+            Lot lot;
+            if (alongX) {
+                lot.r = {b.x0 + p0, b.y0 + a0, b.x0 + p0 + parts[i], b.y0 + a1};
+                if (band == 0) lot.sides |= kSideS;
+                if (band == bands - 1) lot.sides |= kSideN;
                 if (i == 0) lot.sides |= kSideW;
                 if (i + 1 == parts.size()) lot.sides |= kSideE;
-                if (i != 0 && i + 1 != parts.size()) inner.push_back(lots.size());
-                lots.push_back(lot);
-                x += parts[i];
+            } else {
+                lot.r = {b.x0 + a0, b.y0 + p0, b.x0 + a1, b.y0 + p0 + parts[i]};
+                if (band == 0) lot.sides |= kSideW;
+                if (band == bands - 1) lot.sides |= kSideE;
+                if (i == 0) lot.sides |= kSideS;
+                if (i + 1 == parts.size()) lot.sides |= kSideN;
             }
-        };
-        auto column = [&](int x0, int x1, uint8_t side) {
-            const int y0 = b.y0 + dS, y1 = b.y1 - dN;
-            const std::vector<int> parts = splitFrontage(y1 - y0, r);
-            int y = y0;
-            for (int p : parts) {
-                Lot lot;
-                lot.r = {x0, y, x1, y + p};
-                lot.sides = side;
-                inner.push_back(lots.size());
-                lots.push_back(lot);
-                y += p;
-            }
-        };
-        row(b.y0, b.y0 + dS, kSideS);
-        row(b.y1 - dN, b.y1, kSideN);
-        column(b.x0, b.x0 + dW, kSideW);
-        column(b.x1 - dE, b.x1, kSideE);
-        Garden g;
-        g.r = {b.x0 + dW, b.y0 + dS, b.x1 - dE, b.y1 - dN};
-        g.closed = block.closed;
-        gardens_.push_back(g);
-        if (!block.closed) {
-            bool any = false;
-            for (size_t i : inner)
-                if (r.chance(1, 6)) lots[i].building = false, any = true;
-            if (!any && !inner.empty())
-                lots[inner[size_t(r.range(0, int(inner.size()) - 1))]].building = false;
-        }
-    } else {
-        // A solid block: one or two rows of lots along the longer side.
-        const bool alongX = b.w() >= b.d();
-        const int across = alongX ? b.d() : b.w();
-        const int bands = across > 16 ? 2 : 1;
-        for (int band = 0; band < bands; ++band) {
-            const int a0 = band == 0 ? 0 : across / 2;
-            const int a1 = bands == 1 ? across : (band == 0 ? across / 2 : across);
-            const std::vector<int> parts = splitFrontage(alongX ? b.w() : b.d(), r);
-            int p0 = 0;
-            for (size_t i = 0; i < parts.size(); ++i) {
-                Lot lot;
-                if (alongX) {
-                    lot.r = {b.x0 + p0, b.y0 + a0, b.x0 + p0 + parts[i], b.y0 + a1};
-                    if (band == 0) lot.sides |= kSideS;
-                    if (band == bands - 1) lot.sides |= kSideN;
-                    if (i == 0) lot.sides |= kSideW;
-                    if (i + 1 == parts.size()) lot.sides |= kSideE;
-                } else {
-                    lot.r = {b.x0 + a0, b.y0 + p0, b.x0 + a1, b.y0 + p0 + parts[i]};
-                    if (band == 0) lot.sides |= kSideW;
-                    if (band == bands - 1) lot.sides |= kSideE;
-                    if (i == 0) lot.sides |= kSideS;
-                    if (i + 1 == parts.size()) lot.sides |= kSideN;
-                }
-                if (i != 0 && i + 1 != parts.size() && r.chance(1, 8)) lot.building = false;
-                lots.push_back(lot);
-                p0 += parts[i];
-            }
+            if (i != 0 && i + 1 != parts.size() && r.chance(1, 8)) lot.building = false;
+            lots.push_back(lot);
+            p0 += parts[i];
         }
     }
+    return lots;
+}
 
+// A building on every built lot (its footprint a hole in the terrain); an empty lot is a yard
+// open to the street, sometimes behind a garden wall with a gate. Returns the lowest eave.
+float TownGenerator::buildLots(const std::vector<Lot>& lots, const Block& block, Pcg32& r) {
     float minEave = 1e30f;
     for (const Lot& lot : lots) {
         if (lot.building) {
@@ -556,7 +624,6 @@ void TownGenerator::buildBlock(Block& block, uint32_t index) {
             addBuilding(lot, block, r, &minEave);
             continue;
         }
-        // An empty lot: a yard open to the street, sometimes behind a garden wall with a gate.
         const float x0 = X(lot.r.x0), x1 = X(lot.r.x1), y0 = Y(lot.r.y0), y1 = Y(lot.r.y1);
         if ((lot.sides & (kSideS | kSideN)) && !(lot.sides & (kSideE | kSideW)) && r.chance(1, 2)) {
             const bool south = (lot.sides & kSideS) != 0;
@@ -571,29 +638,29 @@ void TownGenerator::buildBlock(Block& block, uint32_t index) {
         const float cx = 0.5f * (x0 + x1), cy = 0.5f * (y0 + y1);
         if (r.chance(1, 2)) crates(vec3(cx - 1.0f, cy - 0.5f, ground(cy)), r);
     }
+    return minEave;
+}
 
-    // Courtyard furniture: a well in closed courtyards (and a palm in a corner of a large one),
-    // a tree in open yards.
-    if (perimeter) {
-        const Garden& g = gardens_.back();
-        const float gx0 = X(g.r.x0), gx1 = X(g.r.x1), gy0 = Y(g.r.y0), gy1 = Y(g.r.y1);
-        const float cx = 0.5f * (gx0 + gx1), cy = 0.5f * (gy0 + gy1);
-        if (block.closed) {
-            const float gz = ground(cy);
-            mesh_.frustum(kLimestone, vec3(cx, cy, gz - 0.2f), 0.7f, vec3(cx, cy, gz + 0.8f), 0.7f,
-                          false, true, kWater);
-            if (g.r.w() >= 12 && g.r.d() >= 12)
-                palm(vec3(gx0 + 2.0f, gy0 + 2.0f, ground(gy0 + 2.0f)), r);
-            Aabb court;
-            court.min = vec3(gx0, gy0, ground(gy0));
-            court.max = vec3(gx1, gy1, minEave);
-            info_.closedCourtyards.push_back(court);
-        } else if (g.r.w() >= 8 && g.r.d() >= 8 && r.chance(2, 3)) {
-            if (r.chance(1, 2))
-                tree(vec3(cx, cy, ground(cy)), r);
-            else
-                palm(vec3(cx, cy, ground(cy)), r);
-        }
+// Courtyard furniture: a well in a closed courtyard (and a palm in a corner of a large one; the
+// courtyard up to the lowest eave `minEave` is recorded in TownInfo), a tree in an open yard.
+void TownGenerator::furnishCourtyard(const Garden& g, bool closed, Pcg32& r, float minEave) {
+    const float gx0 = X(g.r.x0), gx1 = X(g.r.x1), gy0 = Y(g.r.y0), gy1 = Y(g.r.y1);
+    const float cx = 0.5f * (gx0 + gx1), cy = 0.5f * (gy0 + gy1);
+    if (closed) {
+        const float gz = ground(cy);
+        mesh_.frustum(kLimestone, vec3(cx, cy, gz - 0.2f), 0.7f, vec3(cx, cy, gz + 0.8f), 0.7f,
+                      false, true, kWater);
+        if (g.r.w() >= 12 && g.r.d() >= 12)
+            palm(vec3(gx0 + 2.0f, gy0 + 2.0f, ground(gy0 + 2.0f)), r);
+        Aabb court;
+        court.min = vec3(gx0, gy0, ground(gy0));
+        court.max = vec3(gx1, gy1, minEave);
+        info_.closedCourtyards.push_back(court);
+    } else if (g.r.w() >= 8 && g.r.d() >= 8 && r.chance(2, 3)) {
+        if (r.chance(1, 2))
+            tree(vec3(cx, cy, ground(cy)), r);
+        else
+            palm(vec3(cx, cy, ground(cy)), r);
     }
 }
 

@@ -128,37 +128,16 @@ shared::SsrConstants makeSsrConstants(const SsrPass& pass, const SsrView& view, 
     return c;
 }
 
-void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, const SsrInputs& in,
-            const SsrView& view, gfx::GpuTimer* timer) {
-    using namespace gfx;
-    // The pass's scope, or with stepScopes one per step (bench/ssr.cpp).
-    const PassScope scope(cmd, pass.stepScopes ? nullptr : timer, "ssr");
-    gfx::GpuTimer* const stepTimer = pass.stepScopes ? timer : nullptr;
-    const auto begin = [&](const char* name) {
-        if (stepTimer) timerBegin(cmd, *stepTimer, name);
-    };
-    const auto end = [&] {
-        if (stepTimer) timerEnd(cmd, *stepTimer);
-    };
-    if (pass.extent.width != gbuffer.extent.width || pass.extent.height != gbuffer.extent.height)
-        fail("ssr: pass extent {}x{} differs from the G-buffer's {}x{} (call resize first)",
-             pass.extent.width, pass.extent.height, gbuffer.extent.width, gbuffer.extent.height);
-    if (!in.direct || !in.sky || !in.indirect) fail("ssr: the three lighting layers are required");
-    const VkImageLayout general = VK_IMAGE_LAYOUT_GENERAL;
-    const VkImageLayout readOnly = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-    if (!pass.settings.enabled) {
-        Barriers(cmd)
-            .use(pass.ssr, transferWrite(general).discarding())
-            .use(pass.hit, transferWrite(general).discarding());
-        clearImage(cmd, pass.ssr, 0.0f);
-        clearImage(cmd, pass.hit, 0.0f);
-        ++pass.frame;
-        return;
-    }
-    pass.constants = makeSsrConstants(pass, view, in.ssao != nullptr);
-    std::memcpy(pass.ubo.data, &pass.constants, sizeof(pass.constants));
-    begin("ssr tiles");
+namespace {
 
+constexpr VkImageLayout kGeneral = VK_IMAGE_LAYOUT_GENERAL;
+constexpr VkImageLayout kReadOnly = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+
+// Stage 1: resets the lists, clears every target and lists the reflective tiles and pixels.
+void recordTiles(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer,
+                 const SsrInputs& in, gfx::GpuTimer* stepTimer) {
+    using namespace gfx;
+    const PassScope step(cmd, stepTimer, "ssr tiles");
     // Reset the lists' indirect arguments to (0, 1, 1, 0), after the previous frame's indirect
     // and compute reads of them (their records).
     Barriers(cmd).use(pass.tileList, transferWrite()).use(pass.pixelList, transferWrite());
@@ -169,10 +148,10 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
     // tiles: the rest of every target must read as "not reflective" (0), so all are cleared
     // first (what the passes would have written there; a clear costs far less than a dispatch).
     Barriers(cmd)
-        .use(pass.hit, transferWrite(general).discarding())
-        .use(pass.color, transferWrite(general).discarding())
-        .use(pass.blurred, transferWrite(general).discarding())
-        .use(pass.ssr, transferWrite(general).discarding())
+        .use(pass.hit, transferWrite(kGeneral).discarding())
+        .use(pass.color, transferWrite(kGeneral).discarding())
+        .use(pass.blurred, transferWrite(kGeneral).discarding())
+        .use(pass.ssr, transferWrite(kGeneral).discarding())
         .use(gbuffer.position, sampled(kCompute))
         .use(gbuffer.normal, sampled(kCompute))
         .use(*in.direct, sampled(kCompute))
@@ -191,15 +170,19 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
     bindPipeline(cmd, pass.tiles);
     pushBindings(cmd, pass.tiles,
                  Bindings()
-                     .sampled(0, gbuffer.position.view, s, readOnly)
-                     .sampled(1, gbuffer.normal.view, s, readOnly)
+                     .sampled(0, gbuffer.position.view, s, kReadOnly)
+                     .sampled(1, gbuffer.normal.view, s, kReadOnly)
                      .buffer(2, pass.ubo)
                      .buffer(3, pass.tileList)
                      .buffer(4, pass.pixelList));
     dispatchThreads(cmd, pass.tiles, pass.extent.width, pass.extent.height);
-    end();
-    begin("ssr march");
+}
 
+// Stage 2: marches the listed pixels at half resolution (hit and colour targets).
+void recordMarch(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer,
+                 const SsrInputs& in, gfx::GpuTimer* stepTimer) {
+    using namespace gfx;
+    const PassScope step(cmd, stepTimer, "ssr march");
     // The lists as the tiles pass left them, read as indirect arguments and by the shaders.
     const Use listed = indirectRead() | storageRead(kCompute);
     Barriers(cmd)
@@ -208,55 +191,96 @@ void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, cons
         .use(pass.pixelList, listed)
         .use(pass.tileList, listed);
 
+    const VkSampler s = pass.pointSampler;
     bindPipeline(cmd, pass.march);
     pushBindings(cmd, pass.march,
                  Bindings()
-                     .sampled(0, gbuffer.position.view, s, readOnly)
-                     .sampled(1, gbuffer.normal.view, s, readOnly)
-                     .sampled(2, in.direct->view, s, readOnly)
-                     .sampled(3, in.sky->view, s, readOnly)
-                     .sampled(4, in.indirect->view, s, readOnly)
+                     .sampled(0, gbuffer.position.view, s, kReadOnly)
+                     .sampled(1, gbuffer.normal.view, s, kReadOnly)
+                     .sampled(2, in.direct->view, s, kReadOnly)
+                     .sampled(3, in.sky->view, s, kReadOnly)
+                     .sampled(4, in.indirect->view, s, kReadOnly)
                      .buffer(5, pass.ubo)
                      .buffer(6, pass.pixelList)
-                     .image(7, pass.hit.view, general)
-                     .image(8, pass.color.view, general)
+                     .image(7, pass.hit.view, kGeneral)
+                     .image(8, pass.color.view, kGeneral)
                      // Without SSAO the sky layer stands in (the shader does not read it then).
-                     .sampled(9, (in.ssao ? in.ssao : in.sky)->view, s, readOnly));
+                     .sampled(9, (in.ssao ? in.ssao : in.sky)->view, s, kReadOnly));
     vkCmdDispatchIndirect(cmd, pass.pixelList.buffer, 0);
-    end();
-    begin("ssr blur");
+}
+
+// Stage 3: blurs the marched colour by roughness over the listed tiles.
+void recordBlur(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer,
+                gfx::GpuTimer* stepTimer) {
+    using namespace gfx;
+    const PassScope step(cmd, stepTimer, "ssr blur");
     Barriers(cmd)
-        .use(pass.color, sampled(kCompute, general))
+        .use(pass.color, sampled(kCompute, kGeneral))
         .use(pass.blurred, storageWrite(kCompute));
 
+    const VkSampler s = pass.pointSampler;
     bindPipeline(cmd, pass.blur);
     pushBindings(cmd, pass.blur,
                  Bindings()
-                     .sampled(0, pass.color.view, s, general)
-                     .sampled(1, gbuffer.position.view, s, readOnly)
-                     .sampled(2, gbuffer.normal.view, s, readOnly)
+                     .sampled(0, pass.color.view, s, kGeneral)
+                     .sampled(1, gbuffer.position.view, s, kReadOnly)
+                     .sampled(2, gbuffer.normal.view, s, kReadOnly)
                      .buffer(3, pass.ubo)
-                     .image(4, pass.blurred.view, general)
+                     .image(4, pass.blurred.view, kGeneral)
                      .buffer(5, pass.tileList));
     vkCmdDispatchIndirect(cmd, pass.tileList.buffer, 0);
-    end();
-    begin("ssr upsample");
+}
+
+// Stage 4: upsamples the blurred reflection to full resolution over the listed tiles.
+void recordUpsample(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer,
+                    const SsrInputs& in, gfx::GpuTimer* stepTimer) {
+    using namespace gfx;
+    const PassScope step(cmd, stepTimer, "ssr upsample");
     Barriers(cmd)
-        .use(pass.blurred, sampled(kCompute, general))
+        .use(pass.blurred, sampled(kCompute, kGeneral))
         .use(pass.ssr, storageWrite(kCompute));
 
+    const VkSampler s = pass.pointSampler;
     bindPipeline(cmd, pass.upsample);
     pushBindings(cmd, pass.upsample,
                  Bindings()
-                     .sampled(0, pass.blurred.view, s, general)
-                     .sampled(1, gbuffer.position.view, s, readOnly)
-                     .sampled(2, gbuffer.normal.view, s, readOnly)
-                     .sampled(3, in.sky->view, s, readOnly)
+                     .sampled(0, pass.blurred.view, s, kGeneral)
+                     .sampled(1, gbuffer.position.view, s, kReadOnly)
+                     .sampled(2, gbuffer.normal.view, s, kReadOnly)
+                     .sampled(3, in.sky->view, s, kReadOnly)
                      .buffer(4, pass.ubo)
-                     .image(5, pass.ssr.view, general)
+                     .image(5, pass.ssr.view, kGeneral)
                      .buffer(6, pass.tileList));
     vkCmdDispatchIndirect(cmd, pass.tileList.buffer, 0);
-    end();
+}
+
+} // namespace
+
+void record(VkCommandBuffer cmd, SsrPass& pass, const GBufferPass& gbuffer, const SsrInputs& in,
+            const SsrView& view, gfx::GpuTimer* timer) {
+    using namespace gfx;
+    // The pass's scope, or with stepScopes one per step (bench/ssr.cpp).
+    const PassScope scope(cmd, pass.stepScopes ? nullptr : timer, "ssr");
+    gfx::GpuTimer* const stepTimer = pass.stepScopes ? timer : nullptr;
+    if (pass.extent.width != gbuffer.extent.width || pass.extent.height != gbuffer.extent.height)
+        fail("ssr: pass extent {}x{} differs from the G-buffer's {}x{} (call resize first)",
+             pass.extent.width, pass.extent.height, gbuffer.extent.width, gbuffer.extent.height);
+    if (!in.direct || !in.sky || !in.indirect) fail("ssr: the three lighting layers are required");
+    if (!pass.settings.enabled) {
+        Barriers(cmd)
+            .use(pass.ssr, transferWrite(kGeneral).discarding())
+            .use(pass.hit, transferWrite(kGeneral).discarding());
+        clearImage(cmd, pass.ssr, 0.0f);
+        clearImage(cmd, pass.hit, 0.0f);
+        ++pass.frame;
+        return;
+    }
+    pass.constants = makeSsrConstants(pass, view, in.ssao != nullptr);
+    std::memcpy(pass.ubo.data, &pass.constants, sizeof(pass.constants));
+    recordTiles(cmd, pass, gbuffer, in, stepTimer);
+    recordMarch(cmd, pass, gbuffer, in, stepTimer);
+    recordBlur(cmd, pass, gbuffer, stepTimer);
+    recordUpsample(cmd, pass, gbuffer, in, stepTimer);
     ++pass.frame;
 }
 

@@ -304,16 +304,17 @@ std::array<bool, 9> rainVisibleClusters(const sh::RainConstants& c) {
     return visible;
 }
 
-void record(VkCommandBuffer cmd, RainSimulatePass& pass, const RainInputs& in,
-            const gfx::Image& positions, gfx::GpuTimer* timer) {
-    using namespace gfx;
+namespace {
+
+// This step's constants (shaders/shared/rain.h RainConstants): the camera and its window of 9
+// clusters, the slab `plan` spawns into, the rain map, the drops' and streaks' looks, the fog and
+// the main light's shadow cascades.
+sh::RainConstants makeRainConstants(const RainSimulatePass& pass, const RainInputs& in,
+                                    const RainSpawnPlan& plan, const gfx::Image& positions) {
     const RainSettings& s = pass.settings;
-    const RainSpawnPlan plan = planRainSpawn(pass, in);
     const float top = in.camera.position.z + s.above;
     const float bottom = in.camera.position.z - s.below;
-
-    sh::RainConstants& c = pass.constants;
-    c = {};
+    sh::RainConstants c{};
     c.viewProj = in.camera.projection(in.aspect) * in.camera.view();
     c.camera = vec4(in.camera.position, s.timeStep);
     c.forward = vec4(in.camera.forward(), s.collisionThickness);
@@ -350,12 +351,14 @@ void record(VkCommandBuffer cmd, RainSimulatePass& pass, const RainInputs& in,
     for (int i = 0; i < 4; ++i)
         c.cascade[i] = shadows ? (*in.cascades)[size_t(i)].worldToShadow : mat4(1.0f);
     c.shadow = vec4(shadows ? float(in.shadows->size) : 1.0f, 0.0f, shadows ? 1.0f : 0.0f, 0.0f);
-    std::memcpy(pass.constantsUbo.data, &c, sizeof(c));
-    pass.fog = in.fog;
-    pass.shadows = shadows ? in.shadows : nullptr;
-    pass.visible = rainVisibleClusters(c);
+    return c;
+}
 
-    if (timer) timerBegin(cmd, *timer, "rain simulate");
+// The simulation's commands: clears the destination side's counters (all of them after a
+// reset), then 1. update, 2. spawn, 3. finalize, and the statistics copy.
+void recordSimulation(VkCommandBuffer cmd, RainSimulatePass& pass, const RainSpawnPlan& plan,
+                      const gfx::Image& positions) {
+    using namespace gfx;
     const uint32_t src = pass.current, dst = 1u - pass.current;
     // The counters are cleared after the previous step's readers (indirect draws and dispatches,
     // the streak shaders, the statistics copy): their record says which.
@@ -422,8 +425,24 @@ void record(VkCommandBuffer cmd, RainSimulatePass& pass, const RainInputs& in,
     const VkBufferCopy copy{0, 0, pass.counters.size};
     vkCmdCopyBuffer(cmd, pass.counters.buffer, pass.statsReadback.buffer, 1, &copy);
     use(cmd, pass.statsReadback, hostRead());
-    if (timer) timerEnd(cmd, *timer);
+}
 
+} // namespace
+
+void record(VkCommandBuffer cmd, RainSimulatePass& pass, const RainInputs& in,
+            const gfx::Image& positions, gfx::GpuTimer* timer) {
+    const RainSpawnPlan plan = planRainSpawn(pass, in);
+    pass.constants = makeRainConstants(pass, in, plan, positions);
+    std::memcpy(pass.constantsUbo.data, &pass.constants, sizeof(pass.constants));
+    const bool shadows = in.shadows && in.cascades;
+    pass.fog = in.fog;
+    pass.shadows = shadows ? in.shadows : nullptr;
+    pass.visible = rainVisibleClusters(pass.constants);
+    {
+        const PassScope scope(cmd, timer, "rain simulate");
+        recordSimulation(cmd, pass, plan, positions);
+    }
+    const uint32_t dst = 1u - pass.current;
     pass.current = dst;
     pass.spawnKey += uint64_t(plan.perCluster) * 9;
     pass.spawnCarry = plan.carry;

@@ -396,32 +396,33 @@ double deltaTSeconds(double y) {
     return -20.0 + 32.0 * u * u;
 }
 
-SpaResult spaCompute(const SpaInput& in) {
-    SpaResult r;
-    // 3.1: time scales. UT = local - time zone (+ ΔUT1); JDE = JD + ΔT / 86400.
+namespace {
+
+// The time scales of the SPA's section 3.1.
+struct SpaTimes {
+    double jd = 0.0;  // Julian day (UT)
+    double jc = 0.0;  // Julian century
+    double jce = 0.0; // Julian ephemeris century
+    double jme = 0.0; // Julian ephemeris millennium
+};
+
+// 3.1: time scales. UT = local - time zone (+ ΔUT1); JDE = JD + ΔT / 86400.
+SpaTimes spaTimes(const SpaInput& in) {
+    SpaTimes t;
     const double utHours =
         in.hour + in.minute / 60.0 + (in.second + in.deltaUt1Seconds) / 3600.0 - in.timezoneHours;
-    const double jd = julianDay(in.year, in.month, in.day, utHours);
-    const double jde = jd + in.deltaTSeconds / 86400.0;
-    const double jc = (jd - 2451545.0) / 36525.0;
-    const double jce = (jde - 2451545.0) / 36525.0;
-    const double jme = jce / 10.0;
-    r.julianDay = jd;
+    t.jd = julianDay(in.year, in.month, in.day, utHours);
+    const double jde = t.jd + in.deltaTSeconds / 86400.0;
+    t.jc = (t.jd - 2451545.0) / 36525.0;
+    t.jce = (jde - 2451545.0) / 36525.0;
+    t.jme = t.jce / 10.0;
+    return t;
+}
 
-    // 3.2: Earth heliocentric longitude, latitude (radians -> degrees) and radius vector.
-    const double L = wrap360(earthValue({kL0, kL1, kL2, kL3, kL4, kL5}, jme) * kRadToDeg);
-    const double B = earthValue({kB0, kB1}, jme) * kRadToDeg;
-    const double R = earthValue({kR0, kR1, kR2, kR3, kR4}, jme);
-    r.heliocentricLongitudeDeg = L;
-    r.heliocentricLatitudeDeg = B;
-    r.radiusAu = R;
-
-    // 3.3: geocentric longitude and latitude.
-    const double theta = wrap360(L + 180.0);
-    const double beta = -B;
-
-    // 3.4: nutation. X0..X4: mean elongation of the moon from the sun, mean anomaly of the sun,
-    // of the moon, the moon's argument of latitude, longitude of its ascending node (degrees).
+// 3.4: nutation in longitude and obliquity (degrees) into r. X0..X4: mean elongation of the
+// moon from the sun, mean anomaly of the sun, of the moon, the moon's argument of latitude,
+// longitude of its ascending node (degrees).
+void spaNutation(double jce, SpaResult& r) {
     const double x[5] = {
         polynomial3(297.85036, 445267.111480, -0.0019142, 1.0 / 189474.0, jce),
         polynomial3(357.52772, 35999.050340, -0.0001603, -1.0 / 300000.0, jce),
@@ -436,12 +437,13 @@ SpaResult spaCompute(const SpaInput& in) {
         sumPsi += (t.a + t.b * jce) * sinDeg(arg);
         sumEps += (t.c + t.d * jce) * cosDeg(arg);
     }
-    const double dPsi = sumPsi / 36000000.0;
-    const double dEps = sumEps / 36000000.0;
-    r.nutationLongitudeDeg = dPsi;
-    r.nutationObliquityDeg = dEps;
+    r.nutationLongitudeDeg = sumPsi / 36000000.0;
+    r.nutationObliquityDeg = sumEps / 36000000.0;
+}
 
-    // 3.5: true obliquity of the ecliptic (Laskar's polynomial in U = JME / 10, arcseconds).
+// 3.5: true obliquity of the ecliptic (Laskar's polynomial in U = JME / 10, arcseconds) plus the
+// nutation in obliquity, degrees.
+double spaTrueObliquity(double jme, double dEps) {
     const double u = jme / 10.0;
     const double eps0 =
         84381.448 +
@@ -452,16 +454,27 @@ SpaResult spaCompute(const SpaInput& in) {
                             u * (-249.67 +
                                  u * (-39.05 +
                                       u * (7.12 + u * (27.87 + u * (5.79 + u * 2.45)))))))));
-    const double eps = eps0 / 3600.0 + dEps;
-    r.trueObliquityDeg = eps;
+    return eps0 / 3600.0 + dEps;
+}
+
+// 3.3, 3.6-3.11: the sun's geocentric position (from r's heliocentric position, nutation and
+// obliquity): apparent longitude, right ascension, declination and the observer's local hour
+// angle, into r.
+void spaGeocentric(const SpaTimes& t, const SpaInput& in, SpaResult& r) {
+    // 3.3: geocentric longitude and latitude.
+    const double theta = wrap360(r.heliocentricLongitudeDeg + 180.0);
+    const double beta = -r.heliocentricLatitudeDeg;
+    const double dPsi = r.nutationLongitudeDeg;
+    const double eps = r.trueObliquityDeg;
 
     // 3.6-3.7: aberration correction and apparent sun longitude.
-    const double dTau = -20.4898 / (3600.0 * R);
+    const double dTau = -20.4898 / (3600.0 * r.radiusAu);
     const double lambda = theta + dPsi + dTau;
     r.apparentLongitudeDeg = lambda;
 
     // 3.8: apparent sidereal time at Greenwich.
-    const double nu0 = wrap360(280.46061837 + 360.98564736629 * (jd - 2451545.0) +
+    const double jc = t.jc;
+    const double nu0 = wrap360(280.46061837 + 360.98564736629 * (t.jd - 2451545.0) +
                                jc * jc * (0.000387933 - jc / 38710000.0));
     const double nu = nu0 + dPsi * cosDeg(eps);
 
@@ -476,9 +489,15 @@ SpaResult spaCompute(const SpaInput& in) {
     r.declinationDeg = delta;
 
     // 3.11: observer local hour angle (longitude east positive).
-    const double H = wrap360(nu + in.longitudeDeg - alpha);
-    r.hourAngleDeg = H;
+    r.hourAngleDeg = wrap360(nu + in.longitudeDeg - alpha);
+}
 
+// 3.12-3.15: the topocentric position (from r's geocentric one): declination and hour angle
+// with the sun's parallax, elevation, zenith (with and without refraction) and azimuth, into r.
+void spaTopocentric(const SpaInput& in, SpaResult& r) {
+    const double R = r.radiusAu;
+    const double H = r.hourAngleDeg;
+    const double delta = r.declinationDeg;
     // 3.12: topocentric right ascension and declination (parallax of the sun, with the
     // observer on the reference ellipsoid at height E).
     const double xi = 8.794 / (3600.0 * R);
@@ -518,6 +537,26 @@ SpaResult spaCompute(const SpaInput& in) {
                                                         tanDeg(deltaPrime) * cosDeg(phi)) *
                          kRadToDeg;
     r.azimuthDeg = wrap360(gamma + 180.0);
+}
+
+} // namespace
+
+// The SPA's stages in the paper's order (its section numbers in each stage).
+SpaResult spaCompute(const SpaInput& in) {
+    SpaResult r;
+    const SpaTimes t = spaTimes(in);
+    r.julianDay = t.jd;
+
+    // 3.2: Earth heliocentric longitude, latitude (radians -> degrees) and radius vector.
+    r.heliocentricLongitudeDeg =
+        wrap360(earthValue({kL0, kL1, kL2, kL3, kL4, kL5}, t.jme) * kRadToDeg);
+    r.heliocentricLatitudeDeg = earthValue({kB0, kB1}, t.jme) * kRadToDeg;
+    r.radiusAu = earthValue({kR0, kR1, kR2, kR3, kR4}, t.jme);
+
+    spaNutation(t.jce, r);
+    r.trueObliquityDeg = spaTrueObliquity(t.jme, r.nutationObliquityDeg);
+    spaGeocentric(t, in, r);
+    spaTopocentric(in, r);
     return r;
 }
 

@@ -9,7 +9,12 @@
 // texel (rgb in-scattering, a transmittance: the fog_inscatter / fog_transmittance layers).
 // Over it all the rain layer (render/rain_pass.h: premultiplied streaks, fogged one by one,
 // docs/rain.md): combined = combined (1 - rain.a) + rain.rgb.
+// With the physically based sky (L.terms.w = 1, docs/sky.md) the background is the sky-view
+// LUTs of the sun and the night light times their irradiances, the sun's limb-darkened disc
+// through the transmittance LUT, under the overcast layer (cover c: (1 - c) clear + c overcast),
+// plus the night-sky floor.
 #version 460
+#include "shared/atmosphere.h"
 #include "shared/fog.h"
 #include "shared/frame.h"
 #include "shared/sky.h"
@@ -33,6 +38,33 @@ layout(std140, set = 0, binding = 8) uniform FogBlock {
     FogConstants F;
 };
 layout(set = 0, binding = 9) uniform sampler2D rainLayer; // premultiplied rgb, a coverage
+layout(set = 0, binding = 10) uniform sampler2D skyViewSun;   // render/sky_pass.h
+layout(set = 0, binding = 11) uniform sampler2D skyViewNight;
+layout(set = 0, binding = 12) uniform sampler2D transmittanceLut;
+layout(std140, set = 0, binding = 13) uniform SunBlock {
+    AtmosphereConstants S;
+};
+layout(std140, set = 0, binding = 14) uniform NightBlock {
+    AtmosphereConstants N;
+};
+
+// The physically based sky's radiance along the unit world direction d.
+vec3 physicalSky(vec3 d) {
+    float r = S.radii.x + S.camera.w;
+    vec3 s = S.sunDirection.xyz;
+    vec3 clear = atmosphereSampleSkyView(skyViewSun, S, r, d, s) * S.sunIrradiance.rgb +
+                 atmosphereSampleSkyView(skyViewNight, N, r, d, N.sunDirection.xyz) *
+                     N.sunIrradiance.rgb;
+    // The sun's disc, limb-darkened, seen through the atmosphere (nothing below the horizon).
+    float angle = acos(clamp(dot(d, s), -1.0, 1.0));
+    if (angle < S.radii.w) {
+        vec3 T = atmosphereSampleTransmittance(transmittanceLut, S, r, d.z);
+        clear += S.sunIrradiance.rgb * T * atmosphereLimbDarkening(angle, S.radii.w) *
+                 atmosphereSunDiscRadiance(S.radii.w);
+    }
+    float cover = S.cloud.x;
+    return (1.0 - cover) * clear + cover * S.overcast.rgb + S.skyFloor.rgb;
+}
 
 vec4 overRain(vec3 c, ivec2 px) {
     vec4 r = texelFetch(rainLayer, px, 0);
@@ -63,9 +95,13 @@ void main() {
     vec2 ndc = inUv * 2.0 - 1.0;
     vec4 far = L.invViewProj * vec4(ndc, 1.0, 1.0);
     vec3 d = normalize(far.xyz / far.w - L.camera.xyz);
-    vec3 e = skyAmbientCube(d, L.sky[0].rgb, L.sky[1].rgb, L.sky[2].rgb, L.sky[3].rgb, L.sky[4].rgb,
-                            L.sky[5].rgb);
-    outLit = vec4(e / kSharedPi, 1.0);
+    if (L.terms.w > 0.5) {
+        outLit = vec4(physicalSky(d), 1.0);
+    } else {
+        vec3 e = skyAmbientCube(d, L.sky[0].rgb, L.sky[1].rgb, L.sky[2].rgb, L.sky[3].rgb,
+                                L.sky[4].rgb, L.sky[5].rgb);
+        outLit = vec4(e / kSharedPi, 1.0);
+    }
     outFog = fogTexel(F.camera.w);
     outCombined = overRain(fogApply(outLit.rgb, outFog), px);
 }

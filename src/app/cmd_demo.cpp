@@ -262,7 +262,7 @@ runtime::FrameOutput Demo::render(const render::Camera& camera, double hour,
     runtime::FrameRequest request;
     request.camera = camera;
     request.hour = hour;
-    request.weather = evaluate(weather(weatherName), hour);
+    request.weather = evaluate(weather(weatherName), hour, renderer_->source().location());
     runtime::FrameOptions options;
     options.width = size.width;
     options.height = size.height;

@@ -104,7 +104,12 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     runtime::FrameRequest request;
     request.camera = o.camera.empty() ? runtime::defaultCamera(*world) : camera;
     request.hour = o.hour;
-    request.weather = evaluate(preset, o.hour);
+    // A version-2 preset follows the sun's elevation at the bake's place and date; a version-1
+    // (clock-keyed) one used far from where it was tuned gets a warning (docs/sun-and-weather.md).
+    const GeoLocation& where = renderer->source().location();
+    if (const std::string warning = clockKeyedWarning(preset, where); !warning.empty())
+        logWarn("{}", warning);
+    request.weather = evaluate(preset, o.hour, where);
     runtime::FrameOptions options;
     options.width = extent.width;
     options.height = extent.height;
@@ -217,8 +222,9 @@ MERIDIAN_COMMAND(
                        "Henyey-Greenstein g of the fog (default: the weather's)")
             ->check(CLI::Range(-0.99f, 0.99f));
         cmd.add_flag("!--no-rain", o->rain, "GPU rain off (docs/rain.md)");
-        cmd.add_option("--rain-path", o->rainPath,
-                       "Rain streaks by geometry shader or instancing (default: gs where supported)")
+        cmd.add_option(
+               "--rain-path", o->rainPath,
+               "Rain streaks by geometry shader or instancing (default: gs where supported)")
             ->check(CLI::IsMember({"gs", "instanced"}));
         cmd.add_flag("--validation", o->validation,
                      "Enable the Vulkan validation layer; any message is an error");

@@ -2,6 +2,8 @@
 
 #include "core/error.h"
 #include "core/file.h"
+#include "core/log.h"
+#include "core/sun.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -32,6 +34,17 @@ template <typename T>
 T Curve<T>::evaluate(double hour) const {
     if (keys.empty()) return T{};
     if (keys.size() == 1) return keys.front().value;
+    if (!wraps) {
+        // Keyed by the sun's elevation: clamped at both ends.
+        if (!(hour > keys.front().hour)) return keys.front().value;
+        if (hour >= keys.back().hour) return keys.back().value;
+        auto next = std::upper_bound(keys.begin(), keys.end(), hour,
+                                     [](double v, const Key& k) { return v < k.hour; });
+        const Key& a = *(next - 1);
+        const Key& b = *next;
+        const float t = float((hour - a.hour) / (b.hour - a.hour));
+        return a.value + (b.value - a.value) * t;
+    }
     const double h = wrapHour(hour);
     // First key after h; if none (or h before the first key), the segment wraps through
     // midnight, from the last key to the first key of the next day.
@@ -84,11 +97,53 @@ WeatherState mix(const WeatherState& a, const WeatherState& b, float t) {
     s.rain = glm::mix(a.rain, b.rain, t);
     s.wetness = glm::mix(a.wetness, b.wetness, t);
     s.exposureEv = glm::mix(a.exposureEv, b.exposureEv, t);
+    s.atmosphere.groundAlbedo = glm::mix(a.atmosphere.groundAlbedo, b.atmosphere.groundAlbedo, t);
+    s.atmosphere.turbidity = glm::mix(a.atmosphere.turbidity, b.atmosphere.turbidity, t);
+    s.atmosphere.ozone = glm::mix(a.atmosphere.ozone, b.atmosphere.ozone, t);
+    s.physicalSky = t < 0.5f ? a.physicalSky : b.physicalSky;
+    s.clouds.cover = glm::mix(a.clouds.cover, b.clouds.cover, t);
+    s.clouds.transmittance = glm::mix(a.clouds.transmittance, b.clouds.transmittance, t);
     return s;
 }
 
 WeatherState evaluate(const WeatherPreset& p, double hour) {
+    return evaluate(p, hour, GeoLocation{});
+}
+
+WeatherState evaluate(const WeatherPreset& p, double hour, const GeoLocation& where) {
+    return evaluate(p, hour, solarPosition(where, hour).elevationDeg);
+}
+
+std::string clockKeyedWarning(const WeatherPreset& p, const GeoLocation& where) {
+    if (p.version >= 2) return "";
+    const GeoLocation tuned;
+    auto dayOfYear = [](int month, int day) {
+        static constexpr int kStart[12] = {0, 31, 59, 90, 120, 151, 181, 212, 243, 273, 304, 334};
+        return kStart[std::clamp(month, 1, 12) - 1] + day;
+    };
+    int days = std::abs(dayOfYear(where.month, where.day) - dayOfYear(tuned.month, tuned.day));
+    days = std::min(days, 365 - days);
+    const double dLat = std::abs(where.latitudeDeg - tuned.latitudeDeg);
+    if (dLat <= 15.0 && days <= 45) return "";
+    return fmt::format("weather '{}' ({}) is a version-1 preset keyed by the clock hour, tuned for "
+                       "{} N on {:02}-{:02}; at latitude {:.1f} on {:04}-{:02}-{:02} its hours do "
+                       "not match the sun (use a version-2 preset, keyed by the sun's elevation: "
+                       "docs/sun-and-weather.md)",
+                       p.name, p.source, tuned.latitudeDeg, tuned.month, tuned.day,
+                       where.latitudeDeg, where.year, where.month, where.day);
+}
+
+WeatherState evaluate(const WeatherPreset& p, double hour, double sunElevationDeg) {
     WeatherState s;
+    // Version 2 reads every curve at the sun's elevation (Curve::wraps is false for them).
+    if (p.version >= 2) hour = sunElevationDeg;
+    s.physicalSky = p.version >= 2;
+    if (!p.groundAlbedo.keys.empty()) s.atmosphere.groundAlbedo = p.groundAlbedo.evaluate(hour);
+    if (!p.turbidity.keys.empty()) s.atmosphere.turbidity = p.turbidity.evaluate(hour);
+    if (!p.ozone.keys.empty()) s.atmosphere.ozone = p.ozone.evaluate(hour);
+    if (!p.cloudCover.keys.empty()) s.clouds.cover = p.cloudCover.evaluate(hour);
+    if (!p.cloudTransmittance.keys.empty())
+        s.clouds.transmittance = p.cloudTransmittance.evaluate(hour);
     s.mainLightColour = p.mainLightColour.evaluate(hour);
     s.mainLightIntensity = p.mainLightIntensity.evaluate(hour);
     for (int f = 0; f < 6; ++f) s.sky.faces[f] = p.sky[f].evaluate(hour);
@@ -165,6 +220,8 @@ const char* typeName(const json& j) {
 class Parser {
   public:
     explicit Parser(std::string source) : source_(std::move(source)) {}
+    // Version 2: keys are the sun's elevation in degrees, [-90, 90], not wrapping.
+    bool elevationKeys = false;
 
     [[noreturn]] void bad(const std::string& where, const std::string& what) const {
         if (where.empty()) fail("{}: {}", source_, what);
@@ -223,28 +280,34 @@ class Parser {
     template <typename T, typename ValueFn>
     Curve<T> curve(const json& j, const std::string& where, bool isConstant, ValueFn value) const {
         Curve<T> c;
+        c.wraps = !elevationKeys;
+        const char* keyName = elevationKeys ? "elevation" : "hour";
         if (isConstant) {
             c.keys.push_back({0.0, value(j, where)});
             return c;
         }
         if (!j.is_array() || j.empty())
-            bad(where,
-                fmt::format("expected a constant or a non-empty array of [hour, value] keys, "
-                            "got {}",
-                            j.is_array() ? "an empty array" : typeName(j)));
+            bad(where, fmt::format("expected a constant or a non-empty array of [{}, value] keys, "
+                                   "got {}",
+                                   keyName, j.is_array() ? "an empty array" : typeName(j)));
         for (size_t i = 0; i < j.size(); ++i) {
             const std::string at = fmt::format("{}[{}]", where, i);
             const json& key = j[i];
-            if (!key.is_array() || key.size() != 2) bad(at, "expected a key [hour, value]");
+            if (!key.is_array() || key.size() != 2)
+                bad(at, fmt::format("expected a key [{}, value]", keyName));
             if (!key[0].is_number())
-                bad(at, fmt::format("hour: expected a number, got {}", typeName(key[0])));
+                bad(at, fmt::format("{}: expected a number, got {}", keyName, typeName(key[0])));
             const double hour = key[0].get<double>();
-            if (!(hour >= 0.0 && hour < 24.0))
+            if (elevationKeys) {
+                if (!(hour >= -90.0 && hour <= 90.0))
+                    bad(at, fmt::format("elevation {} outside [-90, 90] degrees", hour));
+            } else if (!(hour >= 0.0 && hour < 24.0)) {
                 bad(at, fmt::format("hour {} outside [0, 24)", hour));
+            }
             if (!c.keys.empty() && hour <= c.keys.back().hour)
-                bad(at, fmt::format("hour {} is not after the previous key's {} (keys must be "
-                                    "sorted by increasing hour)",
-                                    hour, c.keys.back().hour));
+                bad(at, fmt::format("{} {} is not after the previous key's {} (keys must be "
+                                    "sorted by increasing {})",
+                                    keyName, hour, c.keys.back().hour, keyName));
             c.keys.push_back({hour, value(key[1], at)});
         }
         return c;
@@ -287,15 +350,25 @@ WeatherPreset parseWeather(const std::string& text, const std::string& source) {
         if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
         p.bad("", "invalid JSON: " + what);
     }
-    p.object(root, "",
-             {"version", "name", "description", "main_light", "sky", "fog", "rain", "exposure_ev"});
     WeatherPreset w;
     w.source = source;
 
+    if (!root.is_object()) p.bad("", fmt::format("expected an object, got {}", typeName(root)));
     const json& version = p.field(root, "", "version");
-    if (!version.is_number_integer() || version.get<int64_t>() != 1)
-        p.bad("version",
-              fmt::format("unsupported version {} (this build reads version 1)", version.dump()));
+    if (!version.is_number_integer() ||
+        (version.get<int64_t>() != 1 && version.get<int64_t>() != 2))
+        p.bad("version", fmt::format("unsupported version {} (this build reads versions 1 and 2)",
+                                     version.dump()));
+    w.version = int(version.get<int64_t>());
+    p.elevationKeys = w.version == 2;
+    if (w.version == 1)
+        p.object(
+            root, "",
+            {"version", "name", "description", "main_light", "sky", "fog", "rain", "exposure_ev"});
+    else
+        p.object(root, "",
+                 {"version", "name", "description", "atmosphere", "clouds", "fog", "rain",
+                  "exposure_ev"});
     const json& name = p.field(root, "", "name");
     if (!name.is_string() || name.get<std::string>().empty())
         p.bad("name", "expected a non-empty string");
@@ -305,14 +378,39 @@ WeatherPreset parseWeather(const std::string& text, const std::string& source) {
         w.description = it->get<std::string>();
     }
 
-    const json& light =
-        p.object(p.field(root, "", "main_light"), "main_light", {"colour", "intensity"});
-    w.mainLightColour = p.colour(light, "main_light", "colour", kNonNegative);
-    w.mainLightIntensity = p.scalar(light, "main_light", "intensity", kNonNegative);
+    // Version 2: the light and the sky come from the atmosphere (docs/sky.md); its parameters
+    // and the clouds are optional.
+    if (w.version == 2) {
+        if (auto it = root.find("atmosphere"); it != root.end()) {
+            const json& a = p.object(*it, "atmosphere", {"ground_albedo", "turbidity", "ozone"});
+            if (a.contains("ground_albedo"))
+                w.groundAlbedo = p.colour(a, "atmosphere", "ground_albedo", kUnit);
+            if (a.contains("turbidity"))
+                w.turbidity =
+                    p.scalar(a, "atmosphere", "turbidity", Range{0.0, 50.0, false, false});
+            if (a.contains("ozone"))
+                w.ozone = p.scalar(a, "atmosphere", "ozone", Range{0.0, 10.0, false, false});
+        }
+        if (auto it = root.find("clouds"); it != root.end()) {
+            const json& c = p.object(*it, "clouds", {"cover", "transmittance"});
+            if (c.contains("cover")) w.cloudCover = p.scalar(c, "clouds", "cover", kUnit);
+            if (c.contains("transmittance"))
+                w.cloudTransmittance = p.scalar(c, "clouds", "transmittance", kUnit);
+        }
+    }
 
-    // Sky: either the three-band form (up, horizon, ground) or all six cube faces.
-    const json& sky = p.field(root, "", "sky");
-    if (sky.is_object() && sky.contains("up")) {
+    const json& sky = w.version == 1 ? p.field(root, "", "sky") : json();
+    if (w.version == 1) {
+        const json& light =
+            p.object(p.field(root, "", "main_light"), "main_light", {"colour", "intensity"});
+        w.mainLightColour = p.colour(light, "main_light", "colour", kNonNegative);
+        w.mainLightIntensity = p.scalar(light, "main_light", "intensity", kNonNegative);
+    }
+
+    // Sky (version 1): either the three-band form (up, horizon, ground) or all six cube faces.
+    if (w.version == 2) {
+        // No hand-made sky: the frame computes it.
+    } else if (sky.is_object() && sky.contains("up")) {
         p.object(sky, "sky", {"up", "horizon", "ground"});
         const ColourCurve up = p.colour(sky, "sky", "up", kNonNegative);
         const ColourCurve horizon = p.colour(sky, "sky", "horizon", kNonNegative);
@@ -371,7 +469,14 @@ WeatherPreset loadWeather(const std::string& nameOrPath) {
                  nameOrPath, fmt::join(names, ", "));
         path = dataPath("weather/" + nameOrPath + ".json");
     }
-    return parseWeather(readTextFile(path), path.string());
+    WeatherPreset w = parseWeather(readTextFile(path), path.string());
+    if (w.version == 1)
+        logWarn("{}: a version-1 weather preset: its curves are keyed by the clock hour (tuned for "
+                "one place and season), and its light and sky are hand-made; version 2 keys them "
+                "by the sun's elevation and takes light and sky from the atmosphere "
+                "(docs/sun-and-weather.md)",
+                path.string());
+    return w;
 }
 
 std::vector<std::string> weatherPresetNames() {

@@ -29,7 +29,7 @@ void resize(gfx::Context& ctx, ComposePass& pass, VkExtent2D extent) {
 
 void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
             const LightingPass& lighting, const gfx::Image& ssao, const gfx::Image& ssr,
-            const FogPass& fog, const gfx::Image& rain) {
+            const FogPass& fog, const gfx::Image& rain, const SkyPass& sky) {
     using namespace gfx;
     pipelineBarrier(cmd, {beginColorTarget(pass.combined), beginColorTarget(pass.lit),
                           beginColorTarget(pass.fog)});
@@ -48,7 +48,12 @@ void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
                      .sampled(6, ssr.view, lighting.pointSampler)
                      .sampled(7, fog.integrated.view, fog.linearSampler)
                      .buffer(8, fog.constantsUbo)
-                     .sampled(9, rain.view, lighting.pointSampler));
+                     .sampled(9, rain.view, lighting.pointSampler)
+                     .sampled(10, sky.skyViewLut[0].view, sky.linearSampler)
+                     .sampled(11, sky.skyViewLut[1].view, sky.linearSampler)
+                     .sampled(12, sky.transmittanceLut.view, sky.linearSampler)
+                     .buffer(13, sky.constantsUbo[0])
+                     .buffer(14, sky.constantsUbo[1]));
     vkCmdDraw(cmd, 3, 1, 0, 0);
     endRendering(cmd);
     pipelineBarrier(cmd, {colorTargetToSampled(pass.combined), colorTargetToSampled(pass.lit),

@@ -7,6 +7,7 @@
 #include "render/fog_pass.h"
 #include "render/gbuffer.h"
 #include "render/lighting_pass.h"
+#include "render/sky_pass.h"
 
 namespace meridian::render {
 
@@ -26,10 +27,12 @@ void resize(gfx::Context& ctx, ComposePass& pass, VkExtent2D extent);
 // `combined` and `lit` in SHADER_READ_ONLY_OPTIMAL. `fog`: the FogPass recorded before (its
 // integrated volume in SHADER_READ_ONLY_OPTIMAL, its constants); `pass.fog` ends like the others.
 // `rain`: RainPass::target (premultiplied, already fogged; SHADER_READ_ONLY_OPTIMAL), laid over
-// the fogged image: combined = combined (1 - rain.a) + rain.rgb.
+// the fogged image: combined = combined (1 - rain.a) + rain.rgb. `sky`: its sky-view and
+// transmittance LUTs and constants give the background where the lighting constants' terms.w
+// is 1 (docs/sky.md); otherwise the background is the ambient cube's E_sky(d) / pi.
 void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
             const LightingPass& lighting, const gfx::Image& ssao, const gfx::Image& ssr,
-            const FogPass& fog, const gfx::Image& rain);
+            const FogPass& fog, const gfx::Image& rain, const SkyPass& sky);
 void destroy(gfx::Context& ctx, ComposePass& pass);
 
 } // namespace meridian::render

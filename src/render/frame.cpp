@@ -2,6 +2,10 @@
 
 #include "core/colour.h"
 #include "core/error.h"
+#include "render/atmosphere.h"
+#include "shaders/shared/sky.h"
+
+#include <cstring>
 
 namespace meridian::render {
 
@@ -22,6 +26,7 @@ FrameRenderer::FrameRenderer(gfx::Context& ctx, const World& world, const FlatSc
         const HeightField rainMap = buildWorldRainMap(flat, settings.rain.rainMapTexel);
         rain_ = createRainPass(ctx, settings.rain, &rainMap);
     }
+    sky_ = createSkyPass(ctx, settings.atmosphere);
     lights_ = world.lights;
     compose_ = createComposePass(ctx);
     tonemap_ = createToneMapPass(ctx);
@@ -35,6 +40,7 @@ FrameRenderer::~FrameRenderer() {
     destroy(ctx_, tonemap_);
     destroy(ctx_, compose_);
     destroy(ctx_, rain_);
+    destroy(ctx_, sky_);
     destroy(ctx_, fog_);
     destroy(ctx_, ssr_);
     destroy(ctx_, ssao_);
@@ -75,6 +81,46 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     resize(ctx_, tonemap_, extent);
     extent_ = extent;
 
+    // The physically based sky (docs/sky.md): its LUTs and ambient cubes, recomputed in their
+    // own submission only when the sun, the night light, the atmosphere or the camera's altitude
+    // changed enough; the clouds and the night-sky floor are applied here, every frame.
+    ambient_ = light.sky;
+    skyUpdated_ = false;
+    if (light.atmosphere) {
+        SkyInputs in = light.skyInputs;
+        in.camera = camera.position;
+        skyUpdated_ = update(ctx_, sky_, in);
+        const float cover = glm::clamp(light.clouds.cover, 0.0f, 1.0f);
+        shared::AtmosphereConstants& a = sky_.constants[0];
+        const std::array<vec3, 6> clear = render::ambientCube(sky_);
+        // The light that reaches the cloud layer on a horizontal surface: the sun through the
+        // clear atmosphere plus the clear sky's up face; the cloud passes kCloudDiffuse of it
+        // on as a uniform grey sky (docs/sky.md "Clouds").
+        const vec3 sunDir = glm::normalize(in.sunDirection);
+        const vec3 sunGround = vec3(a.sunIrradiance) *
+                               atmosphereTransmittanceTowards(a, a.camera.w, sunDir) *
+                               std::max(sunDir.z, 0.0f);
+        const float overcast = kCloudDiffuse * luminance(sunGround + clear[shared::kSkyCubePosZ]) /
+                               float(shared::kSharedPi);
+        a.cloud = vec4(cover, 0.0f, 0.0f, 0.0f);
+        a.overcast = vec4(vec3(overcast), 0.0f);
+        a.skyFloor = vec4(kNightSkyFloorRadiance, 0.0f);
+        std::memcpy(sky_.constantsUbo[0].data, &a, sizeof(a));
+        // A sky of uniform radiance L over the upper hemisphere gives pi L to a surface facing
+        // up, pi L / 2 to a vertical one and nothing to one facing down.
+        auto uniformCube = [](vec3 L) {
+            std::array<vec3, 6> c{};
+            const vec3 up = float(shared::kSharedPi) * L;
+            for (int f = 0; f < 4; ++f) c[size_t(f)] = 0.5f * up;
+            c[shared::kSkyCubePosZ] = up;
+            return c;
+        };
+        const std::array<vec3, 6> cloud = uniformCube(vec3(overcast));
+        const std::array<vec3, 6> floor = uniformCube(kNightSkyFloorRadiance);
+        for (size_t f = 0; f < 6; ++f)
+            ambient_[f] = (1.0f - cover) * clear[f] + cover * cloud[f] + floor[f];
+    }
+
     const float aspect = float(extent.width) / float(extent.height);
     const mat4 viewProj = camera.projection(aspect) * camera.view();
     const vec3 toLight = glm::normalize(light.lightDirection);
@@ -86,7 +132,7 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     L.camera = vec4(camera.position, 0.0f);
     L.lightDirection = vec4(toLight, settings_.shadows ? 1.0f : 0.0f);
     L.lightIrradiance = vec4(light.lightIrradiance, 0.0f);
-    for (int i = 0; i < 6; ++i) L.sky[i] = vec4(light.sky[size_t(i)], 0.0f);
+    for (int i = 0; i < 6; ++i) L.sky[i] = vec4(ambient_[size_t(i)], 0.0f);
     L.shadow =
         vec4(float(shadow_.size), settings_.normalOffsetTexels, settings_.pcf ? 1.0f : 0.0f, 0.0f);
     for (int i = 0; i < 4; ++i) {
@@ -100,7 +146,7 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     L.worldAoSize = glm::ivec4(int(worldAo_.blurred.width), int(worldAo_.blurred.height),
                                settings_.worldAo.enabled ? 1 : 0, 0);
     L.terms = vec4(settings_.direct ? 1.0f : 0.0f, settings_.sky ? 1.0f : 0.0f,
-                   settings_.indirect ? 1.0f : 0.0f, 0.0f);
+                   settings_.indirect ? 1.0f : 0.0f, light.atmosphere ? 1.0f : 0.0f);
 
     VkCommandBuffer cmd = gfx::beginFrame(ctx_, frame_);
     gfx::timerReset(cmd, timer_);
@@ -128,7 +174,7 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     gfx::timerBegin(cmd, timer_, "ssr");
     record(cmd, ssr_, gbuffer_,
            SsrInputs{&lightingPass_.direct, &lightingPass_.sky, &lightingPass_.indirect, &ssao_.ao},
-           SsrView{viewProj, camera.position, light.sky});
+           SsrView{viewProj, camera.position, ambient_});
     gfx::timerEnd(cmd, timer_);
     // Volumetric fog (docs/fog.md): the froxel volume of this view, lit by the main light
     // through the cascades just rendered, the sky and the world's lights; its own timer scopes
@@ -139,7 +185,7 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     fogIn.fog = light.fog;
     fogIn.lightDirection = toLight;
     fogIn.lightIrradiance = light.lightIrradiance;
-    fogIn.sky = light.sky;
+    fogIn.sky = ambient_;
     fogIn.shadows = settings_.shadows ? &shadow_ : nullptr;
     fogIn.cascades = settings_.shadows ? &cascades_ : nullptr;
     fogIn.lights = lights_;
@@ -157,7 +203,7 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     rainIn.wind = light.wind;
     rainIn.lightDirection = toLight;
     rainIn.lightIrradiance = light.lightIrradiance;
-    rainIn.sky = light.sky;
+    rainIn.sky = ambient_;
     rainIn.fog = &fog_;
     // The drops' main light through the cascades rendered above (rain_pass.cpp makes their
     // depth writes visible to the streaks' vertex / geometry stage).
@@ -166,7 +212,7 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     recordSimulate(cmd, rain_, rainIn, gbuffer_.position, &timer_);
     recordDraw(cmd, rain_, gbuffer_.depth, &timer_);
     gfx::timerBegin(cmd, timer_, "compose");
-    record(cmd, compose_, gbuffer_, lightingPass_, ssao_.ao, ssr_.ssr, fog_, rain_.target);
+    record(cmd, compose_, gbuffer_, lightingPass_, ssao_.ao, ssr_.ssr, fog_, rain_.target, sky_);
     gfx::timerEnd(cmd, timer_);
     gfx::timerBegin(cmd, timer_, "tonemap");
     record(cmd, tonemap_, compose_, light.exposure);
@@ -175,6 +221,9 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     gfx::waitFrame(ctx_, frame_);
 
     timings_.clear();
+    // The sky's LUT passes ran in their own submission before the frame, when they ran at all.
+    if (skyUpdated_)
+        for (auto& [name, ms] : sky_.timings) timings_.push_back({name, ms});
     for (auto& [name, ms] : gfx::timerResults(ctx_, timer_)) timings_.push_back({name, ms});
 }
 

@@ -18,6 +18,7 @@
 #include "render/rain_pass.h"
 #include "render/scene_gpu.h"
 #include "render/shadow_pass.h"
+#include "render/sky_pass.h"
 #include "render/ssao_pass.h"
 #include "render/ssr_pass.h"
 #include "render/tonemap_pass.h"
@@ -29,6 +30,13 @@
 #include <vector>
 
 namespace meridian::render {
+
+// The overcast layer passes this fraction of the light it receives on as a uniform grey sky
+// (docs/sky.md "Clouds").
+inline constexpr float kCloudDiffuse = 0.5f;
+// The night-sky floor (docs/sky.md): a uniform radiance for starlight and airglow added to the
+// sky, so that a moonless night is never black: pi x it is about 1/30 of the full moon's 0.05.
+inline constexpr vec3 kNightSkyFloorRadiance{0.00045f, 0.0005f, 0.0007f};
 
 // What the hour and the weather give the frame, already evaluated.
 struct FrameLighting {
@@ -42,6 +50,13 @@ struct FrameLighting {
     double time = 0.0;        // seconds: the wind carries the fog's noise by wind * time
     float rain = 0.0f;        // 0..1: the weather's rain intensity (docs/rain.md)
     vec3 wind{0.0f};          // m/s: the wind that carries the rain
+    // The physically based sky (docs/sky.md). When set, the frame updates the sky pass's LUTs
+    // for `skyInputs` (only when they changed enough) and takes the ambient cube (replacing
+    // `sky`) and the visible sky with the sun disc from them, under `clouds`; when not, `sky` is
+    // the ambient cube and the background is E_sky(d) / pi.
+    bool atmosphere = false;
+    SkyInputs skyInputs;
+    CloudState clouds;
 };
 
 // Renderer options (user-facing; defaults in docs/renderer.md).
@@ -54,10 +69,11 @@ struct FrameSettings {
     bool direct = true; // terms in the combined image (the layers are written regardless)
     bool sky = true;
     bool indirect = true;
-    SsaoSettings ssao; // docs/ssao.md; may change between frames (a change drops the history)
-    SsrSettings ssr;   // docs/ssr.md; may change between frames
-    FogSettings fog;   // docs/fog.md; may change between frames (a change drops the history)
-    RainSettings rain; // docs/rain.md; fixed at creation except `enabled`
+    SsaoSettings ssao;      // docs/ssao.md; may change between frames (a change drops the history)
+    SsrSettings ssr;        // docs/ssr.md; may change between frames
+    FogSettings fog;        // docs/fog.md; may change between frames (a change drops the history)
+    RainSettings rain;      // docs/rain.md; fixed at creation except `enabled`
+    SkySettings atmosphere; // docs/sky.md; fixed at creation
 };
 
 enum class Layer {
@@ -113,6 +129,11 @@ class FrameRenderer {
     const FogPass& fog() const { return fog_; }
     // GPU rain (docs/rain.md): its pass and the counts of the last frame.
     const RainPass& rain() const { return rain_; }
+    // The physically based sky's LUTs (docs/sky.md) and the ambient cube the last frame used.
+    const SkyPass& skyPass() const { return sky_; }
+    const std::array<vec3, 6>& ambientCube() const { return ambient_; }
+    // Whether the last frame recomputed the sky's LUTs.
+    bool skyUpdated() const { return skyUpdated_; }
     RainStats rainStats() const { return render::rainStats(rain_); }
     const shared::LightingConstants& lightingConstants() const { return lighting_; }
     VkExtent2D extent() const { return extent_; }
@@ -139,6 +160,9 @@ class FrameRenderer {
     SsrPass ssr_;
     FogPass fog_;
     RainPass rain_;
+    SkyPass sky_;
+    std::array<vec3, 6> ambient_{};
+    bool skyUpdated_ = false;
     std::vector<Light> lights_; // the world's point and spot lights, for the fog
     ComposePass compose_;
     ToneMapPass tonemap_;

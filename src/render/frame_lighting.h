@@ -1,7 +1,7 @@
 // The frame's lighting for an hour and a weather: the main light's direction from the place and
 // date (core/sun.h mainLight: sun by day, moon or stand-in by night), its irradiance from the
-// weather's colour and intensity times the hand-over dimming, the sky's ambient cube, exposure
-// and wetness from the weather curves.
+// atmosphere's transmittance towards it (docs/sky.md), the sky from the sky pass (the frame
+// computes it from `skyInputs`), exposure, wetness, fog and rain from the weather curves.
 #pragma once
 
 #include "core/sun.h"
@@ -9,6 +9,29 @@
 #include "render/frame.h"
 
 namespace meridian::render {
+
+// The moon's irradiance at the top of the atmosphere when full, in the frame's light unit. Not
+// the physical ratio (a full moon gives about 2.5e-6 of the sun): the project's moonlit night,
+// "about 0.05" (docs/sun-and-weather.md "Units"), which the weather's exposure brings up.
+inline constexpr vec3 kMoonIrradianceTop{0.06f, 0.06f, 0.06f};
+// The night light's floor: starlight and airglow, what the stand-in night light gives when no
+// moon is up, so that a night is never unlit (about 1/5 of the full moon, bluish).
+inline constexpr vec3 kNightLightFloor{0.0075f, 0.0085f, 0.01f};
+
+// The main light's irradiance by the physical model, with its parts.
+struct PhysicalLight {
+    vec3 sunTransmittance{0.0f};  // along the sun's light direction (elevation >= 2 deg)
+    vec3 sun{0.0f};               // the sun's irradiance at the ground
+    float moonPhase = 0.0f;       // lit fraction of the moon's disc
+    float moonWeight = 0.0f;      // 0 moon down .. 1 moon up (core/sun.h)
+    vec3 moonTransmittance{0.0f}; // along the moon's light direction
+    vec3 moonTop{0.0f};           // the moon's irradiance at the top x phase x weight
+    vec3 night{0.0f};             // the night light at the ground: floor + moon
+    vec3 irradiance{0.0f};        // the main light: intensityScale x (sun or night), no clouds
+};
+PhysicalLight physicalMainLight(const MainLight& light, const AtmosphereParams& atmosphere);
+// The fraction of the direct light the overcast layer lets through: 1 - cover (1 - t).
+float cloudDirectFactor(const CloudState& clouds);
 
 FrameLighting frameLighting(const GeoLocation& location, double hour, const WeatherState& weather,
                             float exposureScale = 1.0f);

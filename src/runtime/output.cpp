@@ -176,6 +176,10 @@ nlohmann::json statsJson(const FrameStats& s) {
     double fogMs = 0.0;
     for (const auto& t : s.gpuMs)
         if (t.name.starts_with("fog ")) fogMs += t.ms;
+    // The sky's LUT passes ("sky ..."; docs/sky.md): present only on frames that recomputed them.
+    double skyMs = 0.0;
+    for (const auto& t : s.gpuMs)
+        if (t.name.starts_with("sky ")) skyMs += t.ms;
     // GPU rain's passes together ("rain simulate", "rain draw"; docs/rain.md).
     double rainMs = 0.0;
     for (const auto& t : s.gpuMs)
@@ -186,6 +190,7 @@ nlohmann::json statsJson(const FrameStats& s) {
         {"gpu_ms", passes},
         {"gpu_ms_total", s.gpuTotalMs},
         {"gpu_ms_fog", fogMs},
+        {"gpu_ms_sky", skyMs},
         {"gpu_ms_rain", rainMs},
         {"rain",
          {{"simulated", s.rain.simulated},

@@ -736,7 +736,7 @@ bool Viewer::renderOneFrame(bool screenshot) {
     runtime::FrameRequest request;
     request.camera = camera_;
     request.hour = hour_;
-    request.weather = evaluate(preset_, hour_);
+    request.weather = evaluate(preset_, hour_, source_->location());
     runtime::FrameOptions options;
     options.width = extent.width;
     options.height = extent.height;
@@ -871,6 +871,10 @@ int Viewer::run() {
     loadBake();
     weatherNames_ = weatherPresetNames();
     preset_ = loadWeather(o_.weather);
+    // A clock-keyed (version-1) preset far from where it was tuned: say so once, on the terminal.
+    if (const std::string warning = clockKeyedWarning(preset_, source_->location());
+        !warning.empty())
+        logWarn("{}", warning);
     auto it = std::find(weatherNames_.begin(), weatherNames_.end(), preset_.name);
     if (it == weatherNames_.end()) {
         weatherNames_.push_back(preset_.name);

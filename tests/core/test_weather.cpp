@@ -2,6 +2,7 @@
 #include "core/colour.h"
 #include "core/error.h"
 #include "core/file.h"
+#include "core/sun.h"
 #include "core/weather.h"
 #include "support/cli.h"
 
@@ -63,72 +64,97 @@ TEST(Weather, EveryShippedPresetLoadsAndIsSane) {
         WeatherPreset p = loadWeather(name);
         EXPECT_EQ(p.name, name);
         EXPECT_FALSE(p.description.empty());
-        for (double h = 0.0; h < 24.0; h += 0.25) {
-            WeatherState s = evaluate(p, h);
-            EXPECT_GE(s.mainLightIntensity, 0.0f);
-            EXPECT_TRUE(std::isfinite(s.mainLightIntensity));
+        // Every shipped preset follows the sun (version 2): light and sky from the atmosphere.
+        EXPECT_EQ(p.version, 2) << name;
+        for (double e = -90.0; e <= 90.0; e += 2.5) {
+            WeatherState s = evaluate(p, 12.0, e);
+            EXPECT_TRUE(s.physicalSky);
             for (int c = 0; c < 3; ++c) {
-                EXPECT_GE(s.mainLightColour[c], 0.0f);
                 EXPECT_GE(s.fog.scattering[c], 0.0f);
                 EXPECT_GE(s.fog.absorption[c], 0.0f);
-                for (const vec3& f : s.sky.faces) EXPECT_GE(f[c], 0.0f);
+                EXPECT_GE(s.atmosphere.groundAlbedo[c], 0.0f);
+                EXPECT_LE(s.atmosphere.groundAlbedo[c], 1.0f);
             }
             EXPECT_GT(s.fog.anisotropy, -1.0f);
             EXPECT_LT(s.fog.anisotropy, 1.0f);
             EXPECT_GE(s.rain, 0.0f);
             EXPECT_LE(s.wetness, 1.0f);
-            // The sky is never brighter below than above (ground bounce < sky).
-            EXPECT_LE(luminance(s.sky.faces[kNegZ]), luminance(s.sky.faces[kPosZ]) + 1e-6f);
+            EXPECT_GE(s.clouds.cover, 0.0f);
+            EXPECT_LE(s.clouds.cover, 1.0f);
+            EXPECT_GE(s.atmosphere.turbidity, 0.0f);
         }
-        // Night is dim but never black; noon is far brighter than midnight.
-        WeatherState night = evaluate(p, 0.0), noon = evaluate(p, 12.0);
-        EXPECT_GT(night.mainLightIntensity, 0.0f) << name;
-        EXPECT_LT(night.mainLightIntensity, 0.1f) << name;
-        EXPECT_GT(noon.mainLightIntensity, 10.0f * night.mainLightIntensity) << name;
-        EXPECT_GT(night.exposureEv, noon.exposureEv) << name;
+        // Night needs more exposure than noon; the curves do not depend on the clock.
+        EXPECT_GT(evaluate(p, 0.0, -20.0).exposureEv, evaluate(p, 0.0, 70.0).exposureEv) << name;
+        EXPECT_EQ(evaluate(p, 3.0, 30.0).exposureEv, evaluate(p, 15.0, 30.0).exposureEv) << name;
     }
 }
 
 TEST(Weather, PresetsLookLikeTheirNames) {
-    WeatherState clear = evaluate(loadWeather("clear"), 12.0);
-    WeatherState overcast = evaluate(loadWeather("overcast"), 12.0);
-    WeatherState rain = evaluate(loadWeather("rain"), 12.0);
+    WeatherState clear = evaluate(loadWeather("clear"), 12.0, 70.0);
+    WeatherState overcast = evaluate(loadWeather("overcast"), 12.0, 70.0);
+    WeatherState rain = evaluate(loadWeather("rain"), 12.0, 70.0);
     WeatherPreset fogPreset = loadWeather("fog");
 
-    // Clear: strong warm sun (clear noon ~3), blue sky.
-    EXPECT_NEAR(clear.mainLightIntensity, 3.0f, 0.01f);
-    EXPECT_GE(clear.mainLightColour.x, clear.mainLightColour.z);
-    EXPECT_GT(clear.sky.faces[kPosZ].z, 1.5f * clear.sky.faces[kPosZ].x);
+    // Clear: no cloud, the paper's Earth. Overcast: most of the sky cloud, hazier. Rain: full
+    // cover, less direct light through it, rain 0.8, fully wet, homogeneous fog.
+    EXPECT_EQ(clear.clouds.cover, 0.0f);
+    EXPECT_FLOAT_EQ(clear.atmosphere.turbidity, 1.0f);
     EXPECT_EQ(clear.rain, 0.0f);
-    // Overcast: weak sun, bright grey sky brighter than the sun's own contribution.
-    EXPECT_LT(overcast.mainLightIntensity, 0.2f * clear.mainLightIntensity);
-    const vec3 grey = overcast.sky.faces[kPosZ];
-    EXPECT_GT(grey.x / grey.z, 0.9f);
-    EXPECT_GT(luminance(grey), overcast.mainLightIntensity);
-    EXPECT_GT(luminance(grey), luminance(clear.sky.faces[kPosZ]));
-    // Rain: dim, grey-blue, rain 0.8, fully wet, homogeneous fog from coefficients.
-    EXPECT_LT(rain.mainLightIntensity, overcast.mainLightIntensity);
-    EXPECT_GT(rain.sky.faces[kPosZ].z, rain.sky.faces[kPosZ].x);
+    EXPECT_GT(overcast.clouds.cover, 0.8f);
+    EXPECT_GT(overcast.atmosphere.turbidity, clear.atmosphere.turbidity);
+    EXPECT_FLOAT_EQ(rain.clouds.cover, 1.0f);
+    EXPECT_LT(rain.clouds.transmittance, overcast.clouds.transmittance);
     EXPECT_FLOAT_EQ(rain.rain, 0.8f);
     EXPECT_FLOAT_EQ(rain.wetness, 1.0f);
     EXPECT_FLOAT_EQ(rain.fog.heightFalloff, 0.0f);
-    // Fog: dense low fog in the morning that thins by noon; a warm low morning sun; forward
-    // scattering for shafts.
-    WeatherState morning = evaluate(fogPreset, 7.0), fogNoon = evaluate(fogPreset, 13.0);
-    EXPECT_GT(morning.fog.extinction().y, 10.0f * fogNoon.fog.extinction().y);
-    EXPECT_GT(morning.fog.extinction().y, 0.02f);                    // visibility 3.9 / σ < 200 m
-    EXPECT_GT(morning.fog.heightFalloff, fogNoon.fog.heightFalloff); // low-lying
-    EXPECT_GT(morning.mainLightColour.x, 1.5f * morning.mainLightColour.z);
-    EXPECT_GT(morning.fog.anisotropy, 0.5f);
+    // Fog: dense low fog while the sun is low that thins when it is high; forward scattering.
+    WeatherState low = evaluate(fogPreset, 7.0, 3.0), high = evaluate(fogPreset, 13.0, 60.0);
+    EXPECT_GT(low.fog.extinction().y, 10.0f * high.fog.extinction().y);
+    EXPECT_GT(low.fog.extinction().y, 0.02f);                 // visibility 3.9 / σ < 200 m
+    EXPECT_GT(low.fog.heightFalloff, high.fog.heightFalloff); // low-lying
+    EXPECT_GT(low.fog.anisotropy, 0.5f);
     // Density form: σs + σa is the grey density, σs / σt = albedo * colour.
-    const float density = fogPreset.fogDensity.evaluate(7.0);
-    EXPECT_NEAR(morning.fog.extinction().x, density, 1e-6f);
-    EXPECT_NEAR(morning.fog.scattering.y / density,
-                fogPreset.fogAlbedo.evaluate(7.0) * fogPreset.fogColour.evaluate(7.0).y, 1e-5f);
+    const float density = fogPreset.fogDensity.evaluate(3.0);
+    EXPECT_NEAR(low.fog.extinction().x, density, 1e-6f);
+    EXPECT_NEAR(low.fog.scattering.y / density,
+                fogPreset.fogAlbedo.evaluate(3.0) * fogPreset.fogColour.evaluate(3.0).y, 1e-5f);
+}
+
+// Version 1 (clock-keyed, hand-made light and sky) still loads; it is flagged far from where it
+// was tuned.
+TEST(Weather, VersionOnePresetsStillLoadAndWarnFarFromTheirPlace) {
+    const std::string path = (test::testDataDir() / "weather" / "clear_v1.json").string();
+    WeatherPreset p = loadWeather(path);
+    EXPECT_EQ(p.version, 1);
+    WeatherState noon = evaluate(p, 12.0, -30.0); // the elevation does not enter version 1
+    EXPECT_FALSE(noon.physicalSky);
+    EXPECT_NEAR(noon.mainLightIntensity, 3.0f, 0.01f);
+    EXPECT_GT(noon.sky.faces[kPosZ].z, 1.5f * noon.sky.faces[kPosZ].x);
+    EXPECT_EQ(clockKeyedWarning(p, GeoLocation{}), "");
+    GeoLocation oslo{.latitudeDeg = 59.91,
+                     .longitudeDeg = 10.75,
+                     .year = 2026,
+                     .month = 12,
+                     .day = 21,
+                     .timezoneHours = 1.0};
+    const std::string w = clockKeyedWarning(p, oslo);
+    EXPECT_NE(w.find("clock"), std::string::npos) << w;
+    EXPECT_NE(w.find("59.9"), std::string::npos) << w;
+    EXPECT_EQ(clockKeyedWarning(loadWeather("clear"), oslo), "");
+}
+
+TEST(Curve, ElevationKeysClampInsteadOfWrapping) {
+    ScalarCurve c;
+    c.wraps = false;
+    c.keys = {{-6.0, 4.0f}, {10.0, 0.0f}};
+    EXPECT_FLOAT_EQ(c.evaluate(-90.0), 4.0f);
+    EXPECT_FLOAT_EQ(c.evaluate(2.0), 2.0f);
+    EXPECT_FLOAT_EQ(c.evaluate(80.0), 0.0f);
 }
 
 TEST(Weather, MixBlendsEveryValue) {
-    WeatherState a = evaluate(loadWeather("clear"), 9.0), b = evaluate(loadWeather("rain"), 9.0);
+    const std::string v1 = (test::testDataDir() / "weather" / "clear_v1.json").string();
+    WeatherState a = evaluate(loadWeather(v1), 9.0), b = evaluate(loadWeather("rain"), 9.0);
     WeatherState m = mix(a, b, 0.25f);
     EXPECT_NEAR(m.mainLightIntensity, 0.75f * a.mainLightIntensity + 0.25f * b.mainLightIntensity,
                 1e-5f);
@@ -239,7 +265,7 @@ TEST(Weather, MalformedPresetsNameTheFileAndTheField) {
         {[](json& j) { j["rain"] = 0.5; }, "fog.json: rain: expected an object, got a number"},
         {[](json& j) { j["exposure_ev"] = true; },
          "fog.json: exposure_ev: expected a constant or a non-empty array"},
-        {[](json& j) { j["version"] = 2; }, "fog.json: version: unsupported version 2"},
+        {[](json& j) { j["version"] = 3; }, "fog.json: version: unsupported version 3"},
         {[](json& j) { j["name"] = 3; }, "fog.json: name: expected a non-empty string"},
         {[](json& j) { j["sky"].erase("ground"); }, "fog.json: sky: missing field 'ground'"},
         {[](json& j) {

@@ -100,7 +100,7 @@ TEST_F(Golden, TownUnderTwoWeathers) {
     const auto outDir = test::testOutDir("Golden.TownUnderTwoWeathers");
     for (const Case& c : cases) {
         SCOPED_TRACE(c.name);
-        const WeatherState weather = evaluate(loadWeather(c.weather), c.hour);
+        const WeatherState weather = evaluate(loadWeather(c.weather), c.hour, world.location);
         const FrameLighting lighting = frameLighting(world.location, c.hour, weather);
         const shared::ProbeGiConstants constants = makeProbeGiConstants(
             ProbeGiSettings{}, b.settings, b.grid, tags, bake::blendTimes(b.settings.times, c.hour),

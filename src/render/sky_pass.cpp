@@ -1,0 +1,264 @@
+#include "render/sky_pass.h"
+
+#include "core/error.h"
+#include "render/atmosphere.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace meridian::render {
+
+namespace {
+
+constexpr VkFormat kLutFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+constexpr VkPipelineStageFlags2 kCs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+// Compose (fragment) and the sky passes themselves (compute) sample the LUTs.
+constexpr VkPipelineStageFlags2 kReaders =
+    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+
+gfx::Image createLut(gfx::Context& ctx, uint32_t w, uint32_t h, const char* name) {
+    return gfx::createImage(ctx, {.format = kLutFormat,
+                                  .width = w,
+                                  .height = h,
+                                  .usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+                                  .name = name});
+}
+
+// The angle between two unit vectors, in degrees.
+double angleDeg(vec3 a, vec3 b) {
+    const double c = std::clamp(double(glm::dot(glm::normalize(a), glm::normalize(b))), -1.0, 1.0);
+    return std::acos(c) * 180.0 / 3.14159265358979323846;
+}
+
+// Storage write -> sampled read by the next pass (and by compose after the update).
+VkImageMemoryBarrier2 written(const gfx::Image& lut) {
+    return gfx::imageBarrier(lut, kCs, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                             VK_IMAGE_LAYOUT_GENERAL, kReaders, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+}
+// Any earlier reader (compose of the previous frame, the previous update) -> storage write.
+VkImageMemoryBarrier2 toWrite(const gfx::Image& lut) {
+    return gfx::imageBarrier(lut, kReaders, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, kCs,
+                             VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL);
+}
+
+} // namespace
+
+SkyPass createSkyPass(gfx::Context& ctx, const SkySettings& settings) {
+    if (!(settings.updateAngleDeg >= 0.0f && settings.updateAngleDeg <= 90.0f))
+        fail("sky: update angle {} degrees is outside 0..90", settings.updateAngleDeg);
+    if (!(settings.updateAltitudeM >= 0.0f))
+        fail("sky: update altitude {} m must be >= 0", settings.updateAltitudeM);
+    SkyPass pass;
+    pass.settings = settings;
+    pass.transmittanceCs = gfx::loadShader(ctx, "sky_transmittance.comp");
+    pass.multiScatterCs = gfx::loadShader(ctx, "sky_multiscatter.comp");
+    pass.viewCs = gfx::loadShader(ctx, "sky_view.comp");
+    pass.ambientCs = gfx::loadShader(ctx, "sky_ambient.comp");
+    pass.transmittance = gfx::createComputePipeline(ctx, pass.transmittanceCs);
+    pass.multiScatter = gfx::createComputePipeline(ctx, pass.multiScatterCs);
+    pass.view = gfx::createComputePipeline(ctx, pass.viewCs);
+    pass.ambient = gfx::createComputePipeline(ctx, pass.ambientCs);
+    using shared::kSkyViewLutHeight, shared::kSkyViewLutWidth;
+    pass.transmittanceLut = createLut(ctx, shared::kTransmittanceLutWidth,
+                                      shared::kTransmittanceLutHeight, "sky transmittance");
+    pass.multiScatterLut = createLut(ctx, shared::kMultiScatterLutSize,
+                                     shared::kMultiScatterLutSize, "sky multiple scattering");
+    pass.skyViewLut[0] = createLut(ctx, kSkyViewLutWidth, kSkyViewLutHeight, "sky view (sun)");
+    pass.skyViewLut[1] = createLut(ctx, kSkyViewLutWidth, kSkyViewLutHeight, "sky view (night)");
+    for (int i = 0; i < 2; ++i) {
+        pass.constantsUbo[size_t(i)] =
+            gfx::createBuffer(ctx, {.size = sizeof(shared::AtmosphereConstants),
+                                    .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                    .memory = gfx::MemoryUsage::Upload,
+                                    .name = "sky constants"});
+        pass.cubeSsbo[size_t(i)] =
+            gfx::createBuffer(ctx, {.size = sizeof(vec4) * 6,
+                                    .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                    .memory = gfx::MemoryUsage::Readback,
+                                    .name = "sky ambient cube"});
+    }
+    pass.linearSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_LINEAR,
+                                                  .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                                                  .address = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
+                                                  .maxLod = 0.0f,
+                                                  .name = "sky linear"});
+    pass.timer = gfx::createGpuTimer(ctx, 8);
+    // Every LUT starts as zeros in SHADER_READ_ONLY_OPTIMAL, so that compose may bind them
+    // before the first update (a frame without the atmosphere never updates them).
+    gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
+        const std::array<const gfx::Image*, 4> luts = {&pass.transmittanceLut,
+                                                       &pass.multiScatterLut, &pass.skyViewLut[0],
+                                                       &pass.skyViewLut[1]};
+        std::vector<VkImageMemoryBarrier2> b;
+        for (const gfx::Image* l : luts)
+            b.push_back(gfx::imageBarrier(*l, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                                          VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                          VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL));
+        gfx::pipelineBarrier(cmd, b);
+        const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        const VkClearColorValue zero{{0.0f, 0.0f, 0.0f, 0.0f}};
+        for (const gfx::Image* l : luts)
+            vkCmdClearColorImage(cmd, l->image, VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &range);
+        b.clear();
+        for (const gfx::Image* l : luts)
+            b.push_back(gfx::imageBarrier(*l, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                          VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL,
+                                          kReaders, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL));
+        gfx::pipelineBarrier(cmd, b);
+    });
+    for (int i = 0; i < 2; ++i) {
+        pass.constants[size_t(i)] = makeAtmosphereConstants({}, vec3(0.0f, 0.0f, 1.0f), vec3(0.0f));
+        std::memcpy(pass.constantsUbo[size_t(i)].data, &pass.constants[size_t(i)],
+                    sizeof(shared::AtmosphereConstants));
+    }
+    return pass;
+}
+
+bool needsUpdate(const SkyPass& pass, const SkyInputs& in) {
+    if (!pass.valid) return true;
+    const SkyInputs& o = pass.last;
+    if (!(o.atmosphere == in.atmosphere)) return true;
+    const double limit = pass.settings.updateAngleDeg;
+    if (angleDeg(o.sunDirection, in.sunDirection) > limit) return true;
+    if (angleDeg(o.nightDirection, in.nightDirection) > limit) return true;
+    // The irradiances scale the cubes, which are cheap to rescale but are read back as they
+    // are: any relative change above 1 % recomputes.
+    auto changed = [](vec3 a, vec3 b) {
+        const vec3 d = glm::abs(a - b);
+        const float m = std::max({a.x, a.y, a.z, b.x, b.y, b.z});
+        return std::max({d.x, d.y, d.z}) > 0.01f * m;
+    };
+    if (changed(o.sunIrradiance, in.sunIrradiance) ||
+        changed(o.nightIrradiance, in.nightIrradiance))
+        return true;
+    return std::abs(o.camera.z - in.camera.z) > pass.settings.updateAltitudeM;
+}
+
+bool update(gfx::Context& ctx, SkyPass& pass, const SkyInputs& in, bool force) {
+    if (!force && !needsUpdate(pass, in)) return false;
+    using namespace gfx;
+    const std::array<vec3, 2> dirs = {in.sunDirection, in.nightDirection};
+    const std::array<vec3, 2> irr = {in.sunIrradiance, in.nightIrradiance};
+    for (size_t i = 0; i < 2; ++i) {
+        shared::AtmosphereConstants& c = pass.constants[i];
+        c = makeAtmosphereConstants(in.atmosphere, dirs[i], in.camera);
+        c.sunIrradiance = vec4(irr[i], 0.0f);
+        std::memcpy(pass.constantsUbo[i].data, &c, sizeof(c));
+    }
+    submitOnce(ctx, [&](VkCommandBuffer cmd) {
+        timerReset(cmd, pass.timer);
+        pipelineBarrier(cmd, {toWrite(pass.transmittanceLut), toWrite(pass.multiScatterLut),
+                              toWrite(pass.skyViewLut[0]), toWrite(pass.skyViewLut[1])});
+        timerBegin(cmd, pass.timer, "sky transmittance");
+        bindPipeline(cmd, pass.transmittance);
+        pushBindings(cmd, pass.transmittance,
+                     Bindings()
+                         .image(0, pass.transmittanceLut.view, VK_IMAGE_LAYOUT_GENERAL)
+                         .buffer(1, pass.constantsUbo[0]));
+        dispatchThreads(cmd, pass.transmittance, shared::kTransmittanceLutWidth,
+                        shared::kTransmittanceLutHeight);
+        timerEnd(cmd, pass.timer);
+        pipelineBarrier(cmd, written(pass.transmittanceLut));
+
+        timerBegin(cmd, pass.timer, "sky multiscatter");
+        bindPipeline(cmd, pass.multiScatter);
+        pushBindings(cmd, pass.multiScatter,
+                     Bindings()
+                         .image(0, pass.multiScatterLut.view, VK_IMAGE_LAYOUT_GENERAL)
+                         .sampled(1, pass.transmittanceLut.view, pass.linearSampler)
+                         .buffer(2, pass.constantsUbo[0]));
+        dispatchThreads(cmd, pass.multiScatter, shared::kMultiScatterLutSize,
+                        shared::kMultiScatterLutSize);
+        timerEnd(cmd, pass.timer);
+        pipelineBarrier(cmd, written(pass.multiScatterLut));
+
+        timerBegin(cmd, pass.timer, "sky view");
+        bindPipeline(cmd, pass.view);
+        for (size_t i = 0; i < 2; ++i) {
+            pushBindings(cmd, pass.view,
+                         Bindings()
+                             .image(0, pass.skyViewLut[i].view, VK_IMAGE_LAYOUT_GENERAL)
+                             .sampled(1, pass.transmittanceLut.view, pass.linearSampler)
+                             .sampled(2, pass.multiScatterLut.view, pass.linearSampler)
+                             .buffer(3, pass.constantsUbo[i]));
+            dispatchThreads(cmd, pass.view, shared::kSkyViewLutWidth, shared::kSkyViewLutHeight);
+        }
+        timerEnd(cmd, pass.timer);
+        pipelineBarrier(cmd, {written(pass.skyViewLut[0]), written(pass.skyViewLut[1])});
+
+        timerBegin(cmd, pass.timer, "sky ambient");
+        bindPipeline(cmd, pass.ambient);
+        for (size_t i = 0; i < 2; ++i) {
+            pushBindings(cmd, pass.ambient,
+                         Bindings()
+                             .sampled(0, pass.skyViewLut[i].view, pass.linearSampler)
+                             .buffer(1, pass.constantsUbo[i])
+                             .buffer(2, pass.cubeSsbo[i]));
+            dispatchThreads(cmd, pass.ambient, 6);
+        }
+        timerEnd(cmd, pass.timer);
+        for (size_t i = 0; i < 2; ++i)
+            pipelineBarrier(cmd,
+                            bufferBarrier(pass.cubeSsbo[i].buffer, kCs,
+                                          VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                          VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT));
+    });
+    for (size_t i = 0; i < 2; ++i) {
+        vec4 faces[6];
+        std::memcpy(faces, pass.cubeSsbo[i].data, sizeof(faces));
+        for (size_t f = 0; f < 6; ++f) pass.cubes[i][f] = vec3(faces[f]);
+    }
+    pass.timings = timerResults(ctx, pass.timer);
+    pass.last = in;
+    pass.valid = true;
+    ++pass.updates;
+    return true;
+}
+
+std::array<vec3, 6> ambientCube(const SkyPass& pass) {
+    std::array<vec3, 6> out{};
+    for (size_t f = 0; f < 6; ++f) out[f] = pass.cubes[0][f] + pass.cubes[1][f];
+    return out;
+}
+
+std::vector<float> readSkyLut(gfx::Context& ctx, const SkyPass& pass, SkyLut lut) {
+    const gfx::Image* image = nullptr;
+    switch (lut) {
+    case SkyLut::Transmittance:
+        image = &pass.transmittanceLut;
+        break;
+    case SkyLut::MultiScatter:
+        image = &pass.multiScatterLut;
+        break;
+    case SkyLut::SkyViewSun:
+        image = &pass.skyViewLut[0];
+        break;
+    case SkyLut::SkyViewNight:
+        image = &pass.skyViewLut[1];
+        break;
+    }
+    if (!image || !image->image) fail("sky: no such LUT (no sky pass created)");
+    return gfx::readImageFloat(ctx, *image, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+}
+
+void destroy(gfx::Context& ctx, SkyPass& pass) {
+    gfx::destroyImage(ctx, pass.transmittanceLut);
+    gfx::destroyImage(ctx, pass.multiScatterLut);
+    for (gfx::Image& i : pass.skyViewLut) gfx::destroyImage(ctx, i);
+    for (gfx::Buffer& b : pass.constantsUbo) gfx::destroyBuffer(ctx, b);
+    for (gfx::Buffer& b : pass.cubeSsbo) gfx::destroyBuffer(ctx, b);
+    gfx::destroySampler(ctx, pass.linearSampler);
+    gfx::destroyGpuTimer(ctx, pass.timer);
+    for (gfx::Pipeline* p : {&pass.transmittance, &pass.multiScatter, &pass.view, &pass.ambient})
+        gfx::destroyPipeline(ctx, *p);
+    for (gfx::Shader* s :
+         {&pass.transmittanceCs, &pass.multiScatterCs, &pass.viewCs, &pass.ambientCs})
+        gfx::destroyShader(ctx, *s);
+    pass = {};
+}
+
+} // namespace meridian::render

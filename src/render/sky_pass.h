@@ -1,0 +1,77 @@
+// The physically based sky (docs/sky.md): Hillaire's "A Scalable and Production Ready Sky and
+// Atmosphere Rendering Technique" (EGSR 2020) as compute passes over small look-up tables:
+//   1. transmittance      256 x 64   exp(-optical depth) to the top of the atmosphere
+//                                    (shaders/sky_transmittance.comp.glsl);
+//   2. multiple scatter   32 x 32    Psi_ms, all orders past the first (sky_multiscatter);
+//   3. sky view           192 x 108  the sky's radiance from the camera's altitude, once for
+//                                    the sun and once for the night light (sky_view);
+//   4. ambient cube       6 faces    each face's irradiance integrated from the sky view
+//                                    (sky_ambient), read back for the frame's constants.
+// None of them depends on the view direction: they are recomputed (in their own submission,
+// timed) only when the atmosphere changes, a light moves by more than
+// SkySettings::updateAngleDeg, or the camera's altitude by more than updateAltitudeM. Compose
+// reads the sky view and transmittance LUTs for the visible sky and the sun disc.
+#pragma once
+
+#include "core/math.h"
+#include "core/weather.h"
+#include "gfx/gfx.h"
+#include "shaders/shared/atmosphere.h"
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace meridian::render {
+
+struct SkySettings {
+    float updateAngleDeg = 0.25f;   // a light moving more than this recomputes the LUTs
+    float updateAltitudeM = 100.0f; // so does the camera's altitude
+};
+
+// The sky's light sources: the sun (always; below the horizon it still lights the upper air at
+// dusk) and the night light (the moon), each with its irradiance at the top of the atmosphere.
+struct SkyInputs {
+    AtmosphereParams atmosphere;
+    vec3 sunDirection{0.0f, 0.0f, 1.0f};   // unit, the true sun (may be below the horizon)
+    vec3 sunIrradiance{0.0f};              // at the top of the atmosphere
+    vec3 nightDirection{0.0f, 0.0f, 1.0f}; // unit, the night light
+    vec3 nightIrradiance{0.0f};            // at the top of the atmosphere; 0: no night light
+    vec3 camera{0.0f};                     // world position (m); z is the altitude
+};
+
+enum class SkyLut { Transmittance, MultiScatter, SkyViewSun, SkyViewNight };
+
+struct SkyPass {
+    SkySettings settings;
+    gfx::Shader transmittanceCs, multiScatterCs, viewCs, ambientCs;
+    gfx::Pipeline transmittance, multiScatter, view, ambient;
+    gfx::Image transmittanceLut;             // RGBA32F, SHADER_READ_ONLY_OPTIMAL between updates
+    gfx::Image multiScatterLut;              // RGBA32F
+    std::array<gfx::Image, 2> skyViewLut;    // RGBA32F: 0 sun, 1 night light
+    std::array<gfx::Buffer, 2> constantsUbo; // AtmosphereConstants per source, Upload
+    std::array<gfx::Buffer, 2> cubeSsbo;     // vec4[6] per source, Readback
+    std::array<shared::AtmosphereConstants, 2> constants{};
+    std::array<std::array<vec3, 6>, 2> cubes{}; // ambient cube per source (irradiance)
+    VkSampler linearSampler = VK_NULL_HANDLE;
+    gfx::GpuTimer timer;
+    bool valid = false; // the LUTs hold `last`
+    SkyInputs last;
+    uint32_t updates = 0;                                // LUT updates so far
+    std::vector<std::pair<std::string, double>> timings; // GPU ms of the last update's passes
+};
+
+SkyPass createSkyPass(gfx::Context& ctx, const SkySettings& settings = {});
+// Whether `in` differs from what the LUTs hold enough to recompute them.
+bool needsUpdate(const SkyPass& pass, const SkyInputs& in);
+// Recomputes every LUT and both ambient cubes in one submission and waits for it, when
+// needsUpdate (or `force`); returns whether it ran. Its passes' GPU ms are in pass.timings.
+bool update(gfx::Context& ctx, SkyPass& pass, const SkyInputs& in, bool force = false);
+// The sky's ambient cube: both sources' cubes summed (irradiance, +X, -X, +Y, -Y, +Z, -Z).
+std::array<vec3, 6> ambientCube(const SkyPass& pass);
+// A LUT's texels after an update (RGBA floats, rows bottom to top as stored).
+std::vector<float> readSkyLut(gfx::Context& ctx, const SkyPass& pass, SkyLut lut);
+void destroy(gfx::Context& ctx, SkyPass& pass);
+
+} // namespace meridian::render

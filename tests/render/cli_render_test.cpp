@@ -86,6 +86,10 @@ TEST(CliRender, WritesImageLayersAndStats) {
     EXPECT_GT(stats["sectors"]["resident"].get<int>(), 0);
     EXPECT_EQ(stats["sectors"]["uploaded"], stats["sectors"]["resident"]);
     EXPECT_GE(stats["runtime_update_cpu_ms"].get<double>(), 0.0);
+    // The one frame computed the sky's LUTs (docs/sky.md) and timed each pass.
+    for (const char* pass : {"sky transmittance", "sky multiscatter", "sky view", "sky ambient"})
+        EXPECT_GT(stats["gpu_ms"][pass].get<double>(), 0.0) << pass;
+    EXPECT_GT(stats["gpu_ms_sky"].get<double>(), 0.0);
     // 9.5 h lies between the baked 9 h (index 3) and 12 h (index 4).
     EXPECT_EQ(stats["time_blend"]["lo"], 3);
     EXPECT_EQ(stats["time_blend"]["hi"], 4);

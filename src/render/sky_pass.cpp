@@ -124,7 +124,10 @@ bool needsUpdate(const SkyPass& pass, const SkyInputs& in) {
     if (!(o.atmosphere == in.atmosphere)) return true;
     const double limit = pass.settings.updateAngleDeg;
     if (angleDeg(o.sunDirection, in.sunDirection) > limit) return true;
-    if (angleDeg(o.nightDirection, in.nightDirection) > limit) return true;
+    // The night light's direction matters only while it shines (the moon is up).
+    const bool nightShines =
+        glm::length(o.nightIrradiance) > 0.0f || glm::length(in.nightIrradiance) > 0.0f;
+    if (nightShines && angleDeg(o.nightDirection, in.nightDirection) > limit) return true;
     // The irradiances scale the cubes, which are cheap to rescale but are read back as they
     // are: any relative change above 1 % recomputes.
     auto changed = [](vec3 a, vec3 b) {

@@ -257,6 +257,10 @@ TEST_F(Sky, LutsUpdateOnlyWhenTheSunMovesBeyondTheSetAngle) {
     PassGuard guard{ctx(), pass};
     ASSERT_TRUE(update(ctx(), pass, inputsFor(sunAtElevation(30.0f))));
     EXPECT_FALSE(update(ctx(), pass, inputsFor(sunAtElevation(30.3f))));
+    // A night light that does not shine (the moon down) moving does not count.
+    SkyInputs moonDown = inputsFor(sunAtElevation(30.3f));
+    moonDown.nightDirection = glm::normalize(vec3(1.0f, 0.0f, 0.2f));
+    EXPECT_FALSE(update(ctx(), pass, moonDown));
     EXPECT_TRUE(update(ctx(), pass, inputsFor(sunAtElevation(30.8f))));
     SkyInputs hazy = inputsFor(sunAtElevation(30.8f));
     hazy.atmosphere.turbidity = 3.0f;

@@ -30,7 +30,7 @@ void resize(gfx::Context& ctx, ComposePass& pass, VkExtent2D extent) {
 
 void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
             const LightingPass& lighting, const gfx::Image& ssao, const gfx::Image& ssr,
-            const FogPass& fog, const gfx::Image& rain, gfx::GpuTimer* timer) {
+            const FogPass& fog, const gfx::Image& rain, const SkyPass& sky, gfx::GpuTimer* timer) {
     using namespace gfx;
     const PassScope scope(cmd, timer, "compose");
     constexpr VkPipelineStageFlags2 fs = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
@@ -43,6 +43,9 @@ void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
         .use(ssr, sampled(fs))
         .use(fog.integrated, sampled(fs))
         .use(rain, sampled(fs))
+        .use(sky.skyViewLut[0], sampled(fs))
+        .use(sky.skyViewLut[1], sampled(fs))
+        .use(sky.transmittanceLut, sampled(fs))
         .use(pass.combined, colorAttachment().discarding())
         .use(pass.lit, colorAttachment().discarding())
         .use(pass.fog, colorAttachment().discarding());
@@ -61,7 +64,12 @@ void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
                      .sampled(6, ssr.view, lighting.pointSampler)
                      .sampled(7, fog.integrated.view, fog.linearSampler)
                      .buffer(8, fog.constantsUbo)
-                     .sampled(9, rain.view, lighting.pointSampler));
+                     .sampled(9, rain.view, lighting.pointSampler)
+                     .sampled(10, sky.skyViewLut[0].view, sky.linearSampler)
+                     .sampled(11, sky.skyViewLut[1].view, sky.linearSampler)
+                     .sampled(12, sky.transmittanceLut.view, sky.linearSampler)
+                     .buffer(13, sky.constantsUbo[0])
+                     .buffer(14, sky.constantsUbo[1]));
     vkCmdDraw(cmd, 3, 1, 0, 0);
     endRendering(cmd);
 }

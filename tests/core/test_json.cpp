@@ -28,8 +28,14 @@ std::string errorOf(const std::function<void()>& f) {
     return "(no error)";
 }
 
-// A shipped preset as text, to mutate as a user editing a copy would.
+// A version-1 preset as text (the shipped presets are version 2, docs/sky.md), to mutate as a
+// user editing a copy would.
 std::string clearText() {
+    return readTextFile(test::testDataDir() / "weather" / "clear_v1.json");
+}
+
+// The shipped clear preset (version 2: atmosphere and clouds, keyed by the sun's elevation).
+std::string clearV2Text() {
     return readTextFile(dataPath("weather/clear.json"));
 }
 
@@ -86,7 +92,8 @@ TEST(StrictJson, MessagesNeverQuoteTheDocument) {
     EXPECT_EQ(quoteShort("a\nb"), "'a\\x0ab'");
     // A version that is not a number is named by its type, never dumped.
     m = weatherError(clearWith("\"version\": 1", "\"version\": {\"k\": \"" + big + "\"}"));
-    EXPECT_EQ(m, "w.json: version: unsupported version an object (this build reads version 1)");
+    EXPECT_EQ(m,
+              "w.json: version: unsupported version an object (this build reads versions 1 and 2)");
 }
 
 TEST(StrictJson, NumbersAreCheckedAsTheFloatsTheyBecome) {
@@ -116,6 +123,37 @@ TEST(StrictJson, AMissingSkyBandIsNamed) {
     k["sky"].erase("up");
     EXPECT_EQ(weatherError(k.dump()).rfind("w.json: sky: missing field 'up'", 0), 0u)
         << weatherError(k.dump());
+}
+
+TEST(StrictJson, VersionTwoFieldsAreCheckedLikeTheOthers) {
+    const json clear = json::parse(clearV2Text());
+    ASSERT_EQ(clear["version"], 2);
+    // A duplicate key inside the atmosphere is named with its path.
+    std::string t = clearV2Text();
+    const size_t at = t.find("\"turbidity\"");
+    ASSERT_NE(at, std::string::npos);
+    t.insert(at, "\"ozone\": 1, ");
+    EXPECT_EQ(weatherError(t).rfind("w.json: atmosphere.ozone: duplicate key", 0), 0u)
+        << weatherError(t);
+    // Ranges, as floats, with the field's path.
+    json j = clear;
+    j["atmosphere"]["turbidity"] = 51;
+    EXPECT_EQ(weatherError(j.dump()),
+              "w.json: atmosphere.turbidity: value 51 outside [0, 50] (as a float)");
+    j = clear;
+    j["clouds"]["cover"] = json::array({json::array({-5, 0.5}), json::array({10, 1e300})});
+    EXPECT_EQ(
+        weatherError(j.dump()).rfind("w.json: clouds.cover[1]: value 1e+300 outside [0, 1]", 0), 0u)
+        << weatherError(j.dump());
+    // Elevation keys are degrees in [-90, 90], increasing; a version-1 field is unknown.
+    j = clear;
+    j["clouds"]["cover"] = json::array({json::array({-95, 0.5})});
+    EXPECT_EQ(weatherError(j.dump()),
+              "w.json: clouds.cover[0]: elevation -95 outside [-90, 90] degrees");
+    j = clear;
+    j["main_light"] = json::object();
+    EXPECT_EQ(weatherError(j.dump()).rfind("w.json: unknown field 'main_light'", 0), 0u)
+        << weatherError(j.dump());
 }
 
 TEST(StrictJson, FilesThatAreNotConfigFiles) {

@@ -14,8 +14,8 @@ namespace detail {
 void Viewer::loadBake() {
     if (!o_.bake.empty()) {
         auto bakeData = std::make_shared<const probes::Bake>(probes::readBake(o_.bake));
-        world_ = std::make_shared<const World>(
-            tools::loadBakeWorld(bakeData->world, o_.bake, o_.scene));
+        world_ =
+            std::make_shared<const World>(tools::loadBakeWorld(bakeData->world, o_.bake, o_.scene));
         source_ = std::make_unique<tools::EditableSectorSource>(std::move(bakeData));
         return;
     }
@@ -127,6 +127,10 @@ int Viewer::run() {
     loadBake();
     weatherNames_ = weatherPresetNames();
     preset_ = loadWeather(o_.weather);
+    // A clock-keyed (version-1) preset far from where it was tuned: say so once, on the terminal.
+    if (const std::string warning = clockKeyedWarning(preset_, source_->location());
+        !warning.empty())
+        logWarn("{}", warning);
     auto it = std::find(weatherNames_.begin(), weatherNames_.end(), preset_.name);
     if (it == weatherNames_.end()) {
         weatherNames_.push_back(preset_.name);

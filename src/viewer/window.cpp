@@ -245,7 +245,7 @@ runtime::FrameOutput Viewer::renderOffscreen(VkExtent2D extent) {
     runtime::FrameRequest request;
     request.camera = camera_;
     request.hour = hour_;
-    request.weather = evaluate(preset_, hour_);
+    request.weather = evaluate(preset_, hour_, source_->location());
     runtime::FrameOptions options;
     options.width = extent.width;
     options.height = extent.height;

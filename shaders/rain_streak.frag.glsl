@@ -8,7 +8,9 @@
 #include "shared/fog.h"
 #include "shared/rain.h"
 
-layout(std140, set = 0, binding = 0) uniform RainBlock {
+// Read-only storage, not uniform: lavapipe would recompile the shader for every new value
+// of a uniform that steers a branch or a loop, and keep each copy (docs/gfx.md).
+layout(std140, set = 0, binding = 0) readonly buffer RainBlock {
     RainConstants C;
 };
 layout(set = 0, binding = 2) uniform sampler3D fogVolume;

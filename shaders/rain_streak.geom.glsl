@@ -8,7 +8,9 @@
 layout(points) in;
 layout(triangle_strip, max_vertices = 4) out;
 
-layout(std140, set = 0, binding = 0) uniform RainBlock {
+// Read-only storage, not uniform: lavapipe would recompile the shader for every new value
+// of a uniform that steers a branch or a loop, and keep each copy (docs/gfx.md).
+layout(std140, set = 0, binding = 0) readonly buffer RainBlock {
     RainConstants C;
 };
 layout(std430, set = 0, binding = 1) readonly buffer Drops {

@@ -37,8 +37,8 @@ struct RainDrop {
     uint pad1;
 };
 
-// The rain passes' uniform block (std140). vec4 / ivec4 / mat4 members only, so that std140 and
-// the C++ struct (glm) agree; byte offsets in the comments.
+// The rain passes' constant block (std140, a read-only storage buffer: docs/gfx.md). vec4 / ivec4 /
+// mat4 members only, so that std140 and the C++ struct (glm) agree; byte offsets in the comments.
 struct RainConstants {
     mat4 viewProj;        //   0: world -> clip of this frame (collision, streaks)
     vec4 camera;          //  64: xyz camera position (m); w: time step dt (s)

@@ -145,4 +145,32 @@ void parseExtent3(const std::string& text, const std::string& option, uint32_t m
     z = s[2];
 }
 
+double memoryLimitBytes(const std::string& text, const std::string& option) {
+    if (text.empty()) {
+        const double physical = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGESIZE));
+        return 0.5 * physical;
+    }
+    size_t used = 0;
+    double v = 0.0;
+    try {
+        v = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    double unit = 1.0;
+    const std::string suffix = text.substr(used);
+    if (suffix == "K" || suffix == "k")
+        unit = 1024.0;
+    else if (suffix == "M" || suffix == "m")
+        unit = 1024.0 * 1024.0;
+    else if (suffix == "G" || suffix == "g")
+        unit = 1024.0 * 1024.0 * 1024.0;
+    else if (!suffix.empty() || used == 0)
+        throw CLI::ValidationError(
+            option, fmt::format("'{}' is not BYTES, or a number with K, M or G", text));
+    if (!std::isfinite(v) || !(v > 0.0))
+        throw CLI::ValidationError(option, fmt::format("'{}' must be > 0", text));
+    return v * unit;
+}
+
 } // namespace meridian::app

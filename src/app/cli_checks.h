@@ -29,4 +29,9 @@ std::pair<uint32_t, uint32_t> parseExtent2(const std::string& text, const std::s
 void parseExtent3(const std::string& text, const std::string& option, uint32_t max, uint32_t& x,
                   uint32_t& y, uint32_t& z);
 
+// The memory budget of `bake`, `render` and `view` (docs/baker.md "Memory budget"): "8G",
+// "512M", "300K" or plain bytes; "" is the default, half the physical memory (sysconf). Throws
+// CLI::ValidationError naming `option` for anything else, or a value that is not > 0.
+double memoryLimitBytes(const std::string& text, const std::string& option = "--memory-limit");
+
 } // namespace meridian::app

@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -48,7 +49,7 @@ struct BakeOptions {
     std::string update;
     std::string region;
     double lockWait = 600.0;
-    std::string memoryLimit; // "" = half the physical memory
+    std::string memoryLimit;           // "" = half the physical memory
     std::vector<std::string> walkFrom; // --walk-from X,Y,Z, repeatable
     bool quiet = false;
     // Which options were given (CLI11 fills these after parsing).
@@ -75,40 +76,12 @@ std::vector<float> parseList(const std::string& text, const char* option) {
 
 // ---- memory budget (docs/baker.md "Memory budget") ----------------------------------------
 
-// "8G", "512M", "300K" or plain bytes; "" is the default, half the physical memory.
-double memoryLimitBytes(const std::string& text) {
-    if (text.empty()) {
-        const double physical = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGESIZE));
-        return 0.5 * physical;
-    }
-    size_t used = 0;
-    double v = 0.0;
-    try {
-        v = std::stod(text, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    double unit = 1.0;
-    const std::string suffix = text.substr(used);
-    if (suffix == "K" || suffix == "k")
-        unit = 1024.0;
-    else if (suffix == "M" || suffix == "m")
-        unit = 1024.0 * 1024.0;
-    else if (suffix == "G" || suffix == "g")
-        unit = 1024.0 * 1024.0 * 1024.0;
-    else if (!suffix.empty() || used == 0)
-        throw CLI::ValidationError(
-            "--memory-limit", fmt::format("'{}' is not BYTES, or a number with K, M or G", text));
-    if (!std::isfinite(v) || !(v > 0.0))
-        throw CLI::ValidationError("--memory-limit", fmt::format("'{}' must be > 0", text));
-    return v * unit;
-}
-
 struct MemoryEstimate {
     double world = 0.0;   // geometry, ray scene (BVH), navmesh
     double probes = 0.0;  // per column: placement, irradiance of every probe, sectors, file bytes
     double batches = 0.0; // capture + shade arrays of one batch (kBatchBudgetBytes, baker.cpp)
-    double total() const { return world + probes + batches; }
+    double file = 0.0;    // --update: the existing bake in memory and its rewritten bytes
+    double total() const { return world + probes + batches + file; }
 };
 
 std::string gib(double bytes) {
@@ -117,27 +90,57 @@ std::string gib(double bytes) {
     return fmt::format("{:.2f} GiB", bytes / (1024.0 * 1024.0 * 1024.0));
 }
 
-// Peak memory of a bake, from the options alone (before the world exists). The world term is
-// measured on the town generator: peak RSS of `bake --spacing 4 --face-resolution 4 --times 12`
-// at 100, 200 and 400 m was 23, 46 and 135 MB, i.e. ~0.75 KB per square metre over a base;
-// 0.8 KB and 32 MiB keep a margin. A glTF world is estimated from its file size (16 bytes of
-// geometry, BVH and navmesh per byte of file: a rough factor). The probe and batch terms count
-// the baker's own arrays (baker.cpp, stages.h) for every column of the grid (an upper bound).
-MemoryEstimate estimateBake(const SceneSpec& spec, const probes::BakeSettings& s) {
-    MemoryEstimate e;
-    double side = spec.size;
-    if (spec.scene == "town") {
-        e.world = 32.0 * 1024 * 1024 + 800.0 * double(spec.size) * double(spec.size);
-    } else {
-        std::error_code ec;
-        const double bytes = double(std::filesystem::file_size(spec.scene, ec));
-        e.world = 32.0 * 1024 * 1024 + (ec ? 0.0 : 16.0 * bytes);
-        side = 0.0; // unknown before loading: the probe terms are checked after the load
+// The bytes of a glTF world's files: the file itself and, for a .gltf, the buffers and images
+// it names by relative URI (a data: URI is inside the file already). A file that cannot be read
+// counts nothing here: the loader names it.
+double gltfFileBytes(const std::string& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    double bytes = double(fs::file_size(path, ec));
+    if (ec) return 0.0;
+    if (fs::path(path).extension() != ".gltf" || bytes > 64.0 * 1024 * 1024) return bytes;
+    try {
+        const std::vector<uint8_t> text = readFile(path);
+        const nlohmann::json j = nlohmann::json::parse(text.begin(), text.end());
+        for (const char* key : {"buffers", "images"}) {
+            if (!j.contains(key) || !j[key].is_array()) continue;
+            for (const nlohmann::json& item : j[key]) {
+                if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string())
+                    continue;
+                const std::string uri = item["uri"].get<std::string>();
+                if (uri.starts_with("data:")) continue;
+                const double n = double(fs::file_size(fs::path(path).parent_path() / uri, ec));
+                if (!ec) bytes += n;
+            }
+        }
+    } catch (const std::exception&) {
+        // Not JSON: the loader reports it with the file's name.
     }
+    return bytes;
+}
+
+// The world term. Measured on the town generator: peak RSS of `bake --spacing 4
+// --face-resolution 4 --times 12` at 100, 200 and 400 m was 23, 46 and 135 MB, i.e. ~0.75 KB
+// per square metre over a base; 0.8 KB and 32 MiB keep a margin. A glTF world is estimated from
+// the bytes of its files (16 bytes of geometry, BVH and navmesh per byte: a rough factor).
+double worldBytes(const SceneSpec& spec) {
+    if (spec.scene == "town")
+        return 32.0 * 1024 * 1024 + 800.0 * double(spec.size) * double(spec.size);
+    return 32.0 * 1024 * 1024 + 16.0 * gltfFileBytes(spec.scene);
+}
+
+// Peak memory of baking the probes of an `area` (metres, x by y) of a world of `world` bytes.
+// The probe and batch terms count the baker's own arrays (baker.cpp, stages.h) for every column
+// of the area (an upper bound: navmesh placement keeps fewer).
+MemoryEstimate estimateBake(double world, vec2 area, const probes::BakeSettings& s) {
+    MemoryEstimate e;
+    e.world = world;
     const double times = double(s.times.size());
-    const double columns = std::ceil(side / s.spacing) * std::ceil(side / s.spacing);
+    const double columns =
+        std::ceil(double(area.x) / s.spacing) * std::ceil(double(area.y) / s.spacing);
     const double perColumn = sizeof(ivec2) + sizeof(vec3) + // the placed probe
-                             times * sizeof(probes::ProbeIrradiance) + sizeof(probes::ProbeInfo) + 1.0 +
+                             times * sizeof(probes::ProbeIrradiance) + sizeof(probes::ProbeInfo) +
+                             1.0 +
                              2.0 * 3.0 * times * 4.0; // the sector texels, and the file's copy
     e.probes = columns * perColumn;
     const double tpp = 6.0 * double(s.faceResolution) * double(s.faceResolution);
@@ -148,14 +151,32 @@ MemoryEstimate estimateBake(const SceneSpec& spec, const probes::BakeSettings& s
     return e;
 }
 
+// A full bake from the options alone, before the world exists: a town's area is its size; a
+// glTF's is known only once loaded (the probe terms are checked again then, before the probes).
+MemoryEstimate estimateBake(const SceneSpec& spec, const probes::BakeSettings& s) {
+    const float side = spec.scene == "town" ? spec.size : 0.0f;
+    return estimateBake(worldBytes(spec), vec2(side), s);
+}
+
+// `bake --update`: the region's columns (one more each way: the columns whose centre lies in
+// it), the world the file names, and the whole file twice (the bake read into memory and the
+// serialized copy written back).
+MemoryEstimate estimateUpdate(const SceneSpec& spec, const probes::BakeSettings& s, vec2 region,
+                              double fileBytes) {
+    MemoryEstimate e = estimateBake(worldBytes(spec), region + vec2(2.0f * s.spacing), s);
+    e.file = 2.0 * fileBytes;
+    return e;
+}
+
 void checkMemory(const MemoryEstimate& e, double limit, const std::string& what) {
     if (e.total() <= limit) {
         logDebug("{}: estimated peak memory {} (limit {})", what, gib(e.total()), gib(limit));
         return;
     }
-    fail("{}: refused: the estimated peak memory {} (world {}, probes {}, capture batches {}) is "
-         "over the memory limit {} (--memory-limit; the default is half the physical memory)",
-         what, gib(e.total()), gib(e.world), gib(e.probes), gib(e.batches), gib(limit));
+    fail("{}: refused: the estimated peak memory {} (world {}, probes {}, capture batches {}{}) "
+         "is over the memory limit {} (--memory-limit; the default is half the physical memory)",
+         what, gib(e.total()), gib(e.world), gib(e.probes), gib(e.batches),
+         e.file > 0.0 ? fmt::format(", the file {}", gib(e.file)) : "", gib(limit));
 }
 
 // The world the options name, its flattened triangles, ray scene and (when needed) navmesh.
@@ -241,6 +262,7 @@ int runUpdate(BakeOptions& o) {
     const std::string out = o.out.empty() ? o.update : o.out;
     checkOutputFile(out, o.out.empty() ? "--update" : "--out");
     checkOutputFile(o.stats, "--stats");
+    const double limit = memoryLimitBytes(o.memoryLimit);
     // Read, rebake and write under the lock, so that a second update waits for this one and
     // starts from its result: no update is lost. The output gets its own lock when it is
     // another file (it is written, not read).
@@ -257,6 +279,14 @@ int runUpdate(BakeOptions& o) {
     if (o.haveScene) spec.scene = o.spec.scene;
     if (o.haveSize) spec.size = o.spec.size;
     if (o.haveSeed) spec.seed = o.spec.seed;
+    // Bounded memory: refused before the world is loaded (the region within the file's grid).
+    const float sectorSize = existing.sectorSize();
+    const vec2 grid(float(existing.grid.sectorsX) * sectorSize,
+                    float(existing.grid.sectorsY) * sectorSize);
+    const vec2 area = glm::min(vec2(r[2] - r[0], r[3] - r[1]), grid);
+    checkMemory(
+        estimateUpdate(spec, existing.settings, area, double(std::filesystem::file_size(o.update))),
+        limit, fmt::format("bake --update {}", o.update));
     auto w = loadWorld(spec, existing.settings.placement == probes::Placement::Navmesh,
                        parseSeeds(o.walkFrom));
     // The sun path stays the file's: the other sectors were relit for it.
@@ -306,13 +336,18 @@ int runBake(BakeOptions& o) {
         throw CLI::ValidationError("--walk-from", "only goes with --placement navmesh");
 
     // Bounded memory: refused up front when the estimate is over the budget.
-    checkMemory(estimateBake(o.spec, s), memoryLimitBytes(o.memoryLimit),
+    const double limit = memoryLimitBytes(o.memoryLimit);
+    checkMemory(estimateBake(o.spec, s), limit,
                 fmt::format("bake {} {}", o.spec.scene,
                             o.spec.scene == "town" ? fmt::format("{} m", o.spec.size) : ""));
     // One writer at a time (docs/baker.md); a dead writer's temporary file goes.
     WriterLock lock(o.out, o.lockWait);
     removeStaleTemporaries(o.out);
     auto w = loadWorld(o.spec, s.placement == probes::Placement::Navmesh, seeds);
+    // A glTF world's area is known now: the probe and batch terms, before any probe work.
+    if (o.spec.scene != "town")
+        checkMemory(estimateBake(worldBytes(o.spec), vec2(w->flat->bounds.extent()), s), limit,
+                    fmt::format("bake {}", o.spec.scene));
     applyLocation(o, w->world.location);
     bake::BakeRunOptions run;
     run.threads = o.threads;

@@ -9,6 +9,7 @@
 #include "core/weather.h"
 #include "gfx/gfx.h"
 #include "probes/bakefile.h"
+#include "render/frame_memory.h"
 #include "runtime/output.h"
 #include "runtime/renderer.h"
 #include "tools/bake_world.h"
@@ -48,6 +49,7 @@ struct RenderOptions {
     bool rain = true;
     std::string rainPath; // "" = the default (docs/rain.md)
     bool validation = false;
+    std::string memoryLimit; // "" = half the physical memory
 };
 
 VkExtent2D parseResolution(const std::string& text) {
@@ -71,16 +73,7 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     checkOutputFile(o.exr, "--exr");
     checkOutputFile(o.stats, "--stats");
     checkOutputFolder(o.layers, "--layers");
-
-    // Every sector is checked before anything is rendered, not only those the camera streams: a
-    // damaged file is refused whole (one sector in memory at a time, mbake.h).
-    probes::BakeReader(o.bake).verifySectors();
-    // The bake names its world; --scene, when given, must be that world.
-    auto source = std::make_unique<runtime::FileSectorSource>(o.bake);
-    std::optional<SceneSpec> requested;
-    if (sceneGiven) requested = SceneSpec{o.scene, o.size, o.seed};
-    auto world = std::make_shared<World>(tools::loadBakeWorld(source->world(), o.bake, requested));
-    const WeatherPreset preset = loadWeather(o.weather);
+    const double limit = memoryLimitBytes(o.memoryLimit);
 
     runtime::RendererSettings settings;
     settings.frame.cascades.mapSize = o.shadowMapSize;
@@ -98,6 +91,20 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     settings.frame.rain.enabled = o.rain;
     if (!o.rainPath.empty()) settings.frame.rain.path = render::parseRainRenderPath(o.rainPath);
     settings.probes.enabled = o.gi;
+    // Bounded memory: a resolution, froxel volume or shadow map size over the budget is refused
+    // before any work (docs/renderer.md "Memory budget").
+    render::checkFrameMemory(settings.frame, extent, limit, "render");
+
+    // Every sector is checked before anything is rendered, not only those the camera streams: a
+    // damaged file is refused whole (one sector in memory at a time, mbake.h).
+    probes::BakeReader(o.bake).verifySectors();
+    // The bake names its world; --scene, when given, must be that world.
+    auto source = std::make_unique<runtime::FileSectorSource>(o.bake);
+    std::optional<SceneSpec> requested;
+    if (sceneGiven) requested = SceneSpec{o.scene, o.size, o.seed};
+    auto world = std::make_shared<World>(tools::loadBakeWorld(source->world(), o.bake, requested));
+    const WeatherPreset preset = loadWeather(o.weather);
+
     gfx::ContextPtr ctx = gfx::createContext({.validation = o.validation});
     auto renderer = runtime::Renderer::create(*ctx, world, std::move(source), settings);
 
@@ -221,6 +228,9 @@ MERIDIAN_COMMAND(
                "--rain-path", o->rainPath,
                "Rain streaks by geometry shader or instancing (default: gs where supported)")
             ->check(CLI::IsMember({"gs", "instanced"}));
+        cmd.add_option("--memory-limit", o->memoryLimit,
+                       "Refuse a resolution, froxel volume or shadow map size whose estimated "
+                       "memory is over this (BYTES or e.g. 8G; default: half the physical memory)");
         cmd.add_flag("--validation", o->validation,
                      "Enable the Vulkan validation layer; any message is an error");
         return [o, scene] { return runRender(*o, scene->count() > 0); };

@@ -4,6 +4,7 @@
 #include "app/cli_checks.h"
 #include "app/command.h"
 #include "core/error.h"
+#include "render/frame_memory.h"
 
 #if MERIDIAN_HAS_VIEWER
 #include "viewer/viewer.h"
@@ -35,7 +36,10 @@ struct ViewCliOptions {
     int rebakeThreads = 1;
     int deviceLossAt = -1;
     int froxelSlice = -1;
+    uint32_t shadowMapSize = 1024;
+    std::string fogFroxels = "160x90x64";
     std::vector<std::string> resizeAt;
+    std::string memoryLimit; // "" = half the physical memory
 };
 
 void parseExtent(const std::string& text, const char* option, uint32_t* w, uint32_t* h) {
@@ -63,6 +67,8 @@ int runView(const ViewCliOptions& o, bool sceneGiven) {
     v.rebakeThreads = o.rebakeThreads;
     v.simulateDeviceLossAt = o.deviceLossAt;
     v.froxelSlice = o.froxelSlice;
+    v.shadowMapSize = o.shadowMapSize;
+    parseExtent3(o.fogFroxels, "--fog-froxels", 512, v.fogWidth, v.fogHeight, v.fogSlices);
     for (const std::string& r : o.resizeAt) {
         const size_t colon = r.find(':');
         if (colon == std::string::npos)
@@ -74,6 +80,18 @@ int runView(const ViewCliOptions& o, bool sceneGiven) {
     if (!o.screenshot.empty() && o.frames <= 0)
         throw CLI::ValidationError("--screenshot", "needs --frames N (the image of frame N)");
     checkOutputFile(o.screenshot, "--screenshot");
+    // Bounded memory (docs/renderer.md "Memory budget"): the window's resolution and every
+    // --resize-at size, the froxel volume and the shadow maps, before the window opens.
+    const double limit = memoryLimitBytes(o.memoryLimit);
+    render::FrameSettings frame;
+    frame.cascades.mapSize = v.shadowMapSize;
+    frame.fog.width = v.fogWidth;
+    frame.fog.height = v.fogHeight;
+    frame.fog.slices = v.fogSlices;
+    render::checkFrameMemory(frame, {v.width, v.height}, limit, "view");
+    for (const auto& [at, size] : v.resizeAt)
+        render::checkFrameMemory(frame, {uint32_t(size.first), uint32_t(size.second)}, limit,
+                                 fmt::format("view (--resize-at {})", at));
     return viewer::runViewer(v);
 #else
     (void)o;
@@ -118,6 +136,16 @@ MERIDIAN_COMMAND(
         cmd.add_option("--froxel-slice", o->froxelSlice,
                        "Start with the froxel slice debug view on, at slice N (0 = nearest)")
             ->check(CLI::Range(0, 511));
+        cmd.add_option("--shadow-map-size", o->shadowMapSize,
+                       "Texels per side of each of the 4 cascades")
+            ->check(CLI::Range(64u, 8192u))
+            ->capture_default_str();
+        cmd.add_option("--fog-froxels", o->fogFroxels,
+                       "Fog volume WIDTHxHEIGHTxSLICES (each 1..512)")
+            ->capture_default_str();
+        cmd.add_option("--memory-limit", o->memoryLimit,
+                       "Refuse a resolution, froxel volume or shadow map size whose estimated "
+                       "memory is over this (BYTES or e.g. 8G; default: half the physical memory)");
         cmd.add_flag("--validation", o->validation,
                      "Enable the Vulkan validation layer; any message is an error");
         cmd.add_option("--simulate-device-loss", o->deviceLossAt,

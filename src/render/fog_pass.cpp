@@ -10,8 +10,8 @@ namespace meridian::render {
 
 namespace {
 
-constexpr VkFormat kDensityFormat = VK_FORMAT_R16_SFLOAT;
-constexpr VkFormat kVolumeFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr VkFormat kDensityFormat = kFogDensityFormat;
+constexpr VkFormat kVolumeFormat = kFogVolumeFormat;
 constexpr VkImageUsageFlags kVolumeUsage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
 gfx::Image createVolume(gfx::Context& ctx, VkFormat format, const FogSettings& s,
                         const char* name) {

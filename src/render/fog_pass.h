@@ -23,11 +23,11 @@
 #include "core/image.h"
 #include "core/math.h"
 #include "core/weather.h"
+#include "core/world.h"
 #include "gfx/gfx.h"
 #include "render/camera.h"
 #include "render/cascades.h"
 #include "render/shadow_pass.h"
-#include "core/world.h"
 #include "shaders/shared/fog.h"
 
 #include <array>
@@ -36,6 +36,11 @@
 #include <vector>
 
 namespace meridian::render {
+
+// The froxel volumes: density (r), lighting (two: the history and this frame) and integrated
+// (rgb in-scattering, a transmittance). render/frame_memory.cpp counts their bytes.
+inline constexpr VkFormat kFogDensityFormat = VK_FORMAT_R16_SFLOAT;
+inline constexpr VkFormat kFogVolumeFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 // A box of extra fog (harbour steam, a misty hollow): `density` in units of the weather's
 // sea-level medium, fading in over `edge` metres from the faces.

@@ -16,7 +16,7 @@ namespace sh = meridian::shared;
 
 namespace {
 
-constexpr VkFormat kRainFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr VkFormat kRainFormat = kRainLayerFormat;
 constexpr float kGravity = 9.81f;        // m/s^2
 constexpr float kRainMapEpsilon = 0.05f; // m: a drop on a surface is not under it
 constexpr float kSplashLift = 0.01f;     // m: droplets start just above the hit point

@@ -22,12 +22,12 @@
 // flight: the simulation rewrites the mapped constants.
 #pragma once
 
+#include "core/heightfield.h"
 #include "core/math.h"
 #include "gfx/gfx.h"
 #include "render/camera.h"
 #include "render/cascades.h"
 #include "render/shadow_pass.h"
-#include "core/heightfield.h"
 #include "shaders/shared/rain.h"
 
 #include <array>
@@ -37,6 +37,9 @@
 namespace meridian::render {
 
 struct FogPass;
+
+// The rain layer (premultiplied rgb, a coverage) at the frame's resolution.
+inline constexpr VkFormat kRainLayerFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 enum class RainRenderPath { GeometryShader, Instanced };
 const char* rainRenderPathName(RainRenderPath path);

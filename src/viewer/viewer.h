@@ -32,6 +32,9 @@ struct ViewerOptions {
     bool rebakeVisible = false; // start with background rebaking on
     int rebakeThreads = 1;
     int froxelSlice = -1; // >= 0: start with the "froxel slice" debug view on, at that slice
+    // The renderer's fixed-size resources (as `render --shadow-map-size / --fog-froxels`).
+    uint32_t shadowMapSize = 1024;                           // texels per side of each cascade
+    uint32_t fogWidth = 160, fogHeight = 90, fogSlices = 64; // the fog's froxel volume
     // Test hooks: pretend the device was lost before this frame (the whole GPU side is rebuilt);
     // resize the window before frame F to WxH.
     int simulateDeviceLossAt = -1;

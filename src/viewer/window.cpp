@@ -146,6 +146,10 @@ void Viewer::createGpu() {
     gpu_.ctx = gfx::createContext(desc);
     gpu_.frame = gfx::createFrame(*gpu_.ctx);
     runtime::RendererSettings settings;
+    settings.frame.cascades.mapSize = o_.shadowMapSize;
+    settings.frame.fog.width = o_.fogWidth;
+    settings.frame.fog.height = o_.fogHeight;
+    settings.frame.fog.slices = o_.fogSlices;
     gpu_.renderer = runtime::Renderer::create(*gpu_.ctx, world_,
                                               std::make_unique<SourceRef>(*source_), settings);
     int w = 0, h = 0;

@@ -1,10 +1,11 @@
 // Soak: no memory growth per frame. `render --frames N` and `view --frames N` (under Xvfb) with
 // every pass on (SSAO, SSR, fog, rain: the rain preset) run 50 and 300 frames; the peak resident
 // set of the 300-frame run must be within 5 MB of the 50-frame run's. Every frame kept ~2.8 MB
-// (at 64x36) until exit; with the fog, SSAO and SSR constants in storage buffers it is ~0.9 MB,
-// from one shader lavapipe still recompiles every frame (docs/gfx.md "lavapipe and uniform
-// inlining"). DISABLED until that one is found: the tests fail today (run them with
-// --gtest_also_run_disabled_tests); they are not counted as passing.
+// (at 64x36) until exit while lavapipe compiled a new copy of each shader whose uniforms steer a
+// branch (docs/gfx.md "lavapipe and uniform inlining"); the last of them, the rain streak
+// geometry shader, made ~0.9 MB a frame (250 frames: ~220 MB over the 5 MB). The froxel volume
+// and the shadow maps are small (16x9x16, 64 texels) so that 350 frames stay cheap on lavapipe:
+// the passes, their pipelines and their per-frame descriptors are the same at any size.
 #include "support/cli.h"
 
 #include <fmt/format.h>
@@ -19,6 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr long kAllowedGrowthKiB = 5 * 1024;
+// Every pass on (the rain preset has fog and rain; SSAO and SSR are on by default), small volumes.
+constexpr const char* kSmall = "--fog-froxels 16x9x16 --shadow-map-size 64";
 
 // Runs `prefix meridian args` under /usr/bin/time and returns the peak RSS in KiB (-1 on error).
 long peakRssKiB(const std::string& prefix, const std::string& args, const fs::path& log) {
@@ -65,12 +68,12 @@ fs::path* Soak::dir_ = nullptr;
 int Soak::bakeExit_ = -1;
 std::string* Soak::bakeOutput_ = nullptr;
 
-TEST_F(Soak, DISABLED_RenderDoesNotGrowPerFrame) {
+TEST_F(Soak, RenderDoesNotGrowPerFrame) {
     ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
     auto args = [&](int frames) {
-        return fmt::format("render --bake {} --time 17.5 --weather rain --resolution 64x36 "
+        return fmt::format("render --bake {} --time 17.5 --weather rain --resolution 64x36 {} "
                            "--frames {} --out {}",
-                           (*dir_ / "t.mbake").string(), frames,
+                           (*dir_ / "t.mbake").string(), kSmall, frames,
                            (*dir_ / fmt::format("r{}.png", frames)).string());
     };
     const long at50 = peakRssKiB("", args(50), *dir_ / "render50.log");
@@ -82,14 +85,14 @@ TEST_F(Soak, DISABLED_RenderDoesNotGrowPerFrame) {
         << "render grew by " << (at300 - at50) << " KiB over 250 frames";
 }
 
-TEST_F(Soak, DISABLED_ViewerDoesNotGrowPerFrame) {
+TEST_F(Soak, ViewerDoesNotGrowPerFrame) {
     ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
     ASSERT_EQ(std::system("command -v xvfb-run >/dev/null 2>&1"), 0)
         << "xvfb-run is not installed (Debian: xvfb xauth; scripts/install-deps.sh)";
     auto args = [&](int frames) {
-        return fmt::format("view --bake {} --time 17.5 --weather rain --resolution 64x36 "
+        return fmt::format("view --bake {} --time 17.5 --weather rain --resolution 64x36 {} "
                            "--frames {}",
-                           (*dir_ / "t.mbake").string(), frames);
+                           (*dir_ / "t.mbake").string(), kSmall, frames);
     };
     const long at50 = peakRssKiB("xvfb-run -a ", args(50), *dir_ / "view50.log");
     const long at300 = peakRssKiB("xvfb-run -a ", args(300), *dir_ / "view300.log");

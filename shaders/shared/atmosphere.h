@@ -35,6 +35,7 @@ struct AtmosphereConstants {
     vec4 overcast;        // 240: rgb radiance of the overcast layer (compose); w unused
     vec4 skyFloor;        // 256: rgb the night-sky floor's radiance (compose); w unused
 };
+SHARED_SIZE_CHECK(AtmosphereConstants, 272);
 
 // The look-up tables' sizes (Hillaire 2020, section 5: transmittance 256 x 64, multiple
 // scattering 32 x 32, sky view 192 x 108, aerial perspective 32 x 32 x 32).

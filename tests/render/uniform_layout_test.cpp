@@ -5,6 +5,7 @@
 // the loop with what glslc actually laid out. No device is needed.
 #include "core/file.h"
 #include "gfx/shaders.h"
+#include "shaders/shared/atmosphere.h"
 #include "shaders/shared/fog.h"
 #include "shaders/shared/frame.h"
 #include "shaders/shared/probe_gi.h"
@@ -39,6 +40,9 @@ const std::map<std::string, size_t> kUniformBlocks = {
     {"RainBlock", sizeof(shared::RainConstants)},
     {"SsaoBlock", sizeof(shared::SsaoConstants)},
     {"SsrBlock", sizeof(shared::SsrConstants)},
+    {"AtmosphereBlock", sizeof(shared::AtmosphereConstants)},
+    {"SunBlock", sizeof(shared::AtmosphereConstants)},
+    {"NightBlock", sizeof(shared::AtmosphereConstants)},
 };
 
 // Shaders whose push-constant block is a shared struct (the others push small local structs whose

@@ -4,11 +4,13 @@
 #include "app/command.h"
 #include "app/walk_seeds.h"
 #include "bake/baker.h"
+#include "bake/maps.h"
 #include "core/error.h"
 #include "core/file.h"
 #include "core/lock.h"
 #include "core/log.h"
 #include "core/sun.h"
+#include "probes/lights.h"
 #include "scene/navmesh.h"
 #include "scene/scene.h"
 
@@ -18,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <regex>
@@ -48,8 +51,10 @@ struct BakeOptions {
     std::string update;
     std::string region;
     double lockWait = 600.0;
-    std::string memoryLimit; // "" = half the physical memory
-    std::vector<std::string> walkFrom; // --walk-from X,Y,Z, repeatable
+    std::string memoryLimit;            // "" = half the physical memory
+    std::vector<std::string> walkFrom;  // --walk-from X,Y,Z, repeatable
+    std::vector<std::string> lightDirs; // --light-dir X,Y,Z, repeatable, one per --times entry
+    std::string lightFile;              // --light-from-file F (docs/sun-and-weather.md)
     bool quiet = false;
     // Which options were given (CLI11 fills these after parsing).
     bool haveLat = false, haveLon = false, haveTz = false, haveScene = false, haveSize = false,
@@ -71,6 +76,98 @@ std::vector<float> parseList(const std::string& text, const char* option) {
         }
     }
     return values;
+}
+
+// ---- art-directed light (docs/sun-and-weather.md, "Art-directed light") -----------------
+
+vec3 parseDirection(const std::string& text, const std::string& what, const char* option) {
+    std::vector<float> v;
+    try {
+        v = parseList(text, option);
+    } catch (const CLI::ValidationError&) {
+        throw CLI::ValidationError(option, fmt::format("{}: '{}' is not X,Y,Z", what, text));
+    }
+    if (v.size() != 3)
+        throw CLI::ValidationError(option, fmt::format("{}: '{}' is not X,Y,Z", what, text));
+    return vec3(v[0], v[1], v[2]);
+}
+
+// The light file: one baked time per line, `HOUR X Y Z` (spaces or commas), '#' starts a comment,
+// blank lines are skipped. The hours become the baked times.
+void readLightFile(const std::string& path, std::vector<float>* hours, std::vector<vec3>* dirs) {
+    std::ifstream in(path);
+    if (!in)
+        throw CLI::ValidationError("--light-from-file", fmt::format("{}: cannot be read", path));
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+        if (const size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+        std::replace(line.begin(), line.end(), ',', ' ');
+        std::istringstream ss(line);
+        std::vector<std::string> words;
+        for (std::string w; ss >> w;) words.push_back(w);
+        if (words.empty()) continue;
+        const std::string where = fmt::format("{}:{}", path, number);
+        if (words.size() != 4)
+            throw CLI::ValidationError("--light-from-file",
+                                       fmt::format("{}: '{}' is not HOUR X Y Z", where, line));
+        std::vector<float> v;
+        for (const std::string& w : words) {
+            size_t used = 0;
+            float x = 0.0f;
+            try {
+                x = std::stof(w, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (used != w.size() || used == 0)
+                throw CLI::ValidationError("--light-from-file",
+                                           fmt::format("{}: '{}' is not a number", where, w));
+            v.push_back(x);
+        }
+        hours->push_back(v[0]);
+        dirs->push_back(vec3(v[1], v[2], v[3]));
+    }
+    if (hours->empty())
+        throw CLI::ValidationError("--light-from-file", fmt::format("{}: holds no light", path));
+}
+
+// Fills s.times (sorted) and returns the art-directed lights in their order, or none when the
+// light comes from the sky model. Usage errors throw CLI::ValidationError (exit 2).
+std::vector<probes::BakedLight> parseTimesAndLights(const BakeOptions& o, probes::BakeSettings& s) {
+    std::vector<float> times = o.times.empty() ? s.times : parseList(o.times, "--times");
+    std::vector<vec3> dirs;
+    const char* option = "--light-dir";
+    if (!o.lightFile.empty()) {
+        if (!o.lightDirs.empty())
+            throw CLI::ValidationError("--light-from-file", "goes without --light-dir");
+        if (!o.times.empty())
+            throw CLI::ValidationError("--light-from-file",
+                                       "gives the hours itself: leave out --times");
+        times.clear();
+        readLightFile(o.lightFile, &times, &dirs);
+        option = "--light-from-file";
+    }
+    for (size_t i = 0; i < o.lightDirs.size(); ++i)
+        dirs.push_back(parseDirection(o.lightDirs[i], fmt::format("light {}", i + 1), option));
+    // Pair each direction with its hour before sorting the hours.
+    std::vector<size_t> order(times.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return times[a] < times[b]; });
+    s.times.clear();
+    for (size_t i : order) s.times.push_back(times[i]);
+    if (dirs.empty()) return {};
+    if (dirs.size() != times.size())
+        throw CLI::ValidationError(option, fmt::format("{} light directions for {} baked times "
+                                                       "(--times): give one per time, in its order",
+                                                       dirs.size(), times.size()));
+    std::vector<vec3> sorted;
+    for (size_t i : order) sorted.push_back(dirs[i]);
+    try {
+        return probes::artDirectedLights(sorted, s.times, option);
+    } catch (const Error& e) {
+        throw CLI::ValidationError(e.what());
+    }
 }
 
 // ---- memory budget (docs/baker.md "Memory budget") ----------------------------------------
@@ -137,7 +234,8 @@ MemoryEstimate estimateBake(const SceneSpec& spec, const probes::BakeSettings& s
     const double times = double(s.times.size());
     const double columns = std::ceil(side / s.spacing) * std::ceil(side / s.spacing);
     const double perColumn = sizeof(ivec2) + sizeof(vec3) + // the placed probe
-                             times * sizeof(probes::ProbeIrradiance) + sizeof(probes::ProbeInfo) + 1.0 +
+                             times * sizeof(probes::ProbeIrradiance) + sizeof(probes::ProbeInfo) +
+                             1.0 +
                              2.0 * 3.0 * times * 4.0; // the sector texels, and the file's copy
     e.probes = columns * perColumn;
     const double tpp = 6.0 * double(s.faceResolution) * double(s.faceResolution);
@@ -183,14 +281,15 @@ std::unique_ptr<LoadedWorld> loadWorld(const SceneSpec& spec, bool navmesh,
     return w;
 }
 
-bake::BakeScene sceneOf(const LoadedWorld& w) {
+// `lights` (with `times`): the art-directed light to bake with; none: the world's sky model.
+bake::BakeScene sceneOf(const LoadedWorld& w, const std::vector<probes::BakedLight>& lights = {},
+                        const std::vector<float>& times = {}) {
     bake::BakeScene scene;
     scene.world = &w.world;
     scene.flat = w.flat.get();
     scene.rays = w.rays.get();
     scene.navmesh = w.navmesh.get();
-    const GeoLocation location = w.world.location;
-    scene.lightDirection = [location](double hour) { return mainLight(location, hour).direction; };
+    scene.lightDirection = bake::lightDirections(lights, times, w.world.location);
     return scene;
 }
 
@@ -269,7 +368,9 @@ int runUpdate(BakeOptions& o) {
     run.quiet = o.quiet;
     run.bounces = o.bounces;
     bake::Region region{vec2(r[0], r[1]), vec2(r[2], r[3])};
-    bake::BakeStats stats = bake::updateBake(existing, sceneOf(*w), region, run);
+    // An art-directed light stays the file's too.
+    bake::BakeStats stats = bake::updateBake(
+        existing, sceneOf(*w, existing.lights, existing.settings.times), region, run);
     auto t0 = Clock::now();
     std::vector<uint8_t> bytes = probes::serializeBake(existing);
     writeFileAtomic(out, bytes);
@@ -289,10 +390,7 @@ int runBake(BakeOptions& o) {
     checkOutputFile(o.stats, "--stats");
     probes::BakeSettings& s = o.settings;
     s.placement = o.placement == "grid" ? probes::Placement::Grid : probes::Placement::Navmesh;
-    if (!o.times.empty()) {
-        s.times = parseList(o.times, "--times");
-        std::sort(s.times.begin(), s.times.end());
-    }
+    const std::vector<probes::BakedLight> lights = parseTimesAndLights(o, s);
     try {
         probes::validateSettings(s, "bake");
     } catch (const Error& e) {
@@ -318,7 +416,7 @@ int runBake(BakeOptions& o) {
     run.threads = o.threads;
     run.quiet = o.quiet;
     run.bounces = o.bounces;
-    bake::BakeResult result = bake::bakeWorld(sceneOf(*w), s, run);
+    bake::BakeResult result = bake::bakeWorld(sceneOf(*w, lights, s.times), s, run);
     auto t0 = Clock::now();
     std::vector<uint8_t> bytes = probes::serializeBake(result.bake);
     writeFileAtomic(o.out, bytes);
@@ -393,6 +491,13 @@ MERIDIAN_COMMAND(
         cmd.add_option("--memory-limit", o->memoryLimit,
                        "Refuse a bake whose estimated peak memory is over this (BYTES or e.g. 8G; "
                        "default: half the physical memory)");
+        cmd.add_option("--light-dir", o->lightDirs,
+                       "X,Y,Z towards an art-directed main light, once per --times entry in its "
+                       "order (instead of the sun and moon of the place and date)")
+            ->take_all();
+        cmd.add_option("--light-from-file", o->lightFile,
+                       "Art-directed light: a file of lines HOUR X Y Z (the hours are the baked "
+                       "times; docs/sun-and-weather.md)");
         cmd.add_option("--walk-from", o->walkFrom,
                        "X,Y,Z where people walk (repeatable): navmesh placement keeps the regions "
                        "that hold these points instead of the glTF's spawn nodes or the default")

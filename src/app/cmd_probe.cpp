@@ -2,9 +2,10 @@
 // a point, its 4 basis irradiances at an hour (blended between the two nearest baked times as the
 // runtime does, shaders/shared/encoding.h) and the main light's direction then.
 #include "app/command.h"
-#include "probes/bakefile.h"
 #include "core/error.h"
 #include "core/sun.h"
+#include "probes/bakefile.h"
+#include "probes/lights.h"
 #include "shaders/shared/basis.h"
 
 #include <fmt/format.h>
@@ -61,7 +62,8 @@ int runProbe(const ProbeOptions& o) {
     if (loc.sector < 0) fail("{}: the bake holds no probe", o.bake);
     const probes::ProbeIrradiance e =
         probes::probeAtHour(b, b.sectors[size_t(loc.sector)], loc.probe.x, loc.probe.y, o.time);
-    const vec3 light = mainLight(b.location, o.time).direction;
+    const vec3 light =
+        probes::lightAtHour(b.lights, b.settings.times, b.location, o.time).direction;
     const probes::ProbeInfo& info =
         b.sectors[size_t(loc.sector)].probes[loc.probe.y * b.settings.sectorProbes + loc.probe.x];
 

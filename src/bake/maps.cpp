@@ -2,6 +2,7 @@
 
 #include "bake/baker.h"
 #include "core/error.h"
+#include "probes/lights.h"
 #include "scene/heightfield.h"
 
 #include <algorithm>
@@ -55,6 +56,13 @@ std::vector<probes::BakedLight> bakedLights(const BakeScene& scene,
         }
     }
     return lights;
+}
+
+std::function<vec3(double)> lightDirections(std::vector<probes::BakedLight> lights,
+                                            std::vector<float> times, const GeoLocation& location) {
+    return [lights = std::move(lights), times = std::move(times), location](double hour) {
+        return probes::lightAtHour(lights, times, location, hour).direction;
+    };
 }
 
 } // namespace meridian::bake

@@ -6,6 +6,9 @@
 #include "probes/bakefile.h"
 #include "scene/raytrace.h"
 
+#include <functional>
+#include <vector>
+
 namespace meridian::bake {
 
 struct MapSettings {
@@ -23,5 +26,10 @@ probes::WorldMaps buildWorldMaps(const RayScene& rays, const Aabb& bounds,
 // from, else kind Other at full intensity (an art-directed light).
 std::vector<probes::BakedLight> bakedLights(const struct BakeScene& scene,
                                             const probes::BakeSettings& settings);
+
+// The light directions to bake `times` with: `lights`' own when they are art-directed (one per
+// time, probes/lights.h), else the sky model's for `location` (core/sun.h mainLight).
+std::function<vec3(double)> lightDirections(std::vector<probes::BakedLight> lights,
+                                            std::vector<float> times, const GeoLocation& location);
 
 } // namespace meridian::bake

@@ -4,8 +4,12 @@ namespace meridian::render {
 
 FrameLighting frameLighting(const GeoLocation& location, double hour, const WeatherState& weather,
                             float exposureScale) {
+    return frameLighting(mainLight(location, hour), hour, weather, exposureScale);
+}
+
+FrameLighting frameLighting(const MainLight& ml, double hour, const WeatherState& weather,
+                            float exposureScale) {
     FrameLighting l;
-    const MainLight ml = mainLight(location, hour);
     l.lightDirection = ml.direction;
     // The hand-over between sun and night light dims the light to 0 half-way (core/sun.h), so
     // the direction can swing without a visible jump; the probes are de-normalized by the same

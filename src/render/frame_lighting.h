@@ -12,5 +12,8 @@ namespace meridian::render {
 
 FrameLighting frameLighting(const GeoLocation& location, double hour, const WeatherState& weather,
                             float exposureScale = 1.0f);
+// The same with the main light given (a bake's art-directed light, probes/lights.h lightAtHour).
+FrameLighting frameLighting(const MainLight& light, double hour, const WeatherState& weather,
+                            float exposureScale = 1.0f);
 
 } // namespace meridian::render

@@ -1,6 +1,7 @@
 #include "runtime/renderer.h"
 
 #include "core/error.h"
+#include "probes/lights.h"
 #include "render/frame_lighting.h"
 #include "shaders/shared/tonemap.h"
 
@@ -42,7 +43,10 @@ Renderer::~Renderer() = default;
 
 render::FrameLighting Renderer::lightingFor(double hour, const WeatherState& weather,
                                             float exposureScale) const {
-    return render::frameLighting(source_->location(), hour, weather, exposureScale);
+    // The bake's own light when it was art-directed (probes/lights.h), else the sky model's.
+    const MainLight light = probes::lightAtHour(source_->lights(), source_->settings().times,
+                                                source_->location(), hour);
+    return render::frameLighting(light, hour, weather, exposureScale);
 }
 
 FrameOutput Renderer::renderFrame(const FrameRequest& request, const FrameOptions& options) {

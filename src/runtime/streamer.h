@@ -34,6 +34,8 @@ class SectorSource {
     // The world the bake belongs to and the place and date its main light was computed for.
     virtual const WorldIdentity& world() const = 0;
     virtual const GeoLocation& location() const = 0;
+    // The main light of each baked time (LITE; empty for a bake in memory that has none yet).
+    virtual const std::vector<probes::BakedLight>& lights() const = 0;
     // Index of the stored sector (i, j), or -1 when the bake does not store it.
     virtual int find(ivec2 sector) const = 0;
     // Reads stored sector `entry` (an index find() returned). Counted by the streamer's stats.
@@ -51,6 +53,9 @@ class FileSectorSource final : public SectorSource {
     const probes::SectorGrid& grid() const override { return reader_.header().grid; }
     const WorldIdentity& world() const override { return reader_.header().world; }
     const GeoLocation& location() const override { return reader_.header().location; }
+    const std::vector<probes::BakedLight>& lights() const override {
+        return reader_.header().lights;
+    }
     int find(ivec2 sector) const override { return reader_.header().findSector(sector); }
     probes::Sector read(int entry) override { return reader_.readSector(size_t(entry)); }
     probes::WorldMaps maps() const override { return reader_.readMaps(); }
@@ -69,6 +74,7 @@ class MemorySectorSource final : public SectorSource {
     const probes::SectorGrid& grid() const override { return bake_->grid; }
     const WorldIdentity& world() const override { return bake_->world; }
     const GeoLocation& location() const override { return bake_->location; }
+    const std::vector<probes::BakedLight>& lights() const override { return bake_->lights; }
     int find(ivec2 sector) const override { return bake_->findSector(sector); }
     probes::Sector read(int entry) override { return bake_->sectors[size_t(entry)]; }
     probes::WorldMaps maps() const override { return bake_->maps; }

@@ -1,5 +1,6 @@
 #include "tools/rebake.h"
 
+#include "bake/maps.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/sun.h"
@@ -61,7 +62,10 @@ std::optional<probes::Sector> rebakeSector(const probes::Bake& bake, const bake:
                                            ivec2 index, const bake::BakeRunOptions& run,
                                            bake::BakeStats* stats) {
     probes::Bake copy = bake;
-    bake::BakeStats s = bake::updateBake(copy, scene, sectorRegion(bake, index), run);
+    // Relit with the directions the rest of the bake has (its own when art-directed).
+    bake::BakeScene lit = scene;
+    lit.lightDirection = bake::lightDirections(bake.lights, bake.settings.times, bake.location);
+    bake::BakeStats s = bake::updateBake(copy, lit, sectorRegion(bake, index), run);
     if (stats) *stats = s;
     const int at = copy.findSector(index);
     if (at < 0) return std::nullopt;

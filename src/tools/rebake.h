@@ -30,6 +30,7 @@ class EditableSectorSource final : public runtime::SectorSource {
     const probes::SectorGrid& grid() const override { return bake_->grid; }
     const WorldIdentity& world() const override { return bake_->world; }
     const GeoLocation& location() const override { return bake_->location; }
+    const std::vector<probes::BakedLight>& lights() const override { return bake_->lights; }
     int find(ivec2 sector) const override { return bake_->findSector(sector); }
     probes::Sector read(int entry) override { return bake_->sectors[size_t(entry)]; }
     probes::WorldMaps maps() const override { return bake_->maps; }

@@ -12,9 +12,9 @@
 #include "core/weather.h"
 #include "gfx/gfx.h"
 #include "gfx/swapchain.h"
+#include "runtime/renderer.h"
 #include "tools/bake_world.h"
 #include "tools/rebake.h"
-#include "runtime/renderer.h"
 
 // volk (through gfx) first: the ImGui backend is compiled with IMGUI_IMPL_VULKAN_NO_PROTOTYPES.
 #include <GLFW/glfw3.h>
@@ -46,6 +46,7 @@ class SourceRef final : public runtime::SectorSource {
     const probes::SectorGrid& grid() const override { return s_.grid(); }
     const WorldIdentity& world() const override { return s_.world(); }
     const GeoLocation& location() const override { return s_.location(); }
+    const std::vector<probes::BakedLight>& lights() const override { return s_.lights(); }
     int find(ivec2 sector) const override { return s_.find(sector); }
     probes::Sector read(int entry) override { return s_.read(entry); }
     probes::WorldMaps maps() const override { return s_.maps(); }

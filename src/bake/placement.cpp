@@ -43,137 +43,164 @@ SectorGrid makeSectorGrid(const Aabb& bounds, const BakeSettings& settings) {
     return grid;
 }
 
-PlacementResult placeProbes(const BakeScene& scene, const BakeSettings& settings,
-                            const SectorGrid& grid, const Region* region) {
-    const bool navmesh = settings.placement == Placement::Navmesh;
-    if (navmesh && !scene.navmesh) fail("bake: navmesh placement needs a navmesh");
-    const RayScene& rays = *scene.rays;
-    const World& world = *scene.world;
-    const Aabb bounds = scene.flat->bounds;
+namespace {
+
+// The columns to place, row by row. With a region, the packets of 16 are still those of the
+// whole grid (a block is traced whole when any of its columns is in the region, and only the
+// region's columns are kept): Embree's packet traversal may resolve a ray that grazes an edge
+// differently next to other rays, and an update must place exactly what a full bake places.
+void collectColumns(const SectorGrid& grid, const BakeSettings& settings, const Region* region,
+                    std::vector<ivec2>& columns, std::vector<uint8_t>& keep) {
     const float sp = settings.spacing;
     const int n = int(settings.sectorProbes);
     const int cols = int(grid.sectorsX) * n, rows = int(grid.sectorsY) * n;
-
-    // The columns to place, row by row. With a region, the packets of 16 are still those of the
-    // whole grid (a block is traced whole when any of its columns is in the region, and only the
-    // region's columns are kept): Embree's packet traversal may resolve a ray that grazes an edge
-    // differently next to other rays, and an update must place exactly what a full bake places.
     auto inRegion = [&](int gx, int gy) {
         const vec2 c = grid.origin + (vec2(float(gx), float(gy)) + 0.5f) * sp;
         return !region || !(c.x < region->min.x || c.x > region->max.x || c.y < region->min.y ||
                             c.y > region->max.y);
     };
-    std::vector<ivec2> columns;
-    std::vector<uint8_t> keep;
-    {
-        const size_t total = size_t(cols) * size_t(rows);
-        for (size_t first = 0; first < total; first += 16) {
-            const size_t end = std::min(total, first + 16);
-            bool any = false;
-            for (size_t i = first; i < end && !any; ++i)
-                any = inRegion(int(i % size_t(cols)), int(i / size_t(cols)));
-            if (!any) continue;
-            for (size_t i = first; i < end; ++i) {
-                const int gx = int(i % size_t(cols)), gy = int(i / size_t(cols));
-                columns.push_back({gx, gy});
-                keep.push_back(inRegion(gx, gy) ? 1 : 0);
-            }
+    const size_t total = size_t(cols) * size_t(rows);
+    for (size_t first = 0; first < total; first += 16) {
+        const size_t end = std::min(total, first + 16);
+        bool any = false;
+        for (size_t i = first; i < end && !any; ++i)
+            any = inRegion(int(i % size_t(cols)), int(i / size_t(cols)));
+        if (!any) continue;
+        for (size_t i = first; i < end; ++i) {
+            const int gx = int(i % size_t(cols)), gy = int(i / size_t(cols));
+            columns.push_back({gx, gy});
+            keep.push_back(inRegion(gx, gy) ? 1 : 0);
         }
     }
+}
 
-    struct ColumnResult {
-        uint8_t grid = 0, chosen = 0;
-        vec3 position{0.0f};
-    };
+struct ColumnResult {
+    uint8_t grid = 0, chosen = 0;
+    vec3 position{0.0f};
+};
+
+// What every column's downward walk needs.
+struct ColumnTrace {
+    const BakeScene& scene;
+    const BakeSettings& settings;
+    const SectorGrid& grid;
+    bool navmesh = false;
+    float top = 0.0f;   // rays start here, above everything
+    float reach = 0.0f; // and go at most this far
+};
+
+// Whether the surface a downward ray hit can be stood on: facing up, or facing down on a
+// double-sided material (a floor modelled with the other winding).
+bool standableHit(const World& world, const RayScene& rays, const RayHit& h) {
+    const bool doubleSided =
+        world.materials.empty()
+            ? false
+            : world.materials[std::min<size_t>(rays.material(h), world.materials.size() - 1)]
+                  .doubleSided;
+    const float nz = h.geometricNormal.z;
+    return nz > kMinUpNormal || (doubleSided && nz < -kMinUpNormal);
+}
+
+// Traces one packet of up to 16 columns (columns[first..first+count)) down through their
+// surfaces, choosing each column's probe; returns the rays cast.
+uint64_t traceBlock(const ColumnTrace& c, const std::vector<ivec2>& columns, size_t first,
+                    int count, ColumnResult* results) {
+    const RayScene& rays = *c.scene.rays;
+    const float sp = c.settings.spacing;
+    uint64_t localRays = 0;
+    vec3 origin[16], dir[16];
+    float ceiling[16]; // z of the surface above the current one
+    bool active[16], done[16];
+    for (int i = 0; i < count; ++i) {
+        ivec2 col = columns[first + i];
+        vec2 xy = c.grid.origin + (vec2(col) + 0.5f) * sp;
+        origin[i] = vec3(xy, c.top);
+        dir[i] = vec3(0.0f, 0.0f, -1.0f);
+        ceiling[i] = INFINITY;
+        active[i] = true;
+        done[i] = false;
+    }
+    for (int layer = 0; layer < kMaxLayers; ++layer) {
+        // Gather the still-active lanes into one packet.
+        int lanes[16], m = 0;
+        vec3 o[16], d[16];
+        for (int i = 0; i < count; ++i)
+            if (active[i]) {
+                lanes[m] = i;
+                o[m] = origin[i];
+                d[m] = dir[i];
+                ++m;
+            }
+        if (m == 0) break;
+        RayHit hits[16];
+        rays.intersect16(m, o, d, 0.0f, c.reach, hits);
+        localRays += uint64_t(m);
+        for (int k = 0; k < m; ++k) {
+            const int i = lanes[k];
+            const RayHit& h = hits[k];
+            if (!h.hit()) {
+                active[i] = false;
+                continue;
+            }
+            vec3 p = o[k] + d[k] * h.t;
+            ColumnResult& res = results[i];
+            const bool standable = standableHit(*c.scene.world, rays, h);
+            const float headroom = ceiling[i] - p.z;
+            const float lift = std::min(c.settings.probeHeight, 0.5f * headroom);
+            if (layer == 0) {
+                // Grid placement: the highest surface of the column, whatever it is.
+                res.grid = 1;
+                if (!c.navmesh) {
+                    res.chosen = 1;
+                    res.position = vec3(p.x, p.y, p.z + c.settings.probeHeight);
+                    done[i] = true;
+                }
+            }
+            if (c.navmesh && !done[i] && standable &&
+                c.scene.navmesh->isReachable(p + vec3(0.0f, 0.0f, 0.1f), 0.5f * sp, kNavSearchZ)) {
+                res.chosen = 1;
+                res.position = vec3(p.x, p.y, p.z + lift);
+                done[i] = true;
+            }
+            if (done[i]) {
+                active[i] = false;
+                continue;
+            }
+            ceiling[i] = p.z;
+            // Continue just below this surface.
+            origin[i] = vec3(p.x, p.y, p.z - 1e-3f);
+        }
+    }
+    return localRays;
+}
+
+} // namespace
+
+PlacementResult placeProbes(const BakeScene& scene, const BakeSettings& settings,
+                            const SectorGrid& grid, const Region* region) {
+    const bool navmesh = settings.placement == Placement::Navmesh;
+    if (navmesh && !scene.navmesh) fail("bake: navmesh placement needs a navmesh");
+    const Aabb bounds = scene.flat->bounds;
+    std::vector<ivec2> columns;
+    std::vector<uint8_t> keep;
+    collectColumns(grid, settings, region, columns, keep);
+
     std::vector<ColumnResult> results(columns.size());
     std::atomic<uint64_t> rayCount{0};
     if (!bounds.valid() || columns.empty()) return {};
-    const float top = bounds.max.z + 1.0f;
-    const float reach = bounds.max.z - bounds.min.z + 2.0f;
-
-    tbb::parallel_for(
-        tbb::blocked_range<size_t>(0, (columns.size() + 15) / 16),
-        [&](const tbb::blocked_range<size_t>& r) {
-            uint64_t localRays = 0;
-            for (size_t block = r.begin(); block != r.end(); ++block) {
-                const size_t first = block * 16;
-                const int count = int(std::min<size_t>(16, columns.size() - first));
-                vec3 origin[16], dir[16];
-                float ceiling[16]; // z of the surface above the current one
-                bool active[16], done[16];
-                for (int i = 0; i < count; ++i) {
-                    ivec2 col = columns[first + i];
-                    vec2 c = grid.origin + (vec2(col) + 0.5f) * sp;
-                    origin[i] = vec3(c, top);
-                    dir[i] = vec3(0.0f, 0.0f, -1.0f);
-                    ceiling[i] = INFINITY;
-                    active[i] = true;
-                    done[i] = false;
-                }
-                for (int layer = 0; layer < kMaxLayers; ++layer) {
-                    // Gather the still-active lanes into one packet.
-                    int lanes[16], m = 0;
-                    vec3 o[16], d[16];
-                    for (int i = 0; i < count; ++i)
-                        if (active[i]) {
-                            lanes[m] = i;
-                            o[m] = origin[i];
-                            d[m] = dir[i];
-                            ++m;
-                        }
-                    if (m == 0) break;
-                    RayHit hits[16];
-                    rays.intersect16(m, o, d, 0.0f, reach, hits);
-                    localRays += uint64_t(m);
-                    for (int k = 0; k < m; ++k) {
-                        const int i = lanes[k];
-                        const RayHit& h = hits[k];
-                        if (!h.hit()) {
-                            active[i] = false;
-                            continue;
-                        }
-                        vec3 p = o[k] + d[k] * h.t;
-                        ColumnResult& res = results[first + i];
-                        const bool doubleSided =
-                            world.materials.empty()
-                                ? false
-                                : world
-                                      .materials[std::min<size_t>(rays.material(h),
-                                                                  world.materials.size() - 1)]
-                                      .doubleSided;
-                        const float nz = h.geometricNormal.z;
-                        const bool standable =
-                            nz > kMinUpNormal || (doubleSided && nz < -kMinUpNormal);
-                        const float headroom = ceiling[i] - p.z;
-                        const float lift = std::min(settings.probeHeight, 0.5f * headroom);
-                        if (layer == 0) {
-                            // Grid placement: the highest surface of the column, whatever it is.
-                            res.grid = 1;
-                            if (!navmesh) {
-                                res.chosen = 1;
-                                res.position = vec3(p.x, p.y, p.z + settings.probeHeight);
-                                done[i] = true;
-                            }
-                        }
-                        if (navmesh && !done[i] && standable &&
-                            scene.navmesh->isReachable(p + vec3(0.0f, 0.0f, 0.1f), 0.5f * sp,
-                                                       kNavSearchZ)) {
-                            res.chosen = 1;
-                            res.position = vec3(p.x, p.y, p.z + lift);
-                            done[i] = true;
-                        }
-                        if (done[i]) {
-                            active[i] = false;
-                            continue;
-                        }
-                        ceiling[i] = p.z;
-                        // Continue just below this surface.
-                        origin[i] = vec3(p.x, p.y, p.z - 1e-3f);
-                    }
-                }
-            }
-            rayCount += localRays;
-        });
+    const ColumnTrace trace{
+        scene, settings, grid, navmesh, bounds.max.z + 1.0f, bounds.max.z - bounds.min.z + 2.0f};
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, (columns.size() + 15) / 16),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          uint64_t localRays = 0;
+                          for (size_t block = r.begin(); block != r.end(); ++block) {
+                              const size_t first = block * 16;
+                              const int count = int(std::min<size_t>(16, columns.size() - first));
+                              localRays +=
+                                  traceBlock(trace, columns, first, count, &results[first]);
+                          }
+                          rayCount += localRays;
+                      });
 
     PlacementResult out;
     out.rays = rayCount.load();

@@ -567,9 +567,43 @@ class Loader {
         return meshCache_.emplace(meshIndex, std::move(out)).first->second;
     }
 
+    // One primitive's vertex streams and triangle list as read from the file (glTF axes until
+    // toMeridian is applied).
+    struct PrimitiveData {
+        std::vector<vec3> positions, normals;
+        std::vector<vec4> tangents;
+        std::vector<vec2> uvs;
+        std::vector<uint32_t> indices;
+    };
+
     // Converts one primitive into `mesh`; false when it is skipped (not triangles).
     bool primitive(const tinygltf::Primitive& prim, const std::string& where, Mesh& mesh,
                    size_t& triangles, size_t& dropped) {
+        if (!triangleMode(prim)) return false;
+        PrimitiveData d = readPrimitive(prim, where);
+        // Meridian axes for every direction read (positions, normals, tangents).
+        for (vec3& p : d.positions) p = toMeridian(p);
+        for (vec3& n : d.normals) n = toMeridian(n);
+        for (vec4& t : d.tangents) t = vec4(toMeridian(vec3(t)), t.w);
+        std::vector<vec3> faceNormals; // per kept triangle, area-weighted (|n| = 2 * area)
+        triangles = d.indices.size() / 3;
+        const std::vector<uint32_t> kept = keepTriangles(d, faceNormals, dropped);
+        buildVertices(std::move(d), kept, faceNormals, where, mesh);
+        finishTangents(mesh, where);
+        if (prim.material >= 0) {
+            if (size_t(prim.material) >= m_.materials.size())
+                fail("{}: {}: material {} does not exist ({} materials)", name_, where,
+                     prim.material, m_.materials.size());
+            mesh.material = uint32_t(prim.material);
+        } else {
+            mesh.material = defaultMaterial();
+        }
+        return true;
+    }
+
+    // Whether the primitive is TRIANGLES (else one warning per mode and it is skipped); warns
+    // once about what is ignored (morph targets, other attributes).
+    bool triangleMode(const tinygltf::Primitive& prim) {
         const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
         if (mode != TINYGLTF_MODE_TRIANGLES) {
             static const char* names[] = {"POINTS",      "LINES",     "LINE_LOOP",
@@ -597,16 +631,20 @@ class Loader {
                 warnOnce("attr:" + attr,
                          fmt::format("vertex attribute {} is not supported (ignored)", attr));
         }
+        return true;
+    }
 
+    // The primitive's attributes and indices, validated against each other.
+    PrimitiveData readPrimitive(const tinygltf::Primitive& prim, const std::string& where) {
         auto attribute = [&](const char* name) {
             auto it = prim.attributes.find(name);
             return it == prim.attributes.end() ? -1 : it->second;
         };
         const int posAcc = attribute("POSITION");
         if (posAcc < 0) fail("{}: {}: no POSITION attribute", name_, where);
-        std::vector<vec3> positions =
-            readVectors<vec3, 3>(posAcc, TINYGLTF_TYPE_VEC3, where, "POSITION");
-        const size_t vertexCount = positions.size();
+        PrimitiveData d;
+        d.positions = readVectors<vec3, 3>(posAcc, TINYGLTF_TYPE_VEC3, where, "POSITION");
+        const size_t vertexCount = d.positions.size();
         if (vertexCount > std::numeric_limits<uint32_t>::max())
             fail("{}: {}: {} vertices is more than 32-bit indices address", name_, where,
                  vertexCount);
@@ -615,30 +653,27 @@ class Loader {
                 fail("{}: {}: {} has {} elements but POSITION has {}", name_, where, attr, count,
                      vertexCount);
         };
-        std::vector<vec3> normals;
-        std::vector<vec4> tangents;
-        std::vector<vec2> uvs;
         if (int acc = attribute("NORMAL"); acc >= 0) {
-            normals = readVectors<vec3, 3>(acc, TINYGLTF_TYPE_VEC3, where, "NORMAL");
-            checkCount(normals.size(), "NORMAL");
+            d.normals = readVectors<vec3, 3>(acc, TINYGLTF_TYPE_VEC3, where, "NORMAL");
+            checkCount(d.normals.size(), "NORMAL");
         }
         if (int acc = attribute("TANGENT"); acc >= 0) {
-            tangents = readVectors<vec4, 4>(acc, TINYGLTF_TYPE_VEC4, where, "TANGENT");
-            checkCount(tangents.size(), "TANGENT");
+            d.tangents = readVectors<vec4, 4>(acc, TINYGLTF_TYPE_VEC4, where, "TANGENT");
+            checkCount(d.tangents.size(), "TANGENT");
         }
         if (int acc = attribute("TEXCOORD_0"); acc >= 0) {
-            uvs = readVectors<vec2, 2>(acc, TINYGLTF_TYPE_VEC2, where, "TEXCOORD_0");
-            checkCount(uvs.size(), "TEXCOORD_0");
+            d.uvs = readVectors<vec2, 2>(acc, TINYGLTF_TYPE_VEC2, where, "TEXCOORD_0");
+            checkCount(d.uvs.size(), "TEXCOORD_0");
             // KHR_texture_transform, baked into this primitive's UVs (one material per mesh),
             // before tangents are generated from them.
             if (prim.material >= 0 && size_t(prim.material) < m_.materials.size()) {
                 const mat3 t = materialUvTransform(size_t(prim.material));
                 if (t != mat3(1.0f))
-                    for (vec2& uv : uvs) uv = vec2(t * vec3(uv, 1.0f));
+                    for (vec2& uv : d.uvs) uv = vec2(t * vec3(uv, 1.0f));
             }
         }
 
-        std::vector<uint32_t> indices;
+        std::vector<uint32_t>& indices = d.indices;
         if (prim.indices >= 0) {
             size_t components = 0;
             std::vector<double> raw = readAccessor(prim.indices, {TINYGLTF_TYPE_SCALAR},
@@ -657,17 +692,17 @@ class Loader {
         if (indices.size() % 3 != 0)
             fail("{}: {}: {} {} is not a multiple of 3 (TRIANGLES)", name_, where, indices.size(),
                  prim.indices >= 0 ? "indices" : "vertices");
+        return d;
+    }
 
-        // Meridian axes for every direction read (positions, normals, tangents).
-        for (vec3& p : positions) p = toMeridian(p);
-        for (vec3& n : normals) n = toMeridian(n);
-        for (vec4& t : tangents) t = vec4(toMeridian(vec3(t)), t.w);
-
-        // Keep the triangles with a non-zero area; count the others.
+    // The triangles with a non-zero area (their area-weighted normals in `faceNormals`); the
+    // others are counted in `dropped`.
+    static std::vector<uint32_t> keepTriangles(const PrimitiveData& d,
+                                               std::vector<vec3>& faceNormals, size_t& dropped) {
+        const std::vector<vec3>& positions = d.positions;
+        const std::vector<uint32_t>& indices = d.indices;
         std::vector<uint32_t> kept;
         kept.reserve(indices.size());
-        std::vector<vec3> faceNormals; // per kept triangle, area-weighted (|n| = 2 * area)
-        triangles = indices.size() / 3;
         for (size_t t = 0; t < indices.size(); t += 3) {
             const uint32_t a = indices[t], b = indices[t + 1], c = indices[t + 2];
             const vec3 n = glm::cross(positions[b] - positions[a], positions[c] - positions[a]);
@@ -679,7 +714,18 @@ class Loader {
             kept.insert(kept.end(), {a, b, c});
             faceNormals.push_back(n);
         }
+        return kept;
+    }
 
+    // The mesh's vertices: flat-shaded corners without normals, else the file's vertices with
+    // zero-length normals repaired.
+    void buildVertices(PrimitiveData d, const std::vector<uint32_t>& kept,
+                       const std::vector<vec3>& faceNormals, const std::string& where, Mesh& mesh) {
+        std::vector<vec3>& positions = d.positions;
+        std::vector<vec3>& normals = d.normals;
+        std::vector<vec4>& tangents = d.tangents;
+        std::vector<vec2>& uvs = d.uvs;
+        const size_t vertexCount = positions.size();
         if (normals.empty()) {
             // glTF 2.0 (3.7.2.1): without normals, flat normals. Every kept corner becomes its
             // own vertex with its triangle's normal.
@@ -720,9 +766,12 @@ class Loader {
             mesh.normals = std::move(normals);
             mesh.tangents = std::move(tangents);
             mesh.uvs = uvs.empty() ? std::vector<vec2>(vertexCount, vec2(0.0f)) : std::move(uvs);
-            mesh.indices = std::move(kept);
+            mesh.indices = kept;
         }
+    }
 
+    // Generated tangents when the file has none; zero-length ones regenerated.
+    void finishTangents(Mesh& mesh, const std::string& where) {
         if (mesh.tangents.empty()) {
             mesh.tangents = generateTangents(mesh);
         } else {
@@ -743,16 +792,6 @@ class Loader {
                 warnOnce("zero-tangent",
                          fmt::format("{}: {} zero-length tangents regenerated", where, repaired));
         }
-
-        if (prim.material >= 0) {
-            if (size_t(prim.material) >= m_.materials.size())
-                fail("{}: {}: material {} does not exist ({} materials)", name_, where,
-                     prim.material, m_.materials.size());
-            mesh.material = uint32_t(prim.material);
-        } else {
-            mesh.material = defaultMaterial();
-        }
-        return true;
     }
 
     // ---- materials and textures ------------------------------------------------------------

@@ -122,11 +122,8 @@ void markInteriorSpans(const RayScene& rays, rcHeightfield& hf) {
     }
 }
 
-TileResult buildTile(const BuildInput& in, int tx, int tz) {
-    TileResult result;
-    const std::vector<int>& triIds = in.tileTriangles[size_t(tz) * in.tilesX + tx];
-    if (triIds.empty()) return result;
-
+// The tile's configuration: the shared one with the tile's bounds, grown by the border.
+rcConfig tileConfig(const BuildInput& in, int tx, int tz) {
     rcConfig cfg = in.base;
     cfg.bmin[0] = in.rbmin[0] + tx * in.tileWorld;
     cfg.bmin[1] = in.rbmin[1];
@@ -141,19 +138,16 @@ TileResult buildTile(const BuildInput& in, int tx, int tz) {
     cfg.bmin[2] -= border;
     cfg.bmax[0] += border;
     cfg.bmax[2] += border;
+    return cfg;
+}
 
-    RecastContext ctx;
-    auto failTile = [&](const char* step) {
-        result.error = fmt::format("navmesh: tile ({}, {}): {} failed{}{}", tx, tz, step,
-                                   ctx.error.empty() ? "" : ": ", ctx.error);
-        return result;
-    };
-
-    RecastPtr<rcHeightfield, rcFreeHeightField> solid(rcAllocHeightfield());
-    if (!solid.p) return failTile("rcAllocHeightfield");
-    if (!rcCreateHeightfield(&ctx, *solid, cfg.width, cfg.height, cfg.bmin, cfg.bmax, cfg.cs,
+// Rasterizes the tile's triangles and filters the spans (sea, closed interiors, obstacles,
+// ledges, low headroom). Returns the Recast step that failed, or nullptr.
+const char* rasterizeTile(RecastContext& ctx, const BuildInput& in, const std::vector<int>& triIds,
+                          const rcConfig& cfg, rcHeightfield& solid) {
+    if (!rcCreateHeightfield(&ctx, solid, cfg.width, cfg.height, cfg.bmin, cfg.bmax, cfg.cs,
                              cfg.ch))
-        return failTile("rcCreateHeightfield");
+        return "rcCreateHeightfield";
 
     std::vector<int> tris;
     std::vector<unsigned char> areas;
@@ -164,37 +158,99 @@ TileResult buildTile(const BuildInput& in, int tx, int tz) {
         areas.push_back(in.areas[size_t(t)]);
     }
     if (!rcRasterizeTriangles(&ctx, in.verts.data(), int(in.verts.size() / 3), tris.data(),
-                              areas.data(), int(areas.size()), *solid, cfg.walkableClimb))
-        return failTile("rcRasterizeTriangles");
+                              areas.data(), int(areas.size()), solid, cfg.walkableClimb))
+        return "rcRasterizeTriangles";
 
     // Under the sea nothing is walkable: drop the area of spans whose surface is below the limit.
     // Rasterization rounds a span's top up to the next voxel (and float error can add one more
     // step at exact multiples), so a surface at z has its top in [z, z + ch]: compare with
     // limit + ch.
     if (in.minWalkableY > -1e29f) {
-        const float limit = in.minWalkableY + solid->ch + 1e-3f;
-        for (int i = 0; i < solid->width * solid->height; ++i)
-            for (rcSpan* s = solid->spans[i]; s; s = s->next)
-                if (solid->bmin[1] + float(s->smax) * solid->ch < limit) s->area = RC_NULL_AREA;
+        const float limit = in.minWalkableY + solid.ch + 1e-3f;
+        for (int i = 0; i < solid.width * solid.height; ++i)
+            for (rcSpan* s = solid.spans[i]; s; s = s->next)
+                if (solid.bmin[1] + float(s->smax) * solid.ch < limit) s->area = RC_NULL_AREA;
     }
 
-    if (in.rays) markInteriorSpans(*in.rays, *solid);
+    if (in.rays) markInteriorSpans(*in.rays, solid);
 
-    rcFilterLowHangingWalkableObstacles(&ctx, cfg.walkableClimb, *solid);
-    rcFilterLedgeSpans(&ctx, cfg.walkableHeight, cfg.walkableClimb, *solid);
-    rcFilterWalkableLowHeightSpans(&ctx, cfg.walkableHeight, *solid);
+    rcFilterLowHangingWalkableObstacles(&ctx, cfg.walkableClimb, solid);
+    rcFilterLedgeSpans(&ctx, cfg.walkableHeight, cfg.walkableClimb, solid);
+    rcFilterWalkableLowHeightSpans(&ctx, cfg.walkableHeight, solid);
+    return nullptr;
+}
+
+// The compact heightfield, eroded and split into watershed regions. Returns the failed step.
+const char* partitionTile(RecastContext& ctx, const rcConfig& cfg, rcHeightfield& solid,
+                          rcCompactHeightfield& chf) {
+    if (!rcBuildCompactHeightfield(&ctx, cfg.walkableHeight, cfg.walkableClimb, solid, chf))
+        return "rcBuildCompactHeightfield";
+    if (chf.spanCount == 0) return nullptr;
+    if (!rcErodeWalkableArea(&ctx, cfg.walkableRadius, chf)) return "rcErodeWalkableArea";
+    // Watershed partitioning gives the best polygons for open ground (RecastDemo's default).
+    if (!rcBuildDistanceField(&ctx, chf)) return "rcBuildDistanceField";
+    if (!rcBuildRegions(&ctx, chf, cfg.borderSize, cfg.minRegionArea, cfg.mergeRegionArea))
+        return "rcBuildRegions";
+    return nullptr;
+}
+
+// Detour tile data from the polygon and detail meshes (every polygon starts reachable; flags
+// are set after the components are known). Returns the failed step.
+const char* createTileData(const rcConfig& cfg, int tx, int tz, rcPolyMesh& pmesh,
+                           const rcPolyMeshDetail& dmesh, TileResult& result) {
+    if (pmesh.nverts >= 0xffff)
+        return "the tile's polygon mesh (more than 65534 vertices; lower tileCells)";
+    for (int i = 0; i < pmesh.npolys; ++i) pmesh.flags[i] = kFlagReachable;
+
+    dtNavMeshCreateParams params{};
+    params.verts = pmesh.verts;
+    params.vertCount = pmesh.nverts;
+    params.polys = pmesh.polys;
+    params.polyAreas = pmesh.areas;
+    params.polyFlags = pmesh.flags;
+    params.polyCount = pmesh.npolys;
+    params.nvp = pmesh.nvp;
+    params.detailMeshes = dmesh.meshes;
+    params.detailVerts = dmesh.verts;
+    params.detailVertsCount = dmesh.nverts;
+    params.detailTris = dmesh.tris;
+    params.detailTriCount = dmesh.ntris;
+    params.walkableHeight = float(cfg.walkableHeight) * cfg.ch;
+    params.walkableRadius = float(cfg.walkableRadius) * cfg.cs;
+    params.walkableClimb = float(cfg.walkableClimb) * cfg.ch;
+    params.tileX = tx;
+    params.tileY = tz;
+    params.tileLayer = 0;
+    rcVcopy(params.bmin, pmesh.bmin);
+    rcVcopy(params.bmax, pmesh.bmax);
+    params.cs = cfg.cs;
+    params.ch = cfg.ch;
+    params.buildBvTree = true;
+    if (!dtCreateNavMeshData(&params, &result.data, &result.size)) return "dtCreateNavMeshData";
+    return nullptr;
+}
+
+TileResult buildTile(const BuildInput& in, int tx, int tz) {
+    TileResult result;
+    const std::vector<int>& triIds = in.tileTriangles[size_t(tz) * in.tilesX + tx];
+    if (triIds.empty()) return result;
+    const rcConfig cfg = tileConfig(in, tx, tz);
+
+    RecastContext ctx;
+    auto failTile = [&](const char* step) {
+        result.error = fmt::format("navmesh: tile ({}, {}): {} failed{}{}", tx, tz, step,
+                                   ctx.error.empty() ? "" : ": ", ctx.error);
+        return result;
+    };
+
+    RecastPtr<rcHeightfield, rcFreeHeightField> solid(rcAllocHeightfield());
+    if (!solid.p) return failTile("rcAllocHeightfield");
+    if (const char* step = rasterizeTile(ctx, in, triIds, cfg, *solid)) return failTile(step);
 
     RecastPtr<rcCompactHeightfield, rcFreeCompactHeightfield> chf(rcAllocCompactHeightfield());
     if (!chf.p) return failTile("rcAllocCompactHeightfield");
-    if (!rcBuildCompactHeightfield(&ctx, cfg.walkableHeight, cfg.walkableClimb, *solid, *chf))
-        return failTile("rcBuildCompactHeightfield");
+    if (const char* step = partitionTile(ctx, cfg, *solid, *chf)) return failTile(step);
     if (chf->spanCount == 0) return result;
-    if (!rcErodeWalkableArea(&ctx, cfg.walkableRadius, *chf))
-        return failTile("rcErodeWalkableArea");
-    // Watershed partitioning gives the best polygons for open ground (RecastDemo's default).
-    if (!rcBuildDistanceField(&ctx, *chf)) return failTile("rcBuildDistanceField");
-    if (!rcBuildRegions(&ctx, *chf, cfg.borderSize, cfg.minRegionArea, cfg.mergeRegionArea))
-        return failTile("rcBuildRegions");
 
     RecastPtr<rcContourSet, rcFreeContourSet> cset(rcAllocContourSet());
     if (!cset.p) return failTile("rcAllocContourSet");
@@ -213,38 +269,8 @@ TileResult buildTile(const BuildInput& in, int tx, int tz) {
     if (!rcBuildPolyMeshDetail(&ctx, *pmesh, *chf, cfg.detailSampleDist, cfg.detailSampleMaxError,
                                *dmesh))
         return failTile("rcBuildPolyMeshDetail");
-
-    if (pmesh->nverts >= 0xffff)
-        return failTile("the tile's polygon mesh (more than 65534 vertices; lower tileCells)");
-    // Every polygon starts reachable; flags are set after the components are known.
-    for (int i = 0; i < pmesh->npolys; ++i) pmesh->flags[i] = kFlagReachable;
-
-    dtNavMeshCreateParams params{};
-    params.verts = pmesh->verts;
-    params.vertCount = pmesh->nverts;
-    params.polys = pmesh->polys;
-    params.polyAreas = pmesh->areas;
-    params.polyFlags = pmesh->flags;
-    params.polyCount = pmesh->npolys;
-    params.nvp = pmesh->nvp;
-    params.detailMeshes = dmesh->meshes;
-    params.detailVerts = dmesh->verts;
-    params.detailVertsCount = dmesh->nverts;
-    params.detailTris = dmesh->tris;
-    params.detailTriCount = dmesh->ntris;
-    params.walkableHeight = float(cfg.walkableHeight) * cfg.ch;
-    params.walkableRadius = float(cfg.walkableRadius) * cfg.cs;
-    params.walkableClimb = float(cfg.walkableClimb) * cfg.ch;
-    params.tileX = tx;
-    params.tileY = tz;
-    params.tileLayer = 0;
-    rcVcopy(params.bmin, pmesh->bmin);
-    rcVcopy(params.bmax, pmesh->bmax);
-    params.cs = cfg.cs;
-    params.ch = cfg.ch;
-    params.buildBvTree = true;
-    if (!dtCreateNavMeshData(&params, &result.data, &result.size))
-        return failTile("dtCreateNavMeshData");
+    if (const char* step = createTileData(cfg, tx, tz, *pmesh, *dmesh, result))
+        return failTile(step);
     return result;
 }
 
@@ -263,6 +289,285 @@ int ceilLog2(uint32_t v) {
     int bits = 0;
     while ((1u << bits) < v) ++bits;
     return bits;
+}
+
+void checkAgent(const NavAgent& agent) {
+    if (!(agent.cellSize > 0.0f) || !(agent.cellHeight > 0.0f))
+        fail("navmesh: cell size {} m and cell height {} m must be positive", agent.cellSize,
+             agent.cellHeight);
+    if (!(agent.height > 0.0f) || !(agent.radius >= 0.0f) || !(agent.climb >= 0.0f))
+        fail("navmesh: agent height {} m, radius {} m and climb {} m must not be negative",
+             agent.height, agent.radius, agent.climb);
+    if (!(agent.slopeDeg > 0.0f && agent.slopeDeg < 90.0f))
+        fail("navmesh: slope {} degrees is not in (0, 90)", agent.slopeDeg);
+    if (agent.tileCells < 16) fail("navmesh: tile size {} voxels is below 16", agent.tileCells);
+}
+
+// The Recast-space bounds, voxel sizes, shared configuration and tile grid of a build. Returns
+// the bits of a polygon reference that name the tile.
+int configureBuild(const FlatScene& scene, const NavAgent& agent, BuildInput& in) {
+    // Vertical extent: everything in the scene plus headroom above the highest surface.
+    in.rbmin[0] = scene.bounds.min.x;
+    in.rbmin[1] = scene.bounds.min.z - 1.0f;
+    in.rbmin[2] = -scene.bounds.max.y;
+    in.rbmax[0] = scene.bounds.max.x;
+    in.rbmax[1] = scene.bounds.max.z + agent.height + 1.0f;
+    in.rbmax[2] = -scene.bounds.min.y;
+    in.minWalkableY = agent.minWalkableZ;
+
+    float ch = agent.cellHeight;
+    // Span heights are 13-bit voxel counts (RC_SPAN_MAX_HEIGHT); coarsen rather than clip.
+    const float yRange = in.rbmax[1] - in.rbmin[1];
+    if (yRange / ch > float(RC_SPAN_MAX_HEIGHT - 16)) {
+        ch = yRange / float(RC_SPAN_MAX_HEIGHT - 16);
+        logWarn("navmesh: the world is {:.0f} m tall; voxel height raised from {} m to {:.3f} m",
+                yRange, agent.cellHeight, ch);
+    }
+
+    rcConfig& cfg = in.base;
+    cfg.cs = agent.cellSize;
+    cfg.ch = ch;
+    cfg.walkableSlopeAngle = agent.slopeDeg;
+    cfg.walkableHeight = int(std::ceil(agent.height / ch - 1e-4f));
+    // The small epsilon keeps 0.5 / 0.1 from flooring to 4.
+    cfg.walkableClimb = int(std::floor(agent.climb / ch + 1e-4f));
+    cfg.walkableRadius = int(std::ceil(agent.radius / cfg.cs - 1e-4f));
+    cfg.maxEdgeLen = int(12.0f / cfg.cs);
+    cfg.maxSimplificationError = 1.3f;
+    cfg.minRegionArea = 8 * 8;     // cells: islands under ~6 m² are dropped (RecastDemo default)
+    cfg.mergeRegionArea = 20 * 20; // cells
+    cfg.maxVertsPerPoly = DT_VERTS_PER_POLYGON;
+    cfg.detailSampleDist = 6.0f * cfg.cs;
+    cfg.detailSampleMaxError = 1.0f * cfg.ch;
+    cfg.borderSize = cfg.walkableRadius + 3;
+
+    // Tile grid; grow tiles until the tile count leaves >= 10 polygon bits in a 32-bit reference
+    // (22 bits for tile + polygon, Detour keeps >= 10 salt bits).
+    int tileCells = agent.tileCells;
+    const float extentX = in.rbmax[0] - in.rbmin[0];
+    const float extentZ = in.rbmax[2] - in.rbmin[2];
+    for (;;) {
+        in.tileWorld = float(tileCells) * cfg.cs;
+        in.tilesX = std::max(1, int(std::ceil(extentX / in.tileWorld)));
+        in.tilesZ = std::max(1, int(std::ceil(extentZ / in.tileWorld)));
+        if (ceilLog2(uint32_t(in.tilesX * in.tilesZ)) <= 12 || tileCells >= 4096) break;
+        tileCells *= 2;
+    }
+    const int tileBits = ceilLog2(uint32_t(in.tilesX * in.tilesZ));
+    if (22 - tileBits < 8)
+        fail("navmesh: the world ({:.0f} x {:.0f} m) needs {} tiles, too many for 32-bit polygon "
+             "references; use a larger cell size",
+             extentX, extentZ, in.tilesX * in.tilesZ);
+    cfg.tileSize = tileCells;
+    cfg.width = tileCells + 2 * cfg.borderSize;
+    cfg.height = tileCells + 2 * cfg.borderSize;
+    return tileBits;
+}
+
+// Vertices to Recast space; triangles classified once by slope.
+void classifyTriangles(const FlatScene& scene, float slopeDeg, BuildInput& in) {
+    const size_t triangleCount = scene.indices.size() / 3;
+    // |n.z| is used so that a surface modelled with the other winding (single-sided ground seen
+    // from below) still counts.
+    in.verts.resize(scene.positions.size() * 3);
+    for (size_t i = 0; i < scene.positions.size(); ++i)
+        toRecast(scene.positions[i], &in.verts[i * 3]);
+    in.tris.resize(triangleCount * 3);
+    in.areas.resize(triangleCount);
+    const float cosSlope = std::cos(glm::radians(slopeDeg));
+    for (size_t t = 0; t < triangleCount; ++t) {
+        for (int k = 0; k < 3; ++k) {
+            uint32_t idx = scene.indices[t * 3 + k];
+            if (idx >= scene.positions.size())
+                fail("navmesh: triangle {} refers to vertex {} of {}", t, idx,
+                     scene.positions.size());
+            in.tris[t * 3 + k] = int(idx);
+        }
+        const vec3& a = scene.positions[scene.indices[t * 3]];
+        const vec3& b = scene.positions[scene.indices[t * 3 + 1]];
+        const vec3& c = scene.positions[scene.indices[t * 3 + 2]];
+        vec3 n = glm::cross(b - a, c - a);
+        float len = glm::length(n);
+        in.areas[t] =
+            (len > 0.0f && std::abs(n.z) / len >= cosSlope) ? RC_WALKABLE_AREA : RC_NULL_AREA;
+    }
+}
+
+// Bins triangles into the tiles their XY bounds (grown by the border) overlap.
+void binTriangles(BuildInput& in) {
+    const size_t triangleCount = in.areas.size();
+    in.tileTriangles.resize(size_t(in.tilesX) * in.tilesZ);
+    const float border = float(in.base.borderSize) * in.base.cs;
+    for (size_t t = 0; t < triangleCount; ++t) {
+        float mnx = 1e30f, mxx = -1e30f, mnz = 1e30f, mxz = -1e30f;
+        for (int k = 0; k < 3; ++k) {
+            const float* v = &in.verts[size_t(in.tris[t * 3 + k]) * 3];
+            mnx = std::min(mnx, v[0]);
+            mxx = std::max(mxx, v[0]);
+            mnz = std::min(mnz, v[2]);
+            mxz = std::max(mxz, v[2]);
+        }
+        auto tileRange = [&](float lo, float hi, float origin, int count, int* t0, int* t1) {
+            *t0 = std::clamp(int(std::floor((lo - border - origin) / in.tileWorld)), 0, count - 1);
+            *t1 = std::clamp(int(std::floor((hi + border - origin) / in.tileWorld)), 0, count - 1);
+        };
+        int x0, x1, z0, z1;
+        tileRange(mnx, mxx, in.rbmin[0], in.tilesX, &x0, &x1);
+        tileRange(mnz, mxz, in.rbmin[2], in.tilesZ, &z0, &z1);
+        for (int z = z0; z <= z1; ++z)
+            for (int x = x0; x <= x1; ++x)
+                in.tileTriangles[size_t(z) * in.tilesX + x].push_back(int(t));
+    }
+}
+
+// Each tile has its own context and heightfields, so tiles build independently. Throws the first
+// tile's error (freeing every tile's data).
+std::vector<TileResult> buildTiles(const BuildInput& in) {
+    std::vector<TileResult> results(size_t(in.tilesX) * in.tilesZ);
+    tbb::parallel_for(0, int(results.size()), [&](int i) {
+        results[size_t(i)] = buildTile(in, i % in.tilesX, i / in.tilesX);
+    });
+    auto freeResults = [&] {
+        for (TileResult& r : results)
+            if (r.data) dtFree(r.data);
+    };
+    for (const TileResult& r : results) {
+        if (!r.error.empty()) {
+            std::string message = r.error;
+            freeResults();
+            throw Error(message);
+        }
+    }
+
+    return results;
+}
+
+// The Detour navmesh over the built tiles (which it then owns). Counts the tiles added.
+dtNavMesh* assembleNavMesh(std::vector<TileResult>& results, const BuildInput& in, int tileBits,
+                           int* tiles) {
+    auto freeResults = [&] {
+        for (TileResult& r : results)
+            if (r.data) dtFree(r.data);
+    };
+    dtNavMesh* nav = dtAllocNavMesh();
+    if (!nav) {
+        freeResults();
+        fail("navmesh: dtAllocNavMesh: out of memory");
+    }
+    auto failWith = [&](const std::string& message) {
+        dtFreeNavMesh(nav);
+        freeResults();
+        throw Error(message);
+    };
+    const int polyBits = 22 - tileBits;
+    dtNavMeshParams navParams{};
+    rcVcopy(navParams.orig, in.rbmin);
+    navParams.tileWidth = in.tileWorld;
+    navParams.tileHeight = in.tileWorld;
+    navParams.maxTiles = 1 << tileBits;
+    navParams.maxPolys = 1 << polyBits;
+    if (dtStatusFailed(nav->init(&navParams)))
+        failWith(fmt::format("navmesh: dtNavMesh::init failed ({} tiles, {} polygons per tile)",
+                             navParams.maxTiles, navParams.maxPolys));
+    for (size_t i = 0; i < results.size(); ++i) {
+        TileResult& r = results[i];
+        if (!r.data) continue;
+        const dtMeshHeader* header = reinterpret_cast<const dtMeshHeader*>(r.data);
+        if (header->polyCount > navParams.maxPolys)
+            failWith(fmt::format(
+                "navmesh: tile ({}, {}) has {} polygons, more than the {} that 32-bit polygon "
+                "references allow with {} tiles; lower NavAgent::tileCells",
+                i % in.tilesX, i / in.tilesX, header->polyCount, navParams.maxPolys,
+                in.tilesX * in.tilesZ));
+        // From here the navmesh owns the data (DT_TILE_FREE_DATA), also on failure below.
+        unsigned char* data = r.data;
+        r.data = nullptr;
+        if (dtStatusFailed(nav->addTile(data, r.size, DT_TILE_FREE_DATA, 0, nullptr))) {
+            dtFree(data);
+            failWith(fmt::format("navmesh: dtNavMesh::addTile failed for tile ({}, {})",
+                                 i % in.tilesX, i / in.tilesX));
+        }
+        ++*tiles;
+    }
+    return nav;
+}
+
+// The polygons, remembering where each tile's polygons start in the flat list.
+void gatherPolygons(const dtNavMesh& nav, std::vector<NavPolygon>& polygons,
+                    std::vector<dtPolyRef>& refs, std::vector<int>& tileStart) {
+    tileStart.assign(size_t(nav.getMaxTiles()), -1);
+    for (int ti = 0; ti < nav.getMaxTiles(); ++ti) {
+        const dtMeshTile* tile = nav.getTile(ti);
+        if (!tile || !tile->header) continue;
+        tileStart[size_t(ti)] = int(polygons.size());
+        const dtPolyRef base = nav.getPolyRefBase(tile);
+        for (int pi = 0; pi < tile->header->polyCount; ++pi) {
+            const dtPoly& poly = tile->polys[pi];
+            NavPolygon out;
+            if (poly.getType() == DT_POLYTYPE_GROUND) {
+                for (int k = 0; k < poly.vertCount; ++k)
+                    out.vertices.push_back(fromRecast(&tile->verts[size_t(poly.verts[k]) * 3]));
+                out.area = polygonAreaXY(out.vertices);
+            }
+            polygons.push_back(std::move(out));
+            refs.push_back(base | dtPolyRef(pi));
+        }
+    }
+}
+
+// Connected components over polygon links (internal and across tiles), by union-find, numbered
+// by decreasing area into each polygon's `component`. Returns the number of components.
+int labelComponents(const dtNavMesh& nav, const std::vector<dtPolyRef>& refs,
+                    const std::vector<int>& tileStart, std::vector<NavPolygon>& polygons) {
+    const size_t count = polygons.size();
+    std::vector<int> parent(count);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int i) {
+        while (parent[size_t(i)] != i) {
+            parent[size_t(i)] = parent[size_t(parent[size_t(i)])];
+            i = parent[size_t(i)];
+        }
+        return i;
+    };
+    auto indexOf = [&](dtPolyRef ref) {
+        unsigned int salt, it, ip;
+        nav.decodePolyId(ref, salt, it, ip);
+        return tileStart[it] + int(ip);
+    };
+    for (size_t i = 0; i < count; ++i) {
+        const dtMeshTile* tile = nullptr;
+        const dtPoly* poly = nullptr;
+        nav.getTileAndPolyByRefUnsafe(refs[i], &tile, &poly);
+        for (unsigned int l = poly->firstLink; l != DT_NULL_LINK; l = tile->links[l].next) {
+            const dtPolyRef other = tile->links[l].ref;
+            if (!other) continue;
+            int a = find(int(i)), b = find(indexOf(other));
+            if (a != b) parent[size_t(std::max(a, b))] = std::min(a, b);
+        }
+    }
+    std::vector<int> rootComponent(count, -1);
+    std::vector<double> componentArea;
+    std::vector<int> rawComponent(count);
+    for (size_t i = 0; i < count; ++i) {
+        int r = find(int(i));
+        if (rootComponent[size_t(r)] < 0) {
+            rootComponent[size_t(r)] = int(componentArea.size());
+            componentArea.push_back(0.0);
+        }
+        rawComponent[i] = rootComponent[size_t(r)];
+        componentArea[size_t(rawComponent[i])] += polygons[i].area;
+    }
+    // Number components by decreasing area (ties by first polygon, so the order is stable).
+    std::vector<int> order(componentArea.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+        return componentArea[size_t(a)] > componentArea[size_t(b)];
+    });
+    std::vector<int> rank(order.size());
+    for (size_t r = 0; r < order.size(); ++r) rank[size_t(order[r])] = int(r);
+
+    for (size_t i = 0; i < count; ++i) polygons[i].component = rank[size_t(rawComponent[i])];
+    return int(componentArea.size());
 }
 
 } // namespace
@@ -327,270 +632,34 @@ NavMesh NavMesh::build(const World& world, const NavAgent& agent, const ReachRul
 
 NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent, const ReachRule& rule) {
     const auto start = std::chrono::steady_clock::now();
-    if (!(agent.cellSize > 0.0f) || !(agent.cellHeight > 0.0f))
-        fail("navmesh: cell size {} m and cell height {} m must be positive", agent.cellSize,
-             agent.cellHeight);
-    if (!(agent.height > 0.0f) || !(agent.radius >= 0.0f) || !(agent.climb >= 0.0f))
-        fail("navmesh: agent height {} m, radius {} m and climb {} m must not be negative",
-             agent.height, agent.radius, agent.climb);
-    if (!(agent.slopeDeg > 0.0f && agent.slopeDeg < 90.0f))
-        fail("navmesh: slope {} degrees is not in (0, 90)", agent.slopeDeg);
-    if (agent.tileCells < 16) fail("navmesh: tile size {} voxels is below 16", agent.tileCells);
-
+    checkAgent(agent);
     NavMesh mesh;
-    const size_t triangleCount = scene.indices.size() / 3;
-    if (triangleCount == 0 || !scene.bounds.valid()) {
+    if (scene.indices.size() / 3 == 0 || !scene.bounds.valid()) {
         mesh.chooseRegions(rule); // no regions: a seed is an error
         return mesh;
     }
 
     BuildInput in;
-    // Vertical extent: everything in the scene plus headroom above the highest surface.
-    in.rbmin[0] = scene.bounds.min.x;
-    in.rbmin[1] = scene.bounds.min.z - 1.0f;
-    in.rbmin[2] = -scene.bounds.max.y;
-    in.rbmax[0] = scene.bounds.max.x;
-    in.rbmax[1] = scene.bounds.max.z + agent.height + 1.0f;
-    in.rbmax[2] = -scene.bounds.min.y;
-    in.minWalkableY = agent.minWalkableZ;
-
-    float ch = agent.cellHeight;
-    // Span heights are 13-bit voxel counts (RC_SPAN_MAX_HEIGHT); coarsen rather than clip.
-    const float yRange = in.rbmax[1] - in.rbmin[1];
-    if (yRange / ch > float(RC_SPAN_MAX_HEIGHT - 16)) {
-        ch = yRange / float(RC_SPAN_MAX_HEIGHT - 16);
-        logWarn("navmesh: the world is {:.0f} m tall; voxel height raised from {} m to {:.3f} m",
-                yRange, agent.cellHeight, ch);
-    }
-
-    rcConfig& cfg = in.base;
-    cfg.cs = agent.cellSize;
-    cfg.ch = ch;
-    cfg.walkableSlopeAngle = agent.slopeDeg;
-    cfg.walkableHeight = int(std::ceil(agent.height / ch - 1e-4f));
-    // The small epsilon keeps 0.5 / 0.1 from flooring to 4.
-    cfg.walkableClimb = int(std::floor(agent.climb / ch + 1e-4f));
-    cfg.walkableRadius = int(std::ceil(agent.radius / cfg.cs - 1e-4f));
-    cfg.maxEdgeLen = int(12.0f / cfg.cs);
-    cfg.maxSimplificationError = 1.3f;
-    cfg.minRegionArea = 8 * 8;     // cells: islands under ~6 m² are dropped (RecastDemo default)
-    cfg.mergeRegionArea = 20 * 20; // cells
-    cfg.maxVertsPerPoly = DT_VERTS_PER_POLYGON;
-    cfg.detailSampleDist = 6.0f * cfg.cs;
-    cfg.detailSampleMaxError = 1.0f * cfg.ch;
-    cfg.borderSize = cfg.walkableRadius + 3;
-
-    // Tile grid; grow tiles until the tile count leaves >= 10 polygon bits in a 32-bit reference
-    // (22 bits for tile + polygon, Detour keeps >= 10 salt bits).
-    int tileCells = agent.tileCells;
-    const float extentX = in.rbmax[0] - in.rbmin[0];
-    const float extentZ = in.rbmax[2] - in.rbmin[2];
-    for (;;) {
-        in.tileWorld = float(tileCells) * cfg.cs;
-        in.tilesX = std::max(1, int(std::ceil(extentX / in.tileWorld)));
-        in.tilesZ = std::max(1, int(std::ceil(extentZ / in.tileWorld)));
-        if (ceilLog2(uint32_t(in.tilesX * in.tilesZ)) <= 12 || tileCells >= 4096) break;
-        tileCells *= 2;
-    }
-    const int tileBits = ceilLog2(uint32_t(in.tilesX * in.tilesZ));
-    const int polyBits = 22 - tileBits;
-    if (polyBits < 8)
-        fail("navmesh: the world ({:.0f} x {:.0f} m) needs {} tiles, too many for 32-bit polygon "
-             "references; use a larger cell size",
-             extentX, extentZ, in.tilesX * in.tilesZ);
-    cfg.tileSize = tileCells;
-    cfg.width = tileCells + 2 * cfg.borderSize;
-    cfg.height = tileCells + 2 * cfg.borderSize;
-
-    // Vertices to Recast space; triangles classified once by slope. |n.z| is used so that a
-    // surface modelled with the other winding (single-sided ground seen from below) still counts.
-    in.verts.resize(scene.positions.size() * 3);
-    for (size_t i = 0; i < scene.positions.size(); ++i)
-        toRecast(scene.positions[i], &in.verts[i * 3]);
-    in.tris.resize(triangleCount * 3);
-    in.areas.resize(triangleCount);
-    const float cosSlope = std::cos(glm::radians(agent.slopeDeg));
-    for (size_t t = 0; t < triangleCount; ++t) {
-        for (int k = 0; k < 3; ++k) {
-            uint32_t idx = scene.indices[t * 3 + k];
-            if (idx >= scene.positions.size())
-                fail("navmesh: triangle {} refers to vertex {} of {}", t, idx,
-                     scene.positions.size());
-            in.tris[t * 3 + k] = int(idx);
-        }
-        const vec3& a = scene.positions[scene.indices[t * 3]];
-        const vec3& b = scene.positions[scene.indices[t * 3 + 1]];
-        const vec3& c = scene.positions[scene.indices[t * 3 + 2]];
-        vec3 n = glm::cross(b - a, c - a);
-        float len = glm::length(n);
-        in.areas[t] =
-            (len > 0.0f && std::abs(n.z) / len >= cosSlope) ? RC_WALKABLE_AREA : RC_NULL_AREA;
-    }
-
-    // Bin triangles into the tiles their XY bounds (grown by the border) overlap.
-    in.tileTriangles.resize(size_t(in.tilesX) * in.tilesZ);
-    const float border = float(cfg.borderSize) * cfg.cs;
-    for (size_t t = 0; t < triangleCount; ++t) {
-        float mnx = 1e30f, mxx = -1e30f, mnz = 1e30f, mxz = -1e30f;
-        for (int k = 0; k < 3; ++k) {
-            const float* v = &in.verts[size_t(in.tris[t * 3 + k]) * 3];
-            mnx = std::min(mnx, v[0]);
-            mxx = std::max(mxx, v[0]);
-            mnz = std::min(mnz, v[2]);
-            mxz = std::max(mxz, v[2]);
-        }
-        auto tileRange = [&](float lo, float hi, float origin, int count, int* t0, int* t1) {
-            *t0 = std::clamp(int(std::floor((lo - border - origin) / in.tileWorld)), 0, count - 1);
-            *t1 = std::clamp(int(std::floor((hi + border - origin) / in.tileWorld)), 0, count - 1);
-        };
-        int x0, x1, z0, z1;
-        tileRange(mnx, mxx, in.rbmin[0], in.tilesX, &x0, &x1);
-        tileRange(mnz, mxz, in.rbmin[2], in.tilesZ, &z0, &z1);
-        for (int z = z0; z <= z1; ++z)
-            for (int x = x0; x <= x1; ++x)
-                in.tileTriangles[size_t(z) * in.tilesX + x].push_back(int(t));
-    }
-
+    const int tileBits = configureBuild(scene, agent, in);
+    classifyTriangles(scene, agent.slopeDeg, in);
+    binTriangles(in);
     std::unique_ptr<RayScene> rays;
     if (agent.solidInteriors) {
         rays = std::make_unique<RayScene>(scene);
         in.rays = rays.get();
     }
-
-    // Each tile has its own context and heightfields, so tiles build independently.
-    std::vector<TileResult> results(size_t(in.tilesX) * in.tilesZ);
-    tbb::parallel_for(0, int(results.size()), [&](int i) {
-        results[size_t(i)] = buildTile(in, i % in.tilesX, i / in.tilesX);
-    });
-    auto freeResults = [&] {
-        for (TileResult& r : results)
-            if (r.data) dtFree(r.data);
-    };
-    for (const TileResult& r : results) {
-        if (!r.error.empty()) {
-            std::string message = r.error;
-            freeResults();
-            throw Error(message);
-        }
-    }
+    std::vector<TileResult> results = buildTiles(in);
 
     Impl& impl = *mesh.impl_;
-    impl.nav = dtAllocNavMesh();
-    if (!impl.nav) {
-        freeResults();
-        fail("navmesh: dtAllocNavMesh: out of memory");
-    }
-    dtNavMeshParams navParams{};
-    rcVcopy(navParams.orig, in.rbmin);
-    navParams.tileWidth = in.tileWorld;
-    navParams.tileHeight = in.tileWorld;
-    navParams.maxTiles = 1 << tileBits;
-    navParams.maxPolys = 1 << polyBits;
-    if (dtStatusFailed(impl.nav->init(&navParams))) {
-        freeResults();
-        fail("navmesh: dtNavMesh::init failed ({} tiles, {} polygons per tile)", navParams.maxTiles,
-             navParams.maxPolys);
-    }
-    for (size_t i = 0; i < results.size(); ++i) {
-        TileResult& r = results[i];
-        if (!r.data) continue;
-        const dtMeshHeader* header = reinterpret_cast<const dtMeshHeader*>(r.data);
-        if (header->polyCount > navParams.maxPolys) {
-            std::string message = fmt::format(
-                "navmesh: tile ({}, {}) has {} polygons, more than the {} that 32-bit polygon "
-                "references allow with {} tiles; lower NavAgent::tileCells",
-                i % in.tilesX, i / in.tilesX, header->polyCount, navParams.maxPolys,
-                in.tilesX * in.tilesZ);
-            freeResults();
-            throw Error(message);
-        }
-        // From here the navmesh owns the data (DT_TILE_FREE_DATA), also on failure below.
-        unsigned char* data = r.data;
-        r.data = nullptr;
-        if (dtStatusFailed(impl.nav->addTile(data, r.size, DT_TILE_FREE_DATA, 0, nullptr))) {
-            dtFree(data);
-            freeResults();
-            fail("navmesh: dtNavMesh::addTile failed for tile ({}, {})", i % in.tilesX,
-                 i / in.tilesX);
-        }
-        ++impl.tiles;
-    }
-
-    // Gather the polygons, remembering where each tile's polygons start in the flat list.
-    const dtNavMesh& nav = *impl.nav;
-    std::vector<int> tileStart(size_t(nav.getMaxTiles()), -1);
+    impl.nav = assembleNavMesh(results, in, tileBits, &impl.tiles);
+    std::vector<int> tileStart;
     std::vector<dtPolyRef> refs;
-    for (int ti = 0; ti < nav.getMaxTiles(); ++ti) {
-        const dtMeshTile* tile = nav.getTile(ti);
-        if (!tile || !tile->header) continue;
-        tileStart[size_t(ti)] = int(impl.polygons.size());
-        const dtPolyRef base = nav.getPolyRefBase(tile);
-        for (int pi = 0; pi < tile->header->polyCount; ++pi) {
-            const dtPoly& poly = tile->polys[pi];
-            NavPolygon out;
-            if (poly.getType() == DT_POLYTYPE_GROUND) {
-                for (int k = 0; k < poly.vertCount; ++k)
-                    out.vertices.push_back(fromRecast(&tile->verts[size_t(poly.verts[k]) * 3]));
-                out.area = polygonAreaXY(out.vertices);
-            }
-            impl.polygons.push_back(std::move(out));
-            refs.push_back(base | dtPolyRef(pi));
-        }
-    }
-
-    // Connected components over polygon links (internal and across tiles), by union-find.
+    gatherPolygons(*impl.nav, impl.polygons, refs, tileStart);
     const size_t count = impl.polygons.size();
-    std::vector<int> parent(count);
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int i) {
-        while (parent[size_t(i)] != i) {
-            parent[size_t(i)] = parent[size_t(parent[size_t(i)])];
-            i = parent[size_t(i)];
-        }
-        return i;
-    };
-    auto indexOf = [&](dtPolyRef ref) {
-        unsigned int salt, it, ip;
-        nav.decodePolyId(ref, salt, it, ip);
-        return tileStart[it] + int(ip);
-    };
-    for (size_t i = 0; i < count; ++i) {
-        const dtMeshTile* tile = nullptr;
-        const dtPoly* poly = nullptr;
-        nav.getTileAndPolyByRefUnsafe(refs[i], &tile, &poly);
-        for (unsigned int l = poly->firstLink; l != DT_NULL_LINK; l = tile->links[l].next) {
-            const dtPolyRef other = tile->links[l].ref;
-            if (!other) continue;
-            int a = find(int(i)), b = find(indexOf(other));
-            if (a != b) parent[size_t(std::max(a, b))] = std::min(a, b);
-        }
-    }
-    std::vector<int> rootComponent(count, -1);
-    std::vector<double> componentArea;
-    std::vector<int> rawComponent(count);
-    for (size_t i = 0; i < count; ++i) {
-        int r = find(int(i));
-        if (rootComponent[size_t(r)] < 0) {
-            rootComponent[size_t(r)] = int(componentArea.size());
-            componentArea.push_back(0.0);
-        }
-        rawComponent[i] = rootComponent[size_t(r)];
-        componentArea[size_t(rawComponent[i])] += impl.polygons[i].area;
-    }
-    // Number components by decreasing area (ties by first polygon, so the order is stable).
-    std::vector<int> order(componentArea.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-        return componentArea[size_t(a)] > componentArea[size_t(b)];
-    });
-    std::vector<int> rank(order.size());
-    for (size_t r = 0; r < order.size(); ++r) rank[size_t(order[r])] = int(r);
-    impl.components = int(componentArea.size());
-
-    for (size_t i = 0; i < count; ++i) impl.polygons[i].component = rank[size_t(rawComponent[i])];
+    impl.components = labelComponents(*impl.nav, refs, tileStart, impl.polygons);
     impl.refs = std::move(refs);
     impl.tileStart = std::move(tileStart);
-    impl.climb = float(cfg.walkableClimb) * cfg.ch;
+    impl.climb = float(in.base.walkableClimb) * in.base.ch;
 
     impl.query = dtAllocNavMeshQuery();
     if (!impl.query || dtStatusFailed(impl.query->init(impl.nav, 256)))

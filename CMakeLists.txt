@@ -25,6 +25,7 @@ find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(draco REQUIRED) # KHR_draco_mesh_compression (docs/gltf.md)
 find_package(tinyexr REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -67,7 +68,10 @@ target_compile_definitions(meridian_core PUBLIC MERIDIAN_VERSION="${PROJECT_VERS
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/file.cpp PROPERTIES
   COMPILE_DEFINITIONS MERIDIAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 meridian_module(probes PUBLIC meridian_core PRIVATE PkgConfig::STB)
-meridian_module(scene PUBLIC meridian_core embree TBB::tbb PRIVATE TinyGLTF::TinyGLTF recast)
+# libdraco carries a copy of another tinygltf version (its glTF transcoder): TinyGLTF comes
+# before draco on every link line, so the program binds to Debian's tinygltf 2.7.
+meridian_module(scene PUBLIC meridian_core embree TBB::tbb PRIVATE TinyGLTF::TinyGLTF recast
+  draco::draco)
 meridian_module(bake PUBLIC meridian_probes meridian_scene embree TBB::tbb)
 meridian_module(gfx PUBLIC meridian_core volk PRIVATE PkgConfig::SPIRV_CROSS)
 meridian_module(render PUBLIC meridian_gfx meridian_probes)

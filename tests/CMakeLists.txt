@@ -30,7 +30,8 @@ function(meridian_test_folder name lib)
 endfunction()
 
 meridian_test_folder(core meridian_core)
-meridian_test_folder(scene meridian_scene)
+# The Draco test encodes its file; TinyGLTF before draco (CMakeLists.txt, module scene).
+meridian_test_folder(scene "meridian_scene;TinyGLTF::TinyGLTF;draco::draco")
 meridian_test_folder(probes meridian_probes)
 meridian_test_folder(bake meridian_bake)
 meridian_test_folder(gfx meridian_gfx)

@@ -7,6 +7,7 @@
 #include "core/log.h"
 #include "scene/scene.h"
 
+#include <draco/compression/decode.h>
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 #include <stb/stb_image.h>
@@ -50,7 +51,7 @@ constexpr uint32_t kGlbChunkBin = 0x004E4942;  // "BIN\0"
 // normalized or not), which readAccessor reads for every attribute anyway.
 const std::set<std::string> kSupportedExtensions = {
     "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_texture_transform",
-    "KHR_mesh_quantization"};
+    "KHR_mesh_quantization", "KHR_draco_mesh_compression"};
 
 uint32_t readU32(const uint8_t* p) {
     uint32_t v;
@@ -634,8 +635,85 @@ class Loader {
         return true;
     }
 
+    // KHR_texture_transform, baked into this primitive's UVs (one material per mesh), before
+    // tangents are generated from them.
+    void transformUvs(const tinygltf::Primitive& prim, std::vector<vec2>& uvs) {
+        if (uvs.empty() || prim.material < 0 || size_t(prim.material) >= m_.materials.size())
+            return;
+        const mat3 t = materialUvTransform(size_t(prim.material));
+        if (t != mat3(1.0f))
+            for (vec2& uv : uvs) uv = vec2(t * vec3(uv, 1.0f));
+    }
+
+    // A KHR_draco_mesh_compression primitive (the extension's README): the Draco bitstream in
+    // `bufferView`, decoded by Debian's libdraco; `attributes` maps each glTF attribute to the
+    // Draco attribute's unique id. The points come in Draco's order (the accessors describe the
+    // decoded data and hold none), the triangles are Draco's faces.
+    PrimitiveData readDracoPrimitive(const tinygltf::Primitive& prim, const tinygltf::Value& ext,
+                                     const std::string& where) {
+        const std::string what = where + " KHR_draco_mesh_compression";
+        const tinygltf::Value& viewValue = ext.Get("bufferView");
+        const tinygltf::Value& ids = ext.Get("attributes");
+        if (!viewValue.IsInt() || !ids.IsObject())
+            fail("{}: {}: needs an integer bufferView and an attributes object", name_, what);
+        const int view = viewValue.GetNumberAsInt();
+        const size_t length = size_t(view) < m_.bufferViews.size() && view >= 0
+                                  ? m_.bufferViews[size_t(view)].byteLength
+                                  : 0;
+        const uint8_t* bytes =
+            viewData(view, 0, 1, std::max<size_t>(length, 1), std::max<size_t>(length, 1), what);
+        draco::DecoderBuffer buffer;
+        buffer.Init(reinterpret_cast<const char*>(bytes), length);
+        draco::Decoder decoder;
+        auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+        if (!decoded.ok())
+            fail("{}: {}: the Draco data of bufferView {} does not decode: {}", name_, what, view,
+                 decoded.status().error_msg_string());
+        const std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
+        PrimitiveData d;
+        const size_t points = mesh->num_points();
+        auto read = [&](const char* name, int components, float* out, size_t stride) {
+            const tinygltf::Value& id = ids.Get(name);
+            if (!id.IsInt()) return false;
+            const draco::PointAttribute* a =
+                mesh->GetAttributeByUniqueId(uint32_t(id.GetNumberAsInt()));
+            if (!a)
+                fail("{}: {}: attribute {} names Draco attribute {}, which the data lacks", name_,
+                     what, name, id.GetNumberAsInt());
+            if (a->num_components() != components)
+                fail("{}: {}: Draco attribute {} has {} components, {} needs {}", name_, what,
+                     id.GetNumberAsInt(), int(a->num_components()), name, components);
+            for (size_t i = 0; i < points; ++i)
+                if (!a->ConvertValue<float>(a->mapped_index(draco::PointIndex(uint32_t(i))),
+                                            int8_t(components), out + i * stride))
+                    fail("{}: {}: Draco attribute {} does not convert to float", name_, what, name);
+            return true;
+        };
+        d.positions.resize(points);
+        if (!read("POSITION", 3, &d.positions.data()->x, 3))
+            fail("{}: {}: no POSITION among the compressed attributes", name_, what);
+        d.normals.resize(points);
+        if (!read("NORMAL", 3, &d.normals.data()->x, 3)) d.normals.clear();
+        d.tangents.resize(points);
+        if (!read("TANGENT", 4, &d.tangents.data()->x, 4)) d.tangents.clear();
+        d.uvs.resize(points);
+        if (!read("TEXCOORD_0", 2, &d.uvs.data()->x, 2)) d.uvs.clear();
+        transformUvs(prim, d.uvs);
+        d.indices.reserve(size_t(mesh->num_faces()) * 3);
+        for (uint32_t f = 0; f < mesh->num_faces(); ++f)
+            for (const draco::PointIndex& p : mesh->face(draco::FaceIndex(f)))
+                d.indices.push_back(p.value());
+        for (const uint32_t i : d.indices)
+            if (i >= points)
+                fail("{}: {}: a face refers to point {} of {}", name_, what, i, points);
+        return d;
+    }
+
     // The primitive's attributes and indices, validated against each other.
     PrimitiveData readPrimitive(const tinygltf::Primitive& prim, const std::string& where) {
+        if (auto ext = prim.extensions.find("KHR_draco_mesh_compression");
+            ext != prim.extensions.end())
+            return readDracoPrimitive(prim, ext->second, where);
         auto attribute = [&](const char* name) {
             auto it = prim.attributes.find(name);
             return it == prim.attributes.end() ? -1 : it->second;
@@ -664,14 +742,8 @@ class Loader {
         if (int acc = attribute("TEXCOORD_0"); acc >= 0) {
             d.uvs = readVectors<vec2, 2>(acc, TINYGLTF_TYPE_VEC2, where, "TEXCOORD_0");
             checkCount(d.uvs.size(), "TEXCOORD_0");
-            // KHR_texture_transform, baked into this primitive's UVs (one material per mesh),
-            // before tangents are generated from them.
-            if (prim.material >= 0 && size_t(prim.material) < m_.materials.size()) {
-                const mat3 t = materialUvTransform(size_t(prim.material));
-                if (t != mat3(1.0f))
-                    for (vec2& uv : d.uvs) uv = vec2(t * vec3(uv, 1.0f));
-            }
         }
+        transformUvs(prim, d.uvs);
 
         std::vector<uint32_t>& indices = d.indices;
         if (prim.indices >= 0) {
@@ -1198,6 +1270,43 @@ std::string requiredExtensionsHint(std::span<const uint8_t> bytes, bool glb) {
                : fmt::format(" (the file requires {}, which is not supported)", missing);
 }
 
+// tinygltf 2.7 insists that a primitive's index accessor has a buffer view, which a Draco
+// primitive's does not (its indices are in the Draco data). The loader reads such a primitive's
+// triangles from the Draco faces, so its `indices` are dropped from the JSON before tinygltf
+// parses it (the GLB is re-assembled with the new JSON chunk). Files without the extension are
+// passed on unchanged.
+std::vector<uint8_t> withoutDracoIndices(std::span<const uint8_t> bytes, bool glb) {
+    std::span<const uint8_t> json = bytes;
+    if (glb) json = bytes.subspan(20, readU32(bytes.data() + 12)); // checked by checkGlb
+    static constexpr std::string_view kDraco = "KHR_draco_mesh_compression";
+    const std::string_view text(reinterpret_cast<const char*>(json.data()), json.size());
+    if (text.find(kDraco) == std::string_view::npos) return {};
+    nlohmann::json doc = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+    if (!doc.is_object() || !doc.contains("meshes") || !doc["meshes"].is_array()) return {};
+    for (nlohmann::json& mesh : doc["meshes"])
+        if (mesh.is_object() && mesh.contains("primitives") && mesh["primitives"].is_array())
+            for (nlohmann::json& prim : mesh["primitives"])
+                if (prim.is_object() && prim.contains("extensions") &&
+                    prim["extensions"].is_object() && prim["extensions"].contains(kDraco))
+                    prim.erase("indices");
+    std::string out = doc.dump();
+    if (!glb) return std::vector<uint8_t>(out.begin(), out.end());
+    while (out.size() % 4 != 0) out.push_back(' '); // chunks are 4-byte aligned (GLB spec)
+    const size_t binStart = 20 + size_t(readU32(bytes.data() + 12));
+    const size_t length = readU32(bytes.data() + 8);
+    std::vector<uint8_t> glbOut(12 + 8 + out.size());
+    auto put32 = [&](size_t at, uint32_t v) { std::memcpy(glbOut.data() + at, &v, 4); };
+    put32(0, kGlbMagic);
+    put32(4, 2);
+    put32(12, uint32_t(out.size()));
+    put32(16, kGlbChunkJson);
+    std::memcpy(glbOut.data() + 20, out.data(), out.size());
+    if (binStart < length)
+        glbOut.insert(glbOut.end(), bytes.begin() + binStart, bytes.begin() + length);
+    put32(8, uint32_t(glbOut.size()));
+    return glbOut;
+}
+
 World loadModel(std::span<const uint8_t> bytes, const std::string& name, FileAccess access,
                 bool expectGlb) {
     if (bytes.size() > std::numeric_limits<uint32_t>::max())
@@ -1212,6 +1321,13 @@ World loadModel(std::span<const uint8_t> bytes, const std::string& name, FileAcc
         length = checkGlb(bytes, name);
     else if (bytes.empty())
         fail("{}: the file is empty", name);
+
+    const std::vector<uint8_t> rewritten = withoutDracoIndices(bytes.first(length), glb);
+    const std::span<const uint8_t> original = bytes;
+    if (!rewritten.empty()) {
+        bytes = rewritten;
+        length = rewritten.size();
+    }
 
     tinygltf::TinyGLTF parser;
     parser.SetFsCallbacks(
@@ -1233,7 +1349,7 @@ World loadModel(std::span<const uint8_t> bytes, const std::string& name, FileAcc
     }
     if (!ok)
         fail("{}: {}{}", name, oneLine(err.empty() ? "cannot parse the glTF" : err),
-             requiredExtensionsHint(bytes.first(length), glb));
+             requiredExtensionsHint(rewritten.empty() ? original.first(length) : bytes, glb));
     if (!warn.empty()) logDebug("{}: tinygltf: {}", name, oneLine(warn));
     return Loader(model, name).load();
 }

@@ -28,7 +28,8 @@ fs::path gltfData(const std::string& name) {
     return test::testDataDir() / "gltf" / name;
 }
 
-// Skips nothing silently: the samples are a declared test dependency (docs/design.md, "Dependencies").
+// Skips nothing silently: the samples are a declared test dependency (docs/design.md,
+// "Dependencies").
 fs::path sample(const std::string& relative) {
     fs::path p = kAssimp / relative;
     EXPECT_TRUE(fs::exists(p)) << p << " is missing: install assimp-testmodels";
@@ -180,9 +181,8 @@ TEST(Gltf, BrokenSampleFilesGiveClearErrors) {
     EXPECT_THAT(loadError(sample("MissingBin/BoxTextured.gltf")),
                 HasSubstr("File not found : BoxTextured0.bin"));
     EXPECT_THAT(loadError(sample("TestNoRootNode/NoScene.gltf")), HasSubstr("no triangles"));
-    // Draco-compressed: tinygltf rejects the accessors, and the message names the extension.
-    EXPECT_THAT(loadError(sample("draco/2CylinderEngine.gltf")),
-                HasSubstr("the file requires KHR_draco_mesh_compression, which is not supported"));
+    // The Draco-compressed sample loads now (test_gltf_draco.cpp).
+    EXPECT_EQ(loadError(sample("draco/2CylinderEngine.gltf")), "");
 }
 
 // ---- our own files --------------------------------------------------------------------------

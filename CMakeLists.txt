@@ -26,6 +26,7 @@ find_package(TBB REQUIRED)
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(draco REQUIRED) # KHR_draco_mesh_compression (docs/gltf.md)
+find_package(meshoptimizer REQUIRED) # EXT_meshopt_compression
 find_package(tinyexr REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -71,7 +72,7 @@ meridian_module(probes PUBLIC meridian_core PRIVATE PkgConfig::STB)
 # libdraco carries a copy of another tinygltf version (its glTF transcoder): TinyGLTF comes
 # before draco on every link line, so the program binds to Debian's tinygltf 2.7.
 meridian_module(scene PUBLIC meridian_core embree TBB::tbb PRIVATE TinyGLTF::TinyGLTF recast
-  draco::draco)
+  draco::draco meshoptimizer::meshoptimizer)
 meridian_module(bake PUBLIC meridian_probes meridian_scene embree TBB::tbb)
 meridian_module(gfx PUBLIC meridian_core volk PRIVATE PkgConfig::SPIRV_CROSS)
 meridian_module(render PUBLIC meridian_gfx meridian_probes)

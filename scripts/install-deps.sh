@@ -9,7 +9,7 @@ packages=(
   mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   libembree-dev libtbb-dev librecast-dev
   libglm-dev libtinygltf-dev libstb-dev libtinyexr-dev
-  libdraco-dev
+  libdraco-dev libmeshoptimizer-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libglfw3-dev libimgui-dev xvfb xauth

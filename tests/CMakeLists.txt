@@ -30,8 +30,9 @@ function(meridian_test_folder name lib)
 endfunction()
 
 meridian_test_folder(core meridian_core)
-# The Draco test encodes its file; TinyGLTF before draco (CMakeLists.txt, module scene).
-meridian_test_folder(scene "meridian_scene;TinyGLTF::TinyGLTF;draco::draco")
+# The Draco and meshopt tests encode their files; TinyGLTF before draco (CMakeLists.txt, module scene).
+meridian_test_folder(scene 
+  "meridian_scene;TinyGLTF::TinyGLTF;draco::draco;meshoptimizer::meshoptimizer")
 meridian_test_folder(probes meridian_probes)
 meridian_test_folder(bake meridian_bake)
 meridian_test_folder(gfx meridian_gfx)

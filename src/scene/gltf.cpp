@@ -9,6 +9,7 @@
 
 #include <draco/compression/decode.h>
 #include <glm/gtc/quaternion.hpp>
+#include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
 #include <stb/stb_image.h>
 #include <tiny_gltf.h>
@@ -50,8 +51,8 @@ constexpr uint32_t kGlbChunkBin = 0x004E4942;  // "BIN\0"
 // KHR_mesh_quantization only widens the component types an attribute may have (integers,
 // normalized or not), which readAccessor reads for every attribute anyway.
 const std::set<std::string> kSupportedExtensions = {
-    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_texture_transform",
-    "KHR_mesh_quantization", "KHR_draco_mesh_compression"};
+    "KHR_lights_punctual",   "KHR_materials_emissive_strength", "KHR_texture_transform",
+    "KHR_mesh_quantization", "KHR_draco_mesh_compression",      "EXT_meshopt_compression"};
 
 uint32_t readU32(const uint8_t* p) {
     uint32_t v;
@@ -334,6 +335,7 @@ class Loader {
 
     World load() {
         reportUnsupported();
+        for (size_t v = 0; v < m_.bufferViews.size(); ++v) decodeMeshoptView(v);
         for (size_t i = 0; i < m_.materials.size(); ++i) world_.materials.push_back(material(i));
         loadScene();
         if (degenerate_ > 0)
@@ -390,6 +392,79 @@ class Loader {
         if (!m_.cameras.empty())
             warnOnce("cameras",
                      fmt::format("cameras are not supported ({} ignored)", m_.cameras.size()));
+    }
+
+    // EXT_meshopt_compression (the extension's README): the view's bytes are stored compressed in
+    // another buffer (`buffer`, `byteOffset`, `byteLength`) as `count` elements of `byteStride`
+    // bytes; Debian's libmeshoptimizer decodes them into the view's own buffer (a fallback buffer
+    // without data was given zeros before tinygltf parsed the file: prepareForTinygltf), then the
+    // filter, if any, is undone in place.
+    void decodeMeshoptView(size_t index) {
+        tinygltf::BufferView& view = m_.bufferViews[index];
+        auto it = view.extensions.find("EXT_meshopt_compression");
+        if (it == view.extensions.end()) return;
+        const std::string what = fmt::format("bufferView {} EXT_meshopt_compression", index);
+        const tinygltf::Value& e = it->second;
+        auto integer = [&](const char* key, bool required) -> size_t {
+            const tinygltf::Value& x = e.Get(key);
+            if (!x.IsNumber()) {
+                if (required) fail("{}: {}: no {}", name_, what, key);
+                return 0;
+            }
+            const double d = x.GetNumberAsDouble();
+            if (!(d >= 0.0 && d <= 4294967295.0) || d != std::floor(d))
+                fail("{}: {}: {} {} is not a non-negative integer", name_, what, key, d);
+            return size_t(d);
+        };
+        auto text = [&](const char* key, const char* fallback) {
+            const tinygltf::Value& x = e.Get(key);
+            return x.IsString() ? x.Get<std::string>() : std::string(fallback);
+        };
+        const size_t buffer = integer("buffer", true), offset = integer("byteOffset", false);
+        const size_t length = integer("byteLength", true), stride = integer("byteStride", true);
+        const size_t count = integer("count", true);
+        const std::string mode = text("mode", ""), filter = text("filter", "NONE");
+        if (buffer >= m_.buffers.size())
+            fail("{}: {}: buffer {} does not exist ({} buffers)", name_, what, buffer,
+                 m_.buffers.size());
+        const std::vector<unsigned char>& src = m_.buffers[buffer].data;
+        if (offset > src.size() || length > src.size() - offset)
+            fail("{}: {}: {} bytes from offset {} run past the end of buffer {} ({} bytes)", name_,
+                 what, length, offset, buffer, src.size());
+        if (view.buffer < 0 || size_t(view.buffer) >= m_.buffers.size())
+            fail("{}: {}: the view's buffer {} does not exist", name_, what, view.buffer);
+        std::vector<unsigned char>& dst = m_.buffers[size_t(view.buffer)].data;
+        if (stride == 0 || stride > 256 || count == 0 || count > (size_t(1) << 28) / stride ||
+            view.byteOffset > dst.size() || count * stride > dst.size() - view.byteOffset ||
+            count * stride > view.byteLength)
+            fail("{}: {}: {} elements of {} bytes do not fit the view ({} bytes)", name_, what,
+                 count, stride, view.byteLength);
+        unsigned char* out = dst.data() + view.byteOffset;
+        const unsigned char* in = src.data() + offset;
+        const bool indexStride = stride == 2 || stride == 4;
+        int rc = 0;
+        if (mode == "ATTRIBUTES" && stride % 4 == 0)
+            rc = meshopt_decodeVertexBuffer(out, count, stride, in, length);
+        else if (mode == "TRIANGLES" && indexStride && count % 3 == 0)
+            rc = meshopt_decodeIndexBuffer(out, count, stride, in, length);
+        else if (mode == "INDICES" && indexStride)
+            rc = meshopt_decodeIndexSequence(out, count, stride, in, length);
+        else
+            fail("{}: {}: mode '{}' with byteStride {} and count {} is not one the extension "
+                 "allows",
+                 name_, what, mode, stride, count);
+        if (rc != 0)
+            fail("{}: {}: the compressed data does not decode (meshoptimizer error {})", name_,
+                 what, rc);
+        if (filter == "OCTAHEDRAL" && mode == "ATTRIBUTES" && (stride == 4 || stride == 8))
+            meshopt_decodeFilterOct(out, count, stride);
+        else if (filter == "QUATERNION" && mode == "ATTRIBUTES" && stride == 8)
+            meshopt_decodeFilterQuat(out, count, stride);
+        else if (filter == "EXPONENTIAL" && mode == "ATTRIBUTES")
+            meshopt_decodeFilterExp(out, count, stride);
+        else if (filter != "NONE")
+            fail("{}: {}: filter '{}' does not go with mode {} and byteStride {}", name_, what,
+                 filter, mode, stride);
     }
 
     // ---- accessors -------------------------------------------------------------------------
@@ -1275,20 +1350,40 @@ std::string requiredExtensionsHint(std::span<const uint8_t> bytes, bool glb) {
 // triangles from the Draco faces, so its `indices` are dropped from the JSON before tinygltf
 // parses it (the GLB is re-assembled with the new JSON chunk). Files without the extension are
 // passed on unchanged.
-std::vector<uint8_t> withoutDracoIndices(std::span<const uint8_t> bytes, bool glb) {
+//
+// EXT_meshopt_compression's fallback buffers hold no data (no `uri`, and in a GLB not the BIN
+// chunk), which tinygltf refuses too: such a buffer gets a data URI of zeros of its byteLength,
+// which decodeMeshoptView then fills.
+std::vector<uint8_t> prepareForTinygltf(std::span<const uint8_t> bytes, bool glb) {
     std::span<const uint8_t> json = bytes;
     if (glb) json = bytes.subspan(20, readU32(bytes.data() + 12)); // checked by checkGlb
     static constexpr std::string_view kDraco = "KHR_draco_mesh_compression";
+    static constexpr std::string_view kMeshopt = "EXT_meshopt_compression";
     const std::string_view text(reinterpret_cast<const char*>(json.data()), json.size());
-    if (text.find(kDraco) == std::string_view::npos) return {};
+    if (text.find(kDraco) == std::string_view::npos &&
+        text.find(kMeshopt) == std::string_view::npos)
+        return {};
     nlohmann::json doc = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
-    if (!doc.is_object() || !doc.contains("meshes") || !doc["meshes"].is_array()) return {};
-    for (nlohmann::json& mesh : doc["meshes"])
-        if (mesh.is_object() && mesh.contains("primitives") && mesh["primitives"].is_array())
-            for (nlohmann::json& prim : mesh["primitives"])
-                if (prim.is_object() && prim.contains("extensions") &&
-                    prim["extensions"].is_object() && prim["extensions"].contains(kDraco))
-                    prim.erase("indices");
+    if (!doc.is_object()) return {};
+    if (doc.contains("buffers") && doc["buffers"].is_array())
+        for (nlohmann::json& b : doc["buffers"])
+            if (b.is_object() && !b.contains("uri") && b.contains("extensions") &&
+                b["extensions"].is_object() && b["extensions"].contains(kMeshopt) &&
+                b.contains("byteLength") && b["byteLength"].is_number_unsigned() &&
+                b["byteLength"].get<uint64_t>() <= (uint64_t(1) << 30)) {
+                const size_t n = b["byteLength"].get<size_t>();
+                std::string uri = "data:application/octet-stream;base64,";
+                uri.append((n + 2) / 3 * 4, 'A');
+                if (n % 3 != 0) uri.replace(uri.size() - (3 - n % 3), 3 - n % 3, 3 - n % 3, '=');
+                b["uri"] = std::move(uri);
+            }
+    if (doc.contains("meshes") && doc["meshes"].is_array())
+        for (nlohmann::json& mesh : doc["meshes"])
+            if (mesh.is_object() && mesh.contains("primitives") && mesh["primitives"].is_array())
+                for (nlohmann::json& prim : mesh["primitives"])
+                    if (prim.is_object() && prim.contains("extensions") &&
+                        prim["extensions"].is_object() && prim["extensions"].contains(kDraco))
+                        prim.erase("indices");
     std::string out = doc.dump();
     if (!glb) return std::vector<uint8_t>(out.begin(), out.end());
     while (out.size() % 4 != 0) out.push_back(' '); // chunks are 4-byte aligned (GLB spec)
@@ -1322,7 +1417,7 @@ World loadModel(std::span<const uint8_t> bytes, const std::string& name, FileAcc
     else if (bytes.empty())
         fail("{}: the file is empty", name);
 
-    const std::vector<uint8_t> rewritten = withoutDracoIndices(bytes.first(length), glb);
+    const std::vector<uint8_t> rewritten = prepareForTinygltf(bytes.first(length), glb);
     const std::span<const uint8_t> original = bytes;
     if (!rewritten.empty()) {
         bytes = rewritten;

@@ -53,8 +53,12 @@ PhysicalLight physicalMainLight(const MainLight& ml, const AtmosphereParams& atm
 
 FrameLighting frameLighting(const GeoLocation& location, double hour, const WeatherState& weather,
                             float exposureScale) {
+    return frameLighting(mainLight(location, hour), hour, weather, exposureScale);
+}
+
+FrameLighting frameLighting(const MainLight& ml, double hour, const WeatherState& weather,
+                            float exposureScale) {
     FrameLighting l;
-    const MainLight ml = mainLight(location, hour);
     l.lightDirection = ml.direction;
     // The main light's colour and intensity come from the atmosphere (docs/sky.md): the sun's
     // irradiance at the top of the atmosphere times the transmittance along its direction, or

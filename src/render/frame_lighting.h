@@ -35,5 +35,8 @@ float cloudDirectFactor(const CloudState& clouds);
 
 FrameLighting frameLighting(const GeoLocation& location, double hour, const WeatherState& weather,
                             float exposureScale = 1.0f);
+// The same with the main light given (a bake's art-directed light, probes/lights.h lightAtHour).
+FrameLighting frameLighting(const MainLight& light, double hour, const WeatherState& weather,
+                            float exposureScale = 1.0f);
 
 } // namespace meridian::render

@@ -7,7 +7,9 @@
 #include "core/log.h"
 #include "scene/scene.h"
 
+#include <draco/compression/decode.h>
 #include <glm/gtc/quaternion.hpp>
+#include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
 #include <stb/stb_image.h>
 #include <tiny_gltf.h>
@@ -49,8 +51,8 @@ constexpr uint32_t kGlbChunkBin = 0x004E4942;  // "BIN\0"
 // KHR_mesh_quantization only widens the component types an attribute may have (integers,
 // normalized or not), which readAccessor reads for every attribute anyway.
 const std::set<std::string> kSupportedExtensions = {
-    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_texture_transform",
-    "KHR_mesh_quantization"};
+    "KHR_lights_punctual",   "KHR_materials_emissive_strength", "KHR_texture_transform",
+    "KHR_mesh_quantization", "KHR_draco_mesh_compression",      "EXT_meshopt_compression"};
 
 uint32_t readU32(const uint8_t* p) {
     uint32_t v;
@@ -333,6 +335,7 @@ class Loader {
 
     World load() {
         reportUnsupported();
+        for (size_t v = 0; v < m_.bufferViews.size(); ++v) decodeMeshoptView(v);
         for (size_t i = 0; i < m_.materials.size(); ++i) world_.materials.push_back(material(i));
         loadScene();
         if (degenerate_ > 0)
@@ -389,6 +392,79 @@ class Loader {
         if (!m_.cameras.empty())
             warnOnce("cameras",
                      fmt::format("cameras are not supported ({} ignored)", m_.cameras.size()));
+    }
+
+    // EXT_meshopt_compression (the extension's README): the view's bytes are stored compressed in
+    // another buffer (`buffer`, `byteOffset`, `byteLength`) as `count` elements of `byteStride`
+    // bytes; Debian's libmeshoptimizer decodes them into the view's own buffer (a fallback buffer
+    // without data was given zeros before tinygltf parsed the file: prepareForTinygltf), then the
+    // filter, if any, is undone in place.
+    void decodeMeshoptView(size_t index) {
+        tinygltf::BufferView& view = m_.bufferViews[index];
+        auto it = view.extensions.find("EXT_meshopt_compression");
+        if (it == view.extensions.end()) return;
+        const std::string what = fmt::format("bufferView {} EXT_meshopt_compression", index);
+        const tinygltf::Value& e = it->second;
+        auto integer = [&](const char* key, bool required) -> size_t {
+            const tinygltf::Value& x = e.Get(key);
+            if (!x.IsNumber()) {
+                if (required) fail("{}: {}: no {}", name_, what, key);
+                return 0;
+            }
+            const double d = x.GetNumberAsDouble();
+            if (!(d >= 0.0 && d <= 4294967295.0) || d != std::floor(d))
+                fail("{}: {}: {} {} is not a non-negative integer", name_, what, key, d);
+            return size_t(d);
+        };
+        auto text = [&](const char* key, const char* fallback) {
+            const tinygltf::Value& x = e.Get(key);
+            return x.IsString() ? x.Get<std::string>() : std::string(fallback);
+        };
+        const size_t buffer = integer("buffer", true), offset = integer("byteOffset", false);
+        const size_t length = integer("byteLength", true), stride = integer("byteStride", true);
+        const size_t count = integer("count", true);
+        const std::string mode = text("mode", ""), filter = text("filter", "NONE");
+        if (buffer >= m_.buffers.size())
+            fail("{}: {}: buffer {} does not exist ({} buffers)", name_, what, buffer,
+                 m_.buffers.size());
+        const std::vector<unsigned char>& src = m_.buffers[buffer].data;
+        if (offset > src.size() || length > src.size() - offset)
+            fail("{}: {}: {} bytes from offset {} run past the end of buffer {} ({} bytes)", name_,
+                 what, length, offset, buffer, src.size());
+        if (view.buffer < 0 || size_t(view.buffer) >= m_.buffers.size())
+            fail("{}: {}: the view's buffer {} does not exist", name_, what, view.buffer);
+        std::vector<unsigned char>& dst = m_.buffers[size_t(view.buffer)].data;
+        if (stride == 0 || stride > 256 || count == 0 || count > (size_t(1) << 28) / stride ||
+            view.byteOffset > dst.size() || count * stride > dst.size() - view.byteOffset ||
+            count * stride > view.byteLength)
+            fail("{}: {}: {} elements of {} bytes do not fit the view ({} bytes)", name_, what,
+                 count, stride, view.byteLength);
+        unsigned char* out = dst.data() + view.byteOffset;
+        const unsigned char* in = src.data() + offset;
+        const bool indexStride = stride == 2 || stride == 4;
+        int rc = 0;
+        if (mode == "ATTRIBUTES" && stride % 4 == 0)
+            rc = meshopt_decodeVertexBuffer(out, count, stride, in, length);
+        else if (mode == "TRIANGLES" && indexStride && count % 3 == 0)
+            rc = meshopt_decodeIndexBuffer(out, count, stride, in, length);
+        else if (mode == "INDICES" && indexStride)
+            rc = meshopt_decodeIndexSequence(out, count, stride, in, length);
+        else
+            fail("{}: {}: mode '{}' with byteStride {} and count {} is not one the extension "
+                 "allows",
+                 name_, what, mode, stride, count);
+        if (rc != 0)
+            fail("{}: {}: the compressed data does not decode (meshoptimizer error {})", name_,
+                 what, rc);
+        if (filter == "OCTAHEDRAL" && mode == "ATTRIBUTES" && (stride == 4 || stride == 8))
+            meshopt_decodeFilterOct(out, count, stride);
+        else if (filter == "QUATERNION" && mode == "ATTRIBUTES" && stride == 8)
+            meshopt_decodeFilterQuat(out, count, stride);
+        else if (filter == "EXPONENTIAL" && mode == "ATTRIBUTES")
+            meshopt_decodeFilterExp(out, count, stride);
+        else if (filter != "NONE")
+            fail("{}: {}: filter '{}' does not go with mode {} and byteStride {}", name_, what,
+                 filter, mode, stride);
     }
 
     // ---- accessors -------------------------------------------------------------------------
@@ -567,9 +643,43 @@ class Loader {
         return meshCache_.emplace(meshIndex, std::move(out)).first->second;
     }
 
+    // One primitive's vertex streams and triangle list as read from the file (glTF axes until
+    // toMeridian is applied).
+    struct PrimitiveData {
+        std::vector<vec3> positions, normals;
+        std::vector<vec4> tangents;
+        std::vector<vec2> uvs;
+        std::vector<uint32_t> indices;
+    };
+
     // Converts one primitive into `mesh`; false when it is skipped (not triangles).
     bool primitive(const tinygltf::Primitive& prim, const std::string& where, Mesh& mesh,
                    size_t& triangles, size_t& dropped) {
+        if (!triangleMode(prim)) return false;
+        PrimitiveData d = readPrimitive(prim, where);
+        // Meridian axes for every direction read (positions, normals, tangents).
+        for (vec3& p : d.positions) p = toMeridian(p);
+        for (vec3& n : d.normals) n = toMeridian(n);
+        for (vec4& t : d.tangents) t = vec4(toMeridian(vec3(t)), t.w);
+        std::vector<vec3> faceNormals; // per kept triangle, area-weighted (|n| = 2 * area)
+        triangles = d.indices.size() / 3;
+        const std::vector<uint32_t> kept = keepTriangles(d, faceNormals, dropped);
+        buildVertices(std::move(d), kept, faceNormals, where, mesh);
+        finishTangents(mesh, where);
+        if (prim.material >= 0) {
+            if (size_t(prim.material) >= m_.materials.size())
+                fail("{}: {}: material {} does not exist ({} materials)", name_, where,
+                     prim.material, m_.materials.size());
+            mesh.material = uint32_t(prim.material);
+        } else {
+            mesh.material = defaultMaterial();
+        }
+        return true;
+    }
+
+    // Whether the primitive is TRIANGLES (else one warning per mode and it is skipped); warns
+    // once about what is ignored (morph targets, other attributes).
+    bool triangleMode(const tinygltf::Primitive& prim) {
         const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
         if (mode != TINYGLTF_MODE_TRIANGLES) {
             static const char* names[] = {"POINTS",      "LINES",     "LINE_LOOP",
@@ -597,16 +707,97 @@ class Loader {
                 warnOnce("attr:" + attr,
                          fmt::format("vertex attribute {} is not supported (ignored)", attr));
         }
+        return true;
+    }
 
+    // KHR_texture_transform, baked into this primitive's UVs (one material per mesh), before
+    // tangents are generated from them.
+    void transformUvs(const tinygltf::Primitive& prim, std::vector<vec2>& uvs) {
+        if (uvs.empty() || prim.material < 0 || size_t(prim.material) >= m_.materials.size())
+            return;
+        const mat3 t = materialUvTransform(size_t(prim.material));
+        if (t != mat3(1.0f))
+            for (vec2& uv : uvs) uv = vec2(t * vec3(uv, 1.0f));
+    }
+
+    // A KHR_draco_mesh_compression primitive (the extension's README): the Draco bitstream in
+    // `bufferView`, decoded by Debian's libdraco; `attributes` maps each glTF attribute to the
+    // Draco attribute's unique id. The points come in Draco's order (the accessors describe the
+    // decoded data and hold none), the triangles are Draco's faces.
+    PrimitiveData readDracoPrimitive(const tinygltf::Primitive& prim, const tinygltf::Value& ext,
+                                     const std::string& where) {
+        const std::string what = where + " KHR_draco_mesh_compression";
+        const tinygltf::Value& viewValue = ext.Get("bufferView");
+        const tinygltf::Value& ids = ext.Get("attributes");
+        if (!viewValue.IsInt() || !ids.IsObject())
+            fail("{}: {}: needs an integer bufferView and an attributes object", name_, what);
+        const int view = viewValue.GetNumberAsInt();
+        const size_t length = size_t(view) < m_.bufferViews.size() && view >= 0
+                                  ? m_.bufferViews[size_t(view)].byteLength
+                                  : 0;
+        const uint8_t* bytes =
+            viewData(view, 0, 1, std::max<size_t>(length, 1), std::max<size_t>(length, 1), what);
+        draco::DecoderBuffer buffer;
+        buffer.Init(reinterpret_cast<const char*>(bytes), length);
+        draco::Decoder decoder;
+        auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+        if (!decoded.ok())
+            fail("{}: {}: the Draco data of bufferView {} does not decode: {}", name_, what, view,
+                 decoded.status().error_msg_string());
+        const std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
+        PrimitiveData d;
+        const size_t points = mesh->num_points();
+        auto read = [&](const char* name, int components, float* out, size_t stride) {
+            const tinygltf::Value& id = ids.Get(name);
+            if (!id.IsInt()) return false;
+            const draco::PointAttribute* a =
+                mesh->GetAttributeByUniqueId(uint32_t(id.GetNumberAsInt()));
+            if (!a)
+                fail("{}: {}: attribute {} names Draco attribute {}, which the data lacks", name_,
+                     what, name, id.GetNumberAsInt());
+            if (a->num_components() != components)
+                fail("{}: {}: Draco attribute {} has {} components, {} needs {}", name_, what,
+                     id.GetNumberAsInt(), int(a->num_components()), name, components);
+            for (size_t i = 0; i < points; ++i)
+                if (!a->ConvertValue<float>(a->mapped_index(draco::PointIndex(uint32_t(i))),
+                                            int8_t(components), out + i * stride))
+                    fail("{}: {}: Draco attribute {} does not convert to float", name_, what, name);
+            return true;
+        };
+        d.positions.resize(points);
+        if (!read("POSITION", 3, &d.positions.data()->x, 3))
+            fail("{}: {}: no POSITION among the compressed attributes", name_, what);
+        d.normals.resize(points);
+        if (!read("NORMAL", 3, &d.normals.data()->x, 3)) d.normals.clear();
+        d.tangents.resize(points);
+        if (!read("TANGENT", 4, &d.tangents.data()->x, 4)) d.tangents.clear();
+        d.uvs.resize(points);
+        if (!read("TEXCOORD_0", 2, &d.uvs.data()->x, 2)) d.uvs.clear();
+        transformUvs(prim, d.uvs);
+        d.indices.reserve(size_t(mesh->num_faces()) * 3);
+        for (uint32_t f = 0; f < mesh->num_faces(); ++f)
+            for (const draco::PointIndex& p : mesh->face(draco::FaceIndex(f)))
+                d.indices.push_back(p.value());
+        for (const uint32_t i : d.indices)
+            if (i >= points)
+                fail("{}: {}: a face refers to point {} of {}", name_, what, i, points);
+        return d;
+    }
+
+    // The primitive's attributes and indices, validated against each other.
+    PrimitiveData readPrimitive(const tinygltf::Primitive& prim, const std::string& where) {
+        if (auto ext = prim.extensions.find("KHR_draco_mesh_compression");
+            ext != prim.extensions.end())
+            return readDracoPrimitive(prim, ext->second, where);
         auto attribute = [&](const char* name) {
             auto it = prim.attributes.find(name);
             return it == prim.attributes.end() ? -1 : it->second;
         };
         const int posAcc = attribute("POSITION");
         if (posAcc < 0) fail("{}: {}: no POSITION attribute", name_, where);
-        std::vector<vec3> positions =
-            readVectors<vec3, 3>(posAcc, TINYGLTF_TYPE_VEC3, where, "POSITION");
-        const size_t vertexCount = positions.size();
+        PrimitiveData d;
+        d.positions = readVectors<vec3, 3>(posAcc, TINYGLTF_TYPE_VEC3, where, "POSITION");
+        const size_t vertexCount = d.positions.size();
         if (vertexCount > std::numeric_limits<uint32_t>::max())
             fail("{}: {}: {} vertices is more than 32-bit indices address", name_, where,
                  vertexCount);
@@ -615,30 +806,21 @@ class Loader {
                 fail("{}: {}: {} has {} elements but POSITION has {}", name_, where, attr, count,
                      vertexCount);
         };
-        std::vector<vec3> normals;
-        std::vector<vec4> tangents;
-        std::vector<vec2> uvs;
         if (int acc = attribute("NORMAL"); acc >= 0) {
-            normals = readVectors<vec3, 3>(acc, TINYGLTF_TYPE_VEC3, where, "NORMAL");
-            checkCount(normals.size(), "NORMAL");
+            d.normals = readVectors<vec3, 3>(acc, TINYGLTF_TYPE_VEC3, where, "NORMAL");
+            checkCount(d.normals.size(), "NORMAL");
         }
         if (int acc = attribute("TANGENT"); acc >= 0) {
-            tangents = readVectors<vec4, 4>(acc, TINYGLTF_TYPE_VEC4, where, "TANGENT");
-            checkCount(tangents.size(), "TANGENT");
+            d.tangents = readVectors<vec4, 4>(acc, TINYGLTF_TYPE_VEC4, where, "TANGENT");
+            checkCount(d.tangents.size(), "TANGENT");
         }
         if (int acc = attribute("TEXCOORD_0"); acc >= 0) {
-            uvs = readVectors<vec2, 2>(acc, TINYGLTF_TYPE_VEC2, where, "TEXCOORD_0");
-            checkCount(uvs.size(), "TEXCOORD_0");
-            // KHR_texture_transform, baked into this primitive's UVs (one material per mesh),
-            // before tangents are generated from them.
-            if (prim.material >= 0 && size_t(prim.material) < m_.materials.size()) {
-                const mat3 t = materialUvTransform(size_t(prim.material));
-                if (t != mat3(1.0f))
-                    for (vec2& uv : uvs) uv = vec2(t * vec3(uv, 1.0f));
-            }
+            d.uvs = readVectors<vec2, 2>(acc, TINYGLTF_TYPE_VEC2, where, "TEXCOORD_0");
+            checkCount(d.uvs.size(), "TEXCOORD_0");
         }
+        transformUvs(prim, d.uvs);
 
-        std::vector<uint32_t> indices;
+        std::vector<uint32_t>& indices = d.indices;
         if (prim.indices >= 0) {
             size_t components = 0;
             std::vector<double> raw = readAccessor(prim.indices, {TINYGLTF_TYPE_SCALAR},
@@ -657,17 +839,17 @@ class Loader {
         if (indices.size() % 3 != 0)
             fail("{}: {}: {} {} is not a multiple of 3 (TRIANGLES)", name_, where, indices.size(),
                  prim.indices >= 0 ? "indices" : "vertices");
+        return d;
+    }
 
-        // Meridian axes for every direction read (positions, normals, tangents).
-        for (vec3& p : positions) p = toMeridian(p);
-        for (vec3& n : normals) n = toMeridian(n);
-        for (vec4& t : tangents) t = vec4(toMeridian(vec3(t)), t.w);
-
-        // Keep the triangles with a non-zero area; count the others.
+    // The triangles with a non-zero area (their area-weighted normals in `faceNormals`); the
+    // others are counted in `dropped`.
+    static std::vector<uint32_t> keepTriangles(const PrimitiveData& d,
+                                               std::vector<vec3>& faceNormals, size_t& dropped) {
+        const std::vector<vec3>& positions = d.positions;
+        const std::vector<uint32_t>& indices = d.indices;
         std::vector<uint32_t> kept;
         kept.reserve(indices.size());
-        std::vector<vec3> faceNormals; // per kept triangle, area-weighted (|n| = 2 * area)
-        triangles = indices.size() / 3;
         for (size_t t = 0; t < indices.size(); t += 3) {
             const uint32_t a = indices[t], b = indices[t + 1], c = indices[t + 2];
             const vec3 n = glm::cross(positions[b] - positions[a], positions[c] - positions[a]);
@@ -679,7 +861,18 @@ class Loader {
             kept.insert(kept.end(), {a, b, c});
             faceNormals.push_back(n);
         }
+        return kept;
+    }
 
+    // The mesh's vertices: flat-shaded corners without normals, else the file's vertices with
+    // zero-length normals repaired.
+    void buildVertices(PrimitiveData d, const std::vector<uint32_t>& kept,
+                       const std::vector<vec3>& faceNormals, const std::string& where, Mesh& mesh) {
+        std::vector<vec3>& positions = d.positions;
+        std::vector<vec3>& normals = d.normals;
+        std::vector<vec4>& tangents = d.tangents;
+        std::vector<vec2>& uvs = d.uvs;
+        const size_t vertexCount = positions.size();
         if (normals.empty()) {
             // glTF 2.0 (3.7.2.1): without normals, flat normals. Every kept corner becomes its
             // own vertex with its triangle's normal.
@@ -720,9 +913,12 @@ class Loader {
             mesh.normals = std::move(normals);
             mesh.tangents = std::move(tangents);
             mesh.uvs = uvs.empty() ? std::vector<vec2>(vertexCount, vec2(0.0f)) : std::move(uvs);
-            mesh.indices = std::move(kept);
+            mesh.indices = kept;
         }
+    }
 
+    // Generated tangents when the file has none; zero-length ones regenerated.
+    void finishTangents(Mesh& mesh, const std::string& where) {
         if (mesh.tangents.empty()) {
             mesh.tangents = generateTangents(mesh);
         } else {
@@ -743,16 +939,6 @@ class Loader {
                 warnOnce("zero-tangent",
                          fmt::format("{}: {} zero-length tangents regenerated", where, repaired));
         }
-
-        if (prim.material >= 0) {
-            if (size_t(prim.material) >= m_.materials.size())
-                fail("{}: {}: material {} does not exist ({} materials)", name_, where,
-                     prim.material, m_.materials.size());
-            mesh.material = uint32_t(prim.material);
-        } else {
-            mesh.material = defaultMaterial();
-        }
-        return true;
     }
 
     // ---- materials and textures ------------------------------------------------------------
@@ -1159,6 +1345,63 @@ std::string requiredExtensionsHint(std::span<const uint8_t> bytes, bool glb) {
                : fmt::format(" (the file requires {}, which is not supported)", missing);
 }
 
+// tinygltf 2.7 insists that a primitive's index accessor has a buffer view, which a Draco
+// primitive's does not (its indices are in the Draco data). The loader reads such a primitive's
+// triangles from the Draco faces, so its `indices` are dropped from the JSON before tinygltf
+// parses it (the GLB is re-assembled with the new JSON chunk). Files without the extension are
+// passed on unchanged.
+//
+// EXT_meshopt_compression's fallback buffers hold no data (no `uri`, and in a GLB not the BIN
+// chunk), which tinygltf refuses too: such a buffer gets a data URI of zeros of its byteLength,
+// which decodeMeshoptView then fills.
+std::vector<uint8_t> prepareForTinygltf(std::span<const uint8_t> bytes, bool glb) {
+    std::span<const uint8_t> json = bytes;
+    if (glb) json = bytes.subspan(20, readU32(bytes.data() + 12)); // checked by checkGlb
+    static constexpr std::string_view kDraco = "KHR_draco_mesh_compression";
+    static constexpr std::string_view kMeshopt = "EXT_meshopt_compression";
+    const std::string_view text(reinterpret_cast<const char*>(json.data()), json.size());
+    if (text.find(kDraco) == std::string_view::npos &&
+        text.find(kMeshopt) == std::string_view::npos)
+        return {};
+    nlohmann::json doc = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+    if (!doc.is_object()) return {};
+    if (doc.contains("buffers") && doc["buffers"].is_array())
+        for (nlohmann::json& b : doc["buffers"])
+            if (b.is_object() && !b.contains("uri") && b.contains("extensions") &&
+                b["extensions"].is_object() && b["extensions"].contains(kMeshopt) &&
+                b.contains("byteLength") && b["byteLength"].is_number_unsigned() &&
+                b["byteLength"].get<uint64_t>() <= (uint64_t(1) << 30)) {
+                const size_t n = b["byteLength"].get<size_t>();
+                std::string uri = "data:application/octet-stream;base64,";
+                uri.append((n + 2) / 3 * 4, 'A');
+                if (n % 3 != 0) uri.replace(uri.size() - (3 - n % 3), 3 - n % 3, 3 - n % 3, '=');
+                b["uri"] = std::move(uri);
+            }
+    if (doc.contains("meshes") && doc["meshes"].is_array())
+        for (nlohmann::json& mesh : doc["meshes"])
+            if (mesh.is_object() && mesh.contains("primitives") && mesh["primitives"].is_array())
+                for (nlohmann::json& prim : mesh["primitives"])
+                    if (prim.is_object() && prim.contains("extensions") &&
+                        prim["extensions"].is_object() && prim["extensions"].contains(kDraco))
+                        prim.erase("indices");
+    std::string out = doc.dump();
+    if (!glb) return std::vector<uint8_t>(out.begin(), out.end());
+    while (out.size() % 4 != 0) out.push_back(' '); // chunks are 4-byte aligned (GLB spec)
+    const size_t binStart = 20 + size_t(readU32(bytes.data() + 12));
+    const size_t length = readU32(bytes.data() + 8);
+    std::vector<uint8_t> glbOut(12 + 8 + out.size());
+    auto put32 = [&](size_t at, uint32_t v) { std::memcpy(glbOut.data() + at, &v, 4); };
+    put32(0, kGlbMagic);
+    put32(4, 2);
+    put32(12, uint32_t(out.size()));
+    put32(16, kGlbChunkJson);
+    std::memcpy(glbOut.data() + 20, out.data(), out.size());
+    if (binStart < length)
+        glbOut.insert(glbOut.end(), bytes.begin() + binStart, bytes.begin() + length);
+    put32(8, uint32_t(glbOut.size()));
+    return glbOut;
+}
+
 World loadModel(std::span<const uint8_t> bytes, const std::string& name, FileAccess access,
                 bool expectGlb) {
     if (bytes.size() > std::numeric_limits<uint32_t>::max())
@@ -1173,6 +1416,13 @@ World loadModel(std::span<const uint8_t> bytes, const std::string& name, FileAcc
         length = checkGlb(bytes, name);
     else if (bytes.empty())
         fail("{}: the file is empty", name);
+
+    const std::vector<uint8_t> rewritten = prepareForTinygltf(bytes.first(length), glb);
+    const std::span<const uint8_t> original = bytes;
+    if (!rewritten.empty()) {
+        bytes = rewritten;
+        length = rewritten.size();
+    }
 
     tinygltf::TinyGLTF parser;
     parser.SetFsCallbacks(
@@ -1194,7 +1444,7 @@ World loadModel(std::span<const uint8_t> bytes, const std::string& name, FileAcc
     }
     if (!ok)
         fail("{}: {}{}", name, oneLine(err.empty() ? "cannot parse the glTF" : err),
-             requiredExtensionsHint(bytes.first(length), glb));
+             requiredExtensionsHint(rewritten.empty() ? original.first(length) : bytes, glb));
     if (!warn.empty()) logDebug("{}: tinygltf: {}", name, oneLine(warn));
     return Loader(model, name).load();
 }

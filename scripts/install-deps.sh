@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libglfw3-dev libimgui-dev xvfb xauth
   time
+  slurm-wlm munge
   assimp-testmodels
   clang libclang-rt-14-dev
   python3

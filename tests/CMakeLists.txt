@@ -59,3 +59,12 @@ add_test(NAME package
           -DWORK_DIR=${CMAKE_BINARY_DIR}/test-out/package -DGENERATOR=${CMAKE_GENERATOR}
           -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(package PROPERTIES TIMEOUT 600)
+
+# A sharded bake on a real scheduler (docs/baker.md, "A farm"): the test starts a single-node
+# Slurm cluster (slurm-wlm, munge), submits the array job of 4 shards and the merge job, and
+# compares the merged file with the single-process bake byte for byte; fails when Slurm cannot
+# start. Needs root (CI runs as root).
+add_test(NAME farm
+  COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/farm/test-slurm.sh $<TARGET_FILE:meridian>
+          ${CMAKE_BINARY_DIR}/test-out/farm)
+set_tests_properties(farm PROPERTIES LABELS farm TIMEOUT 900)

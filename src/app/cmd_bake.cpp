@@ -47,8 +47,9 @@ struct BakeOptions {
     std::string stats;
     std::string update;
     std::string region;
+    std::string shard; // --shard I/N
     double lockWait = 600.0;
-    std::string memoryLimit; // "" = half the physical memory
+    std::string memoryLimit;           // "" = half the physical memory
     std::vector<std::string> walkFrom; // --walk-from X,Y,Z, repeatable
     bool quiet = false;
     // Which options were given (CLI11 fills these after parsing).
@@ -137,7 +138,8 @@ MemoryEstimate estimateBake(const SceneSpec& spec, const probes::BakeSettings& s
     const double times = double(s.times.size());
     const double columns = std::ceil(side / s.spacing) * std::ceil(side / s.spacing);
     const double perColumn = sizeof(ivec2) + sizeof(vec3) + // the placed probe
-                             times * sizeof(probes::ProbeIrradiance) + sizeof(probes::ProbeInfo) + 1.0 +
+                             times * sizeof(probes::ProbeIrradiance) + sizeof(probes::ProbeInfo) +
+                             1.0 +
                              2.0 * 3.0 * times * 4.0; // the sector texels, and the file's copy
     e.probes = columns * perColumn;
     const double tpp = 6.0 * double(s.faceResolution) * double(s.faceResolution);
@@ -231,6 +233,19 @@ void printSummary(const bake::BakeStats& s, const std::string& out) {
             s.write, s.bytes, out);
 }
 
+// "I/N" with 0 <= I < N <= 65536 (docs/baker.md, "Shards").
+bake::ShardSpec parseShard(const std::string& text) {
+    static const std::regex kShard(R"((\d{1,5})/(\d{1,5}))");
+    std::smatch m;
+    if (!std::regex_match(text, m, kShard))
+        throw CLI::ValidationError("--shard", fmt::format("'{}' is not I/N (e.g. 0/4)", text));
+    const uint32_t i = uint32_t(std::stoul(m[1])), n = uint32_t(std::stoul(m[2]));
+    if (!(n >= 1 && n <= 65536 && i < n))
+        throw CLI::ValidationError(
+            "--shard", fmt::format("'{}': needs 0 <= I < N <= 65536 (shards are 0-based)", text));
+    return bake::ShardSpec{i, n};
+}
+
 int runUpdate(BakeOptions& o) {
     if (o.region.empty()) throw CLI::ValidationError("--update", "needs --region X0,Y0,X1,Y1");
     std::vector<float> r = parseList(o.region, "--region");
@@ -249,6 +264,10 @@ int runUpdate(BakeOptions& o) {
     if (out != o.update) outLock.emplace(out, o.lockWait);
     removeStaleTemporaries(out);
     probes::Bake existing = probes::readBake(o.update);
+    if (existing.shard)
+        fail("{}: is shard {} of {} of a sharded bake (a partial bake): merge the parts first "
+             "(meridian merge)",
+             o.update, existing.shard->index, existing.shard->count);
     // The world: as the file names it, unless the command line says otherwise.
     SceneSpec spec;
     if (existing.world.kind == "gltf") spec.scene = existing.world.path;
@@ -282,7 +301,11 @@ int runUpdate(BakeOptions& o) {
 
 int runBake(BakeOptions& o) {
     o.quiet = o.quiet || logLevel() > LogLevel::Info;
+    if (!o.update.empty() && !o.shard.empty())
+        throw CLI::ValidationError("--shard", "does not go with --update");
     if (!o.update.empty()) return runUpdate(o);
+    std::optional<bake::ShardSpec> shard;
+    if (!o.shard.empty()) shard = parseShard(o.shard);
     if (o.out.empty()) throw CLI::ValidationError("--out", "is required (FILE.mbake)");
     if (!o.region.empty()) throw CLI::ValidationError("--region", "only goes with --update FILE");
     checkOutputFile(o.out, "--out");
@@ -318,6 +341,7 @@ int runBake(BakeOptions& o) {
     run.threads = o.threads;
     run.quiet = o.quiet;
     run.bounces = o.bounces;
+    run.shard = shard;
     bake::BakeResult result = bake::bakeWorld(sceneOf(*w), s, run);
     auto t0 = Clock::now();
     std::vector<uint8_t> bytes = probes::serializeBake(result.bake);
@@ -386,6 +410,9 @@ MERIDIAN_COMMAND(
         cmd.add_option("--stats", o->stats, "Write statistics (counts, seconds per stage) as JSON");
         cmd.add_option("--update", o->update, "Rebake the --region of this .mbake file in place");
         cmd.add_option("--region", o->region, "X0,Y0,X1,Y1 in metres (with --update)");
+        cmd.add_option(
+            "--shard", o->shard,
+            "I/N: bake only shard I (0-based) of N, a partial bake for `meridian merge`");
         cmd.add_option("--lock-wait", o->lockWait,
                        "Seconds to wait while another bake writes the same file (0: fail at once)")
             ->capture_default_str()

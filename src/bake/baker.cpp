@@ -1,5 +1,6 @@
 // The bake pipeline (docs/baker.md): placement, then per batch of whole sectors capture ->
 // shadow maps -> relight -> projection, then neighbour replacement of collided probes and packing.
+// A shard (docs/baker.md, "Shards") bakes the probes of its sectors only, with the same stages.
 #include "bake/baker.h"
 
 #include "bake/maps.h"
@@ -11,6 +12,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -46,161 +48,224 @@ bool sectorLess(ivec2 a, ivec2 b) {
     return a.y != b.y ? a.y < b.y : a.x < b.x;
 }
 
-// Capture, shadow maps, relight and projection for `probes`, batch by batch of whole sectors.
-ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
-                        const std::vector<PlacedProbe>& probes, uint32_t bounces, BakeStats& stats,
-                        bool quiet) {
-    const int n = int(settings.sectorProbes);
-    const size_t times = settings.times.size();
-    const CubeLayout cube = makeCubeLayout(settings.faceResolution);
-    const uint32_t tpp = cube.texelCount();
-    std::vector<vec3> lights(times);
-    for (size_t t = 0; t < times; ++t) lights[t] = bakeLightDirection(scene, settings.times[t]);
+// Probes per batch within kBatchBudgetBytes: capture (texel, hit, continuation), shade of both
+// per time, projection products.
+size_t batchProbeLimit(uint32_t texelsPerProbe, size_t times) {
+    const size_t perProbeBytes =
+        size_t(texelsPerProbe) *
+        (sizeof(uint32_t) + 6 * sizeof(vec3) + 1 + 2 * times * sizeof(float) + 78 * sizeof(float));
+    return std::max<size_t>(1, kBatchBudgetBytes / perProbeBytes);
+}
 
-    // Probes grouped by sector, sectors in (j, i) order.
+// Probes grouped by sector (sectors in (j, i) order) and cut into batches of whole sectors up to
+// the memory budget (at least one sector each).
+struct BatchPlan {
+    struct Range {
+        size_t first = 0, end = 0; // sectors [first, end)
+    };
+    std::vector<std::vector<uint32_t>> sectorProbes;
+    std::vector<Range> batches;
+};
+
+BatchPlan planBatches(const std::vector<PlacedProbe>& probes, int n, size_t batchProbes) {
+    BatchPlan plan;
     std::map<std::pair<int, int>, std::vector<uint32_t>> bySector;
     for (uint32_t i = 0; i < probes.size(); ++i) {
         ivec2 s = sectorOfColumn(probes[i].column, n);
         bySector[{s.y, s.x}].push_back(i);
     }
-    std::vector<std::vector<uint32_t>> sectorProbes;
-    for (auto& [key, list] : bySector) sectorProbes.push_back(std::move(list));
-
-    ProbeResults out;
-    out.irradiance.assign(probes.size() * times, ProbeIrradiance{});
-    out.sky.assign(probes.size(), ProbeIrradiance{});
-    out.collided.assign(probes.size(), 0);
-    // Capture (texel, hit, continuation), shade of both per time, projection products.
-    const size_t perProbeBytes = size_t(tpp) * (sizeof(uint32_t) + 6 * sizeof(vec3) + 1 +
-                                                2 * times * sizeof(float) + 78 * sizeof(float));
-    const size_t batchProbes = std::max<size_t>(1, kBatchBudgetBytes / perProbeBytes);
-    const float collisionLimit = kCollisionBackfaceFraction * 4.0f * kPi;
-
-    // Batches of whole sectors up to the memory budget (at least one sector each).
-    struct BatchRange {
-        size_t first = 0, end = 0;
-    };
-    std::vector<BatchRange> batches;
-    for (size_t next = 0; next < sectorProbes.size();) {
-        BatchRange br{next, next};
+    for (auto& [key, list] : bySector) plan.sectorProbes.push_back(std::move(list));
+    const auto& sp = plan.sectorProbes;
+    for (size_t next = 0; next < sp.size();) {
+        BatchPlan::Range br{next, next};
         size_t count = 0;
-        while (br.end < sectorProbes.size() &&
-               (count == 0 || count + sectorProbes[br.end].size() <= batchProbes))
-            count += sectorProbes[br.end++].size();
-        batches.push_back(br);
+        while (br.end < sp.size() && (count == 0 || count + sp[br.end].size() <= batchProbes))
+            count += sp[br.end++].size();
+        plan.batches.push_back(br);
         next = br.end;
     }
+    return plan;
+}
 
-    // One shared tile lattice per time; a tile is dropped after the last batch whose probes
-    // could see it (their positions widened by the capture distance: a superset of their hits).
-    std::vector<std::unique_ptr<ShadowTiles>> tiles(times);
-    std::vector<std::map<std::pair<int64_t, int64_t>, size_t>> lastUse(times);
-    for (size_t t = 0; t < times; ++t) {
-        tiles[t] = std::make_unique<ShadowTiles>(*scene.rays, scene.flat->bounds, lights[t],
-                                                 settings.shadowTexel);
-        for (size_t bi = 0; bi < batches.size(); ++bi) {
-            Aabb box;
-            for (size_t s = batches[bi].first; s < batches[bi].end; ++s)
-                for (uint32_t i : sectorProbes[s]) box.extend(probes[i].position);
-            // Hits lie within the capture distance of a probe, their continuations within twice.
-            const float reach = (bounces >= 2 ? 2.0f : 1.0f) * settings.captureDistance + 1.0f;
-            box.min -= vec3(reach);
-            box.max += vec3(reach);
-            const ShadowTiles::Rect r = tiles[t]->cover(box);
-            if (r.texels() > kMaxShadowMapTexels * 4) continue; // such maps are traced directly
-            for (int64_t ty = ShadowTiles::tileOf(r.y0); ty <= ShadowTiles::tileOf(r.y1 - 1); ++ty)
-                for (int64_t tx = ShadowTiles::tileOf(r.x0); tx <= ShadowTiles::tileOf(r.x1 - 1);
-                     ++tx)
-                    lastUse[t][{tx, ty}] = bi;
+// For one time's shadow lattice: each tile that a batch's probes could see (their positions
+// widened by `reach`, a superset of their hits), mapped to the last batch that needs it, so that
+// the tile is dropped after that batch.
+using TileUse = std::map<std::pair<int64_t, int64_t>, size_t>;
+
+TileUse planTileUse(const ShadowTiles& tiles, const BatchPlan& plan,
+                    const std::vector<PlacedProbe>& probes, float reach) {
+    TileUse lastUse;
+    for (size_t bi = 0; bi < plan.batches.size(); ++bi) {
+        Aabb box;
+        for (size_t s = plan.batches[bi].first; s < plan.batches[bi].end; ++s)
+            for (uint32_t i : plan.sectorProbes[s]) box.extend(probes[i].position);
+        box.min -= vec3(reach);
+        box.max += vec3(reach);
+        const ShadowTiles::Rect r = tiles.cover(box);
+        if (r.texels() > kMaxShadowMapTexels * 4) continue; // such maps are traced directly
+        for (int64_t ty = ShadowTiles::tileOf(r.y0); ty <= ShadowTiles::tileOf(r.y1 - 1); ++ty)
+            for (int64_t tx = ShadowTiles::tileOf(r.x0); tx <= ShadowTiles::tileOf(r.x1 - 1); ++tx)
+                lastUse[{tx, ty}] = bi;
+    }
+    return lastUse;
+}
+
+// Capture, shadow maps, relight and projection for a list of probes, batch by batch of whole
+// sectors. One shared tile lattice per time; a tile is dropped after the last batch that needs it.
+class ProbeBaker {
+  public:
+    ProbeBaker(const BakeScene& scene, const BakeSettings& settings,
+               const std::vector<PlacedProbe>& probes, uint32_t bounces, BakeStats& stats)
+        : scene_(scene), settings_(settings), probes_(probes), bounces_(bounces), stats_(stats),
+          cube_(makeCubeLayout(settings.faceResolution)), times_(settings.times.size()) {
+        tpp_ = cube_.texelCount();
+        collisionLimit_ = kCollisionBackfaceFraction * 4.0f * kPi;
+        lights_.resize(times_);
+        for (size_t t = 0; t < times_; ++t)
+            lights_[t] = bakeLightDirection(scene, settings.times[t]);
+        plan_ = planBatches(probes, int(settings.sectorProbes), batchProbeLimit(tpp_, times_));
+        // Hits lie within the capture distance of a probe, their continuations within twice.
+        const float reach = (bounces >= 2 ? 2.0f : 1.0f) * settings.captureDistance + 1.0f;
+        for (size_t t = 0; t < times_; ++t) {
+            tiles_.push_back(std::make_unique<ShadowTiles>(*scene.rays, scene.flat->bounds,
+                                                           lights_[t], settings.shadowTexel));
+            lastUse_.push_back(planTileUse(*tiles_[t], plan_, probes, reach));
         }
+        out_.irradiance.assign(probes.size() * times_, ProbeIrradiance{});
+        out_.sky.assign(probes.size(), ProbeIrradiance{});
+        out_.collided.assign(probes.size(), 0);
     }
 
-    Progress progress("bake", probes.size(), quiet);
-    CaptureBatch batch;
-    std::vector<float> shade, shadeNext;
-    std::vector<ProbeIrradiance> projected, projectedSky;
-    for (size_t bi = 0; bi < batches.size(); ++bi) {
-        const size_t nextSector = batches[bi].first, endSector = batches[bi].end;
-        std::vector<PlacedProbe> batchList;
-        std::vector<uint32_t> batchIndex, probeSector;
-        for (size_t s = nextSector; s < endSector; ++s)
-            for (uint32_t i : sectorProbes[s]) {
-                batchList.push_back(probes[i]);
-                batchIndex.push_back(i);
-                probeSector.push_back(uint32_t(s - nextSector));
+    ProbeResults run(bool quiet) {
+        Progress progress("bake", probes_.size(), quiet);
+        for (size_t bi = 0; bi < plan_.batches.size(); ++bi) progress.advance(bakeBatch(bi));
+        progress.finish();
+        return std::move(out_);
+    }
+
+  private:
+    // Bakes batch `bi`; returns its probe count.
+    size_t bakeBatch(size_t bi) {
+        const BatchPlan::Range range = plan_.batches[bi];
+        std::vector<PlacedProbe> list;
+        std::vector<uint32_t> index, probeSector;
+        for (size_t s = range.first; s < range.end; ++s)
+            for (uint32_t i : plan_.sectorProbes[s]) {
+                list.push_back(probes_[i]);
+                index.push_back(i);
+                probeSector.push_back(uint32_t(s - range.first));
             }
-        const size_t sectorsInBatch = endSector - nextSector;
 
         auto t0 = Clock::now();
-        captureProbes(scene, settings, bounces, cube, batchList, batch);
-        stats.raysCapture += batch.rays;
-        stats.capture += secondsSince(t0);
+        captureProbes(scene_, settings_, bounces_, cube_, list, batch_);
+        stats_.raysCapture += batch_.rays;
+        stats_.capture += secondsSince(t0);
 
-        // Shadow maps: one per sector and time over the hit points of its probes.
         t0 = Clock::now();
-        std::vector<std::vector<vec3>> points(sectorsInBatch);
-        for (size_t p = 0; p < batchList.size(); ++p) {
-            const bool collided = batch.backfaceSolidAngle[p] > collisionLimit;
-            out.collided[batchIndex[p]] = collided;
+        const std::vector<std::vector<ShadowMap>> maps =
+            shadowMaps(bi, sectorPoints(index, probeSector, range.end - range.first));
+        stats_.shadows += secondsSince(t0);
+
+        t0 = Clock::now();
+        relightProbes(settings_, bounces_, batch_, probeSector, maps, lights_, shade_, shadeNext_);
+        stats_.relight += secondsSince(t0);
+
+        t0 = Clock::now();
+        projectProbes(settings_, bounces_, cube_, batch_, shade_, shadeNext_, projected_,
+                      projectedSky_);
+        for (size_t p = 0; p < list.size(); ++p) {
+            for (size_t t = 0; t < times_; ++t)
+                out_.irradiance[index[p] * times_ + t] = projected_[p * times_ + t];
+            out_.sky[index[p]] = projectedSky_[p];
+        }
+        stats_.projection += secondsSince(t0);
+        return list.size();
+    }
+
+    // The points each sector's shadow maps cover: its probes, their hits and (from 2 bounces on,
+    // when the continuations are lit) the continuation points. Records which probes collided.
+    std::vector<std::vector<vec3>> sectorPoints(const std::vector<uint32_t>& index,
+                                                const std::vector<uint32_t>& probeSector,
+                                                size_t sectors) {
+        std::vector<std::vector<vec3>> points(sectors);
+        for (size_t p = 0; p < index.size(); ++p) {
+            const bool collided = batch_.backfaceSolidAngle[p] > collisionLimit_;
+            out_.collided[index[p]] = collided;
             if (collided) continue; // its hits are inside geometry and never used
             std::vector<vec3>& pts = points[probeSector[p]];
-            pts.push_back(batchList[p].position);
-            const size_t base = p * tpp;
-            pts.insert(pts.end(), batch.position.begin() + long(base),
-                       batch.position.begin() + long(base + batch.hitCount[p]));
-            if (bounces >= 2) // the continuations are lit only from 2 bounces on
-                for (size_t k = base; k < base + batch.hitCount[p]; ++k)
-                    if (batch.next[k] == kNextHit) pts.push_back(batch.nextPosition[k]);
+            pts.push_back(probes_[index[p]].position);
+            const size_t base = p * tpp_;
+            pts.insert(pts.end(), batch_.position.begin() + long(base),
+                       batch_.position.begin() + long(base + batch_.hitCount[p]));
+            if (bounces_ >= 2)
+                for (size_t k = base; k < base + batch_.hitCount[p]; ++k)
+                    if (batch_.next[k] == kNextHit) pts.push_back(batch_.nextPosition[k]);
         }
-        std::vector<std::vector<ShadowMap>> maps(sectorsInBatch, std::vector<ShadowMap>(times));
-        std::vector<std::vector<ShadowTiles::Rect>> rects(
-            times, std::vector<ShadowTiles::Rect>(sectorsInBatch));
-        std::vector<uint8_t> direct(sectorsInBatch * times, 0);
+        return points;
+    }
+
+    // One map per sector and time over `points`: assembled from the shared tiles, or traced
+    // directly when it is too large for them. Then drops the tiles no later batch needs.
+    std::vector<std::vector<ShadowMap>> shadowMaps(size_t bi,
+                                                   const std::vector<std::vector<vec3>>& points) {
+        const size_t sectors = points.size(), times = times_;
+        std::vector<std::vector<ShadowMap>> maps(sectors, std::vector<ShadowMap>(times));
+        std::vector<std::vector<ShadowTiles::Rect>> rects(times,
+                                                          std::vector<ShadowTiles::Rect>(sectors));
+        std::vector<uint8_t> direct(sectors * times, 0);
         for (size_t t = 0; t < times; ++t) {
             std::vector<ShadowTiles::Rect> wanted;
-            for (size_t s = 0; s < sectorsInBatch; ++s) {
-                rects[t][s] = tiles[t]->cover(points[s]);
+            for (size_t s = 0; s < sectors; ++s) {
+                rects[t][s] = tiles_[t]->cover(points[s]);
                 if (rects[t][s].texels() > kMaxShadowMapTexels)
                     direct[s * times + t] = 1;
                 else
                     wanted.push_back(rects[t][s]);
             }
-            stats.raysShadow += tiles[t]->ensure(wanted);
+            stats_.raysShadow += tiles_[t]->ensure(wanted);
         }
-        std::vector<uint64_t> directRays(sectorsInBatch * times, 0);
-        tbb::parallel_for(size_t(0), sectorsInBatch * times, [&](size_t m) {
+        std::vector<uint64_t> directRays(sectors * times, 0);
+        tbb::parallel_for(size_t(0), sectors * times, [&](size_t m) {
             const size_t s = m / times, t = m % times;
             if (direct[m])
-                directRays[m] = buildShadowMap(*scene.rays, scene.flat->bounds, lights[t],
-                                               settings.shadowTexel, points[s], maps[s][t]);
+                directRays[m] = buildShadowMap(*scene_.rays, scene_.flat->bounds, lights_[t],
+                                               settings_.shadowTexel, points[s], maps[s][t]);
             else
-                tiles[t]->assemble(rects[t][s], maps[s][t]);
+                tiles_[t]->assemble(rects[t][s], maps[s][t]);
         });
-        for (uint64_t r : directRays) stats.raysShadow += r;
-        stats.shadowMaps += sectorsInBatch * times;
+        for (uint64_t r : directRays) stats_.raysShadow += r;
+        stats_.shadowMaps += sectors * times;
         for (size_t t = 0; t < times; ++t)
-            tiles[t]->evict([&](int64_t tx, int64_t ty) {
-                auto it = lastUse[t].find({tx, ty});
-                return it != lastUse[t].end() && it->second > bi;
+            tiles_[t]->evict([&](int64_t tx, int64_t ty) {
+                auto it = lastUse_[t].find({tx, ty});
+                return it != lastUse_[t].end() && it->second > bi;
             });
-        stats.shadows += secondsSince(t0);
-
-        t0 = Clock::now();
-        relightProbes(settings, bounces, batch, probeSector, maps, lights, shade, shadeNext);
-        stats.relight += secondsSince(t0);
-
-        t0 = Clock::now();
-        projectProbes(settings, bounces, cube, batch, shade, shadeNext, projected, projectedSky);
-        for (size_t p = 0; p < batchList.size(); ++p) {
-            for (size_t t = 0; t < times; ++t)
-                out.irradiance[batchIndex[p] * times + t] = projected[p * times + t];
-            out.sky[batchIndex[p]] = projectedSky[p];
-        }
-        stats.projection += secondsSince(t0);
-        progress.advance(batchList.size());
+        return maps;
     }
-    progress.finish();
-    return out;
+
+    const BakeScene& scene_;
+    const BakeSettings& settings_;
+    const std::vector<PlacedProbe>& probes_;
+    const uint32_t bounces_;
+    BakeStats& stats_;
+    const CubeLayout cube_;
+    const size_t times_;
+    uint32_t tpp_ = 0;
+    float collisionLimit_ = 0.0f;
+    std::vector<vec3> lights_;
+    BatchPlan plan_;
+    std::vector<std::unique_ptr<ShadowTiles>> tiles_;
+    std::vector<TileUse> lastUse_;
+    ProbeResults out_;
+    CaptureBatch batch_;
+    std::vector<float> shade_, shadeNext_;
+    std::vector<ProbeIrradiance> projected_, projectedSky_;
+};
+
+ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
+                        const std::vector<PlacedProbe>& probes, uint32_t bounces, BakeStats& stats,
+                        bool quiet) {
+    return ProbeBaker(scene, settings, probes, bounces, stats).run(quiet);
 }
 
 template <typename F>
@@ -231,6 +296,209 @@ void clearProbe(Sector& sec, const BakeSettings& s, uint32_t u, uint32_t v) {
             std::fill_n(&sec.texture[sectorTexelOffset(n, u, v, c, t)], 4, uint8_t(0));
 }
 
+void recordPlacement(const PlacementResult& placed, double seconds, BakeStats& stats) {
+    stats.placement = seconds;
+    stats.raysPlacement = placed.rays;
+    stats.gridProbes = placed.gridProbes;
+    stats.navmeshProbes = placed.navmeshProbes;
+    stats.probes = placed.probes.size();
+}
+
+// Column (gx, gy) -> index into the placed probes, -1 where there is none or outside the grid.
+class ColumnIndex {
+  public:
+    ColumnIndex(const SectorGrid& grid, int n, const std::vector<PlacedProbe>& probes)
+        : cols_(int(grid.sectorsX) * n), rows_(int(grid.sectorsY) * n),
+          at_(size_t(cols_) * size_t(rows_), -1) {
+        for (size_t i = 0; i < probes.size(); ++i)
+            at_[size_t(probes[i].column.y) * size_t(cols_) + size_t(probes[i].column.x)] =
+                int32_t(i);
+    }
+    int32_t at(ivec2 c) const {
+        if (c.x < 0 || c.y < 0 || c.x >= cols_ || c.y >= rows_) return -1;
+        return at_[size_t(c.y) * size_t(cols_) + size_t(c.x)];
+    }
+
+  private:
+    int cols_, rows_;
+    std::vector<int32_t> at_;
+};
+
+// Which placed probes a bake computes: all of them, or a shard's (the probes of its sectors).
+struct Selection {
+    std::vector<PlacedProbe> probes; // the baked ones, in (gy, gx) order
+    std::vector<int32_t> slot;       // per placed probe: index into `probes`, or -1
+    std::vector<ivec2> sectors;      // a shard's sectors (stored or not), sorted by (j, i)
+};
+
+Selection selectProbes(const BakeScene& scene, const BakeSettings& settings, const Bake& bake,
+                       const std::vector<PlacedProbe>& placed,
+                       const std::optional<ShardSpec>& shard) {
+    Selection sel;
+    sel.slot.assign(placed.size(), -1);
+    std::vector<uint32_t> owner;
+    if (shard) owner = assignShards(bake.grid, settings, *scene.flat, placed, shard->count);
+    const int n = int(settings.sectorProbes);
+    for (size_t i = 0; i < placed.size(); ++i) {
+        const ivec2 s = sectorOfColumn(placed[i].column, n);
+        if (shard && owner[size_t(s.y) * bake.grid.sectorsX + size_t(s.x)] != shard->index)
+            continue;
+        sel.slot[i] = int32_t(sel.probes.size());
+        sel.probes.push_back(placed[i]);
+    }
+    if (shard)
+        for (uint32_t j = 0; j < bake.grid.sectorsY; ++j)
+            for (uint32_t i = 0; i < bake.grid.sectorsX; ++i)
+                if (owner[size_t(j) * bake.grid.sectorsX + i] == shard->index)
+                    sel.sectors.push_back(ivec2(int(i), int(j)));
+    return sel;
+}
+
+// Per placed probe: 1 collided, 0 not, -1 not captured. The baked probes' come from their
+// capture; a shard also captures (capture only: no shadow maps, relight or projection) the probes
+// of other shards within 2 columns of its collided probes, the only ones the replacement looks at,
+// so that its choice is the full bake's.
+std::vector<int8_t> collisionOf(const BakeScene& scene, const BakeSettings& settings,
+                                uint32_t bounces, const std::vector<PlacedProbe>& placed,
+                                const Selection& sel, const ColumnIndex& columns,
+                                const ProbeResults& res, BakeStats& stats) {
+    std::vector<int8_t> collided(placed.size(), -1);
+    std::vector<uint8_t> wanted(placed.size(), 0);
+    for (size_t i = 0; i < placed.size(); ++i) {
+        if (sel.slot[i] < 0) continue;
+        collided[i] = int8_t(res.collided[size_t(sel.slot[i])]);
+        if (!collided[i]) continue;
+        for (int dy = -2; dy <= 2; ++dy)
+            for (int dx = -2; dx <= 2; ++dx) {
+                const int32_t k = columns.at(placed[i].column + ivec2(dx, dy));
+                if (k >= 0 && sel.slot[size_t(k)] < 0) wanted[size_t(k)] = 1;
+            }
+    }
+    std::vector<uint32_t> halo;
+    for (uint32_t i = 0; i < placed.size(); ++i)
+        if (wanted[i]) halo.push_back(i);
+    stats.haloProbes = halo.size();
+    if (halo.empty()) return collided;
+    const CubeLayout cube = makeCubeLayout(settings.faceResolution);
+    const size_t chunk = batchProbeLimit(cube.texelCount(), settings.times.size());
+    const float limit = kCollisionBackfaceFraction * 4.0f * kPi;
+    CaptureBatch batch;
+    auto t0 = Clock::now();
+    for (size_t first = 0; first < halo.size(); first += chunk) {
+        std::vector<PlacedProbe> list;
+        for (size_t k = first; k < std::min(halo.size(), first + chunk); ++k)
+            list.push_back(placed[halo[k]]);
+        captureProbes(scene, settings, bounces, cube, list, batch);
+        stats.raysCapture += batch.rays;
+        for (size_t p = 0; p < list.size(); ++p)
+            collided[halo[first + p]] = batch.backfaceSolidAngle[p] > limit ? 1 : 0;
+    }
+    stats.capture += secondsSince(t0);
+    return collided;
+}
+
+// The records of the baked probes, with the neighbour replacement of collided ones
+// (docs/baker.md, "Collision and replacement"); a replaced probe's data is copied from its
+// source. A shard's probe whose source another shard bakes keeps zero data: `meridian merge`
+// copies the source's bytes, which are what encoding the copied values gives.
+std::vector<ProbeInfo> replaceCollided(const std::vector<PlacedProbe>& placed, const Selection& sel,
+                                       const std::vector<int8_t>& collided,
+                                       const ColumnIndex& columns, size_t times, ProbeResults& res,
+                                       BakeStats& stats) {
+    auto usable = [&](ivec2 c) {
+        const int32_t i = columns.at(c);
+        if (i < 0) return false;
+        if (collided[size_t(i)] < 0)
+            fail("bake: internal error: column ({}, {}) was not captured", c.x, c.y);
+        return collided[size_t(i)] == 0;
+    };
+    auto positionOf = [&](ivec2 c) { return placed[size_t(columns.at(c))].position; };
+    std::vector<ProbeInfo> info(sel.probes.size());
+    for (size_t i = 0; i < sel.probes.size(); ++i) {
+        info[i].z = sel.probes[i].position.z;
+        info[i].state = ProbeState::Baked;
+        if (!res.collided[i]) continue;
+        ++stats.collided;
+        const ivec2 link =
+            chooseReplacement(sel.probes[i].column, sel.probes[i].position, usable, positionOf);
+        if (link == ivec2(0)) {
+            ++stats.unresolved;
+            info[i] = ProbeInfo{};
+            for (size_t t = 0; t < times; ++t) res.irradiance[i * times + t] = ProbeIrradiance{};
+            res.sky[i] = ProbeIrradiance{};
+            continue;
+        }
+        ++stats.replaced;
+        info[i].state = ProbeState::Replaced;
+        info[i].linkDx = int8_t(link.x);
+        info[i].linkDy = int8_t(link.y);
+        const int32_t src = sel.slot[size_t(columns.at(sel.probes[i].column + link))];
+        if (src < 0) {
+            ++stats.crossLinks; // the source is another shard's: merge copies its bytes
+            continue;
+        }
+        for (size_t t = 0; t < times; ++t)
+            res.irradiance[i * times + t] = res.irradiance[size_t(src) * times + t];
+        res.sky[i] = res.sky[size_t(src)];
+    }
+    return info;
+}
+
+// Sectors in (j, i) order holding the non-empty probes, each probe encoded into its texels.
+std::vector<Sector> packSectors(const std::vector<PlacedProbe>& probes,
+                                const std::vector<ProbeInfo>& info, const ProbeResults& res,
+                                const BakeSettings& settings) {
+    const int n = int(settings.sectorProbes);
+    const size_t times = settings.times.size();
+    std::map<std::pair<int, int>, size_t> sectorSlot;
+    for (size_t i = 0; i < probes.size(); ++i) {
+        if (info[i].state == ProbeState::Empty) continue;
+        ivec2 s = sectorOfColumn(probes[i].column, n);
+        sectorSlot.emplace(std::make_pair(s.y, s.x), 0);
+    }
+    std::vector<Sector> sectors;
+    for (auto& [key, slot] : sectorSlot) {
+        slot = sectors.size();
+        sectors.push_back(emptySector(ivec2(key.second, key.first), settings));
+    }
+    for (size_t i = 0; i < probes.size(); ++i) {
+        if (info[i].state == ProbeState::Empty) continue;
+        ivec2 c = probes[i].column;
+        ivec2 s = sectorOfColumn(c, n);
+        Sector& sec = sectors[sectorSlot[{s.y, s.x}]];
+        const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
+        sec.probes[v * uint32_t(n) + u] = info[i];
+        for (size_t t = 0; t < times; ++t)
+            encodeProbe(sec, uint32_t(n), u, v, uint32_t(t), res.irradiance[i * times + t]);
+    }
+    return sectors;
+}
+
+std::vector<ProbeFloat> floatResults(const std::vector<PlacedProbe>& probes,
+                                     const std::vector<ProbeInfo>& info, const ProbeResults& res,
+                                     size_t times) {
+    std::vector<ProbeFloat> out(probes.size());
+    for (size_t i = 0; i < probes.size(); ++i) {
+        ProbeFloat& f = out[i];
+        f.column = probes[i].column;
+        f.position = probes[i].position;
+        f.state = info[i].state;
+        f.times.assign(res.irradiance.begin() + long(i * times),
+                       res.irradiance.begin() + long((i + 1) * times));
+        f.sky = res.sky[i];
+    }
+    return out;
+}
+
+void checkRun(const BakeScene& scene, const BakeRunOptions& run, const char* what) {
+    if (!scene.world || !scene.flat || !scene.rays) fail("{}: no world to bake", what);
+    if (run.bounces < 1 || run.bounces > kMaxBounces)
+        fail("{}: bounces {} is not in [1, {}]", what, run.bounces, kMaxBounces);
+    if (run.shard && !(run.shard->count >= 1 && run.shard->index < run.shard->count))
+        fail("{}: shard {}/{} is not I/N with 0 <= I < N", what, run.shard->index,
+             run.shard->count);
+}
+
 } // namespace
 
 vec3 bakeLightDirection(const BakeScene& scene, double hour) {
@@ -256,15 +524,17 @@ nlohmann::json BakeStats::toJson() const {
                  {"total", raysPlacement + raysCapture + raysShadow}};
     j["shadow_maps"] = shadowMaps;
     j["threads"] = threads;
+    if (shardCount > 0)
+        j["shard"] = {{"index", shardIndex},       {"count", shardCount},
+                      {"sectors", shardSectors},   {"baked_probes", shardProbes},
+                      {"halo_probes", haloProbes}, {"cross_links", crossLinks}};
     return j;
 }
 
 BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
                      const BakeRunOptions& run) {
-    if (!scene.world || !scene.flat || !scene.rays) fail("bake: no world to bake");
+    checkRun(scene, run, "bake");
     validateSettings(settings, "bake");
-    if (run.bounces < 1 || run.bounces > kMaxBounces)
-        fail("bake: bounces {} is not in [1, {}]", run.bounces, kMaxBounces);
     const auto start = Clock::now();
     BakeResult result;
     BakeStats& stats = result.stats;
@@ -274,100 +544,33 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
     bake.world = scene.world->identity;
     bake.location = scene.world->location;
     bake.grid = makeSectorGrid(scene.flat->bounds, settings);
-    const int n = int(settings.sectorProbes);
     const size_t times = settings.times.size();
-    const int cols = int(bake.grid.sectorsX) * n;
 
     runWithThreads(run.threads, stats, [&] {
         auto t0 = Clock::now();
+        // A shard places every column too: its work estimate and its neighbours need them.
         PlacementResult placed =
             placeProbes(scene, settings, bake.grid, run.onlyRegion ? &*run.onlyRegion : nullptr);
-        stats.placement = secondsSince(t0);
-        stats.raysPlacement = placed.rays;
-        stats.gridProbes = placed.gridProbes;
-        stats.navmeshProbes = placed.navmeshProbes;
-        stats.probes = placed.probes.size();
+        recordPlacement(placed, secondsSince(t0), stats);
+        const Selection sel = selectProbes(scene, settings, bake, placed.probes, run.shard);
 
-        ProbeResults res =
-            bakeProbes(scene, settings, placed.probes, run.bounces, stats, run.quiet);
+        ProbeResults res = bakeProbes(scene, settings, sel.probes, run.bounces, stats, run.quiet);
 
         t0 = Clock::now();
-        // Column -> probe index, for neighbour lookups.
-        const int rows = int(bake.grid.sectorsY) * n;
-        std::vector<int32_t> probeAt(size_t(cols) * rows, -1);
-        for (size_t i = 0; i < placed.probes.size(); ++i) {
-            ivec2 c = placed.probes[i].column;
-            probeAt[size_t(c.y) * cols + c.x] = int32_t(i);
-        }
-        auto indexAt = [&](ivec2 c) -> int32_t {
-            if (c.x < 0 || c.y < 0 || c.x >= cols || c.y >= rows) return -1;
-            return probeAt[size_t(c.y) * cols + c.x];
-        };
-        auto usable = [&](ivec2 c) {
-            int32_t i = indexAt(c);
-            return i >= 0 && !res.collided[size_t(i)];
-        };
-        auto positionOf = [&](ivec2 c) { return placed.probes[size_t(indexAt(c))].position; };
-
-        std::vector<ProbeInfo> info(placed.probes.size());
-        for (size_t i = 0; i < placed.probes.size(); ++i) {
-            info[i].z = placed.probes[i].position.z;
-            info[i].state = ProbeState::Baked;
-            if (!res.collided[i]) continue;
-            ++stats.collided;
-            ivec2 link = chooseReplacement(placed.probes[i].column, placed.probes[i].position,
-                                           usable, positionOf);
-            if (link == ivec2(0)) {
-                ++stats.unresolved;
-                info[i] = ProbeInfo{};
-                for (size_t t = 0; t < times; ++t)
-                    res.irradiance[i * times + t] = ProbeIrradiance{};
-                res.sky[i] = ProbeIrradiance{};
-                continue;
-            }
-            ++stats.replaced;
-            info[i].state = ProbeState::Replaced;
-            info[i].linkDx = int8_t(link.x);
-            info[i].linkDy = int8_t(link.y);
-            const size_t src = size_t(indexAt(placed.probes[i].column + link));
-            for (size_t t = 0; t < times; ++t)
-                res.irradiance[i * times + t] = res.irradiance[src * times + t];
-            res.sky[i] = res.sky[src];
-        }
-
-        // Pack: sectors in (j, i) order, probes encoded into their texels.
-        std::map<std::pair<int, int>, size_t> sectorSlot;
-        for (size_t i = 0; i < placed.probes.size(); ++i) {
-            if (info[i].state == ProbeState::Empty) continue;
-            ivec2 s = sectorOfColumn(placed.probes[i].column, n);
-            sectorSlot.emplace(std::make_pair(s.y, s.x), 0);
-        }
-        for (auto& [key, slot] : sectorSlot) {
-            slot = bake.sectors.size();
-            bake.sectors.push_back(emptySector(ivec2(key.second, key.first), settings));
-        }
-        for (size_t i = 0; i < placed.probes.size(); ++i) {
-            if (info[i].state == ProbeState::Empty) continue;
-            ivec2 c = placed.probes[i].column;
-            ivec2 s = sectorOfColumn(c, n);
-            Sector& sec = bake.sectors[sectorSlot[{s.y, s.x}]];
-            const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
-            sec.probes[v * uint32_t(n) + u] = info[i];
-            for (size_t t = 0; t < times; ++t)
-                encodeProbe(sec, uint32_t(n), u, v, uint32_t(t), res.irradiance[i * times + t]);
-        }
+        const ColumnIndex columns(bake.grid, int(settings.sectorProbes), placed.probes);
+        const std::vector<int8_t> collided =
+            collisionOf(scene, settings, run.bounces, placed.probes, sel, columns, res, stats);
+        const std::vector<ProbeInfo> info =
+            replaceCollided(placed.probes, sel, collided, columns, times, res, stats);
+        bake.sectors = packSectors(sel.probes, info, res, settings);
         stats.sectors = bake.sectors.size();
-        if (run.keepFloat) {
-            result.irradiance.resize(placed.probes.size());
-            for (size_t i = 0; i < placed.probes.size(); ++i) {
-                ProbeFloat& f = result.irradiance[i];
-                f.column = placed.probes[i].column;
-                f.position = placed.probes[i].position;
-                f.state = info[i].state;
-                f.times.assign(res.irradiance.begin() + long(i * times),
-                               res.irradiance.begin() + long((i + 1) * times));
-                f.sky = res.sky[i];
-            }
+        if (run.keepFloat) result.irradiance = floatResults(sel.probes, info, res, times);
+        if (run.shard) {
+            bake.shard = probes::ShardInfo{run.shard->index, run.shard->count, 0, 0, sel.sectors};
+            stats.shardIndex = run.shard->index;
+            stats.shardCount = run.shard->count;
+            stats.shardSectors = sel.sectors.size();
+            stats.shardProbes = sel.probes.size();
         }
         stats.pack = secondsSince(t0);
     });
@@ -417,12 +620,169 @@ ProbeFloat bakeProbeAt(const BakeScene& scene, const BakeSettings& settings, vec
     return out;
 }
 
+namespace {
+
+// What an update sees of the grid: the new probes in the region, the file's records elsewhere.
+class UpdateView {
+  public:
+    UpdateView(const Bake& bake, const Region& region, const PlacementResult& placed,
+               const ProbeResults& res)
+        : bake_(bake), region_(region), placed_(placed), res_(res),
+          n_(int(bake.settings.sectorProbes)), cols_(int(bake.grid.sectorsX) * n_),
+          rows_(int(bake.grid.sectorsY) * n_) {
+        for (size_t i = 0; i < placed.probes.size(); ++i)
+            newProbe_[{placed.probes[i].column.y, placed.probes[i].column.x}] = int32_t(i);
+    }
+    int cols() const { return cols_; }
+    int rows() const { return rows_; }
+    bool inRegion(ivec2 c) const {
+        vec2 p = bake_.grid.origin + (vec2(c) + 0.5f) * bake_.settings.spacing;
+        return p.x >= region_.min.x && p.x <= region_.max.x && p.y >= region_.min.y &&
+               p.y <= region_.max.y;
+    }
+    bool usable(ivec2 c) const {
+        if (c.x < 0 || c.y < 0 || c.x >= cols_ || c.y >= rows_) return false;
+        if (inRegion(c)) {
+            const int32_t i = newIndex(c);
+            return i >= 0 && !res_.collided[size_t(i)];
+        }
+        const ProbeInfo* info = oldInfo(c);
+        return info && info->state == ProbeState::Baked;
+    }
+    vec3 positionOf(ivec2 c) const {
+        if (inRegion(c)) return placed_.probes[size_t(newIndex(c))].position;
+        return columnPosition(bake_, c, oldInfo(c)->z);
+    }
+    // The data of a usable column: new (float) or old (decoded bytes, which re-encode to the
+    // same bytes: encode(decode(q)) == q).
+    ProbeIrradiance dataOf(ivec2 c, size_t t) const {
+        if (inRegion(c)) return res_.irradiance[size_t(newIndex(c)) * bake_.timeCount() + t];
+        ivec2 s = sectorOfColumn(c, n_);
+        const Sector& sec = bake_.sectors[size_t(bake_.findSector(s))];
+        return decodeProbe(sec, uint32_t(n_), uint32_t(c.x - s.x * n_), uint32_t(c.y - s.y * n_),
+                           uint32_t(t));
+    }
+
+  private:
+    int32_t newIndex(ivec2 c) const {
+        auto it = newProbe_.find({c.y, c.x});
+        return it == newProbe_.end() ? -1 : it->second;
+    }
+    const ProbeInfo* oldInfo(ivec2 c) const {
+        if (c.x < 0 || c.y < 0 || c.x >= cols_ || c.y >= rows_) return nullptr;
+        ivec2 s = sectorOfColumn(c, n_);
+        int idx = bake_.findSector(s);
+        if (idx < 0) return nullptr;
+        const Sector& sec = bake_.sectors[size_t(idx)];
+        return &sec.probes[size_t(c.y - s.y * n_) * size_t(n_) + size_t(c.x - s.x * n_)];
+    }
+
+    const Bake& bake_;
+    Region region_;
+    const PlacementResult& placed_;
+    const ProbeResults& res_;
+    int n_, cols_, rows_;
+    std::map<std::pair<int, int>, int32_t> newProbe_; // column (gy, gx) -> index
+};
+
+// The rebaked probes' records and data, collided ones replaced by a neighbour (new or old).
+struct UpdatedProbes {
+    std::vector<ProbeInfo> info;
+    std::vector<ProbeIrradiance> data; // [probe * T + t]
+};
+
+UpdatedProbes replaceInRegion(const UpdateView& view, const PlacementResult& placed,
+                              const ProbeResults& res, size_t times, BakeStats& stats) {
+    UpdatedProbes up;
+    up.info.resize(placed.probes.size());
+    up.data.resize(placed.probes.size() * times);
+    auto usable = [&](ivec2 c) { return view.usable(c); };
+    auto positionOf = [&](ivec2 c) { return view.positionOf(c); };
+    for (size_t i = 0; i < placed.probes.size(); ++i) {
+        ProbeInfo& info = up.info[i];
+        info.z = placed.probes[i].position.z;
+        info.state = ProbeState::Baked;
+        for (size_t t = 0; t < times; ++t) up.data[i * times + t] = res.irradiance[i * times + t];
+        if (!res.collided[i]) continue;
+        ++stats.collided;
+        ivec2 link = chooseReplacement(placed.probes[i].column, placed.probes[i].position, usable,
+                                       positionOf);
+        if (link == ivec2(0)) {
+            ++stats.unresolved;
+            info = ProbeInfo{};
+            for (size_t t = 0; t < times; ++t) up.data[i * times + t] = ProbeIrradiance{};
+            continue;
+        }
+        ++stats.replaced;
+        info.state = ProbeState::Replaced;
+        info.linkDx = int8_t(link.x);
+        info.linkDy = int8_t(link.y);
+        for (size_t t = 0; t < times; ++t)
+            up.data[i * times + t] = view.dataOf(placed.probes[i].column + link, t);
+    }
+    return up;
+}
+
+// Sectors with a column in the region: stored when they get a new probe, those columns cleared,
+// then the new probes written.
+void writeRegion(Bake& bake, const UpdateView& view, const PlacementResult& placed,
+                 const UpdatedProbes& up) {
+    const BakeSettings& settings = bake.settings;
+    const int n = int(settings.sectorProbes);
+    const size_t times = settings.times.size();
+    std::vector<ivec2> touched;
+    std::map<std::pair<int, int>, bool> seen;
+    for (int gy = 0; gy < view.rows(); ++gy)
+        for (int gx = 0; gx < view.cols(); ++gx)
+            if (view.inRegion({gx, gy})) {
+                ivec2 s = sectorOfColumn({gx, gy}, n);
+                if (!seen[{s.y, s.x}]) touched.push_back(s);
+                seen[{s.y, s.x}] = true;
+            }
+    for (ivec2 s : touched) {
+        int idx = bake.findSector(s);
+        bool anyNew = false;
+        for (size_t i = 0; i < placed.probes.size(); ++i)
+            if (up.info[i].state != ProbeState::Empty &&
+                sectorOfColumn(placed.probes[i].column, n) == s)
+                anyNew = true;
+        if (idx < 0) {
+            if (!anyNew) continue;
+            Sector sec = emptySector(s, settings);
+            auto it =
+                std::lower_bound(bake.sectors.begin(), bake.sectors.end(), s,
+                                 [](const Sector& a, ivec2 b) { return sectorLess(a.index, b); });
+            idx = int(bake.sectors.insert(it, std::move(sec)) - bake.sectors.begin());
+        }
+        Sector& sec = bake.sectors[size_t(idx)];
+        for (int v = 0; v < n; ++v)
+            for (int u = 0; u < n; ++u)
+                if (view.inRegion({s.x * n + u, s.y * n + v}))
+                    clearProbe(sec, settings, uint32_t(u), uint32_t(v));
+    }
+    for (size_t i = 0; i < placed.probes.size(); ++i) {
+        if (up.info[i].state == ProbeState::Empty) continue;
+        ivec2 c = placed.probes[i].column;
+        ivec2 s = sectorOfColumn(c, n);
+        Sector& sec = bake.sectors[size_t(bake.findSector(s))];
+        const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
+        sec.probes[v * uint32_t(n) + u] = up.info[i];
+        for (size_t t = 0; t < times; ++t)
+            encodeProbe(sec, uint32_t(n), u, v, uint32_t(t), up.data[i * times + t]);
+    }
+}
+
+} // namespace
+
 BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
                      const BakeRunOptions& run) {
     if (!scene.world || !scene.flat || !scene.rays) fail("bake update: no world to bake");
     if (!(region.min.x <= region.max.x && region.min.y <= region.max.y))
         fail("bake update: region ({}, {}) - ({}, {}) is empty", region.min.x, region.min.y,
              region.max.x, region.max.y);
+    if (bake.shard)
+        fail("bake update: the bake is shard {} of {} (a partial bake): merge the parts first",
+             bake.shard->index, bake.shard->count);
     const BakeSettings settings = bake.settings;
     validateSettings(settings, "bake update");
     // The file's bounce count, not the caller's: an update must give the full bake's bytes.
@@ -431,130 +791,18 @@ BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
         fail("bake update: bounces {} is not in [1, {}]", bounces, kMaxBounces);
     const auto start = Clock::now();
     BakeStats stats;
-    const int n = int(settings.sectorProbes);
-    const size_t times = settings.times.size();
-    const int cols = int(bake.grid.sectorsX) * n, rows = int(bake.grid.sectorsY) * n;
-    const float sp = settings.spacing;
 
     runWithThreads(run.threads, stats, [&] {
         auto t0 = Clock::now();
         PlacementResult placed = placeProbes(scene, settings, bake.grid, &region);
-        stats.placement = secondsSince(t0);
-        stats.raysPlacement = placed.rays;
-        stats.gridProbes = placed.gridProbes;
-        stats.navmeshProbes = placed.navmeshProbes;
-        stats.probes = placed.probes.size();
+        recordPlacement(placed, secondsSince(t0), stats);
 
-        ProbeResults res =
-            bakeProbes(scene, settings, placed.probes, bounces, stats, run.quiet);
+        ProbeResults res = bakeProbes(scene, settings, placed.probes, bounces, stats, run.quiet);
 
         t0 = Clock::now();
-        auto inRegion = [&](ivec2 c) {
-            vec2 p = bake.grid.origin + (vec2(c) + 0.5f) * sp;
-            return p.x >= region.min.x && p.x <= region.max.x && p.y >= region.min.y &&
-                   p.y <= region.max.y;
-        };
-        std::map<std::pair<int, int>, int32_t> newProbe; // column (gy, gx) -> index
-        for (size_t i = 0; i < placed.probes.size(); ++i)
-            newProbe[{placed.probes[i].column.y, placed.probes[i].column.x}] = int32_t(i);
-        auto oldInfo = [&](ivec2 c) -> const ProbeInfo* {
-            if (c.x < 0 || c.y < 0 || c.x >= cols || c.y >= rows) return nullptr;
-            ivec2 s = sectorOfColumn(c, n);
-            int idx = bake.findSector(s);
-            if (idx < 0) return nullptr;
-            const Sector& sec = bake.sectors[size_t(idx)];
-            return &sec.probes[size_t(c.y - s.y * n) * n + size_t(c.x - s.x * n)];
-        };
-        auto usable = [&](ivec2 c) {
-            if (c.x < 0 || c.y < 0 || c.x >= cols || c.y >= rows) return false;
-            if (inRegion(c)) {
-                auto it = newProbe.find({c.y, c.x});
-                return it != newProbe.end() && !res.collided[size_t(it->second)];
-            }
-            const ProbeInfo* info = oldInfo(c);
-            return info && info->state == ProbeState::Baked;
-        };
-        auto positionOf = [&](ivec2 c) {
-            if (inRegion(c)) return placed.probes[size_t(newProbe[{c.y, c.x}])].position;
-            return columnPosition(bake, c, oldInfo(c)->z);
-        };
-        // The data of a usable column: new (float) or old (decoded bytes, which re-encode to the
-        // same bytes: encode(decode(q)) == q).
-        auto dataOf = [&](ivec2 c, size_t t) {
-            if (inRegion(c)) return res.irradiance[size_t(newProbe[{c.y, c.x}]) * times + t];
-            ivec2 s = sectorOfColumn(c, n);
-            const Sector& sec = bake.sectors[size_t(bake.findSector(s))];
-            return decodeProbe(sec, uint32_t(n), uint32_t(c.x - s.x * n), uint32_t(c.y - s.y * n),
-                               uint32_t(t));
-        };
-
-        std::vector<ProbeInfo> info(placed.probes.size());
-        std::vector<ProbeIrradiance> data(placed.probes.size() * times);
-        for (size_t i = 0; i < placed.probes.size(); ++i) {
-            info[i].z = placed.probes[i].position.z;
-            info[i].state = ProbeState::Baked;
-            for (size_t t = 0; t < times; ++t) data[i * times + t] = res.irradiance[i * times + t];
-            if (!res.collided[i]) continue;
-            ++stats.collided;
-            ivec2 link = chooseReplacement(placed.probes[i].column, placed.probes[i].position,
-                                           usable, positionOf);
-            if (link == ivec2(0)) {
-                ++stats.unresolved;
-                info[i] = ProbeInfo{};
-                for (size_t t = 0; t < times; ++t) data[i * times + t] = ProbeIrradiance{};
-                continue;
-            }
-            ++stats.replaced;
-            info[i].state = ProbeState::Replaced;
-            info[i].linkDx = int8_t(link.x);
-            info[i].linkDy = int8_t(link.y);
-            for (size_t t = 0; t < times; ++t)
-                data[i * times + t] = dataOf(placed.probes[i].column + link, t);
-        }
-
-        // Sectors with a column in the region: clear those columns, then write the new probes.
-        std::vector<ivec2> touched;
-        {
-            std::map<std::pair<int, int>, bool> seen;
-            for (int gy = 0; gy < rows; ++gy)
-                for (int gx = 0; gx < cols; ++gx)
-                    if (inRegion({gx, gy})) {
-                        ivec2 s = sectorOfColumn({gx, gy}, n);
-                        if (!seen[{s.y, s.x}]) touched.push_back(s);
-                        seen[{s.y, s.x}] = true;
-                    }
-        }
-        for (ivec2 s : touched) {
-            int idx = bake.findSector(s);
-            bool anyNew = false;
-            for (size_t i = 0; i < placed.probes.size(); ++i)
-                if (info[i].state != ProbeState::Empty &&
-                    sectorOfColumn(placed.probes[i].column, n) == s)
-                    anyNew = true;
-            if (idx < 0) {
-                if (!anyNew) continue;
-                Sector sec = emptySector(s, settings);
-                auto it = std::lower_bound(
-                    bake.sectors.begin(), bake.sectors.end(), s,
-                    [](const Sector& a, ivec2 b) { return sectorLess(a.index, b); });
-                idx = int(bake.sectors.insert(it, std::move(sec)) - bake.sectors.begin());
-            }
-            Sector& sec = bake.sectors[size_t(idx)];
-            for (int v = 0; v < n; ++v)
-                for (int u = 0; u < n; ++u)
-                    if (inRegion({s.x * n + u, s.y * n + v}))
-                        clearProbe(sec, settings, uint32_t(u), uint32_t(v));
-        }
-        for (size_t i = 0; i < placed.probes.size(); ++i) {
-            if (info[i].state == ProbeState::Empty) continue;
-            ivec2 c = placed.probes[i].column;
-            ivec2 s = sectorOfColumn(c, n);
-            Sector& sec = bake.sectors[size_t(bake.findSector(s))];
-            const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
-            sec.probes[v * uint32_t(n) + u] = info[i];
-            for (size_t t = 0; t < times; ++t)
-                encodeProbe(sec, uint32_t(n), u, v, uint32_t(t), data[i * times + t]);
-        }
+        const UpdateView view(bake, region, placed, res);
+        const UpdatedProbes up = replaceInRegion(view, placed, res, settings.times.size(), stats);
+        writeRegion(bake, view, placed, up);
         stats.sectors = bake.sectors.size();
         stats.pack = secondsSince(t0);
     });

@@ -62,6 +62,13 @@ struct Region {
 inline constexpr uint32_t kDefaultBounces = 3;
 inline constexpr uint32_t kMaxBounces = 16;
 
+// One shard of a bake split over N processes or machines (docs/baker.md, "Shards"): shard
+// `index` of `count`, 0-based.
+struct ShardSpec {
+    uint32_t index = 0;
+    uint32_t count = 1;
+};
+
 struct BakeRunOptions {
     int threads = 0; // 0 = all cores (oneTBB default)
     // Surfaces on a light path from the main light (or the sky) to the probe; 1 is the single
@@ -72,6 +79,9 @@ struct BakeRunOptions {
     // bakeWorld only: place probes only in columns whose centre lies in this region (the grid
     // still spans the whole world). For tests and previews.
     std::optional<Region> onlyRegion;
+    // bakeWorld only: bake the sectors of this shard alone (a partial bake, Bake::shard set);
+    // `meridian merge` of all N parts gives the bytes of the full bake.
+    std::optional<ShardSpec> shard;
 };
 
 // Seconds (wall clock) and work per stage; `toJson` gives the --stats file.
@@ -89,6 +99,10 @@ struct BakeStats {
     double placement = 0, capture = 0, shadows = 0, relight = 0, projection = 0, pack = 0,
            write = 0, total = 0;
     int threads = 0;
+    // A shard (shardCount > 0): its sectors and baked probes, the other shards' probes captured
+    // only to choose replacements (halo), and replaced probes whose source another shard bakes.
+    uint32_t shardIndex = 0, shardCount = 0;
+    uint64_t shardSectors = 0, shardProbes = 0, haloProbes = 0, crossLinks = 0;
 
     nlohmann::json toJson() const;
 };

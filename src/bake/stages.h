@@ -31,6 +31,16 @@ struct PlacementResult {
 PlacementResult placeProbes(const BakeScene& scene, const BakeSettings& settings,
                             const SectorGrid& grid, const Region* region);
 
+// The shard of every sector of the grid ([j * sectorsX + i], in 0..count-1): runs of sectors in
+// (j, i) order with about equal estimated work (docs/baker.md, "Shards"). It depends only on the
+// world, the settings, the placed probes of the whole grid and `count`.
+std::vector<uint32_t> assignShards(const SectorGrid& grid, const BakeSettings& settings,
+                                   const FlatScene& flat, const std::vector<PlacedProbe>& probes,
+                                   uint32_t count);
+// The work estimate of every sector ([j * sectorsX + i]) that assignShards balances.
+std::vector<uint64_t> sectorWork(const SectorGrid& grid, const BakeSettings& settings,
+                                 const FlatScene& flat, const std::vector<PlacedProbe>& probes);
+
 // The grid over a world: origin on a multiple of the spacing at or below the bounds' minimum.
 SectorGrid makeSectorGrid(const Aabb& bounds, const BakeSettings& settings);
 

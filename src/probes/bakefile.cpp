@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 
 namespace meridian::probes {
 
@@ -327,6 +328,38 @@ std::vector<uint8_t> lightSection(const Bake& bake) {
 }
 
 // A height-map section: header, then width x height x channels f32, channels interleaved.
+// A partial bake's mark (docs/bake-format.md, "SHRD"). The hashes are made here from the bake's
+// own INFO bytes, so that every part of one bake carries the same ones.
+constexpr uint32_t kTagShard = mbake::tag("SHRD");
+constexpr size_t kShardFixedBytes = 32;
+constexpr uint32_t kMaxShards = 65536;
+
+uint64_t shardSettingsHash(const std::vector<uint8_t>& info) {
+    return fnv1a64(std::span<const uint8_t>(info.data() + 8, info.size() - 8));
+}
+
+std::vector<uint8_t> shardSection(const ShardInfo& shard, const Bake& bake,
+                                  const std::vector<uint8_t>& info) {
+    if (!(shard.count >= 1 && shard.count <= kMaxShards && shard.index < shard.count))
+        fail("bake: shard {} of {} is not I of N with 0 <= I < N <= {}", shard.index, shard.count,
+             kMaxShards);
+    Writer w;
+    w.u32(shard.index);
+    w.u32(shard.count);
+    w.u64(bake.world.contentHash);
+    w.u64(shardSettingsHash(info));
+    w.u32(uint32_t(shard.sectors.size()));
+    w.u32(0);
+    for (size_t k = 0; k < shard.sectors.size(); ++k) {
+        const ivec2 s = shard.sectors[k];
+        if (k > 0 && !sectorLess(shard.sectors[k - 1], s))
+            fail("bake: shard sectors are not sorted by (j, i) at ({}, {})", s.x, s.y);
+        w.i32(s.x);
+        w.i32(s.y);
+    }
+    return std::move(w.bytes);
+}
+
 std::vector<uint8_t> gridSection(std::initializer_list<const HeightField*> channels,
                                  const char* what) {
     const HeightField& g = **channels.begin();
@@ -393,6 +426,8 @@ std::vector<uint8_t> serializeBake(const Bake& bake) {
                          gridSection({&bake.maps.aoBlurred, &bake.maps.aoTop}, "world-AO")});
     if (!bake.maps.rain.heights.empty())
         parts.push_back({mbake::kTagRain, 0, gridSection({&bake.maps.rain}, "rain")});
+    if (bake.shard)
+        parts.push_back({kTagShard, 0, shardSection(*bake.shard, bake, parts[0].bytes)});
     parts[2].size = bake.sectors.size() * mbake::kSectorEntryBytes;
     parts[3].size = bake.sectors.size() * secBytes;
     const size_t headerBytes =
@@ -513,6 +548,68 @@ WorldMaps BakeReader::readMaps() const {
     });
 }
 
+std::optional<ShardInfo> BakeReader::readShard() const {
+    const mbake::Header& h = file_->file.header();
+    const mbake::Section* sec = h.section(kTagShard);
+    if (!sec) return std::nullopt;
+    const std::string what = name_ + ": section SHRD";
+    const uint64_t maxBytes = kShardFixedBytes + 8 * uint64_t(h.grid.sectorsX) * h.grid.sectorsY;
+    if (sec->bytes < kShardFixedBytes || sec->bytes > maxBytes ||
+        (sec->bytes - kShardFixedBytes) % 8)
+        fail("{} has {} bytes, not 32 + 8 per sector of the {} x {} grid", what, sec->bytes,
+             h.grid.sectorsX, h.grid.sectorsY);
+    std::vector<uint8_t> bytes(size_t(sec->bytes));
+    if (!memory_.empty()) {
+        std::memcpy(bytes.data(), memory_.data() + sec->offset, bytes.size());
+    } else {
+        std::ifstream in(name_, std::ios::binary);
+        in.seekg(std::streamoff(sec->offset));
+        if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size())))
+            fail("{}: cannot be read", what);
+    }
+    if (crc32(std::span<const uint8_t>(bytes)) != sec->crc)
+        fail("{} is corrupt: its CRC-32 is not the directory's", what);
+    auto u32At = [&](size_t o) {
+        uint32_t v = 0;
+        for (int i = 0; i < 4; ++i) v |= uint32_t(bytes[o + size_t(i)]) << (8 * i);
+        return v;
+    };
+    auto u64At = [&](size_t o) { return uint64_t(u32At(o)) | (uint64_t(u32At(o + 4)) << 32); };
+    ShardInfo s;
+    s.index = u32At(0);
+    s.count = u32At(4);
+    s.worldHash = u64At(8);
+    s.settingsHash = u64At(16);
+    const uint32_t count = u32At(24);
+    if (!(s.count >= 1 && s.count <= kMaxShards && s.index < s.count))
+        fail("{}: shard {} of {} is not I of N with 0 <= I < N <= {}", what, s.index, s.count,
+             kMaxShards);
+    if (s.worldHash != h.world.contentHash)
+        fail("{}: world hash {:016x} is not the INFO content hash {:016x}", what, s.worldHash,
+             h.world.contentHash);
+    if (u32At(28) != 0) fail("{}: reserved field is not 0", what);
+    if (uint64_t(count) * 8 + kShardFixedBytes != sec->bytes)
+        fail("{}: holds {} sectors in {} bytes", what, count, sec->bytes);
+    for (uint32_t k = 0; k < count; ++k) {
+        const ivec2 c(int32_t(u32At(32 + 8 * size_t(k))), int32_t(u32At(36 + 8 * size_t(k))));
+        if (c.x < 0 || c.y < 0 || uint32_t(c.x) >= h.grid.sectorsX ||
+            uint32_t(c.y) >= h.grid.sectorsY)
+            fail("{}: sector ({}, {}) is outside the {} x {} grid", what, c.x, c.y, h.grid.sectorsX,
+                 h.grid.sectorsY);
+        if (k > 0 && !sectorLess(s.sectors.back(), c))
+            fail("{}: sectors are not sorted by (j, i) at ({}, {})", what, c.x, c.y);
+        s.sectors.push_back(c);
+    }
+    for (const mbake::SectorEntry& e : h.sectors)
+        if (!std::binary_search(s.sectors.begin(), s.sectors.end(), ivec2(e.i, e.j), sectorLess))
+            fail("{}: stored sector ({}, {}) is not one of the shard's", what, e.i, e.j);
+    return s;
+}
+
+std::optional<ShardInfo> readShardInfo(const std::filesystem::path& path) {
+    return BakeReader(path).readShard();
+}
+
 BakeHeader readBakeHeader(const std::filesystem::path& path) {
     return BakeReader(path).header();
 }
@@ -534,6 +631,7 @@ Bake readAll(const BakeReader& reader) {
     bake.sectors.reserve(h.sectors.size());
     for (size_t i = 0; i < h.sectors.size(); ++i) bake.sectors.push_back(reader.readSector(i));
     bake.maps = reader.readMaps();
+    bake.shard = reader.readShard();
     return bake;
 }
 

@@ -29,6 +29,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,18 @@ struct Sector {
     std::vector<ProbeInfo> probes; // N*N, probes[v * N + u]
 };
 
+// A partial bake's mark (the optional SHRD section, docs/bake-format.md): shard `index` of
+// `count` and the sectors of the grid it holds (stored or not, because empty). The hashes are
+// the writer's: serializeBake fills them from the bake (any value given is ignored), the reader
+// gives the file's.
+struct ShardInfo {
+    uint32_t index = 0;
+    uint32_t count = 1;
+    uint64_t worldHash = 0;     // INFO contentHash
+    uint64_t settingsHash = 0;  // FNV-1a 64 of the INFO section's bytes from offset 8 on
+    std::vector<ivec2> sectors; // sorted by (j, i)
+};
+
 struct Bake {
     BakeSettings settings;
     WorldIdentity world;  // scene kind, generator arguments, content hash
@@ -115,6 +128,7 @@ struct Bake {
     std::vector<BakedLight> lights; // one per baked time (empty: computed from location on write)
     std::vector<Sector> sectors;    // sorted by (j, i); only sectors with at least one probe
     WorldMaps maps;
+    std::optional<ShardInfo> shard; // a partial bake (bake --shard); none for a full bake
 
     uint32_t timeCount() const { return uint32_t(settings.times.size()); }
     float sectorSize() const { return settings.spacing * float(settings.sectorProbes); }
@@ -209,6 +223,8 @@ class BakeReader {
     // Reads every sector once, checking its CRC and records (one sector in memory at a time).
     void verifySectors() const;
     WorldMaps readMaps() const;
+    // The SHRD section (a partial bake), CRC-checked and validated; none for a full bake.
+    std::optional<ShardInfo> readShard() const;
     const std::string& name() const { return name_; }
 
   private:
@@ -224,6 +240,10 @@ BakeHeader parseBakeHeader(const std::vector<uint8_t>& bytes, const std::string&
 // Reads the whole file, every sector CRC-checked and every field validated.
 Bake readBake(const std::filesystem::path& path);
 Bake parseBake(const std::vector<uint8_t>& bytes, const std::string& what);
+
+// The SHRD section of a file, CRC-checked and validated; none for a full bake. Throws Error
+// "PATH: what is wrong".
+std::optional<ShardInfo> readShardInfo(const std::filesystem::path& path);
 
 // Serializes a bake (sectors must be sorted by (j, i) and sized for its settings).
 std::vector<uint8_t> serializeBake(const Bake& bake);

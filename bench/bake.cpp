@@ -5,9 +5,12 @@
 // prints the ratio of their bake times (wall clock and process CPU time). `--only encoding` bakes
 // the navmesh town and prints the 8-bit encoding error over all its probes for the seed's
 // encoding and the scaled cube-root one (shaders/shared/encoding.h).
+// `--shards N` bakes the navmesh town (--navmesh-size, default here 120 m) with the `meridian`
+// program as one process and as N shard processes plus the merge (bench/bake_shards.h).
 //   bench_bake [--navmesh-size M] [--grid-size M] [--threads N] [--seed N] [--bounces N]
-//              [--only navmesh|grid|bounces|encoding] [--json]
+//              [--only navmesh|grid|bounces|encoding] [--shards N [--meridian PATH]] [--json]
 #include "bake/baker.h"
+#include "bench/bake_shards.h"
 #include "bench/bench_report.h"
 #include "core/sun.h"
 #include "scene/navmesh.h"
@@ -91,8 +94,8 @@ void encodingReport(const std::vector<bake::ProbeFloat>& probes) {
                    100.0 * s.worstRms, 100.0 * s.worstRel);
 }
 
-RunResult run(const char* label, float size, uint32_t seed, probes::Placement placement, int threads,
-              bench::Report* report, uint32_t bounces = bake::kDefaultBounces,
+RunResult run(const char* label, float size, uint32_t seed, probes::Placement placement,
+              int threads, bench::Report* report, uint32_t bounces = bake::kDefaultBounces,
               bool keepFloat = false) {
     auto t0 = Clock::now();
     World world = generateTown(TownParams{seed, size});
@@ -168,10 +171,16 @@ int main(int argc, char** argv) {
     uint32_t seed = 1;
     int threads = 0;
     uint32_t bounces = bake::kDefaultBounces;
-    std::string only;
+    std::string only, meridian = bench::meridianBeside(argv[0]);
+    uint32_t shards = 0;
+    bool haveSize = false;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!std::strcmp(argv[i], "--navmesh-size"))
-            navSize = std::strtof(argv[i + 1], nullptr);
+            navSize = std::strtof(argv[i + 1], nullptr), haveSize = true;
+        else if (!std::strcmp(argv[i], "--shards"))
+            shards = uint32_t(std::atoi(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--meridian"))
+            meridian = argv[i + 1];
         else if (!std::strcmp(argv[i], "--grid-size"))
             gridSize = std::strtof(argv[i + 1], nullptr);
         else if (!std::strcmp(argv[i], "--threads"))
@@ -192,6 +201,9 @@ int main(int argc, char** argv) {
                    bake::kMaxBounces);
         return report.finish(2);
     }
+    if (shards > 0)
+        return report.finish(bench::benchShards(report, meridian, shards,
+                                                haveSize ? navSize : 120.0f, seed, threads));
     if (only == "encoding") {
         const RunResult r = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
                                 threads, nullptr, bounces, true);
@@ -199,10 +211,10 @@ int main(int argc, char** argv) {
         return report.finish(0);
     }
     if (only == "bounces") {
-        const RunResult one =
-            run("navmesh placement", navSize, seed, probes::Placement::Navmesh, threads, &report, 1);
-        const RunResult many =
-            run("navmesh placement", navSize, seed, probes::Placement::Navmesh, threads, &report, bounces);
+        const RunResult one = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
+                                  threads, &report, 1);
+        const RunResult many = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
+                                   threads, &report, bounces);
         fmt::print("bake time {} bounces / 1 bounce: {:.3f} (wall clock), {:.3f} (CPU time)\n",
                    bounces, many.bakeSeconds / std::max(1e-9, one.bakeSeconds),
                    many.cpuSeconds / std::max(1e-9, one.cpuSeconds));

@@ -56,6 +56,15 @@ for exe in "$build"/bin/bench_*; do
     [ -s "$out/$name.json" ] && jsons+=("$out/$name.json")
   fi
 done
+# Also the sharded bake (bench_bake --shards 4: overhead of sharding, balance, merge time).
+echo "run-all: bench_bake --shards 4" >&2
+if "$build/bin/bench_bake" --shards 4 --navmesh-size "$([ "$quick" = 0 ] && echo 120 || echo 60)" \
+    --threads 2 --json >"$out/bench_bake_shards.json" 2>"$out/bench_bake_shards.log"; then
+  jsons+=("$out/bench_bake_shards.json")
+else
+  echo "run-all: bench_bake --shards 4 failed, see $out/bench_bake_shards.log" >&2
+  status=1
+fi
 # Also the cold-cache streaming figures (bench_render --cold: sector reads from the disk).
 if [ -x "$build/bin/bench_render" ]; then
   echo "run-all: bench_render --cold" >&2

@@ -13,8 +13,10 @@ meridian=$(realpath "$1")
 work=$(realpath -m "$2")
 rm -rf "$work"
 mkdir -p "$work"
-cluster="$work/cluster"
-trap '"$here/slurm-local.sh" stop "$cluster"' EXIT
+# The cluster's folder is short and local: the munge socket's path must fit a Unix socket name
+# (108 bytes), whatever the build folder's path. Its logs are copied to WORK_DIR at the end.
+cluster=$(mktemp -d /tmp/meridian-slurm.XXXXXX)
+trap '"$here/slurm-local.sh" stop "$cluster"; cp "$cluster"/*.log "$cluster/slurm.conf" "$work/" 2>/dev/null; rm -rf "$cluster"' EXIT
 
 fail() {
   echo "farm test FAILED: $*" >&2

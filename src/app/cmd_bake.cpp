@@ -51,6 +51,7 @@ struct BakeOptions {
     std::string stats;
     std::string update;
     std::string region;
+    std::string shard; // --shard I/N
     double lockWait = 600.0;
     std::string memoryLimit;            // "" = half the physical memory
     std::vector<std::string> walkFrom;  // --walk-from X,Y,Z, repeatable
@@ -350,6 +351,19 @@ void printSummary(const bake::BakeStats& s, const std::string& out) {
             s.write, s.bytes, out);
 }
 
+// "I/N" with 0 <= I < N <= 65536 (docs/baker.md, "Shards").
+bake::ShardSpec parseShard(const std::string& text) {
+    static const std::regex kShard(R"((\d{1,5})/(\d{1,5}))");
+    std::smatch m;
+    if (!std::regex_match(text, m, kShard))
+        throw CLI::ValidationError("--shard", fmt::format("'{}' is not I/N (e.g. 0/4)", text));
+    const uint32_t i = uint32_t(std::stoul(m[1])), n = uint32_t(std::stoul(m[2]));
+    if (!(n >= 1 && n <= 65536 && i < n))
+        throw CLI::ValidationError(
+            "--shard", fmt::format("'{}': needs 0 <= I < N <= 65536 (shards are 0-based)", text));
+    return bake::ShardSpec{i, n};
+}
+
 int runUpdate(BakeOptions& o) {
     if (o.region.empty()) throw CLI::ValidationError("--update", "needs --region X0,Y0,X1,Y1");
     std::vector<float> r = parseList(o.region, "--region");
@@ -369,6 +383,10 @@ int runUpdate(BakeOptions& o) {
     if (out != o.update) outLock.emplace(out, o.lockWait);
     removeStaleTemporaries(out);
     probes::Bake existing = probes::readBake(o.update);
+    if (existing.shard)
+        fail("{}: is shard {} of {} of a sharded bake (a partial bake): merge the parts first "
+             "(meridian merge)",
+             o.update, existing.shard->index, existing.shard->count);
     // The world: as the file names it, unless the command line says otherwise.
     SceneSpec spec;
     if (existing.world.kind == "gltf") spec.scene = existing.world.path;
@@ -412,7 +430,11 @@ int runUpdate(BakeOptions& o) {
 
 int runBake(BakeOptions& o) {
     o.quiet = o.quiet || logLevel() > LogLevel::Info;
+    if (!o.update.empty() && !o.shard.empty())
+        throw CLI::ValidationError("--shard", "does not go with --update");
     if (!o.update.empty()) return runUpdate(o);
+    std::optional<bake::ShardSpec> shard;
+    if (!o.shard.empty()) shard = parseShard(o.shard);
     if (o.out.empty()) throw CLI::ValidationError("--out", "is required (FILE.mbake)");
     if (!o.region.empty()) throw CLI::ValidationError("--region", "only goes with --update FILE");
     checkOutputFile(o.out, "--out");
@@ -450,6 +472,7 @@ int runBake(BakeOptions& o) {
     run.threads = o.threads;
     run.quiet = o.quiet;
     run.bounces = o.bounces;
+    run.shard = shard;
     bake::BakeResult result = bake::bakeWorld(sceneOf(*w, lights, s.times), s, run);
     auto t0 = Clock::now();
     std::vector<uint8_t> bytes = probes::serializeBake(result.bake);
@@ -518,6 +541,9 @@ MERIDIAN_COMMAND(
         cmd.add_option("--stats", o->stats, "Write statistics (counts, seconds per stage) as JSON");
         cmd.add_option("--update", o->update, "Rebake the --region of this .mbake file in place");
         cmd.add_option("--region", o->region, "X0,Y0,X1,Y1 in metres (with --update)");
+        cmd.add_option(
+            "--shard", o->shard,
+            "I/N: bake only shard I (0-based) of N, a partial bake for `meridian merge`");
         cmd.add_option("--lock-wait", o->lockWait,
                        "Seconds to wait while another bake writes the same file (0: fail at once)")
             ->capture_default_str()

@@ -13,7 +13,7 @@
 //   auto file = meridian::mbake::File::open("town.mbake");       // header + tables, validated
 //   const meridian::mbake::Header& h = file.header();
 //   meridian::mbake::SectorData s = file.readSector(0);         // one sector, CRC-checked
-//   meridian::mbake::Sampler sampler(file);                     // caches decoded sectors
+//   meridian::mbake::Sampler sampler(file);                     // keeps 16 sectors (LRU)
 //   meridian::mbake::Sample e = sampler.sample({x, y, z}, 17.5f, {0, 0, 1});
 //   // e.normalized: normalized irradiance for that normal; e.irradiance(light) de-normalizes it.
 //
@@ -64,7 +64,8 @@ inline constexpr uint32_t kMaxGridSide = 16384;
 inline constexpr uint64_t kMaxGridTexels = uint64_t(1) << 26;
 inline constexpr uint32_t kEncodingSquare = 1; // E = irradianceMax * (q / 255)^2
 inline constexpr float kIrradianceMax = 2.0f;
-inline constexpr double kMaxAbsCoordinate = 1.0e7; // metres: grid origins and map origins
+inline constexpr double kMaxAbsCoordinate = 1.0e7;   // metres: grid origins and map origins
+inline constexpr uint32_t kDefaultCacheSectors = 16; // Sampler: decoded sectors kept (LRU)
 
 // Section tags: four ASCII characters, stored as the u32 whose little-endian bytes spell them.
 constexpr uint32_t tag(const char (&s)[5]) {
@@ -896,6 +897,10 @@ struct SampleSettings {
     float heightFadeEnd = 8.0f;
     float confidenceScale = 2.0f;
     float neutral[3] = {0.06f, 0.06f, 0.06f};
+    // Decoded sectors a Sampler keeps (least recently used goes first), at least 1. 16 covers a
+    // camera's neighbourhood (a sample reads at most 2 x 2 sectors) and costs 16 x 26.6 KB for
+    // N = 16, T = 8 (docs/bake-format.md, "Reader limits").
+    uint32_t cacheSectors = kDefaultCacheSectors;
 };
 
 struct Sample {
@@ -910,11 +915,19 @@ struct Sample {
 };
 
 // Evaluates probes as the renderer's probe-GI pass does (shaders/shared/probe_gi.h steps 1-4,
-// without the camera-distance fade), reading and caching the sectors it needs.
+// without the camera-distance fade), reading the sectors it needs and keeping the
+// settings.cacheSectors most recently used ones decoded. Not thread-safe (the cache changes on
+// sample()): one Sampler per thread.
 class Sampler {
   public:
     explicit Sampler(const File& file, SampleSettings settings = {})
-        : file_(file), settings_(settings) {}
+        : file_(file), settings_(settings) {
+        if (settings_.cacheSectors < 1)
+            detail::fail(file.name(), "sampler cache of 0 sectors (at least 1 is needed)");
+    }
+    // Decoded sectors held now (at most settings.cacheSectors), and sectors read so far.
+    size_t cachedSectors() const { return cache_.size(); }
+    uint64_t readCount() const { return reads_; }
 
     Sample sample(const float position[3], float hour, const float normal[3]) const {
         const Header& h = file_.header();
@@ -978,19 +991,41 @@ class Sampler {
         if (uint32_t(si) >= h.grid.sectorsX || uint32_t(sj) >= h.grid.sectorsY) return nullptr;
         const int index = h.findSector(si, sj);
         if (index < 0) return nullptr;
-        auto it =
-            std::find_if(cache_.begin(), cache_.end(),
-                         [&](const std::pair<int, SectorData>& c) { return c.first == index; });
-        if (it == cache_.end()) {
-            cache_.emplace_back(index, file_.readSector(size_t(index)));
-            it = cache_.end() - 1;
-        }
-        *rec = &it->second.probes[size_t((gy - sj * n) * n + (gx - si * n))];
-        return &it->second;
+        const SectorData& sector = cached(index);
+        *rec = &sector.probes[size_t((gy - sj * n) * n + (gx - si * n))];
+        return &sector;
     }
+    // Sector `index`, decoded; the least recently used entry makes room when the cache is full.
+    // The reference stays valid until the next call (sample() uses it before that).
+    const SectorData& cached(int index) const {
+        ++clock_;
+        auto it = std::find_if(cache_.begin(), cache_.end(),
+                               [&](const CacheEntry& c) { return c.index == index; });
+        if (it == cache_.end()) {
+            SectorData data = file_.readSector(size_t(index)); // may throw: the cache stays as is
+            ++reads_;
+            if (cache_.size() < settings_.cacheSectors) {
+                it = cache_.insert(cache_.end(), CacheEntry{});
+            } else {
+                it = std::min_element(
+                    cache_.begin(), cache_.end(),
+                    [](const CacheEntry& a, const CacheEntry& b) { return a.lastUse < b.lastUse; });
+            }
+            it->data = std::move(data);
+            it->index = index;
+        }
+        it->lastUse = clock_;
+        return it->data;
+    }
+    struct CacheEntry {
+        int index = -1;
+        uint64_t lastUse = 0;
+        SectorData data;
+    };
     const File& file_;
     SampleSettings settings_;
-    mutable std::vector<std::pair<int, SectorData>> cache_;
+    mutable std::vector<CacheEntry> cache_;
+    mutable uint64_t clock_ = 0, reads_ = 0;
 };
 
 } // namespace meridian::mbake

@@ -66,39 +66,9 @@ auto guarded(F&& f) -> decltype(f()) {
     }
 }
 
-mbake::Settings toMbake(const BakeSettings& s) {
-    mbake::Settings m;
-    m.placement = mbake::Placement(uint32_t(s.placement));
-    m.spacing = s.spacing;
-    m.sectorProbes = s.sectorProbes;
-    m.probeHeight = s.probeHeight;
-    m.faceResolution = s.faceResolution;
-    m.captureDistance = s.captureDistance;
-    m.shadowTexel = s.shadowTexel;
-    m.ambient = s.ambient;
-    m.bounces = s.bounces;
-    m.times = s.times;
-    return m;
-}
-
-BakeSettings fromMbake(const mbake::Settings& m) {
-    BakeSettings s;
-    s.placement = Placement(uint32_t(m.placement));
-    s.spacing = m.spacing;
-    s.sectorProbes = m.sectorProbes;
-    s.probeHeight = m.probeHeight;
-    s.faceResolution = m.faceResolution;
-    s.captureDistance = m.captureDistance;
-    s.shadowTexel = m.shadowTexel;
-    s.ambient = m.ambient;
-    s.bounces = m.bounces;
-    s.times = m.times;
-    return s;
-}
-
 BakeHeader fromMbake(const mbake::Header& m) {
     BakeHeader h;
-    h.settings = fromMbake(m.settings);
+    h.settings = m.settings; // one type: every field
     h.world.kind = m.world.kind;
     h.world.path = m.world.path;
     h.world.seed = m.world.seed;
@@ -170,7 +140,7 @@ int BakeHeader::findSector(ivec2 index) const {
 }
 
 void validateSettings(const BakeSettings& s, const std::string& what) {
-    guarded([&] { mbake::validateSettings(toMbake(s), what); });
+    guarded([&] { mbake::validateSettings(s, what); });
 }
 
 std::vector<BakedLight> lightsFor(const GeoLocation& location, const std::vector<float>& times) {
@@ -289,10 +259,10 @@ std::vector<uint8_t> infoSection(const Bake& bake) {
     out.f32(s.captureDistance);
     out.f32(s.shadowTexel);
     out.f32(s.ambient);
-    out.f32(shared::kIrradianceMax);
-    out.u32(mbake::kEncodingSquare);
+    out.f32(s.irradianceMax); // validateSettings: 2, the range of shaders/shared/encoding.h
+    out.u32(s.encodingCurve); // 1, square
     out.u32(s.bounces);
-    out.u32(0); // basis: the 4 directions of shaders/shared/basis.h
+    out.u32(s.basis); // 0: the 4 directions of shaders/shared/basis.h
     out.f32(bake.grid.origin.x);
     out.f32(bake.grid.origin.y);
     out.u32(bake.grid.sectorsX);

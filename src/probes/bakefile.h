@@ -22,6 +22,7 @@
 #include "core/math.h"
 #include "core/sun.h"
 #include "core/world.h"
+#include "meridian/mbake.h"
 #include "shaders/shared/encoding.h"
 
 #include <array>
@@ -38,24 +39,22 @@ namespace meridian::probes {
 inline constexpr char kBakeMagic[8] = {'M', 'R', 'D', 'N', 'B', 'A', 'K', 'E'};
 inline constexpr uint32_t kBakeVersion = 2;
 
-enum class Placement : uint32_t {
-    Navmesh = 0, // grid columns kept only over the reachable navmesh (default)
-    Grid = 1,    // every column with a surface gets a probe at its highest free spot
-};
+// Navmesh (default): grid columns kept only over the reachable navmesh; Grid: every column with a
+// surface gets a probe at its highest free spot. The file's type (mbake.h), so no conversion.
+using Placement = mbake::Placement;
 
-// What the bake was made with. Defaults and their reasons: docs/baker.md.
-struct BakeSettings {
-    Placement placement = Placement::Navmesh;
-    float spacing = 2.0f;          // metres between probe columns
-    uint32_t sectorProbes = 16;    // N: a sector is N x N columns
-    float probeHeight = 1.5f;      // metres above the surface the probe stands on
-    uint32_t faceResolution = 32;  // cube capture: texels per face side
-    float captureDistance = 32.0f; // metres; farther geometry is not seen (treated as sky)
-    float shadowTexel = 0.25f;     // metres per shadow-map texel (one map per sector and time)
-    float ambient = 0.0f;          // constant extra irradiance on captured surfaces (off)
-    std::vector<float> times{0.0f, 3.0f, 6.0f, 9.0f, 12.0f, 15.0f, 18.0f, 21.0f}; // sorted hours
-    uint32_t bounces = 1; // light bounces in the probes (docs/baker.md)
+// What the bake was made with: the file's settings type itself (mbake::Settings: placement,
+// spacing, N, probe height, face resolution, capture distance, shadow texel, ambient, encoding,
+// bounces, basis, times), so that reading and writing carry every field and a new setting cannot
+// be left out of a conversion. Only the default baked hours differ (a reader's Settings start
+// empty). Defaults and their reasons: docs/baker.md. A new setting goes into mbake::Settings
+// (and the INFO section), never here: the static_assert below keeps this type field-free.
+struct BakeSettings : mbake::Settings {
+    BakeSettings() { times = {0.0f, 3.0f, 6.0f, 9.0f, 12.0f, 15.0f, 18.0f, 21.0f}; }
+    BakeSettings(const mbake::Settings& s) : mbake::Settings(s) {} // implicit: the same fields
 };
+static_assert(sizeof(BakeSettings) == sizeof(mbake::Settings),
+              "BakeSettings adds no field: put new settings into mbake::Settings");
 
 // What lights the world at one baked time (the file's LITE section): the renderer and an engine
 // de-normalize the probes by the weather's main-light colour x intensity x intensityScale.

@@ -208,7 +208,8 @@ TEST(BakeFile, DecodeHelpersAndNearestProbe) {
         for (int c = 0; c < 3; ++c)
             EXPECT_NEAR(d.basis[i][c], v.basis[i][c],
                         shared::irradianceEncodingErrorBound(v.basis[i][c]) + 1e-6f);
-    // The texel layout of docs/bake-format.md: x = u * 3 + channel, y = time * N + v; RGBA = basis 0..3.
+    // The texel layout of docs/bake-format.md: x = u * 3 + channel, y = time * N + v; RGBA = basis
+    // 0..3.
     const size_t off = sectorTexelOffset(2, 1, 0, 1, 2); // green of probe (1, 0) at time 2
     EXPECT_EQ(off, size_t((2 * 2 + 0) * 6 + 1 * 3 + 1) * 4);
     EXPECT_EQ(b.sectors[0].texture[off + 3], shared::encodeIrradiance(1.1f));
@@ -219,6 +220,108 @@ TEST(BakeFile, DecodeHelpersAndNearestProbe) {
     EXPECT_EQ(loc.probe, uvec2(1, 0));
     EXPECT_EQ(loc.column, ivec2(3, 0));
     EXPECT_FLOAT_EQ(loc.position.z, 2.5f);
+}
+
+// One settings type (review of issue 16): every field the program sets is what the file carries
+// and reads back, with no conversion that could leave a new field behind.
+TEST(BakeFile, SettingsRoundTripEveryField) {
+    Bake b = smallBake();
+    BakeSettings& s = b.settings;
+    s.placement = Placement::Navmesh;
+    s.spacing = 3.25f;
+    s.probeHeight = 1.75f;
+    s.faceResolution = 12;
+    s.captureDistance = 41.0f;
+    s.shadowTexel = 0.3f;
+    s.ambient = 0.125f;
+    s.bounces = 3;
+    const Bake r = parseBake(serializeBake(b), "mem");
+    // mbake::Settings has no operator==: compare the fields through the base type, all of them.
+    const mbake::Settings& a = s;
+    const mbake::Settings& c = r.settings;
+    EXPECT_EQ(c.placement, a.placement);
+    EXPECT_EQ(c.spacing, a.spacing);
+    EXPECT_EQ(c.sectorProbes, a.sectorProbes);
+    EXPECT_EQ(c.probeHeight, a.probeHeight);
+    EXPECT_EQ(c.faceResolution, a.faceResolution);
+    EXPECT_EQ(c.captureDistance, a.captureDistance);
+    EXPECT_EQ(c.shadowTexel, a.shadowTexel);
+    EXPECT_EQ(c.ambient, a.ambient);
+    EXPECT_EQ(c.irradianceMax, a.irradianceMax);
+    EXPECT_EQ(c.encodingCurve, a.encodingCurve);
+    EXPECT_EQ(c.bounces, a.bounces);
+    EXPECT_EQ(c.basis, a.basis);
+    EXPECT_EQ(c.times, a.times);
+    // The program's default hours are the baker's (docs/baker.md), a reader's start empty.
+    EXPECT_EQ(BakeSettings{}.times.size(), 8u);
+    EXPECT_TRUE(mbake::Settings{}.times.empty());
+}
+
+// mbake::Sampler keeps at most SampleSettings::cacheSectors decoded sectors (least recently used
+// out) and samples the same with any bound.
+TEST(BakeFile, SamplerCacheIsBoundedLru) {
+    Bake b = smallBake();
+    b.grid.sectorsX = 4;
+    b.grid.sectorsY = 3;
+    b.sectors.clear();
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 4; ++i) {
+            Sector s;
+            s.index = ivec2(i, j);
+            s.texture.resize(sectorTextureBytes(2, 3));
+            for (size_t k = 0; k < s.texture.size(); ++k)
+                s.texture[k] = uint8_t(k * 13 + size_t(i) * 31 + size_t(j) * 17);
+            s.probes.assign(4, ProbeInfo{1.5f, ProbeState::Baked, 0, 0});
+            b.sectors.push_back(s);
+        }
+    const std::vector<uint8_t> bytes = serializeBake(b);
+    const mbake::File file = mbake::File::openMemory(bytes.data(), bytes.size(), "lru.mbake");
+    EXPECT_EQ(mbake::SampleSettings{}.cacheSectors, mbake::kDefaultCacheSectors);
+    mbake::SampleSettings one;
+    one.cacheSectors = 1;
+    mbake::SampleSettings two;
+    two.cacheSectors = 2;
+    const mbake::Sampler all(file), tiny(file, one), small(file, two);
+    const float n[3] = {0.2f, 0.3f, 0.93f};
+    // Points all over the 4 x 3 sectors (each 2 columns of 2 m), many straddling sector edges.
+    for (int k = 0; k < 200; ++k) {
+        const float p[3] = {-10.0f + float((k * 37) % 160) * 0.1f,
+                            -6.0f + float((k * 53) % 120) * 0.1f, 0.2f};
+        const float hour = float(k % 24) + 0.3f;
+        const mbake::Sample a = all.sample(p, hour, n), t = tiny.sample(p, hour, n),
+                            s = small.sample(p, hour, n);
+        for (int c = 0; c < 3; ++c) {
+            ASSERT_EQ(a.normalized[c], t.normalized[c]) << k;
+            ASSERT_EQ(a.normalized[c], s.normalized[c]) << k;
+        }
+        ASSERT_LE(tiny.cachedSectors(), 1u);
+        ASSERT_LE(small.cachedSectors(), 2u);
+    }
+    EXPECT_EQ(all.cachedSectors(), 12u); // 12 sectors, bound 16: all of them kept
+    // Least recently used goes: after touching sectors A, B, A then C, A stays and B goes (a
+    // bound that evicted the oldest insertion instead would drop A). Counted by re-reads.
+    const float pa[3] = {-9.0f, -5.0f, 0.2f}, pb[3] = {-5.0f, -5.0f, 0.2f},
+                pc[3] = {-1.0f, -5.0f, 0.2f};
+    const mbake::Sampler lru(file, two);
+    lru.sample(pa, 1.0f, n);
+    lru.sample(pb, 1.0f, n);
+    lru.sample(pa, 1.0f, n);
+    lru.sample(pc, 1.0f, n);
+    EXPECT_EQ(lru.cachedSectors(), 2u);
+    EXPECT_EQ(lru.readCount(), 3u);
+    lru.sample(pa, 1.0f, n); // still cached
+    EXPECT_EQ(lru.readCount(), 3u);
+    lru.sample(pb, 1.0f, n); // was evicted: read again
+    EXPECT_EQ(lru.readCount(), 4u);
+    mbake::SampleSettings none;
+    none.cacheSectors = 0;
+    try {
+        mbake::Sampler bad(file, none);
+        FAIL() << "a cache of 0 sectors was accepted";
+    } catch (const mbake::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("lru.mbake: sampler cache of 0"), std::string::npos)
+            << e.what();
+    }
 }
 
 } // namespace

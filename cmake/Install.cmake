@@ -7,6 +7,7 @@
 #     <prefix>/share/meridian/shaders/*.spv    found from <exe>/../share/meridian (gfx/shaders.cpp)
 #     <prefix>/share/meridian/data/...         likewise (core/file.cpp dataPath)
 #     <prefix>/include/meridian/*.h
+#     <prefix>/lib/libmeridian_mbake_c.so*         the C API (Meridian::mbake_c)
 #     <prefix>/lib/cmake/Meridian/MeridianConfig.cmake, ...Version.cmake, ...Targets.cmake
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -25,6 +26,21 @@ target_include_directories(meridian_mbake INTERFACE
 target_compile_features(meridian_mbake INTERFACE cxx_std_17)
 set_target_properties(meridian_mbake PROPERTIES EXPORT_NAME mbake)
 
+# Meridian::mbake_c: the C API (include/meridian/mbake_c.h) over mbake.h, a shared library so that
+# C programs and other languages load it without a C++ runtime of their own (docs/engine-integration.md).
+# Built with mbake.h's own vector types (no glm), like an engine's build; only the C API is exported.
+add_library(meridian_mbake_c SHARED ${CMAKE_SOURCE_DIR}/src/mbake_c/mbake_c.cpp)
+add_library(Meridian::mbake_c ALIAS meridian_mbake_c)
+target_link_libraries(meridian_mbake_c PRIVATE meridian_mbake)
+target_compile_definitions(meridian_mbake_c PRIVATE MERIDIAN_MBAKE_C_BUILD=1)
+target_include_directories(meridian_mbake_c PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(meridian_mbake_c PROPERTIES EXPORT_NAME mbake_c
+  OUTPUT_NAME meridian_mbake_c CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+meridian_warnings(meridian_mbake_c)
+
 install(TARGETS meridian RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_BINARY_DIR}/shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/meridian/shaders
   FILES_MATCHING PATTERN "*.spv" PATTERN "test_*" EXCLUDE)
@@ -34,7 +50,9 @@ install(DIRECTORY ${CMAKE_SOURCE_DIR}/include/meridian DESTINATION ${CMAKE_INSTA
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/shaders/shared/
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/meridian/shaders/shared FILES_MATCHING PATTERN "*.h")
 
-install(TARGETS meridian_mbake EXPORT MeridianTargets)
+install(TARGETS meridian_mbake meridian_mbake_c EXPORT MeridianTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT MeridianTargets NAMESPACE Meridian::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Meridian)
 configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/MeridianConfig.cmake.in

@@ -59,3 +59,12 @@ add_test(NAME package
           -DWORK_DIR=${CMAKE_BINARY_DIR}/test-out/package -DGENERATOR=${CMAKE_GENERATOR}
           -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(package PROPERTIES TIMEOUT 600)
+
+# The Python reader (python/meridian_mbake.py) against the C++ reader through its C API
+# (Meridian::mbake_c, ctypes): the example bake and a small town bake (docs/engine-integration.md).
+add_test(NAME python_mbake
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_mbake_py.py
+          --meridian $<TARGET_FILE:meridian> --lib $<TARGET_FILE:meridian_mbake_c>
+          --example ${CMAKE_CURRENT_SOURCE_DIR}/data/example/example.mbake
+          --work ${CMAKE_BINARY_DIR}/test-out/python_mbake)
+set_tests_properties(python_mbake PROPERTIES TIMEOUT 600)

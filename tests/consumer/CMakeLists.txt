@@ -1,8 +1,9 @@
 # A tiny engine-side project built against an installed Meridian (tests/consumer/run.cmake installs
 # it into a temporary prefix and configures this with CMAKE_PREFIX_PATH pointing there). It uses
-# only what an engine would: find_package(Meridian CONFIG) and the Meridian::mbake target.
+# only what an engine would: find_package(Meridian CONFIG) and the Meridian::mbake (C++) and
+# Meridian::mbake_c (C) targets.
 cmake_minimum_required(VERSION 3.20)
-project(meridian_consumer LANGUAGES CXX)
+project(meridian_consumer LANGUAGES C CXX)
 
 find_package(Meridian 0.1 CONFIG REQUIRED)
 
@@ -30,3 +31,13 @@ message(STATUS "Meridian ${Meridian_VERSION}: Meridian::mbake from ${includes}")
 # The engine's side of the reader: open a bake, sample it (tests/consumer/sample.cpp).
 add_executable(mbake_sample sample.cpp)
 target_link_libraries(mbake_sample PRIVATE Meridian::mbake)
+
+# The C API, from a C99 program (tests/consumer/sample_c.c).
+if(NOT TARGET Meridian::mbake_c)
+  message(FATAL_ERROR "find_package(Meridian) did not define Meridian::mbake_c")
+endif()
+add_executable(mbake_sample_c sample_c.c)
+set_target_properties(mbake_sample_c PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+  C_EXTENSIONS OFF LINKER_LANGUAGE C)
+target_compile_options(mbake_sample_c PRIVATE -Wall -Wextra -pedantic -Werror)
+target_link_libraries(mbake_sample_c PRIVATE Meridian::mbake_c m)

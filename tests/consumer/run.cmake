@@ -25,7 +25,7 @@ run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${installed})
 file(COPY ${installed}/ DESTINATION ${prefix})
 file(REMOVE_RECURSE ${installed})
 
-foreach(f bin/meridian share/meridian/shaders/lighting.frag.spv
+foreach(f bin/meridian lib/libmeridian_mbake_c.so share/meridian/shaders/lighting.frag.spv
           share/meridian/data/weather/clear.json lib/cmake/Meridian/MeridianConfig.cmake
           lib/cmake/Meridian/MeridianConfigVersion.cmake lib/cmake/Meridian/MeridianTargets.cmake)
   if(NOT EXISTS ${prefix}/${f})
@@ -69,3 +69,7 @@ foreach(i 0 1 2)
 endforeach()
 run(${WORK_DIR}/consumer/mbake_sample ${WORK_DIR}/town.mbake ${p0} ${p1} ${p2} 10.25 0.3 -0.2 0.9
     ${e0} ${e1} ${e2})
+# 4. The same through the C API from C (tests/consumer/sample_c.c), which also checks the info,
+# the sector listing, de-normalization and that each error message names its input.
+run(${WORK_DIR}/consumer/mbake_sample_c ${WORK_DIR}/town.mbake ${p0} ${p1} ${p2} 10.25 0.3 -0.2
+    0.9 ${e0} ${e1} ${e2})

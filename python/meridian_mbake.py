@@ -1,0 +1,816 @@
+"""Reader of Meridian's .mbake bake files (format version 2), for pipeline scripts.
+
+Written from docs/bake-format.md alone, standard library only (numpy, when installed, is used for
+nothing but the optional SectorData.texture_array()). The same functions as the C++ reader
+include/meridian/mbake.h: open a file or bytes, validate (every CRC and range check the C++ reader
+makes; the messages are the same "NAME: what is wrong"), list sectors, decode a sector, sample a
+position at an hour for a normal with the runtime's interpolation, reconstruct for a normal and
+de-normalize for a light.
+
+Every evaluation step rounds to IEEE single precision as the C++ reader (float arithmetic) does,
+so results agree with it to ~1e-7 (tests/python/test_mbake_py.py checks <= 1e-6).
+
+    import meridian_mbake as mb
+    bake = mb.open("town.mbake")            # header and tables, validated
+    bake.header.settings.times              # baked hours
+    sector = bake.read_sector(0)            # CRC-checked
+    s = mb.Sampler(bake).sample((x, y, z), 17.5, (0, 0, 1))
+    s.normalized                            # normalized irradiance (R, G, B)
+    mb.denormalize(s.normalized, (1.0, 0.95, 0.9))
+"""
+
+import builtins
+import math
+import struct
+import zlib
+
+_builtin_open = builtins.open  # open() below is the reader's
+
+__all__ = [
+    "MbakeError", "open", "open_memory", "File", "Sampler", "SampleSettings", "Sample",
+    "reconstruct", "denormalize", "decode_irradiance", "time_blend", "crc32",
+]
+
+# ---- Constants (docs/bake-format.md, "Reader limits") ----
+MAGIC = b"MRDNBAKE"
+VERSION = 2
+FIXED_HEADER_BYTES = 32
+SECTION_ENTRY_BYTES = 32
+INFO_FIXED_BYTES = 148
+LIGHT_RECORD_BYTES = 32
+SECTOR_ENTRY_BYTES = 24
+PROBE_RECORD_BYTES = 8
+MAX_SECTIONS = 64
+MAX_SECTOR_PROBES = 64
+MAX_TIMES = 24
+MAX_STRING_BYTES = 4096
+MAX_SECTORS_PER_SIDE = 65536
+MAX_SECTORS = 1 << 24
+MAX_GRID_SIDE = 16384
+MAX_GRID_TEXELS = 1 << 26
+ENCODING_SQUARE = 1
+IRRADIANCE_MAX = 2.0
+MAX_ABS_COORDINATE = 1.0e7
+DEFAULT_CACHE_SECTORS = 16
+SECTION_REQUIRED = 1
+
+PLACEMENT_NAVMESH, PLACEMENT_GRID = 0, 1
+PROBE_EMPTY, PROBE_BAKED, PROBE_REPLACED = 0, 1, 2
+LIGHT_SUN, LIGHT_MOON, LIGHT_STAND_IN, LIGHT_OTHER = 0, 1, 2, 3
+
+
+def tag(s):
+    """The u32 whose little-endian bytes spell the 4-character tag."""
+    return struct.unpack("<I", s.encode("ascii"))[0]
+
+
+TAG_INFO, TAG_LITE, TAG_STAB, TAG_SDAT = tag("INFO"), tag("LITE"), tag("STAB"), tag("SDAT")
+TAG_WAOM, TAG_RAIN = tag("WAOM"), tag("RAIN")
+KNOWN_TAGS = (TAG_INFO, TAG_LITE, TAG_STAB, TAG_SDAT, TAG_WAOM, TAG_RAIN)
+
+
+def tag_name(t):
+    return "".join(chr(c) if 32 <= c < 127 else "?" for c in struct.pack("<I", t))
+
+
+class MbakeError(Exception):
+    """A file that cannot be read; str() is "NAME: what is wrong"."""
+
+
+def _fail(name, *parts):
+    raise MbakeError(name + ": " + "".join(str(p) for p in parts))
+
+
+def _num(v):
+    """Numbers as the C++ reader prints them (%.9g for floating point)."""
+    if isinstance(v, float):
+        if math.isnan(v):  # C's printf shows the sign of a NaN
+            return "-nan" if math.copysign(1.0, v) < 0 else "nan"
+        return "%.9g" % v
+    return str(v)
+
+
+def crc32(data, crc=0):
+    """The zlib / PNG CRC-32 (docs/bake-format.md): zlib's crc32 is that very function."""
+    return zlib.crc32(data, crc) & 0xFFFFFFFF
+
+
+# ---- Single precision, as the C++ reader computes ----
+_F32 = struct.Struct("<f")
+
+
+def f32(x):
+    """x rounded to the nearest IEEE single (a float operation's result, from the exact double)."""
+    return _F32.unpack(_F32.pack(x))[0]
+
+
+# ---- Data types ----
+class Settings:
+    def __init__(self):
+        self.placement = PLACEMENT_NAVMESH
+        self.spacing = 2.0
+        self.sector_probes = 16
+        self.probe_height = 1.5
+        self.face_resolution = 32
+        self.capture_distance = 32.0
+        self.shadow_texel = 0.25
+        self.ambient = 0.0
+        self.irradiance_max = IRRADIANCE_MAX
+        self.encoding_curve = ENCODING_SQUARE
+        self.bounces = 1
+        self.basis = 0
+        self.times = []
+
+
+class World:
+    def __init__(self):
+        self.kind, self.path, self.seed, self.size, self.content_hash = "town", "", 1, 200.0, 0
+
+
+class Location:
+    def __init__(self):
+        self.latitude_deg = self.longitude_deg = self.timezone_hours = 0.0
+        self.year, self.month, self.day = 2026, 6, 21
+
+
+class Grid:
+    def __init__(self):
+        self.origin_x = self.origin_y = 0.0
+        self.sectors_x = self.sectors_y = 0
+
+
+class TimeLight:
+    def __init__(self, hour, direction, kind, intensity_scale, sun_weight):
+        self.hour, self.direction, self.kind = hour, direction, kind
+        self.intensity_scale, self.sun_weight = intensity_scale, sun_weight
+
+
+class Section:
+    def __init__(self, tag_, flags, offset, size, crc):
+        self.tag, self.flags, self.offset, self.bytes, self.crc = tag_, flags, offset, size, crc
+
+
+class SectorEntry:
+    def __init__(self, i, j, offset, size, crc):
+        self.i, self.j, self.offset, self.bytes, self.crc = i, j, offset, size, crc
+
+
+class ProbeRecord:
+    def __init__(self, z, state, link_dx, link_dy):
+        self.z, self.state, self.link_dx, self.link_dy = z, state, link_dx, link_dy
+
+
+class Header:
+    def __init__(self):
+        self.version = VERSION
+        self.file_bytes = 0
+        self.header_bytes = 0
+        self.settings = Settings()
+        self.world = World()
+        self.location = Location()
+        self.grid = Grid()
+        self.lights = []
+        self.sections = []
+        self.sectors = []  # sorted by (j, i)
+        self._index = {}
+
+    def time_count(self):
+        return len(self.settings.times)
+
+    def sector_size(self):
+        return f32(self.settings.spacing * self.settings.sector_probes)
+
+    def sector_texture_bytes(self):
+        n = self.settings.sector_probes
+        return 3 * n * n * self.time_count() * 4
+
+    def sector_bytes(self):
+        n = self.settings.sector_probes
+        return self.sector_texture_bytes() + n * n * PROBE_RECORD_BYTES
+
+    def section(self, t):
+        for s in self.sections:
+            if s.tag == t:
+                return s
+        return None
+
+    def find_sector(self, i, j):
+        """Index into `sectors`, or -1 when sector (i, j) is not stored."""
+        return self._index.get((i, j), -1)
+
+
+def sector_texel_offset(n, u, v, c, t):
+    """Byte offset of texel (probe u, v; colour channel c; time t): docs/bake-format.md "SDAT"."""
+    return ((t * n + v) * (3 * n) + u * 3 + c) * 4
+
+
+class SectorData:
+    def __init__(self, i, j, texture, probes, n):
+        self.i, self.j, self.texture, self.probes, self._n = i, j, texture, probes, n
+
+    def texture_array(self):
+        """The texture as a numpy array (T N, 3N, 4) of uint8; needs numpy."""
+        import numpy as np
+        return np.frombuffer(self.texture, dtype=np.uint8).reshape(-1, 3 * self._n, 4)
+
+
+class HeightGrid:
+    def __init__(self):
+        self.width = self.height = self.channels = 0
+        self.origin_x = self.origin_y = 0.0
+        self.texel_size = 1.0
+        self.min_z = 0.0
+        self.values = []
+
+
+# ---- Little-endian reads, bounds-checked, naming the field ----
+class _Bytes:
+    def __init__(self, data, name, base):
+        self.data, self.name, self.base, self.pos = data, name, base, 0
+
+    def left(self):
+        return len(self.data) - self.pos
+
+    def _take(self, n, field):
+        if self.left() < n:
+            _fail(self.name, "truncated: ", field, " needs ", n, " bytes at offset ",
+                  self.base + self.pos, ", only ", self.left(), " there")
+        b = self.data[self.pos:self.pos + n]
+        self.pos += n
+        return b
+
+    def u8(self, f):
+        return self._take(1, f)[0]
+
+    def u32(self, f):
+        return struct.unpack("<I", self._take(4, f))[0]
+
+    def i32(self, f):
+        return struct.unpack("<i", self._take(4, f))[0]
+
+    def u64(self, f):
+        return struct.unpack("<Q", self._take(8, f))[0]
+
+    def f32(self, f):
+        return struct.unpack("<f", self._take(4, f))[0]
+
+    def f64(self, f):
+        return struct.unpack("<d", self._take(8, f))[0]
+
+    def str(self, n, f):
+        return bytes(self._take(n, f)).decode("latin-1")
+
+
+def _days_in_month(y, m):
+    leap = (y % 4 == 0 and y % 100 != 0) or y % 400 == 0
+    return 29 if m == 2 and leap else (31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31)[m - 1]
+
+
+def _check_range(name, field, v, lo, hi, unit=""):
+    if not (lo <= v <= hi):  # false for NaN too
+        _fail(name, field, " ", _num(float(v)), " is out of range [", _num(float(lo)), ", ",
+              _num(float(hi)), "]", unit)
+
+
+def validate_settings(s, name):
+    """The range and consistency checks of mbake.h validateSettings."""
+    if not (s.spacing > 0.0) or not (s.spacing <= 1000.0):
+        _fail(name, "spacing ", _num(s.spacing), " is out of range (0, 1000] m")
+    _check_range(name, "probes per sector side", s.sector_probes, 1, MAX_SECTOR_PROBES)
+    _check_range(name, "probe height", s.probe_height, 0.0, 100.0, " m")
+    _check_range(name, "face resolution", s.face_resolution, 1, 256)
+    if not (s.capture_distance > 0.0) or not math.isfinite(s.capture_distance):
+        _fail(name, "capture distance ", _num(s.capture_distance),
+              " must be a positive number of metres")
+    if not (s.shadow_texel > 0.0) or not math.isfinite(s.shadow_texel):
+        _fail(name, "shadow texel ", _num(s.shadow_texel), " must be a positive number of metres")
+    if not math.isfinite(s.ambient) or s.ambient < 0.0:
+        _fail(name, "ambient ", _num(s.ambient), " must be a number >= 0")
+    if s.irradiance_max != IRRADIANCE_MAX or s.encoding_curve != ENCODING_SQUARE:
+        _fail(name, "unsupported irradiance encoding (range ", _num(s.irradiance_max), ", curve ",
+              s.encoding_curve, "); this reader reads range 2, curve 1")
+    _check_range(name, "bounces", s.bounces, 1, 16)
+    if s.basis != 0:
+        _fail(name, "unknown basis ", s.basis)
+    if not s.times:
+        _fail(name, "no baked times")
+    if len(s.times) > MAX_TIMES:
+        _fail(name, len(s.times), " baked times, at most ", MAX_TIMES)
+    for i, t in enumerate(s.times):
+        if not (0.0 <= t < 24.0):
+            _fail(name, "baked time ", _num(t), " is outside [0, 24) hours")
+        if i > 0 and not (t > s.times[i - 1]):
+            _fail(name, "baked times must be sorted and distinct (", _num(t), " after ",
+                  _num(s.times[i - 1]), ")")
+
+
+def validate_identity(w, loc, g, s, name):
+    """mbake.h validateIdentity: world kind and path, place and date, grid."""
+    if w.kind not in ("town", "gltf"):
+        _fail(name, "unknown world kind '", w.kind, "'")
+    if w.kind == "town":
+        _check_range(name, "town size", w.size, 1.0, 100000.0, " m")
+        if w.path:
+            _fail(name, "a town has no world path")
+    elif not w.path:
+        _fail(name, "a glTF world needs its path")
+    _check_range(name, "latitude", loc.latitude_deg, -90.0, 90.0, " degrees")
+    _check_range(name, "longitude", loc.longitude_deg, -180.0, 180.0, " degrees")
+    _check_range(name, "time zone", loc.timezone_hours, -14.0, 14.0, " hours")
+    _check_range(name, "year", loc.year, 1, 9999)
+    _check_range(name, "month", loc.month, 1, 12)
+    _check_range(name, "day", loc.day, 1, _days_in_month(loc.year, loc.month))
+    _check_range(name, "grid origin x", g.origin_x, -MAX_ABS_COORDINATE, MAX_ABS_COORDINATE, " m")
+    _check_range(name, "grid origin y", g.origin_y, -MAX_ABS_COORDINATE, MAX_ABS_COORDINATE, " m")
+    _check_range(name, "sectors in x", g.sectors_x, 1, MAX_SECTORS_PER_SIDE)
+    _check_range(name, "sectors in y", g.sectors_y, 1, MAX_SECTORS_PER_SIDE)
+    # C++: double(max(sectorsX, sectorsY)) * N * spacing, left to right in double.
+    extent = float(max(g.sectors_x, g.sectors_y)) * s.sector_probes * s.spacing
+    _check_range(name, "grid extent", extent, 0.0, 2.0 * MAX_ABS_COORDINATE, " m")
+
+
+def validate_light(l, hour, name):
+    if l.hour != hour:
+        _fail(name, "main light of ", _num(hour), " h is recorded for ", _num(l.hour), " h")
+    d = l.direction
+    len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
+    if not (abs(len2 - 1.0) < 1e-3):
+        _fail(name, "main light of ", _num(hour), " h: direction is not a unit vector")
+    if l.kind > LIGHT_OTHER:
+        _fail(name, "main light of ", _num(hour), " h: unknown kind ", l.kind)
+    _check_range(name, "main light intensity scale", l.intensity_scale, 0.0, 1.0)
+    _check_range(name, "main light sun weight", l.sun_weight, 0.0, 1.0)
+
+
+# ---- The file ----
+def open(path):  # noqa: A001 (the reader's verb, as mbake::File::open)
+    """Opens and validates a bake file: header, directory, INFO, LITE, STAB and their CRCs."""
+    try:
+        with _builtin_open(path, "rb") as f:
+            data = f.read()
+    except IsADirectoryError:
+        _fail(str(path), "cannot read (not a regular file?)")
+    except OSError:
+        _fail(str(path), "cannot open")
+    return File(data, str(path))
+
+
+def open_memory(data, name):
+    """Like open(), over bytes in memory; `name` names them in messages."""
+    return File(bytes(data), name)
+
+
+class File:
+    def __init__(self, data, name):
+        self.data = memoryview(data)
+        self.name = name
+        self.header = Header()
+        self._parse()
+
+    # -- the header, the directory and the small sections --
+    def _parse(self):
+        nm, h, data = self.name, self.header, self.data
+        h.file_bytes = len(data)
+        if h.file_bytes == 0:
+            _fail(nm, "empty file (not a Meridian bake file)")
+        first = min(h.file_bytes, FIXED_HEADER_BYTES)
+        k = min(first, 8)
+        if bytes(data[:k]) != MAGIC[:k]:
+            _fail(nm, 'not a Meridian bake file (bad magic; expected "MRDNBAKE")')
+        if first < 12:
+            _fail(nm, "truncated: ", h.file_bytes, " bytes, the magic and version alone are 12")
+        fr = _Bytes(data[:first], nm, 0)
+        fr.str(8, "magic")
+        h.version = fr.u32("version")
+        if h.version == 1:
+            _fail(nm, "re-bake: version 1 is no longer read (this reader reads version ",
+                  VERSION, ")")
+        if h.version != VERSION:
+            _fail(nm, "unsupported bake file version ", h.version,
+                  " (this reader reads version ", VERSION, ")")
+        if first < FIXED_HEADER_BYTES:
+            _fail(nm, "truncated: ", h.file_bytes, " bytes, the fixed header alone is ",
+                  FIXED_HEADER_BYTES)
+        h.header_bytes = fr.u32("header size")
+        declared = fr.u64("file size")
+        count = fr.u32("section count")
+        fr.u32("reserved")
+        if count < 4 or count > MAX_SECTIONS:
+            _fail(nm, "section count ", count, " is out of range [4, ", MAX_SECTIONS, "]")
+        if h.header_bytes != FIXED_HEADER_BYTES + count * SECTION_ENTRY_BYTES + 4:
+            _fail(nm, "header size ", h.header_bytes, " does not match ", count, " sections")
+        if declared != h.file_bytes:
+            if declared > h.file_bytes:
+                _fail(nm, "truncated: the header says ", declared, " bytes, the file has ",
+                      h.file_bytes)
+            _fail(nm, h.file_bytes - declared, " unexpected bytes after the end of the bake (",
+                  declared, " bytes)")
+        if h.file_bytes < h.header_bytes:
+            _fail(nm, "truncated: the header needs ", h.header_bytes, " bytes, the file has ",
+                  h.file_bytes)
+        head = data[:h.header_bytes]
+        stored = struct.unpack("<I", head[h.header_bytes - 4:])[0]
+        crc = crc32(head[:h.header_bytes - 4])
+        if crc != stored:
+            _fail(nm, "header is corrupt: CRC-32 %08x, stored %08x" % (crc, stored))
+        self._parse_directory(head, count)
+        info, lights, table = h.sections[0], h.sections[1], h.sections[2]
+        small_max = INFO_FIXED_BYTES + 4 * MAX_TIMES + 2 * MAX_STRING_BYTES
+        if info.bytes > small_max:
+            _fail(nm, "section INFO is too large (", info.bytes, " bytes)")
+        self._parse_info(self._read_section(info), info)
+        if lights.bytes != h.time_count() * LIGHT_RECORD_BYTES:
+            _fail(nm, "section LITE has ", lights.bytes, " bytes, ",
+                  h.time_count() * LIGHT_RECORD_BYTES, " expected for ", h.time_count(),
+                  " baked times")
+        self._parse_lights(self._read_section(lights), lights)
+        if table.bytes % SECTOR_ENTRY_BYTES != 0 or table.bytes // SECTOR_ENTRY_BYTES > MAX_SECTORS:
+            _fail(nm, "section STAB has ", table.bytes, " bytes, not a valid sector table")
+        self._parse_sector_table(self._read_section(table), table)
+
+    def _parse_directory(self, head, count):
+        nm, h = self.name, self.header
+        dr = _Bytes(head[FIXED_HEADER_BYTES:h.header_bytes - 4], nm, FIXED_HEADER_BYTES)
+        expected = (h.header_bytes + 7) & ~7
+        for _ in range(count):
+            s = Section(dr.u32("section tag"), dr.u32("section flags"), dr.u64("section offset"),
+                        dr.u64("section size"), dr.u32("section CRC"))
+            dr.u32("reserved")
+            t = tag_name(s.tag)
+            if s.flags & ~SECTION_REQUIRED:
+                _fail(nm, "section ", t, ": unknown flags ", s.flags)
+            if any(o.tag == s.tag for o in h.sections):
+                _fail(nm, "section ", t, " appears twice")
+            if s.offset != expected:
+                _fail(nm, "section ", t, " starts at ", s.offset, ", ", expected, " expected")
+            if s.bytes > h.file_bytes - min(h.file_bytes, s.offset):
+                _fail(nm, "truncated: section ", t, " needs ", s.bytes, " bytes at offset ",
+                      s.offset, ", the file has ", h.file_bytes)
+            if s.tag not in KNOWN_TAGS and (s.flags & SECTION_REQUIRED):
+                _fail(nm, "section ", t, " is required but not understood by this reader")
+            expected = (s.offset + s.bytes + 7) & ~7
+            h.sections.append(s)
+        end = h.sections[-1].offset + h.sections[-1].bytes
+        if end != h.file_bytes:
+            _fail(nm, "the sections end at byte ", end, ", the file has ", h.file_bytes)
+        for k, want in enumerate((TAG_INFO, TAG_LITE, TAG_STAB, TAG_SDAT)):
+            if h.sections[k].tag != want:
+                _fail(nm, "section ", k, " is ", tag_name(h.sections[k].tag), ", ",
+                      tag_name(want), " expected")
+
+    def _read_section(self, s):
+        b = self.data[s.offset:s.offset + s.bytes]
+        crc = crc32(b)
+        if crc != s.crc:
+            _fail(self.name, "section %s is corrupt: CRC-32 %08x, the directory says %08x"
+                  % (tag_name(s.tag), crc, s.crc))
+        return b
+
+    def _parse_info(self, b, s):
+        nm, h = self.name, self.header
+        r = _Bytes(b, nm, s.offset)
+        w, loc, st, g = h.world, h.location, h.settings, h.grid
+        w.content_hash = r.u64("content hash")
+        w.seed = r.u32("town seed")
+        w.size = r.f32("town size")
+        loc.latitude_deg = r.f64("latitude")
+        loc.longitude_deg = r.f64("longitude")
+        loc.timezone_hours = r.f64("time zone")
+        loc.year = r.i32("year")
+        loc.month = r.i32("month")
+        loc.day = r.i32("day")
+        placement = r.u32("placement")
+        if placement > PLACEMENT_GRID:
+            _fail(nm, "unknown placement ", placement)
+        st.placement = placement
+        st.spacing = r.f32("spacing")
+        st.sector_probes = r.u32("probes per sector")
+        st.probe_height = r.f32("probe height")
+        st.face_resolution = r.u32("face resolution")
+        st.capture_distance = r.f32("capture distance")
+        st.shadow_texel = r.f32("shadow texel")
+        st.ambient = r.f32("ambient")
+        st.irradiance_max = r.f32("irradiance range")
+        st.encoding_curve = r.u32("encoding curve")
+        st.bounces = r.u32("bounces")
+        st.basis = r.u32("basis")
+        g.origin_x = r.f32("grid origin x")
+        g.origin_y = r.f32("grid origin y")
+        g.sectors_x = r.u32("sectors in x")
+        g.sectors_y = r.u32("sectors in y")
+        times = r.u32("time count")
+        kind_len = r.u32("kind length")
+        path_len = r.u32("path length")
+        for _ in range(5):
+            r.u32("reserved")
+        if times > MAX_TIMES:
+            _fail(nm, times, " baked times, at most ", MAX_TIMES)
+        if kind_len > MAX_STRING_BYTES or path_len > MAX_STRING_BYTES:
+            _fail(nm, "world kind or path length out of range")
+        st.times = [r.f32("baked time") for _ in range(times)]
+        w.kind = r.str(kind_len, "world kind")
+        w.path = r.str(path_len, "world path")
+        if r.left() != 0:
+            _fail(nm, "section INFO has ", r.left(), " bytes too many")
+        validate_settings(st, nm)
+        validate_identity(w, loc, g, st, nm)
+
+    def _parse_lights(self, b, s):
+        h = self.header
+        r = _Bytes(b, self.name, s.offset)
+        for t in range(h.time_count()):
+            hour = r.f32("light hour")
+            d = (r.f32("light direction"), r.f32("light direction"), r.f32("light direction"))
+            l = TimeLight(hour, d, r.u32("light kind"), r.f32("light intensity scale"),
+                          r.f32("light sun weight"))
+            r.u32("reserved")
+            validate_light(l, h.settings.times[t], self.name)
+            h.lights.append(l)
+
+    def _parse_sector_table(self, b, s):
+        nm, h = self.name, self.header
+        count = len(b) // SECTOR_ENTRY_BYTES
+        if count > h.grid.sectors_x * h.grid.sectors_y:
+            _fail(nm, count, " sectors in a ", h.grid.sectors_x, " x ", h.grid.sectors_y, " grid")
+        data = h.sections[3]
+        block = h.sector_bytes()
+        if data.bytes != count * block:
+            _fail(nm, "section SDAT has ", data.bytes, " bytes, ", count * block,
+                  " expected for ", count, " sectors")
+        r = _Bytes(b, nm, s.offset)
+        for k in range(count):
+            e = SectorEntry(r.i32("sector index"), r.i32("sector index"), r.u64("sector offset"),
+                            r.u32("sector size"), r.u32("sector CRC"))
+            if e.i < 0 or e.j < 0 or e.i >= h.grid.sectors_x or e.j >= h.grid.sectors_y:
+                _fail(nm, "sector (", e.i, ", ", e.j, ") is outside the ", h.grid.sectors_x,
+                      " x ", h.grid.sectors_y, " grid")
+            if k > 0:
+                p = h.sectors[k - 1]
+                if not (p.j < e.j or (p.j == e.j and p.i < e.i)):
+                    _fail(nm, "sector table is not sorted by (j, i) at (", e.i, ", ", e.j, ")")
+            if e.bytes != block:
+                _fail(nm, "sector (", e.i, ", ", e.j, ") has ", e.bytes, " bytes, ", block,
+                      " expected")
+            if e.offset != data.offset + k * block:
+                _fail(nm, "sector (", e.i, ", ", e.j, ") starts at ", e.offset, ", ",
+                      data.offset + k * block, " expected")
+            h.sectors.append(e)
+            h._index[(e.i, e.j)] = k
+
+    # -- sectors and maps --
+    def read_sector(self, index):
+        """Sector `index` (into header.sectors), CRC-checked and validated."""
+        nm, h = self.name, self.header
+        if not (0 <= index < len(h.sectors)):
+            _fail(nm, "sector ", index, " does not exist (", len(h.sectors), " sectors)")
+        e = h.sectors[index]
+        b = self.data[e.offset:e.offset + e.bytes]
+        where = "sector (%d, %d)" % (e.i, e.j)
+        crc = crc32(b)
+        if crc != e.crc:
+            _fail(nm, where, ": is corrupt: CRC-32 %08x, the table says %08x" % (crc, e.crc))
+        n = h.settings.sector_probes
+        tex = h.sector_texture_bytes()
+        r = _Bytes(b[tex:], nm, e.offset + tex)
+        columns_x, columns_y = h.grid.sectors_x * n, h.grid.sectors_y * n
+        probes = []
+        for p in range(n * n):
+            z = r.f32("probe height")
+            state = r.u8("probe state")
+            dx = struct.unpack("<b", bytes([r.u8("probe link")]))[0]
+            dy = struct.unpack("<b", bytes([r.u8("probe link")]))[0]
+            reserved = r.u8("probe reserved byte")
+            probe = "%s probe %d" % (where, p)
+            if state > PROBE_REPLACED:
+                _fail(nm, probe, ": unknown state ", state)
+            if reserved != 0:
+                _fail(nm, probe, ": reserved byte is ", reserved, ", not 0")
+            if not math.isfinite(z) or abs(z) > MAX_ABS_COORDINATE:
+                _fail(nm, probe, ": height ", _num(z), " is out of range")
+            if state == PROBE_EMPTY and (z != 0.0 or dx or dy):
+                _fail(nm, probe, ": an empty probe has height and link 0")
+            if state != PROBE_REPLACED and (dx or dy):
+                _fail(nm, probe, ": only a replaced probe has a link")
+            if state == PROBE_REPLACED:
+                if dx == 0 and dy == 0:
+                    _fail(nm, probe, ": replaced probe links to itself")
+                gx, gy = e.i * n + p % n + dx, e.j * n + p // n + dy
+                if gx < 0 or gy < 0 or gx >= columns_x or gy >= columns_y:
+                    _fail(nm, probe, ": link (", dx, ", ", dy, ") points outside the grid")
+            probes.append(ProbeRecord(z, state, dx, dy))
+        return SectorData(e.i, e.j, bytes(b[:tex]), probes, n)
+
+    def verify_all_sectors(self):
+        """Checks every sector's CRC and records (one sector in memory at a time)."""
+        for i in range(len(self.header.sectors)):
+            self.read_sector(i)
+
+    def read_grid(self, t):
+        """A height map section (TAG_WAOM, TAG_RAIN) as a HeightGrid, or None when absent."""
+        s = self.header.section(t)
+        if s is None:
+            return None
+        b = self._read_section(s)
+        what = self.name + ": section " + tag_name(t)
+        r = _Bytes(b, what, s.offset)
+        g = HeightGrid()
+        g.width, g.height, g.channels = r.u32("width"), r.u32("height"), r.u32("channels")
+        g.origin_x, g.origin_y = r.f32("origin x"), r.f32("origin y")
+        g.texel_size, g.min_z = r.f32("texel size"), r.f32("minimum height")
+        r.u32("reserved")
+        _check_range(what, "width", g.width, 1, MAX_GRID_SIDE)
+        _check_range(what, "height", g.height, 1, MAX_GRID_SIDE)
+        _check_range(what, "channels", g.channels, 1, 4)
+        _check_range(what, "origin x", g.origin_x, -MAX_ABS_COORDINATE, MAX_ABS_COORDINATE)
+        _check_range(what, "origin y", g.origin_y, -MAX_ABS_COORDINATE, MAX_ABS_COORDINATE)
+        _check_range(what, "texel size", g.texel_size, 1e-3, 1e4, " m")
+        _check_range(what, "minimum height", g.min_z, -MAX_ABS_COORDINATE, MAX_ABS_COORDINATE)
+        count = g.width * g.height * g.channels
+        if count > MAX_GRID_TEXELS:
+            _fail(what, "too many texels")
+        if r.left() != count * 4:
+            _fail(what, "holds ", r.left(), " bytes of values, ", count * 4, " expected")
+        g.values = list(struct.unpack("<%df" % count, r._take(count * 4, "height")))
+        for i, v in enumerate(g.values):
+            if not math.isfinite(v):
+                _fail(what, "height ", i, " is not finite")
+        return g
+
+
+# ---- Evaluation (docs/bake-format.md, "Evaluating a probe") ----
+def decode_irradiance(q):
+    """Byte q -> normalized irradiance, E = 2 (q / 255)^2, in single precision as the C++ reader
+    (u = q / 255 rounded, then 2 u u)."""
+    u = f32(q / 255.0)
+    return f32(f32(2.0 * u) * u)
+
+
+def time_blend(times, hour):
+    """(lo, hi, t): the baked times around `hour` and the weight of hi (encoding.h timeBlend)."""
+    count = len(times)
+    if count <= 1:
+        return 0, 0, 0.0
+    hour = f32(hour)
+    h = f32(hour - 24.0 * math.floor(hour / 24.0))
+    if h >= 24.0:
+        h = 0.0
+    lo = -1
+    for i, t in enumerate(times):
+        if t <= h:
+            lo = i
+    if lo < 0 or lo == count - 1:
+        rlo, rhi = count - 1, 0
+        span = f32(times[0] + 24.0 - times[count - 1])
+        since = f32(h - times[count - 1])
+        if since < 0.0:
+            since = f32(since + 24.0)
+    else:
+        rlo, rhi = lo, lo + 1
+        span = f32(times[lo + 1] - times[lo])
+        since = f32(h - times[lo])
+    t = min(max(f32(since / span), 0.0), 1.0) if span > 0.0 else 0.0
+    return rlo, rhi, t
+
+
+# The 4 basis directions (shaders/shared/basis.h, docs/probe-basis.md), as single floats.
+BASIS = tuple(tuple(f32(c) for c in d) for d in (
+    (0.81649658, 0.0, 0.57735027), (-0.40824829, 0.70710678, 0.57735027),
+    (-0.40824829, -0.70710678, 0.57735027), (0.0, 0.0, -1.0)))
+
+
+def _dot3(a, b):
+    return f32(f32(f32(a[0] * b[0]) + f32(a[1] * b[1])) + f32(a[2] * b[2]))
+
+
+def basis_weights(n):
+    """w_i = max(n . b_i, 0)^2 / sum_j (basis.h basisWeights)."""
+    w = [max(_dot3(n, b), 0.0) for b in BASIS]
+    w = [f32(x * x) for x in w]
+    total = f32(f32(f32(w[0] + w[1]) + w[2]) + w[3])
+    d = max(total, f32(1e-8))
+    return [f32(x / d) for x in w]
+
+
+def reconstruct(normal, basis):
+    """Irradiance for a unit normal from the 4 basis irradiances basis[i] = (R, G, B)."""
+    n = tuple(f32(c) for c in normal)
+    w = basis_weights(n)
+    out = []
+    for c in range(3):
+        acc = f32(w[0] * basis[0][c])
+        for i in (1, 2, 3):
+            acc = f32(acc + f32(w[i] * basis[i][c]))
+        out.append(acc)
+    return tuple(out)
+
+
+def denormalize(normalized, light):
+    """irradiance = normalized x light (the main light's RGB colour x intensity)."""
+    return tuple(f32(normalized[c] * light[c]) for c in range(3))
+
+
+class SampleSettings:
+    """The renderer's defaults (mbake.h SampleSettings)."""
+
+    def __init__(self, height_fade_start=3.0, height_fade_end=8.0, confidence_scale=2.0,
+                 neutral=(0.06, 0.06, 0.06), cache_sectors=DEFAULT_CACHE_SECTORS):
+        self.height_fade_start, self.height_fade_end = height_fade_start, height_fade_end
+        self.confidence_scale, self.neutral = confidence_scale, neutral
+        self.cache_sectors = cache_sectors
+
+
+class Sample:
+    def __init__(self, basis, normalized, weight, confidence):
+        self.basis, self.normalized, self.weight, self.confidence = (
+            basis, normalized, weight, confidence)
+
+    def irradiance(self, light):
+        return denormalize(self.normalized, light)
+
+
+def _mix(a, b, t):
+    return f32(f32(a * f32(1.0 - t)) + f32(b * t))
+
+
+class Sampler:
+    """Evaluates the bake as the renderer's probe GI does without the camera fade; keeps the
+    `cache_sectors` most recently used sectors decoded."""
+
+    def __init__(self, file, settings=None):
+        self.file = file
+        self.settings = settings or SampleSettings()
+        if self.settings.cache_sectors < 1:
+            _fail(file.name, "sampler cache of 0 sectors (at least 1 is needed)")
+        self._cache = {}  # index -> SectorData, in use order (dicts keep insertion order)
+
+    def cached_sectors(self):
+        return len(self._cache)
+
+    def _sector(self, index):
+        if index in self._cache:
+            s = self._cache.pop(index)
+        else:
+            s = self.file.read_sector(index)
+            if len(self._cache) >= self.settings.cache_sectors:
+                del self._cache[next(iter(self._cache))]  # the least recently used
+        self._cache[index] = s
+        return s
+
+    def _column(self, gx, gy):
+        h = self.file.header
+        n = h.settings.sector_probes
+        if gx < 0 or gy < 0:
+            return None, None
+        si, sj = gx // n, gy // n
+        if si >= h.grid.sectors_x or sj >= h.grid.sectors_y:
+            return None, None
+        index = h.find_sector(si, sj)
+        if index < 0:
+            return None, None
+        sec = self._sector(index)
+        return sec, sec.probes[(gy - sj * n) * n + (gx - si * n)]
+
+    def sample(self, position, hour, normal):
+        h = self.file.header
+        st = self.settings
+        n = h.settings.sector_probes
+        p = tuple(f32(c) for c in position)
+        lo, hi, t = time_blend(h.settings.times, hour)
+        sp = h.settings.spacing
+        gxf = f32(f32(f32(p[0] - h.grid.origin_x) / sp) - 0.5)
+        gyf = f32(f32(f32(p[1] - h.grid.origin_y) / sp) - 0.5)
+        gx0, gy0 = math.floor(gxf), math.floor(gyf)
+        fx, fy = f32(gxf - gx0), f32(gyf - gy0)
+        sums = [[0.0] * 4 for _ in range(3)]
+        sum_w = 0.0
+        fade_start, fade_end = f32(st.height_fade_start), f32(st.height_fade_end)
+        ph = h.settings.probe_height
+        for k in range(4):
+            gx, gy = gx0 + (k & 1), gy0 + (k >> 1)
+            sec, rec = self._column(gx, gy)
+            if sec is None or rec.state == PROBE_EMPTY:
+                continue
+            wx = fx if k in (1, 3) else f32(1.0 - fx)
+            wy = fy if k >= 2 else f32(1.0 - fy)
+            dz = abs(f32(p[2] - f32(rec.z - ph)))
+            ls = min(max(f32(f32(dz - fade_start) / max(f32(fade_end - fade_start), f32(1e-6))),
+                         0.0), 1.0)
+            w = f32(f32(wx * wy) * f32(1.0 - ls))
+            if w <= 0.0:
+                continue
+            u, v = gx % n, gy % n
+            for c in range(3):
+                a = sector_texel_offset(n, u, v, c, lo)
+                b = sector_texel_offset(n, u, v, c, hi)
+                for i in range(4):
+                    value = _mix(decode_irradiance(sec.texture[a + i]),
+                                 decode_irradiance(sec.texture[b + i]), t)
+                    sums[c][i] = f32(sums[c][i] + f32(value * w))
+            sum_w = f32(sum_w + w)
+        inv = f32(1.0 / sum_w) if sum_w > f32(1e-6) else 0.0
+        basis = [tuple(f32(sums[c][i] * inv) for c in range(3)) for i in range(4)]
+        e = reconstruct(normal, basis)
+        conf = min(max(f32(sum_w * f32(st.confidence_scale)), 0.0), 1.0)
+        neutral = tuple(f32(x) for x in st.neutral)
+        normalized = tuple(_mix(neutral[c], e[c], conf) for c in range(3))
+        return Sample(basis, normalized, sum_w, conf)

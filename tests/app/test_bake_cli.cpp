@@ -311,7 +311,7 @@ TEST_F(BakeCli, ExportBc6hKeepsRelativeError) {
         // Issue 16 asks for a 95th percentile <= 3 %; single-region BC6H cannot reach it on
         // this bake (docs/export.md, "What BC6H cannot do": a 4x4 block of neighbouring probes
         // spans several octaves, 16 levels give steps of range / 15). This bound holds what the
-        // encoder reaches (10.1 % here) so that a regression fails; BC3 was at 44 %.
+        // encoder reaches (10.8 % here) so that a regression fails; BC3 was at 44 %.
         EXPECT_LE(p50, 0.02);
         EXPECT_LE(p95, 0.12);
         // The manifest's summary is the same measurement.

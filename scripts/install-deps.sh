@@ -16,6 +16,7 @@ packages=(
   assimp-testmodels
   clang libclang-rt-14-dev
   python3
+  chromium
 )
 
 missing=()

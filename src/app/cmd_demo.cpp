@@ -242,7 +242,8 @@ void Demo::renderGiPairs() {
         gi.enabled = true;
         const runtime::FrameOutput on = render(cam.camera, hour, "clear", plan_.pair, true);
         gi.enabled = false;
-        const runtime::FrameOutput off = render(cam.camera, hour, "clear", plan_.pair, false);
+        // Layers on for the HDR image: the report shows the difference of the two (bake_report.h).
+        const runtime::FrameOutput off = render(cam.camera, hour, "clear", plan_.pair, true);
         gi.enabled = true;
         const runtime::FrameLayers& L = *on.layers;
         double ind = 0.0, all = 0.0;
@@ -273,6 +274,8 @@ void Demo::renderGiPairs() {
         logInfo("demo: GI pair {} {}: probe GI is {:.1f} % of the light on the geometry; "
                 "mean |on - off| {:.2f} / 255",
                 cam.name, hourLabel(hour), 100.0 * p.indirectShare, p.meanDiff);
+        p.onHdr = on.combined;
+        p.offHdr = off.combined;
         giPairs_.push_back(p);
     }
     phase(fmt::format("GI on/off pairs ({})", plan_.giViews.size()), secondsSince(t0));

@@ -133,6 +133,9 @@ class Demo {
     void reportHero(HtmlReport& r);
     void reportViews(HtmlReport& r);
     void reportGi(HtmlReport& r);
+    // The sections shared with `meridian report` (bake_report.h): light over the day, the
+    // irradiance maps, the Monte Carlo check. Returns the check's figures for report.json.
+    nlohmann::json reportLight(HtmlReport& r);
     void reportPlacement(HtmlReport& r, const PlacementMap& map);
     void reportBake(HtmlReport& r);
     struct MemoryFigures {
@@ -141,7 +144,7 @@ class Demo {
     MemoryFigures reportMemory(HtmlReport& r);
     double reportTimings(HtmlReport& r, Clock::time_point t0);
     void writeReportJson(const HtmlReport& r, const PlacementMap& map, const MemoryFigures& m,
-                         double total);
+                         double total, const nlohmann::json& accuracy);
 
     DemoOptions opts_;
     Plan plan_;
@@ -170,6 +173,7 @@ class Demo {
         std::string off, on, indirect;
         double indirectShare = 0.0; // probe GI / combined light, luminance over the geometry
         double meanDiff = 0.0;      // mean |on - off| of the 8-bit images, all channels
+        ImageF onHdr, offHdr;       // the combined HDR frames, for the difference image
     };
     std::vector<GiPair> giPairs_;
     std::string stripFile_;

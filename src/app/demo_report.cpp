@@ -1,6 +1,8 @@
 #include "app/demo_report.h"
 
+#include "app/bake_report.h"
 #include "app/demo.h"
+#include "app/svg_chart.h"
 #include "core/error.h"
 #include "core/file.h"
 #include "core/progress.h"
@@ -111,8 +113,19 @@ svg text { font-family: system-ui, sans-serif; font-size: 12px; fill: #1d1d1f; }
 } // namespace
 
 std::string barChartSvg(const std::vector<Bar>& bars, const std::string& unit, int width) {
-    const int rowH = 22, labelW = 190, valueW = 150, top = 6;
-    const int barW = std::max(60, width - labelW - valueW);
+    // The label and value columns are as wide as their widest text (textWidthEstimate never
+    // under-estimates), and the chart grows rather than clip one ("ake (navmesh + bake + write)").
+    const int rowH = 22, top = 6;
+    double widestLabel = 0.0, widestValue = 0.0;
+    for (const Bar& b : bars) {
+        widestLabel = std::max(widestLabel, textWidthEstimate(b.label));
+        std::string value = formatValue(b.value, unit);
+        if (!b.note.empty()) value += "  " + b.note;
+        widestValue = std::max(widestValue, textWidthEstimate(value));
+    }
+    const int labelW = int(std::ceil(widestLabel)) + 12, valueW = int(std::ceil(widestValue)) + 10;
+    width = std::max(width, labelW + valueW + 60);
+    const int barW = width - labelW - valueW;
     double maxV = 0.0;
     for (const Bar& b : bars) maxV = std::max(maxV, b.value);
     if (maxV <= 0.0) maxV = 1.0;
@@ -215,7 +228,7 @@ std::string HtmlReport::figure(const std::filesystem::path& relative, const std:
     const std::string rel = relative.generic_string();
     images_.push_back(rel);
     std::string src;
-    if (bytes <= embedLimit_) {
+    if (bytes <= embedLimit_ || inlineOnly_) {
         src = "data:image/png;base64," + base64Encode(readFile(file));
         ++embedded_;
     } else {
@@ -223,8 +236,10 @@ std::string HtmlReport::figure(const std::filesystem::path& relative, const std:
     }
     const std::string style =
         displayWidth > 0 ? fmt::format(" style=\"width:{}px\"", displayWidth) : std::string();
-    std::string s = "<figure" + style + "><a href=\"" + htmlEscape(rel) + "\"><img src=\"" + src +
-                    "\" alt=\"" + htmlEscape(caption) + "\" loading=\"lazy\"></a>";
+    const std::string img =
+        "<img src=\"" + src + "\" alt=\"" + htmlEscape(caption) + "\" loading=\"lazy\">";
+    std::string s = "<figure" + style + ">" +
+                    (inlineOnly_ ? img : "<a href=\"" + htmlEscape(rel) + "\">" + img + "</a>");
     if (!caption.empty()) s += "<figcaption>" + htmlEscape(caption) + "</figcaption>";
     s += "</figure>";
     return s;
@@ -257,12 +272,27 @@ void Demo::writeReport(const PlacementMap& map) {
     reportHero(r);
     reportViews(r);
     reportGi(r);
+    const nlohmann::json accuracy = reportLight(r);
     reportPlacement(r, map);
     reportBake(r);
     const MemoryFigures memory = reportMemory(r);
     const double total = reportTimings(r, t0);
     writeFileAtomic(dir_ / "index.html", r.html());
-    writeReportJson(r, map, memory, total);
+    writeReportJson(r, map, memory, total, accuracy);
+}
+
+nlohmann::json Demo::reportLight(HtmlReport& r) {
+    const probes::Bake& b = *bake_.bake;
+    std::vector<const WeatherPreset*> weathers;
+    for (const std::string& w : plan_.weathers) weathers.push_back(&weather(w));
+    reportLightOverDay(r, b, weathers);
+    reportIrradianceMaps(r, b, dir_, nullptr);
+    const bake::BakeScene scene{
+        &world_.town.world, world_.flat.get(), world_.rays.get(), nullptr, {}};
+    // The quick run checks a handful of probes with few samples: seconds, for the tests.
+    return reportAccuracy(r, b, scene,
+                          plan_.quick ? AccuracyOptions{.probes = 6, .samples = 256}
+                                      : AccuracyOptions{.probes = 24, .samples = 1024});
 }
 
 void Demo::reportHead(HtmlReport& r) {
@@ -323,8 +353,12 @@ void Demo::reportViews(HtmlReport& r) {
             const auto& list = views_[w][cam.name];
             const int cols = int(std::min<size_t>(5, list.size()));
             std::string cells;
-            for (const auto& [hour, file] : list)
-                cells += r.figure(file, fmt::format("{} {}", hourLabel(hour), w));
+            // Hours between the baked ones say so: the probes there are the runtime's blend.
+            for (const auto& [hour, file] : list) {
+                const std::string role = hourRole(*bake_.bake, hour);
+                cells += r.figure(file, fmt::format("{} {}{}", hourLabel(hour), w,
+                                                    role == "baked" ? "" : " (" + role + ")"));
+            }
             r.raw(fmt::format("<div class=\"grid\" style=\"grid-template-columns: repeat({}, "
                               "1fr)\">{}</div>\n",
                               cols, cells));
@@ -357,7 +391,8 @@ void Demo::reportGi(HtmlReport& r) {
     r.heading("Probe GI on and off");
     r.paragraph("Each pair is the same frame with the probe term switched off (the neutral "
                 "constant everywhere) and on; the third picture is the probe term alone at four "
-                "times the exposure.");
+                "times the exposure. The difference images under the pairs show what the probes "
+                "add, on a scale with its legend.");
     for (const GiPair& p : giPairs_) {
         r.raw("<div class=\"grid\" style=\"grid-template-columns: repeat(3, 1fr)\">" +
               r.figure(p.off, fmt::format("{} {} clear, GI off", p.camera, hourLabel(p.hour))) +
@@ -368,6 +403,10 @@ void Demo::reportGi(HtmlReport& r) {
                                    100.0 * p.indirectShare, p.meanDiff)) +
               "</div>\n");
     }
+    std::vector<GiView> views;
+    for (const GiPair& p : giPairs_)
+        views.push_back({fmt::format("{} {}", p.camera, hourLabel(p.hour)), p.onHdr, p.offHdr});
+    reportGiDifference(r, views, dir_);
 
     // ---- Time-lapse ----
     r.heading("Time-lapse");
@@ -533,7 +572,7 @@ double Demo::reportTimings(HtmlReport& r, Clock::time_point t0) {
 }
 
 void Demo::writeReportJson(const HtmlReport& r, const PlacementMap& map, const MemoryFigures& m,
-                           double total) {
+                           double total, const nlohmann::json& accuracy) {
     const probes::Bake& b = *bake_.bake;
     const PlacementCounts& c = map.counts;
     // A machine-readable summary beside the page (tests and scripts read it).
@@ -552,6 +591,7 @@ void Demo::writeReportJson(const HtmlReport& r, const PlacementMap& map, const M
                    {"gpu_resident_sector_texture_bytes", m.atlasTex},
                    {"gpu_resident_probe_record_bytes", m.atlasInfo},
                    {"probes", m.stored}};
+    j["accuracy"] = accuracy;
     j["device"] = device_;
     j["frames"] = totals_.frames;
     j["seconds"] = total;

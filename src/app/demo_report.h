@@ -34,6 +34,9 @@ class HtmlReport {
     // `dir` is the folder the page is written into; image paths are relative to it. Images whose
     // file is at most `embedLimitBytes` are embedded.
     HtmlReport(std::filesystem::path dir, std::string title, uintmax_t embedLimitBytes = 96 * 1024);
+    // Every image embedded and none linked: one file that holds everything (`meridian report`),
+    // whose picture files may be deleted once html() is made.
+    void embedEverything() { inlineOnly_ = true; }
 
     // A heading (text escaped). Level-2 headings get an id (from the text) and a line in the
     // table of contents, which contents() places.
@@ -65,6 +68,7 @@ class HtmlReport {
     std::vector<std::string> images_;
     std::vector<std::pair<std::string, std::string>> toc_; // id, text
     size_t embedded_ = 0;
+    bool inlineOnly_ = false;
 };
 
 } // namespace meridian::app

@@ -8,6 +8,7 @@
 #include "core/log.h"
 #include "core/weather.h"
 #include "gfx/gfx.h"
+#include "gfx/renderdoc.h"
 #include "probes/bakefile.h"
 #include "runtime/output.h"
 #include "runtime/renderer.h"
@@ -48,6 +49,7 @@ struct RenderOptions {
     bool rain = true;
     std::string rainPath; // "" = the default (docs/rain.md)
     bool validation = false;
+    std::string renderdoc; // --renderdoc-capture FILE.rdc
 };
 
 VkExtent2D parseResolution(const std::string& text) {
@@ -71,6 +73,14 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     checkOutputFile(o.exr, "--exr");
     checkOutputFile(o.stats, "--stats");
     checkOutputFolder(o.layers, "--layers");
+    checkOutputFile(o.renderdoc, "--renderdoc-capture");
+    if (!o.renderdoc.empty() && std::filesystem::path(o.renderdoc).extension() != ".rdc")
+        throw CLI::ValidationError("--renderdoc-capture",
+                                   fmt::format("'{}' must end in .rdc", o.renderdoc));
+    // RenderDoc hooks Vulkan through its layer: loaded before the instance exists
+    // (gfx/renderdoc.h).
+    std::unique_ptr<gfx::RenderDocCapture> capture;
+    if (!o.renderdoc.empty()) capture = gfx::RenderDocCapture::load();
 
     // Every sector is checked before anything is rendered, not only those the camera streams: a
     // damaged file is refused whole (one sector in memory at a time, mbake.h).
@@ -98,7 +108,18 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     settings.frame.rain.enabled = o.rain;
     if (!o.rainPath.empty()) settings.frame.rain.path = render::parseRainRenderPath(o.rainPath);
     settings.probes.enabled = o.gi;
-    gfx::ContextPtr ctx = gfx::createContext({.validation = o.validation});
+    gfx::ContextDesc desc{.validation = o.validation};
+    // The capture reads pass by pass: every timer scope is a debug label (gfx/timer.h).
+    if (capture) desc.instanceExtensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    gfx::ContextPtr ctx;
+    try {
+        ctx = gfx::createContext(desc);
+    } catch (const Error& e) {
+        if (!capture) throw;
+        // RenderDoc's layer sits between the program and the driver and may offer less than the
+        // driver does (Debian's RenderDoc 1.24 on lavapipe reports Vulkan 1.2: docs/renderer.md).
+        fail("renderdoc: with RenderDoc's capture layer active, {}", e.what());
+    }
     auto renderer = runtime::Renderer::create(*ctx, world, std::move(source), settings);
 
     runtime::FrameRequest request;
@@ -118,7 +139,9 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     warmUp.layers = false;
     warmUp.readHdr = false;
     for (uint32_t f = 1; f < o.frames; ++f) renderer->renderFrame(request, warmUp);
+    if (capture) capture->start(ctx->instance);
     const runtime::FrameOutput frame = renderer->renderFrame(request, options);
+    if (capture) capture->end(ctx->instance, o.renderdoc);
     if (o.validation && gfx::validationMessageCount(*ctx) != 0)
         fail("render: the validation layer reported {} message(s)",
              gfx::validationMessageCount(*ctx));
@@ -223,6 +246,9 @@ MERIDIAN_COMMAND(
             ->check(CLI::IsMember({"gs", "instanced"}));
         cmd.add_flag("--validation", o->validation,
                      "Enable the Vulkan validation layer; any message is an error");
+        cmd.add_option("--renderdoc-capture", o->renderdoc,
+                       "Capture the (last) frame with RenderDoc into FILE.rdc (needs RenderDoc's "
+                       "library, Debian: librenderdoc)");
         return [o, scene] { return runRender(*o, scene->count() > 0); };
     });
 

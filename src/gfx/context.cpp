@@ -174,6 +174,10 @@ VkInstance createInstance(bool validation, bool* debugUtils,
     std::vector<const char*> layers;
     std::vector<const char*> extensions;
     for (const std::string& e : extraExtensions) extensions.push_back(e.c_str());
+    // Debug utils come with validation, or when asked for (a RenderDoc capture: labels and names).
+    const bool askedDebugUtils =
+        std::any_of(extraExtensions.begin(), extraExtensions.end(),
+                    [](const std::string& e) { return e == VK_EXT_DEBUG_UTILS_EXTENSION_NAME; });
     if (validation) {
         uint32_t count = 0;
         VK_CHECK(vkEnumerateInstanceLayerProperties(&count, nullptr));
@@ -187,12 +191,12 @@ VkInstance createInstance(bool validation, bool* debugUtils,
                  "(Debian: vulkan-validationlayers)",
                  kValidationLayer);
         layers.push_back(kValidationLayer);
-        extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+        if (!askedDebugUtils) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
         // The validation layer provides it; VkValidationFeaturesEXT below belongs to it.
         if (synchronizationValidation)
             extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
     }
-    if (debugUtils) *debugUtils = validation;
+    if (debugUtils) *debugUtils = validation || askedDebugUtils;
 
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
     app.pApplicationName = "meridian";

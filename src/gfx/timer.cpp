@@ -9,6 +9,7 @@ GpuTimer createGpuTimer(Context& ctx, uint32_t maxScopes) {
     if (maxScopes == 0) fail("createGpuTimer: maxScopes is 0");
     GpuTimer timer;
     timer.capacity = maxScopes;
+    timer.labels = ctx.debugUtils;
     VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     info.queryType = VK_QUERY_TYPE_TIMESTAMP;
     info.queryCount = maxScopes * 2;
@@ -45,6 +46,11 @@ void timerBegin(VkCommandBuffer cmd, GpuTimer& timer, std::string_view name) {
     timer.names.emplace_back(name);
     timer.open = true;
     vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timer.pool, index * 2);
+    if (timer.labels) {
+        VkDebugUtilsLabelEXT label{VK_STRUCTURE_TYPE_DEBUG_UTILS_LABEL_EXT};
+        label.pLabelName = timer.names.back().c_str();
+        vkCmdBeginDebugUtilsLabelEXT(cmd, &label);
+    }
 }
 
 void timerEnd(VkCommandBuffer cmd, GpuTimer& timer) {
@@ -52,6 +58,7 @@ void timerEnd(VkCommandBuffer cmd, GpuTimer& timer) {
     uint32_t index = uint32_t(timer.names.size() - 1);
     timer.open = false;
     vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timer.pool, index * 2 + 1);
+    if (timer.labels) vkCmdEndDebugUtilsLabelEXT(cmd);
 }
 
 std::vector<std::pair<std::string, double>> timerResults(Context& ctx, const GpuTimer& timer) {

@@ -26,6 +26,9 @@ struct GpuTimer {
     std::vector<std::string> names;
     bool open = false;
     uint64_t validMask = ~0ull; // from the queue family's timestampValidBits
+    // Each scope is also a VK_EXT_debug_utils label of the same name (when the context enabled
+    // the extension: validation, or a RenderDoc capture), so a capture reads pass by pass.
+    bool labels = false;
 };
 
 GpuTimer createGpuTimer(Context& ctx, uint32_t maxScopes = 64);

@@ -18,6 +18,8 @@ packages=(
   assimp-testmodels
   clang libclang-rt-14-dev
   python3
+  chromium
+  librenderdoc librenderdoc-dev
 )
 
 missing=()

@@ -8,6 +8,7 @@
 #include "core/log.h"
 #include "core/weather.h"
 #include "gfx/gfx.h"
+#include "gfx/renderdoc.h"
 #include "probes/bakefile.h"
 #include "render/frame_memory.h"
 #include "runtime/output.h"
@@ -50,6 +51,7 @@ struct RenderOptions {
     std::string rainPath; // "" = the default (docs/rain.md)
     bool validation = false;
     std::string memoryLimit; // "" = half the physical memory
+    std::string renderdoc; // --renderdoc-capture FILE.rdc
 };
 
 VkExtent2D parseResolution(const std::string& text) {
@@ -74,6 +76,14 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     checkOutputFile(o.stats, "--stats");
     checkOutputFolder(o.layers, "--layers");
     const double limit = memoryLimitBytes(o.memoryLimit);
+    checkOutputFile(o.renderdoc, "--renderdoc-capture");
+    if (!o.renderdoc.empty() && std::filesystem::path(o.renderdoc).extension() != ".rdc")
+        throw CLI::ValidationError("--renderdoc-capture",
+                                   fmt::format("'{}' must end in .rdc", o.renderdoc));
+    // RenderDoc hooks Vulkan through its layer: loaded before the instance exists
+    // (gfx/renderdoc.h).
+    std::unique_ptr<gfx::RenderDocCapture> capture;
+    if (!o.renderdoc.empty()) capture = gfx::RenderDocCapture::load();
 
     runtime::RendererSettings settings;
     settings.frame.cascades.mapSize = o.shadowMapSize;
@@ -105,7 +115,18 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     auto world = std::make_shared<World>(tools::loadBakeWorld(source->world(), o.bake, requested));
     const WeatherPreset preset = loadWeather(o.weather);
 
-    gfx::ContextPtr ctx = gfx::createContext({.validation = o.validation});
+    gfx::ContextDesc desc{.validation = o.validation};
+    // The capture reads pass by pass: every timer scope is a debug label (gfx/timer.h).
+    if (capture) desc.instanceExtensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    gfx::ContextPtr ctx;
+    try {
+        ctx = gfx::createContext(desc);
+    } catch (const Error& e) {
+        if (!capture) throw;
+        // RenderDoc's layer sits between the program and the driver and may offer less than the
+        // driver does (Debian's RenderDoc 1.24 on lavapipe reports Vulkan 1.2: docs/renderer.md).
+        fail("renderdoc: with RenderDoc's capture layer active, {}", e.what());
+    }
     auto renderer = runtime::Renderer::create(*ctx, world, std::move(source), settings);
 
     runtime::FrameRequest request;
@@ -130,7 +151,9 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     warmUp.layers = false;
     warmUp.readHdr = false;
     for (uint32_t f = 1; f < o.frames; ++f) renderer->renderFrame(request, warmUp);
+    if (capture) capture->start(ctx->instance);
     const runtime::FrameOutput frame = renderer->renderFrame(request, options);
+    if (capture) capture->end(ctx->instance, o.renderdoc);
     if (o.validation && gfx::validationMessageCount(*ctx) != 0)
         fail("render: the validation layer reported {} message(s)",
              gfx::validationMessageCount(*ctx));
@@ -238,6 +261,9 @@ MERIDIAN_COMMAND(
                        "memory is over this (BYTES or e.g. 8G; default: half the physical memory)");
         cmd.add_flag("--validation", o->validation,
                      "Enable the Vulkan validation layer; any message is an error");
+        cmd.add_option("--renderdoc-capture", o->renderdoc,
+                       "Capture the (last) frame with RenderDoc into FILE.rdc (needs RenderDoc's "
+                       "library, Debian: librenderdoc)");
         return [o, scene] { return runRender(*o, scene->count() > 0); };
     });
 

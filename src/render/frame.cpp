@@ -2,11 +2,7 @@
 
 #include "core/colour.h"
 #include "core/error.h"
-#include "render/atmosphere.h"
 #include "render/pass.h"
-#include "shaders/shared/sky.h"
-
-#include <cstring>
 
 namespace meridian::render {
 
@@ -75,35 +71,7 @@ void FrameRenderer::updateSky(const Camera& camera, const FrameLighting& light) 
     SkyInputs in = light.skyInputs;
     in.camera = camera.position;
     skyUpdated_ = update(ctx_, sky_, in);
-    const float cover = glm::clamp(light.clouds.cover, 0.0f, 1.0f);
-    shared::AtmosphereConstants& a = sky_.constants[0];
-    const std::array<vec3, 6> clear = render::ambientCube(sky_);
-    // The light that reaches the cloud layer on a horizontal surface: the sun through the
-    // clear atmosphere plus the clear sky's up face; the cloud passes kCloudDiffuse of it
-    // on as a uniform grey sky (docs/sky.md "Clouds").
-    const vec3 sunDir = glm::normalize(in.sunDirection);
-    const vec3 sunGround = vec3(a.sunIrradiance) *
-                           atmosphereTransmittanceTowards(a, a.camera.w, sunDir) *
-                           std::max(sunDir.z, 0.0f);
-    const float overcast = kCloudDiffuse * luminance(sunGround + clear[shared::kSkyCubePosZ]) /
-                           float(shared::kSharedPi);
-    a.cloud = vec4(cover, 0.0f, 0.0f, 0.0f);
-    a.overcast = vec4(vec3(overcast), 0.0f);
-    a.skyFloor = vec4(kNightSkyFloorRadiance, 0.0f);
-    std::memcpy(sky_.constantsUbo[0].data, &a, sizeof(a));
-    // A sky of uniform radiance L over the upper hemisphere gives pi L to a surface facing
-    // up, pi L / 2 to a vertical one and nothing to one facing down.
-    auto uniformCube = [](vec3 L) {
-        std::array<vec3, 6> c{};
-        const vec3 up = float(shared::kSharedPi) * L;
-        for (int f = 0; f < 4; ++f) c[size_t(f)] = 0.5f * up;
-        c[shared::kSkyCubePosZ] = up;
-        return c;
-    };
-    const std::array<vec3, 6> cloud = uniformCube(vec3(overcast));
-    const std::array<vec3, 6> floor = uniformCube(kNightSkyFloorRadiance);
-    for (size_t f = 0; f < 6; ++f)
-        ambient_[f] = (1.0f - cover) * clear[f] + cover * cloud[f] + floor[f];
+    ambient_ = applyClouds(sky_, light.clouds);
 }
 
 void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameLighting& light,

@@ -31,13 +31,6 @@
 
 namespace meridian::render {
 
-// The overcast layer passes this fraction of the light it receives on as a uniform grey sky
-// (docs/sky.md "Clouds").
-inline constexpr float kCloudDiffuse = 0.5f;
-// The night-sky floor (docs/sky.md): a uniform radiance for starlight and airglow added to the
-// sky, so that a moonless night is never black: pi x it is about 1/30 of the full moon's 0.05.
-inline constexpr vec3 kNightSkyFloorRadiance{0.00045f, 0.0005f, 0.0007f};
-
 // What the hour and the weather give the frame, already evaluated.
 struct FrameLighting {
     vec3 lightDirection{0.0f, 0.0f, 1.0f}; // unit, towards the main light

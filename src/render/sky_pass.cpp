@@ -1,8 +1,10 @@
 #include "render/sky_pass.h"
 
+#include "core/colour.h"
 #include "core/error.h"
 #include "render/atmosphere.h"
 #include "render/pass.h"
+#include "shaders/shared/sky.h"
 
 #include <algorithm>
 #include <cmath>
@@ -227,6 +229,40 @@ std::array<vec3, 6> ambientCube(const SkyPass& pass) {
     std::array<vec3, 6> out{};
     for (size_t f = 0; f < 6; ++f) out[f] = pass.cubes[0][f] + pass.cubes[1][f];
     return out;
+}
+
+std::array<vec3, 6> applyClouds(SkyPass& pass, const CloudState& clouds) {
+    const float cover = glm::clamp(clouds.cover, 0.0f, 1.0f);
+    shared::AtmosphereConstants& a = pass.constants[0];
+    const std::array<vec3, 6> clear = ambientCube(pass);
+    // The light that reaches the cloud layer on a horizontal surface: the sun through the
+    // clear atmosphere plus the clear sky's up face; the cloud passes kCloudDiffuse of it
+    // on as a uniform grey sky (docs/sky.md "Clouds").
+    const vec3 sunDir = glm::normalize(pass.last.sunDirection);
+    const vec3 sunGround = vec3(a.sunIrradiance) *
+                           atmosphereTransmittanceTowards(a, a.camera.w, sunDir) *
+                           std::max(sunDir.z, 0.0f);
+    const float overcast = kCloudDiffuse * luminance(sunGround + clear[shared::kSkyCubePosZ]) /
+                           float(shared::kSharedPi);
+    a.cloud = vec4(cover, 0.0f, 0.0f, 0.0f);
+    a.overcast = vec4(vec3(overcast), 0.0f);
+    a.skyFloor = vec4(kNightSkyFloorRadiance, 0.0f);
+    std::memcpy(pass.constantsUbo[0].data, &a, sizeof(a));
+    // A sky of uniform radiance L over the upper hemisphere gives pi L to a surface facing
+    // up, pi L / 2 to a vertical one and nothing to one facing down.
+    auto uniformCube = [](vec3 L) {
+        std::array<vec3, 6> c{};
+        const vec3 up = float(shared::kSharedPi) * L;
+        for (int f = 0; f < 4; ++f) c[size_t(f)] = 0.5f * up;
+        c[shared::kSkyCubePosZ] = up;
+        return c;
+    };
+    const std::array<vec3, 6> cloud = uniformCube(vec3(overcast));
+    const std::array<vec3, 6> floor = uniformCube(kNightSkyFloorRadiance);
+    std::array<vec3, 6> ambient{};
+    for (size_t f = 0; f < 6; ++f)
+        ambient[f] = (1.0f - cover) * clear[f] + cover * cloud[f] + floor[f];
+    return ambient;
 }
 
 std::vector<float> readSkyLut(gfx::Context& ctx, const SkyPass& pass, SkyLut lut) {

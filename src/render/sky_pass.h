@@ -30,6 +30,13 @@
 
 namespace meridian::render {
 
+// The overcast layer passes this fraction of the light it receives on as a uniform grey sky
+// (docs/sky.md "Clouds").
+inline constexpr float kCloudDiffuse = 0.5f;
+// The night-sky floor (docs/sky.md): a uniform radiance for starlight and airglow added to the
+// sky, so that a moonless night is never black: pi x it is about 1/30 of the full moon's 0.05.
+inline constexpr vec3 kNightSkyFloorRadiance{0.00045f, 0.0005f, 0.0007f};
+
 struct SkySettings {
     float updateAngleDeg = 0.25f;   // a light moving more than this recomputes the LUTs
     float updateAltitudeM = 100.0f; // so does the camera's altitude
@@ -85,6 +92,10 @@ bool needsUpdate(const SkyPass& pass, const SkyInputs& in);
 bool update(gfx::Context& ctx, SkyPass& pass, const SkyInputs& in, bool force = false);
 // The sky's ambient cube: both sources' cubes summed (irradiance, +X, -X, +Y, -Y, +Z, -Z).
 std::array<vec3, 6> ambientCube(const SkyPass& pass);
+// The sky under the overcast layer, after an update (docs/sky.md "Clouds"): writes the cover, the
+// overcast radiance and the night-sky floor into the sun's constants (what compose draws) and
+// returns the frame's ambient cube, (1 - cover) clear + cover overcast + floor.
+std::array<vec3, 6> applyClouds(SkyPass& pass, const CloudState& clouds);
 // A LUT's texels after an update (RGBA floats, rows bottom to top as stored).
 std::vector<float> readSkyLut(gfx::Context& ctx, const SkyPass& pass, SkyLut lut);
 void destroy(gfx::Context& ctx, SkyPass& pass);

@@ -11,8 +11,10 @@
 #include "render/atmosphere.h"
 #include "render/atmosphere_reference.h"
 #include "render/frame_lighting.h"
+#include "render/sky_light.h"
 #include "render/sky_pass.h"
 #include "shaders/shared/atmosphere.h"
+#include "support/cli.h"
 
 #include "gfx/testing.h"
 
@@ -308,4 +310,84 @@ TEST(SkyLight, OsloWinterMorningIsNightAndTropicalNoonIsDay) {
     const FrameLighting grey =
         frameLighting(harbour, 12.0, evaluate(loadWeather("overcast"), 12.0, harbour));
     EXPECT_LT(luminance(grey.lightIrradiance), 0.25f * luminance(noon.lightIrradiance));
+}
+
+// The report's function (render/sky_light.h): the main light and the ambient cube over a day at
+// the harbour in June and in Oslo in December, with the frame's own steps. Checked against the
+// solar position (core/sun.h, tested against NREL's tables), physical ordering (a low winter sun
+// is dimmer and redder than the tropical noon sun, overcast greys the sky) and the sky pass's
+// cube (no clouds: the clear cube plus the night-sky floor, docs/sky.md).
+TEST_F(Sky, DayLightSamplesFollowTheSunAtTheHarbourAndInOslo) {
+    SkyPass pass = createSkyPass(ctx());
+    PassGuard guard{ctx(), pass};
+    const GeoLocation harbour;
+    const GeoLocation oslo{.latitudeDeg = 59.91,
+                           .longitudeDeg = 10.75,
+                           .year = 2026,
+                           .month = 12,
+                           .day = 21,
+                           .timezoneHours = 1.0};
+    const WeatherPreset clear = loadWeather("clear");
+    auto blueness = [](vec3 c) { return c.z / c.x; };
+
+    const SkyLightSample noon = skyLightAt(ctx(), pass, harbour, clear, 12.0);
+    const std::array<vec3, 6> clearCube = ambientCube(pass);
+    std::printf("harbour 12:00: elevation %.2f, intensity %.3f, colour %.3f %.3f %.3f, ambient +z "
+                "%.4f %.4f %.4f\n",
+                noon.elevationDeg, noon.intensity, noon.colour.x, noon.colour.y, noon.colour.z,
+                noon.ambient[sh::kSkyCubePosZ].x, noon.ambient[sh::kSkyCubePosZ].y,
+                noon.ambient[sh::kSkyCubePosZ].z);
+    EXPECT_TRUE(noon.isSun && noon.physicalSky);
+    EXPECT_NEAR(noon.elevationDeg, solarPosition(harbour, 12.0).elevationDeg, 1e-9);
+    EXPECT_GT(noon.elevationDeg, 60.0);
+    EXPECT_GT(noon.intensity, 2.6f);
+    EXPECT_LT(noon.intensity, 3.4f);
+    EXPECT_NEAR(luminance(noon.colour), 1.0f, 1e-4f);
+    for (size_t f = 0; f < 6; ++f)
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(noon.ambient[f][c],
+                        clearCube[f][c] + (f == sh::kSkyCubeNegZ ? 0.0f
+                                           : f == sh::kSkyCubePosZ
+                                               ? kTestPi * kNightSkyFloorRadiance[c]
+                                               : 0.5f * kTestPi * kNightSkyFloorRadiance[c]),
+                        1e-5f + 1e-5f * clearCube[f][c])
+                << "face " << f << " channel " << c;
+    EXPECT_GT(blueness(noon.ambient[sh::kSkyCubePosZ]), 1.5f);
+
+    // 18 s later the sun has moved about 0.075 degrees: no new LUTs (SkySettings::updateAngleDeg).
+    const uint32_t updates = pass.updates;
+    const SkyLightSample later = skyLightAt(ctx(), pass, harbour, clear, 12.005);
+    EXPECT_EQ(pass.updates, updates);
+    EXPECT_NEAR(later.intensity, noon.intensity, 0.01f * noon.intensity);
+
+    const SkyLightSample grey = skyLightAt(ctx(), pass, harbour, loadWeather("overcast"), 12.0);
+    EXPECT_LT(grey.intensity, 0.25f * noon.intensity);
+    EXPECT_LT(blueness(grey.ambient[sh::kSkyCubePosZ]), blueness(noon.ambient[sh::kSkyCubePosZ]));
+
+    const SkyLightSample osloMorning = skyLightAt(ctx(), pass, oslo, clear, 8.0);
+    EXPECT_FALSE(osloMorning.isSun);
+    EXPECT_LT(osloMorning.sunElevationDeg, -6.0);
+    EXPECT_LT(osloMorning.intensity, 0.08f);
+    // Oslo's winter noon: the sun at most 90 - 59.91 - 23.44 = 6.65 degrees up.
+    const SkyLightSample osloNoon = skyLightAt(ctx(), pass, oslo, clear, 12.25);
+    std::printf("Oslo 21 Dec 12:15: elevation %.2f, intensity %.3f, colour %.3f %.3f %.3f\n",
+                osloNoon.elevationDeg, osloNoon.intensity, osloNoon.colour.x, osloNoon.colour.y,
+                osloNoon.colour.z);
+    EXPECT_TRUE(osloNoon.isSun);
+    EXPECT_GT(osloNoon.elevationDeg, 5.0);
+    EXPECT_LT(osloNoon.elevationDeg, 6.7);
+    EXPECT_LT(osloNoon.intensity, 0.5f * noon.intensity);
+    EXPECT_GT(osloNoon.colour.x / osloNoon.colour.z, 1.2f * noon.colour.x / noon.colour.z);
+    EXPECT_LT(luminance(osloNoon.ambient[sh::kSkyCubePosZ]),
+              luminance(noon.ambient[sh::kSkyCubePosZ]));
+
+    // A version-1 preset keeps its hand-made cube and leaves the sky pass alone.
+    const WeatherPreset v1 =
+        loadWeather((test::testDataDir() / "weather" / "clear_v1.json").string());
+    const uint32_t before = pass.updates;
+    const SkyLightSample hand = skyLightAt(ctx(), pass, harbour, v1, 10.0);
+    EXPECT_FALSE(hand.physicalSky);
+    EXPECT_EQ(pass.updates, before);
+    const WeatherState w = evaluate(v1, 10.0, harbour);
+    for (size_t f = 0; f < 6; ++f) EXPECT_EQ(hand.ambient[f], w.sky.faces[f]) << f;
 }

@@ -4,9 +4,13 @@
 // `--only bounces` bakes the navmesh town with 1 bounce and with --bounces N (default 3) and
 // prints the ratio of their bake times (wall clock and process CPU time). `--only encoding` bakes
 // the navmesh town and prints the 8-bit encoding error over all its probes for the seed's
-// encoding and the scaled cube-root one (shaders/shared/encoding.h).
+// encoding and the file's scaled cube-root one (shaders/shared/encoding.h), read back from the
+// bake. `--only far-field` bakes the navmesh town at the default (or --capture-distance) and at
+// --far metres (default 1000) and prints the upper-direction energy the shorter distance loses
+// and the ratio of their bake times.
 //   bench_bake [--navmesh-size M] [--grid-size M] [--threads N] [--seed N] [--bounces N]
-//              [--only navmesh|grid|bounces|encoding] [--json]
+//              [--only navmesh|grid|bounces|encoding|far-field] [--capture-distance M] [--far M]
+//              [--json]
 #include "bake/baker.h"
 #include "bench/bench_report.h"
 #include "core/sun.h"
@@ -22,6 +26,7 @@
 #include <cstring>
 #include <ctime>
 #include <memory>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -38,17 +43,29 @@ double since(Clock::time_point t0) {
 struct RunResult {
     double bakeSeconds = 0.0, cpuSeconds = 0.0;
     std::vector<bake::ProbeFloat> irradiance;
+    probes::Bake bake;
 };
+
+// What the file holds for a probe at baked time t: its sector's bytes decoded with its PSCL scale.
+probes::ProbeIrradiance storedValue(const probes::Bake& bake, ivec2 column, uint32_t t) {
+    const int n = int(bake.settings.sectorProbes);
+    const ivec2 s(column.x / n, column.y / n);
+    const probes::Sector& sec = bake.sectors[size_t(bake.findSector(s))];
+    return probes::decodeProbe(sec, uint32_t(n), uint32_t(column.x - s.x * n),
+                               uint32_t(column.y - s.y * n), t);
+}
 
 // Encoding error over every baked probe: per probe, the RMS of (decoded - true) over all its
 // values relative to the probe's largest value M, and the largest relative error of any value
-// >= 1 % of M.
-void encodingReport(const std::vector<bake::ProbeFloat>& probes) {
+// >= 1 % of M. The seed's curve is encoded here for comparison; the scaled one is read back from
+// the bake as written (probes::decodeProbe of its sectors and PSCL scales).
+void encodingReport(const std::vector<bake::ProbeFloat>& probes, const probes::Bake& bake,
+                    bench::Report& report) {
     struct Scheme {
         const char* name;
         double worstRms = 0.0, sumRms = 0.0, worstRel = 0.0;
     };
-    Scheme schemes[2] = {{"seed: 2 (q/255)^2"}, {"scaled: M (q/255)^3, M per probe"}};
+    Scheme schemes[2] = {{"seed: 2 (q/255)^2"}, {"file: M (q/255)^3, M per probe"}};
     size_t count = 0;
     for (const bake::ProbeFloat& p : probes) {
         if (p.state != probes::ProbeState::Baked) continue;
@@ -61,14 +78,16 @@ void encodingReport(const std::vector<bake::ProbeFloat>& probes) {
         for (int s = 0; s < 2; ++s) {
             double sse = 0.0;
             size_t n = 0;
-            for (const probes::ProbeIrradiance& t : p.times)
+            for (size_t ti = 0; ti < p.times.size(); ++ti) {
+                const probes::ProbeIrradiance& t = p.times[ti];
+                const probes::ProbeIrradiance stored =
+                    s == 1 ? storedValue(bake, p.column, uint32_t(ti)) : t;
                 for (int b = 0; b < 4; ++b)
                     for (int c = 0; c < 3; ++c) {
                         const float e = t.basis[b][c];
                         const float back =
                             s == 0 ? shared::decodeIrradiance(shared::encodeIrradiance(e))
-                                   : shared::decodeIrradianceScaled(
-                                         shared::encodeIrradianceScaled(e, m), m);
+                                   : stored.basis[b][c];
                         const double err = double(back - e);
                         sse += err * err;
                         ++n;
@@ -76,6 +95,7 @@ void encodingReport(const std::vector<bake::ProbeFloat>& probes) {
                             schemes[s].worstRel =
                                 std::max(schemes[s].worstRel, std::abs(err) / double(e));
                     }
+            }
             const double rms = std::sqrt(sse / double(n)) / double(m);
             schemes[s].worstRms = std::max(schemes[s].worstRms, rms);
             schemes[s].sumRms += rms;
@@ -84,16 +104,21 @@ void encodingReport(const std::vector<bake::ProbeFloat>& probes) {
     fmt::print("encoding over {} baked probes (requirement: RMS <= 0.5 % of the probe's largest, "
                "<= 3 % for values >= 1 % of it):\n",
                count);
-    for (const Scheme& s : schemes)
+    for (const Scheme& s : schemes) {
+        const double mean = 100.0 * s.sumRms / double(std::max<size_t>(1, count));
         fmt::print("  {:34s} RMS of the probe's largest: mean {:.3f} %, worst {:.3f} %; values "
                    ">= 1 %: worst {:.2f} %\n",
-                   s.name, 100.0 * s.sumRms / double(std::max<size_t>(1, count)),
-                   100.0 * s.worstRms, 100.0 * s.worstRel);
+                   s.name, mean, 100.0 * s.worstRms, 100.0 * s.worstRel);
+        const std::string l = s.name;
+        report.add(l + ": RMS of the probe's largest, mean", mean, "%");
+        report.add(l + ": RMS of the probe's largest, worst probe", 100.0 * s.worstRms, "%");
+        report.add(l + ": worst relative error, values >= 1 %", 100.0 * s.worstRel, "%");
+    }
 }
 
-RunResult run(const char* label, float size, uint32_t seed, probes::Placement placement, int threads,
-              bench::Report* report, uint32_t bounces = bake::kDefaultBounces,
-              bool keepFloat = false) {
+RunResult run(const char* label, float size, uint32_t seed, probes::Placement placement,
+              int threads, bench::Report* report, uint32_t bounces = bake::kDefaultBounces,
+              bool keepFloat = false, float captureDistance = 0.0f) {
     auto t0 = Clock::now();
     World world = generateTown(TownParams{seed, size});
     const double generate = since(t0);
@@ -117,6 +142,7 @@ RunResult run(const char* label, float size, uint32_t seed, probes::Placement pl
     scene.lightDirection = [where](double h) { return mainLight(where, h).direction; };
     probes::BakeSettings settings;
     settings.placement = placement;
+    if (captureDistance > 0.0f) settings.captureDistance = captureDistance;
     bake::BakeRunOptions opts;
     opts.threads = threads;
     opts.quiet = true;
@@ -130,8 +156,8 @@ RunResult run(const char* label, float size, uint32_t seed, probes::Placement pl
     const double serialize = since(t0);
     const bake::BakeStats& s = r.stats;
     const double total = generate + bvh + navSeconds + s.total + serialize;
-    fmt::print("{}: town {} m, {} triangles, {} threads, {} bounces\n", label, size,
-               flat->indices.size() / 3, s.threads, bounces);
+    fmt::print("{}: town {} m, {} triangles, {} threads, {} bounces, capture distance {} m\n",
+               label, size, flat->indices.size() / 3, s.threads, bounces, settings.captureDistance);
     fmt::print("  probes: {} placed (grid {}, navmesh {}, collided {}, replaced {}), {} sectors, "
                "{} bytes\n",
                s.probes, s.gridProbes, s.navmeshProbes, s.collided, s.replaced, s.sectors,
@@ -156,7 +182,57 @@ RunResult run(const char* label, float size, uint32_t seed, probes::Placement pl
         report->add(l + ": throughput", s.probes / std::max(1e-9, s.total), "probes/s");
         report->add(l + ": bake CPU", cpu, "s");
     }
-    return RunResult{s.total, cpu, std::move(r.irradiance)};
+    return RunResult{s.total, cpu, std::move(r.irradiance), std::move(r.bake)};
+}
+
+// The far field (docs/baker.md, "Capture"): the upper-direction energy (basis directions 0..2,
+// all times and channels) that a bake at the default capture distance loses against the same
+// bake at `far` metres, over all baked probes (total, and per probe: mean, 95th percentile,
+// worst), and the same for the sky set (which a short capture distance over-counts: geometry
+// beyond it is taken as sky).
+void farFieldReport(const RunResult& near, const RunResult& far, bench::Report& report) {
+    auto upper = [](const probes::ProbeIrradiance& e) {
+        double s = 0.0;
+        for (int b = 0; b < 3; ++b) s += double(e.basis[b].x + e.basis[b].y + e.basis[b].z);
+        return s;
+    };
+    double totalNear = 0.0, totalFar = 0.0, skyNear = 0.0, skyFar = 0.0;
+    std::vector<double> loss;
+    for (size_t i = 0; i < near.irradiance.size() && i < far.irradiance.size(); ++i) {
+        const bake::ProbeFloat& a = near.irradiance[i];
+        const bake::ProbeFloat& b = far.irradiance[i];
+        if (a.state != probes::ProbeState::Baked || b.state != probes::ProbeState::Baked ||
+            a.column != b.column)
+            continue;
+        double en = 0.0, ef = 0.0;
+        for (size_t t = 0; t < a.times.size(); ++t)
+            en += upper(a.times[t]), ef += upper(b.times[t]);
+        totalNear += en;
+        totalFar += ef;
+        skyNear += upper(a.sky);
+        skyFar += upper(b.sky);
+        if (ef > 0.0) loss.push_back((ef - en) / ef);
+    }
+    std::sort(loss.begin(), loss.end());
+    const double mean =
+        loss.empty() ? 0.0 : std::accumulate(loss.begin(), loss.end(), 0.0) / double(loss.size());
+    const double p95 = loss.empty() ? 0.0 : loss[std::min(loss.size() - 1, loss.size() * 95 / 100)];
+    const double worst = loss.empty() ? 0.0 : loss.back();
+    const double total = totalFar > 0.0 ? (totalFar - totalNear) / totalFar : 0.0;
+    const double sky = skyFar > 0.0 ? (skyNear - skyFar) / skyFar : 0.0;
+    fmt::print("far field over {} probes: upper-direction sun energy lost {:.2f} % in total; per "
+               "probe mean {:.2f} %, 95th percentile {:.2f} %, worst {:.2f} %; sky set "
+               "over-counted by {:.2f} %\n",
+               loss.size(), 100.0 * total, 100.0 * mean, 100.0 * p95, 100.0 * worst, 100.0 * sky);
+    fmt::print("bake time far / default: {:.3f} (wall clock), {:.3f} (CPU time)\n",
+               far.bakeSeconds / std::max(1e-9, near.bakeSeconds),
+               far.cpuSeconds / std::max(1e-9, near.cpuSeconds));
+    report.add("far field: upper energy lost, total", 100.0 * total, "%");
+    report.add("far field: upper energy lost, probe mean", 100.0 * mean, "%");
+    report.add("far field: upper energy lost, probe p95", 100.0 * p95, "%");
+    report.add("far field: upper energy lost, worst probe", 100.0 * worst, "%");
+    report.add("far field: sky set over-counted", 100.0 * sky, "%");
+    report.add("far field: CPU time ratio", far.cpuSeconds / std::max(1e-9, near.cpuSeconds), "x");
 }
 
 } // namespace
@@ -169,6 +245,7 @@ int main(int argc, char** argv) {
     int threads = 0;
     uint32_t bounces = bake::kDefaultBounces;
     std::string only;
+    float captureDistance = 0.0f, farDistance = 1000.0f;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!std::strcmp(argv[i], "--navmesh-size"))
             navSize = std::strtof(argv[i + 1], nullptr);
@@ -180,6 +257,10 @@ int main(int argc, char** argv) {
             seed = uint32_t(std::atoi(argv[i + 1]));
         else if (!std::strcmp(argv[i], "--bounces"))
             bounces = uint32_t(std::atoi(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--capture-distance"))
+            captureDistance = std::strtof(argv[i + 1], nullptr);
+        else if (!std::strcmp(argv[i], "--far"))
+            farDistance = std::strtof(argv[i + 1], nullptr);
         else if (!std::strcmp(argv[i], "--only"))
             only = argv[i + 1];
         else {
@@ -195,14 +276,23 @@ int main(int argc, char** argv) {
     if (only == "encoding") {
         const RunResult r = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
                                 threads, nullptr, bounces, true);
-        encodingReport(r.irradiance);
+        encodingReport(r.irradiance, r.bake, report);
+        return report.finish(0);
+    }
+    if (only == "far-field") {
+        const RunResult near = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
+                                   threads, &report, bounces, true, captureDistance);
+        const RunResult far =
+            run("navmesh placement, far", navSize, seed, probes::Placement::Navmesh, threads,
+                &report, bounces, true, farDistance);
+        farFieldReport(near, far, report);
         return report.finish(0);
     }
     if (only == "bounces") {
-        const RunResult one =
-            run("navmesh placement", navSize, seed, probes::Placement::Navmesh, threads, &report, 1);
-        const RunResult many =
-            run("navmesh placement", navSize, seed, probes::Placement::Navmesh, threads, &report, bounces);
+        const RunResult one = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
+                                  threads, &report, 1);
+        const RunResult many = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
+                                   threads, &report, bounces);
         fmt::print("bake time {} bounces / 1 bounce: {:.3f} (wall clock), {:.3f} (CPU time)\n",
                    bounces, many.bakeSeconds / std::max(1e-9, one.bakeSeconds),
                    many.cpuSeconds / std::max(1e-9, one.cpuSeconds));

@@ -3,8 +3,8 @@
 // temporary folder and streamed from it as the viewer would.
 #pragma once
 
-#include "probes/bakefile.h"
 #include "core/sun.h"
+#include "probes/bakefile.h"
 #include "scene/town.h"
 #include "shaders/shared/basis.h"
 
@@ -38,6 +38,7 @@ inline probes::Bake syntheticTownBake(const Town& town) {
             s.index = ivec2(i, j);
             s.texture.assign(probes::sectorTextureBytes(n, b.timeCount()), 0);
             s.probes.resize(size_t(n) * n);
+            s.scales.assign(size_t(n) * n, 0.0f);
             for (uint32_t v = 0; v < n; ++v)
                 for (uint32_t u = 0; u < n; ++u) {
                     auto& p = s.probes[size_t(v) * n + u];
@@ -45,13 +46,13 @@ inline probes::Bake syntheticTownBake(const Town& town) {
                     p.z = info.groundHeight(b.grid.origin.y +
                                             (float(j * int(n) + int(v)) + 0.5f) * spacing) +
                           1.5f;
-                    for (uint32_t t = 0; t < b.timeCount(); ++t) {
-                        probes::ProbeIrradiance e;
+                    std::vector<probes::ProbeIrradiance> e(b.timeCount());
+                    for (uint32_t t = 0; t < b.timeCount(); ++t)
                         for (int k = 0; k < 4; ++k)
-                            e.basis[size_t(k)] = vec3(0.35f * std::max(dirs[t].z, 0.0f) *
-                                                      (1.0f - shared::basisDirection(k).z) * 0.5f);
-                        probes::encodeProbe(s, n, u, v, t, e);
-                    }
+                            e[t].basis[size_t(k)] =
+                                vec3(0.35f * std::max(dirs[t].z, 0.0f) *
+                                     (1.0f - shared::basisDirection(k).z) * 0.5f);
+                    probes::encodeProbe(s, n, u, v, e.data(), e.size());
                 }
             b.sectors.push_back(std::move(s));
         }

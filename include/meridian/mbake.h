@@ -62,7 +62,8 @@ inline constexpr uint32_t kMaxSectorsPerSide = 65536;
 inline constexpr uint64_t kMaxSectors = uint64_t(1) << 24;
 inline constexpr uint32_t kMaxGridSide = 16384;
 inline constexpr uint64_t kMaxGridTexels = uint64_t(1) << 26;
-inline constexpr uint32_t kEncodingSquare = 1; // E = irradianceMax * (q / 255)^2
+inline constexpr uint32_t kEncodingSquare = 1;     // the seed's E = 2 (q / 255)^2: no longer read
+inline constexpr uint32_t kEncodingScaledCube = 2; // E = M (q / 255)^3, M per probe in PSCL
 inline constexpr float kIrradianceMax = 2.0f;
 inline constexpr double kMaxAbsCoordinate = 1.0e7; // metres: grid origins and map origins
 
@@ -77,6 +78,7 @@ inline constexpr uint32_t kTagSectors = tag("STAB"); // the sector table
 inline constexpr uint32_t kTagData = tag("SDAT");    // the sector blocks
 inline constexpr uint32_t kTagWorldAo = tag("WAOM"); // world-AO height maps (blurred, top)
 inline constexpr uint32_t kTagRain = tag("RAIN");    // rain-occlusion height map
+inline constexpr uint32_t kTagScales = tag("PSCL");  // per-probe encoding scales, per sector
 inline constexpr uint32_t kSectionRequired = 1u;     // flag: a reader must understand it
 
 inline std::string tagName(uint32_t t) {
@@ -152,7 +154,7 @@ struct Settings {
     float shadowTexel = 0.25f;
     float ambient = 0.0f;
     float irradianceMax = kIrradianceMax;
-    uint32_t encodingCurve = kEncodingSquare;
+    uint32_t encodingCurve = kEncodingScaledCube;
     uint32_t bounces = 1;
     uint32_t basis = 0;       // 0: the 4-direction basis of shaders/shared/basis.h
     std::vector<float> times; // T baked hours, sorted, distinct, in [0, 24)
@@ -218,6 +220,10 @@ struct Header {
         return sectorTextureBytes() +
                size_t(settings.sectorProbes) * settings.sectorProbes * kProbeRecordBytes;
     }
+    // One sector's block in PSCL: N * N f32 scales, then the CRC-32 of those bytes.
+    size_t scaleBlockBytes() const {
+        return size_t(settings.sectorProbes) * settings.sectorProbes * 4 + 4;
+    }
     const Section* section(uint32_t t) const {
         for (const Section& s : sections)
             if (s.tag == t) return &s;
@@ -244,6 +250,7 @@ struct SectorData {
     int32_t i = 0, j = 0;
     std::vector<uint8_t> texture;    // (3N) x (T N) RGBA8, docs/bake-format.md "SDAT"
     std::vector<ProbeRecord> probes; // N * N, probes[v * N + u]
+    std::vector<float> scales;       // N * N: each probe's encoding scale M (PSCL), 0 when empty
 };
 
 // A height map (WAOM, RAIN): texel (x, y) covers [origin + x * texel, origin + (x + 1) * texel)
@@ -438,9 +445,9 @@ inline void validateSettings(const Settings& s, const std::string& name) {
         fail(name, "shadow texel ", num(s.shadowTexel), " must be a positive number of metres");
     if (!std::isfinite(s.ambient) || s.ambient < 0.0f)
         fail(name, "ambient ", num(s.ambient), " must be a number >= 0");
-    if (s.irradianceMax != kIrradianceMax || s.encodingCurve != kEncodingSquare)
+    if (s.irradianceMax != kIrradianceMax || s.encodingCurve != kEncodingScaledCube)
         fail(name, "unsupported irradiance encoding (range ", num(s.irradianceMax), ", curve ",
-             num(s.encodingCurve), "); this reader reads range 2, curve 1");
+             num(s.encodingCurve), "); this reader reads range 2, curve 2");
     checkRange(name, "bounces", s.bounces, 1, 16);
     if (s.basis != 0) fail(name, "unknown basis ", num(s.basis));
     if (s.times.empty()) fail(name, "no baked times");
@@ -520,7 +527,9 @@ class File {
         const SectorEntry& e = header_.sectors[index];
         std::vector<uint8_t> bytes(e.bytes);
         source_->read(e.offset, bytes.data(), bytes.size());
-        return decodeSector(bytes.data(), bytes.size(), index);
+        SectorData out = decodeSector(bytes.data(), bytes.size(), index);
+        readScales(index, &out);
+        return out;
     }
     // Checks every sector's CRC without keeping them (memory: one sector at a time).
     void verifyAllSectors() const {
@@ -588,6 +597,7 @@ class File {
     void parseLights(const std::vector<uint8_t>& bytes, const Section& s);
     void parseSectorTable(const std::vector<uint8_t>& bytes, const Section& s);
     SectorData decodeSector(const uint8_t* data, size_t size, size_t index) const;
+    void readScales(size_t index, SectorData* out) const;
 
     std::unique_ptr<Source> source_;
     Header header_;
@@ -668,7 +678,8 @@ inline void File::parse() {
             fail(nm, "truncated: section ", t, " needs ", num(s.bytes), " bytes at offset ",
                  num(s.offset), ", the file has ", num(h.fileBytes));
         const bool known = s.tag == kTagInfo || s.tag == kTagLights || s.tag == kTagSectors ||
-                           s.tag == kTagData || s.tag == kTagWorldAo || s.tag == kTagRain;
+                           s.tag == kTagData || s.tag == kTagWorldAo || s.tag == kTagRain ||
+                           s.tag == kTagScales;
         if (!known && (s.flags & kSectionRequired))
             fail(nm, "section ", t, " is required but not understood by this reader");
         expected = (s.offset + s.bytes + 7) & ~uint64_t(7);
@@ -695,6 +706,13 @@ inline void File::parse() {
     if (table.bytes % kSectorEntryBytes != 0 || table.bytes / kSectorEntryBytes > kMaxSectors)
         fail(nm, "section STAB has ", num(table.bytes), " bytes, not a valid sector table");
     parseSectorTable(readSection(table), table);
+    // The scaled encoding's per-probe scales: one block per stored sector, in table order.
+    const Section* scales = h.section(kTagScales);
+    if (!scales) fail(nm, "section PSCL (the probes' encoding scales) is missing");
+    const uint64_t scaleBytes = uint64_t(h.sectors.size()) * h.scaleBlockBytes();
+    if (scales->bytes != scaleBytes)
+        fail(nm, "section PSCL has ", num(scales->bytes), " bytes, ", num(scaleBytes),
+             " expected for ", num(uint64_t(h.sectors.size())), " sectors");
 }
 
 inline void File::parseInfo(const std::vector<uint8_t>& bytes, const Section& s) {
@@ -864,6 +882,41 @@ inline SectorData File::decodeSector(const uint8_t* data, size_t size, size_t in
     return out;
 }
 
+// Sector `index`'s block of PSCL: N * N scales and their CRC (docs/bake-format.md, "PSCL"). A
+// scale is finite, in [0, irradianceMax], and 0 for an empty probe.
+inline void File::readScales(size_t index, SectorData* out) const {
+    using detail::fail;
+    using detail::num;
+    const std::string& nm = name();
+    const Header& h = header_;
+    const Section& s = *h.section(kTagScales);
+    const size_t bytes = h.scaleBlockBytes();
+    std::vector<uint8_t> block(bytes);
+    const uint64_t at = s.offset + uint64_t(index) * bytes;
+    source_->read(at, block.data(), bytes);
+    const SectorEntry& e = h.sectors[index];
+    const std::string where = "sector (" + num(e.i) + ", " + num(e.j) + ") scales";
+    detail::Bytes r(block.data(), bytes, nm, at);
+    out->scales.resize(out->probes.size());
+    for (float& m : out->scales) m = r.f32("probe scale");
+    const uint32_t stored = r.u32("scale CRC");
+    const uint32_t crc = crc32(block.data(), bytes - 4);
+    if (crc != stored) {
+        char b[96];
+        std::snprintf(b, sizeof b, ": are corrupt: CRC-32 %08x, stored %08x", crc, stored);
+        fail(nm, where, b);
+    }
+    for (size_t p = 0; p < out->scales.size(); ++p) {
+        const float m = out->scales[p];
+        const std::string probe = where + ": probe " + num(uint64_t(p));
+        if (!(m >= 0.0f && m <= h.settings.irradianceMax))
+            fail(nm, probe, ": scale ", num(m), " is outside [0, ", num(h.settings.irradianceMax),
+                 "]");
+        if (out->probes[p].state == ProbeState::Empty && m != 0.0f)
+            fail(nm, probe, ": an empty probe has scale 0");
+    }
+}
+
 // ---- Evaluation (docs/bake-format.md, "Evaluating a probe") ----
 
 // The 4 basis irradiances of one probe at one baked time (normalized, linear RGB).
@@ -875,9 +928,10 @@ inline BasisIrradiance decodeProbe(const Header& h, const SectorData& s, uint32_
                                    uint32_t time) {
     BasisIrradiance out;
     const uint32_t n = h.settings.sectorProbes;
+    const float scale = s.scales[size_t(v) * n + u];
     for (uint32_t c = 0; c < 3; ++c) {
         const uint8_t* texel = &s.texture[sectorTexelOffset(n, u, v, c, time)];
-        for (int b = 0; b < 4; ++b) out.rgb[b][c] = shared::decodeIrradiance(texel[b]);
+        for (int b = 0; b < 4; ++b) out.rgb[b][c] = shared::decodeIrradianceScaled(texel[b], scale);
     }
     return out;
 }
@@ -939,10 +993,12 @@ class Sampler {
             if (w <= 0.0f) continue;
             const uint32_t u = uint32_t(shared::probeModPositive(gx, int(n)));
             const uint32_t v = uint32_t(shared::probeModPositive(gy, int(n)));
+            const float scale = sec->scales[size_t(v) * n + u];
             for (uint32_t c = 0; c < 3; ++c) {
                 const uint8_t* lo = &sec->texture[sectorTexelOffset(n, u, v, c, uint32_t(tb.lo))];
                 const uint8_t* hi = &sec->texture[sectorTexelOffset(n, u, v, c, uint32_t(tb.hi))];
-                const shared::vec4 value = shared::probeBlendChannel(unorm(lo), unorm(hi), tb.t);
+                const shared::vec4 value =
+                    shared::probeBlendChannel(unorm(lo), unorm(hi), tb.t, scale);
                 sum[c] = sum[c] + value * w;
             }
             sumW += w;

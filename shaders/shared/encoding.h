@@ -2,7 +2,9 @@
 // the runtime and `meridian probe` share. C++ and GLSL both compile this file
 // (shaders/shared/common.h); docs/bake-format.md documents both.
 //
-// Encoding: a stored byte q in [0, 255] means E = kIrradianceMax * (q / 255)^2, i.e. the texel
+// The file's encoding is the scaled one below (E = M (q / 255)^3, M per probe). The seed's curve
+// first, kept for the comparison `bench_bake --only encoding` prints:
+// a stored byte q in [0, 255] means E = kIrradianceMax * (q / 255)^2, i.e. the texel
 // holds sqrt(E / kIrradianceMax). The square-root curve spends the 8 bits where the eye and the
 // renderer need them (dark bounce light); decoding from a UNORM texture fetch is one multiply-add
 // and a square, no pow(). With kIrradianceMax = 2, the step at E = 1 is 0.011 (half step 0.55 %
@@ -54,15 +56,15 @@ SHARED_FN float irradianceEncodingErrorBound(float e) {
     return kIrradianceMax * (2.0 * s * h + h * h);
 }
 
-// The scaled encoding proposed for the bake file's version 2 (docs/bake-format.md): each probe
-// stores its largest value M (a float in its probe record, beside its height) and every byte q
-// means E = M (q / 255)^3. The cube-root curve relative to the probe's own largest value keeps dark
-// probes: one code step is 3 (q / 255)^2 / 255 of M, so the rounding error is at most
-// 0.59 % of M (0.34 % RMS for uniformly spread rounding) and, for a value of 1 % of M
-// (u = 0.215), at most ((u + h)^3 - u^3) / u^3 = 2.73 % of the value (h = 0.5 / 255). The square
-// curve with the same scale would be 3.9 % there. Decoding stays one texel fetch per channel set:
-// u^3 * M, with M read once per probe from the probe-info texel the renderer fetches anyway.
-// Measured over the town bake by `bench_bake --only encoding`.
+// The scaled encoding of the bake file (docs/bake-format.md, "PSCL"): each probe stores its
+// largest value M (a float in the file's PSCL section) and every byte q means E = M (q / 255)^3.
+// The cube-root curve relative to the probe's own largest value keeps dark probes: one code step
+// is 3 (q / 255)^2 / 255 of M, so the rounding error is at most 0.59 % of M (0.34 % RMS for
+// uniformly spread rounding) and, for a value of 1 % of M (u = 0.215), at most
+// ((u + h)^3 - u^3) / u^3 = 2.73 % of the value (h = 0.5 / 255). The square curve with the same
+// scale would be 3.9 % there. Decoding stays one texel fetch per channel set: u^3 * M, with M read
+// once per probe from the probe-info texel the renderer fetches anyway. Measured over the town
+// bake by `bench_bake --only encoding`.
 SHARED_FN uint encodeIrradianceScaled(float e, float scale) {
     if (!(scale > 0.0)) return 0u;
     float x = encodingSaturate(e / scale);

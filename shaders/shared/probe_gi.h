@@ -10,7 +10,8 @@
 //  2. Height weight h_k: 1 while the pixel is within heightFadeStart of the ground the probe stands
 //     on (probe z - probeHeight), falling linearly to 0 at heightFadeEnd (a roof pixel gets
 //     nothing from a street probe 8 m below it).
-//  3. Each probe's 4 basis irradiances (normalized, 8-bit decoded, shaders/shared/encoding.h) are
+//  3. Each probe's 4 basis irradiances (normalized, 8-bit decoded with the probe's own scale M,
+//     shaders/shared/encoding.h decodeIrradianceScaledUnorm4) are
 //     blended between the two baked times around the hour (encoding.h timeBlend), then the weighted
 //     mean over the probes with weights w_k = b_k v_k h_k is taken per basis direction and
 //     reconstructed for n with basis.h reconstructIrradiance.
@@ -74,7 +75,9 @@ SHARED_FN int probeSlotOfSector(ivec2 sector) {
 // The probe atlas: the 25 slots' sector textures side by side, slot (sx, sy) = (s mod 5, s / 5) at
 // texel offset (sx * 3N, sy * T N); each sector texture keeps its bake layout (x = u * 3 + channel,
 // y = time * N + v). Beside it the info atlas, one texel per probe: slot offset (sx * N, sy * N),
-// texel (u, v) holding (probe z, 1 if the probe is not empty else 0).
+// texel (u, v) holding (probe z, 1 if the probe is not empty else 0, the probe's encoding scale M,
+// 0): the scale comes with the texel the pass fetches anyway, so decoding stays one fetch per
+// channel set.
 SHARED_FN ivec2 probeAtlasTexel(int slot, int u, int v, int channel, int time, int n, int times) {
     int sx = slot % kProbeWindowSide;
     int sy = slot / kProbeWindowSide;
@@ -110,9 +113,11 @@ SHARED_FN float probeDistanceFade(vec2 pixelXY, vec2 cameraXY, float fadeStart, 
     return 1.0 - smoothStepF(fadeStart, fadeEnd, d);
 }
 
-// Step 3 for one colour channel texel: 4 basis values at time lo and hi (UNORM fetches), blended.
-SHARED_FN vec4 probeBlendChannel(vec4 unormLo, vec4 unormHi, float t) {
-    return mix(decodeIrradianceUnorm4(unormLo), decodeIrradianceUnorm4(unormHi), t);
+// Step 3 for one colour channel texel: 4 basis values at time lo and hi (UNORM fetches), decoded
+// with the probe's scale M (docs/bake-format.md, "PSCL") and blended.
+SHARED_FN vec4 probeBlendChannel(vec4 unormLo, vec4 unormHi, float t, float scale) {
+    return mix(decodeIrradianceScaledUnorm4(unormLo, scale),
+               decodeIrradianceScaledUnorm4(unormHi, scale), t);
 }
 
 // Step 3 end: reconstruct for normal n from the weighted sums of the red, green and blue texels
@@ -141,7 +146,8 @@ SHARED_FN vec3 probeIndirectRadiance(vec3 e, vec3 lightColorIntensity, vec3 albe
 
 // Steps 1 to 4 for a pixel at world position p with unit normal n: rgb the normalized irradiance
 // after the fades, a the confidence times the distance fade (the indirect layer's alpha).
-// atlas: the probe atlas (R8G8B8A8_UNORM); info: the info atlas (R32G32_SFLOAT: probe z, valid).
+// atlas: the probe atlas (R8G8B8A8_UNORM); info: the info atlas (R32G32B32A32_SFLOAT: probe z,
+// valid, scale, 0).
 SHARED_FN vec4 probeGiIrradiance(SharedTexture2D atlas, SharedTexture2D info, ProbeGiConstants c,
                                  vec3 p, vec3 n) {
     vec3 neutral = vec3(c.neutral);
@@ -174,15 +180,15 @@ SHARED_FN vec4 probeGiIrradiance(SharedTexture2D atlas, SharedTexture2D info, Pr
         vec4 r = probeBlendChannel(
             sharedFetch(atlas, probeAtlasTexel(slot, u, v, 0, c.sizes.z, nProbes, times)),
             sharedFetch(atlas, probeAtlasTexel(slot, u, v, 0, c.sizes.w, nProbes, times)),
-            c.blend.x);
+            c.blend.x, inf.z);
         vec4 gch = probeBlendChannel(
             sharedFetch(atlas, probeAtlasTexel(slot, u, v, 1, c.sizes.z, nProbes, times)),
             sharedFetch(atlas, probeAtlasTexel(slot, u, v, 1, c.sizes.w, nProbes, times)),
-            c.blend.x);
+            c.blend.x, inf.z);
         vec4 b = probeBlendChannel(
             sharedFetch(atlas, probeAtlasTexel(slot, u, v, 2, c.sizes.z, nProbes, times)),
             sharedFetch(atlas, probeAtlasTexel(slot, u, v, 2, c.sizes.w, nProbes, times)),
-            c.blend.x);
+            c.blend.x, inf.z);
         sumR += w * r;
         sumG += w * gch;
         sumB += w * b;

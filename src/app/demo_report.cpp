@@ -470,7 +470,7 @@ Demo::MemoryFigures Demo::reportMemory(HtmlReport& r) {
     const render::ProbeAtlas& atlas = renderer_->frame().atlas();
     const uint64_t atlasTex =
         uint64_t(atlas.irradiance.extent.width) * atlas.irradiance.extent.height * 4;
-    const uint64_t atlasInfo = uint64_t(atlas.info.extent.width) * atlas.info.extent.height * 8;
+    const uint64_t atlasInfo = uint64_t(atlas.info.extent.width) * atlas.info.extent.height * 16;
     const uint64_t probes =
         st.is_object() && st.contains("probes") ? st["probes"].value("placed", uint64_t(0)) : 0;
     uint64_t stored = 0;
@@ -490,7 +490,7 @@ Demo::MemoryFigures Demo::reportMemory(HtmlReport& r) {
           fmt::format("{} x {} RGBA8 ({})", atlas.irradiance.extent.width,
                       atlas.irradiance.extent.height, bytesText(atlasTex))},
          {"GPU: 5 x 5 probe records", fmt::format("{}", atlasInfo),
-          fmt::format("{} x {} RG32F ({})", atlas.info.extent.width, atlas.info.extent.height,
+          fmt::format("{} x {} RGBA32F ({})", atlas.info.extent.width, atlas.info.extent.height,
                       bytesText(atlasInfo))},
          {"probes stored in the bake", fmt::format("{}", stored),
           probes ? fmt::format("{} placed by the baker", probes) : ""}});

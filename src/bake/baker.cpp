@@ -220,12 +220,14 @@ Sector emptySector(ivec2 index, const BakeSettings& s) {
     sec.index = index;
     sec.texture.assign(sectorTextureBytes(s.sectorProbes, uint32_t(s.times.size())), 0);
     sec.probes.assign(size_t(s.sectorProbes) * s.sectorProbes, ProbeInfo{});
+    sec.scales.assign(size_t(s.sectorProbes) * s.sectorProbes, 0.0f);
     return sec;
 }
 
 void clearProbe(Sector& sec, const BakeSettings& s, uint32_t u, uint32_t v) {
     const uint32_t n = s.sectorProbes;
     sec.probes[v * n + u] = ProbeInfo{};
+    sec.scales[v * n + u] = 0.0f;
     for (uint32_t t = 0; t < s.times.size(); ++t)
         for (uint32_t c = 0; c < 3; ++c)
             std::fill_n(&sec.texture[sectorTexelOffset(n, u, v, c, t)], 4, uint8_t(0));
@@ -353,8 +355,7 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
             Sector& sec = bake.sectors[sectorSlot[{s.y, s.x}]];
             const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
             sec.probes[v * uint32_t(n) + u] = info[i];
-            for (size_t t = 0; t < times; ++t)
-                encodeProbe(sec, uint32_t(n), u, v, uint32_t(t), res.irradiance[i * times + t]);
+            encodeProbe(sec, uint32_t(n), u, v, &res.irradiance[i * times], times);
         }
         stats.sectors = bake.sectors.size();
         if (run.keepFloat) {
@@ -445,8 +446,7 @@ BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
         stats.navmeshProbes = placed.navmeshProbes;
         stats.probes = placed.probes.size();
 
-        ProbeResults res =
-            bakeProbes(scene, settings, placed.probes, bounces, stats, run.quiet);
+        ProbeResults res = bakeProbes(scene, settings, placed.probes, bounces, stats, run.quiet);
 
         t0 = Clock::now();
         auto inRegion = [&](ivec2 c) {
@@ -479,7 +479,7 @@ BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
             return columnPosition(bake, c, oldInfo(c)->z);
         };
         // The data of a usable column: new (float) or old (decoded bytes, which re-encode to the
-        // same bytes: encode(decode(q)) == q).
+        // same bytes and scale: encode(decode(q)) == q, probes/bakefile.h encodeProbe).
         auto dataOf = [&](ivec2 c, size_t t) {
             if (inRegion(c)) return res.irradiance[size_t(newProbe[{c.y, c.x}]) * times + t];
             ivec2 s = sectorOfColumn(c, n);
@@ -552,8 +552,7 @@ BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
             Sector& sec = bake.sectors[size_t(bake.findSector(s))];
             const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
             sec.probes[v * uint32_t(n) + u] = info[i];
-            for (size_t t = 0; t < times; ++t)
-                encodeProbe(sec, uint32_t(n), u, v, uint32_t(t), data[i * times + t]);
+            encodeProbe(sec, uint32_t(n), u, v, &data[i * times], times);
         }
         stats.sectors = bake.sectors.size();
         stats.pack = secondsSince(t0);

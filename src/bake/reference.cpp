@@ -45,112 +45,147 @@ vec3 cosineDirection(vec3 n, float u1, float u2) {
     return glm::normalize(tx * (rad * std::cos(phi)) + ty * (rad * std::sin(phi)) + n * z);
 }
 
+// What every path of the reference needs to know about the scene.
+struct PathContext {
+    const RayScene& rays;
+    const World& world;
+    bool hasUv;
+    vec3 light;
+    float captureDistance, ambient;
+    uint32_t maxSurfaces;
+};
+
+// Up to 16 paths traced together (one Embree packet), and which of them are still going.
+struct Packet {
+    vec3 o[16], d[16], beta[16], sun[16], sky[16];
+    int lane[16];
+    int count = 0, active = 0;
+};
+
+// Stage 1: the packet's first directions, stratified cells (first + i, row) of the side x side
+// grid, jittered, mapped to cosine-weighted directions about the basis direction.
+void startPacket(vec3 probe, vec3 bdir, uint32_t row, uint32_t first, uint32_t side,
+                 SplitMix64& rng, Packet& pk) {
+    pk.count = int(std::min<uint32_t>(16, side - first));
+    pk.active = pk.count;
+    for (int i = 0; i < pk.count; ++i) {
+        const float u1 = (float(first + uint32_t(i)) + rng.uniform()) / float(side);
+        const float u2 = (float(row) + rng.uniform()) / float(side);
+        pk.o[i] = probe;
+        pk.d[i] = cosineDirection(bdir, u1, u2);
+        pk.beta[i] = vec3(1.0f);
+        pk.sun[i] = pk.sky[i] = vec3(0.0f);
+        pk.lane[i] = i;
+    }
+}
+
+// Stage 2: segment `seg` of the active paths (it leaves the seg-th surface): escape to the sky,
+// or a surface that adds its next-event estimate of the light and continues cosine-weighted.
+// Returns the rays traced.
+uint64_t traceSegment(const PathContext& cx, uint32_t seg, SplitMix64& walk, Packet& pk) {
+    vec3 po[16], pd[16];
+    for (int a = 0; a < pk.active; ++a) po[a] = pk.o[pk.lane[a]], pd[a] = pk.d[pk.lane[a]];
+    RayHit hits[16];
+    cx.rays.intersect16(pk.active, po, pd, 0.0f, cx.captureDistance, hits);
+    uint64_t traced = uint64_t(pk.active);
+    vec3 so[16], sd[16];
+    float ndl[16];
+    int shadowLane[16], m = 0, next = 0, nextLane[16];
+    for (int a = 0; a < pk.active; ++a) {
+        const int i = pk.lane[a];
+        if (!hits[a].hit()) {
+            if (pd[a].z > 0.0f) pk.sky[i] += pk.beta[i];
+            continue;
+        }
+        if (seg == cx.maxSurfaces) continue;
+        vec3 g = hits[a].geometricNormal;
+        if (glm::dot(g, pd[a]) > 0.0f) g = -g;
+        vec3 n = cx.rays.shadingNormal(hits[a]);
+        if (glm::dot(n, g) < 0.0f) n = -n;
+        const uint32_t mat = cx.rays.material(hits[a]);
+        const vec3 albedo = cx.hasUv ? sampleBaseColor(cx.world, mat, cx.rays.uv(hits[a]))
+                                     : sampleBaseColor(cx.world, mat, vec2(0.0f));
+        const vec3 p = po[a] + pd[a] * hits[a].t;
+        // pi * (albedo / pi) * E at this surface, times what the path picked up before: each
+        // cosine-weighted continuation is an estimate of E / pi, so the throughput is the albedo
+        // product.
+        pk.beta[i] *= albedo;
+        pk.sun[i] += pk.beta[i] * cx.ambient;
+        const float nl = glm::dot(n, cx.light);
+        if (nl > 0.0f) {
+            so[m] = p + g * 1e-3f;
+            sd[m] = cx.light;
+            ndl[m] = nl;
+            shadowLane[m++] = i;
+        }
+        pk.o[i] = p + g * 1e-3f;
+        pk.d[i] = cosineDirection(n, walk.uniform(), walk.uniform());
+        nextLane[next++] = i;
+    }
+    bool blocked[16] = {};
+    if (m > 0) cx.rays.occluded16(m, so, sd, 1e-4f, 1e30f, blocked);
+    traced += uint64_t(m);
+    for (int k = 0; k < m; ++k)
+        if (!blocked[k]) pk.sun[shadowLane[k]] += pk.beta[shadowLane[k]] * ndl[k];
+    std::copy(nextLane, nextLane + next, pk.lane);
+    pk.active = next;
+    return traced;
+}
+
+// Stage 3: one stratum row of basis direction bi: the sums and sums of squares of the estimates
+// (RGB; sun then sky) into s[6], s2[6]. Returns the rays traced.
+uint64_t traceRow(const PathContext& cx, vec3 probe, int bi, uint32_t row, uint32_t side,
+                  uint64_t seed, double s[6], double s2[6]) {
+    const vec3 bdir = shared::basisDirection(bi);
+    SplitMix64 rng{seed * 0x9E3779B97F4A7C15ull + uint64_t(bi) * 1000003ull + row};
+    // The continuations draw from their own stream, so that the first bounce uses the very
+    // samples it did before bounces existed.
+    SplitMix64 walk{rng.state ^ 0xD1B54A32D192ED03ull};
+    uint64_t traced = 0;
+    for (uint32_t first = 0; first < side; first += 16) {
+        Packet pk;
+        startPacket(probe, bdir, row, first, side, rng, pk);
+        // Segment k leaves the (k-1)-th surface; a path that escapes upwards after at most
+        // maxSurfaces surfaces sees the sky.
+        for (uint32_t seg = 0; seg <= cx.maxSurfaces && pk.active > 0; ++seg)
+            traced += traceSegment(cx, seg, walk, pk);
+        for (int i = 0; i < pk.count; ++i)
+            for (int c = 0; c < 3; ++c) {
+                const double e = pk.sun[i][c], k = pk.sky[i][c];
+                s[c] += e;
+                s2[c] += e * e;
+                s[3 + c] += k;
+                s2[3 + c] += k * k;
+            }
+    }
+    return traced;
+}
+
 } // namespace
 
 ReferenceResult referenceIrradiance(const BakeScene& scene, const BakeSettings& settings,
                                     vec3 probe, vec3 lightDirection, uint32_t samples,
                                     uint64_t seed, uint32_t bounces) {
-    const RayScene& rays = *scene.rays;
-    const World& world = *scene.world;
-    const bool hasUv = !scene.flat->uvs.empty();
-    const vec3 l = glm::normalize(lightDirection);
+    const PathContext cx{*scene.rays,
+                         *scene.world,
+                         !scene.flat->uvs.empty(),
+                         glm::normalize(lightDirection),
+                         settings.captureDistance,
+                         settings.ambient,
+                         std::max(1u, bounces)};
     const uint32_t side = std::max(1u, uint32_t(std::sqrt(double(samples))));
     const uint32_t total = side * side;
-    const uint32_t maxSurfaces = std::max(1u, bounces);
     ReferenceResult result;
     std::atomic<uint64_t> rayCount{0};
     for (int bi = 0; bi < 4; ++bi) {
-        const vec3 bdir = shared::basisDirection(bi);
         // Per stratum row: sum and sum of squares of the estimates (RGB; sun then sky).
         std::vector<double> sum(size_t(side) * 6, 0.0), sum2(size_t(side) * 6, 0.0);
         tbb::parallel_for(
             tbb::blocked_range<uint32_t>(0, side), [&](const tbb::blocked_range<uint32_t>& r) {
                 uint64_t localRays = 0;
-                for (uint32_t row = r.begin(); row != r.end(); ++row) {
-                    SplitMix64 rng{seed * 0x9E3779B97F4A7C15ull + uint64_t(bi) * 1000003ull + row};
-                    // The continuations draw from their own stream, so that the first bounce
-                    // uses the very samples it did before bounces existed.
-                    SplitMix64 walk{rng.state ^ 0xD1B54A32D192ED03ull};
-                    double s[6] = {}, s2[6] = {};
-                    for (uint32_t first = 0; first < side; first += 16) {
-                        const int count = int(std::min<uint32_t>(16, side - first));
-                        vec3 o[16], d[16], beta[16], sun[16], sky[16];
-                        int lane[16], active = count;
-                        for (int i = 0; i < count; ++i) {
-                            const float u1 =
-                                (float(first + uint32_t(i)) + rng.uniform()) / float(side);
-                            const float u2 = (float(row) + rng.uniform()) / float(side);
-                            o[i] = probe;
-                            d[i] = cosineDirection(bdir, u1, u2);
-                            beta[i] = vec3(1.0f);
-                            sun[i] = sky[i] = vec3(0.0f);
-                            lane[i] = i;
-                        }
-                        // Segment k leaves the (k-1)-th surface; a path that escapes upwards
-                        // after at most maxSurfaces surfaces sees the sky.
-                        for (uint32_t seg = 0; seg <= maxSurfaces && active > 0; ++seg) {
-                            vec3 po[16], pd[16];
-                            for (int a = 0; a < active; ++a) po[a] = o[lane[a]], pd[a] = d[lane[a]];
-                            RayHit hits[16];
-                            rays.intersect16(active, po, pd, 0.0f, settings.captureDistance, hits);
-                            localRays += uint64_t(active);
-                            vec3 so[16], sd[16];
-                            float ndl[16];
-                            int shadowLane[16], m = 0, next = 0, nextLane[16];
-                            for (int a = 0; a < active; ++a) {
-                                const int i = lane[a];
-                                if (!hits[a].hit()) {
-                                    if (pd[a].z > 0.0f) sky[i] += beta[i];
-                                    continue;
-                                }
-                                if (seg == maxSurfaces) continue;
-                                vec3 g = hits[a].geometricNormal;
-                                if (glm::dot(g, pd[a]) > 0.0f) g = -g;
-                                vec3 n = rays.shadingNormal(hits[a]);
-                                if (glm::dot(n, g) < 0.0f) n = -n;
-                                const uint32_t mat = rays.material(hits[a]);
-                                const vec3 albedo =
-                                    hasUv ? sampleBaseColor(world, mat, rays.uv(hits[a]))
-                                          : sampleBaseColor(world, mat, vec2(0.0f));
-                                const vec3 p = po[a] + pd[a] * hits[a].t;
-                                // pi * (albedo / pi) * E at this surface, times what the path
-                                // picked up before: each cosine-weighted continuation is an
-                                // estimate of E / pi, so the throughput is the albedo product.
-                                beta[i] *= albedo;
-                                sun[i] += beta[i] * settings.ambient;
-                                const float nl = glm::dot(n, l);
-                                if (nl > 0.0f) {
-                                    so[m] = p + g * 1e-3f;
-                                    sd[m] = l;
-                                    ndl[m] = nl;
-                                    shadowLane[m++] = i;
-                                }
-                                o[i] = p + g * 1e-3f;
-                                d[i] = cosineDirection(n, walk.uniform(), walk.uniform());
-                                nextLane[next++] = i;
-                            }
-                            bool blocked[16] = {};
-                            if (m > 0) rays.occluded16(m, so, sd, 1e-4f, 1e30f, blocked);
-                            localRays += uint64_t(m);
-                            for (int k = 0; k < m; ++k)
-                                if (!blocked[k]) sun[shadowLane[k]] += beta[shadowLane[k]] * ndl[k];
-                            std::copy(nextLane, nextLane + next, lane);
-                            active = next;
-                        }
-                        for (int i = 0; i < count; ++i)
-                            for (int c = 0; c < 3; ++c) {
-                                const double e = sun[i][c], k = sky[i][c];
-                                s[c] += e;
-                                s2[c] += e * e;
-                                s[3 + c] += k;
-                                s2[3 + c] += k * k;
-                            }
-                    }
-                    for (int c = 0; c < 6; ++c) {
-                        sum[size_t(row) * 6 + c] = s[c];
-                        sum2[size_t(row) * 6 + c] = s2[c];
-                    }
-                }
+                for (uint32_t row = r.begin(); row != r.end(); ++row)
+                    localRays += traceRow(cx, probe, bi, row, side, seed, &sum[size_t(row) * 6],
+                                          &sum2[size_t(row) * 6]);
                 rayCount += localRays;
             });
         double s[6] = {}, s2[6] = {};

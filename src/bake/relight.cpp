@@ -256,6 +256,171 @@ void applyTransfer(const float* t, const float* c, float* out) {
 
 } // namespace
 
+namespace {
+
+// Per hit k, the products that one pass per time multiplies by shade_k (the first 39) and by
+// shadeNext_k (the next 39), channel-major (a = albedo / pi, a' = the continuation's albedo):
+//   [0, 12)  a_c w_b          -> bounce 1 in the basis
+//   [12, 39) a_c Y_i dOmega   -> bounce 1 as an SH field F1 (needed from 3 bounces)
+//   [39, 51) a_c a'_c w_b     -> bounce 2 in the basis (from 2 bounces)
+//   [51, 78) a_c a'_c Y_i dOmega -> bounce 2 as an SH field F2 (from 4 bounces)
+constexpr size_t kStride = 78;
+
+// What one probe's capture gives once, for every time.
+struct ProbeTerms {
+    // Surfaces beyond the second (docs/baker.md, "Bounces"): the continuation point s of hit k
+    // receives, from paths of j surfaces, the irradiance z(n_s) . F_j of the probe's own captured
+    // field F_j (SH, 9 per channel; z = A_l Y_lm, the cosine lobe), and sends
+    // L = a_k a'_k z(n_s) . F_j back along texel k. In the basis that is B F_j with
+    // B_c[b][j] = sum_k a_kc a'_kc w_b(k) z_j(n_s); as a field, G F_j with
+    // G_c[i][j] = sum_k a_kc a'_kc Y_i(w_k) dOmega_k z_j(n_s).
+    float bm[3][36] = {}, gm[3][81] = {};
+    // The sky of unit radiance: seen directly (texels that hit nothing and look up), in the basis;
+    // after one surface (the continuation left upwards), in the basis and as the field S_1.
+    float skyDirect[4] = {};
+    float sky1[3][4] = {}, s1[3][9] = {};
+    // Two surfaces away (the continuation's own ray left upwards): the basis and S_2.
+    float sky2[3][4] = {}, s2[3][9] = {};
+};
+
+// Stage 1: walks probe p's cube texels once, filling the per-hit products `aw` (kStride each) and
+// the time-independent terms.
+void gatherProbeTerms(const CubeLayout& cube, const CaptureBatch& batch, size_t p, bool needG,
+                      std::vector<float>& aw, ProbeTerms& pt) {
+    const size_t tpp = batch.texelsPerProbe;
+    const size_t base = p * tpp;
+    const uint32_t hits = batch.hitCount[p];
+    const float invPi = 1.0f / kPi;
+    uint32_t k = 0;
+    for (uint32_t t = 0; t < tpp; ++t) {
+        const bool isHit = k < hits && batch.texel[base + k] == t;
+        float y[9];
+        shBasis(cube.direction[t], y);
+        for (float& v : y) v *= cube.solidAngle[t];
+        const vec4 wb = cube.basisWeight[t];
+        if (!isHit) {
+            if (cube.direction[t].z > 0.0f)
+                for (int b = 0; b < 4; ++b) pt.skyDirect[b] += wb[b];
+            continue;
+        }
+        const size_t h = base + k;
+        const vec3 albedo = batch.albedo[h];
+        const vec3 a = albedo * invPi;
+        const uint8_t next = batch.next[h];
+        const vec3 a2 = next == kNextHit ? a * batch.nextAlbedo[h] : vec3(0.0f);
+        float* dst = &aw[size_t(k) * kStride];
+        for (int c = 0; c < 3; ++c) {
+            for (int b = 0; b < 4; ++b) {
+                dst[c * 4 + b] = a[c] * wb[b];
+                dst[39 + c * 4 + b] = a2[c] * wb[b];
+            }
+            for (int i = 0; i < 9; ++i) {
+                dst[12 + c * 9 + i] = a[c] * y[i];
+                dst[51 + c * 9 + i] = a2[c] * y[i];
+            }
+        }
+        if (next == kNextSky)
+            for (int c = 0; c < 3; ++c) {
+                for (int b = 0; b < 4; ++b) pt.sky1[c][b] += albedo[c] * wb[b];
+                for (int i = 0; i < 9; ++i) pt.s1[c][i] += albedo[c] * y[i];
+            }
+        if (next == kNextHit && batch.thirdSky[h])
+            for (int c = 0; c < 3; ++c) {
+                // L = a a' pi: the continuation's sky irradiance estimated as pi.
+                for (int b = 0; b < 4; ++b) pt.sky2[c][b] += kPi * a2[c] * wb[b];
+                for (int i = 0; i < 9; ++i) pt.s2[c][i] += kPi * a2[c] * y[i];
+            }
+        if (next == kNextHit) {
+            float z[9];
+            shBasis(batch.nextNormal[h], z);
+            for (int j = 0; j < 9; ++j) z[j] *= kShCosine[j];
+            for (int c = 0; c < 3; ++c) {
+                for (int b = 0; b < 4; ++b)
+                    for (int j = 0; j < 9; ++j) pt.bm[c][b * 9 + j] += dst[39 + c * 4 + b] * z[j];
+                if (needG)
+                    for (int i = 0; i < 9; ++i)
+                        for (int j = 0; j < 9; ++j)
+                            pt.gm[c][i * 9 + j] += dst[51 + c * 9 + i] * z[j];
+            }
+        }
+        ++k;
+    }
+}
+
+// E_b += B (sum of the fields F_first .. F_last), with F_j = G F_{j-2} beyond the two given ones
+// (per channel).
+void addFields(const ProbeTerms& pt, const float f0[3][9], const float f1[3][9], uint32_t count,
+               vec3* e) {
+    for (int c = 0; c < 3; ++c) {
+        float prev2[9], prev1[9], sum[9] = {};
+        std::copy(f0[c], f0[c] + 9, prev2);
+        std::copy(f1[c], f1[c] + 9, prev1);
+        for (uint32_t m = 0; m < count; ++m) {
+            const float* cur = m == 0 ? prev2 : prev1;
+            for (int i = 0; i < 9; ++i) sum[i] += cur[i];
+            if (m >= 1) {
+                float next[9];
+                applyTransfer(pt.gm[c], prev2, next);
+                std::copy(prev1, prev1 + 9, prev2);
+                std::copy(next, next + 9, prev1);
+            }
+        }
+        for (int b = 0; b < 4; ++b) {
+            float v = 0.0f;
+            for (int j = 0; j < 9; ++j) v += pt.bm[c][b * 9 + j] * sum[j];
+            e[b][c] += v;
+        }
+    }
+}
+
+// Stage 2: the sky set, divided by pi (an unoccluded surface facing straight up gets 1): direct,
+// one surface (traced), two surfaces (traced), then B (S_1 + ... + S_{n-2}).
+ProbeIrradiance skySet(const ProbeTerms& pt, uint32_t n) {
+    ProbeIrradiance sk;
+    for (int b = 0; b < 4; ++b) {
+        sk.basis[b] = vec3(pt.skyDirect[b]) + vec3(pt.sky1[0][b], pt.sky1[1][b], pt.sky1[2][b]);
+        if (n >= 2) sk.basis[b] += vec3(pt.sky2[0][b], pt.sky2[1][b], pt.sky2[2][b]);
+    }
+    if (n >= 3) addFields(pt, pt.s1, pt.s2, n - 2, sk.basis.data());
+    for (int b = 0; b < 4; ++b) sk.basis[b] *= 1.0f / kPi;
+    return sk;
+}
+
+// Stage 3: one time's basis values from that time's shading of the hits (s) and of their
+// continuation points (sn).
+ProbeIrradiance projectTime(const ProbeTerms& pt, const std::vector<float>& aw, uint32_t hits,
+                            const float* s, const float* sn, uint32_t n) {
+    const bool needF1 = n >= 3, needL2 = n >= 2, needF2 = n >= 4;
+    float acc[kStride] = {};
+    for (uint32_t hk = 0; hk < hits; ++hk) {
+        const float* src = &aw[size_t(hk) * kStride];
+        const float a1 = s[hk], a2 = sn[hk];
+        for (size_t j = 0; j < 12; ++j) acc[j] += a1 * src[j];
+        if (needF1)
+            for (size_t j = 12; j < 39; ++j) acc[j] += a1 * src[j];
+        if (needL2)
+            for (size_t j = 39; j < 51; ++j) acc[j] += a2 * src[j];
+        if (needF2)
+            for (size_t j = 51; j < 78; ++j) acc[j] += a2 * src[j];
+    }
+    ProbeIrradiance e;
+    for (int c = 0; c < 3; ++c)
+        for (int b = 0; b < 4; ++b)
+            e.basis[b][c] = acc[c * 4 + b] + (needL2 ? acc[39 + c * 4 + b] : 0.0f);
+    if (!needF1) return e;
+    // Surfaces 3..n: B (F_1 + ... + F_{n-2}).
+    float f1[3][9], f2[3][9];
+    for (int c = 0; c < 3; ++c)
+        for (int i = 0; i < 9; ++i) {
+            f1[c][i] = acc[12 + c * 9 + i];
+            f2[c][i] = acc[51 + c * 9 + i];
+        }
+    addFields(pt, f1, f2, n - 2, e.basis.data());
+    return e;
+}
+
+} // namespace
+
 void projectProbes(const BakeSettings& settings, uint32_t bounces, const CubeLayout& cube,
                    const CaptureBatch& batch, const std::vector<float>& shade,
                    const std::vector<float>& shadeNext, std::vector<ProbeIrradiance>& out,
@@ -266,159 +431,20 @@ void projectProbes(const BakeSettings& settings, uint32_t bounces, const CubeLay
     const uint32_t n = std::max(1u, bounces);
     out.assign(probes * times, ProbeIrradiance{});
     sky.assign(probes, ProbeIrradiance{});
-    // Per hit k, the products that one pass per time multiplies by shade_k (the first 39) and by
-    // shadeNext_k (the next 39), channel-major (a = albedo / pi, a' = the continuation's albedo):
-    //   [0, 12)  a_c w_b          -> bounce 1 in the basis
-    //   [12, 39) a_c Y_i dOmega   -> bounce 1 as an SH field F1 (needed from 3 bounces)
-    //   [39, 51) a_c a'_c w_b     -> bounce 2 in the basis (from 2 bounces)
-    //   [51, 78) a_c a'_c Y_i dOmega -> bounce 2 as an SH field F2 (from 4 bounces)
-    constexpr size_t kStride = 78;
-    const bool needF1 = n >= 3, needL2 = n >= 2, needF2 = n >= 4;
     const bool needG = n >= 5; // F_j, S_j = G X_{j-2} from j = 3 (n >= 5)
     tbb::enumerable_thread_specific<std::vector<float>> scratch;
-    const float invPi = 1.0f / kPi;
     tbb::parallel_for(
         tbb::blocked_range<size_t>(0, probes, 4), [&](const tbb::blocked_range<size_t>& r) {
             std::vector<float>& aw = scratch.local();
             aw.resize(tpp * kStride);
             for (size_t p = r.begin(); p != r.end(); ++p) {
-                const size_t base = p * tpp;
-                const uint32_t hits = batch.hitCount[p];
-                // Surfaces beyond the second (docs/baker.md, "Bounces"): the continuation point s
-                // of hit k receives, from paths of j surfaces, the irradiance z(n_s) . F_j of the
-                // probe's own captured field F_j (SH, 9 per channel; z = A_l Y_lm, the cosine
-                // lobe), and sends L = a_k a'_k z(n_s) . F_j back along texel k. In the basis that
-                // is B F_j with B_c[b][j] = sum_k a_kc a'_kc w_b(k) z_j(n_s); as a field, G F_j
-                // with G_c[i][j] = sum_k a_kc a'_kc Y_i(w_k) dOmega_k z_j(n_s).
-                float bm[3][36] = {}, gm[3][81] = {};
-                // The sky of unit radiance: seen directly (texels that hit nothing and look up), in
-                // the basis; after one surface (the continuation left upwards), in the basis and as
-                // the field S_1.
-                float skyDirect[4] = {};
-                float sky1[3][4] = {}, s1[3][9] = {};
-                // Two surfaces away (the continuation's own ray left upwards): the basis and S_2.
-                float sky2[3][4] = {}, s2[3][9] = {};
-                uint32_t k = 0;
-                for (uint32_t t = 0; t < tpp; ++t) {
-                    const bool isHit = k < hits && batch.texel[base + k] == t;
-                    float y[9];
-                    shBasis(cube.direction[t], y);
-                    for (float& v : y) v *= cube.solidAngle[t];
-                    const vec4 wb = cube.basisWeight[t];
-                    if (!isHit) {
-                        if (cube.direction[t].z > 0.0f)
-                            for (int b = 0; b < 4; ++b) skyDirect[b] += wb[b];
-                        continue;
-                    }
-                    const size_t h = base + k;
-                    const vec3 albedo = batch.albedo[h];
-                    const vec3 a = albedo * invPi;
-                    const uint8_t next = batch.next[h];
-                    const vec3 a2 = next == kNextHit ? a * batch.nextAlbedo[h] : vec3(0.0f);
-                    float* dst = &aw[size_t(k) * kStride];
-                    for (int c = 0; c < 3; ++c) {
-                        for (int b = 0; b < 4; ++b) {
-                            dst[c * 4 + b] = a[c] * wb[b];
-                            dst[39 + c * 4 + b] = a2[c] * wb[b];
-                        }
-                        for (int i = 0; i < 9; ++i) {
-                            dst[12 + c * 9 + i] = a[c] * y[i];
-                            dst[51 + c * 9 + i] = a2[c] * y[i];
-                        }
-                    }
-                    if (next == kNextSky)
-                        for (int c = 0; c < 3; ++c) {
-                            for (int b = 0; b < 4; ++b) sky1[c][b] += albedo[c] * wb[b];
-                            for (int i = 0; i < 9; ++i) s1[c][i] += albedo[c] * y[i];
-                        }
-                    if (next == kNextHit && batch.thirdSky[h])
-                        for (int c = 0; c < 3; ++c) {
-                            // L = a a' pi: the continuation's sky irradiance estimated as pi.
-                            for (int b = 0; b < 4; ++b) sky2[c][b] += kPi * a2[c] * wb[b];
-                            for (int i = 0; i < 9; ++i) s2[c][i] += kPi * a2[c] * y[i];
-                        }
-                    if (next == kNextHit) {
-                        float z[9];
-                        shBasis(batch.nextNormal[h], z);
-                        for (int j = 0; j < 9; ++j) z[j] *= kShCosine[j];
-                        for (int c = 0; c < 3; ++c) {
-                            for (int b = 0; b < 4; ++b)
-                                for (int j = 0; j < 9; ++j)
-                                    bm[c][b * 9 + j] += dst[39 + c * 4 + b] * z[j];
-                            if (needG)
-                                for (int i = 0; i < 9; ++i)
-                                    for (int j = 0; j < 9; ++j)
-                                        gm[c][i * 9 + j] += dst[51 + c * 9 + i] * z[j];
-                        }
-                    }
-                    ++k;
-                }
-                // E_b += B (sum of the fields F_first .. F_last), with F_j = G F_{j-2} beyond the
-                // two given ones (per channel).
-                auto addFields = [&](const float f0[3][9], const float f1[3][9], uint32_t count,
-                                     vec3* e) {
-                    for (int c = 0; c < 3; ++c) {
-                        float prev2[9], prev1[9], sum[9] = {};
-                        std::copy(f0[c], f0[c] + 9, prev2);
-                        std::copy(f1[c], f1[c] + 9, prev1);
-                        for (uint32_t m = 0; m < count; ++m) {
-                            const float* cur = m == 0 ? prev2 : prev1;
-                            for (int i = 0; i < 9; ++i) sum[i] += cur[i];
-                            if (m >= 1) {
-                                float next[9];
-                                applyTransfer(gm[c], prev2, next);
-                                std::copy(prev1, prev1 + 9, prev2);
-                                std::copy(next, next + 9, prev1);
-                            }
-                        }
-                        for (int b = 0; b < 4; ++b) {
-                            float v = 0.0f;
-                            for (int j = 0; j < 9; ++j) v += bm[c][b * 9 + j] * sum[j];
-                            e[b][c] += v;
-                        }
-                    }
-                };
-
-                // The sky set, divided by pi (an unoccluded surface facing straight up gets 1):
-                // direct, one surface (traced), two surfaces (traced), then B (S_1 + ... +
-                // S_{n-2}).
-                ProbeIrradiance& sk = sky[p];
-                for (int b = 0; b < 4; ++b) {
-                    sk.basis[b] = vec3(skyDirect[b]) + vec3(sky1[0][b], sky1[1][b], sky1[2][b]);
-                    if (n >= 2) sk.basis[b] += vec3(sky2[0][b], sky2[1][b], sky2[2][b]);
-                }
-                if (n >= 3) addFields(s1, s2, n - 2, sk.basis.data());
-                for (int b = 0; b < 4; ++b) sk.basis[b] *= invPi;
-
-                for (size_t t = 0; t < times; ++t) {
-                    const float* s = &shade[(p * times + t) * tpp];
-                    const float* sn = &shadeNext[(p * times + t) * tpp];
-                    float acc[kStride] = {};
-                    for (uint32_t hk = 0; hk < hits; ++hk) {
-                        const float* src = &aw[size_t(hk) * kStride];
-                        const float a1 = s[hk], a2 = sn[hk];
-                        for (size_t j = 0; j < 12; ++j) acc[j] += a1 * src[j];
-                        if (needF1)
-                            for (size_t j = 12; j < 39; ++j) acc[j] += a1 * src[j];
-                        if (needL2)
-                            for (size_t j = 39; j < 51; ++j) acc[j] += a2 * src[j];
-                        if (needF2)
-                            for (size_t j = 51; j < 78; ++j) acc[j] += a2 * src[j];
-                    }
-                    ProbeIrradiance& e = out[p * times + t];
-                    for (int c = 0; c < 3; ++c)
-                        for (int b = 0; b < 4; ++b)
-                            e.basis[b][c] = acc[c * 4 + b] + (needL2 ? acc[39 + c * 4 + b] : 0.0f);
-                    if (!needF1) continue;
-                    // Surfaces 3..n: B (F_1 + ... + F_{n-2}).
-                    float f1[3][9], f2[3][9];
-                    for (int c = 0; c < 3; ++c)
-                        for (int i = 0; i < 9; ++i) {
-                            f1[c][i] = acc[12 + c * 9 + i];
-                            f2[c][i] = acc[51 + c * 9 + i];
-                        }
-                    addFields(f1, f2, n - 2, e.basis.data());
-                }
+                ProbeTerms pt;
+                gatherProbeTerms(cube, batch, p, needG, aw, pt);
+                sky[p] = skySet(pt, n);
+                for (size_t t = 0; t < times; ++t)
+                    out[p * times + t] =
+                        projectTime(pt, aw, batch.hitCount[p], &shade[(p * times + t) * tpp],
+                                    &shadeNext[(p * times + t) * tpp], n);
             }
         });
 }

@@ -133,6 +133,7 @@ Sector fromMbake(const mbake::SectorData& d) {
     Sector s;
     s.index = ivec2(d.i, d.j);
     s.texture = d.texture;
+    s.scales = d.scales;
     s.probes.resize(d.probes.size());
     for (size_t i = 0; i < d.probes.size(); ++i)
         s.probes[i] = ProbeInfo{d.probes[i].z, ProbeState(uint8_t(d.probes[i].state)),
@@ -199,19 +200,44 @@ vec3 columnPosition(const Bake& bake, ivec2 column, float z) {
 ProbeIrradiance decodeProbe(const Sector& sector, uint32_t n, uint32_t u, uint32_t v,
                             uint32_t time) {
     ProbeIrradiance out;
+    const float scale = sector.scales[size_t(v) * n + u];
     for (uint32_t c = 0; c < 3; ++c) {
         const uint8_t* texel = &sector.texture[sectorTexelOffset(n, u, v, c, time)];
-        for (int b = 0; b < 4; ++b) out.basis[b][c] = shared::decodeIrradiance(texel[b]);
+        for (int b = 0; b < 4; ++b)
+            out.basis[b][c] = shared::decodeIrradianceScaled(texel[b], scale);
     }
     return out;
 }
 
-void encodeProbe(Sector& sector, uint32_t n, uint32_t u, uint32_t v, uint32_t time,
-                 const ProbeIrradiance& value) {
-    for (uint32_t c = 0; c < 3; ++c) {
-        uint8_t* texel = &sector.texture[sectorTexelOffset(n, u, v, c, time)];
-        for (int b = 0; b < 4; ++b) texel[b] = uint8_t(shared::encodeIrradiance(value.basis[b][c]));
-    }
+float probeScale(const ProbeIrradiance* values, size_t times) {
+    float m = 0.0f;
+    for (size_t t = 0; t < times; ++t)
+        for (const vec3& b : values[t].basis) m = std::max({m, b.x, b.y, b.z});
+    // Values above the range clamp, as they did with the seed's curve (and NaN encodes 0).
+    m = std::min(m, shared::kIrradianceMax);
+    // Rounded up to a float with 8 mantissa bits (a relative step of 1/256, finer than one code
+    // step at the top, 3/255): the bake's sums can differ in their last bits between a full bake
+    // and a partial rebake of the same world, which the 8-bit texels hide, and the scale must
+    // hide it too. The largest value still encodes to 255 (cbrt(255/256) * 255 > 254.5).
+    uint32_t bits;
+    std::memcpy(&bits, &m, 4);
+    if (bits & 0x7FFFu) bits = (bits | 0x7FFFu) + 1u;
+    std::memcpy(&m, &bits, 4);
+    return std::min(m, shared::kIrradianceMax);
+}
+
+void encodeProbe(Sector& sector, uint32_t n, uint32_t u, uint32_t v, const ProbeIrradiance* values,
+                 size_t times) {
+    // The decoded largest value is M (q = 255) exactly, so a decoded probe re-encodes with the
+    // same scale, and encode(decode(q)) == q at that scale (tests/bake/test_encoding.cpp).
+    const float scale = probeScale(values, times);
+    sector.scales[size_t(v) * n + u] = scale;
+    for (size_t t = 0; t < times; ++t)
+        for (uint32_t c = 0; c < 3; ++c) {
+            uint8_t* texel = &sector.texture[sectorTexelOffset(n, u, v, c, uint32_t(t))];
+            for (int b = 0; b < 4; ++b)
+                texel[b] = uint8_t(shared::encodeIrradianceScaled(values[t].basis[b][c], scale));
+        }
 }
 
 shared::TimeBlend blendTimes(const std::vector<float>& times, double hour) {
@@ -290,7 +316,7 @@ std::vector<uint8_t> infoSection(const Bake& bake) {
     out.f32(s.shadowTexel);
     out.f32(s.ambient);
     out.f32(shared::kIrradianceMax);
-    out.u32(mbake::kEncodingSquare);
+    out.u32(mbake::kEncodingScaledCube);
     out.u32(s.bounces);
     out.u32(0); // basis: the 4 directions of shaders/shared/basis.h
     out.f32(bake.grid.origin.x);
@@ -348,6 +374,26 @@ std::vector<uint8_t> gridSection(std::initializer_list<const HeightField*> chann
     return std::move(out.bytes);
 }
 
+// PSCL: per stored sector, in table order, N * N f32 scales and the CRC-32 of those bytes (a
+// streaming reader reads one sector's block, so each block carries its own CRC).
+std::vector<uint8_t> scaleSection(const Bake& bake) {
+    Writer out;
+    for (const Sector& sec : bake.sectors) {
+        const size_t start = out.bytes.size();
+        for (size_t p = 0; p < sec.scales.size(); ++p) {
+            const float m = sec.scales[p];
+            if (!(m >= 0.0f && m <= shared::kIrradianceMax) ||
+                (sec.probes[p].state == ProbeState::Empty && m != 0.0f))
+                fail("bake: sector ({}, {}) probe {}: encoding scale {} is not valid", sec.index.x,
+                     sec.index.y, p, m);
+            out.f32(m);
+        }
+        out.u32(
+            crc32(std::span<const uint8_t>(out.bytes.data() + start, out.bytes.size() - start)));
+    }
+    return std::move(out.bytes);
+}
+
 size_t align8(size_t n) {
     return (n + 7) & ~size_t(7);
 }
@@ -365,7 +411,8 @@ std::vector<uint8_t> serializeBake(const Bake& bake) {
     const size_t secBytes = sectorBytes(s);
     for (size_t i = 0; i < bake.sectors.size(); ++i) {
         const Sector& sec = bake.sectors[i];
-        if (sec.texture.size() != sectorTextureBytes(n, t) || sec.probes.size() != size_t(n) * n)
+        if (sec.texture.size() != sectorTextureBytes(n, t) || sec.probes.size() != size_t(n) * n ||
+            sec.scales.size() != size_t(n) * n)
             fail("bake: sector ({}, {}) has the wrong size for {} probes and {} times", sec.index.x,
                  sec.index.y, n, t);
         if (i > 0 && !sectorLess(bake.sectors[i - 1].index, sec.index))
@@ -388,6 +435,8 @@ std::vector<uint8_t> serializeBake(const Bake& bake) {
     parts.push_back({mbake::kTagLights, mbake::kSectionRequired, lightSection(bake)});
     parts.push_back({mbake::kTagSectors, mbake::kSectionRequired, {}});
     parts.push_back({mbake::kTagData, mbake::kSectionRequired, {}});
+    // Required: the texels mean nothing without their probes' scales.
+    parts.push_back({mbake::kTagScales, mbake::kSectionRequired, scaleSection(bake)});
     if (!bake.maps.aoBlurred.heights.empty())
         parts.push_back({mbake::kTagWorldAo, 0,
                          gridSection({&bake.maps.aoBlurred, &bake.maps.aoTop}, "world-AO")});
@@ -441,9 +490,10 @@ std::vector<uint8_t> serializeBake(const Bake& bake) {
         out.u32(p.flags);
         out.u64(p.offset);
         out.u64(p.size);
-        // SDAT's blocks are covered by their own CRCs in STAB (a streaming reader never reads
-        // the whole section); its directory CRC is 0.
-        out.u32(p.tag == mbake::kTagData ? 0u : crc32(std::span<const uint8_t>(p.bytes)));
+        // SDAT's blocks are covered by their own CRCs in STAB, PSCL's by the CRC after each block
+        // (a streaming reader never reads the whole section); their directory CRC is 0.
+        const bool blocks = p.tag == mbake::kTagData || p.tag == mbake::kTagScales;
+        out.u32(blocks ? 0u : crc32(std::span<const uint8_t>(p.bytes)));
         out.u32(0);
     }
     out.u32(crc32(std::span<const uint8_t>(out.bytes.data(), out.bytes.size())));

@@ -9,9 +9,10 @@
 //   x = probe_u * 3 + channel   (channel 0 = red, 1 = green, 2 = blue)
 //   y = time * N + probe_v
 //   texel RGBA = that colour channel of the irradiance in basis directions 0, 1, 2, 3
-//                (shaders/shared/basis.h), 8-bit encoded (shaders/shared/encoding.h).
+//                (shaders/shared/basis.h), 8-bit encoded relative to the probe's scale M
+//                (shaders/shared/encoding.h encodeIrradianceScaled: E = M (q / 255)^3).
 // Rows are stored from y = 0 upwards, 4 bytes per texel, no padding. Beside the texture, one
-// ProbeInfo per column (height and state).
+// ProbeInfo per column (height and state) and one scale per column (the file's PSCL section).
 //
 // Probe (u, v) of sector (i, j) is the grid column (gx, gy) = (i*N + u, j*N + v), centred at
 //   x = grid.origin.x + (gx + 0.5) * spacing,  y = grid.origin.y + (gy + 0.5) * spacing,
@@ -105,6 +106,7 @@ struct Sector {
     ivec2 index{0};                // (i, j) in the sector grid
     std::vector<uint8_t> texture;  // (3N) x (T*N) x RGBA8, layout above
     std::vector<ProbeInfo> probes; // N*N, probes[v * N + u]
+    std::vector<float> scales;     // N*N: each probe's encoding scale M (0 when Empty)
 };
 
 struct Bake {
@@ -143,9 +145,14 @@ struct ProbeIrradiance {
 };
 ProbeIrradiance decodeProbe(const Sector& sector, uint32_t n, uint32_t u, uint32_t v,
                             uint32_t time);
-// Writes (encodes) one probe's 4 basis irradiances at one time into a sector texture.
-void encodeProbe(Sector& sector, uint32_t n, uint32_t u, uint32_t v, uint32_t time,
-                 const ProbeIrradiance& value);
+// The encoding scale of a probe with these values (all its baked times): its largest colour value
+// over every time and basis direction, at most kIrradianceMax (docs/bake-format.md, "PSCL").
+float probeScale(const ProbeIrradiance* values, size_t times);
+// Writes (encodes) one probe's 4 basis irradiances at every baked time (values[t]) into a sector:
+// sets its scale (probeScale) and its texels. Encoding what decodeProbe returned gives back the
+// same bytes and scale.
+void encodeProbe(Sector& sector, uint32_t n, uint32_t u, uint32_t v, const ProbeIrradiance* values,
+                 size_t times);
 
 // Blends two baked times as the runtime does (shaders/shared/encoding.h timeBlend): the decoded
 // values of the two nearest baked times around `hour`, lerped.

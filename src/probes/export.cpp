@@ -113,6 +113,28 @@ CompressionError summarize(std::vector<double> errors) {
     return e;
 }
 
+// One sector's entry of the manifest: its image, origin and per-probe records.
+nlohmann::json sectorManifest(const Bake& bake, const Sector& s, const std::string& image,
+                              bool bc6h) {
+    nlohmann::json heights = nlohmann::json::array(), states = nlohmann::json::array(),
+                   links = nlohmann::json::array();
+    for (const ProbeInfo& p : s.probes) {
+        heights.push_back(p.z);
+        states.push_back(stateName(p.state));
+        links.push_back({p.linkDx, p.linkDy});
+    }
+    const vec2 origin = bake.grid.origin + vec2(s.index) * bake.sectorSize();
+    nlohmann::json sector = {{"index", {s.index.x, s.index.y}},
+                             {"image", image},
+                             {"origin", {origin.x, origin.y}},
+                             {"heights", heights},
+                             {"states", states},
+                             {"links", links}};
+    // The RGBA8 bytes are relative to each probe's scale; BC6H holds E itself.
+    if (!bc6h) sector["scales"] = s.scales;
+    return sector;
+}
+
 } // namespace
 
 ExportResult exportBake(const Bake& bake, const std::filesystem::path& dir, ExportFormat format,
@@ -155,20 +177,7 @@ ExportResult exportBake(const Bake& bake, const std::filesystem::path& dir, Expo
             writeFileAtomic(path, ktx2File(texel, w, h, data));
         }
         result.images.push_back(path);
-        nlohmann::json heights = nlohmann::json::array(), states = nlohmann::json::array(),
-                       links = nlohmann::json::array();
-        for (const ProbeInfo& p : s.probes) {
-            heights.push_back(p.z);
-            states.push_back(stateName(p.state));
-            links.push_back({p.linkDx, p.linkDy});
-        }
-        const vec2 origin = bake.grid.origin + vec2(s.index) * bake.sectorSize();
-        sectors.push_back({{"index", {s.index.x, s.index.y}},
-                           {"image", name},
-                           {"origin", {origin.x, origin.y}},
-                           {"heights", heights},
-                           {"states", states},
-                           {"links", links}});
+        sectors.push_back(sectorManifest(bake, s, name, bc6h));
     }
     nlohmann::json basis = nlohmann::json::array();
     for (int i = 0; i < 4; ++i) {
@@ -210,9 +219,9 @@ ExportResult exportBake(const Bake& bake, const std::filesystem::path& dir, Expo
                         {"x", "probe_u * 3 + channel (0 red, 1 green, 2 blue)"},
                         {"y", "time * sector_probes + probe_v (row 0 first)"},
                         {"rgba", "basis directions 0, 1, 2, 3"}};
-        m["encoding"] = {{"curve", "square"},
+        m["encoding"] = {{"curve", "cube-scaled"},
                          {"max", shared::kIrradianceMax},
-                         {"decode", "E = max * (q / 255)^2"},
+                         {"decode", "E = scales[v * sector_probes + u] * (q / 255)^3"},
                          {"units", "normalized irradiance (main light of irradiance 1)"}};
     }
     m["basis"] = basis;

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "render/pass.h"
 
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -11,14 +12,14 @@ namespace meridian::render {
 ProbeAtlasImage::ProbeAtlasImage(uint32_t n, uint32_t timeCount)
     : probesPerSide(n), times(timeCount) {
     irradiance.assign(size_t(irradianceWidth()) * irradianceHeight() * 4, 0);
-    info.assign(size_t(infoSide()) * infoSide() * 2, 0.0f);
+    info.assign(size_t(infoSide()) * infoSide() * kInfoChannels, 0.0f);
 }
 
 void ProbeAtlasImage::uploadSector(int slot, const probes::Sector& sector) {
     const uint32_t n = probesPerSide;
     if (slot < 0 || slot >= 25) fail("probe atlas: slot {} is outside 0..24", slot);
     if (sector.texture.size() != probes::sectorTextureBytes(n, times) ||
-        sector.probes.size() != size_t(n) * n)
+        sector.probes.size() != size_t(n) * n || sector.scales.size() != size_t(n) * n)
         fail("probe atlas: sector ({}, {}) is not sized for {} probes per side and {} times",
              sector.index.x, sector.index.y, n, times);
     const uint32_t rowBytes = probes::sectorTextureWidth(n) * 4;
@@ -32,9 +33,11 @@ void ProbeAtlasImage::uploadSector(int slot, const probes::Sector& sector) {
         for (uint32_t u = 0; u < n; ++u) {
             const probes::ProbeInfo& p = sector.probes[size_t(v) * n + u];
             ivec2 t = shared::probeInfoTexel(slot, int(u), int(v), int(n));
-            float* dst = &info[(size_t(t.y) * infoSide() + size_t(t.x)) * 2];
+            float* dst = &info[(size_t(t.y) * infoSide() + size_t(t.x)) * kInfoChannels];
             dst[0] = p.z;
             dst[1] = p.state == probes::ProbeState::Empty ? 0.0f : 1.0f;
+            dst[2] = sector.scales[size_t(v) * n + u];
+            dst[3] = 0.0f;
         }
 }
 
@@ -50,9 +53,8 @@ void ProbeAtlasImage::clearSlot(int slot) {
     for (uint32_t v = 0; v < n; ++v)
         for (uint32_t u = 0; u < n; ++u) {
             ivec2 t = shared::probeInfoTexel(slot, int(u), int(v), int(n));
-            float* dst = &info[(size_t(t.y) * infoSide() + size_t(t.x)) * 2];
-            dst[0] = 0.0f;
-            dst[1] = 0.0f;
+            float* dst = &info[(size_t(t.y) * infoSide() + size_t(t.x)) * kInfoChannels];
+            std::fill_n(dst, kInfoChannels, 0.0f);
         }
 }
 
@@ -62,7 +64,8 @@ shared::SharedTexture2D ProbeAtlasImage::irradianceTexture() const {
 }
 
 shared::SharedTexture2D ProbeAtlasImage::infoTexture() const {
-    return shared::sharedTextureFloat(info.data(), int(infoSide()), int(infoSide()), 2);
+    return shared::sharedTextureFloat(info.data(), int(infoSide()), int(infoSide()),
+                                      int(kInfoChannels));
 }
 
 ProbeAtlas createProbeAtlas(gfx::Context& ctx, uint32_t n, uint32_t times) {
@@ -74,7 +77,7 @@ ProbeAtlas createProbeAtlas(gfx::Context& ctx, uint32_t n, uint32_t times) {
                                               .height = atlas.cpu.irradianceHeight(),
                                               .usage = VK_IMAGE_USAGE_SAMPLED_BIT,
                                               .name = "probe atlas"});
-    atlas.info = gfx::createImage(ctx, {.format = VK_FORMAT_R32G32_SFLOAT,
+    atlas.info = gfx::createImage(ctx, {.format = VK_FORMAT_R32G32B32A32_SFLOAT,
                                         .width = atlas.cpu.infoSide(),
                                         .height = atlas.cpu.infoSide(),
                                         .usage = VK_IMAGE_USAGE_SAMPLED_BIT,
@@ -125,13 +128,14 @@ StagedUploads stageUploads(ProbeAtlas& atlas) {
 
         const ivec2 io = shared::probeInfoTexel(slot, 0, 0, int(n));
         for (uint32_t y = 0; y < n; ++y) {
-            size_t off = ((size_t(io.y) + y) * atlas.cpu.infoSide() + size_t(io.x)) * 2;
+            size_t off = ((size_t(io.y) + y) * atlas.cpu.infoSide() + size_t(io.x)) *
+                         ProbeAtlasImage::kInfoChannels;
             std::memcpy(staging + infoOffset + off * sizeof(float), atlas.cpu.info.data() + off,
-                        size_t(n) * 2 * sizeof(float));
+                        size_t(n) * ProbeAtlasImage::kInfoChannels * sizeof(float));
         }
         VkBufferImageCopy ci{};
-        ci.bufferOffset =
-            infoOffset + (size_t(io.y) * atlas.cpu.infoSide() + size_t(io.x)) * 2 * sizeof(float);
+        ci.bufferOffset = infoOffset + (size_t(io.y) * atlas.cpu.infoSide() + size_t(io.x)) *
+                                           ProbeAtlasImage::kInfoChannels * sizeof(float);
         ci.bufferRowLength = atlas.cpu.infoSide();
         ci.bufferImageHeight = atlas.cpu.infoSide();
         ci.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};

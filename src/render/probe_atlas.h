@@ -1,13 +1,13 @@
 // The probe atlas on the GPU: the 25 resident sectors' irradiance textures (RGBA8 UNORM) and
-// their probe records (RG32F: z, valid), laid out as shaders/shared/probe_gi.h says. A CPU mirror
-// (ProbeAtlasImage) is kept in a persistently mapped staging buffer's layout; uploadSector() and
-// clearSlot() change the mirror and mark the slot, and recordUploads() copies only the marked
-// slots' rectangles in the frame's command buffer — nothing is copied on a frame where no sector
-// changed.
+// their probe records (RGBA32F: z, valid, encoding scale, 0), laid out as shaders/shared/probe_gi.h
+// says. A CPU mirror (ProbeAtlasImage) is kept in a persistently mapped staging buffer's layout;
+// uploadSector() and clearSlot() change the mirror and mark the slot, and recordUploads() copies
+// only the marked slots' rectangles in the frame's command buffer — nothing is copied on a frame
+// where no sector changed.
 #pragma once
 
-#include "probes/bakefile.h"
 #include "gfx/gfx.h"
+#include "probes/bakefile.h"
 #include "shaders/shared/probe_gi.h"
 
 #include <array>
@@ -23,7 +23,8 @@ struct ProbeAtlasImage {
     uint32_t probesPerSide = 16;     // N
     uint32_t times = 8;              // T
     std::vector<uint8_t> irradiance; // (5 * 3N) x (5 * T N) RGBA8, row y at y * width * 4
-    std::vector<float> info;         // (5N) x (5N) x 2 floats: probe z, valid
+    static constexpr uint32_t kInfoChannels = 4;
+    std::vector<float> info; // (5N) x (5N) x 4 floats: probe z, valid, encoding scale, 0
 
     ProbeAtlasImage() = default;
     ProbeAtlasImage(uint32_t n, uint32_t times);
@@ -35,14 +36,14 @@ struct ProbeAtlasImage {
     void uploadSector(int slot, const probes::Sector& sector);
     void clearSlot(int slot);
 
-    // The two images as the shared kernel reads them (R8G8B8A8_UNORM, R32G32_SFLOAT).
+    // The two images as the shared kernel reads them (R8G8B8A8_UNORM, R32G32B32A32_SFLOAT).
     shared::SharedTexture2D irradianceTexture() const;
     shared::SharedTexture2D infoTexture() const;
 };
 
 struct ProbeAtlas {
     gfx::Image irradiance; // (5 * 3N) x (5 * T N), R8G8B8A8_UNORM
-    gfx::Image info;       // (5N) x (5N), R32G32_SFLOAT
+    gfx::Image info;       // (5N) x (5N), R32G32B32A32_SFLOAT
     gfx::Buffer staging;   // Upload memory: the irradiance image's bytes, then the info image's
     ProbeAtlasImage cpu;
     std::array<bool, 25> dirty{};

@@ -19,12 +19,13 @@ void EditableSectorSource::replaceSector(ivec2 index, const std::optional<probes
     const uint32_t n = b.settings.sectorProbes;
     if (data && (data->index != index ||
                  data->texture.size() != probes::sectorTextureBytes(n, b.timeCount()) ||
-                 data->probes.size() != size_t(n) * n))
+                 data->probes.size() != size_t(n) * n || data->scales.size() != size_t(n) * n))
         fail("viewer: rebaked sector ({}, {}) does not fit the bake ({} texture bytes, {} probes)",
              index.x, index.y, data->texture.size(), data->probes.size());
     const int at = b.findSector(index);
     if (at < 0 && !data) return;
     if (at >= 0 && data && b.sectors[size_t(at)].texture == data->texture &&
+        b.sectors[size_t(at)].scales == data->scales &&
         std::equal(b.sectors[size_t(at)].probes.begin(), b.sectors[size_t(at)].probes.end(),
                    data->probes.begin(),
                    [](const probes::ProbeInfo& x, const probes::ProbeInfo& y) {
@@ -175,7 +176,8 @@ void RebakeWorker::run() {
             const int at = job.base->findSector(job.sector);
             result.changed = (at < 0) != !result.data ||
                              (at >= 0 && result.data &&
-                              job.base->sectors[size_t(at)].texture != result.data->texture);
+                              (job.base->sectors[size_t(at)].texture != result.data->texture ||
+                               job.base->sectors[size_t(at)].scales != result.data->scales));
         } catch (const std::exception& e) {
             result.error = e.what();
             logWarn("viewer: rebaking sector ({}, {}) failed: {}", job.sector.x, job.sector.y,

@@ -1,9 +1,9 @@
 // The export's texture files and BC6H encoder (src/bake/texture_file.*, src/bake/bc6h.*), read
 // back with the test's own readers written from the specifications (support/texture_check.h).
+#include "core/error.h"
 #include "probes/bc6h.h"
 #include "probes/export.h"
 #include "probes/texture_file.h"
-#include "core/error.h"
 #include "support/texture_check.h"
 
 #include <gtest/gtest.h>
@@ -125,16 +125,19 @@ TEST(TextureFiles, DdsRgba8RoundTrips) {
 
 TEST(TextureFiles, Ktx2FollowsTheFileRules) {
     std::vector<uint8_t> rgba(6 * 5 * 4, 9), blocks(2 * 2 * 16, 3);
-    const ParsedTexture a = parseKtx2(probes::ktx2File(probes::TexelFormat::Rgba8Unorm, 6, 5, rgba));
+    const ParsedTexture a =
+        parseKtx2(probes::ktx2File(probes::TexelFormat::Rgba8Unorm, 6, 5, rgba));
     for (const std::string& p : a.problems) ADD_FAILURE() << "RGBA8: " << p;
     EXPECT_EQ(a.format, 37u);
     EXPECT_EQ(a.data, rgba);
-    const ParsedTexture b = parseKtx2(probes::ktx2File(probes::TexelFormat::Bc6hUfloat, 6, 5, blocks));
+    const ParsedTexture b =
+        parseKtx2(probes::ktx2File(probes::TexelFormat::Bc6hUfloat, 6, 5, blocks));
     for (const std::string& p : b.problems) ADD_FAILURE() << "BC6H: " << p;
     EXPECT_EQ(b.format, 143u);
     EXPECT_EQ(b.width, 6u);
     EXPECT_EQ(b.data, blocks);
-    const ParsedTexture d = parseDds(probes::ddsFile(probes::TexelFormat::Bc6hUfloat, 6, 5, blocks));
+    const ParsedTexture d =
+        parseDds(probes::ddsFile(probes::TexelFormat::Bc6hUfloat, 6, 5, blocks));
     for (const std::string& p : d.problems) ADD_FAILURE() << "DDS BC6H: " << p;
     EXPECT_EQ(d.format, 95u);
 }
@@ -177,23 +180,24 @@ probes::Bake sixProbeBake() {
     probes::Sector s;
     s.texture.resize(probes::sectorTextureBytes(6, 2));
     s.probes.resize(36);
+    s.scales.assign(36, 0.0f);
     std::mt19937 rng(17);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
     for (uint32_t v = 0; v < 6; ++v)
         for (uint32_t u = 0; u < 6; ++u) {
             const bool empty = (u + 2 * v) % 7 == 0;
-            s.probes[v * 6 + u].state = empty ? probes::ProbeState::Empty : probes::ProbeState::Baked;
+            s.probes[v * 6 + u].state =
+                empty ? probes::ProbeState::Empty : probes::ProbeState::Baked;
             if (empty) continue;
             // Not symmetric in u and v, different per direction and time: a layout mix-up shows.
             const float bright = 0.2f * std::exp2(0.6f * float(u + 2 * v) / 15.0f);
-            for (uint32_t t = 0; t < 2; ++t) {
-                probes::ProbeIrradiance p;
+            probes::ProbeIrradiance p[2];
+            for (uint32_t t = 0; t < 2; ++t)
                 for (int k = 0; k < 4; ++k)
-                    p.basis[k] = bright * (1.0f + 0.4f * float(k)) * (1.0f + 0.5f * float(t)) *
-                                 vec3(0.95f + 0.05f * unit(rng), 0.95f + 0.05f * unit(rng),
-                                      0.95f + 0.05f * unit(rng));
-                probes::encodeProbe(s, 6, u, v, t, p);
-            }
+                    p[t].basis[k] = bright * (1.0f + 0.4f * float(k)) * (1.0f + 0.5f * float(t)) *
+                                    vec3(0.95f + 0.05f * unit(rng), 0.95f + 0.05f * unit(rng),
+                                         0.95f + 0.05f * unit(rng));
+            probes::encodeProbe(s, 6, u, v, p, 2);
         }
     b.sectors.push_back(std::move(s));
     return b;
@@ -237,7 +241,7 @@ TEST(ExportBc6h, LayoutPaddingAndEmptyProbes) {
 TEST(ExportBc6h, PngCannotBeCompressed) {
     const probes::Bake b = sixProbeBake();
     EXPECT_THROW(probes::exportBake(b, testing::TempDir(), probes::ExportFormat::Png,
-                                  probes::ExportCompression::Bc6h, "six"),
+                                    probes::ExportCompression::Bc6h, "six"),
                  Error);
 }
 

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 namespace meridian::probes {
@@ -35,6 +36,7 @@ Bake smallBake() {
         s.probes[0] = {1.5f, ProbeState::Baked, 0, 0};
         s.probes[1] = {2.5f, ProbeState::Replaced, -1, 0};
         s.probes[3] = {3.0f, ProbeState::Baked, 0, 0};
+        s.scales = {0.5f, 0.75f, 0.0f, 1.25f + 0.5f * float(idx.x)}; // probe 2 is empty: scale 0
         b.sectors.push_back(s);
     }
     return b;
@@ -62,12 +64,15 @@ TEST(BakeFile, RoundTrip) {
     ASSERT_EQ(r.sectors.size(), 2u);
     EXPECT_EQ(r.sectors[1].index, ivec2(0, 1));
     EXPECT_EQ(r.sectors[0].texture, b.sectors[0].texture);
+    EXPECT_EQ(r.sectors[0].scales, b.sectors[0].scales);
+    EXPECT_EQ(r.sectors[1].scales, b.sectors[1].scales);
     EXPECT_EQ(r.sectors[0].probes[1].state, ProbeState::Replaced);
     EXPECT_EQ(r.sectors[0].probes[1].linkDx, -1);
     EXPECT_EQ(serializeBake(r), bytes);
 
     // The documented layout (docs/bake-format.md): magic, version 2, header size, file size; the
-    // sector blocks last, the final one ending the file (no maps in this bake).
+    // sector blocks, then the scale blocks (PSCL), the final one ending the file (no maps in this
+    // bake).
     EXPECT_EQ(std::memcmp(bytes.data(), "MRDNBAKE", 8), 0);
     EXPECT_EQ(bytes[8], 2);
     uint64_t declared = 0;
@@ -77,9 +82,45 @@ TEST(BakeFile, RoundTrip) {
     ASSERT_EQ(h.sectors.size(), 2u);
     const size_t secBytes = sectorTextureBytes(2, 3) + 4 * 8;
     EXPECT_EQ(h.sectors[0].bytes, secBytes);
-    EXPECT_EQ(h.sectors[1].offset + secBytes, bytes.size());
+    const size_t pscl = (h.sectors[1].offset + secBytes + 7) & ~size_t(7);
+    const size_t scaleBlock = 4 * 4 + 4; // N^2 f32 and a CRC
+    EXPECT_EQ(pscl + 2 * scaleBlock, bytes.size());
     EXPECT_EQ(h.sectors[0].crc,
               crc32(std::span<const uint8_t>(bytes.data() + h.sectors[0].offset, secBytes)));
+    // PSCL: sector 1's block holds its 4 scales, little-endian f32, then their CRC-32.
+    for (int p = 0; p < 4; ++p) {
+        float m;
+        std::memcpy(&m, bytes.data() + pscl + scaleBlock + 4 * size_t(p), 4);
+        EXPECT_EQ(m, b.sectors[1].scales[size_t(p)]) << p;
+    }
+    uint32_t stored;
+    std::memcpy(&stored, bytes.data() + pscl + scaleBlock + 16, 4);
+    EXPECT_EQ(stored, crc32(std::span<const uint8_t>(bytes.data() + pscl + scaleBlock, 16)));
+}
+
+TEST(BakeFile, ScalesAreCheckedAndRequired) {
+    const std::vector<uint8_t> bytes = serializeBake(smallBake());
+    BakeHeader h = parseBakeHeader(bytes, "mem");
+    const size_t pscl = (h.sectors[1].offset + h.sectors[1].bytes + 7) & ~size_t(7);
+    // A flipped scale byte: the block's CRC names the sector.
+    std::vector<uint8_t> bad = bytes;
+    bad[pscl + 20 + 5] ^= 0x04;
+    std::string err = errorOf(bad);
+    EXPECT_NE(err.find("sector (0, 1) scales: are corrupt"), std::string::npos) << err;
+    // INFO's encoding curve (offset 88) is 2: the cube root over the probe's scale.
+    uint64_t infoAt = 0;
+    for (int i = 0; i < 8; ++i) infoAt |= uint64_t(bytes[40 + i]) << (8 * i);
+    EXPECT_EQ(bytes[infoAt + 88], 2);
+    // The writer refuses what the reader would: a scale on an empty probe, one out of range, none.
+    Bake b = smallBake();
+    b.sectors[0].scales[2] = 0.5f; // probe 2 is empty
+    EXPECT_THROW(serializeBake(b), Error);
+    b = smallBake();
+    b.sectors[0].scales[0] = 3.0f;
+    EXPECT_THROW(serializeBake(b), Error);
+    b = smallBake();
+    b.sectors[0].scales.clear();
+    EXPECT_THROW(serializeBake(b), Error);
 }
 
 TEST(BakeFile, EveryTruncationIsAClearError) {
@@ -202,16 +243,34 @@ TEST(BakeFile, DecodeHelpersAndNearestProbe) {
     ProbeIrradiance v;
     v.basis = {vec3(0.1f, 0.2f, 0.3f), vec3(0.4f, 0.5f, 0.6f), vec3(0.7f, 0.8f, 0.9f),
                vec3(1.0f, 1.1f, 1.2f)};
-    encodeProbe(b.sectors[0], 2, 1, 0, 2, v);
+    ProbeIrradiance times[3];
+    times[0].basis[2] = vec3(0.05f);
+    times[2] = v;
+    encodeProbe(b.sectors[0], 2, 1, 0, times, 3);
+    // The scale is the probe's largest value over its times (1.2), rounded up to 8 mantissa bits:
+    // 1 + 52/256 (docs/bake-format.md, "PSCL").
+    const float m = b.sectors[0].scales[1];
+    EXPECT_EQ(m, 1.203125f);
+    // Encoding what was decoded gives the same bytes and scale (a partial rebake relies on it).
+    Sector again = b.sectors[0];
+    ProbeIrradiance back[3];
+    for (uint32_t t = 0; t < 3; ++t) back[t] = decodeProbe(b.sectors[0], 2, 1, 0, t);
+    encodeProbe(again, 2, 1, 0, back, 3);
+    EXPECT_EQ(again.scales, b.sectors[0].scales);
+    EXPECT_EQ(again.texture, b.sectors[0].texture);
     ProbeIrradiance d = decodeProbe(b.sectors[0], 2, 1, 0, 2);
     for (int i = 0; i < 4; ++i)
-        for (int c = 0; c < 3; ++c)
-            EXPECT_NEAR(d.basis[i][c], v.basis[i][c],
-                        shared::irradianceEncodingErrorBound(v.basis[i][c]) + 1e-6f);
-    // The texel layout of docs/bake-format.md: x = u * 3 + channel, y = time * N + v; RGBA = basis 0..3.
+        for (int c = 0; c < 3; ++c) {
+            // Half a step of u = cbrt(E / M) (encoding.h): M ((u + h)^3 - u^3), h = 0.5 / 255.
+            const float u = std::cbrt(v.basis[i][c] / m), h = 0.5f / 255.0f;
+            EXPECT_NEAR(d.basis[i][c], v.basis[i][c], m * (std::pow(u + h, 3.0f) - u * u * u));
+        }
+    EXPECT_NEAR(decodeProbe(b.sectors[0], 2, 1, 0, 0).basis[2].x, 0.05f, 0.001f);
+    // The texel layout of docs/bake-format.md: x = u * 3 + channel, y = time * N + v; RGBA = basis
+    // 0..3.
     const size_t off = sectorTexelOffset(2, 1, 0, 1, 2); // green of probe (1, 0) at time 2
     EXPECT_EQ(off, size_t((2 * 2 + 0) * 6 + 1 * 3 + 1) * 4);
-    EXPECT_EQ(b.sectors[0].texture[off + 3], shared::encodeIrradiance(1.1f));
+    EXPECT_EQ(b.sectors[0].texture[off + 3], shared::encodeIrradianceScaled(1.1f, m));
 
     // Sector (1, 0), probe (1, 0) = column (3, 0), centred at origin + 3.5 * spacing.
     ProbeLocation loc = nearestProbe(b, vec3(-10.0f + 3.5f * 2.0f, -6.0f + 0.5f * 2.0f, 2.0f));

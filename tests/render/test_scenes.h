@@ -1,11 +1,11 @@
 // Small worlds and synthetic bakes whose answers are known, for the render tests.
 #pragma once
 
+#include "core/world.h"
 #include "probes/bakefile.h"
 #include "render/probe_atlas.h"
 #include "render/probe_gi.h"
 #include "scene/town.h"
-#include "core/world.h"
 #include "shaders/shared/basis.h"
 
 #include <cmath>
@@ -81,7 +81,7 @@ inline World planeAndWall(float ground, float wall) {
 // height z; `value(column, time)` gives each probe's 4 basis irradiances.
 template <typename ValueFn, typename StateFn>
 probes::Bake syntheticBake(vec2 origin, ivec2 sectors, uint32_t n, float spacing, ValueFn value,
-                         StateFn state) {
+                           StateFn state) {
     probes::Bake b;
     b.settings.sectorProbes = n;
     b.settings.spacing = spacing;
@@ -95,14 +95,16 @@ probes::Bake syntheticBake(vec2 origin, ivec2 sectors, uint32_t n, float spacing
             s.index = ivec2(i, j);
             s.texture.assign(probes::sectorTextureBytes(n, times), 0);
             s.probes.resize(size_t(n) * n);
+            s.scales.assign(size_t(n) * n, 0.0f);
             for (uint32_t v = 0; v < n; ++v)
                 for (uint32_t u = 0; u < n; ++u) {
                     ivec2 col(i * int(n) + int(u), j * int(n) + int(v));
                     probes::ProbeInfo& info = s.probes[size_t(v) * n + u];
                     info = state(col);
                     if (info.state == probes::ProbeState::Empty) continue;
-                    for (uint32_t t = 0; t < times; ++t)
-                        probes::encodeProbe(s, n, u, v, t, value(col, t));
+                    std::vector<probes::ProbeIrradiance> values(times);
+                    for (uint32_t t = 0; t < times; ++t) values[t] = value(col, t);
+                    probes::encodeProbe(s, n, u, v, values.data(), times);
                 }
             b.sectors.push_back(std::move(s));
         }

@@ -32,6 +32,7 @@ std::shared_ptr<probes::Bake> makeBake() {
             s.index = ivec2(i, j);
             s.texture.assign(probes::sectorTextureBytes(n, b->timeCount()), uint8_t(10 * i + j));
             s.probes.resize(size_t(n) * n);
+            s.scales.assign(size_t(n) * n, 1.0f);
             for (auto& p : s.probes) {
                 p.state = probes::ProbeState::Baked;
                 p.z = 1.5f;

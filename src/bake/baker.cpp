@@ -285,12 +285,14 @@ Sector emptySector(ivec2 index, const BakeSettings& s) {
     sec.index = index;
     sec.texture.assign(sectorTextureBytes(s.sectorProbes, uint32_t(s.times.size())), 0);
     sec.probes.assign(size_t(s.sectorProbes) * s.sectorProbes, ProbeInfo{});
+    sec.scales.assign(size_t(s.sectorProbes) * s.sectorProbes, 0.0f);
     return sec;
 }
 
 void clearProbe(Sector& sec, const BakeSettings& s, uint32_t u, uint32_t v) {
     const uint32_t n = s.sectorProbes;
     sec.probes[v * n + u] = ProbeInfo{};
+    sec.scales[v * n + u] = 0.0f;
     for (uint32_t t = 0; t < s.times.size(); ++t)
         for (uint32_t c = 0; c < 3; ++c)
             std::fill_n(&sec.texture[sectorTexelOffset(n, u, v, c, t)], 4, uint8_t(0));
@@ -468,8 +470,7 @@ std::vector<Sector> packSectors(const std::vector<PlacedProbe>& probes,
         Sector& sec = sectors[sectorSlot[{s.y, s.x}]];
         const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
         sec.probes[v * uint32_t(n) + u] = info[i];
-        for (size_t t = 0; t < times; ++t)
-            encodeProbe(sec, uint32_t(n), u, v, uint32_t(t), res.irradiance[i * times + t]);
+        encodeProbe(sec, uint32_t(n), u, v, &res.irradiance[i * times], times);
     }
     return sectors;
 }
@@ -767,8 +768,7 @@ void writeRegion(Bake& bake, const UpdateView& view, const PlacementResult& plac
         Sector& sec = bake.sectors[size_t(bake.findSector(s))];
         const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
         sec.probes[v * uint32_t(n) + u] = up.info[i];
-        for (size_t t = 0; t < times; ++t)
-            encodeProbe(sec, uint32_t(n), u, v, uint32_t(t), up.data[i * times + t]);
+        encodeProbe(sec, uint32_t(n), u, v, &up.data[i * times], times);
     }
 }
 

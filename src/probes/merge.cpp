@@ -110,6 +110,8 @@ uint64_t copyLinkedData(Bake& bake, const std::vector<int32_t>& partOf,
                     for (uint32_t c = 0; c < 3; ++c)
                         std::copy_n(&from.texture[sectorTexelOffset(n, su, sv, c, t)], 4,
                                     &sec.texture[sectorTexelOffset(n, u, v, c, t)]);
+                // The scale is the source's too (PSCL): the full bake encodes the same floats.
+                sec.scales[v * n + u] = from.scales[sv * n + su];
             }
     }
     return cross;

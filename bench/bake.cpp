@@ -34,6 +34,10 @@
 #include <vector>
 
 using namespace meridian;
+using scene::generateTown;
+using scene::NavMesh;
+using scene::RayScene;
+using scene::TownParams;
 
 namespace {
 

@@ -18,8 +18,8 @@
 
 namespace meridian::bench {
 
-inline probes::Bake syntheticTownBake(const Town& town) {
-    const TownInfo& info = town.info;
+inline probes::Bake syntheticTownBake(const scene::Town& town) {
+    const scene::TownInfo& info = town.info;
     const uint32_t n = 16;
     const float spacing = 2.0f;
     probes::Bake b;
@@ -61,8 +61,8 @@ inline probes::Bake syntheticTownBake(const Town& town) {
 
 // Generates the town (size m, seed), writes its synthetic bake to the temporary folder and
 // returns the file's path; `town` receives the world.
-inline std::string writeSyntheticTown(float size, uint32_t seed, Town& town) {
-    town = generateTownWithInfo(TownParams{seed, size});
+inline std::string writeSyntheticTown(float size, uint32_t seed, scene::Town& town) {
+    town = scene::generateTownWithInfo(scene::TownParams{seed, size});
     const auto dir = std::filesystem::temp_directory_path() / "meridian-bench-render";
     std::filesystem::create_directories(dir);
     const std::string path = (dir / fmt::format("town{}-{}.mbake", int(size), seed)).string();

@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
             size = float(std::atof(argv[i + 1]));
     }
     try {
-        Town town;
+        scene::Town town;
         const std::string bakePath = bench::writeSyntheticTown(size, 1, town);
         auto world = std::make_shared<World>(std::move(town.world));
         gfx::ContextPtr ctx = gfx::createContext({});

@@ -38,7 +38,7 @@ double peakMiB() {
 int load(const std::filesystem::path& file) {
     const double before = peakMiB();
     const auto t0 = std::chrono::steady_clock::now();
-    const World world = loadGltf(file);
+    const World world = scene::loadGltf(file);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     size_t textureBytes = 0;
@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
             mat.baseColorTexture = i;
             w.materials.push_back(mat);
         }
-        saveGltf(w, file);
+        scene::saveGltf(w, file);
     }
     // `entries` texture entries over the images, each used by one more material.
     {

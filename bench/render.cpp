@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
     try {
         std::shared_ptr<World> world;
         if (bakePath.empty()) {
-            Town town;
+            scene::Town town;
             bakePath = bench::writeSyntheticTown(size, seed, town);
             world = std::make_shared<World>(std::move(town.world));
         } else {

@@ -24,6 +24,10 @@
 #include <vector>
 
 using namespace meridian;
+using scene::generateTownWithInfo;
+using scene::RayScene;
+using scene::Town;
+using scene::TownParams;
 
 namespace {
 

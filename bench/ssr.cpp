@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
         }
     }
     try {
-        const Town town = generateTownWithInfo(TownParams{seed, size});
+        const scene::Town town = scene::generateTownWithInfo(scene::TownParams{seed, size});
         gfx::ContextPtr owner = gfx::createContext({});
         gfx::Context& ctx = *owner;
         test::GBufferHarness g(ctx, town.world);

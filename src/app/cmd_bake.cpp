@@ -30,6 +30,12 @@
 
 namespace meridian::app {
 
+using scene::loadScene;
+using scene::NavMesh;
+using scene::RayScene;
+using scene::SceneSpec;
+using scene::WalkSeed;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;

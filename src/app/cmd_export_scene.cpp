@@ -19,6 +19,11 @@
 
 namespace meridian::app {
 
+using scene::generateCourtyard;
+using scene::loadScene;
+using scene::saveGltf;
+using scene::SceneSpec;
+
 namespace {
 
 struct ExportOptions {

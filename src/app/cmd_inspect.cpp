@@ -24,6 +24,14 @@
 
 namespace meridian::app {
 
+using scene::buildHeightField;
+using scene::loadScene;
+using scene::NavMesh;
+using scene::NavPolygon;
+using scene::NavRegion;
+using scene::RayScene;
+using scene::SceneSpec;
+
 namespace {
 
 struct InspectOptions {

@@ -110,8 +110,8 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     probes::BakeReader(o.bake).verifySectors();
     // The bake names its world; --scene, when given, must be that world.
     auto source = std::make_unique<runtime::FileSectorSource>(o.bake);
-    std::optional<SceneSpec> requested;
-    if (sceneGiven) requested = SceneSpec{o.scene, o.size, o.seed};
+    std::optional<scene::SceneSpec> requested;
+    if (sceneGiven) requested = scene::SceneSpec{o.scene, o.size, o.seed};
     auto world = std::make_shared<World>(tools::loadBakeWorld(source->world(), o.bake, requested));
     const WeatherPreset preset = loadWeather(o.weather);
 

@@ -145,7 +145,7 @@ int runReport(const ReportOptions& o) {
     reportGiDifference(r, views, scratch.path);
 
     const FlatScene flat = flatten(*world);
-    const RayScene rays(flat, world.get());
+    const scene::RayScene rays(flat, world.get());
     const bake::BakeScene scene{world.get(), &flat, &rays, nullptr, {}};
     const nlohmann::json accuracy =
         reportAccuracy(r, b, scene, {.probes = o.mcProbes, .samples = o.mcSamples});

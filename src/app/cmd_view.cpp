@@ -52,7 +52,7 @@ int runView(const ViewCliOptions& o, bool sceneGiven) {
 #if MERIDIAN_HAS_VIEWER
     viewer::ViewerOptions v;
     v.bake = o.bake;
-    if (sceneGiven || o.bake.empty()) v.scene = SceneSpec{o.scene, o.size, o.seed};
+    if (sceneGiven || o.bake.empty()) v.scene = scene::SceneSpec{o.scene, o.size, o.seed};
     v.hour = o.hour;
     v.playSpeed = o.playSpeed;
     v.weather = o.weather;

@@ -48,7 +48,7 @@ struct Extent {
 // pipeline on a small town at thumbnail size, for tests.
 struct Plan {
     bool quick = false;
-    TownParams town;
+    scene::TownParams town;
     Extent view;  // the grid of views
     Extent hero;  // the decomposition and its final image
     Extent pair;  // GI on/off pairs

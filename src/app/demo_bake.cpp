@@ -12,6 +12,11 @@
 
 namespace meridian::app {
 
+using scene::generateTownWithInfo;
+using scene::NavMesh;
+using scene::RayScene;
+using scene::TownParams;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;

@@ -24,18 +24,19 @@ namespace meridian::app {
 
 // The town and everything derived from it that the bake and the cameras need.
 struct DemoWorld {
-    TownParams params;
-    Town town;
+    scene::TownParams params;
+    scene::Town town;
     // On the heap: the ray scene keeps a pointer to the flat scene, and DemoWorld moves.
     std::unique_ptr<FlatScene> flat;
-    std::unique_ptr<RayScene> rays;
-    std::unique_ptr<NavMesh> navmesh; // built only when a bake is made (it is not needed otherwise)
+    std::unique_ptr<scene::RayScene> rays;
+    std::unique_ptr<scene::NavMesh>
+        navmesh;                      // built only when a bake is made (it is not needed otherwise)
     double generateSeconds = 0.0;     // generateTownWithInfo
     double flattenSeconds = 0.0;      // flatten + BVH build
     double navmeshSeconds = 0.0;
 };
 
-DemoWorld makeDemoWorld(const TownParams& params);
+DemoWorld makeDemoWorld(const scene::TownParams& params);
 void buildNavmesh(DemoWorld& world);
 
 // Why the bake described by `header` cannot be reused for `world` with `settings`, or "" when it

@@ -8,6 +8,10 @@
 
 namespace meridian::app {
 
+using scene::RayHit;
+using scene::RayScene;
+using scene::TownInfo;
+
 namespace {
 
 constexpr float kEyeHeight = 1.7f; // metres above the ground: a standing person's eye

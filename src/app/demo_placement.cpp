@@ -105,7 +105,8 @@ PlacementMap drawPlacementMap(const DemoWorld& world, const probes::Bake& bake, 
     if (!bounds.valid()) fail("placement map: the world is empty");
     const vec2 size = glm::max(vec2(bounds.extent()), vec2(1.0f));
     const float ppm = float(panelSize) / std::max(size.x, size.y); // pixels per metre
-    const HeightField field = buildHeightField(*world.rays, vec2(bounds.min), size, 1.0f / ppm);
+    const HeightField field =
+        scene::buildHeightField(*world.rays, vec2(bounds.min), size, 1.0f / ppm);
 
     // Grid placement over the same sector grid: every column's candidate probe.
     probes::BakeSettings gridSettings = bake.settings;

@@ -11,6 +11,11 @@
 
 namespace meridian::app {
 
+using scene::NavAgent;
+using scene::NavMesh;
+using scene::ReachRule;
+using scene::WalkSeed;
+
 // --walk-from X,Y,Z (each one three numbers), as navmesh seeds.
 std::vector<WalkSeed> parseSeeds(const std::vector<std::string>& texts) {
     std::vector<WalkSeed> seeds;

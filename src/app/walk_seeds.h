@@ -11,14 +11,15 @@
 namespace meridian::app {
 
 // Each text must be three comma-separated numbers; CLI::ValidationError otherwise.
-std::vector<WalkSeed> parseSeeds(const std::vector<std::string>& texts);
+std::vector<scene::WalkSeed> parseSeeds(const std::vector<std::string>& texts);
 
 // The navmesh of `world` with its kept regions: the seeds when given (checked here, since they
 // are options: CLI::ValidationError, exit 2, for a seed outside the world or off walkable
 // ground), else the world's spawn nodes, else the default rule. With `requireWalkable`, an Error
 // when nothing is walkable.
-std::unique_ptr<NavMesh> buildNavmesh(const World& world, const Aabb& bounds,
-                                      const std::string& sceneName,
-                                      const std::vector<WalkSeed>& seeds, bool requireWalkable);
+std::unique_ptr<scene::NavMesh> buildNavmesh(const World& world, const Aabb& bounds,
+                                             const std::string& sceneName,
+                                             const std::vector<scene::WalkSeed>& seeds,
+                                             bool requireWalkable);
 
 } // namespace meridian::app

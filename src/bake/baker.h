@@ -47,8 +47,8 @@ using LightDirectionFn = std::function<vec3(double hour)>;
 struct BakeScene {
     const World* world = nullptr;
     const FlatScene* flat = nullptr;
-    const RayScene* rays = nullptr;
-    const NavMesh* navmesh = nullptr; // required for Placement::Navmesh
+    const scene::RayScene* rays = nullptr;
+    const scene::NavMesh* navmesh = nullptr; // required for Placement::Navmesh
     LightDirectionFn lightDirection;
 };
 

@@ -14,6 +14,9 @@
 
 namespace meridian::bake::detail {
 
+using scene::RayHit;
+using scene::RayScene;
+
 void CaptureBatch::resize(size_t probes, uint32_t perProbe) {
     texelsPerProbe = perProbe;
     const size_t n = probes * perProbe;

@@ -9,6 +9,11 @@
 
 namespace meridian::bake {
 
+using scene::blurHeightField7x7;
+using scene::buildHeightField;
+using scene::buildRainOcclusion;
+using scene::RayScene;
+
 namespace {
 
 // Grid over the bounds plus 4 texels each side; the texel grows to keep 4096 texels a side.

@@ -18,7 +18,7 @@ struct MapSettings {
 
 // Both maps over `bounds`' XY plus a margin of 4 texels, at most 4096 texels a side (the texel
 // grows for larger worlds).
-probes::WorldMaps buildWorldMaps(const RayScene& rays, const Aabb& bounds,
+probes::WorldMaps buildWorldMaps(const scene::RayScene& rays, const Aabb& bounds,
                                  const MapSettings& settings = {});
 
 // The main light of each baked time: the direction the bake used (BakeScene::lightDirection),

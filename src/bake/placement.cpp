@@ -12,6 +12,9 @@
 
 namespace meridian::bake::detail {
 
+using scene::RayHit;
+using scene::RayScene;
+
 namespace {
 
 // Surfaces followed per column (roof, balcony, arcade, street, ...).

@@ -47,7 +47,7 @@ vec3 cosineDirection(vec3 n, float u1, float u2) {
 
 // What every path of the reference needs to know about the scene.
 struct PathContext {
-    const RayScene& rays;
+    const scene::RayScene& rays;
     const World& world;
     bool hasUv;
     vec3 light;
@@ -85,7 +85,7 @@ void startPacket(vec3 probe, vec3 bdir, uint32_t row, uint32_t first, uint32_t s
 uint64_t traceSegment(const PathContext& cx, uint32_t seg, SplitMix64& walk, Packet& pk) {
     vec3 po[16], pd[16];
     for (int a = 0; a < pk.active; ++a) po[a] = pk.o[pk.lane[a]], pd[a] = pk.d[pk.lane[a]];
-    RayHit hits[16];
+    scene::RayHit hits[16];
     cx.rays.intersect16(pk.active, po, pd, 0.0f, cx.captureDistance, hits);
     uint64_t traced = uint64_t(pk.active);
     vec3 so[16], sd[16];

@@ -15,6 +15,9 @@
 
 namespace meridian::bake::detail {
 
+using scene::RayHit;
+using scene::RayScene;
+
 namespace {
 
 // Light-space axes: u and v span the plane perpendicular to the light.

@@ -147,8 +147,8 @@ inline float ShadowMap::visibility(vec3 p, vec3 n, float ndotl) const {
 
 // Builds the map for light direction `light` covering `points` (the hit points and probe
 // positions of one sector). `worldBounds` gives where rays start. Returns rays traced.
-uint64_t buildShadowMap(const RayScene& rays, const Aabb& worldBounds, vec3 light, float texel,
-                        const std::vector<vec3>& points, ShadowMap& map);
+uint64_t buildShadowMap(const scene::RayScene& rays, const Aabb& worldBounds, vec3 light,
+                        float texel, const std::vector<vec3>& points, ShadowMap& map);
 
 // The shadow lattice of one light direction (one baked time), traced in square tiles on demand
 // and shared by the shadow maps of all sectors: neighbouring sectors' maps overlap by twice the
@@ -162,7 +162,7 @@ class ShadowTiles {
         return texelIndex >= 0 ? texelIndex / kTile : -((-texelIndex + kTile - 1) / kTile);
     }
 
-    ShadowTiles(const RayScene& rays, const Aabb& worldBounds, vec3 light, float texel);
+    ShadowTiles(const scene::RayScene& rays, const Aabb& worldBounds, vec3 light, float texel);
 
     // The lattice rectangle [x0, x1) x [y0, y1) (texel indices) that covers `points` with the
     // PCF and normal-offset margin.
@@ -198,7 +198,7 @@ class ShadowTiles {
     static uint64_t key(int64_t tx, int64_t ty) {
         return (uint64_t(tx + kBias) << 32) | uint64_t(ty + kBias);
     }
-    const RayScene* rays_;
+    const scene::RayScene* rays_;
     std::map<uint64_t, std::vector<float>> tiles_;
 };
 

@@ -32,7 +32,7 @@ void checkSizes(const ImageF& a, const ImageF& b, const char* what) {
 
 } // namespace
 
-ImageF referenceAo(const RayScene& scene, const ImageF& position, const ImageF& normal,
+ImageF referenceAo(const scene::RayScene& scene, const ImageF& position, const ImageF& normal,
                    float radius, uint32_t rays, uint32_t seed) {
     checkSizes(position, normal, "referenceAo");
     if (rays == 0) fail("referenceAo: ray count must be at least 1");

@@ -16,7 +16,7 @@ namespace meridian::reference {
 // Malley's method, rotated per pixel), each occluded when `scene` has a hit within `radius`.
 // Returns AO in r (= g = b), a = 1; 1 where there is no geometry. Throws Error when the images
 // differ in size or rays is 0.
-ImageF referenceAo(const RayScene& scene, const ImageF& position, const ImageF& normal,
+ImageF referenceAo(const scene::RayScene& scene, const ImageF& position, const ImageF& normal,
                    float radius, uint32_t rays, uint32_t seed = 1);
 
 // Mean of (a.r - b.r)^2 over the pixels where `position` has geometry (w > 0). Throws Error when

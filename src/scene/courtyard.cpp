@@ -16,7 +16,7 @@
 
 #include <array>
 
-namespace meridian {
+namespace meridian::scene {
 
 namespace {
 
@@ -161,4 +161,4 @@ Courtyard generateCourtyard(const CourtyardParams& params) {
     return out;
 }
 
-} // namespace meridian
+} // namespace meridian::scene

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace meridian {
+namespace meridian::scene {
 
 struct CourtyardParams {
     // The ramp from the court up to the gallery. Without it the gallery, the bridge and the
@@ -52,4 +52,4 @@ struct Courtyard {
 // Deterministic: the same world for the same parameters.
 Courtyard generateCourtyard(const CourtyardParams& params = {});
 
-} // namespace meridian
+} // namespace meridian::scene

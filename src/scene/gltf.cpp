@@ -24,7 +24,7 @@
 #include <string_view>
 #include <utility>
 
-namespace meridian {
+namespace meridian::scene {
 
 namespace {
 
@@ -1476,4 +1476,4 @@ World loadGltf(const std::filesystem::path& path) {
     return world;
 }
 
-} // namespace meridian
+} // namespace meridian::scene

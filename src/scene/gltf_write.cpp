@@ -15,7 +15,7 @@
 #include <limits>
 #include <sstream>
 
-namespace meridian {
+namespace meridian::scene {
 
 namespace {
 
@@ -362,4 +362,4 @@ void saveGltf(const World& world, const std::filesystem::path& path) {
     writeFileAtomic(path, bytes);
 }
 
-} // namespace meridian
+} // namespace meridian::scene

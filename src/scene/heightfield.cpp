@@ -8,7 +8,7 @@
 #include <array>
 #include <cmath>
 
-namespace meridian {
+namespace meridian::scene {
 
 HeightField buildHeightField(const RayScene& rays, vec2 origin, vec2 size, float texelSize) {
     if (!(texelSize > 0.0f) || !std::isfinite(texelSize))
@@ -116,4 +116,4 @@ HeightField buildRainOcclusion(const RayScene& rays, vec2 origin, vec2 size, flo
     return buildHeightField(rays, origin, size, texelSize);
 }
 
-} // namespace meridian
+} // namespace meridian::scene

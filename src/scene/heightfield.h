@@ -8,7 +8,7 @@
 
 #include <vector>
 
-namespace meridian {
+namespace meridian::scene {
 
 // Casts one ray straight down per texel centre from above the world (Embree).
 HeightField buildHeightField(const RayScene& rays, vec2 origin, vec2 size, float texelSize);
@@ -26,4 +26,4 @@ HeightField blurHeightField7x7(const HeightField& field);
 // It is the unblurred height field; kept as its own function so the policy lives in one place.
 HeightField buildRainOcclusion(const RayScene& rays, vec2 origin, vec2 size, float texelSize);
 
-} // namespace meridian
+} // namespace meridian::scene

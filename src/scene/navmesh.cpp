@@ -21,7 +21,7 @@
 #include <numeric>
 #include <string>
 
-namespace meridian {
+namespace meridian::scene {
 
 namespace {
 
@@ -827,4 +827,4 @@ bool NavMesh::isReachable(vec3 p, float searchXY, float searchZ) const {
     return nearestPoint(p, searchXY, searchZ, true, nullptr);
 }
 
-} // namespace meridian
+} // namespace meridian::scene

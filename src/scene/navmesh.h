@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace meridian {
+namespace meridian::scene {
 
 struct NavAgent {
     float height = 1.8f;    // metres of headroom needed
@@ -120,4 +120,4 @@ class NavMesh {
     std::unique_ptr<Impl> impl_;
 };
 
-} // namespace meridian
+} // namespace meridian::scene

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-namespace meridian {
+namespace meridian::scene {
 
 namespace {
 
@@ -256,4 +256,4 @@ vec2 RayScene::uv(const RayHit& hit) const {
     return (1.0f - hit.u - hit.v) * s.uvs[tri[0]] + hit.u * s.uvs[tri[1]] + hit.v * s.uvs[tri[2]];
 }
 
-} // namespace meridian
+} // namespace meridian::scene

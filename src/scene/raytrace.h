@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <memory>
 
-namespace meridian {
+namespace meridian::scene {
 
 struct RayHit {
     float t = -1.0f;                // distance along the (unit) ray; < 0 when nothing was hit
@@ -59,4 +59,4 @@ class RayScene {
     std::unique_ptr<Impl> impl_;
 };
 
-} // namespace meridian
+} // namespace meridian::scene

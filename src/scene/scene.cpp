@@ -6,7 +6,7 @@
 
 #include <cstring>
 
-namespace meridian {
+namespace meridian::scene {
 
 namespace {
 
@@ -141,4 +141,4 @@ World loadScene(const SceneSpec& spec) {
     return world;
 }
 
-} // namespace meridian
+} // namespace meridian::scene

@@ -9,7 +9,7 @@
 #include <span>
 #include <string>
 
-namespace meridian {
+namespace meridian::scene {
 
 struct TownParams {
     uint32_t seed = 1;
@@ -45,4 +45,4 @@ World loadScene(const SceneSpec& spec);
 // it belongs to a world.
 uint64_t hashWorld(const World& world);
 
-} // namespace meridian
+} // namespace meridian::scene

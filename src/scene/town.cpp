@@ -14,7 +14,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace meridian {
+namespace meridian::scene {
 
 namespace {
 
@@ -1315,4 +1315,4 @@ World generateTown(const TownParams& params) {
     return generateTownWithInfo(params).world;
 }
 
-} // namespace meridian
+} // namespace meridian::scene

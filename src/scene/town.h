@@ -6,7 +6,7 @@
 
 #include <vector>
 
-namespace meridian {
+namespace meridian::scene {
 
 struct TownInfo {
     // The town covers x, y in [-halfSize, halfSize] (halfSize = floor(size) / 2). The sea lies
@@ -44,4 +44,4 @@ struct Town {
 // outside [40, 5000] metres or not finite.
 Town generateTownWithInfo(const TownParams& params);
 
-} // namespace meridian
+} // namespace meridian::scene

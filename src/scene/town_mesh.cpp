@@ -9,7 +9,7 @@
 
 #include <cmath>
 
-namespace meridian::town {
+namespace meridian::scene::town {
 
 namespace {
 constexpr float kSqrtHalf = 0.70710678118654752f;
@@ -153,4 +153,4 @@ void MeshBuilder::moveInto(World& world) {
     meshes_.clear();
 }
 
-} // namespace meridian::town
+} // namespace meridian::scene::town

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace meridian::town {
+namespace meridian::scene::town {
 
 // Faces of an axis-aligned box or a hexahedron, for masks: bit i set = face i emitted.
 enum BoxFace : uint32_t {
@@ -62,4 +62,4 @@ class MeshBuilder {
     std::vector<Mesh> meshes_;
 };
 
-} // namespace meridian::town
+} // namespace meridian::scene::town

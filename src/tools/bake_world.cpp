@@ -6,6 +6,10 @@
 
 namespace meridian::tools {
 
+using scene::hashWorld;
+using scene::loadScene;
+using scene::SceneSpec;
+
 std::string describeIdentity(const WorldIdentity& id) {
     if (id.kind == "town") return fmt::format("town (size {} m, seed {})", id.size, id.seed);
     return fmt::format("glTF {} (hash {:016x})", id.path, id.contentHash);

@@ -19,6 +19,6 @@ std::string describeIdentity(const WorldIdentity& identity);
 // the bake's. Throws Error naming `bakeName` and both worlds otherwise, and when the rebuilt world
 // no longer hashes to what the bake recorded (the generator or the file changed since).
 World loadBakeWorld(const WorldIdentity& identity, const std::string& bakeName,
-                    const std::optional<SceneSpec>& requested = std::nullopt);
+                    const std::optional<scene::SceneSpec>& requested = std::nullopt);
 
 } // namespace meridian::tools

@@ -89,8 +89,8 @@ std::unique_ptr<BakeInputs> makeBakeInputs(std::shared_ptr<const World> world,
     auto in = std::make_unique<BakeInputs>();
     in->world = std::move(world);
     in->flat = std::make_unique<FlatScene>(flatten(*in->world));
-    in->rays = std::make_unique<RayScene>(*in->flat, in->world.get());
-    in->navmesh = std::make_unique<NavMesh>(NavMesh::build(*in->world));
+    in->rays = std::make_unique<scene::RayScene>(*in->flat, in->world.get());
+    in->navmesh = std::make_unique<scene::NavMesh>(scene::NavMesh::build(*in->world));
     in->location = location;
     return in;
 }

@@ -60,8 +60,8 @@ std::optional<probes::Sector> rebakeSector(const probes::Bake& bake, const bake:
 struct BakeInputs {
     std::shared_ptr<const World> world;
     std::unique_ptr<FlatScene> flat; // on the heap: the ray scene points into it
-    std::unique_ptr<RayScene> rays;
-    std::unique_ptr<NavMesh> navmesh;
+    std::unique_ptr<scene::RayScene> rays;
+    std::unique_ptr<scene::NavMesh> navmesh;
     GeoLocation location; // the bake's: its light directions
     bake::BakeScene scene() const;
 };

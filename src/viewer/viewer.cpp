@@ -20,8 +20,8 @@ void Viewer::loadBake() {
         return;
     }
     // No bake given: bake the scene in memory (default settings) so that there is GI to see.
-    const SceneSpec spec = o_.scene.value_or(SceneSpec{});
-    auto world = std::make_shared<const World>(loadScene(spec));
+    const scene::SceneSpec spec = o_.scene.value_or(scene::SceneSpec{});
+    auto world = std::make_shared<const World>(scene::loadScene(spec));
     logInfo("view: no --bake given: baking {} in memory (default settings)...", spec.scene);
     auto inputs = tools::makeBakeInputs(world, world->location);
     bake::BakeRunOptions run;

@@ -18,7 +18,7 @@ namespace meridian::viewer {
 
 struct ViewerOptions {
     std::string bake;               // the .mbake file; empty: bake `scene` in memory first
-    std::optional<SceneSpec> scene; // --scene/--size/--seed: must be the bake's world
+    std::optional<scene::SceneSpec> scene; // --scene/--size/--seed: must be the bake's world
     double hour = 12.0;
     float playSpeed = 0.0f; // hours per second of wall time
     std::string weather = "clear";

@@ -11,6 +11,11 @@
 #include <filesystem>
 
 namespace meridian {
+
+using scene::generateTown;
+using scene::loadGltf;
+using scene::TownParams;
+
 namespace {
 
 namespace fs = std::filesystem;

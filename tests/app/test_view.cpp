@@ -13,6 +13,11 @@
 #include <map>
 
 namespace meridian::test {
+
+using scene::hashWorld;
+using scene::loadScene;
+using scene::SceneSpec;
+
 namespace {
 
 namespace fs = std::filesystem;

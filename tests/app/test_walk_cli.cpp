@@ -24,7 +24,7 @@ constexpr const char* kCheap = "--face-resolution 4 --times 12 --capture-distanc
 
 TEST(WalkCli, SeedOnTheRoofPutsEveryProbeThere) {
     const fs::path dir = testOutDir("walk_cli");
-    const CourtyardInfo info = generateCourtyard().info;
+    const scene::CourtyardInfo info = scene::generateCourtyard().info;
     auto r = runMeridian(fmt::format("bake --scene {} {} --walk-from 20,40,8 --out {} --stats {}",
                                      courtyard(), kCheap, (dir / "roof.mbake").string(),
                                      (dir / "roof.json").string()));
@@ -73,7 +73,7 @@ TEST(WalkCli, NoWalkableSurfaceIsOneClearError) {
     wall.materials.push_back({});
     wall.instances.push_back({0, mat4(1.0f)});
     const fs::path file = dir / "wall.glb";
-    saveGltf(wall, file);
+    scene::saveGltf(wall, file);
     const fs::path out = dir / "wall.mbake";
     auto r = runMeridian(
         fmt::format("bake --scene {} {} --out {}", file.string(), kCheap, out.string()));

@@ -9,6 +9,13 @@
 #include <gtest/gtest.h>
 
 namespace meridian::bake::test {
+
+using scene::CourtyardFloor;
+using scene::CourtyardInfo;
+using scene::generateCourtyard;
+using scene::loadGltf;
+using scene::NavMesh;
+
 namespace {
 
 // Probe columns of a 2 m grid from the origin whose centre lies in [lo, hi] (the courtyard's

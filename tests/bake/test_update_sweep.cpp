@@ -16,6 +16,12 @@
 #include <memory>
 
 namespace meridian::bake {
+
+using scene::loadScene;
+using scene::NavMesh;
+using scene::RayScene;
+using scene::SceneSpec;
+
 namespace {
 
 struct Town {

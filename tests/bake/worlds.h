@@ -55,14 +55,14 @@ inline void addBox(World& w, vec3 lo, vec3 hi, uint32_t material) {
 struct TestScene {
     World world;
     std::unique_ptr<FlatScene> flat;
-    std::unique_ptr<RayScene> rays;
-    std::unique_ptr<NavMesh> navmesh;
+    std::unique_ptr<scene::RayScene> rays;
+    std::unique_ptr<scene::NavMesh> navmesh;
     vec3 light{0, 0, 1};
 
     void build(bool withNavmesh = false) {
         flat = std::make_unique<FlatScene>(flatten(world));
-        rays = std::make_unique<RayScene>(*flat, &world);
-        if (withNavmesh) navmesh = std::make_unique<NavMesh>(NavMesh::build(*flat));
+        rays = std::make_unique<scene::RayScene>(*flat, &world);
+        if (withNavmesh) navmesh = std::make_unique<scene::NavMesh>(scene::NavMesh::build(*flat));
     }
     BakeScene scene() const {
         BakeScene s;

@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
         const meridian::World world =
-            meridian::loadGltfFromMemory(std::span<const uint8_t>(data, size), "fuzz-input");
+            meridian::scene::loadGltfFromMemory(std::span<const uint8_t>(data, size), "fuzz-input");
         // What the loader promises about a world it returns: valid indices, one attribute of
         // each kind per vertex, and materials in range.
         for (const meridian::Mesh& mesh : world.meshes) {

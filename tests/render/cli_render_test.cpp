@@ -21,7 +21,7 @@ namespace {
 fs::path townBake() {
     static fs::path path = [] {
         const fs::path dir = test::testOutDir("CliRender.bake");
-        const Town town = generateTownWithInfo(TownParams{3, 96.0f});
+        const scene::Town town = scene::generateTownWithInfo(scene::TownParams{3, 96.0f});
         const fs::path p = dir / "town96.mbake";
         probes::writeBake(p, test::townSyntheticBake(town));
         return p;

@@ -54,7 +54,7 @@ class FrameMemory : public gfx::testing::GpuTest {
         return w;
     }();
     FlatScene flat_ = flatten(world_);
-    RayScene rays_{flat_};
+    scene::RayScene rays_{flat_};
 };
 
 void expectWithin10Percent(double estimated, double allocated, const char* what) {

@@ -29,6 +29,10 @@
 
 using namespace meridian;
 using namespace meridian::render;
+using scene::generateTownWithInfo;
+using scene::Town;
+using scene::TownInfo;
+using scene::TownParams;
 
 namespace {
 

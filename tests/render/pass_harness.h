@@ -45,7 +45,7 @@ struct GBufferHarness {
     void useWorldAo(const render::WorldAoSettings& settings = {}) {
         render::destroy(ctx, worldAo);
         worldAoSettings = settings;
-        const RayScene rays(flat);
+        const scene::RayScene rays(flat);
         worldAo = render::createWorldAo(ctx, bake::buildWorldMaps(rays, flat.bounds), settings);
     }
     void record(VkCommandBuffer cmd, const render::Camera& cam, float wetness = 0.0f) {

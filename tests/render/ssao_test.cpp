@@ -18,6 +18,11 @@
 
 using namespace meridian;
 using namespace meridian::render;
+using scene::generateTownWithInfo;
+using scene::RayScene;
+using scene::Town;
+using scene::TownParams;
+
 using meridian::reference::aoMeanSquaredError;
 using meridian::reference::referenceAo;
 

@@ -118,8 +118,8 @@ probes::Bake syntheticBake(vec2 origin, ivec2 sectors, uint32_t n, float spacing
 // street, holding the irradiance of a ground of albedo 0.35 lit by each baked hour's main light
 // (view factor (1 - b.z) / 2, as in the radiometry test), slightly warm. The images it gives test
 // the renderer alone and do not move when the baker changes. The world identity is filled in.
-inline probes::Bake townSyntheticBake(const Town& town) {
-    const TownInfo& info = town.info;
+inline probes::Bake townSyntheticBake(const scene::Town& town) {
+    const scene::TownInfo& info = town.info;
     const uint32_t n = 16;
     const float spacing = 2.0f;
     const int sectors = int(std::ceil(2.0f * info.halfSize / (float(n) * spacing)));
@@ -182,7 +182,7 @@ inline render::FrameRenderer frameRenderer(gfx::Context& ctx, const World& world
                                            const FlatScene& flat, uint32_t probesPerSide,
                                            uint32_t times,
                                            const render::FrameSettings& settings = {}) {
-    const RayScene rays(flat, &world);
+    const scene::RayScene rays(flat, &world);
     return render::FrameRenderer(ctx, world, flat, bake::buildWorldMaps(rays, flat.bounds),
                                  probesPerSide, times, settings);
 }

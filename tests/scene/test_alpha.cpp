@@ -11,6 +11,14 @@
 #include <nlohmann/json.hpp>
 
 namespace meridian {
+
+using scene::buildHeightField;
+using scene::hashWorld;
+using scene::loadGltf;
+using scene::RayHit;
+using scene::RayScene;
+using scene::saveGltf;
+
 namespace {
 
 void addQuad(World& w, vec3 a, vec3 b, vec3 c, vec3 d, uint32_t material) {

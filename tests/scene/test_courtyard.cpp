@@ -11,6 +11,19 @@
 #include <nlohmann/json.hpp>
 
 namespace meridian {
+
+using scene::Courtyard;
+using scene::CourtyardFloor;
+using scene::CourtyardInfo;
+using scene::CourtyardParams;
+using scene::generateCourtyard;
+using scene::hashWorld;
+using scene::loadGltf;
+using scene::loadGltfFromMemory;
+using scene::NavAgent;
+using scene::NavMesh;
+using scene::ReachRule;
+
 namespace {
 
 std::filesystem::path courtyardFile() {

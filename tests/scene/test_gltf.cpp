@@ -16,6 +16,13 @@
 #include <string>
 
 namespace meridian {
+
+using scene::generateTown;
+using scene::loadGltf;
+using scene::loadGltfFromMemory;
+using scene::saveGltf;
+using scene::TownParams;
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -16,6 +16,9 @@
 #include <cmath>
 
 namespace meridian {
+
+using scene::loadGltf;
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -172,8 +172,8 @@ TEST(GltfMeshopt, AFileEncodedHereLoadsLikeTheUncompressedMesh) {
     const Grid g = makeGrid();
     writeFileAtomic(dir / "plain.gltf", gridGltf(g, false, dir, false).dump(1));
     writeFileAtomic(dir / "grid.gltf", gridGltf(g, true, dir, false).dump(1));
-    const World plain = loadGltf(dir / "plain.gltf");
-    const World packed = loadGltf(dir / "grid.gltf");
+    const World plain = scene::loadGltf(dir / "plain.gltf");
+    const World packed = scene::loadGltf(dir / "grid.gltf");
     ASSERT_EQ(packed.meshes.size(), 1u);
     ASSERT_EQ(plain.meshes.size(), 1u);
     const Mesh& a = packed.meshes[0];
@@ -201,7 +201,7 @@ TEST(GltfMeshopt, DamagedDataIsAClearError) {
     const fs::path dir = test::testOutDir("gltf_meshopt");
     writeFileAtomic(dir / "grid.gltf", gridGltf(makeGrid(), true, dir, true).dump(1));
     try {
-        const World w = loadGltf(dir / "grid.gltf");
+        const World w = scene::loadGltf(dir / "grid.gltf");
         // A vertex stream can decode to other bytes without a format error; then the positions
         // must differ from the grid's.
         const Grid g = makeGrid();

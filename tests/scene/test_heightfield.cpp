@@ -8,6 +8,13 @@
 #include <numeric>
 
 namespace meridian {
+
+using scene::blurHeightField7x7;
+using scene::buildHeightField;
+using scene::buildRainOcclusion;
+using scene::kHeightBlurSigmaTexels;
+using scene::RayScene;
+
 namespace {
 
 // Appends the quad a-b-c-d (counter-clockwise seen from its front) as two triangles.

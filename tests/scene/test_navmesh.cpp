@@ -12,6 +12,15 @@
 #include <cmath>
 
 namespace meridian {
+
+using scene::generateTownWithInfo;
+using scene::NavAgent;
+using scene::NavMesh;
+using scene::NavPolygon;
+using scene::NavRegion;
+using scene::ReachRule;
+using scene::Town;
+
 namespace {
 
 // Appends the quad a-b-c-d (counter-clockwise seen from its front) as two triangles.

@@ -13,6 +13,17 @@
 #include <string>
 
 namespace meridian {
+
+using scene::generateTown;
+using scene::generateTownWithInfo;
+using scene::hashWorld;
+using scene::loadScene;
+using scene::NavMesh;
+using scene::RayHit;
+using scene::RayScene;
+using scene::Town;
+using scene::TownInfo;
+
 namespace {
 
 // One shared 200 m town (seed 1) with its ray scene: building it once keeps the suite quick.

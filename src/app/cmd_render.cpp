@@ -51,12 +51,24 @@ struct RenderOptions {
     std::string rainPath; // "" = the default (docs/rain.md)
     bool validation = false;
     std::string memoryLimit; // "" = half the physical memory
-    std::string renderdoc; // --renderdoc-capture FILE.rdc
+    std::string renderdoc;   // --renderdoc-capture FILE.rdc
 };
 
 VkExtent2D parseResolution(const std::string& text) {
     const auto [w, h] = parseExtent2(text, "--resolution", 8192);
     return {w, h};
+}
+
+// --renderdoc-capture FILE.rdc: checked as an output, then RenderDoc is loaded; it hooks Vulkan
+// through its layer, so this comes before the instance exists (gfx/renderdoc.h). Null when not
+// asked for.
+std::unique_ptr<gfx::RenderDocCapture> loadCapture(const std::string& file) {
+    if (file.empty()) return nullptr;
+    checkOutputFile(file, "--renderdoc-capture");
+    if (std::filesystem::path(file).extension() != ".rdc")
+        throw CLI::ValidationError("--renderdoc-capture",
+                                   fmt::format("'{}' must end in .rdc", file));
+    return gfx::RenderDocCapture::load();
 }
 
 int runRender(const RenderOptions& o, bool sceneGiven) {
@@ -76,14 +88,7 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     checkOutputFile(o.stats, "--stats");
     checkOutputFolder(o.layers, "--layers");
     const double limit = memoryLimitBytes(o.memoryLimit);
-    checkOutputFile(o.renderdoc, "--renderdoc-capture");
-    if (!o.renderdoc.empty() && std::filesystem::path(o.renderdoc).extension() != ".rdc")
-        throw CLI::ValidationError("--renderdoc-capture",
-                                   fmt::format("'{}' must end in .rdc", o.renderdoc));
-    // RenderDoc hooks Vulkan through its layer: loaded before the instance exists
-    // (gfx/renderdoc.h).
-    std::unique_ptr<gfx::RenderDocCapture> capture;
-    if (!o.renderdoc.empty()) capture = gfx::RenderDocCapture::load();
+    const std::unique_ptr<gfx::RenderDocCapture> capture = loadCapture(o.renderdoc);
 
     runtime::RendererSettings settings;
     settings.frame.cascades.mapSize = o.shadowMapSize;

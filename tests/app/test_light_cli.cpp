@@ -83,8 +83,10 @@ TEST(LightCli, StoredAsOtherAndUsedBetweenTheBakedTimes) {
 
     // 9 h is half-way: direction normalize((at6 + at12) / 2).
     const vec3 mid = glm::normalize(0.5f * (at6 + at12));
+    // stdout alone: the point may be far from every probe, and that warning goes to stderr.
     r = runMeridian(
-        fmt::format("probe --bake {} --at 0,0,1 --time 9 --json", (dir / "art.mbake").string()));
+        fmt::format("probe --bake {} --at 0,0,1 --time 9 --json", (dir / "art.mbake").string()),
+        false);
     ASSERT_EQ(r.exitCode, 0) << r.output;
     expectNear(nlohmann::json::parse(r.output)["main_light"]["direction"], mid, 1e-5f);
     r = runMeridian(fmt::format("render --bake {} --time 9 --resolution 32x18 --out {} --stats {} "

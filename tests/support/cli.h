@@ -46,10 +46,11 @@ inline std::filesystem::path testDataDir() {
     return root ? root : "tests/data";
 }
 
-// Runs `meridian ARGS` through the shell and captures its output and exit code.
-inline CommandResult runMeridian(const std::string& args) {
+// Runs `meridian ARGS` through the shell and captures its output and exit code; `stderrToo` false
+// keeps stdout alone (what a script parsing the command's JSON reads; warnings go to stderr).
+inline CommandResult runMeridian(const std::string& args, bool stderrToo = true) {
     CommandResult result;
-    std::string cmd = meridianBin() + " " + args + " 2>&1";
+    std::string cmd = meridianBin() + " " + args + (stderrToo ? " 2>&1" : " 2>/dev/null");
     FILE* pipe = popen(cmd.c_str(), "r");
     if (!pipe) return result;
     std::array<char, 4096> buf{};

@@ -330,6 +330,10 @@ TEST(BakeFile, SamplerCacheIsBoundedLru) {
             for (size_t k = 0; k < s.texture.size(); ++k)
                 s.texture[k] = uint8_t(k * 13 + size_t(i) * 31 + size_t(j) * 17);
             s.probes.assign(4, ProbeInfo{1.5f, ProbeState::Baked, 0, 0});
+            // Every baked probe needs its encoding scale (PSCL); a different one per sector and
+            // probe, so that a sample read from the wrong cached sector would differ.
+            for (int p = 0; p < 4; ++p)
+                s.scales.push_back(0.25f + 0.125f * float(j * 4 + i) + 0.03125f * float(p));
             b.sectors.push_back(s);
         }
     const std::vector<uint8_t> bytes = serializeBake(b);
@@ -342,6 +346,7 @@ TEST(BakeFile, SamplerCacheIsBoundedLru) {
     const mbake::Sampler all(file), tiny(file, one), small(file, two);
     const float n[3] = {0.2f, 0.3f, 0.93f};
     // Points all over the 4 x 3 sectors (each 2 columns of 2 m), many straddling sector edges.
+    int lit = 0;
     for (int k = 0; k < 200; ++k) {
         const float p[3] = {-10.0f + float((k * 37) % 160) * 0.1f,
                             -6.0f + float((k * 53) % 120) * 0.1f, 0.2f};
@@ -354,7 +359,11 @@ TEST(BakeFile, SamplerCacheIsBoundedLru) {
         }
         ASSERT_LE(tiny.cachedSectors(), 1u);
         ASSERT_LE(small.cachedSectors(), 2u);
+        float decoded = 0.0f; // the probes' light (0 with no probe or a scale of 0)
+        for (const auto& basis : a.basis) decoded += basis[0] + basis[1] + basis[2];
+        lit += decoded > 0.0f;
     }
+    EXPECT_GT(lit, 150); // the samples compared are decoded probe values, not the neutral fallback
     EXPECT_EQ(all.cachedSectors(), 12u); // 12 sectors, bound 16: all of them kept
     // Least recently used goes: after touching sectors A, B, A then C, A stays and B goes (a
     // bound that evicted the oldest insertion instead would drop A). Counted by re-reads.

@@ -13,7 +13,8 @@ so results agree with it to ~1e-7 (tests/python/test_mbake_py.py checks <= 1e-6)
     import meridian_mbake as mb
     bake = mb.open("town.mbake")            # header and tables, validated
     bake.header.settings.times              # baked hours
-    sector = bake.read_sector(0)            # CRC-checked
+    sector = bake.read_sector(0)            # CRC-checked, with its probes' scales (PSCL)
+    mb.decode_irradiance(sector.texture[0], sector.scales[0])  # a byte of probe 0 -> E
     s = mb.Sampler(bake).sample((x, y, z), 17.5, (0, 0, 1))
     s.normalized                            # normalized irradiance (R, G, B)
     mb.denormalize(s.normalized, (1.0, 0.95, 0.9))
@@ -48,7 +49,8 @@ MAX_SECTORS_PER_SIDE = 65536
 MAX_SECTORS = 1 << 24
 MAX_GRID_SIDE = 16384
 MAX_GRID_TEXELS = 1 << 26
-ENCODING_SQUARE = 1
+ENCODING_SQUARE = 1  # the seed's E = 2 (q / 255)^2: no longer read
+ENCODING_SCALED_CUBE = 2  # E = M (q / 255)^3, M per probe in PSCL
 IRRADIANCE_MAX = 2.0
 MAX_ABS_COORDINATE = 1.0e7
 DEFAULT_CACHE_SECTORS = 16
@@ -65,8 +67,8 @@ def tag(s):
 
 
 TAG_INFO, TAG_LITE, TAG_STAB, TAG_SDAT = tag("INFO"), tag("LITE"), tag("STAB"), tag("SDAT")
-TAG_WAOM, TAG_RAIN = tag("WAOM"), tag("RAIN")
-KNOWN_TAGS = (TAG_INFO, TAG_LITE, TAG_STAB, TAG_SDAT, TAG_WAOM, TAG_RAIN)
+TAG_WAOM, TAG_RAIN, TAG_PSCL = tag("WAOM"), tag("RAIN"), tag("PSCL")
+KNOWN_TAGS = (TAG_INFO, TAG_LITE, TAG_STAB, TAG_SDAT, TAG_WAOM, TAG_RAIN, TAG_PSCL)
 
 
 def tag_name(t):
@@ -116,7 +118,7 @@ class Settings:
         self.shadow_texel = 0.25
         self.ambient = 0.0
         self.irradiance_max = IRRADIANCE_MAX
-        self.encoding_curve = ENCODING_SQUARE
+        self.encoding_curve = ENCODING_SCALED_CUBE
         self.bounces = 1
         self.basis = 0
         self.times = []
@@ -188,6 +190,11 @@ class Header:
         n = self.settings.sector_probes
         return self.sector_texture_bytes() + n * n * PROBE_RECORD_BYTES
 
+    def scale_block_bytes(self):
+        """One sector's block of PSCL: N * N f32 scales, then the CRC-32 of those bytes."""
+        n = self.settings.sector_probes
+        return n * n * 4 + 4
+
     def section(self, t):
         for s in self.sections:
             if s.tag == t:
@@ -207,6 +214,7 @@ def sector_texel_offset(n, u, v, c, t):
 class SectorData:
     def __init__(self, i, j, texture, probes, n):
         self.i, self.j, self.texture, self.probes, self._n = i, j, texture, probes, n
+        self.scales = []  # N * N: each probe's encoding scale M (PSCL), 0 when empty
 
     def texture_array(self):
         """The texture as a numpy array (T N, 3N, 4) of uint8; needs numpy."""
@@ -286,9 +294,9 @@ def validate_settings(s, name):
         _fail(name, "shadow texel ", _num(s.shadow_texel), " must be a positive number of metres")
     if not math.isfinite(s.ambient) or s.ambient < 0.0:
         _fail(name, "ambient ", _num(s.ambient), " must be a number >= 0")
-    if s.irradiance_max != IRRADIANCE_MAX or s.encoding_curve != ENCODING_SQUARE:
+    if s.irradiance_max != IRRADIANCE_MAX or s.encoding_curve != ENCODING_SCALED_CUBE:
         _fail(name, "unsupported irradiance encoding (range ", _num(s.irradiance_max), ", curve ",
-              s.encoding_curve, "); this reader reads range 2, curve 1")
+              s.encoding_curve, "); this reader reads range 2, curve 2")
     _check_range(name, "bounces", s.bounces, 1, 16)
     if s.basis != 0:
         _fail(name, "unknown basis ", s.basis)
@@ -344,7 +352,8 @@ def validate_light(l, hour, name):
 
 # ---- The file ----
 def open(path):  # noqa: A001 (the reader's verb, as mbake::File::open)
-    """Opens and validates a bake file: header, directory, INFO, LITE, STAB and their CRCs."""
+    """Opens and validates a bake file: header, directory, INFO, LITE, STAB and their CRCs, and
+    the size of PSCL (its blocks are checked with their sectors)."""
     try:
         with _builtin_open(path, "rb") as f:
             data = f.read()
@@ -427,6 +436,14 @@ class File:
         if table.bytes % SECTOR_ENTRY_BYTES != 0 or table.bytes // SECTOR_ENTRY_BYTES > MAX_SECTORS:
             _fail(nm, "section STAB has ", table.bytes, " bytes, not a valid sector table")
         self._parse_sector_table(self._read_section(table), table)
+        # The scaled encoding's per-probe scales: one block per stored sector, in table order.
+        scales = h.section(TAG_PSCL)
+        if scales is None:
+            _fail(nm, "section PSCL (the probes' encoding scales) is missing")
+        scale_bytes = len(h.sectors) * h.scale_block_bytes()
+        if scales.bytes != scale_bytes:
+            _fail(nm, "section PSCL has ", scales.bytes, " bytes, ", scale_bytes,
+                  " expected for ", len(h.sectors), " sectors")
 
     def _parse_directory(self, head, count):
         nm, h = self.name, self.header
@@ -598,7 +615,32 @@ class File:
                 if gx < 0 or gy < 0 or gx >= columns_x or gy >= columns_y:
                     _fail(nm, probe, ": link (", dx, ", ", dy, ") points outside the grid")
             probes.append(ProbeRecord(z, state, dx, dy))
-        return SectorData(e.i, e.j, bytes(b[:tex]), probes, n)
+        out = SectorData(e.i, e.j, bytes(b[:tex]), probes, n)
+        self._read_scales(index, out)
+        return out
+
+    def _read_scales(self, index, out):
+        """Sector `index`'s block of PSCL (docs/bake-format.md, "PSCL"): N * N scales and their
+        CRC; a scale is in [0, irradiance_max] (so not NaN) and 0 for an empty probe."""
+        nm, h = self.name, self.header
+        size = h.scale_block_bytes()
+        at = h.section(TAG_PSCL).offset + index * size
+        block = self.data[at:at + size]
+        e = h.sectors[index]
+        where = "sector (%d, %d) scales" % (e.i, e.j)
+        r = _Bytes(block, nm, at)
+        out.scales = [r.f32("probe scale") for _ in out.probes]
+        stored = r.u32("scale CRC")
+        crc = crc32(block[:size - 4])
+        if crc != stored:
+            _fail(nm, where, ": are corrupt: CRC-32 %08x, stored %08x" % (crc, stored))
+        top = h.settings.irradiance_max
+        for p, m in enumerate(out.scales):
+            probe = "%s: probe %d" % (where, p)
+            if not (0.0 <= m <= top):
+                _fail(nm, probe, ": scale ", _num(m), " is outside [0, ", _num(top), "]")
+            if out.probes[p].state == PROBE_EMPTY and m != 0.0:
+                _fail(nm, probe, ": an empty probe has scale 0")
 
     def verify_all_sectors(self):
         """Checks every sector's CRC and records (one sector in memory at a time)."""
@@ -638,11 +680,12 @@ class File:
 
 
 # ---- Evaluation (docs/bake-format.md, "Evaluating a probe") ----
-def decode_irradiance(q):
-    """Byte q -> normalized irradiance, E = 2 (q / 255)^2, in single precision as the C++ reader
-    (u = q / 255 rounded, then 2 u u)."""
+def decode_irradiance(q, scale):
+    """Byte q of a probe of scale M -> normalized irradiance, E = M (q / 255)^3
+    (docs/bake-format.md, "What a value means"), in single precision as the C++ reader
+    (encoding.h decodeIrradianceScaledUnorm: u = q / 255 rounded, then ((M u) u) u)."""
     u = f32(q / 255.0)
-    return f32(f32(2.0 * u) * u)
+    return f32(f32(f32(scale * u) * u) * u)
 
 
 def time_blend(times, hour):
@@ -799,12 +842,13 @@ class Sampler:
             if w <= 0.0:
                 continue
             u, v = gx % n, gy % n
+            scale = sec.scales[v * n + u]
             for c in range(3):
                 a = sector_texel_offset(n, u, v, c, lo)
                 b = sector_texel_offset(n, u, v, c, hi)
                 for i in range(4):
-                    value = _mix(decode_irradiance(sec.texture[a + i]),
-                                 decode_irradiance(sec.texture[b + i]), t)
+                    value = _mix(decode_irradiance(sec.texture[a + i], scale),
+                                 decode_irradiance(sec.texture[b + i], scale), t)
                     sums[c][i] = f32(sums[c][i] + f32(value * w))
             sum_w = f32(sum_w + w)
         inv = f32(1.0 / sum_w) if sum_w > f32(1e-6) else 0.0

@@ -184,7 +184,8 @@ def compare_bake(c, path, samples, rng):
 # ---- 2. Validation ----
 def repair_crcs(b):
     """Recomputes the directory CRCs of the small sections and the header CRC (when the
-    directory still parses), so that a changed field reaches the range checks."""
+    directory still parses), so that a changed field reaches the range checks. SDAT and PSCL
+    keep 0 there (their blocks carry their own CRCs)."""
     try:
         header_bytes, = struct.unpack_from("<I", b, 12)
         count, = struct.unpack_from("<I", b, 24)
@@ -193,11 +194,49 @@ def repair_crcs(b):
         for k in range(count):
             e = 32 + 32 * k
             t, _, off, size = struct.unpack_from("<IIQQ", b, e)
-            if t != mb.TAG_SDAT and off + size <= len(b):
+            if t not in (mb.TAG_SDAT, mb.TAG_PSCL) and off + size <= len(b):
                 struct.pack_into("<I", b, e + 24, zlib.crc32(bytes(b[off:off + size])))
         struct.pack_into("<I", b, header_bytes - 4, zlib.crc32(bytes(b[:header_bytes - 4])))
     except struct.error:
         pass
+
+
+def scale_cases(data, info, rng):
+    """Damaged PSCL blocks: raw flips (the block CRC decides) and scales set to a value out of
+    range, NaN, or non-zero on an empty probe with the block CRC repaired (the range checks
+    decide), and a PSCL section that is missing or of the wrong size (the directory changed)."""
+    pscl = info.section(mb.TAG_PSCL)
+    n2 = info.settings.sector_probes ** 2
+    block = n2 * 4 + 4
+    first = mb.open_memory(data, "x").read_sector(0)
+    empty = [p for p, r in enumerate(first.probes) if r.state == mb.PROBE_EMPTY]
+    cases = []
+    for k in range(12):
+        b = bytearray(data)
+        at = pscl.offset + rng.randrange(pscl.bytes)
+        b[at] ^= 1 << rng.randrange(8)
+        cases.append(("scale-flip@%d" % at, bytes(b)))
+    for k, value in enumerate([2.5, -0.25, float("nan"), 0.125, 2.0, 0.0]):
+        b = bytearray(data)
+        sector = rng.randrange(len(info.sectors))
+        p = empty[k % len(empty)] if value == 0.125 else rng.randrange(n2)
+        at = pscl.offset + sector * block
+        struct.pack_into("<f", b, at + 4 * p, value)
+        struct.pack_into("<I", b, at + 4 * n2, zlib.crc32(bytes(b[at:at + 4 * n2])))
+        cases.append(("scale=%r@%d" % (value, p), bytes(b)))
+    for label, tag_, size_delta in (("no-PSCL", mb.tag("XSCL"), 0), ("PSCL-size", None, 4)):
+        b = bytearray(data)
+        for k in range(len(info.sections)):
+            e = 32 + 32 * k
+            if struct.unpack_from("<I", b, e)[0] == mb.TAG_PSCL:
+                if tag_ is not None:  # renamed to an optional unknown tag: PSCL is missing
+                    struct.pack_into("<II", b, e, tag_, 0)
+                else:  # PSCL takes its padding (the next section still starts where it did)
+                    size, = struct.unpack_from("<Q", b, e + 16)
+                    struct.pack_into("<Q", b, e + 16, size + size_delta)
+        repair_crcs(b)
+        cases.append((label, bytes(b)))
+    return cases
 
 
 def compare_validation(c, path, rng):
@@ -219,6 +258,7 @@ def compare_validation(c, path, rng):
         cases.append(("flip@%d" % at, bytes(b)))
     for cut in sorted(rng.sample(range(len(data)), 40)) + [0, 11, 31, 35]:
         cases.append(("cut@%d" % cut, data[:cut]))
+    cases += scale_cases(data, info, rng)
     refused, before = 0, len(failures)
     for label, b in cases:
         name = "case-" + label
@@ -248,10 +288,10 @@ def compare_validation(c, path, rng):
 
 # ---- 3. The documented values ----
 DOCUMENTED = [
-    ((-5.2, -9.1, 1.7), 9.5, (0, 0, 1), (0.00576359592, 0.00655987067, 0.0064163357)),
-    ((17.1, 6.9, 2.8), 14, (0.6, 0, 0.8), (0.00932854507, 0.00781496149, 0.00680521131)),
-    ((-10.6, 17.3, 3.5), 17.25, (0, -1, 0), (0.0387574024, 0.0678740963, 0.0551526323)),
-    ((18, 6, 2.5998497), 3, (0, 0, -1), (0.0647981614, 0.0298961978, 0.0180853512)),
+    ((-5.2, -9.1, 1.7), 9.5, (0, 0, 1), (0.00564015517, 0.00650119595, 0.00625526719)),
+    ((17.1, 6.9, 2.8), 14, (0.6, 0, 0.8), (0.00908827595, 0.00779187912, 0.0068288371)),
+    ((-10.6, 17.3, 3.5), 17.25, (0, -1, 0), (0.0392803587, 0.067710802, 0.0560801439)),
+    ((18, 6, 2.5998497), 3, (0, 0, -1), (0.0661844164, 0.0299638119, 0.0185782965)),
 ]
 
 

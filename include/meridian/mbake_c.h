@@ -113,6 +113,7 @@ typedef struct mbake_probe {
     float z;       /* world height, 0 when empty */
     uint8_t state; /* MBAKE_PROBE_* */
     int8_t link_dx, link_dy;
+    float scale;   /* encoding scale M (PSCL): a texel byte q decodes to M (q / 255)^3; 0 when empty */
 } mbake_probe;
 
 /* Interpolation settings (mbake::SampleSettings; the renderer's defaults). */

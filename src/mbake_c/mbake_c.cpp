@@ -204,7 +204,7 @@ int mbake_read_sector(mbake_file* file, uint32_t index, uint8_t* texture, size_t
         if (probes)
             for (size_t p = 0; p < d.probes.size(); ++p)
                 probes[p] = mbake_probe{d.probes[p].z, uint8_t(d.probes[p].state),
-                                        d.probes[p].linkDx, d.probes[p].linkDy};
+                                        d.probes[p].linkDx, d.probes[p].linkDy, d.scales[p]};
         return MBAKE_OK;
     });
 }

@@ -142,6 +142,7 @@ int main(int argc, char** argv) {
               "mbake_read_sector");
         check(r->state != MBAKE_PROBE_EMPTY && fabsf(r->z - p[2]) <= 1e-4f,
               "the record is the probe's");
+        check(r->scale > 0.0f && r->scale <= 2.0f, "a stored probe has its encoding scale");
     }
     free(probes);
     p[2] -= info.probe_height; /* its ground */

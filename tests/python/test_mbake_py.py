@@ -59,7 +59,7 @@ class FileInfo(ctypes.Structure):
 
 class Probe(ctypes.Structure):
     _fields_ = [("z", ctypes.c_float), ("state", ctypes.c_uint8), ("link_dx", ctypes.c_int8),
-                ("link_dy", ctypes.c_int8)]
+                ("link_dy", ctypes.c_int8), ("scale", ctypes.c_float)]
 
 
 class SampleResult(ctypes.Structure):
@@ -136,6 +136,10 @@ def compare_bake(c, path, samples, rng):
             if (p.z, p.state, p.link_dx, p.link_dy) != (q.z, q.state, q.link_dx, q.link_dy):
                 check(False, "%s: sector %d probe records" % (name, k))
                 break
+        # The encoding scales (PSCL) as the C API gives them with the records: bit-equal floats.
+        scales = [p.scale for p in probes]
+        check(scales == [float(ctypes.c_float(m).value) for m in sec.scales],
+              "%s: sector %d scales" % (name, k))
     # Random positions over the grid (and a little beyond), hours and unit normals.
     sampler = mb.Sampler(py)
     lru = mb.Sampler(py, mb.SampleSettings(cache_sectors=2))

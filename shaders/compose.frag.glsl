@@ -28,23 +28,23 @@ layout(set = 0, binding = 0) uniform sampler2D direct;
 layout(set = 0, binding = 1) uniform sampler2D sky;
 layout(set = 0, binding = 2) uniform sampler2D indirect;
 layout(set = 0, binding = 3) uniform sampler2D gPosition;
-layout(std140, set = 0, binding = 4) uniform LightingBlock {
+layout(std140, set = 0, binding = 4) readonly buffer LightingBlock {
     LightingConstants L;
 };
 layout(set = 0, binding = 5) uniform sampler2D ssao; // r = AO (render/ssao_pass.h)
 layout(set = 0, binding = 6) uniform sampler2D ssr;  // rgb reflected radiance, a reflectance
 layout(set = 0, binding = 7) uniform sampler3D fogVolume; // render/fog_pass.h FogPass::integrated
-layout(std140, set = 0, binding = 8) uniform FogBlock {
+layout(std140, set = 0, binding = 8) readonly buffer FogBlock {
     FogConstants F;
 };
 layout(set = 0, binding = 9) uniform sampler2D rainLayer; // premultiplied rgb, a coverage
 layout(set = 0, binding = 10) uniform sampler2D skyViewSun;   // render/sky_pass.h
 layout(set = 0, binding = 11) uniform sampler2D skyViewNight;
 layout(set = 0, binding = 12) uniform sampler2D transmittanceLut;
-layout(std140, set = 0, binding = 13) uniform SunBlock {
+layout(std140, set = 0, binding = 13) readonly buffer SunBlock {
     AtmosphereConstants S;
 };
-layout(std140, set = 0, binding = 14) uniform NightBlock {
+layout(std140, set = 0, binding = 14) readonly buffer NightBlock {
     AtmosphereConstants N;
 };
 

@@ -23,10 +23,10 @@ layout(set = 0, binding = 3) uniform sampler2DArrayShadow shadowMaps;
 layout(set = 0, binding = 4) uniform sampler2D probeAtlas;    // RGBA8 UNORM, texelFetch only
 layout(set = 0, binding = 5) uniform sampler2D probeInfo;     // RG32F: z, valid
 layout(set = 0, binding = 6) uniform sampler2D worldAoHeight; // RG32F: r blurred height
-layout(std140, set = 0, binding = 7) uniform LightingBlock {
+layout(std140, set = 0, binding = 7) readonly buffer LightingBlock {
     LightingConstants L;
 };
-layout(std140, set = 0, binding = 8) uniform ProbeBlock {
+layout(std140, set = 0, binding = 8) readonly buffer ProbeBlock {
     ProbeGiConstants gi;
 };
 

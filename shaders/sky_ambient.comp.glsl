@@ -9,7 +9,7 @@
 layout(local_size_x = 8, local_size_y = 1, local_size_z = 1) in;
 
 layout(set = 0, binding = 0) uniform sampler2D skyViewLut;
-layout(std140, set = 0, binding = 1) uniform AtmosphereBlock {
+layout(std140, set = 0, binding = 1) readonly buffer AtmosphereBlock {
     AtmosphereConstants A;
 };
 layout(std430, set = 0, binding = 2) writeonly buffer CubeBlock {

@@ -10,7 +10,7 @@ layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 layout(set = 0, binding = 0, rgba32f) uniform writeonly image2D lutOut;
 layout(set = 0, binding = 1) uniform sampler2D transmittanceLut;
-layout(std140, set = 0, binding = 2) uniform AtmosphereBlock {
+layout(std140, set = 0, binding = 2) readonly buffer AtmosphereBlock {
     AtmosphereConstants A;
 };
 

@@ -7,7 +7,7 @@
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
 layout(set = 0, binding = 0, rgba32f) uniform writeonly image2D lutOut;
-layout(std140, set = 0, binding = 1) uniform AtmosphereBlock {
+layout(std140, set = 0, binding = 1) readonly buffer AtmosphereBlock {
     AtmosphereConstants A;
 };
 

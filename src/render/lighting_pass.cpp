@@ -14,14 +14,16 @@ LightingPass createLightingPass(gfx::Context& ctx) {
         ctx, {.shaders = {&pass.vs, &pass.fs},
               .colorFormats = {kLayerFormat, kLayerFormat, kLayerFormat},
               .name = "lighting"});
-    pass.lightingUbo = gfx::createBuffer(ctx, {.size = sizeof(shared::LightingConstants),
-                                               .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                                               .memory = gfx::MemoryUsage::Upload,
-                                               .name = "lighting constants"});
-    pass.probeUbo = gfx::createBuffer(ctx, {.size = sizeof(shared::ProbeGiConstants),
-                                            .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                                            .memory = gfx::MemoryUsage::Upload,
-                                            .name = "probe GI constants"});
+    pass.lightingUbo = gfx::createBuffer(
+        ctx, {.size = sizeof(shared::LightingConstants),
+              .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+              .memory = gfx::MemoryUsage::Upload,
+              .name = "lighting constants"});
+    pass.probeUbo = gfx::createBuffer(
+        ctx, {.size = sizeof(shared::ProbeGiConstants),
+              .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+              .memory = gfx::MemoryUsage::Upload,
+              .name = "probe GI constants"});
     pass.pointSampler = gfx::createSampler(ctx, {.filter = VK_FILTER_NEAREST,
                                                  .mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST,
                                                  .maxLod = 0.0f,

@@ -61,8 +61,11 @@ SkyPass createSkyPass(gfx::Context& ctx, const SkySettings& settings) {
     pass.skyViewLut[1] = createLut(ctx, kSkyViewLutWidth, kSkyViewLutHeight, "sky view (night)");
     for (int i = 0; i < 2; ++i) {
         pass.constantsUbo[size_t(i)] =
+            // A read-only storage buffer in the shaders, not a uniform block: lavapipe recompiles
+            // a shader whose uniform block steers branches on every frame and keeps each copy
+            // (docs/gfx.md), and compose reads these every frame.
             gfx::createBuffer(ctx, {.size = sizeof(shared::AtmosphereConstants),
-                                    .usage = VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                    .usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                     .memory = gfx::MemoryUsage::Upload,
                                     .name = "sky constants"});
         pass.cubeSsbo[size_t(i)] =

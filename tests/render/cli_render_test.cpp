@@ -90,10 +90,21 @@ TEST(CliRender, WritesImageLayersAndStats) {
     EXPECT_EQ(stats["frames"], 3);
     EXPECT_EQ(stats["sectors"]["uploaded"], 0);
     EXPECT_GE(stats["runtime_update_cpu_ms"].get<double>(), 0.0);
-    // The one frame computed the sky's LUTs (docs/sky.md) and timed each pass.
+    // The sky's LUTs are amortized (docs/sky.md): the first frame computed them, the reported
+    // third frame of a still sun did not, so it times no sky pass.
     for (const char* pass : {"sky transmittance", "sky multiscatter", "sky view", "sky ambient"})
-        EXPECT_GT(stats["gpu_ms"][pass].get<double>(), 0.0) << pass;
-    EXPECT_GT(stats["gpu_ms_sky"].get<double>(), 0.0);
+        EXPECT_FALSE(stats["gpu_ms"].contains(pass)) << pass;
+    EXPECT_EQ(stats["gpu_ms_sky"].get<double>(), 0.0);
+    // A single frame computes them and times each pass.
+    const auto one = test::runMeridian("render --bake " + townBake().string() +
+                                       " --time 9.5 --weather overcast --resolution 32x18 --out " +
+                                       (dir / "one.png").string() + " --stats " +
+                                       (dir / "one.json").string() + " --validation");
+    ASSERT_EQ(one.exitCode, 0) << one.output;
+    const auto first = nlohmann::json::parse(readTextFile(dir / "one.json"));
+    for (const char* pass : {"sky transmittance", "sky multiscatter", "sky view", "sky ambient"})
+        EXPECT_GT(first["gpu_ms"][pass].get<double>(), 0.0) << pass;
+    EXPECT_GT(first["gpu_ms_sky"].get<double>(), 0.0);
     // 9.5 h lies between the baked 9 h (index 3) and 12 h (index 4).
     EXPECT_EQ(stats["time_blend"]["lo"], 3);
     EXPECT_EQ(stats["time_blend"]["hi"], 4);

@@ -101,9 +101,12 @@ TEST(UniformLayout, ReflectionReadsTheBlockSize) {
     for (const gfx::ShaderBinding& b : r.bindings)
         if (b.binding == 7) {
             found = true;
-            EXPECT_EQ(b.type, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
+            // A read-only storage buffer: lavapipe would recompile the shader every frame if
+            // this per-frame block were a uniform block steering branches (docs/gfx.md).
+            EXPECT_EQ(b.type, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
             EXPECT_EQ(b.blockSize, 576u);
-        } else if (b.type != VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER) {
+        } else if (b.type != VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER &&
+                   b.type != VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) {
             EXPECT_EQ(b.blockSize, 0u) << "binding " << b.binding << " is not a uniform block";
         }
     EXPECT_TRUE(found);

@@ -103,5 +103,16 @@ void main() {
         outLit = vec4(e / kSharedPi, 1.0);
     }
     outFog = fogTexel(F.camera.w);
-    outCombined = overRain(fogApply(outLit.rgb, outFog), px);
+    vec3 background = outLit.rgb;
+    if (L.terms.w > 0.5 && F.airRayleigh.w > 0.0) {
+        // The volume holds the air of the range too: the sky from the range's end on, so that
+        // the first metres are not counted twice (docs/fog.md "Air").
+        MediumSample m =
+            fogAirMedium(F.airRayleigh, F.airMie, F.airExtinction, F.airAbsorption, F.camera.xyz);
+        vec3 source = fogAirSource(m, dot(F.lightDirection.xyz, d), F.airExtinction.w,
+                                   F.lightIrradiance.rgb, F.ambient.rgb);
+        float dist = F.camera.w / max(dot(d, F.forward.xyz), 1e-3);
+        background = fogSkyBeyondRange(background, source, m.extinction, dist);
+    }
+    outCombined = overRain(fogApply(background, outFog), px);
 }

@@ -1,6 +1,7 @@
 // Fog pass 3, accumulation: front to back along each froxel column, the energy-conserving
 // per-slice integral of in-scattering and Beer-Lambert extinction (shaders/shared/fog.h
-// fogSliceIntegral3). Slice k of the output holds the fog between the camera and the slice's
+// fogSliceIntegral3), the fog's extinction plus the air's (fogAirMedium). Slice k of the
+// output holds the fog between the camera and the slice's
 // far boundary: rgb the in-scattered radiance, a the transmittance (what apply uses).
 #version 460
 #include "shared/fog.h"
@@ -32,6 +33,14 @@ void main() {
         nearDepth = farDepth;
         vec4 s = imageLoad(lightIn, ivec3(id.xy, k));
         vec3 sigmaT = s.a * sigmaT0;
+        if (F.airRayleigh.w > 0.0) {
+            // The air's extinction at the point the lighting pass sampled (its jittered depth).
+            float t = (float(k) + F.noise.z) / float(F.grid.z);
+            vec3 p = fogPointAtDepth(F.camera.xyz, F.forward.xyz, dir,
+                                     fogSliceDepth(t, F.camera.w, F.forward.w));
+            sigmaT += fogAirMedium(F.airRayleigh, F.airMie, F.airExtinction, F.airAbsorption, p)
+                          .extinction;
+        }
         scattering += transmittance * fogSliceIntegral3(s.rgb, sigmaT, len);
         transmittance *= fogSliceTransmittance3(sigmaT, len);
         imageStore(integrated, ivec3(id.xy, k),

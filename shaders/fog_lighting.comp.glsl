@@ -2,7 +2,8 @@
 // S = sigma_s * L_in with L_in the phase-weighted incident radiance: the main light through its
 // cascaded shadow map (god rays and volumetric shadows), the sky's ambient cube (isotropic), and
 // the scene's point and spot lights (culled per workgroup, below), with the Henyey-Greenstein
-// phase function (shaders/shared/fog.h). With temporal reprojection on, the result is blended
+// phase function (shaders/shared/fog.h), plus the atmosphere's air (fogAirSource). With
+// temporal reprojection on, the result is blended
 // with the previous frame's volume at the same world point (the slices' jitter then averages over
 // the slice). Output: rgb S, a the density (the accumulation pass derives sigma_t from it).
 #version 460
@@ -95,7 +96,8 @@ void main() {
 
     vec3 radiance = F.ambient.rgb;
     vec3 l = F.lightDirection.xyz;
-    radiance += fogPhaseHG(dot(l, v), g) * F.lightIrradiance.rgb * sunVisibility(p);
+    vec3 sun = F.lightIrradiance.rgb * sunVisibility(p);
+    radiance += fogPhaseHG(dot(l, v), g) * sun;
     uint words = (uint(F.counts.x) + 31u) / 32u;
     for (uint w = 0u; w < words; ++w) {
         uint bits = tileMask[w];
@@ -111,7 +113,15 @@ void main() {
             radiance += fogPhaseHG(dot(toLight, v), g) * e;
         }
     }
-    vec4 current = vec4(rho * F.scattering.rgb * radiance, rho);
+    // The atmosphere's air, the same medium (docs/fog.md "Air"): lit by the main light through
+    // the same shadow and by the sky, with its own phase functions; the point lights are left
+    // to the fog (the air scatters 10^-5 of them per metre).
+    vec3 air = vec3(0.0);
+    if (F.airRayleigh.w > 0.0) {
+        MediumSample m = fogAirMedium(F.airRayleigh, F.airMie, F.airExtinction, F.airAbsorption, p);
+        air = fogAirSource(m, dot(l, v), F.airExtinction.w, sun, F.ambient.rgb);
+    }
+    vec4 current = vec4(rho * F.scattering.rgb * radiance + air, rho);
 
     if (F.prevCamera.w > 0.5) {
         vec4 clip = F.prevViewProj * vec4(p, 1.0);

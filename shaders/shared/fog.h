@@ -6,6 +6,7 @@
 #ifndef MERIDIAN_SHARED_FOG_H
 #define MERIDIAN_SHARED_FOG_H
 
+#include "atmosphere.h"
 #include "common.h"
 #include "render_math.h"
 
@@ -32,8 +33,14 @@ struct FogConstants {
     mat4 cascade[4];      // 320: world -> (u, v, depth) of each shadow cascade
     vec4 shadow;          // 576: x map size (texels); y depth bias; zw unused
     ivec4 counts;         // 592: x punctual lights; y fog boxes; zw unused
+    // The atmosphere's air in the same medium (aerial perspective, docs/fog.md "Air"), from the
+    // physically based sky's constants (shaders/shared/atmosphere.h) in metres; all 0: no air.
+    vec4 airRayleigh;   // 608: rgb Rayleigh sigma_s at the sea (1/m); w its scale height (m)
+    vec4 airMie;        // 624: rgb Mie sigma_s at the sea (1/m); w its scale height (m)
+    vec4 airExtinction; // 640: rgb Mie sigma_t at the sea (1/m); w Mie g (Cornette-Shanks)
+    vec4 airAbsorption; // 656: rgb ozone sigma_a at the camera's altitude (1/m); w unused
 };
-SHARED_SIZE_CHECK(FogConstants, 608);
+SHARED_SIZE_CHECK(FogConstants, 672);
 
 // A point or spot light as the lighting pass reads it (std430 storage buffer, 64 bytes).
 struct FogLight {
@@ -167,6 +174,34 @@ SHARED_FN float fogBoxDensity(vec3 p, vec3 lo, vec3 hi, float density, float edg
     return density * smoothStepF(0.0, edge, d);
 }
 
+// ---- Air -----------------------------------------------------------------------------------
+// The atmosphere's molecules and aerosols at world point p (z metres above the sea), the same
+// exponential profiles as atmosphereMedium (Hillaire 2020, table 1) in metres; ozone, which is
+// zero below 10 km, is taken at the camera's altitude over the whole volume.
+SHARED_FN MediumSample fogAirMedium(vec4 rayleigh, vec4 mie, vec4 mieExtinction, vec4 ozone,
+                                    vec3 p) {
+    float rhoR = atmosphereExpDensity(p.z, maxF(rayleigh.w, 1.0));
+    float rhoM = atmosphereExpDensity(p.z, maxF(mie.w, 1.0));
+    MediumSample m;
+    m.rayleighScatter = vec3(rayleigh.x, rayleigh.y, rayleigh.z) * rhoR;
+    m.mieScatter = vec3(mie.x, mie.y, mie.z) * rhoM;
+    m.extinction = m.rayleighScatter +
+                   vec3(mieExtinction.x, mieExtinction.y, mieExtinction.z) * rhoM +
+                   vec3(ozone.x, ozone.y, ozone.z);
+    return m;
+}
+// What the air scatters towards the camera per metre: single scattering of the main light
+// (irradiance `light`, already through the atmosphere's transmittance and the shadow map) with
+// the Rayleigh and Mie phase functions, plus the sky's radiance `ambient` scattered
+// isotropically (the light that arrives already scattered: Hillaire's multiple-scattering term
+// Psi_ms, taken from the sky the fog itself is lit by, clouds included). cosTheta = dot(l, v)
+// as for fogPhaseHG.
+SHARED_FN vec3 fogAirSource(MediumSample m, float cosTheta, float g, vec3 light, vec3 ambient) {
+    return (m.rayleighScatter * atmospherePhaseRayleigh(cosTheta) +
+            m.mieScatter * atmospherePhaseMie(cosTheta, g)) *
+               light +
+           (m.rayleighScatter + m.mieScatter) * ambient;
+}
 // ---- Phase function ------------------------------------------------------------------------
 // Henyey-Greenstein, normalized over the sphere (its integral over all directions is 1):
 //     p(cos theta) = (1 - g^2) / (4 pi (1 + g^2 - 2 g cos theta)^(3/2))
@@ -186,8 +221,8 @@ SHARED_FN float fogPhaseHG(float cosTheta, float g) {
 // times the range window (1 - (d / range)^4)^2 and, for a spot, the square of the linear cone
 // ramp between cos(outer) and cos(inner) (the falloffs KHR_lights_punctual recommends).
 SHARED_CONST float kFogMinLightDistance = 0.5;
-SHARED_FN vec3 fogPunctualIrradiance(vec3 p, vec4 positionRange, vec4 intensity,
-                                     vec4 spotDirection, vec4 spotParams) {
+SHARED_FN vec3 fogPunctualIrradiance(vec3 p, vec4 positionRange, vec4 intensity, vec4 spotDirection,
+                                     vec4 spotParams) {
     vec3 d = vec3(positionRange.x, positionRange.y, positionRange.z) - p;
     float dist2 = dot(d, d);
     float clamped2 = maxF(dist2, kFogMinLightDistance * kFogMinLightDistance);
@@ -237,6 +272,19 @@ SHARED_FN vec3 fogSliceTransmittance3(vec3 sigmaT, float len) {
 // extinction, which every density/colour/albedo preset has (sigma_t = density).
 SHARED_FN float fogStoredTransmittance(vec3 t) {
     return (t.x + t.y + t.z) / 3.0;
+}
+
+// The sky seen through the volume must not count the air of the range twice: the sky-view LUT
+// is marched from the camera, so its radiance `sky` already holds the air over the first
+// `dist` metres, S_a + T_a L_beyond. Given that air as a uniform medium at the camera (source
+// S per metre, extinction sigma_t, the closed form of fogSliceIntegral3), this returns
+// L_beyond = (sky - S_a) / T_a, the sky from the end of the range on, which the volume's own
+// in-scattering and transmittance then carry to the camera.
+SHARED_FN vec3 fogSkyBeyondRange(vec3 sky, vec3 source, vec3 sigmaT, float dist) {
+    vec3 s = fogSliceIntegral3(source, sigmaT, dist);
+    vec3 t = fogSliceTransmittance3(sigmaT, dist);
+    return vec3(maxF(sky.x - s.x, 0.0) / t.x, maxF(sky.y - s.y, 0.0) / t.y,
+                maxF(sky.z - s.z, 0.0) / t.z);
 }
 
 // ---- Apply ---------------------------------------------------------------------------------

@@ -121,6 +121,18 @@ std::vector<shared::FogLight> gatherLights(const FogSettings& s, const FogInputs
     return out;
 }
 
+// The atmosphere's air in the fog's units: its coefficients are per km and its heights in km
+// (shaders/shared/atmosphere.h), the fog's per metre and in metres.
+void setAir(shared::FogConstants& c, const shared::AtmosphereConstants& a) {
+    const float perM = 1e-3f;
+    c.airRayleigh = vec4(vec3(a.rayleighScatter) * perM, a.rayleighScatter.w * 1000.0f);
+    c.airMie = vec4(vec3(a.mieScatter) * perM, a.mieScatter.w * 1000.0f);
+    c.airExtinction = vec4(vec3(a.mieExtinction) * perM, a.radii.z);
+    const float ozone =
+        shared::atmosphereOzoneDensity(a.camera.w, a.mieExtinction.w, a.ozoneAbsorption.w);
+    c.airAbsorption = vec4(vec3(a.ozoneAbsorption) * (ozone * perM), 0.0f);
+}
+
 } // namespace
 
 void validate(const FogSettings& s) {
@@ -252,6 +264,7 @@ shared::FogConstants makeFogConstants(const FogSettings& s, const FogInputs& in,
         c.shadow = vec4(1.0f, 0.0f, 0.0f, 0.0f);
     }
     c.counts = glm::ivec4(0, int(s.boxes.size()), 0, 0);
+    if (in.atmosphere) setAir(c, *in.atmosphere);
     return c;
 }
 
@@ -259,8 +272,10 @@ void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTim
     using namespace gfx;
     const FogSettings& s = pass.settings;
     if (!s.enabled) {
-        // The volume holds clear air; the constants still give apply a defined coordinate.
-        const shared::FogConstants c = makeFogConstants(s, in, 0);
+        // The volume holds clear air; the constants still give apply a defined coordinate, and
+        // no air (compose must not take the air of the range out of the sky).
+        shared::FogConstants c = makeFogConstants(s, in, 0);
+        c.airRayleigh = c.airMie = c.airExtinction = c.airAbsorption = vec4(0.0f);
         std::memcpy(pass.constantsUbo.data, &c, sizeof(c));
         pass.constants = c;
         return;

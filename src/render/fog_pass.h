@@ -97,6 +97,9 @@ struct FogInputs {
     std::span<const Light> lights; // the scene's point and spot lights (World::lights)
     float nightLights = 0.0f;      // 0..1: how much lights marked nightOnly shine (1 at night)
     double time = 0.0;             // seconds; the wind carries the noise by wind * time
+    // The physically based sky's atmosphere (render/atmosphere.h; its camera altitude is used):
+    // its air joins the fog's medium (aerial perspective, docs/fog.md "Air"). Unset: no air.
+    std::optional<shared::AtmosphereConstants> atmosphere;
 };
 
 enum class FogVolume { Density, Lighting, Integrated };

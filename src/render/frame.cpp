@@ -161,12 +161,12 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     fogIn.lights = lights_;
     fogIn.nightLights = light.nightLights;
     fogIn.time = light.time;
+    if (light.atmosphere) fogIn.atmosphere = sky_.constants[0]; // its air (docs/fog.md "Air")
     record(cmd, fog_, fogIn, &timer_);
     // Rain (docs/rain.md), two passes: one simulation step against this frame's G-buffer, then the
-    // streaks
-    // into the rain layer, lit by the main light (through its shadow cascades) and sky and fogged
-    // by the volume just built; compose lays the layer over the fogged frame. Scopes "rain
-    // simulate" and "rain draw".
+    // streaks into the rain layer, lit by the main light (through its shadow cascades) and sky
+    // and fogged by the volume just built; compose lays the layer over the fogged frame. Scopes
+    // "rain simulate" and "rain draw".
     RainInputs rainIn;
     rainIn.camera = camera;
     rainIn.aspect = aspect;

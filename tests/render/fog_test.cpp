@@ -4,6 +4,7 @@
 // homogeneous medium gives exp(-sigma_t d) and (sigma_s / sigma_t) L_in (1 - exp(-sigma_t d));
 // 64 and 128 slices agree; the density follows the height fog, noise, wind and boxes; a box casts
 // a volumetric shadow where the geometry says; point and spot lights light their froxels).
+#include "render/atmosphere.h"
 #include "render/cascades.h"
 #include "render/fog_pass.h"
 #include "render/frame.h"
@@ -164,6 +165,29 @@ TEST(FogMath, PerSliceIntegralSumsToTheClosedFormForAnySliceCount) {
     EXPECT_NEAR(fogged.z, 0.3f, 1e-6f);
 }
 
+// The sky behind the volume (compose): the sky-view radiance holds the air of the range,
+// S_a + T_a L_beyond; fogSkyBeyondRange recovers L_beyond. The radiance here is built by a
+// 20000-step numerical march of a uniform medium, not by the closed form under test.
+TEST(FogMath, SkyBeyondTheRangeTakesTheRangesAirOut) {
+    const vec3 source(2e-4f, 4e-4f, 9e-4f);     // per metre
+    const vec3 sigmaT(6e-4f, 1.4e-3f, 3.4e-3f); // per metre
+    const vec3 beyond(0.05f, 0.09f, 0.2f);
+    const float dist = 400.0f;
+    const int n = 20000;
+    const double dx = double(dist) / n;
+    vec3 sky(0.0f);
+    for (int ch = 0; ch < 3; ++ch) {
+        double s = 0.0;
+        for (int i = 0; i < n; ++i)
+            s += double(source[ch]) * std::exp(-double(sigmaT[ch]) * (i + 0.5) * dx) * dx;
+        sky[ch] = float(s + std::exp(-double(sigmaT[ch]) * dist) * double(beyond[ch]));
+    }
+    const vec3 got = sh::fogSkyBeyondRange(sky, source, sigmaT, dist);
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(got[ch], beyond[ch], 1e-4f * beyond[ch] + 1e-6f);
+    // A sky dimmer than the range's own air gives 0, never a negative radiance.
+    EXPECT_EQ(sh::fogSkyBeyondRange(vec3(0.0f), source, sigmaT, dist), vec3(0.0f));
+}
+
 TEST(FogMath, WeatherPresetsCarryNoiseAndWindOptionally) {
     // The shipped fog preset: morning harbour mist, drifting in a light breeze.
     const WeatherState morning = evaluate(loadWeather("fog"), 6.5);
@@ -307,6 +331,76 @@ TEST_F(Fog, HomogeneousMediumMatchesTheClosedFormAtFroxelsAndPixels) {
     for (gfx::Image* img : {&posImage, &colourImage, &result, &fogOut})
         gfx::destroyImage(ctx(), *img);
     destroy(ctx(), pass);
+}
+
+// The air's expected froxels: a uniform medium (the fog's and the air's coefficients summed)
+// in closed form, (S / sigma_t) (1 - exp(-sigma_t d)) and exp(-sigma_t d) per channel, the
+// stored transmittance their mean.
+void expectUniformAirAndFog(const std::vector<float>& v, const sh::FogConstants& c,
+                            const FogInputs& in, const char* what) {
+    const vec3 sigmaF = in.fog.extinction();
+    float worstT = 0.0f, worstS = 0.0f;
+    for (int k = 0; k < c.grid.z; ++k)
+        for (int y = 0; y < c.grid.y; ++y)
+            for (int x = 0; x < c.grid.x; ++x) {
+                const vec3 dir = froxelDirection(c, x, y);
+                const sh::MediumSample m =
+                    sh::fogAirMedium(c.airRayleigh, c.airMie, c.airExtinction, c.airAbsorption,
+                                     froxelPoint(c, x, y, k));
+                const vec3 src =
+                    in.fog.scattering * incidentRadiance(c, dir) +
+                    sh::fogAirSource(m, glm::dot(vec3(c.lightDirection), dir), c.airExtinction.w,
+                                     vec3(c.lightIrradiance), vec3(c.ambient));
+                const vec3 sigmaT = sigmaF + m.extinction;
+                const vec3 t = glm::exp(-sigmaT * froxelFarDistance(c, x, y, k));
+                const vec3 expected = src / sigmaT * (vec3(1.0f) - t);
+                const float* got = &v[4 * texel(c, x, y, k)];
+                worstT = std::max(worstT, relativeError(got[3], (t.x + t.y + t.z) / 3.0f));
+                for (int ch = 0; ch < 3; ++ch)
+                    worstS = std::max(worstS, relativeError(got[ch], expected[ch], 1e-4f));
+            }
+    EXPECT_LT(worstT, 0.01f) << what << ": transmittance";
+    EXPECT_LT(worstS, 0.01f) << what << ": in-scattering";
+}
+
+// Aerial perspective (docs/fog.md "Air"): the atmosphere's air in the froxel medium. A thick
+// (x 300), uniform (scale heights of 10^6 km) Earth air, so that the GPU's half floats resolve
+// it within the 100 m range: alone, with the fog, and the fog alone each match the closed form
+// of the summed medium, and the transmittances multiply (the fog is grey, so the stored mean
+// of the channels multiplies exactly).
+TEST_F(Fog, AirJoinsTheFogAsOneMediumAndTheirTransmittancesMultiply) {
+    FogInputs base = homogeneousInputs();
+    sh::AtmosphereConstants a =
+        makeAtmosphereConstants({}, base.lightDirection, base.camera.position);
+    for (vec4* v : {&a.rayleighScatter, &a.mieScatter, &a.mieExtinction})
+        *v = vec4(vec3(*v) * 300.0f, v->w);
+    a.rayleighScatter.w = a.mieScatter.w = 1e6f;
+    auto run = [&](bool fog, bool air, sh::FogConstants& c) {
+        FogInputs in = base;
+        if (!fog) in.fog.scattering = in.fog.absorption = vec3(0.0f);
+        if (air) in.atmosphere = a;
+        FogPass pass = createFogPass(ctx(), smallGrid(32));
+        gfx::submitOnce(ctx(), [&](VkCommandBuffer cmd) { record(cmd, pass, in); });
+        c = pass.constants;
+        std::vector<float> v = readFogVolume(ctx(), pass, FogVolume::Integrated);
+        expectUniformAirAndFog(v, c, in, fog ? (air ? "fog and air" : "fog") : "air");
+        destroy(ctx(), pass);
+        return v;
+    };
+    sh::FogConstants cAir{}, cFog{}, cBoth{};
+    const std::vector<float> air = run(false, true, cAir);
+    const std::vector<float> fog = run(true, false, cFog);
+    const std::vector<float> both = run(true, true, cBoth);
+    // The air is there and is not grey: Rayleigh scatters blue more than red.
+    EXPECT_GT(cAir.airRayleigh.z, 5.0f * cAir.airRayleigh.x);
+    EXPECT_EQ(cFog.airRayleigh.w, 0.0f);
+    float worst = 0.0f, minT = 1.0f;
+    for (size_t i = 3; i < both.size(); i += 4) {
+        worst = std::max(worst, relativeError(both[i], air[i] * fog[i]));
+        minT = std::min(minT, air[i]);
+    }
+    EXPECT_LT(minT, 0.7f) << "the thick air must attenuate over the range";
+    EXPECT_LT(worst, 0.01f) << "T(fog and air) = T(fog) T(air)";
 }
 
 TEST_F(Fog, HomogeneousPresetFileGivesTheClosedForm) {

@@ -403,6 +403,60 @@ TEST_F(Fog, AirJoinsTheFogAsOneMediumAndTheirTransmittancesMultiply) {
     EXPECT_LT(worst, 0.01f) << "T(fog and air) = T(fog) T(air)";
 }
 
+// The air's height profiles on a tiny volume (8 x 6 x 16), read back and checked against the
+// CPU evaluation of the same shared functions, accumulated front to back per froxel column:
+// the Earth's air x 300 with scale heights of 20 m (Rayleigh) and 6 m (Mie) and a camera 3 m up
+// looking 30 degrees down, so the density varies across the volume.
+TEST_F(Fog, AirFollowsItsHeightProfilesAtEveryFroxel) {
+    FogInputs in = homogeneousInputs();
+    in.fog.scattering = in.fog.absorption = vec3(0.0f);
+    in.camera.position = vec3(0.0f, 0.0f, 3.0f);
+    in.camera.target = vec3(0.0f, 10.0f, 3.0f - 10.0f * std::tan(glm::radians(30.0f)));
+    sh::AtmosphereConstants a = makeAtmosphereConstants({}, in.lightDirection, in.camera.position);
+    for (vec4* v : {&a.rayleighScatter, &a.mieScatter, &a.mieExtinction})
+        *v = vec4(vec3(*v) * 300.0f, v->w);
+    a.rayleighScatter.w = 0.020f;
+    a.mieScatter.w = 0.006f;
+    in.atmosphere = a;
+    FogSettings settings = smallGrid(16);
+    settings.width = 8;
+    settings.height = 6;
+    settings.range = 40.0f;
+    FogPass pass = createFogPass(ctx(), settings);
+    gfx::submitOnce(ctx(), [&](VkCommandBuffer cmd) { record(cmd, pass, in); });
+    const sh::FogConstants& c = pass.constants;
+    const std::vector<float> v = readFogVolume(ctx(), pass, FogVolume::Integrated);
+    float worstT = 0.0f, worstS = 0.0f, minT = 1.0f;
+    for (int y = 0; y < c.grid.y; ++y)
+        for (int x = 0; x < c.grid.x; ++x) {
+            const vec3 dir = froxelDirection(c, x, y);
+            vec3 scattering(0.0f), transmittance(1.0f);
+            float near = 0.0f;
+            for (int k = 0; k < c.grid.z; ++k) {
+                const sh::MediumSample m =
+                    sh::fogAirMedium(c.airRayleigh, c.airMie, c.airExtinction, c.airAbsorption,
+                                     froxelPoint(c, x, y, k));
+                const vec3 src =
+                    sh::fogAirSource(m, glm::dot(vec3(c.lightDirection), dir), c.airExtinction.w,
+                                     vec3(c.lightIrradiance), vec3(c.ambient));
+                const float far = froxelFarDistance(c, x, y, k);
+                scattering += transmittance * sh::fogSliceIntegral3(src, m.extinction, far - near);
+                transmittance *= sh::fogSliceTransmittance3(m.extinction, far - near);
+                near = far;
+                const float* got = &v[4 * texel(c, x, y, k)];
+                const float t = sh::fogStoredTransmittance(transmittance);
+                worstT = std::max(worstT, relativeError(got[3], t));
+                minT = std::min(minT, t);
+                for (int ch = 0; ch < 3; ++ch)
+                    worstS = std::max(worstS, relativeError(got[ch], scattering[ch], 1e-4f));
+            }
+        }
+    EXPECT_LT(worstT, 0.01f) << "transmittance";
+    EXPECT_LT(worstS, 0.01f) << "in-scattering";
+    EXPECT_LT(minT, 0.9f) << "the air near the ground must attenuate";
+    destroy(ctx(), pass);
+}
+
 TEST_F(Fog, HomogeneousPresetFileGivesTheClosedForm) {
     // A preset that gives the medium by its coefficients per metre, with no height falloff and
     // no noise (data/weather/media/homogeneous_mist.json), lit by its own hour's sky and a sun

@@ -7,7 +7,11 @@
 // beside them: it is the only part of the fog's cost that scales with the pixels, and it is shared
 // with compose's other work.
 //
-//   bench_fog [--frames N] [--froxels WxHxD] [--weather NAME] [--hour H] [--size M] [--json]
+//   bench_fog [--frames N] [--froxels WxHxD] [--weather NAME] [--hour H] [--size M]
+//             [--air 0|1] [--json]
+//
+// --air 0 leaves the sky's air out of the medium (docs/fog.md "Air"): the difference of the
+// fog passes' milliseconds with and without it is the aerial perspective's cost.
 //
 // The fog is the weather's (default: the "fog" preset at 6.5 h, morning mist), lit by the main
 // light of the hour, the sky and the town's lights, with temporal reprojection (the frames of one
@@ -73,7 +77,8 @@ Result run(runtime::Renderer& renderer, const runtime::FrameRequest& request, ui
 
 int main(int argc, char** argv) {
     bench::Report report("bench_fog", argc, argv);
-    mallopt(M_MMAP_THRESHOLD, 32 << 20); // docs/design.md, "Dependencies": steadier lavapipe frame times
+    mallopt(M_MMAP_THRESHOLD,
+            32 << 20); // docs/design.md, "Dependencies": steadier lavapipe frame times
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     int frames = 3;
     float size = 96.0f;
@@ -92,6 +97,8 @@ int main(int argc, char** argv) {
             hour = std::atof(argv[i + 1]);
         else if (!std::strcmp(argv[i], "--size"))
             size = float(std::atof(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--air"))
+            settings.air = std::atoi(argv[i + 1]) != 0;
     }
     try {
         scene::Town town;
@@ -111,10 +118,10 @@ int main(int argc, char** argv) {
 
         report.device(gfx::describeDevice(ctx->info));
         fmt::print("device: {}\n", gfx::describeDevice(ctx->info));
-        fmt::print("fog '{}' at {} h in the town's frame ({} m), {}x{}x{} froxels, {} m, median "
-                   "of {} frames per resolution\n",
+        fmt::print("fog '{}' at {} h in the town's frame ({} m), {}x{}x{} froxels, {} m, air {}, "
+                   "median of {} frames per resolution\n",
                    weather, hour, size, settings.width, settings.height, settings.slices,
-                   settings.range, frames);
+                   settings.range, settings.air ? "on" : "off", frames);
         auto line = [&](const std::string& name, double a, double b, const char* note) {
             fmt::print("  gpu {:<15} {:9.3f} ms at 640x360  {:9.3f} ms at 2560x1440{}\n", name, a,
                        b, note);

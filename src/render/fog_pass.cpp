@@ -264,7 +264,7 @@ shared::FogConstants makeFogConstants(const FogSettings& s, const FogInputs& in,
         c.shadow = vec4(1.0f, 0.0f, 0.0f, 0.0f);
     }
     c.counts = glm::ivec4(0, int(s.boxes.size()), 0, 0);
-    if (in.atmosphere) setAir(c, *in.atmosphere);
+    if (in.atmosphere && s.air) setAir(c, *in.atmosphere);
     return c;
 }
 

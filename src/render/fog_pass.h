@@ -65,7 +65,8 @@ struct FogSettings {
     std::optional<float> anisotropy; // Henyey-Greenstein g in (-1, 1); unset: the weather's
     bool shadows = true;             // main-light shadows in the fog (when a shadow map is given)
     bool temporal = true;            // jittered slices blended with the reprojected previous frame
-    float historyWeight = 0.9f;      // weight of the previous frame where it reprojects (0..0.99)
+    bool air = true; // the sky's air in the medium when FogInputs::atmosphere is set ("Air")
+    float historyWeight = 0.9f; // weight of the previous frame where it reprojects (0..0.99)
     // The history belongs to the frame just before: a jump in FogInputs::time of more than this
     // (a cut, another hour of the day, a still frame of another weather) drops it, so that
     // unrelated frames never blend (seconds, 0..3600). A minute: a time-lapse that moves the

@@ -51,12 +51,15 @@ std::string hourRole(const probes::Bake& bake, double hour) {
 }
 
 void reportLightOverDay(HtmlReport& r, const probes::Bake& b,
-                        const std::vector<const WeatherPreset*>& weathers) {
+                        const std::vector<const WeatherPreset*>& weathers, DaySky& daySky) {
     r.heading("The light over the day");
     r.paragraph(fmt::format(
         "The main light and the sky as the renderer lights a frame (one function, "
-        "<code>app::dayLight</code>, calls the renderer's <code>render::frameLighting</code>), "
-        "every quarter hour at {:.2f}°, {:.2f}° on {}-{:02}-{:02}. Dotted lines mark the {} baked "
+        "<code>app::dayLight</code>: the bake's light through the renderer's "
+        "<code>render::frameLighting</code>, the sky's ambient cube from the sky pass seen from "
+        "sea level), the main light every quarter hour and the sky every hour (each sky sample "
+        "of a physically based weather is one update of the sky's look-up tables on the GPU) at "
+        "{:.2f}°, {:.2f}° on {}-{:02}-{:02}. Dotted lines mark the {} baked "
         "hours; between them the probes are a blend of the two nearest (for example 07:30 is "
         "{}, 19:30 is {}). Intensities are in the project's one light unit: the irradiance on "
         "a surface facing the light, 3 for the clear noon sun (docs/sun-and-weather.md); probe "
@@ -66,9 +69,14 @@ void reportLightOverDay(HtmlReport& r, const probes::Bake& b,
         htmlEscape(hourRole(b, 19.5))));
     std::vector<double> hours;
     for (int i = 0; i <= 96; ++i) hours.push_back(i * 0.25);
-    std::vector<std::vector<DayLight>> day(weathers.size());
-    for (size_t w = 0; w < weathers.size(); ++w)
-        for (double h : hours) day[w].push_back(dayLight(b.location, *weathers[w], h));
+    const DayLightSource source = dayLightSource(b);
+    std::vector<double> skyHours;
+    for (int i = 0; i <= 24; ++i) skyHours.push_back(i);
+    std::vector<std::vector<DayLight>> day(weathers.size()), skyDay(weathers.size());
+    for (size_t w = 0; w < weathers.size(); ++w) {
+        for (double h : hours) day[w].push_back(dayLight(source, *weathers[w], h));
+        for (double h : skyHours) skyDay[w].push_back(dayLight(source, *weathers[w], h, &daySky));
+    }
     const std::vector<ChartMarker> markers = bakedMarkers(b);
 
     LineChart elev{
@@ -91,7 +99,7 @@ void reportLightOverDay(HtmlReport& r, const probes::Bake& b,
                   .yLabel = "sky irradiance (light units)",
                   .markers = markers,
                   .hours = true};
-    std::vector<ColourRow> rows;
+    std::vector<ColourRow> rows, skyRows;
     for (size_t w = 0; w < weathers.size(); ++w) {
         const std::string name = weathers[w]->name;
         ChartSeries s{name, kPalette[w % 8], {}}, up{name + " up", kPalette[w % 8], {}},
@@ -100,23 +108,26 @@ void reportLightOverDay(HtmlReport& r, const probes::Bake& b,
             skyHorizon{name + ": sky horizon", {}};
         for (const DayLight& d : day[w]) {
             s.points.push_back({d.hour, luminance(d.irradiance)});
+            light.colours.push_back(chroma(d.irradiance));
+        }
+        for (const DayLight& d : skyDay[w]) {
             const vec3 h = 0.25f * (d.sky[kPosX] + d.sky[kNegX] + d.sky[kPosY] + d.sky[kNegY]);
             up.points.push_back({d.hour, luminance(d.sky[kPosZ])});
             horizon.points.push_back({d.hour, luminance(h)});
-            light.colours.push_back(chroma(d.irradiance));
             skyUp.colours.push_back(chroma(d.sky[kPosZ]));
             skyHorizon.colours.push_back(chroma(h));
         }
         inten.series.push_back(s);
         sky.series.push_back(up);
         sky.series.push_back(horizon);
-        rows.insert(rows.end(), {light, skyUp, skyHorizon});
+        rows.push_back(light);
+        skyRows.insert(skyRows.end(), {skyUp, skyHorizon});
     }
     r.raw("<h3>Main light: intensity (luminance of colour × intensity × hand-over)</h3>\n" +
           lineChartSvg(inten));
     r.raw("<h3>Colours: the main light and the sky (hue at full brightness; black = no light)"
           "</h3>\n" +
-          colourStripSvg(hours, rows, markers));
+          colourStripSvg(hours, rows, markers) + colourStripSvg(skyHours, skyRows, markers));
     r.raw("<h3>Sky: the ambient cube's up and horizon faces (luminance)</h3>\n" +
           lineChartSvg(sky));
 
@@ -124,7 +135,7 @@ void reportLightOverDay(HtmlReport& r, const probes::Bake& b,
                                                     weathers[0]->name + ": irradiance (R, G, B)",
                                                     "sky up (R, G, B)"}};
     for (float h : b.settings.times) {
-        const DayLight d = dayLight(b.location, *weathers[0], h);
+        const DayLight d = dayLight(source, *weathers[0], h, &daySky);
         table.push_back(
             {hourText(h), d.isSun ? "sun" : "moon / night stand-in",
              fmt::format("{:.1f}°", d.elevationDeg),
@@ -146,8 +157,9 @@ void reportIrradianceMaps(HtmlReport& r, const probes::Bake& b, const fs::path& 
         times, std::vector<std::vector<float>>(4, std::vector<float>(size_t(cw) * ch, -1.0f)));
     float top = 0.0f;
     for (uint32_t t = 0; t < times; ++t) {
-        const vec3 L =
-            weather ? dayLight(b.location, *weather, b.settings.times[t]).irradiance : vec3(1.0f);
+        const vec3 L = weather
+                           ? dayLight(dayLightSource(b), *weather, b.settings.times[t]).irradiance
+                           : vec3(1.0f);
         for (const probes::Sector& s : b.sectors)
             for (uint32_t v = 0; v < n; ++v)
                 for (uint32_t u = 0; u < n; ++u) {
@@ -162,10 +174,9 @@ void reportIrradianceMaps(HtmlReport& r, const probes::Bake& b, const fs::path& 
                 }
     }
     if (!(top > 0.0f)) top = 1.0f;
-    // Three decades below the largest value: the dim side of a street and the sunlit square both
-    // read on one scale.
-    const double decades = 3.0, lo = std::log10(double(top)) - decades;
-    auto scale = [&](float v) { return v > 0.0f ? (std::log10(double(v)) - lo) / decades : 0.0; };
+    // Three decades below the largest value (core/false_colour.h LogScale, the viewer's too).
+    const LogScale scale{double(top), 3.0};
+    const double decades = scale.decades;
     const std::string unit = weather
                                  ? fmt::format("irradiance under {} (light units)", weather->name)
                                  : "normalized irradiance (per unit of main-light irradiance)";
@@ -177,7 +188,7 @@ void reportIrradianceMaps(HtmlReport& r, const probes::Bake& b, const fs::path& 
         b.settings.spacing, htmlEscape(unit), n, n));
     std::vector<ColourTick> ticks;
     for (int d = 0; d <= int(decades); ++d)
-        ticks.push_back({d / decades, fmt::format("{:.3g}", std::pow(10.0, lo + d))});
+        ticks.push_back({d / decades, fmt::format("{:.3g}", scale.valueAt(d))});
     r.raw(colourBarSvg([](double t) { return viridis(t); }, ticks, unit));
     fs::create_directories(dir / "maps");
     std::vector<std::vector<std::string>> rows = {{"hour"}};

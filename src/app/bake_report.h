@@ -3,6 +3,8 @@
 // HtmlReport (demo_report.h) and writes the pictures it shows into the report's folder.
 #pragma once
 
+#include "app/day_light.h"
+
 #include "app/demo_report.h"
 #include "bake/baker.h"
 #include "core/image.h"
@@ -21,9 +23,15 @@ namespace meridian::app {
 std::string hourRole(const probes::Bake& bake, double hour);
 
 // Plots over the day of the main light (elevation, colour, intensity) and of the sky's ambient
-// cube for each weather, baked hours marked. Everything comes from app::dayLight.
+// cube for each weather, baked hours marked. Everything comes from app::dayLight; `sky` computes
+// a physically based weather's ambient cube on the GPU, as the frame does.
 void reportLightOverDay(HtmlReport& r, const probes::Bake& bake,
-                        const std::vector<const WeatherPreset*>& weathers);
+                        const std::vector<const WeatherPreset*>& weathers, DaySky& sky);
+
+// `meridian report --bake BAKE --weather WEATHER --out PAGE` with its defaults (cmd_report.cpp),
+// for the viewer's "write report" button; returns a line saying what was written.
+std::string writeBakeReport(const std::string& bake, const std::string& weather,
+                            const std::string& page);
 
 // The false-colour top-down map of the baked irradiance: one picture per baked hour and basis
 // direction (luminance of the stored value, de-normalized for `weather` at that hour when given),

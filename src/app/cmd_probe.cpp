@@ -103,7 +103,8 @@ Json probeRecord(const probes::Bake& b, const probes::ProbeLocation& loc,
             probes::decodeProbe(sector, n, loc.probe.x, loc.probe.y, t);
         normalized[key] = basisJson(e, vec3(1.0f));
         if (weather)
-            denormalized[key] = basisJson(e, dayLight(b.location, *weather, hour).irradiance);
+            denormalized[key] =
+                basisJson(e, dayLight(dayLightSource(b), *weather, hour).irradiance);
     }
     j["irradiance"] = normalized;
     if (weather) j["irradiance_weather"] = denormalized;
@@ -229,7 +230,7 @@ int runProbe(const ProbeOptions& o) {
     vec3 L(0.0f);
     if (weather) {
         // Step 6 of docs/bake-format.md, "Evaluating a probe", at the asked hour.
-        L = dayLight(b.location, *weather, o.time).irradiance;
+        L = dayLight(dayLightSource(b), *weather, o.time).irradiance;
         j["weather"] = {
             {"name", weather->name}, {"light_irradiance", arr(L)}, {"irradiance", basisJson(e, L)}};
         if (!o.normal.empty()) j["weather"]["normal_irradiance"] = arr(ne * L);

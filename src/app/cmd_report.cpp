@@ -121,15 +121,18 @@ int runReport(const ReportOptions& o) {
     r.contents();
     std::vector<const WeatherPreset*> weathers;
     for (const WeatherPreset& p : presets) weathers.push_back(&p);
-    reportLightOverDay(r, b, weathers);
+    gfx::ContextPtr ctx = gfx::createContext({.validation = o.validation});
+    {
+        DaySky sky(*ctx);
+        reportLightOverDay(r, b, weathers, sky);
+    }
     reportIrradianceMaps(r, b, scratch.path, o.weathers.empty() ? nullptr : &presets.front());
 
-    gfx::ContextPtr ctx = gfx::createContext({.validation = o.validation});
     auto renderer =
         runtime::Renderer::create(*ctx, world, std::make_unique<runtime::MemorySectorSource>(bake));
     std::vector<GiView> views;
     for (auto [label, request] : giRequests(*world)) {
-        request.weather = evaluate(presets.front(), request.hour);
+        request.weather = evaluate(presets.front(), request.hour, b.location);
         runtime::FrameOptions opt{.width = width, .height = height, .readHdr = true};
         renderer->runtime().settings().enabled = true;
         runtime::FrameOutput on = renderer->renderFrame(request, opt);
@@ -170,6 +173,19 @@ int runReport(const ReportOptions& o) {
 }
 
 } // namespace
+
+std::string writeBakeReport(const std::string& bake, const std::string& weather,
+                            const std::string& page) {
+    ReportOptions o;
+    o.bake = bake;
+    o.weathers = {weather};
+    o.out = page;
+    const auto t0 = std::chrono::steady_clock::now();
+    runReport(o);
+    return fmt::format(
+        "wrote {} ({} under {}) in {:.1f} s", page, bake, weather,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
 
 MERIDIAN_COMMAND(
     report, "One self-contained HTML page that explains a bake's light", [](CLI::App& cmd) {

@@ -1,14 +1,20 @@
 // The light of a bake's world at an hour under a weather, as the renderer lights a frame: the ONE
-// place the report, `probe --weather` and the viewer's light plots get the main light and the sky
-// from (issue 19). It calls render::frameLighting (render/frame_lighting.h), the very function
-// Renderer::lightingFor uses, so a change of the sky model there (a physically based sky) reaches
-// every plot and every de-normalized probe value without touching their code.
+// place the report and `probe --weather` get the main light and the sky from (issue 19). The main
+// light is Renderer::lightingFor's (runtime/renderer.cpp): the bake's own light
+// (probes/lights.h lightAtHour, art-directed or the sky model's) through render::frameLighting,
+// with the weather evaluated at the bake's place as `render` and the viewer evaluate it. The
+// ambient cube of a physically based (version-2) weather is computed by the sky pass on the GPU,
+// as FrameRenderer::updateSky does (render/sky_light.h skyLightAt), so it needs a DaySky.
 #pragma once
 
 #include "core/sun.h"
 #include "core/weather.h"
+#include "gfx/gfx.h"
+#include "probes/bakefile.h"
+#include "render/sky_pass.h"
 
 #include <array>
+#include <vector>
 
 namespace meridian::app {
 
@@ -21,9 +27,36 @@ struct DayLight {
     // What a normalized probe value is multiplied by (docs/bake-format.md, "Evaluating a probe",
     // step 6): colour x intensity x the hand-over dimming, in main-light units.
     vec3 irradiance{0.0f};
-    std::array<vec3, 6> sky{}; // the ambient cube, core/weather.h AmbientFace order
+    // The ambient cube (core/weather.h AmbientFace order), as the frame's lighting pass gets it;
+    // valid when `hasSky` (a version-1 weather's curves, or a DaySky was given).
+    std::array<vec3, 6> sky{};
+    bool hasSky = false;
 };
 
-DayLight dayLight(const GeoLocation& where, const WeatherPreset& weather, double hour);
+// What the renderer takes a bake's main light from (runtime::SectorSource gives it the same).
+struct DayLightSource {
+    GeoLocation where;
+    std::vector<float> times;
+    std::vector<probes::BakedLight> lights;
+};
+DayLightSource dayLightSource(const probes::Bake& bake);
+
+// A sky pass on a context, reused across dayLight calls (it recomputes its LUTs only when the
+// light moved more than its update angle, render/sky_pass.h). The sky is seen from sea level.
+class DaySky {
+  public:
+    explicit DaySky(gfx::Context& ctx);
+    ~DaySky();
+    DaySky(const DaySky&) = delete;
+    DaySky& operator=(const DaySky&) = delete;
+    gfx::Context& ctx;
+    render::SkyPass pass;
+};
+
+// `sky` null: the main light only (CPU; exactly the irradiance the renderer de-normalizes the
+// probes by, so `probe --weather` needs no GPU), and the ambient cube only for a version-1
+// weather. With `sky`: also a version-2 weather's ambient cube from the sky pass.
+DayLight dayLight(const DayLightSource& source, const WeatherPreset& weather, double hour,
+                  DaySky* sky = nullptr);
 
 } // namespace meridian::app

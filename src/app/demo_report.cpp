@@ -285,7 +285,8 @@ nlohmann::json Demo::reportLight(HtmlReport& r) {
     const probes::Bake& b = *bake_.bake;
     std::vector<const WeatherPreset*> weathers;
     for (const std::string& w : plan_.weathers) weathers.push_back(&weather(w));
-    reportLightOverDay(r, b, weathers);
+    DaySky sky(*ctx_);
+    reportLightOverDay(r, b, weathers, sky);
     reportIrradianceMaps(r, b, dir_, nullptr);
     const bake::BakeScene scene{
         &world_.town.world, world_.flat.get(), world_.rays.get(), nullptr, {}};

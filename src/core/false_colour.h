@@ -34,6 +34,21 @@ inline vec3 viridis(double t) {
     return (a + (b - a) * f) / 255.0f;
 }
 
+// The logarithmic scale of an irradiance map: `decades` decades below `top` (the largest value
+// shown) onto [0, 1], so the dim side of a street and the sunlit square both read on one scale.
+// The report's irradiance maps and the viewer's irradiance overlay share it.
+struct LogScale {
+    double top = 1.0;
+    double decades = 3.0;
+    double lo() const { return std::log10(top > 0.0 ? top : 1.0) - decades; }
+    // 0 for v <= 0 (no light) and everything 'decades' below top; 1 at top.
+    double operator()(double v) const {
+        return v > 0.0 ? std::clamp((std::log10(v) - lo()) / decades, 0.0, 1.0) : 0.0;
+    }
+    // The value at tick d of 0..decades (10^(lo + d)).
+    double valueAt(int d) const { return std::pow(10.0, lo() + d); }
+};
+
 // A diverging map for signed differences: blue below 0, near-white at 0, red above; the end and
 // middle colours of ColorBrewer's RdBu (Brewer, colorbrewer2.org), linear in sRGB between them.
 // t in [-1, 1] (clamped).

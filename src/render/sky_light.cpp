@@ -10,9 +10,16 @@ SkyLightSample skyLightAt(gfx::Context& ctx, SkyPass& sky, const GeoLocation& wh
                           const WeatherPreset& preset, double hour, vec3 camera) {
     if (const std::string problem = geoLocationProblem(where); !problem.empty())
         fail("sky light: {}", problem);
+    return skyLightAt(ctx, sky, where, mainLight(where, hour), preset, hour, camera);
+}
+
+SkyLightSample skyLightAt(gfx::Context& ctx, SkyPass& sky, const GeoLocation& where,
+                          const MainLight& ml, const WeatherPreset& preset, double hour,
+                          vec3 camera) {
+    if (const std::string problem = geoLocationProblem(where); !problem.empty())
+        fail("sky light: {}", problem);
     const WeatherState weather = evaluate(preset, hour, where);
-    const FrameLighting light = frameLighting(where, hour, weather);
-    const MainLight ml = mainLight(where, hour);
+    const FrameLighting light = frameLighting(ml, hour, weather);
     SkyLightSample s;
     s.hour = hour;
     s.isSun = ml.isSun;

@@ -33,5 +33,11 @@ struct SkyLightSample {
 // across calls; version-1 presets do not touch it. Throws Error for an invalid location.
 SkyLightSample skyLightAt(gfx::Context& ctx, SkyPass& sky, const GeoLocation& where,
                           const WeatherPreset& preset, double hour, vec3 camera = vec3(0.0f));
+// The same with the main light given, as Renderer::lightingFor gives it (a bake's art-directed
+// light, probes/lights.h lightAtHour); the weather is still evaluated at `where`'s real sun, as
+// the frame's callers do (`render`, the viewer).
+SkyLightSample skyLightAt(gfx::Context& ctx, SkyPass& sky, const GeoLocation& where,
+                          const MainLight& light, const WeatherPreset& preset, double hour,
+                          vec3 camera = vec3(0.0f));
 
 } // namespace meridian::render

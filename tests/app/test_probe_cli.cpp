@@ -6,6 +6,8 @@
 #include "core/sun.h"
 #include "core/weather.h"
 #include "probes/bakefile.h"
+#include "probes/lights.h"
+#include "render/frame_lighting.h"
 #include "support/cli.h"
 
 #include <fmt/format.h>
@@ -80,15 +82,24 @@ TEST(ProbeCli, WeatherDeNormalizesByTheMainLight) {
                     example(), hour));
     ASSERT_EQ(r.exitCode, 0) << r.output;
     const nlohmann::json j = nlohmann::json::parse(r.output);
-    // docs/bake-format.md, "Evaluating a probe", step 6, from the preset's curves and the main
-    // light's hand-over dimming directly.
+    // docs/bake-format.md, "Evaluating a probe", step 6: the irradiance the renderer lights the
+    // frame with and de-normalizes its probes by (Renderer::lightingFor: the bake's light through
+    // render::frameLighting, the weather evaluated at the bake's place). Overcast is a
+    // physically based preset: the sun through the atmosphere, dimmed by the cloud layer.
     const probes::Bake b = probes::readBake(example());
-    const WeatherState w = evaluate(loadWeather("overcast"), hour);
-    const vec3 L =
-        w.mainLightColour * w.mainLightIntensity * mainLight(b.location, hour).intensityScale;
+    const WeatherPreset overcast = loadWeather("overcast");
+    const WeatherState w = evaluate(overcast, hour, b.location);
+    ASSERT_TRUE(w.physicalSky);
+    const MainLight ml = probes::lightAtHour(b.lights, b.settings.times, b.location, hour);
+    const vec3 L = render::frameLighting(ml, hour, w).lightIrradiance;
+    // The cloud layer's share, from the preset's own numbers: 1 - cover (1 - transmittance).
+    const float clouds = 1.0f - w.clouds.cover * (1.0f - w.clouds.transmittance);
+    ASSERT_LT(clouds, 1.0f);
+    const vec3 clear = render::physicalMainLight(ml, w.atmosphere).irradiance;
     ASSERT_EQ(j["weather"]["name"], "overcast");
     for (int c = 0; c < 3; ++c) {
         EXPECT_NEAR(j["weather"]["light_irradiance"][c].get<float>(), L[c], 1e-5f);
+        EXPECT_NEAR(j["weather"]["light_irradiance"][c].get<float>(), clear[c] * clouds, 1e-5f);
         for (int i = 0; i < 4; ++i)
             EXPECT_NEAR(j["weather"]["irradiance"][i][c].get<float>(),
                         j["irradiance"][i][c].get<float>() * L[c], 1e-6f);

@@ -141,12 +141,13 @@ TEST_F(ReportCli, OnePageWithEverySectionAndOnlyEmbeddedPictures) {
     EXPECT_EQ(maps, 12u);
     EXPECT_EQ(diffs, 2u);
     EXPECT_EQ(imgs, 14u);
-    // Each light chart marks the 3 baked hours (4 line charts of the day and one colour strip).
+    // Each light chart marks the 3 baked hours (3 line charts of the day and two colour strips:
+    // the main light's every quarter hour, the sky's every hour).
     size_t marks = 0;
     for (size_t at = html.find("<title>baked "); at != std::string::npos;
          at = html.find("<title>baked ", at + 1))
         ++marks;
-    EXPECT_EQ(marks, 3u * 4u);
+    EXPECT_EQ(marks, 3u * 5u);
     // 4 probes x 3 hours x 4 basis directions against the reference; the 8-bit values of a good
     // bake are within a few per cent of it (64 samples: the reference itself is noisy).
     EXPECT_EQ(j["accuracy"]["values"].get<int>(), 48);

@@ -1,6 +1,7 @@
 // `meridian view`: the interactive viewer (docs/viewer.md). The window loop lives in src/viewer
 // (the only module that links GLFW and Dear ImGui); a build without them still has the command,
 // which then says why it cannot run.
+#include "app/bake_report.h"
 #include "app/cli_checks.h"
 #include "app/command.h"
 #include "core/error.h"
@@ -36,6 +37,9 @@ struct ViewCliOptions {
     int rebakeThreads = 1;
     int deviceLossAt = -1;
     int froxelSlice = -1;
+    int irradianceOverlay = -1;
+    std::string renderdoc;
+    int renderdocCaptureAt = -1;
     uint32_t shadowMapSize = 1024;
     std::string fogFroxels = "160x90x64";
     std::vector<std::string> resizeAt;
@@ -67,6 +71,10 @@ int runView(const ViewCliOptions& o, bool sceneGiven) {
     v.rebakeThreads = o.rebakeThreads;
     v.simulateDeviceLossAt = o.deviceLossAt;
     v.froxelSlice = o.froxelSlice;
+    v.irradianceOverlay = o.irradianceOverlay;
+    v.renderdocDir = o.renderdoc;
+    v.renderdocCaptureAt = o.renderdocCaptureAt;
+    v.writeReport = writeBakeReport; // app: the viewer may not include it (module matrix)
     v.shadowMapSize = o.shadowMapSize;
     parseExtent3(o.fogFroxels, "--fog-froxels", 512, v.fogWidth, v.fogHeight, v.fogSlices);
     for (const std::string& r : o.resizeAt) {
@@ -136,6 +144,16 @@ MERIDIAN_COMMAND(
         cmd.add_option("--froxel-slice", o->froxelSlice,
                        "Start with the froxel slice debug view on, at slice N (0 = nearest)")
             ->check(CLI::Range(0, 511));
+        cmd.add_option("--irradiance-overlay", o->irradianceOverlay,
+                       "Start with the false-colour irradiance overlay on, for basis B (0..3)")
+            ->check(CLI::Range(0, 3));
+        cmd.add_option("--renderdoc", o->renderdoc,
+                       "Load RenderDoc (librenderdoc.so) so that F12 captures the next frame "
+                       "into DIR/view-NNNN.rdc");
+        cmd.add_option(
+               "--renderdoc-capture-at", o->renderdocCaptureAt,
+               "Press F12 before frame N (a test hook: without --renderdoc it says capture is off)")
+            ->check(CLI::Range(0, 1000000));
         cmd.add_option("--shadow-map-size", o->shadowMapSize,
                        "Texels per side of each of the 4 cascades")
             ->check(CLI::Range(64u, 8192u))

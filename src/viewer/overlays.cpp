@@ -2,6 +2,8 @@
 // slice (viewer_internal.h, docs/viewer.md).
 #include "viewer/viewer_internal.h"
 
+#include "core/colour.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -114,6 +116,11 @@ void Viewer::drawOverlays(const View& view) {
     const ImVec2 mouse = ImGui::GetIO().MousePos;
     float bestW = 1e30f;
     const uint32_t n = b.settings.sectorProbes;
+    // The irradiance overlay: each probe in the false colour of its value at the hour shown,
+    // de-normalized by the frame's main light, on the report's scale (light.cpp).
+    const LogScale* scale = showIrradiance_ ? &overlayScale() : nullptr;
+    const vec3 light =
+        scale ? probeLightAt(*gpu_.renderer, b.location, preset_, hour_) : vec3(0.0f);
     for (const runtime::Slot& slot : streamer.slots()) {
         if (slot.state != runtime::SlotState::Loaded) continue;
         const int at = b.findSector(slot.sector);
@@ -133,17 +140,24 @@ void Viewer::drawOverlays(const View& view) {
                 if (sp.x < -20 || sp.y < -20 || sp.x > view.size.x + 20 || sp.y > view.size.y + 20)
                     continue;
                 const float radius = std::clamp(0.2f * view.focalPx / w, 1.5f, 12.0f);
-                ImU32 c = trimmed                                 ? IM_COL32(230, 60, 60, 150)
+                ImU32 c = trimmed                                   ? IM_COL32(230, 60, 60, 150)
                           : p.state == probes::ProbeState::Replaced ? IM_COL32(255, 160, 0, 255)
-                                                                  : IM_COL32(60, 220, 90, 255);
+                                                                    : IM_COL32(60, 220, 90, 255);
                 if (trimmed) {
                     dl->AddCircle(ImVec2(sp.x, sp.y), radius * 0.6f, c);
                     continue;
                 }
-                // A "sphere": a filled disc with a highlight, sized by distance.
-                dl->AddCircleFilled(ImVec2(sp.x, sp.y), radius, c);
-                dl->AddCircleFilled(ImVec2(sp.x - radius * 0.3f, sp.y - radius * 0.3f),
-                                    radius * 0.35f, IM_COL32(255, 255, 255, 120));
+                if (scale) {
+                    const probes::ProbeIrradiance e = probes::probeAtHour(b, sector, u, v, hour_);
+                    const float value = luminance(e.basis[size_t(irradianceBasis_)] * light);
+                    dl->AddCircleFilled(ImVec2(sp.x, sp.y), radius * 1.5f,
+                                        falseColour((*scale)(value)));
+                } else {
+                    // A "sphere": a filled disc with a highlight, sized by distance.
+                    dl->AddCircleFilled(ImVec2(sp.x, sp.y), radius, c);
+                    dl->AddCircleFilled(ImVec2(sp.x - radius * 0.3f, sp.y - radius * 0.3f),
+                                        radius * 0.35f, IM_COL32(255, 255, 255, 120));
+                }
                 const float dx = mouse.x - sp.x, dy = mouse.y - sp.y;
                 if (dx * dx + dy * dy <= (radius + 4) * (radius + 4) && w < bestW) {
                     bestW = w;

@@ -62,6 +62,7 @@ void Viewer::buildUi() {
         ImGui::Checkbox("sector borders", &showSectors_);
         ImGui::SameLine();
         ImGui::Checkbox("probe under cursor", &showPicked_);
+        irradianceUi();
         ImGui::Checkbox("froxel slice", &showFroxels_);
         if (showFroxels_) {
             const render::FogPass& fog = gpu_.renderer->frame().fog();
@@ -98,6 +99,7 @@ void Viewer::buildUi() {
                 ImGui::SameLine();
                 ImGui::Text("basis %d: %.3f %.3f %.3f", i, c.x, c.y, c.z);
             }
+            probePlot();
         }
     }
     if (ImGui::CollapsingHeader("GPU", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -119,12 +121,12 @@ void Viewer::buildUi() {
         if (ImGui::Checkbox("rebake visible sectors in the background", &rebakeVisible_) &&
             rebakeVisible_ && !worker_)
             worker_ = std::make_unique<tools::RebakeWorker>(world_, source_->location(),
-                                                              o_.rebakeThreads);
+                                                            o_.rebakeThreads);
         ImGui::InputInt2("selected sector", &selected_.x);
         if (ImGui::Button("rebake selected sector")) {
             if (!worker_)
                 worker_ = std::make_unique<tools::RebakeWorker>(world_, source_->location(),
-                                                                  o_.rebakeThreads);
+                                                                o_.rebakeThreads);
             worker_->request(source_->bake(), selected_);
         }
         ImGui::SameLine();
@@ -136,6 +138,7 @@ void Viewer::buildUi() {
                     static_cast<unsigned long long>(rebakesChanged_), lastRebakeSeconds_);
         if (!lastSave_.empty()) ImGui::TextWrapped("%s", lastSave_.c_str());
     }
+    reportAndCaptureUi();
     ImGui::End();
 }
 

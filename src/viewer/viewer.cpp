@@ -2,6 +2,8 @@
 // the frame loop; the window, overlays and panel are in window.cpp, overlays.cpp and panel.cpp.
 #include "viewer/viewer_internal.h"
 
+#include <filesystem>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -145,6 +147,7 @@ int Viewer::run() {
         froxelSlice_ = o_.froxelSlice;
         froxelQuantity_ = 1; // transmittance: visible in any weather with fog
     }
+    startLightTools();
     rebakeVisible_ = o_.rebakeVisible;
     camera_ = o_.camera.empty() ? runtime::defaultCamera(*world_) : render::parseCamera(o_.camera);
     {
@@ -200,11 +203,15 @@ int Viewer::run() {
                 }
                 if (gpu_.imgui) updateCamera(dt);
                 const bool lastFrame = o_.frames > 0 && frame == o_.frames - 1;
-                if (renderOneFrame(lastFrame && !o_.screenshot.empty())) ++frame;
+                if (wantCapture(frame)) startCapture();
+                const bool presented = renderOneFrame(lastFrame && !o_.screenshot.empty());
+                finishCapture();
+                if (presented) ++frame;
             } catch (const std::exception& e) {
                 if (!isDeviceLost(e)) throw;
                 // Everything made from the device goes; the bake, camera and panel state stay.
                 ++deviceLosses_;
+                capturing_ = false; // a capture of the lost device's frame is abandoned
                 logWarn("view: {}; recreating the device ({} so far)", e.what(), deviceLosses_);
                 if (deviceLosses_ > 3) fail("view: the device was lost {} times", deviceLosses_);
                 destroyGpu(gpu_);

@@ -9,6 +9,7 @@
 
 #include "scene/scene.h"
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -17,7 +18,7 @@
 namespace meridian::viewer {
 
 struct ViewerOptions {
-    std::string bake;               // the .mbake file; empty: bake `scene` in memory first
+    std::string bake;                      // the .mbake file; empty: bake `scene` in memory first
     std::optional<scene::SceneSpec> scene; // --scene/--size/--seed: must be the bake's world
     double hour = 12.0;
     float playSpeed = 0.0f; // hours per second of wall time
@@ -32,6 +33,19 @@ struct ViewerOptions {
     bool rebakeVisible = false; // start with background rebaking on
     int rebakeThreads = 1;
     int froxelSlice = -1; // >= 0: start with the "froxel slice" debug view on, at that slice
+    // >= 0: start with the false-colour irradiance overlay on, for that basis direction (0..3).
+    int irradianceOverlay = -1;
+    // RenderDoc frame captures (F12): the folder they go to; empty: capture is off (the hotkey
+    // says how to turn it on). Test hook: capture frame N as if F12 were pressed before it.
+    std::string renderdocDir;
+    int renderdocCaptureAt = -1;
+    // The panel's "write report" button: writes the report page for `bake` under `weather` (a
+    // preset name or file) to `page` and returns
+    // a line that says what was written (app: `meridian report`, which the viewer may not
+    // include, cmake/module-matrix.txt); empty: the button says it is unavailable.
+    std::function<std::string(const std::string& bake, const std::string& weather,
+                              const std::string& page)>
+        writeReport;
     // The renderer's fixed-size resources (as `render --shadow-map-size / --fog-froxels`).
     uint32_t shadowMapSize = 1024;                           // texels per side of each cascade
     uint32_t fogWidth = 160, fogHeight = 90, fogSlices = 64; // the fog's froxel volume

@@ -7,10 +7,12 @@
 
 #include "bake/baker.h"
 #include "core/error.h"
+#include "core/false_colour.h"
 #include "core/image.h"
 #include "core/log.h"
 #include "core/weather.h"
 #include "gfx/gfx.h"
+#include "gfx/renderdoc.h"
 #include "gfx/swapchain.h"
 #include "runtime/renderer.h"
 #include "tools/bake_world.h"
@@ -113,6 +115,17 @@ void drawSegment(ImDrawList* dl, const View& v, vec3 a, vec3 b, ImU32 colour, fl
 // when all 8 corners lie beyond one clip plane.
 bool boxVisible(const View& v, vec3 lo, vec3 hi);
 
+// The light the renderer gives the probes (light.cpp): what a normalized probe value is
+// multiplied by at `hour` under `preset` (Renderer::lightingFor, the frame's own main light).
+vec3 probeLightAt(const runtime::Renderer& r, const GeoLocation& where, const WeatherPreset& preset,
+                  double hour);
+// The irradiance overlay's scale: LogScale over the largest luminance of any stored probe's
+// basis value de-normalized for `preset` at its baked hour, as the report's maps with --weather.
+LogScale irradianceScale(const runtime::Renderer& r, const probes::Bake& b,
+                         const WeatherPreset& preset);
+// A false colour (core/false_colour.h viridis) as an ImGui colour.
+ImU32 falseColour(double t, int alpha = 255);
+
 // Panel helpers (panel.cpp).
 std::string cameraString(const render::Camera& c);
 ImVec4 irradianceSwatch(vec3 e);
@@ -139,6 +152,24 @@ class Viewer {
     void drawFroxelSlice(const View& view);
     void serviceRebake(const View& view);
     void saveBake();
+    // The probe under the cursor: its values at every baked hour as a small plot (light.cpp).
+    void probePlot();
+    // The irradiance overlay's colour bar (light.cpp), and its scale kept for the bake and
+    // weather shown.
+    void irradianceLegend();
+    const LogScale& overlayScale();
+    // RenderDoc (light.cpp): whether this frame is captured (F12 was pressed, or the test hook's
+    // frame), then the capture's start before its GPU work and its end after.
+    bool wantCapture(int frame);
+    void startCapture();
+    void finishCapture();
+    // The start options of the light tools (--irradiance-overlay, --renderdoc: RenderDoc is
+    // loaded before the Vulkan instance), and their parts of the panel.
+    void startLightTools();
+    void irradianceUi();
+    void reportAndCaptureUi();
+    // The "write report" button: the page for the current bake (o_.writeReport).
+    void writeReport();
 
     ViewerOptions o_;
     GLFWwindow* window_ = nullptr;
@@ -174,6 +205,19 @@ class Viewer {
     runtime::FrameStats stats_;
     std::optional<probes::ProbeLocation> picked_;
     int deviceLosses_ = 0;
+    // The false-colour irradiance overlay (docs/viewer.md): on, which basis direction, its scale
+    // for which bake and weather.
+    bool showIrradiance_ = false;
+    int irradianceBasis_ = 0;
+    LogScale scale_;
+    const probes::Bake* scaleBake_ = nullptr;
+    std::string scaleWeather_;
+    // RenderDoc (gfx/renderdoc.h): loaded before the Vulkan instance when --renderdoc is given.
+    std::unique_ptr<gfx::RenderDocCapture> renderdoc_;
+    bool captureNext_ = false, capturing_ = false, f12Down_ = false;
+    int captures_ = 0;
+    std::string captureMessage_;
+    std::string reportMessage_;
 };
 
 } // namespace meridian::viewer::detail

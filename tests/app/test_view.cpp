@@ -1,10 +1,11 @@
 // `meridian view` (docs/viewer.md): the windowed viewer under Xvfb, and its background rebake
 // worker without a window.
 #include "bake/baker.h"
+#include "core/false_colour.h"
 #include "core/image.h"
-#include "tools/rebake.h"
 #include "scene/scene.h"
 #include "support/cli.h"
+#include "tools/rebake.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -161,6 +162,62 @@ TEST_F(ViewCli, FroxelSliceOverlayShowsTheFogVolume) {
     const int pixels = int(s.rgba.size() / 4);
     EXPECT_GT(changed, pixels / 4) << "the overlay must cover the frame";
     EXPECT_GT(grey, pixels / 2) << "transmittance is drawn in grey";
+}
+
+// Pixels of `img` right of the panel (x >= x0) within 12 (of 255, per channel) of a viridis
+// colour (core/false_colour.h), the overlay's palette.
+int viridisPixels(const Image8& img, uint32_t x0) {
+    std::vector<vec3> palette;
+    for (int i = 0; i <= 128; ++i) palette.push_back(viridis(i / 128.0) * 255.0f);
+    int count = 0;
+    for (uint32_t y = 0; y < img.height; ++y)
+        for (uint32_t x = x0; x < img.width; ++x) {
+            const uint8_t* p = &img.rgba[(size_t(y) * img.width + x) * 4];
+            for (const vec3& c : palette)
+                if (std::abs(p[0] - c.x) <= 12 && std::abs(p[1] - c.y) <= 12 &&
+                    std::abs(p[2] - c.z) <= 12) {
+                    ++count;
+                    break;
+                }
+        }
+    return count;
+}
+
+TEST_F(ViewCli, IrradianceOverlayDrawsTheProbesInFalseColourAndF12SaysCaptureIsOff) {
+    // The overlay colours each probe by its de-normalized irradiance on viridis: beside the panel
+    // (360 px wide) the frame gains many viridis pixels. The F12 hook without --renderdoc names
+    // what turns capture on; the viewer goes on.
+    ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
+    const fs::path plain = testOutDir("view_cli") / "no_overlay.png";
+    const fs::path over = testOutDir("view_cli") / "irradiance_overlay.png";
+    const std::string common = fmt::format("--bake {} --time 10 --camera {} --resolution 640x400 "
+                                           "--frames 2 --validation",
+                                           bakeFile().string(), kCamera);
+    CommandResult a = runView(common + " --screenshot " + plain.string());
+    ASSERT_EQ(a.exitCode, 0) << a.output;
+    CommandResult b = runView(common +
+                              " --irradiance-overlay 0 --renderdoc-capture-at 1 "
+                              "--screenshot " +
+                              over.string());
+    ASSERT_EQ(b.exitCode, 0) << b.output;
+    EXPECT_NE(b.output.find("RenderDoc capture is off: start the viewer with --renderdoc DIR"),
+              std::string::npos)
+        << b.output;
+    const Image8 p = readPng(plain), o = readPng(over);
+    const int before = viridisPixels(p, 380), after = viridisPixels(o, 380);
+    EXPECT_GT(after, before + 300) << "plain " << before << ", overlay " << after;
+}
+
+TEST_F(ViewCli, RenderDocWithoutTheLibraryIsAClearError) {
+    ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
+    setenv("MERIDIAN_RENDERDOC_LIBRARY", "/nonexistent/librenderdoc.so", 1);
+    CommandResult r =
+        runView(fmt::format("--bake {} --resolution 160x120 --frames 1 --renderdoc {}",
+                            bakeFile().string(), (testOutDir("view_cli") / "captures").string()));
+    unsetenv("MERIDIAN_RENDERDOC_LIBRARY");
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("cannot load /nonexistent/librenderdoc.so"), std::string::npos)
+        << r.output;
 }
 
 TEST_F(ViewCli, BadInputsAreErrors) {

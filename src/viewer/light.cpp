@@ -1,0 +1,200 @@
+// The viewer's light tools (viewer_internal.h, docs/viewer.md): the false-colour irradiance
+// overlay's scale and legend, the probe under the cursor over every baked hour, RenderDoc frame
+// captures and the report button.
+#include "viewer/viewer_internal.h"
+
+#include "core/colour.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+
+namespace meridian::viewer::detail {
+
+vec3 probeLightAt(const runtime::Renderer& r, const GeoLocation& where, const WeatherPreset& preset,
+                  double hour) {
+    // The weather as renderOffscreen evaluates it, the light as renderFrame takes it.
+    return r.lightingFor(hour, evaluate(preset, hour, where)).lightIrradiance;
+}
+
+LogScale irradianceScale(const runtime::Renderer& r, const probes::Bake& b,
+                         const WeatherPreset& preset) {
+    // The bake's place: the one the renderer's source streams (the same bake).
+    const uint32_t n = b.settings.sectorProbes;
+    float top = 0.0f;
+    for (uint32_t t = 0; t < b.timeCount(); ++t) {
+        const vec3 L = probeLightAt(r, b.location, preset, b.settings.times[t]);
+        for (const probes::Sector& s : b.sectors)
+            for (uint32_t v = 0; v < n; ++v)
+                for (uint32_t u = 0; u < n; ++u) {
+                    if (s.probes[v * n + u].state == probes::ProbeState::Empty) continue;
+                    const probes::ProbeIrradiance e = probes::decodeProbe(s, n, u, v, t);
+                    for (const vec3& basis : e.basis) top = std::max(top, luminance(basis * L));
+                }
+    }
+    // Three decades, as the report's maps (app/bake_report.cpp reportIrradianceMaps).
+    return LogScale{top > 0.0f ? double(top) : 1.0, 3.0};
+}
+
+ImU32 falseColour(double t, int alpha) {
+    // The swapchain is sRGB (gfx/swapchain.cpp) and encodes what ImGui writes, so the map's sRGB
+    // colour is handed over linear: the screen then shows viridis' own values.
+    const vec3 c = srgbToLinear(viridis(t));
+    return IM_COL32(int(std::lround(c.x * 255)), int(std::lround(c.y * 255)),
+                    int(std::lround(c.z * 255)), alpha);
+}
+
+const LogScale& Viewer::overlayScale() {
+    // Recomputed when the bake (a rebake swaps it) or the weather changes.
+    const probes::Bake* b = source_->bake().get();
+    if (b != scaleBake_ || preset_.name != scaleWeather_) {
+        scale_ = irradianceScale(*gpu_.renderer, *b, preset_);
+        scaleBake_ = b;
+        scaleWeather_ = preset_.name;
+    }
+    return scale_;
+}
+
+void Viewer::irradianceLegend() {
+    const LogScale& scale = overlayScale();
+    ImGui::Text("irradiance under %s, basis %d (light units)", preset_.name.c_str(),
+                irradianceBasis_);
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    const float w = std::max(120.0f, ImGui::GetContentRegionAvail().x - 10.0f), h = 12.0f;
+    const int steps = 64;
+    for (int i = 0; i < steps; ++i)
+        dl->AddRectFilled(ImVec2(at.x + w * float(i) / steps, at.y),
+                          ImVec2(at.x + w * float(i + 1) / steps + 1.0f, at.y + h),
+                          falseColour((i + 0.5) / steps));
+    ImGui::Dummy(ImVec2(w, h));
+    // The ticks: one per decade, as the report's colour bar.
+    for (int d = 0; d <= int(scale.decades); ++d) {
+        if (d > 0) ImGui::SameLine(w * float(d) / float(scale.decades) - 12.0f);
+        ImGui::Text("%.3g", scale.valueAt(d));
+    }
+}
+
+void Viewer::probePlot() {
+    const probes::Bake& b = *source_->bake();
+    const probes::Sector& sec = b.sectors[size_t(picked_->sector)];
+    const uint32_t n = b.settings.sectorProbes;
+    // The stored value of every baked hour, de-normalized by that hour's main light under the
+    // weather shown: what the renderer would light with at exactly that hour.
+    std::array<std::vector<float>, 4> lum;
+    float top = 0.0f;
+    for (uint32_t t = 0; t < b.timeCount(); ++t) {
+        const vec3 L = probeLightAt(*gpu_.renderer, b.location, preset_, b.settings.times[t]);
+        const probes::ProbeIrradiance e =
+            probes::decodeProbe(sec, n, picked_->probe.x, picked_->probe.y, t);
+        for (size_t i = 0; i < 4; ++i) {
+            lum[i].push_back(luminance(e.basis[i] * L));
+            top = std::max(top, lum[i].back());
+        }
+    }
+    ImGui::Text("baked hours %.1f .. %.1f under %s (luminance, light units):",
+                b.settings.times.front(), b.settings.times.back(), preset_.name.c_str());
+    for (size_t i = 0; i < 4; ++i) {
+        const std::string label = fmt::format("b{}", i);
+        const std::string over =
+            fmt::format("max {:.3g}", *std::max_element(lum[i].begin(), lum[i].end()));
+        ImGui::PlotLines(label.c_str(), lum[i].data(), int(lum[i].size()), 0, over.c_str(), 0.0f,
+                         std::max(top, 1e-6f), ImVec2(0, 36));
+    }
+}
+
+bool Viewer::wantCapture(int frame) {
+    const bool down = glfwGetKey(window_, GLFW_KEY_F12) == GLFW_PRESS;
+    const bool pressed = down && !f12Down_;
+    f12Down_ = down;
+    if (frame == o_.renderdocCaptureAt) {
+        o_.renderdocCaptureAt = -1;
+        captureNext_ = true;
+    } else if (pressed) {
+        captureNext_ = true;
+    }
+    if (!captureNext_) return false;
+    captureNext_ = false;
+    if (!renderdoc_) {
+        captureMessage_ = "RenderDoc capture is off: start the viewer with --renderdoc DIR "
+                          "(needs RenderDoc's library, Debian: apt-get install renderdoc)";
+        logWarn("view: {}", captureMessage_);
+        return false;
+    }
+    return true;
+}
+
+void Viewer::startCapture() {
+    renderdoc_->start(gpu_.ctx->instance);
+    capturing_ = true;
+}
+
+void Viewer::finishCapture() {
+    if (!capturing_) return;
+    capturing_ = false;
+    const std::filesystem::path file =
+        std::filesystem::path(o_.renderdocDir) / fmt::format("view-{:04}.rdc", ++captures_);
+    renderdoc_->end(gpu_.ctx->instance, file);
+    captureMessage_ = fmt::format("captured {}", file.string());
+    logInfo("view: {}", captureMessage_);
+}
+
+void Viewer::writeReport() {
+    if (!o_.writeReport) {
+        reportMessage_ = "this viewer cannot write reports";
+    } else if (o_.bake.empty()) {
+        reportMessage_ = "the bake is in memory only (no --bake file): nothing to report on";
+    } else {
+        const std::string page =
+            std::filesystem::path(o_.bake).replace_extension(".report.html").string();
+        try {
+            // The weather shown: the --weather argument (a name or a file) or a preset's name.
+            const std::string& shown = weatherNames_[size_t(weatherIndex_)];
+            const std::string weather = loadWeather(o_.weather).name == shown ? o_.weather : shown;
+            reportMessage_ = o_.writeReport(o_.bake, weather, page);
+            if (source_->edits() > 0)
+                reportMessage_ +=
+                    fmt::format(" (of the file: {} rebaked sector(s) unsaved)", source_->edits());
+        } catch (const std::exception& e) {
+            reportMessage_ = fmt::format("report failed: {}", e.what());
+        }
+    }
+    logInfo("view: {}", reportMessage_);
+}
+
+void Viewer::startLightTools() {
+    if (o_.irradianceOverlay >= 0) {
+        showIrradiance_ = true;
+        irradianceBasis_ = std::min(o_.irradianceOverlay, 3);
+    }
+    // RenderDoc hooks Vulkan through its layer: loaded before the instance (gfx/renderdoc.h).
+    if (!o_.renderdocDir.empty()) {
+        std::filesystem::create_directories(o_.renderdocDir);
+        renderdoc_ = gfx::RenderDocCapture::load();
+    }
+}
+
+void Viewer::irradianceUi() {
+    ImGui::Checkbox("irradiance (false colour)", &showIrradiance_);
+    if (showIrradiance_) {
+        const char* bases[] = {"b0: east, up", "b1: north-west, up", "b2: south-west, up",
+                               "b3: down"};
+        ImGui::Combo("basis", &irradianceBasis_, bases, 4);
+        irradianceLegend();
+    }
+}
+
+void Viewer::reportAndCaptureUi() {
+    if (ImGui::CollapsingHeader("Report and capture", ImGuiTreeNodeFlags_DefaultOpen)) {
+        if (ImGui::Button("write report")) writeReport();
+        ImGui::SameLine();
+        ImGui::TextWrapped("the page of `meridian report` for the bake file");
+        if (!reportMessage_.empty()) ImGui::TextWrapped("%s", reportMessage_.c_str());
+        ImGui::TextWrapped("F12: RenderDoc capture of the next frame (%s)",
+                           renderdoc_ ? "on" : "off: --renderdoc DIR");
+        if (!captureMessage_.empty()) ImGui::TextWrapped("%s", captureMessage_.c_str());
+    }
+}
+
+} // namespace meridian::viewer::detail

@@ -40,6 +40,14 @@ set_target_properties(meridian_mbake_c PROPERTIES EXPORT_NAME mbake_c
   OUTPUT_NAME meridian_mbake_c CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 meridian_warnings(meridian_mbake_c)
+if(MERIDIAN_SANITIZE)
+  # The library is loaded by programs that are not instrumented (python3 through ctypes in CTest
+  # python_mbake, the C consumer of CTest package): an ASan-instrumented library there aborts
+  # ("ASan runtime does not come first"). The reader it wraps (mbake.h) runs instrumented inside
+  # `meridian` and its tests.
+  target_compile_options(meridian_mbake_c PRIVATE -fno-sanitize=all)
+  target_link_options(meridian_mbake_c PRIVATE -fno-sanitize=all)
+endif()
 
 install(TARGETS meridian RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_BINARY_DIR}/shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/meridian/shaders

@@ -14,6 +14,11 @@ function(meridian_test_folder name lib)
   add_executable(test_${name} ${sources})
   target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(test_${name} PRIVATE ${lib} GTest::gtest GTest::gmock)
+  if(MERIDIAN_SANITIZE)
+    # Tests that measure the process's own memory (the soak tests) are not built under the
+    # sanitizers: ASan's quarantine and shadow memory, not the program, would set the figure.
+    target_compile_definitions(test_${name} PRIVATE MERIDIAN_SANITIZED=1)
+  endif()
   # Only the shared main knows the paths, so that the test objects do not depend on them.
   add_library(test_main_${name} OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/test_main.cpp)
   target_link_libraries(test_main_${name} PRIVATE GTest::gtest)

@@ -6,6 +6,11 @@
 // geometry shader, made ~0.9 MB a frame (250 frames: ~220 MB over the 5 MB). The froxel volume
 // and the shadow maps are small (16x9x16, 64 texels) so that 350 frames stay cheap on lavapipe:
 // the passes, their pipelines and their per-frame descriptors are the same at any size.
+//
+// Not built under the sanitizers (MERIDIAN_SANITIZED, tests/CMakeLists.txt): there the peak
+// resident set is ASan's quarantine of freed blocks and its shadow memory, not the program's; the
+// release suite (`make test`) runs these, and LeakSanitizer covers leaks in the ASan suite.
+#if !defined(MERIDIAN_SANITIZED)
 #include "support/cli.h"
 
 #include <fmt/format.h>
@@ -105,3 +110,5 @@ TEST_F(Soak, ViewerDoesNotGrowPerFrame) {
 
 } // namespace
 } // namespace meridian::test
+
+#endif // !MERIDIAN_SANITIZED

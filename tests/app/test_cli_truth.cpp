@@ -15,12 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-size_t lineCount(const std::string& s) {
-    size_t n = 0;
-    for (char c : s) n += c == '\n';
-    return n + (!s.empty() && s.back() != '\n');
-}
-
 // A usage error: exit 2, one line naming `option`, and fast (nothing was loaded or baked).
 void expectUsage(const std::string& args, const std::string& option) {
     const auto t0 = std::chrono::steady_clock::now();

@@ -16,12 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-size_t lineCount(const std::string& s) {
-    size_t n = 0;
-    for (char c : s) n += c == '\n';
-    return n + (!s.empty() && s.back() != '\n');
-}
-
 // Runs `args`; expects a refusal: exit 1, `lines` lines (the refusal last) holding each of
 // `parts`, within `seconds`.
 void expectRefused(const std::string& args, const std::vector<std::string>& parts,

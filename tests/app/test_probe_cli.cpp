@@ -28,17 +28,9 @@ std::string example() {
     return (testDataDir() / "example" / "example.mbake").string();
 }
 
-// The command's stdout alone (runMeridian merges stderr into the output): what a script that
-// parses the dump reads.
+// The command's stdout alone: what a script that parses the dump reads.
 CommandResult runQuiet(const std::string& args) {
-    CommandResult result;
-    FILE* pipe = popen((meridianBin() + " " + args + " 2>/dev/null").c_str(), "r");
-    if (!pipe) return result;
-    char buf[4096];
-    for (size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) result.output.append(buf, n);
-    const int status = pclose(pipe);
-    result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    return result;
+    return runMeridian(args, false);
 }
 
 TEST(ProbeCli, FarPointWarnsAndStrictFails) {

@@ -59,24 +59,13 @@ window.addEventListener('load', () => {
 </script>
 )";
 
-struct Browser {
-    int exitCode = -1;
-    std::string output; // stdout and stderr
-};
-
-Browser chromium(const std::string& args) {
-    Browser b;
+// Headless chromium; the result holds its stdout and stderr.
+CommandResult chromium(const std::string& args) {
     // --no-sandbox: CI runs the tests as root, where chromium's sandbox refuses to start.
     const std::string cmd = "timeout 120 chromium --headless --no-sandbox --disable-gpu "
                             "--hide-scrollbars --enable-logging=stderr --v=0 " +
                             args + " 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) return b;
-    char buf[4096];
-    for (size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) b.output.append(buf, n);
-    const int status = pclose(pipe);
-    b.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    return b;
+    return runCommand(cmd);
 }
 
 // Console messages of the page (chromium logs them as "...:CONSOLE(line)] "text", source: ...").
@@ -168,7 +157,7 @@ TEST_F(ReportCli, LoadsInABrowserCleanlyWithEveryLabelInsideItsChart) {
     const fs::path copy = *dir_ / "check" / "page.html";
     fs::create_directories(copy.parent_path());
     writeFileAtomic(copy, html);
-    const Browser dom = chromium(
+    const CommandResult dom = chromium(
         "--window-size=1300,2000 --virtual-time-budget=10000 --dump-dom file://" + copy.string());
     ASSERT_EQ(dom.exitCode, 0) << dom.output.substr(0, 2000);
     EXPECT_THAT(consoleLines(dom.output), ::testing::IsEmpty());
@@ -186,8 +175,8 @@ TEST_F(ReportCli, LoadsInABrowserCleanlyWithEveryLabelInsideItsChart) {
     // The page itself (lazy images and all), as the artist opens it: a screenshot, no console
     // message.
     const fs::path shot = *dir_ / "check" / "screenshot.png";
-    const Browser s = chromium("--window-size=1300,2400 --screenshot=" + shot.string() +
-                               " file://" + (*dir_ / "page.html").string());
+    const CommandResult s = chromium("--window-size=1300,2400 --screenshot=" + shot.string() +
+                                     " file://" + (*dir_ / "page.html").string());
     ASSERT_EQ(s.exitCode, 0) << s.output.substr(0, 2000);
     EXPECT_THAT(consoleLines(s.output), ::testing::IsEmpty());
     const Image8 img = readPng(shot);

@@ -46,11 +46,9 @@ inline std::filesystem::path testDataDir() {
     return root ? root : "tests/data";
 }
 
-// Runs `meridian ARGS` through the shell and captures its output and exit code; `stderrToo` false
-// keeps stdout alone (what a script parsing the command's JSON reads; warnings go to stderr).
-inline CommandResult runMeridian(const std::string& args, bool stderrToo = true) {
+// Runs a shell command line and captures its output and exit code (a signal: 128 + its number).
+inline CommandResult runCommand(const std::string& cmd) {
     CommandResult result;
-    std::string cmd = meridianBin() + " " + args + (stderrToo ? " 2>&1" : " 2>/dev/null");
     FILE* pipe = popen(cmd.c_str(), "r");
     if (!pipe) return result;
     std::array<char, 4096> buf{};
@@ -59,6 +57,19 @@ inline CommandResult runMeridian(const std::string& args, bool stderrToo = true)
     int status = pclose(pipe);
     result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return result;
+}
+
+// Runs `meridian ARGS` through the shell and captures its output and exit code; `stderrToo` false
+// keeps stdout alone (what a script parsing the command's JSON reads; warnings go to stderr).
+inline CommandResult runMeridian(const std::string& args, bool stderrToo = true) {
+    return runCommand(meridianBin() + " " + args + (stderrToo ? " 2>&1" : " 2>/dev/null"));
+}
+
+// Lines of a command's output (a last line without its newline counts).
+inline size_t lineCount(const std::string& s) {
+    size_t n = 0;
+    for (char c : s) n += c == '\n';
+    return n + (!s.empty() && s.back() != '\n');
 }
 
 } // namespace meridian::test

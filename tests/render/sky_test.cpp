@@ -275,15 +275,20 @@ TEST_F(Sky, LutsUpdateOnlyWhenTheSunMovesBeyondTheSetAngle) {
     }
 }
 
+// Oslo on 21 December 2026 (UTC+1): the northern winter city of the sky's checks.
+static GeoLocation osloWinterSolstice() {
+    return {.latitudeDeg = 59.91,
+            .longitudeDeg = 10.75,
+            .year = 2026,
+            .month = 12,
+            .day = 21,
+            .timezoneHours = 1.0};
+}
+
 // The case: Oslo on 21 December at 08:00, the sun 8 degrees below the horizon. The main
 // light is the night light, at night level, not daylight; the Caribbean noon sun is about 3.
 TEST(SkyLight, OsloWinterMorningIsNightAndTropicalNoonIsDay) {
-    const GeoLocation oslo{.latitudeDeg = 59.91,
-                           .longitudeDeg = 10.75,
-                           .year = 2026,
-                           .month = 12,
-                           .day = 21,
-                           .timezoneHours = 1.0};
+    const GeoLocation oslo = osloWinterSolstice();
     const WeatherPreset clear = loadWeather("clear");
     const FrameLighting morning = frameLighting(oslo, 8.0, evaluate(clear, 8.0, oslo));
     const MainLight ml = mainLight(oslo, 8.0);
@@ -321,12 +326,7 @@ TEST_F(Sky, DayLightSamplesFollowTheSunAtTheHarbourAndInOslo) {
     SkyPass pass = createSkyPass(ctx());
     PassGuard guard{ctx(), pass};
     const GeoLocation harbour;
-    const GeoLocation oslo{.latitudeDeg = 59.91,
-                           .longitudeDeg = 10.75,
-                           .year = 2026,
-                           .month = 12,
-                           .day = 21,
-                           .timezoneHours = 1.0};
+    const GeoLocation oslo = osloWinterSolstice();
     const WeatherPreset clear = loadWeather("clear");
     auto blueness = [](vec3 c) { return c.z / c.x; };
 

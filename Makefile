@@ -21,8 +21,11 @@ test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 # The same tests built with AddressSanitizer and UBSan (benchmarks are left out of this build).
+# Line tables only (-g1): enough for the sanitizers' file:line stack traces, and about a quarter
+# less compile time than full debug information, which CI pays twice (this build and fuzz).
+DEBUG_LINES = -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG"
 test-asan: deps
-	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMERIDIAN_SANITIZE=ON -DMERIDIAN_BENCH=OFF
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo $(DEBUG_LINES) -DMERIDIAN_SANITIZE=ON -DMERIDIAN_BENCH=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
@@ -32,7 +35,7 @@ test-asan: deps
 # The libFuzzer targets (glTF loader, weather loader), each for a bounded time (FUZZ_SECONDS).
 FUZZ_SECONDS ?= 60
 fuzz: deps
-	CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo $(DEBUG_LINES) \
 	  -DMERIDIAN_FUZZ=ON -DMERIDIAN_TESTS=OFF -DMERIDIAN_BENCH=OFF
 	cmake --build build-fuzz -j $(JOBS) --target fuzz_gltf fuzz_weather fuzz_bake
 	mkdir -p build-fuzz/corpus build-fuzz/corpus-weather

@@ -66,115 +66,10 @@ int finish(int v) {
 
 // The 10-bit endpoint whose unquantized value is nearest to x (the pre-scaling 16-bit space).
 int quantize(double x) {
+    x = std::clamp(x, 0.0, 65535.0);
     const int lo = std::clamp(int(std::floor((x - 32.0) / 64.0)), 0, kMaxComp);
-    int best = lo;
-    double bestErr = std::abs(unquantize(lo) - x);
-    for (int c = lo + 1; c <= std::min(lo + 1, kMaxComp); ++c)
-        if (double err = std::abs(unquantize(c) - x); err < bestErr) {
-            best = c;
-            bestErr = err;
-        }
-    return best;
-}
-
-struct Candidate {
-    int q0[3], q1[3]; // quantized endpoints
-    int index[16];
-    double error = std::numeric_limits<double>::infinity();
-};
-
-using Targets = std::array<std::array<int, 3>, 16>; // half bit patterns
-
-// Chooses every texel's index for the candidate's endpoints and sums the weighted squared error,
-// measured on the half bit patterns (nearly log2 * 1024, i.e. relative).
-void assignIndices(Candidate& c, const Targets& h, const Bc6hTexels& weight) {
-    int palette[16][3];
-    for (int k = 0; k < 3; ++k) {
-        const int u0 = unquantize(c.q0[k]), u1 = unquantize(c.q1[k]);
-        for (int i = 0; i < 16; ++i) palette[i][k] = finish(interpolate(u0, u1, i));
-    }
-    c.error = 0.0;
-    for (int t = 0; t < 16; ++t) {
-        double best = std::numeric_limits<double>::infinity();
-        int bestIndex = 0;
-        for (int i = 0; i < 16; ++i) {
-            double e = 0.0;
-            for (int k = 0; k < 3; ++k) {
-                const double d = palette[i][k] - h[t][k];
-                e += weight[t][k] * d * d;
-            }
-            if (e < best) {
-                best = e;
-                bestIndex = i;
-            }
-        }
-        c.index[t] = bestIndex;
-        c.error += best;
-    }
-}
-
-Candidate fromEndpoints(const double e0[3], const double e1[3], const Targets& h,
-                        const Bc6hTexels& weight) {
-    Candidate c;
-    for (int k = 0; k < 3; ++k) {
-        c.q0[k] = quantize(std::clamp(e0[k], 0.0, 65535.0));
-        c.q1[k] = quantize(std::clamp(e1[k], 0.0, 65535.0));
-    }
-    assignIndices(c, h, weight);
-    return c;
-}
-
-// Least-squares endpoints for fixed indices (each channel independently; the 2x2 normal
-// equations are shared), then for each channel the best of the four roundings of its endpoints.
-Candidate refine(const Candidate& in, const double x[16][3], const Targets& h,
-                 const Bc6hTexels& weight) {
-    double e0[3], e1[3];
-    for (int k = 0; k < 3; ++k) {
-        double aa = 0, ab = 0, bb = 0, ax = 0, bx = 0;
-        for (int t = 0; t < 16; ++t) {
-            const double a = kWeights[in.index[t]] / 64.0, b = 1.0 - a, w = weight[t][k];
-            aa += w * a * a;
-            ab += w * a * b;
-            bb += w * b * b;
-            ax += w * a * x[t][k];
-            bx += w * b * x[t][k];
-        }
-        const double det = aa * bb - ab * ab;
-        if (std::abs(det) < 1e-12 * (aa + bb) * (aa + bb) || aa + bb <= 0.0) {
-            // All this channel's texels share one index (or none counts): keep its endpoints.
-            e0[k] = unquantize(in.q0[k]);
-            e1[k] = unquantize(in.q1[k]);
-            continue;
-        }
-        e1[k] = (ax * bb - bx * ab) / det;
-        e0[k] = (bx * aa - ax * ab) / det;
-    }
-    Candidate c = fromEndpoints(e0, e1, h, weight);
-    // Per-channel rounding: with the indices fixed the channels are independent.
-    for (int k = 0; k < 3; ++k) {
-        const int base0 = std::clamp(int(std::floor((e0[k] - 32.0) / 64.0)), 0, kMaxComp);
-        const int base1 = std::clamp(int(std::floor((e1[k] - 32.0) / 64.0)), 0, kMaxComp);
-        double best = std::numeric_limits<double>::infinity();
-        int b0 = c.q0[k], b1 = c.q1[k];
-        for (int q0 = base0; q0 <= std::min(base0 + 1, kMaxComp); ++q0)
-            for (int q1 = base1; q1 <= std::min(base1 + 1, kMaxComp); ++q1) {
-                double err = 0.0;
-                for (int t = 0; t < 16; ++t) {
-                    const double d =
-                        finish(interpolate(unquantize(q0), unquantize(q1), c.index[t])) - h[t][k];
-                    err += weight[t][k] * d * d;
-                }
-                if (err < best) {
-                    best = err;
-                    b0 = q0;
-                    b1 = q1;
-                }
-            }
-        c.q0[k] = b0;
-        c.q1[k] = b1;
-    }
-    assignIndices(c, h, weight);
-    return c.error < in.error ? c : in;
+    const int hi = std::min(lo + 1, kMaxComp);
+    return std::abs(unquantize(hi) - x) < std::abs(unquantize(lo) - x) ? hi : lo;
 }
 
 void putBits(std::array<uint8_t, 16>& bytes, int& pos, uint32_t value, int count) {
@@ -182,96 +77,132 @@ void putBits(std::array<uint8_t, 16>& bytes, int& pos, uint32_t value, int count
         if ((value >> i) & 1) bytes[pos / 8] |= uint8_t(1u << (pos % 8));
 }
 
-} // namespace
+// One candidate: the two 10-bit endpoints (the same in R, G and B), each texel's nearest level
+// and the weighted squared error. The error is measured on the half bit patterns divided by the
+// pattern's significand (1024 + mantissa): a difference of d patterns within one binade is a
+// relative error of d / (1024 + mantissa).
+struct GreyFit {
+    int q0 = 0, q1 = 0;
+    int index[16] = {};
+    double error = std::numeric_limits<double>::infinity();
+};
 
-Bc6hBlock encodeBc6hBlock(const Bc6hTexels& rgb, const Bc6hTexels& weightIn) {
-    Bc6hTexels weight = weightIn;
-    // A texel's weight in the principal-axis fit: the largest of its channels' weights.
-    double tw[16], total = 0.0;
+GreyFit fitGrey(int q0, int q1, const int h[16], const double relWeight[16]) {
+    GreyFit f;
+    f.q0 = std::clamp(q0, 0, kMaxComp);
+    f.q1 = std::clamp(q1, 0, kMaxComp);
+    const int u0 = unquantize(f.q0), u1 = unquantize(f.q1);
+    // The levels are monotonic: ascending when u0 <= u1, else descending (read backwards).
+    const bool up = u0 <= u1;
+    int level[16];
+    for (int i = 0; i < 16; ++i) level[i] = finish(interpolate(u0, u1, up ? i : 15 - i));
+    f.error = 0.0;
     for (int t = 0; t < 16; ++t) {
-        tw[t] = std::max({weight[t][0], weight[t][1], weight[t][2]});
-        total += tw[t];
+        const int at = int(std::lower_bound(level, level + 16, h[t]) - level);
+        int best = std::min(at, 15);
+        if (at > 0 && std::abs(level[at - 1] - h[t]) <= std::abs(level[best] - h[t])) best = at - 1;
+        const double d = level[best] - h[t];
+        f.index[t] = up ? best : 15 - best;
+        f.error += relWeight[t] * d * d;
     }
-    if (total <= 0.0) {
-        for (auto& w : weight) w = {1.0f, 1.0f, 1.0f};
-        for (double& w : tw) w = 1.0;
-        total = 16.0;
-    }
+    return f;
+}
 
-    // Targets: the half bit patterns h and the pre-scaling values x = h * 64 / 31 that the
-    // endpoints and their interpolation live in.
-    Targets h;
-    double x[16][3];
-    for (int t = 0; t < 16; ++t)
-        for (int k = 0; k < 3; ++k) {
-            h[t][k] = floatToHalfUnsigned(rgb[t][k]);
-            x[t][k] = h[t][k] * 64.0 / 31.0;
-        }
-
-    // Principal axis of the weighted texels in x space (power iteration on the covariance).
-    double mean[3] = {0, 0, 0};
-    for (int t = 0; t < 16; ++t)
-        for (int k = 0; k < 3; ++k) mean[k] += tw[t] * x[t][k] / total;
-    double cov[3][3] = {};
-    for (int t = 0; t < 16; ++t)
-        for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b)
-                cov[a][b] += tw[t] * (x[t][a] - mean[a]) * (x[t][b] - mean[b]);
-    double axis[3] = {1, 1, 1};
-    for (int it = 0; it < 16; ++it) {
-        double next[3] = {0, 0, 0};
-        for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) next[a] += cov[a][b] * axis[b];
-        const double len = std::sqrt(next[0] * next[0] + next[1] * next[1] + next[2] * next[2]);
-        if (len < 1e-9) break;
-        for (int a = 0; a < 3; ++a) axis[a] = next[a] / len;
-    }
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    double boxLo[3] = {65535, 65535, 65535}, boxHi[3] = {0, 0, 0};
-    // The extents come from the texels that count fully (weight 1) when there are any: a value
-    // that barely counts should not stretch the 16 levels over a range it alone needs.
-    double wmax = 0.0;
-    for (double w : tw) wmax = std::max(wmax, w);
+// Least-squares endpoints for the candidate's indices (weighted, in the pre-scaling space where a
+// level is (u0 (64 - w) + u1 w) / 64 and a half pattern h sits at h * 64 / 31), then the best of
+// the 9 roundings around them.
+GreyFit refineGrey(const GreyFit& in, const int h[16], const double relWeight[16]) {
+    double aa = 0, ab = 0, bb = 0, ax = 0, bx = 0;
     for (int t = 0; t < 16; ++t) {
-        if (tw[t] < 0.5 * wmax) continue;
-        double p = 0.0;
-        for (int k = 0; k < 3; ++k) {
-            p += (x[t][k] - mean[k]) * axis[k];
-            boxLo[k] = std::min(boxLo[k], x[t][k]);
-            boxHi[k] = std::max(boxHi[k], x[t][k]);
-        }
-        lo = std::min(lo, p);
-        hi = std::max(hi, p);
+        const double a = kWeights[in.index[t]] / 64.0, b = 1.0 - a, w = relWeight[t];
+        const double x = h[t] * 64.0 / 31.0;
+        aa += w * a * a;
+        ab += w * a * b;
+        bb += w * b * b;
+        ax += w * a * x;
+        bx += w * b * x;
     }
-    double e0[3], e1[3];
-    for (int k = 0; k < 3; ++k) {
-        e0[k] = mean[k] + lo * axis[k];
-        e1[k] = mean[k] + hi * axis[k];
-    }
-    Candidate best = fromEndpoints(e0, e1, h, weight);
-    const Candidate box = fromEndpoints(boxLo, boxHi, h, weight);
-    if (box.error < best.error) best = box;
-    for (int it = 0; it < 3; ++it) best = refine(best, x, h, weight);
+    const double det = aa * bb - ab * ab;
+    if (!(std::abs(det) > 1e-12 * (aa + bb) * (aa + bb))) return in;
+    const int base1 = quantize((ax * bb - bx * ab) / det);
+    const int base0 = quantize((bx * aa - ax * ab) / det);
+    GreyFit best = in;
+    for (int d0 = -1; d0 <= 1; ++d0)
+        for (int d1 = -1; d1 <= 1; ++d1)
+            if (const GreyFit f = fitGrey(base0 + d0, base1 + d1, h, relWeight);
+                f.error < best.error)
+                best = f;
+    return best;
+}
 
-    // The anchor texel 0 stores 3 index bits (its top bit is implied 0): swap the endpoints when
-    // its index is 8 or more (the weights are symmetric: w[15 - i] = 64 - w[i]).
-    if (best.index[0] >= 8) {
-        for (int k = 0; k < 3; ++k) std::swap(best.q0[k], best.q1[k]);
-        for (int& i : best.index) i = 15 - i;
-    }
+// Every endpoint pair within `radius` of the candidate's, `step` apart.
+GreyFit searchAround(const GreyFit& start, int radius, int step, const int h[16],
+                     const double relWeight[16]) {
+    GreyFit best = start;
+    for (int a = -radius; a <= radius; a += step)
+        for (int b = -radius; b <= radius; b += step)
+            if (const GreyFit f = fitGrey(start.q0 + a, start.q1 + b, h, relWeight);
+                f.error < best.error)
+                best = f;
+    return best;
+}
 
+// Writes a mode-11 block: endpoints rw gw bw = q0, rx gx bx = q1, then the indices. The anchor
+// texel 0 stores 3 index bits (its top bit is implied 0), so the endpoints are swapped when its
+// index is 8 or more (the weights are symmetric: w[15 - i] = 64 - w[i]).
+Bc6hBlock packGrey(GreyFit f) {
+    if (f.index[0] >= 8) {
+        std::swap(f.q0, f.q1);
+        for (int& i : f.index) i = 15 - i;
+    }
     Bc6hBlock out;
     int pos = 0;
     putBits(out.bytes, pos, 0x03, 5); // mode 11: bits 00011
-    for (int k = 0; k < 3; ++k) putBits(out.bytes, pos, uint32_t(best.q0[k]), kBits); // rw gw bw
-    for (int k = 0; k < 3; ++k) putBits(out.bytes, pos, uint32_t(best.q1[k]), kBits); // rx gx bx
-    putBits(out.bytes, pos, uint32_t(best.index[0]), 3);
-    for (int t = 1; t < 16; ++t) putBits(out.bytes, pos, uint32_t(best.index[t]), 4);
+    for (int k = 0; k < 3; ++k) putBits(out.bytes, pos, uint32_t(f.q0), kBits);
+    for (int k = 0; k < 3; ++k) putBits(out.bytes, pos, uint32_t(f.q1), kBits);
+    putBits(out.bytes, pos, uint32_t(f.index[0]), 3);
+    for (int t = 1; t < 16; ++t) putBits(out.bytes, pos, uint32_t(f.index[t]), 4);
     for (int t = 0; t < 16; ++t)
-        for (int k = 0; k < 3; ++k)
-            out.decoded[t][k] = halfToFloat(uint16_t(finish(
-                interpolate(unquantize(best.q0[k]), unquantize(best.q1[k]), best.index[t]))));
+        out.decoded[t] = halfToFloat(
+            uint16_t(finish(interpolate(unquantize(f.q0), unquantize(f.q1), f.index[t]))));
     return out;
+}
+
+} // namespace
+
+Bc6hBlock encodeBc6hGreyBlock(const std::array<float, 16>& value,
+                              const std::array<float, 16>& weightIn) {
+    int h[16];
+    double relWeight[16], wmax = 0.0;
+    for (int t = 0; t < 16; ++t) {
+        h[t] = floatToHalfUnsigned(value[t]);
+        wmax = std::max(wmax, double(weightIn[t]));
+    }
+    for (int t = 0; t < 16; ++t) {
+        const double w = wmax > 0.0 ? weightIn[t] : 1.0, sig = 1024.0 + (h[t] & 0x3FF);
+        relWeight[t] = w / (sig * sig);
+    }
+    // Starts: the endpoints at the smallest and largest values that count fully, and with one or
+    // two of the most extreme left out on either side (a value that barely counts should not
+    // stretch the 16 levels, and one outlier may cost less than coarser levels for all), each
+    // refined by least squares. The squared error over the levels has many local minima (each
+    // texel's index jumps), so the best start is then searched exhaustively around: every pair
+    // within 24 codes 3 apart, then within 2 codes (measured on town bakes, docs/export.md).
+    int sorted[16], m = 0;
+    for (int t = 0; t < 16; ++t)
+        if (wmax <= 0.0 || weightIn[t] >= 0.5 * wmax) sorted[m++] = h[t];
+    std::sort(sorted, sorted + m);
+    GreyFit best;
+    for (int i = 0; i < std::min(m, 3); ++i)
+        for (int j = 0; j < 3 && m - 1 - j >= i; ++j) {
+            GreyFit f = fitGrey(quantize(sorted[i] * 64.0 / 31.0),
+                                quantize(sorted[m - 1 - j] * 64.0 / 31.0), h, relWeight);
+            for (int it = 0; it < 3; ++it) f = refineGrey(f, h, relWeight);
+            if (f.error < best.error) best = f;
+        }
+    best = searchAround(best, 24, 3, h, relWeight);
+    best = searchAround(best, 2, 1, h, relWeight);
+    return packGrey(best);
 }
 
 } // namespace meridian::probes

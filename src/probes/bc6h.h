@@ -1,11 +1,10 @@
 // A BC6H (unsigned half float, DXGI_FORMAT_BC6H_UF16 / VK_FORMAT_BC6H_UFLOAT_BLOCK) block
-// encoder for `export --compress bc6h` (docs/export.md). It writes mode 11 only (the spec's
-// one-region mode with 10-bit endpoints and 4-bit indices, D3D11.3 functional specification
-// §19.5.13 "BC6H / DXGI_FORMAT_BC6H"): every decoder reads it, and its interpolation runs on the
-// half-float bit pattern, which is nearly logarithmic, so the error is close to relative — what a
-// probe's irradiance needs (dark and bright probes side by side). Endpoints are fitted along the
-// principal axis of the block in that space, refined by least squares, and indices are chosen
-// by exhaustive search; the best of the candidates is kept.
+// encoder for `export --compress bc6h` (docs/export.md). It writes grey mode-11 blocks only (the
+// spec's one-region mode with 10-bit endpoints and 4-bit indices, D3D11.3 functional
+// specification §19.5.13 "BC6H / DXGI_FORMAT_BC6H") with R = G = B: each texel holds one value
+// with its own index, so nothing ties it to another channel's rounding. Every decoder reads mode
+// 11, and its interpolation runs on the half-float bit pattern, which is nearly logarithmic, so
+// the error is close to relative — what a probe's irradiance needs.
 #pragma once
 
 #include <array>
@@ -20,14 +19,13 @@ float halfToFloat(uint16_t h);
 
 struct Bc6hBlock {
     std::array<uint8_t, 16> bytes{};
-    std::array<std::array<float, 3>, 16> decoded{}; // what a decoder returns, texel i = y*4 + x
+    std::array<float, 16> decoded{}; // what a decoder returns (in R, G and B), texel i = y*4 + x
 };
 
-using Bc6hTexels = std::array<std::array<float, 3>, 16>;
-
-// Encodes 16 texels (row-major in the 4x4 block) of non-negative linear RGB. weight[i][c] scales
-// that value's share of the fitting error; 0 marks a value that does not matter (an empty probe,
-// padding), which is then left out of the fit.
-Bc6hBlock encodeBc6hBlock(const Bc6hTexels& rgb, const Bc6hTexels& weight);
+// Encodes 16 non-negative values (row-major in the 4x4 block) as a grey mode-11 block. weight[i]
+// scales that value's share of the squared relative error that the endpoint search minimizes;
+// 0 marks a value that does not matter (an empty probe, padding). All weights 0: all count.
+Bc6hBlock encodeBc6hGreyBlock(const std::array<float, 16>& value,
+                              const std::array<float, 16>& weight);
 
 } // namespace meridian::probes

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <span>
+#include <tuple>
 
 namespace meridian::probes {
 
@@ -35,64 +36,124 @@ uint32_t bc6hTile(uint32_t sectorProbes) {
     return (sectorProbes + 3) / 4 * 4;
 }
 
-Bc6hSector compressSectorBc6h(const Bake& bake, const Sector& sector) {
-    const uint32_t n = bake.settings.sectorProbes, tile = bc6hTile(n), times = bake.timeCount();
-    Bc6hSector out;
-    out.width = 4 * tile;
-    out.height = times * tile;
-    out.blocks.reserve(size_t(out.width / 4) * (out.height / 4) * 16);
-    // Every probe decoded once per time, and its largest value over all times, basis directions
-    // and channels (the 1 % threshold's reference).
-    std::vector<ProbeIrradiance> values(size_t(n) * n * times);
-    std::vector<float> largestOfProbe(size_t(n) * n, 0.0f);
+namespace {
+
+// Every probe of a sector decoded once per time, and each probe's largest colour value over all
+// times, basis directions and channels (the 1 % threshold's reference).
+struct SectorValues {
+    uint32_t n = 0;
+    std::vector<ProbeIrradiance> values; // (time * n + v) * n + u
+    std::vector<float> largest;          // v * n + u
+};
+
+SectorValues decodeSector(const Bake& bake, const Sector& sector) {
+    SectorValues s;
+    s.n = bake.settings.sectorProbes;
+    const uint32_t n = s.n, times = bake.timeCount();
+    s.values.resize(size_t(n) * n * times);
+    s.largest.assign(size_t(n) * n, 0.0f);
     for (uint32_t t = 0; t < times; ++t)
         for (uint32_t v = 0; v < n; ++v)
             for (uint32_t u = 0; u < n; ++u) {
                 const size_t i = (size_t(t) * n + v) * n + u;
-                values[i] = decodeProbe(sector, n, u, v, t);
-                for (const vec3& b : values[i].basis)
-                    largestOfProbe[v * n + u] =
-                        std::max({largestOfProbe[v * n + u], b.x, b.y, b.z});
+                s.values[i] = decodeProbe(sector, n, u, v, t);
+                for (const vec3& e : s.values[i].basis)
+                    s.largest[v * n + u] = std::max({s.largest[v * n + u], e.x, e.y, e.z});
             }
-    auto largest = [&](size_t i) { return largestOfProbe[i % (size_t(n) * n)]; };
-    for (uint32_t by = 0; by < out.height / 4; ++by)
-        for (uint32_t bx = 0; bx < out.width / 4; ++bx) {
-            Bc6hTexels rgb{}, weight{};
-            size_t probeOf[16];
-            const uint32_t basis = bx * 4 / tile, t = by * 4 / tile;
-            for (uint32_t y = 0; y < 4; ++y)
-                for (uint32_t x = 0; x < 4; ++x) {
-                    const uint32_t u = bx * 4 + x - basis * tile, v = by * 4 + y - t * tile;
-                    const bool padding = u >= n || v >= n;
-                    const size_t i = (size_t(t) * n + std::min(v, n - 1)) * n + std::min(u, n - 1);
-                    const vec3 e = values[i].basis[basis];
-                    const int texel = int(y * 4 + x);
-                    rgb[texel] = {e.x, e.y, e.z};
-                    probeOf[texel] = padding ? SIZE_MAX : i;
-                    const bool empty =
-                        sector.probes[std::min(v, n - 1) * n + std::min(u, n - 1)].state ==
-                        ProbeState::Empty;
-                    for (int k = 0; k < 3; ++k)
-                        // Values below 1 % of the probe's largest count little: they are dark
-                        // beside the rest of the probe whatever their error. Empty probes and
-                        // padding hold no data.
-                        weight[texel][k] = (padding || empty)                    ? 0.0f
-                                           : rgb[texel][k] >= 0.01f * largest(i) ? 1.0f
-                                                                                 : 0.01f;
-                    if (empty) probeOf[texel] = SIZE_MAX;
+    return s;
+}
+
+} // namespace
+
+namespace {
+
+// The grey blocks of one sector, in texel space: block (bx, by) at blocks[by * blocksX + bx].
+struct BlockGrid {
+    uint32_t blocksX = 0;
+    std::vector<std::array<uint8_t, 16>> blocks;
+};
+
+// Encodes the 4x4 probes at (u0, v0) of one plane and time: value(u, v) gives the texel's value
+// and its weight (docs/export.md), the decoded values go to decoded(u, v, value).
+template <class Value, class Decoded>
+void encodeProbeBlock(BlockGrid& grid, uint32_t plane, uint32_t time, uint32_t u0, uint32_t v0,
+                      uint32_t n, uint32_t tile, Value value, Decoded decoded) {
+    std::array<float, 16> v{}, w{};
+    for (uint32_t y = 0; y < 4; ++y)
+        for (uint32_t x = 0; x < 4; ++x)
+            if (u0 + x < n && v0 + y < n) // else padding: weight 0
+                std::tie(v[y * 4 + x], w[y * 4 + x]) = value(u0 + x, v0 + y);
+    const Bc6hBlock block = encodeBc6hGreyBlock(v, w);
+    grid.blocks[size_t((time * tile + v0) / 4) * grid.blocksX + (plane * tile + u0) / 4] =
+        block.bytes;
+    for (uint32_t y = 0; y < 4; ++y)
+        for (uint32_t x = 0; x < 4; ++x)
+            if (u0 + x < n && v0 + y < n) decoded(u0 + x, v0 + y, block.decoded[y * 4 + x]);
+}
+
+} // namespace
+
+Bc6hSector compressSectorBc6h(const Bake& bake, const Sector& sector) {
+    const uint32_t n = bake.settings.sectorProbes, tile = bc6hTile(n), times = bake.timeCount();
+    const SectorValues s = decodeSector(bake, sector);
+    Bc6hSector out;
+    out.width = kBc6hPlanes * tile;
+    out.height = times * tile;
+    BlockGrid grid{out.width / 4,
+                   std::vector<std::array<uint8_t, 16>>(size_t(out.width / 4) * (out.height / 4))};
+    auto empty = [&](uint32_t u, uint32_t v) {
+        return sector.probes[v * n + u].state == ProbeState::Empty;
+    };
+    // Plane 12: each probe's largest colour value at that time (S). The value planes hold E / S'
+    // with S' the scale as BC6H decodes it, so the scale's own error cancels: E' = texel * S'.
+    std::vector<float> decodedScale(size_t(n) * n * times, 0.0f);
+    for (uint32_t t = 0; t < times; ++t)
+        for (uint32_t v0 = 0; v0 < n; v0 += 4)
+            for (uint32_t u0 = 0; u0 < n; u0 += 4)
+                encodeProbeBlock(
+                    grid, 12, t, u0, v0, n, tile,
+                    [&](uint32_t u, uint32_t v) {
+                        float largest = 0.0f;
+                        for (const vec3& e : s.values[(size_t(t) * n + v) * n + u].basis)
+                            largest = std::max({largest, e.x, e.y, e.z});
+                        return std::pair{largest, empty(u, v) || largest <= 0.0f ? 0.0f : 1.0f};
+                    },
+                    [&](uint32_t u, uint32_t v, float d) {
+                        decodedScale[(size_t(t) * n + v) * n + u] = d;
+                    });
+    // Planes basis * 3 + channel: 4x4 neighbouring probes' values of one basis direction and
+    // colour channel at one time, relative to S'.
+    for (uint32_t t = 0; t < times; ++t)
+        for (uint32_t plane = 0; plane < 12; ++plane)
+            for (uint32_t v0 = 0; v0 < n; v0 += 4)
+                for (uint32_t u0 = 0; u0 < n; u0 += 4) {
+                    auto stored = [&](uint32_t u, uint32_t v) {
+                        return s.values[(size_t(t) * n + v) * n + u].basis[plane / 3][plane % 3];
+                    };
+                    auto measured = [&](uint32_t u, uint32_t v) {
+                        return !empty(u, v) && stored(u, v) > 0.0f &&
+                               stored(u, v) >= 0.01f * s.largest[v * n + u];
+                    };
+                    encodeProbeBlock(
+                        grid, plane, t, u0, v0, n, tile,
+                        [&](uint32_t u, uint32_t v) {
+                            const float scale = decodedScale[(size_t(t) * n + v) * n + u];
+                            const float value = scale > 0.0f ? stored(u, v) / scale : 0.0f;
+                            // Values below 1 % of the probe's largest count 1e-4: dark beside the
+                            // rest of the probe whatever their error, they should not widen the
+                            // block's range. Empty probes hold no data.
+                            return std::pair{value, empty(u, v)      ? 0.0f
+                                                    : measured(u, v) ? 1.0f
+                                                                     : 1e-4f};
+                        },
+                        [&](uint32_t u, uint32_t v, float d) {
+                            if (!measured(u, v)) return;
+                            const float e = d * decodedScale[(size_t(t) * n + v) * n + u];
+                            out.relativeError.push_back(std::abs(e - stored(u, v)) / stored(u, v));
+                        });
                 }
-            const Bc6hBlock block = encodeBc6hBlock(rgb, weight);
-            out.blocks.insert(out.blocks.end(), block.bytes.begin(), block.bytes.end());
-            for (int texel = 0; texel < 16; ++texel) {
-                if (probeOf[texel] == SIZE_MAX) continue;
-                for (int k = 0; k < 3; ++k) {
-                    const float stored = rgb[texel][k];
-                    if (stored <= 0.0f || stored < 0.01f * largest(probeOf[texel])) continue;
-                    out.relativeError.push_back(std::abs(block.decoded[texel][k] - stored) /
-                                                stored);
-                }
-            }
-        }
+    out.blocks.reserve(grid.blocks.size() * 16);
+    for (const auto& b : grid.blocks) out.blocks.insert(out.blocks.end(), b.begin(), b.end());
     return out;
 }
 
@@ -144,7 +205,7 @@ ExportResult exportBake(const Bake& bake, const std::filesystem::path& dir, Expo
         fail("export: --compress bc6h needs --format dds or ktx2 (PNG is lossless only)");
     ExportResult result;
     const uint32_t n = bake.settings.sectorProbes;
-    const uint32_t w = bc6h ? 4 * bc6hTile(n) : sectorTextureWidth(n);
+    const uint32_t w = bc6h ? kBc6hPlanes * bc6hTile(n) : sectorTextureWidth(n);
     const uint32_t h =
         bc6h ? bake.timeCount() * bc6hTile(n) : sectorTextureHeight(n, bake.timeCount());
     const char* ext = format == ExportFormat::Png   ? "png"
@@ -194,14 +255,17 @@ ExportResult exportBake(const Bake& bake, const std::filesystem::path& dir, Expo
         m["texture"] = {{"width", w},
                         {"height", h},
                         {"format", "BC6H unsigned float (DXGI_FORMAT_BC6H_UF16, "
-                                   "VK_FORMAT_BC6H_UFLOAT_BLOCK)"},
+                                   "VK_FORMAT_BC6H_UFLOAT_BLOCK), grey: R = G = B"},
                         {"tile", tile},
-                        {"x", "basis * tile + probe_u (basis direction 0, 1, 2, 3)"},
+                        {"planes", kBc6hPlanes},
+                        {"x", "plane * tile + probe_u; plane basis * 3 + channel (0..11: basis "
+                              "direction 0..3, channel 0 red, 1 green, 2 blue), or 12: scale"},
                         {"y", "time * tile + probe_v (row 0 first)"},
-                        {"rgb", "red, green, blue in that basis direction"},
                         {"padding", "probe_u or probe_v >= sector_probes: no probe"}};
         m["encoding"] = {{"curve", "none"},
-                         {"decode", "E = texel value (linear half float)"},
+                         {"decode",
+                          "E = texel(plane basis * 3 + channel) * texel(plane 12), same probe "
+                          "and time (linear half floats, red channel)"},
                          {"units", "normalized irradiance (main light of irradiance 1)"}};
         const CompressionError e = summarize(std::move(errors));
         result.error = e;

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Prints how finely a bake's 8-bit codes resolve the values the BC6H export is measured on
-(docs/export.md, "What BC6H cannot do here"): over every colour value of a non-empty probe that is
-at least 1 % of that probe's largest value, the relative code step (E(q + 1) - E(q - 1)) / 2 / E(q)
-of the square encoding E = 2 (q / 255)^2 — the rounding the stored value already carries.
+(docs/export.md, "Why one colour per texel failed"): over every colour value of a non-empty probe
+that is at least 1 % of that probe's largest value, the relative code step
+(E(q + 1) - E(q - 1)) / 2 / E(q) of the cube encoding E = M (q / 255)^3 (docs/bake-format.md,
+"What a value means") — the rounding that each channel of a stored value already carries.
 
     scripts/mbake-code-steps.py BAKE.mbake
 """
@@ -32,11 +33,13 @@ def main():
                 continue
             codes = [sec.texture[mb.sector_texel_offset(n, p % n, p // n, c, t) + b]
                      for t in range(times) for b in range(4) for c in range(3)]
-            largest = max(mb.decode_irradiance(q) for q in codes)
+            m = sec.scales[p]
+            largest = max(mb.decode_irradiance(q, m) for q in codes)
             for q in codes:
-                e = mb.decode_irradiance(q)
+                e = mb.decode_irradiance(q, m)
                 if e > 0 and e >= 0.01 * largest:
-                    up, down = mb.decode_irradiance(min(q + 1, 255)), mb.decode_irradiance(q - 1)
+                    up = mb.decode_irradiance(min(q + 1, 255), m)
+                    down = mb.decode_irradiance(q - 1, m)
                     steps.append((up - down) / 2 / e)
     if not steps:
         print("%s: no measured values" % sys.argv[1])

@@ -264,6 +264,7 @@ TEST_F(BakeCli, ExportBc6hKeepsRelativeError) {
         nlohmann::json m = nlohmann::json::parse(readTextFile(dir / "manifest.json"));
         EXPECT_EQ(m["image_format"], fmt::format("{}-bc6h", format));
         EXPECT_EQ(m["texture"]["tile"], tile);
+        EXPECT_EQ(m["texture"]["planes"], 13);
         std::vector<double> errors;
         for (size_t i = 0; i < b.sectors.size(); ++i) {
             const probes::Sector& s = b.sectors[i];
@@ -272,7 +273,7 @@ TEST_F(BakeCli, ExportBc6hKeepsRelativeError) {
             const ParsedTexture t = std::string(format) == "dds" ? parseDds(f) : parseKtx2(f);
             for (const std::string& p : t.problems) ADD_FAILURE() << format << ": " << p;
             ASSERT_EQ(t.format, std::string(format) == "dds" ? 95u : 143u);
-            ASSERT_EQ(t.width, 4 * tile);
+            ASSERT_EQ(t.width, 13 * tile);
             ASSERT_EQ(t.height, times * tile);
             const uint32_t bw = t.width / 4;
             for (uint32_t v = 0; v < n; ++v)
@@ -285,21 +286,27 @@ TEST_F(BakeCli, ExportBc6hKeepsRelativeError) {
                         for (const vec3& e : p.back().basis)
                             largest = std::max({largest, e.x, e.y, e.z});
                     }
+                    // docs/export.md: grey texels (R = G = B); E = texel of plane basis * 3 +
+                    // channel at (plane * tile + u, time * tile + v) times the texel of plane 12.
+                    auto texel = [&](uint32_t plane, uint32_t time) {
+                        const uint32_t x = plane * tile + u, y = time * tile + v;
+                        float texels[16][3];
+                        std::string why;
+                        EXPECT_TRUE(decodeBc6hUnsigned(&t.data[(size_t(y / 4) * bw + x / 4) * 16],
+                                                       texels, &why))
+                            << why;
+                        const float* rgb = texels[(y % 4) * 4 + x % 4];
+                        EXPECT_TRUE(rgb[0] == rgb[1] && rgb[0] == rgb[2]) << x << " " << y;
+                        return rgb[0];
+                    };
                     for (uint32_t time = 0; time < times; ++time)
-                        for (uint32_t k = 0; k < 4; ++k) {
-                            const uint32_t x = k * tile + u, y = time * tile + v;
-                            float texels[16][3];
-                            std::string why;
-                            ASSERT_TRUE(decodeBc6hUnsigned(
-                                &t.data[(size_t(y / 4) * bw + x / 4) * 16], texels, &why))
-                                << why;
-                            for (int c = 0; c < 3; ++c) {
+                        for (uint32_t k = 0; k < 4; ++k)
+                            for (uint32_t c = 0; c < 3; ++c) {
                                 const float stored = p[time].basis[k][c];
                                 if (stored <= 0.0f || stored < 0.01f * largest) continue;
-                                errors.push_back(std::abs(texels[(y % 4) * 4 + x % 4][c] - stored) /
-                                                 stored);
+                                const float e = texel(k * 3 + c, time) * texel(12, time);
+                                errors.push_back(std::abs(e - stored) / stored);
                             }
-                        }
                 }
         }
         ASSERT_GT(errors.size(), 1000u);
@@ -308,12 +315,9 @@ TEST_F(BakeCli, ExportBc6hKeepsRelativeError) {
         std::printf("%s BC6H: %zu values, relative error median %.2f %%, p95 %.2f %%, max "
                     "%.2f %%\n",
                     format, errors.size(), 100 * p50, 100 * p95, 100 * errors.back());
-        // Issue 16 asks for a 95th percentile <= 3 %; single-region BC6H cannot reach it on
-        // this bake (docs/export.md, "What BC6H cannot do": a 4x4 block of neighbouring probes
-        // spans several octaves, 16 levels give steps of range / 15). This bound holds what the
-        // encoder reaches (10.8 % here) so that a regression fails; BC3 was at 44 %.
+        // Issue 16: a 95th percentile of at most 3 % (the RGB layout reached 10.8 %, BC3 44 %).
         EXPECT_LE(p50, 0.02);
-        EXPECT_LE(p95, 0.12);
+        EXPECT_LE(p95, 0.03);
         // The manifest's summary is the same measurement.
         EXPECT_EQ(m["compression"]["values"].get<size_t>(), errors.size());
         EXPECT_NEAR(m["compression"]["relative_error"]["p95"].get<double>(), p95, 0.002);

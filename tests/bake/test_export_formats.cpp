@@ -1,4 +1,4 @@
-// The export's texture files and BC6H encoder (src/bake/texture_file.*, src/bake/bc6h.*), read
+// The export's texture files and BC6H encoder (src/probes/texture_file.*, src/probes/bc6h.*), read
 // back with the test's own readers written from the specifications (support/texture_check.h).
 #include "core/error.h"
 #include "probes/bc6h.h"
@@ -14,8 +14,6 @@
 
 namespace meridian::test {
 namespace {
-
-using probes::Bc6hTexels;
 
 TEST(Half, EveryFiniteUnsignedHalfRoundTrips) {
     for (uint32_t h = 0; h <= 0x7BFF; ++h) {
@@ -36,78 +34,73 @@ TEST(Half, RoundsToNearestAndClamps) {
     EXPECT_EQ(probes::floatToHalfUnsigned(std::ldexp(1.0f, -26)), 0); // below half of it
 }
 
-// A block whose values lie within `octaves` of each other around a random colour.
-Bc6hTexels smoothBlock(std::mt19937& rng, float octaves) {
-    std::uniform_real_distribution<float> base(0.01f, 1.5f), tint(0.6f, 1.0f), t(0.0f, 1.0f);
+using Values = std::array<float, 16>;
+
+// A block whose values lie within `octaves` of each other (2^-7 to 2^0.6 at the base).
+Values smoothBlock(std::mt19937& rng, float octaves) {
+    std::uniform_real_distribution<float> base(0.01f, 1.5f), t(0.0f, 1.0f);
     const float b = base(rng);
-    const float c[3] = {tint(rng), tint(rng), tint(rng)};
-    Bc6hTexels v{};
-    for (auto& texel : v) {
-        const float s = std::exp2(octaves * t(rng));
-        for (int k = 0; k < 3; ++k) texel[k] = b * c[k] * s * std::exp2(0.01f * t(rng));
-    }
+    Values v{};
+    for (float& x : v) x = b * std::exp2(octaves * t(rng));
     return v;
 }
 
-Bc6hTexels ones() {
-    Bc6hTexels w;
-    for (auto& t : w) t = {1.0f, 1.0f, 1.0f};
+Values ones() {
+    Values w;
+    w.fill(1.0f);
     return w;
 }
 
 TEST(Bc6h, SpecDecoderReadsWhatTheEncoderSays) {
+    // Grey: the test's decoder (written from the specification) gives the encoder's values in
+    // all three channels.
     std::mt19937 rng(7);
-    for (int i = 0; i < 2000; ++i) {
-        const Bc6hTexels v = smoothBlock(rng, float(i % 5));
-        const probes::Bc6hBlock b = probes::encodeBc6hBlock(v, ones());
+    for (int i = 0; i < 500; ++i) {
+        const probes::Bc6hBlock b =
+            probes::encodeBc6hGreyBlock(smoothBlock(rng, float(i % 7)), ones());
         float out[16][3];
         std::string why;
         ASSERT_TRUE(decodeBc6hUnsigned(b.bytes.data(), out, &why)) << why;
         for (int t = 0; t < 16; ++t)
-            for (int k = 0; k < 3; ++k) ASSERT_EQ(out[t][k], b.decoded[t][k]) << i << " " << t;
+            for (int k = 0; k < 3; ++k) ASSERT_EQ(out[t][k], b.decoded[t]) << i << " " << t;
     }
 }
 
-TEST(Bc6h, RelativeErrorOfSmoothBlocks) {
-    // Within one octave, 16 levels on the near-logarithmic half bit pattern (half a step: 34 of
-    // the 1024 patterns per octave, up to 3.3 % at the bottom of an exponent) and 10-bit
-    // endpoints (half a step: 15.5 patterns, up to 1.5 %) keep values within a few percent; the
-    // least-squares fit trades the extreme texels for the mean, so the maximum is looser.
-    std::mt19937 rng(11);
-    std::vector<double> errors;
-    for (int i = 0; i < 2000; ++i) {
-        const Bc6hTexels v = smoothBlock(rng, 1.0f);
-        const probes::Bc6hBlock b = probes::encodeBc6hBlock(v, ones());
-        for (int t = 0; t < 16; ++t)
-            for (int k = 0; k < 3; ++k)
-                errors.push_back(std::abs(b.decoded[t][k] - v[t][k]) / v[t][k]);
+TEST(Bc6h, RelativeErrorFollowsTheBlocksRange) {
+    // 16 levels evenly spaced on the near-logarithmic half bit pattern over R octaves: a value
+    // is at most half a level step off, 2^(R / 30) - 1 (R = 1: 2.3 %), plus the endpoints'
+    // 10-bit rounding (half a step: 15.5 of the 1024 patterns per octave, up to 1.5 %).
+    for (const float octaves : {1.0f, 3.0f}) {
+        std::mt19937 rng(11);
+        std::vector<double> errors;
+        for (int i = 0; i < 500; ++i) {
+            const Values v = smoothBlock(rng, octaves);
+            const probes::Bc6hBlock b = probes::encodeBc6hGreyBlock(v, ones());
+            for (int t = 0; t < 16; ++t) errors.push_back(std::abs(b.decoded[t] - v[t]) / v[t]);
+        }
+        std::sort(errors.begin(), errors.end());
+        const double p95 = errors[errors.size() * 95 / 100], max = errors.back();
+        const double bound = std::exp2(octaves / 30.0) - 1.0 + 0.015;
+        std::printf("BC6H grey blocks (%.0f octaves): p95 %.3f %%, max %.3f %%, bound %.3f %%\n",
+                    octaves, 100 * p95, 100 * max, 100 * bound);
+        EXPECT_LT(max, bound);
+        EXPECT_LT(p95, 0.8 * bound);
     }
-    std::sort(errors.begin(), errors.end());
-    const double p95 = errors[errors.size() * 95 / 100], max = errors.back();
-    std::printf("BC6H smooth blocks (1 octave): p95 %.3f %%, max %.3f %%\n", 100 * p95, 100 * max);
-    EXPECT_LT(p95, 0.035);
-    EXPECT_LT(max, 0.08);
 }
 
 TEST(Bc6h, ZeroWeightTexelsDoNotSpoilTheOthers) {
     // Half the block is zero (empty probes) and marked as not mattering: the rest is fitted as
     // if alone. With weight 1 for the zeros the same block would be fitted from 0 up.
     std::mt19937 rng(3);
-    Bc6hTexels v = smoothBlock(rng, 0.5f), w = ones();
-    for (int t = 0; t < 8; ++t) {
-        v[t] = {0.0f, 0.0f, 0.0f};
-        w[t] = {0.0f, 0.0f, 0.0f};
-    }
-    const probes::Bc6hBlock masked = probes::encodeBc6hBlock(v, w);
-    const probes::Bc6hBlock plain = probes::encodeBc6hBlock(v, ones());
+    Values v = smoothBlock(rng, 0.5f), w = ones();
+    for (int t = 0; t < 8; ++t) v[t] = w[t] = 0.0f;
+    const probes::Bc6hBlock masked = probes::encodeBc6hGreyBlock(v, w);
+    const probes::Bc6hBlock plain = probes::encodeBc6hGreyBlock(v, ones());
     double maskedMax = 0.0, plainMax = 0.0;
-    for (int t = 8; t < 16; ++t)
-        for (int k = 0; k < 3; ++k) {
-            maskedMax =
-                std::max(maskedMax, double(std::abs(masked.decoded[t][k] - v[t][k]) / v[t][k]));
-            plainMax =
-                std::max(plainMax, double(std::abs(plain.decoded[t][k] - v[t][k]) / v[t][k]));
-        }
+    for (int t = 8; t < 16; ++t) {
+        maskedMax = std::max(maskedMax, double(std::abs(masked.decoded[t] - v[t]) / v[t]));
+        plainMax = std::max(plainMax, double(std::abs(plain.decoded[t] - v[t]) / v[t]));
+    }
     EXPECT_LT(maskedMax, 0.03);
     EXPECT_GT(plainMax, maskedMax);
 }
@@ -208,10 +201,19 @@ TEST(ExportBc6h, LayoutPaddingAndEmptyProbes) {
     EXPECT_EQ(probes::bc6hTile(6), 8u);
     EXPECT_EQ(probes::bc6hTile(16), 16u);
     const probes::Bc6hSector c = probes::compressSectorBc6h(b, b.sectors[0]);
-    ASSERT_EQ(c.width, 32u);  // 4 basis directions x tile 8
+    ASSERT_EQ(c.width, 104u); // 13 planes (4 basis directions x 3 channels, a scale) x tile 8
     ASSERT_EQ(c.height, 16u); // 2 times x tile 8
-    ASSERT_EQ(c.blocks.size(), size_t(8 * 4) * 16);
-    // Every stored value of a non-empty probe comes back (spec decoder) where the layout says.
+    ASSERT_EQ(c.blocks.size(), size_t(26 * 4) * 16);
+    // The texel at (x, y) as the test's decoder reads it: grey, R = G = B.
+    auto texel = [&](uint32_t x, uint32_t y) {
+        float texels[16][3];
+        EXPECT_TRUE(decodeBc6hUnsigned(&c.blocks[((y / 4) * 26 + x / 4) * 16], texels, nullptr));
+        const float* rgb = texels[(y % 4) * 4 + x % 4];
+        EXPECT_TRUE(rgb[0] == rgb[1] && rgb[0] == rgb[2]) << x << " " << y;
+        return rgb[0];
+    };
+    // Every stored value of a non-empty probe comes back where the layout says, as
+    // texel(plane basis * 3 + channel) * texel(plane 12).
     size_t measured = 0;
     std::vector<double> errors;
     for (uint32_t t = 0; t < 2; ++t)
@@ -219,23 +221,20 @@ TEST(ExportBc6h, LayoutPaddingAndEmptyProbes) {
             for (uint32_t u = 0; u < 6; ++u) {
                 if (b.sectors[0].probes[v * 6 + u].state == probes::ProbeState::Empty) continue;
                 const probes::ProbeIrradiance p = probes::decodeProbe(b.sectors[0], 6, u, v, t);
-                for (uint32_t k = 0; k < 4; ++k) {
-                    const uint32_t x = k * 8 + u, y = t * 8 + v;
-                    float texels[16][3];
-                    ASSERT_TRUE(
-                        decodeBc6hUnsigned(&c.blocks[((y / 4) * 8 + x / 4) * 16], texels, nullptr));
-                    for (int ch = 0; ch < 3; ++ch) {
+                const float scale = texel(12 * 8 + u, t * 8 + v);
+                for (uint32_t k = 0; k < 4; ++k)
+                    for (uint32_t ch = 0; ch < 3; ++ch) {
                         const float want = p.basis[k][ch];
-                        errors.push_back(std::abs(texels[(y % 4) * 4 + x % 4][ch] - want) / want);
+                        const float got = texel((k * 3 + ch) * 8 + u, t * 8 + v) * scale;
+                        errors.push_back(std::abs(got - want) / want);
                         ++measured;
                     }
-                }
             }
     // All values are far above 1 % of their probe's largest: each one is measured, once.
     EXPECT_EQ(c.relativeError.size(), measured);
     std::sort(errors.begin(), errors.end());
-    EXPECT_LT(errors[errors.size() * 95 / 100], 0.03); // smooth: well under one octave a block
-    EXPECT_LT(errors.back(), 0.06);
+    EXPECT_LT(errors[errors.size() * 95 / 100], 0.015); // smooth: well under one octave a block
+    EXPECT_LT(errors.back(), 0.03);
 }
 
 TEST(ExportBc6h, PngCannotBeCompressed) {

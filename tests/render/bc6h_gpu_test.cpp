@@ -1,4 +1,4 @@
-// The export's BC6H blocks (src/bake/bc6h.*) read by a real decoder: the Vulkan driver's
+// The export's BC6H blocks (src/probes/bc6h.*) read by a real decoder: the Vulkan driver's
 // (lavapipe's, on this machine) BC6H decoding, reached through vkCmdBlitImage from a
 // VK_FORMAT_BC6H_UFLOAT_BLOCK image to an RGBA16F one. Every texel must come back as the encoder
 // reports and as the test's own specification decoder (support/texture_check.h) reads it, so
@@ -8,6 +8,7 @@
 #include "probes/bc6h.h"
 #include "support/texture_check.h"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -29,24 +30,21 @@ TEST_F(Bc6hGpu, DriverDecodesTheEncodersBlocks) {
         for (uint32_t bx = 0; bx < kBlocksX; ++bx) {
             const float base = std::exp2(-12.0f + 14.0f * unit(rng));
             const float octaves = float((by * kBlocksX + bx) % 7);
-            probes::Bc6hTexels rgb{}, weight{};
+            std::array<float, 16> value{}, weight{};
             for (int t = 0; t < 16; ++t) {
-                const float s = std::exp2(octaves * unit(rng));
-                for (int k = 0; k < 3; ++k) {
-                    rgb[t][k] = (bx == 3 && t < 4) ? 0.0f : base * s * (0.5f + unit(rng));
-                    weight[t][k] = 1.0f;
-                }
+                value[t] = (bx == 3 && t < 4) ? 0.0f : base * std::exp2(octaves * unit(rng));
+                weight[t] = 1.0f;
             }
-            const probes::Bc6hBlock b = probes::encodeBc6hBlock(rgb, weight);
+            const probes::Bc6hBlock b = probes::encodeBc6hGreyBlock(value, weight);
             float spec[16][3];
             std::string why;
             ASSERT_TRUE(test::decodeBc6hUnsigned(b.bytes.data(), spec, &why)) << why;
             blocks.insert(blocks.end(), b.bytes.begin(), b.bytes.end());
             for (int t = 0; t < 16; ++t)
                 for (int k = 0; k < 3; ++k) {
-                    ASSERT_EQ(spec[t][k], b.decoded[t][k]);
+                    ASSERT_EQ(spec[t][k], b.decoded[t]);
                     const uint32_t x = bx * 4 + t % 4, y = by * 4 + t / 4;
-                    expected[(size_t(y) * kW + x) * 3 + k] = b.decoded[t][k];
+                    expected[(size_t(y) * kW + x) * 3 + k] = b.decoded[t];
                 }
         }
 

@@ -1,5 +1,5 @@
 // Test-side readers of the exported texture files, written from the specifications and not from
-// src/bake/texture_file.* or src/bake/bc6h.* (so that a shared misreading cannot pass):
+// src/probes/texture_file.* or src/probes/bc6h.* (so that a shared misreading cannot pass):
 // - DDS: Microsoft's "DDS_HEADER", "DDS_PIXELFORMAT" and "DDS_HEADER_DXT10" structure pages;
 // - KTX2: the Khronos "KTX File Format Specification" 2.0 and the Khronos Data Format
 //   Specification 1.3 (basic data format descriptor block);

@@ -63,10 +63,6 @@ SectorValues decodeSector(const Bake& bake, const Sector& sector) {
     return s;
 }
 
-} // namespace
-
-namespace {
-
 // The grey blocks of one sector, in texel space: block (bx, by) at blocks[by * blocksX + bx].
 struct BlockGrid {
     uint32_t blocksX = 0;

@@ -67,9 +67,11 @@ TEST(Bc6h, SpecDecoderReadsWhatTheEncoderSays) {
 }
 
 TEST(Bc6h, RelativeErrorFollowsTheBlocksRange) {
-    // 16 levels evenly spaced on the near-logarithmic half bit pattern over R octaves: a value
-    // is at most half a level step off, 2^(R / 30) - 1 (R = 1: 2.3 %), plus the endpoints'
-    // 10-bit rounding (half a step: 15.5 of the 1024 patterns per octave, up to 1.5 %).
+    // 16 levels evenly spaced on the half bit pattern over R octaves (1024 patterns each): a
+    // value is at most half a level step, R * 1024 / 30 patterns, off, and d patterns are a
+    // relative error of at most d / 1024 (at the bottom of a binade, where the significand is
+    // 1): R / 30 (R = 1: 3.3 %); plus the endpoints' 10-bit rounding (half a step: 15.5
+    // patterns, 1.5 %).
     for (const float octaves : {1.0f, 3.0f}) {
         std::mt19937 rng(11);
         std::vector<double> errors;
@@ -80,11 +82,11 @@ TEST(Bc6h, RelativeErrorFollowsTheBlocksRange) {
         }
         std::sort(errors.begin(), errors.end());
         const double p95 = errors[errors.size() * 95 / 100], max = errors.back();
-        const double bound = std::exp2(octaves / 30.0) - 1.0 + 0.015;
+        const double bound = octaves / 30.0 + 0.015;
         std::printf("BC6H grey blocks (%.0f octaves): p95 %.3f %%, max %.3f %%, bound %.3f %%\n",
                     octaves, 100 * p95, 100 * max, 100 * bound);
         EXPECT_LT(max, bound);
-        EXPECT_LT(p95, 0.8 * bound);
+        EXPECT_LT(p95, octaves / 30.0);
     }
 }
 

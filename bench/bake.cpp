@@ -8,17 +8,21 @@
 // bake. `--only far-field` bakes the navmesh town at the default (or --capture-distance) and at
 // --far metres (default 1000) and prints the upper-direction energy the shorter distance loses
 // and the ratio of their bake times.
+// `--device both` bakes the navmesh town on the CPU and with the GPU path (docs/baker.md, "GPU
+// bake": relight and projection sums as Vulkan compute) and prints the per-stage seconds of both,
+// their ratio and how many file bytes differ; `--device gpu` bakes with the GPU path only.
 // `--shards N` bakes the navmesh town (--navmesh-size, default here 120 m) with the `meridian`
 // program as one process and as N shard processes plus the merge (bench/bake_shards.h).
 //   bench_bake [--navmesh-size M] [--grid-size M] [--threads N] [--seed N] [--bounces N]
 //              [--only navmesh|grid|bounces|encoding|far-field] [--capture-distance M] [--far M]
-//              [--shards N [--meridian PATH]] [--json]
+//              [--shards N [--meridian PATH]] [--device cpu|gpu|both] [--json]
 #include "bake/baker.h"
 #include "bench/bake_shards.h"
 #include "bench/bench_report.h"
 #include "core/sun.h"
 #include "scene/navmesh.h"
 #include "scene/scene.h"
+#include "tools/bake_gpu.h"
 
 #include <fmt/format.h>
 
@@ -51,6 +55,7 @@ struct RunResult {
     double bakeSeconds = 0.0, cpuSeconds = 0.0;
     std::vector<bake::ProbeFloat> irradiance;
     probes::Bake bake;
+    bake::BakeStats stats;
 };
 
 // What the file holds for a probe at baked time t: its sector's bytes decoded with its PSCL scale.
@@ -125,7 +130,8 @@ void encodingReport(const std::vector<bake::ProbeFloat>& probes, const probes::B
 
 RunResult run(const char* label, float size, uint32_t seed, probes::Placement placement,
               int threads, bench::Report* report, uint32_t bounces = bake::kDefaultBounces,
-              bool keepFloat = false, float captureDistance = 0.0f) {
+              bool keepFloat = false, float captureDistance = 0.0f,
+              bake::detail::ShadingDevice* device = nullptr) {
     auto t0 = Clock::now();
     World world = generateTown(TownParams{seed, size});
     const double generate = since(t0);
@@ -155,6 +161,7 @@ RunResult run(const char* label, float size, uint32_t seed, probes::Placement pl
     opts.quiet = true;
     opts.bounces = bounces;
     opts.keepFloat = keepFloat;
+    opts.device = device;
     const std::clock_t cpu0 = std::clock();
     bake::BakeResult r = bake::bakeWorld(scene, settings, opts);
     const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
@@ -189,7 +196,7 @@ RunResult run(const char* label, float size, uint32_t seed, probes::Placement pl
         report->add(l + ": throughput", s.probes / std::max(1e-9, s.total), "probes/s");
         report->add(l + ": bake CPU", cpu, "s");
     }
-    return RunResult{s.total, cpu, std::move(r.irradiance), std::move(r.bake)};
+    return RunResult{s.total, cpu, std::move(r.irradiance), std::move(r.bake), s};
 }
 
 // The far field (docs/baker.md, "Capture"): the upper-direction energy (basis directions 0..2,
@@ -242,6 +249,43 @@ void farFieldReport(const RunResult& near, const RunResult& far, bench::Report& 
     report.add("far field: CPU time ratio", far.cpuSeconds / std::max(1e-9, near.cpuSeconds), "x");
 }
 
+// `--device both`: the same bake on the CPU and with the GPU path, stage by stage.
+int compareDevices(float size, uint32_t seed, int threads, uint32_t bounces,
+                   bench::Report& report) {
+    gfx::ContextPtr ctx = gfx::createContext({});
+    report.device(fmt::format("CPU (Embree + oneTBB) and {}", gfx::describeDevice(ctx->info)));
+    tools::GpuShading gpu(*ctx);
+    const RunResult c = run("navmesh placement, CPU", size, seed, probes::Placement::Navmesh,
+                            threads, &report, bounces);
+    const RunResult g = run("navmesh placement, GPU", size, seed, probes::Placement::Navmesh,
+                            threads, &report, bounces, false, 0.0f, &gpu);
+    const std::vector<uint8_t> a = probes::serializeBake(c.bake), b = probes::serializeBake(g.bake);
+    size_t differ = a.size() == b.size() ? 0 : std::max(a.size(), b.size());
+    for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) differ += a[i] != b[i];
+    fmt::print("GPU: {} ({} sub-batches, peak {:.1f} MiB of device memory in one)\n",
+               gfx::describeDevice(ctx->info), gpu.subBatches(),
+               double(gpu.peakBytes()) / 1048576.0);
+    fmt::print("{:12s} {:>10s} {:>10s} {:>8s}\n", "stage", "CPU s", "GPU path s", "CPU/GPU");
+    const std::pair<const char*, double bake::BakeStats::*> stages[] = {
+        {"capture", &bake::BakeStats::capture}, {"shadows", &bake::BakeStats::shadows},
+        {"relight", &bake::BakeStats::relight}, {"projection", &bake::BakeStats::projection},
+        {"pack", &bake::BakeStats::pack},       {"total", &bake::BakeStats::total}};
+    for (const auto& [name, field] : stages) {
+        const double x = c.stats.*field, y = g.stats.*field;
+        fmt::print("{:12s} {:10.3f} {:10.3f} {:8.2f}\n", name, x, y, x / std::max(1e-9, y));
+        report.add(fmt::format("{}: CPU", name), x, "s");
+        report.add(fmt::format("{}: GPU path", name), y, "s");
+    }
+    const double rc = c.stats.relight + c.stats.projection,
+                 rg = g.stats.relight + g.stats.projection;
+    fmt::print("relight + projection: CPU {:.3f} s, GPU path {:.3f} s, speed-up {:.2f}\n", rc, rg,
+               rc / std::max(1e-9, rg));
+    fmt::print("file bytes that differ: {} of {}\n", differ, a.size());
+    report.add("relight + projection speed-up", rc / std::max(1e-9, rg), "x");
+    report.add("file bytes that differ", double(differ), "bytes");
+    return differ == 0 ? 0 : 1;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -251,7 +295,7 @@ int main(int argc, char** argv) {
     uint32_t seed = 1;
     int threads = 0;
     uint32_t bounces = bake::kDefaultBounces;
-    std::string only, meridian = bench::meridianBeside(argv[0]);
+    std::string only, device = "cpu", meridian = bench::meridianBeside(argv[0]);
     uint32_t shards = 0;
     bool haveSize = false;
     float captureDistance = 0.0f, farDistance = 1000.0f;
@@ -276,6 +320,8 @@ int main(int argc, char** argv) {
             farDistance = std::strtof(argv[i + 1], nullptr);
         else if (!std::strcmp(argv[i], "--only"))
             only = argv[i + 1];
+        else if (!std::strcmp(argv[i], "--device"))
+            device = argv[i + 1];
         else {
             fmt::print(stderr, "bench_bake: unknown option {}\n", argv[i]);
             return report.finish(2);
@@ -285,6 +331,20 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "bench_bake: --bounces {} is not in [1, {}]\n", bounces,
                    bake::kMaxBounces);
         return report.finish(2);
+    }
+    if (device != "cpu" && device != "gpu" && device != "both") {
+        fmt::print(stderr, "bench_bake: --device {} is not cpu, gpu or both\n", device);
+        return report.finish(2);
+    }
+    if (device == "both")
+        return report.finish(compareDevices(navSize, seed, threads, bounces, report));
+    if (device == "gpu") {
+        gfx::ContextPtr ctx = gfx::createContext({});
+        report.device(gfx::describeDevice(ctx->info));
+        tools::GpuShading gpu(*ctx);
+        run("navmesh placement, GPU", navSize, seed, probes::Placement::Navmesh, threads, &report,
+            bounces, false, 0.0f, &gpu);
+        return report.finish(0);
     }
     if (shards > 0)
         return report.finish(bench::benchShards(report, meridian, shards,

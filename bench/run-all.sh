@@ -65,6 +65,17 @@ else
   echo "run-all: bench_bake --shards 4 failed, see $out/bench_bake_shards.log" >&2
   status=1
 fi
+# Also the GPU bake against the CPU bake (bench_bake --device both: per-stage seconds of both
+# paths, the speed-up of relight + projection, and that the files are the same bytes).
+echo "run-all: bench_bake --device both" >&2
+if "$build/bin/bench_bake" --device both --navmesh-size "$([ "$quick" = 0 ] && echo 120 || echo 40)" \
+    --threads 2 --json >"$out/bench_bake_device.json" 2>"$out/bench_bake_device.log"; then
+  jsons+=("$out/bench_bake_device.json")
+else
+  echo "run-all: bench_bake --device both failed, see $out/bench_bake_device.log" >&2
+  status=1
+  [ -s "$out/bench_bake_device.json" ] && jsons+=("$out/bench_bake_device.json")
+fi
 # Also the cold-cache streaming figures (bench_render --cold: sector reads from the disk).
 if [ -x "$build/bin/bench_render" ]; then
   echo "run-all: bench_render --cold" >&2

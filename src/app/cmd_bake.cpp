@@ -13,6 +13,7 @@
 #include "probes/lights.h"
 #include "scene/navmesh.h"
 #include "scene/scene.h"
+#include "tools/bake_gpu.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -63,6 +64,7 @@ struct BakeOptions {
     std::vector<std::string> walkFrom;  // --walk-from X,Y,Z, repeatable
     std::vector<std::string> lightDirs; // --light-dir X,Y,Z, repeatable, one per --times entry
     std::string lightFile;              // --light-from-file F (docs/sun-and-weather.md)
+    std::string device = "cpu";         // --device cpu|gpu|auto (docs/baker.md, "GPU bake")
     bool quiet = false;
     // Which options were given (CLI11 fills these after parsing).
     bool haveLat = false, haveLon = false, haveTz = false, haveScene = false, haveSize = false,
@@ -185,7 +187,8 @@ struct MemoryEstimate {
     double probes = 0.0;  // per column: placement, irradiance of every probe, sectors, file bytes
     double batches = 0.0; // capture + shade arrays of one batch (kBatchBudgetBytes, baker.cpp)
     double file = 0.0;    // --update: the existing bake in memory and its rewritten bytes
-    double total() const { return world + probes + batches + file; }
+    double gpu = 0.0;     // --device gpu: the host copies of one GPU sub-batch (bake_gpu.h)
+    double total() const { return world + probes + batches + file + gpu; }
 };
 
 std::string gib(double bytes) {
@@ -277,10 +280,11 @@ void checkMemory(const MemoryEstimate& e, double limit, const std::string& what)
         logDebug("{}: estimated peak memory {} (limit {})", what, gib(e.total()), gib(limit));
         return;
     }
-    fail("{}: refused: the estimated peak memory {} (world {}, probes {}, capture batches {}{}) "
+    fail("{}: refused: the estimated peak memory {} (world {}, probes {}, capture batches {}{}{}) "
          "is over the memory limit {} (--memory-limit; the default is half the physical memory)",
          what, gib(e.total()), gib(e.world), gib(e.probes), gib(e.batches),
-         e.file > 0.0 ? fmt::format(", the file {}", gib(e.file)) : "", gib(limit));
+         e.file > 0.0 ? fmt::format(", the file {}", gib(e.file)) : "",
+         e.gpu > 0.0 ? fmt::format(", GPU sub-batch {}", gib(e.gpu)) : "", gib(limit));
 }
 
 // The world the options name, its flattened triangles, ray scene and (when needed) navmesh.
@@ -318,6 +322,30 @@ bake::BakeScene sceneOf(const LoadedWorld& w, const std::vector<probes::BakedLig
     scene.navmesh = w.navmesh.get();
     scene.lightDirection = bake::lightDirections(lights, times, w.world.location);
     return scene;
+}
+
+// --device (docs/baker.md, "GPU bake"): the chosen device, and for the GPU its Vulkan context
+// and the shading device the baker runs the per-time stages on.
+struct BakeDeviceRun {
+    tools::BakeDeviceChoice choice;
+    gfx::ContextPtr ctx;
+    std::unique_ptr<tools::GpuShading> gpu;
+};
+
+tools::BakeDeviceChoice chooseDevice(const BakeOptions& o) {
+    const std::optional<tools::BakeDevice> d = tools::parseBakeDevice(o.device);
+    if (!d) throw CLI::ValidationError("--device", "must be cpu, gpu or auto");
+    tools::BakeDeviceChoice c = tools::chooseBakeDevice(*d);
+    logInfo("{}", c.line);
+    return c;
+}
+
+void openDevice(BakeDeviceRun& dev, bake::BakeRunOptions& run) {
+    if (!dev.choice.gpu) return;
+    dev.ctx = gfx::createContext({});
+    dev.gpu = std::make_unique<tools::GpuShading>(*dev.ctx);
+    logInfo("bake: GPU {}", gfx::describeDevice(dev.ctx->info));
+    run.device = dev.gpu.get();
 }
 
 void applyLocation(const BakeOptions& o, GeoLocation& where) {
@@ -406,9 +434,11 @@ int runUpdate(BakeOptions& o) {
     const vec2 grid(float(existing.grid.sectorsX) * sectorSize,
                     float(existing.grid.sectorsY) * sectorSize);
     const vec2 area = glm::min(vec2(r[2] - r[0], r[3] - r[1]), grid);
-    checkMemory(
-        estimateUpdate(spec, existing.settings, area, double(std::filesystem::file_size(o.update))),
-        limit, fmt::format("bake --update {}", o.update));
+    BakeDeviceRun dev{chooseDevice(o)};
+    MemoryEstimate estimate =
+        estimateUpdate(spec, existing.settings, area, double(std::filesystem::file_size(o.update)));
+    if (dev.choice.gpu) estimate.gpu = double(tools::kGpuHostBytes);
+    checkMemory(estimate, limit, fmt::format("bake --update {}", o.update));
     auto w = loadWorld(spec, existing.settings.placement == probes::Placement::Navmesh,
                        parseSeeds(o.walkFrom));
     // The sun path stays the file's: the other sectors were relit for it.
@@ -420,6 +450,7 @@ int runUpdate(BakeOptions& o) {
     run.threads = o.threads;
     run.quiet = o.quiet;
     run.bounces = o.bounces;
+    openDevice(dev, run);
     bake::Region region{vec2(r[0], r[1]), vec2(r[2], r[3])};
     // An art-directed light stays the file's too.
     bake::BakeStats stats = bake::updateBake(
@@ -462,7 +493,10 @@ int runBake(BakeOptions& o) {
 
     // Bounded memory: refused up front when the estimate is over the budget.
     const double limit = memoryLimitBytes(o.memoryLimit);
-    checkMemory(estimateBake(o.spec, s), limit,
+    BakeDeviceRun dev{chooseDevice(o)};
+    MemoryEstimate estimate = estimateBake(o.spec, s);
+    if (dev.choice.gpu) estimate.gpu = double(tools::kGpuHostBytes);
+    checkMemory(estimate, limit,
                 fmt::format("bake {} {}", o.spec.scene,
                             o.spec.scene == "town" ? fmt::format("{} m", o.spec.size) : ""));
     // One writer at a time (docs/baker.md); a dead writer's temporary file goes.
@@ -479,6 +513,7 @@ int runBake(BakeOptions& o) {
     run.quiet = o.quiet;
     run.bounces = o.bounces;
     run.shard = shard;
+    openDevice(dev, run);
     bake::BakeResult result = bake::bakeWorld(sceneOf(*w, lights, s.times), s, run);
     auto t0 = Clock::now();
     std::vector<uint8_t> bytes = probes::serializeBake(result.bake);
@@ -564,6 +599,10 @@ MERIDIAN_COMMAND(
         cmd.add_option("--light-from-file", o->lightFile,
                        "Art-directed light: a file of lines HOUR X Y Z (the hours are the baked "
                        "times; docs/sun-and-weather.md)");
+        cmd.add_option("--device", o->device,
+                       "Where relight and projection run: cpu, gpu (Vulkan compute) or auto (the "
+                       "GPU when a discrete or integrated one is present)")
+            ->capture_default_str();
         cmd.add_option("--walk-from", o->walkFrom,
                        "X,Y,Z where people walk (repeatable): navmesh placement keeps the regions "
                        "that hold these points instead of the glTF's spawn nodes or the default")

@@ -115,9 +115,11 @@ TileUse planTileUse(const ShadowTiles& tiles, const BatchPlan& plan,
 class ProbeBaker {
   public:
     ProbeBaker(const BakeScene& scene, const BakeSettings& settings,
-               const std::vector<PlacedProbe>& probes, uint32_t bounces, BakeStats& stats)
+               const std::vector<PlacedProbe>& probes, uint32_t bounces, BakeStats& stats,
+               ShadingDevice* device)
         : scene_(scene), settings_(settings), probes_(probes), bounces_(bounces), stats_(stats),
-          cube_(makeCubeLayout(settings.faceResolution)), times_(settings.times.size()) {
+          cube_(makeCubeLayout(settings.faceResolution)), times_(settings.times.size()),
+          device_(device) {
         tpp_ = cube_.texelCount();
         collisionLimit_ = kCollisionBackfaceFraction * 4.0f * kPi;
         lights_.resize(times_);
@@ -166,13 +168,11 @@ class ProbeBaker {
             shadowMaps(bi, sectorPoints(index, probeSector, range.end - range.first));
         stats_.shadows += secondsSince(t0);
 
+        if (device_)
+            shadeOnDevice(probeSector, maps);
+        else
+            shadeOnCpu(probeSector, maps);
         t0 = Clock::now();
-        relightProbes(settings_, bounces_, batch_, probeSector, maps, lights_, shade_, shadeNext_);
-        stats_.relight += secondsSince(t0);
-
-        t0 = Clock::now();
-        projectProbes(settings_, bounces_, cube_, batch_, shade_, shadeNext_, projected_,
-                      projectedSky_);
         for (size_t p = 0; p < list.size(); ++p) {
             for (size_t t = 0; t < times_; ++t)
                 out_.irradiance[index[p] * times_ + t] = projected_[p * times_ + t];
@@ -180,6 +180,28 @@ class ProbeBaker {
         }
         stats_.projection += secondsSince(t0);
         return list.size();
+    }
+
+    // Relight and projection on the CPU.
+    void shadeOnCpu(const std::vector<uint32_t>& probeSector,
+                    const std::vector<std::vector<ShadowMap>>& maps) {
+        auto t0 = Clock::now();
+        relightProbes(settings_, bounces_, batch_, probeSector, maps, lights_, shade_, shadeNext_);
+        stats_.relight += secondsSince(t0);
+        t0 = Clock::now();
+        projectProbes(settings_, bounces_, cube_, batch_, shade_, shadeNext_, projected_,
+                      projectedSky_);
+        stats_.projection += secondsSince(t0);
+    }
+
+    // The per-time relight and projection sums on the device, the rest of the projection here.
+    void shadeOnDevice(const std::vector<uint32_t>& probeSector,
+                       const std::vector<std::vector<ShadowMap>>& maps) {
+        const ShadingJob job{&settings_, bounces_, &cube_, &batch_, &probeSector, &maps, &lights_};
+        device_->relightAndSum(job, sums_, stats_.relight, stats_.projection);
+        const auto t0 = Clock::now();
+        finishProjection(settings_, bounces_, cube_, batch_, sums_, projected_, projectedSky_);
+        stats_.projection += secondsSince(t0);
     }
 
     // The points each sector's shadow maps cover: its probes, their hits and (from 2 bounces on,
@@ -258,14 +280,15 @@ class ProbeBaker {
     std::vector<TileUse> lastUse_;
     ProbeResults out_;
     CaptureBatch batch_;
-    std::vector<float> shade_, shadeNext_;
+    std::vector<float> shade_, shadeNext_, sums_;
     std::vector<ProbeIrradiance> projected_, projectedSky_;
+    ShadingDevice* device_ = nullptr;
 };
 
 ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
                         const std::vector<PlacedProbe>& probes, uint32_t bounces, BakeStats& stats,
-                        bool quiet) {
-    return ProbeBaker(scene, settings, probes, bounces, stats).run(quiet);
+                        const BakeRunOptions& run) {
+    return ProbeBaker(scene, settings, probes, bounces, stats, run.device).run(run.quiet);
 }
 
 template <typename F>
@@ -555,7 +578,7 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
         recordPlacement(placed, secondsSince(t0), stats);
         const Selection sel = selectProbes(scene, settings, bake, placed.probes, run.shard);
 
-        ProbeResults res = bakeProbes(scene, settings, sel.probes, run.bounces, stats, run.quiet);
+        ProbeResults res = bakeProbes(scene, settings, sel.probes, run.bounces, stats, run);
 
         t0 = Clock::now();
         const ColumnIndex columns(bake.grid, int(settings.sectorProbes), placed.probes);
@@ -797,7 +820,7 @@ BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
         PlacementResult placed = placeProbes(scene, settings, bake.grid, &region);
         recordPlacement(placed, secondsSince(t0), stats);
 
-        ProbeResults res = bakeProbes(scene, settings, placed.probes, bounces, stats, run.quiet);
+        ProbeResults res = bakeProbes(scene, settings, placed.probes, bounces, stats, run);
 
         t0 = Clock::now();
         const UpdateView view(bake, region, placed, res);

@@ -37,6 +37,10 @@ using probes::validateSettings;
 
 namespace meridian::bake {
 
+namespace detail {
+class ShadingDevice;
+}
+
 // Direction towards the main light at an hour (unit, world axes). The bake normalizes the light
 // (irradiance 1 on a surface facing it), so only the direction matters. The `meridian bake`
 // command passes core/sun.h mainLight(location, hour).direction.
@@ -82,6 +86,9 @@ struct BakeRunOptions {
     // bakeWorld only: bake the sectors of this shard alone (a partial bake, Bake::shard set);
     // `meridian merge` of all N parts gives the bytes of the full bake.
     std::optional<ShardSpec> shard;
+    // Where the per-time relight and projection run: null for the CPU, else another device
+    // (tools/bake_gpu.h: Vulkan compute). Either gives the same bytes (docs/baker.md, "GPU bake").
+    detail::ShadingDevice* device = nullptr;
 };
 
 // Seconds (wall clock) and work per stage; `toJson` gives the --stats file.

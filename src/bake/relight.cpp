@@ -207,18 +207,19 @@ void relightProbes(const BakeSettings& settings, uint32_t bounces, const Capture
                     float* outNext = &shadeNext[(p * times + t) * tpp];
                     for (uint32_t k = 0; k < hits; ++k) {
                         const vec3 n = batch.normal[base + k];
-                        const float ndotl = glm::dot(n, l);
-                        float e = ambient;
-                        if (ndotl > 0.0f)
-                            e += ndotl * map.visibility(batch.position[base + k], n, ndotl);
-                        out[k] = e;
+                        const float ndotl = shared::bakeDot(n, l);
+                        const float v = ndotl > 0.0f
+                                            ? map.visibility(batch.position[base + k], n, ndotl)
+                                            : 0.0f;
+                        out[k] = shared::bakeShade(ndotl, v, ambient);
                         float en = 0.0f;
                         if (lightNext && batch.next[base + k] == kNextHit) {
                             const vec3 nn = batch.nextNormal[base + k];
-                            const float nl = glm::dot(nn, l);
-                            en = ambient;
-                            if (nl > 0.0f)
-                                en += nl * map.visibility(batch.nextPosition[base + k], nn, nl);
+                            const float nl = shared::bakeDot(nn, l);
+                            const float vn =
+                                nl > 0.0f ? map.visibility(batch.nextPosition[base + k], nn, nl)
+                                          : 0.0f;
+                            en = shared::bakeShade(nl, vn, ambient);
                         }
                         outNext[k] = en;
                     }
@@ -232,15 +233,7 @@ namespace {
 // Real spherical harmonics up to l = 2 (Ramamoorthi and Hanrahan, "An efficient representation
 // for irradiance environment maps", SIGGRAPH 2001, eq. 3), for a unit direction d.
 void shBasis(vec3 d, float y[9]) {
-    y[0] = 0.282095f;
-    y[1] = 0.488603f * d.y;
-    y[2] = 0.488603f * d.z;
-    y[3] = 0.488603f * d.x;
-    y[4] = 1.092548f * d.x * d.y;
-    y[5] = 1.092548f * d.y * d.z;
-    y[6] = 0.315392f * (3.0f * d.z * d.z - 1.0f);
-    y[7] = 1.092548f * d.x * d.z;
-    y[8] = 0.546274f * (d.x * d.x - d.y * d.y);
+    for (int i = 0; i < 9; ++i) y[i] = shared::bakeShBasis(d, i);
 }
 
 // The clamped-cosine kernel's SH coefficients (same paper, eq. 8): irradiance for normal n is
@@ -389,12 +382,11 @@ ProbeIrradiance skySet(const ProbeTerms& pt, uint32_t n) {
     return sk;
 }
 
-// Stage 3: one time's basis values from that time's shading of the hits (s) and of their
-// continuation points (sn).
-ProbeIrradiance projectTime(const ProbeTerms& pt, const std::vector<float>& aw, uint32_t hits,
-                            const float* s, const float* sn, uint32_t n) {
+// Stage 3a: one time's sums over the hits of the shading of the hits (s) and of their
+// continuation points (sn) times the per-hit products (only the parts n bounces need).
+void sumTime(const std::vector<float>& aw, uint32_t hits, const float* s, const float* sn,
+             uint32_t n, float* acc) {
     const bool needF1 = n >= 3, needL2 = n >= 2, needF2 = n >= 4;
-    float acc[kStride] = {};
     for (uint32_t hk = 0; hk < hits; ++hk) {
         const float* src = &aw[size_t(hk) * kStride];
         const float a1 = s[hk], a2 = sn[hk];
@@ -406,6 +398,11 @@ ProbeIrradiance projectTime(const ProbeTerms& pt, const std::vector<float>& aw, 
         if (needF2)
             for (size_t j = 51; j < 78; ++j) acc[j] += a2 * src[j];
     }
+}
+
+// Stage 3b: one time's basis values from its sums.
+ProbeIrradiance finishTime(const ProbeTerms& pt, const float* acc, uint32_t n) {
+    const bool needF1 = n >= 3, needL2 = n >= 2;
     ProbeIrradiance e;
     for (int c = 0; c < 3; ++c)
         for (int b = 0; b < 4; ++b)
@@ -422,34 +419,67 @@ ProbeIrradiance projectTime(const ProbeTerms& pt, const std::vector<float>& aw, 
     return e;
 }
 
+static_assert(kStride == shared::kBakeSumStride, "the GPU sums the same products");
+
+} // namespace
+
+namespace {
+
+// Runs `perTime(p, pt, aw)` for every probe after its time-independent terms and sky set.
+template <typename PerTime>
+void eachProbe(uint32_t bounces, const CubeLayout& cube, const CaptureBatch& batch,
+               std::vector<ProbeIrradiance>& sky, PerTime&& perTime) {
+    const size_t probes = batch.hitCount.size();
+    const size_t tpp = batch.texelsPerProbe;
+    const uint32_t n = std::max(1u, bounces);
+    sky.assign(probes, ProbeIrradiance{});
+    const bool needG = n >= 5; // F_j, S_j = G X_{j-2} from j = 3 (n >= 5)
+    tbb::enumerable_thread_specific<std::vector<float>> scratch;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, probes, 4),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          std::vector<float>& aw = scratch.local();
+                          aw.resize(tpp * kStride);
+                          for (size_t p = r.begin(); p != r.end(); ++p) {
+                              ProbeTerms pt;
+                              gatherProbeTerms(cube, batch, p, needG, aw, pt);
+                              sky[p] = skySet(pt, n);
+                              perTime(p, pt, aw);
+                          }
+                      });
+}
+
 } // namespace
 
 void projectProbes(const BakeSettings& settings, uint32_t bounces, const CubeLayout& cube,
                    const CaptureBatch& batch, const std::vector<float>& shade,
                    const std::vector<float>& shadeNext, std::vector<ProbeIrradiance>& out,
                    std::vector<ProbeIrradiance>& sky) {
-    const size_t probes = batch.hitCount.size();
     const size_t times = settings.times.size();
     const size_t tpp = batch.texelsPerProbe;
     const uint32_t n = std::max(1u, bounces);
-    out.assign(probes * times, ProbeIrradiance{});
-    sky.assign(probes, ProbeIrradiance{});
-    const bool needG = n >= 5; // F_j, S_j = G X_{j-2} from j = 3 (n >= 5)
-    tbb::enumerable_thread_specific<std::vector<float>> scratch;
-    tbb::parallel_for(
-        tbb::blocked_range<size_t>(0, probes, 4), [&](const tbb::blocked_range<size_t>& r) {
-            std::vector<float>& aw = scratch.local();
-            aw.resize(tpp * kStride);
-            for (size_t p = r.begin(); p != r.end(); ++p) {
-                ProbeTerms pt;
-                gatherProbeTerms(cube, batch, p, needG, aw, pt);
-                sky[p] = skySet(pt, n);
-                for (size_t t = 0; t < times; ++t)
-                    out[p * times + t] =
-                        projectTime(pt, aw, batch.hitCount[p], &shade[(p * times + t) * tpp],
-                                    &shadeNext[(p * times + t) * tpp], n);
-            }
-        });
+    out.assign(batch.hitCount.size() * times, ProbeIrradiance{});
+    eachProbe(bounces, cube, batch, sky,
+              [&](size_t p, const ProbeTerms& pt, const std::vector<float>& aw) {
+                  for (size_t t = 0; t < times; ++t) {
+                      float acc[kStride] = {};
+                      sumTime(aw, batch.hitCount[p], &shade[(p * times + t) * tpp],
+                              &shadeNext[(p * times + t) * tpp], n, acc);
+                      out[p * times + t] = finishTime(pt, acc, n);
+                  }
+              });
+}
+
+void finishProjection(const BakeSettings& settings, uint32_t bounces, const CubeLayout& cube,
+                      const CaptureBatch& batch, const std::vector<float>& sums,
+                      std::vector<ProbeIrradiance>& out, std::vector<ProbeIrradiance>& sky) {
+    const size_t times = settings.times.size();
+    const uint32_t n = std::max(1u, bounces);
+    out.assign(batch.hitCount.size() * times, ProbeIrradiance{});
+    eachProbe(bounces, cube, batch, sky,
+              [&](size_t p, const ProbeTerms& pt, const std::vector<float>&) {
+                  for (size_t t = 0; t < times; ++t)
+                      out[p * times + t] = finishTime(pt, &sums[(p * times + t) * kStride], n);
+              });
 }
 
 ivec2 chooseReplacement(ivec2 column, vec3 position, const std::function<bool(ivec2)>& usable,

@@ -6,6 +6,7 @@
 
 #include "bake/baker.h"
 #include "bake/cube.h"
+#include "shaders/shared/bake_relight.h"
 
 #include <array>
 #include <cmath>
@@ -102,47 +103,47 @@ struct ShadowMap {
 // and shadow edges stay where the geometry puts them; a slope-scaled normal offset would have
 // moved them by ~0.3 m at 0.25 m texels (15 % of a street probe's bounce, measured against the
 // Monte Carlo reference). The slope 1 / n.L is clamped at grazing light, where n.L is small and
-// the texel's contribution with it.
-constexpr float kMaxReceiverSlope = 8.0f;
-// Constant offsets (metres) for floating-point noise in the traced depth and curved receivers.
-constexpr float kNormalOffsetMin = 0.01f;
-constexpr float kDepthBias = 0.02f;
+// the texel's contribution with it. The formulas live in shaders/shared/bake_relight.h, which
+// the GPU path compiles as GLSL (docs/baker.md, "GPU bake").
+// (kBakeMaxReceiverSlope, kBakeNormalOffset and kBakeDepthBias there.)
+
+// The map's frame as the shared lookup takes it (depth offset 0).
+inline shared::BakeShadowFrame shadowFrame(const ShadowMap& m) {
+    shared::BakeShadowFrame f;
+    f.light = vec4(m.light, 0.0f);
+    f.axisU = vec4(m.axisU, 0.0f);
+    f.axisV = vec4(m.axisV, 0.0f);
+    f.texel = m.texel;
+    f.invTexel = 1.0f / m.texel;
+    f.top = m.top;
+    f.x0 = float(m.x0);
+    f.y0 = float(m.y0);
+    f.width = m.width;
+    f.height = m.height;
+    f.offset = 0;
+    return f;
+}
 
 inline float ShadowMap::visibility(vec3 p, vec3 n, float ndotl) const {
-    const vec3 q = p + n * kNormalOffsetMin;
-    const float depthQ = top - glm::dot(q, light) - kDepthBias;
-    const float slope = std::min(kMaxReceiverSlope, 1.0f / std::max(ndotl, 1e-4f));
-    // Receiver depth change per texel step along U and V.
-    const float du = glm::dot(n, axisU) * texel * slope;
-    const float dv = glm::dot(n, axisV) * texel * slope;
-    const float inv = 1.0f / texel;
-    const float fx = glm::dot(q, axisU) * inv - 0.5f - float(x0);
-    const float fy = glm::dot(q, axisV) * inv - 0.5f - float(y0);
-    const float x0f = std::floor(fx), y0f = std::floor(fy);
-    const float wx = fx - x0f, wy = fy - y0f;
-    const int xi = int(x0f), yi = int(y0f);
-    // Receiver depth at the four taps: tap (xi + i, yi + j) lies (i - wx, j - wy) texels from q.
-    const float r00 = depthQ - wx * du - wy * dv;
-    const float r10 = r00 + du, r01 = r00 + dv, r11 = r00 + du + dv;
+    const shared::BakeShadowTaps t = shared::bakeShadowTaps(shadowFrame(*this), p, n, ndotl);
+    const int xi = t.xi, yi = t.yi;
     float l00, l10, l01, l11;
     if (xi >= 0 && yi >= 0 && xi + 1 < int(width) && yi + 1 < int(height)) {
         // All four taps inside (the usual case: the map covers every point with a margin).
         const float* d = &depth[size_t(yi) * width + size_t(xi)];
-        l00 = r00 <= d[0] ? 1.0f : 0.0f;
-        l10 = r10 <= d[1] ? 1.0f : 0.0f;
-        l01 = r01 <= d[width] ? 1.0f : 0.0f;
-        l11 = r11 <= d[width + 1] ? 1.0f : 0.0f;
+        l00 = t.r00 <= d[0] ? 1.0f : 0.0f;
+        l10 = t.r10 <= d[1] ? 1.0f : 0.0f;
+        l01 = t.r01 <= d[width] ? 1.0f : 0.0f;
+        l11 = t.r11 <= d[width + 1] ? 1.0f : 0.0f;
     } else {
         auto lit = [&](int x, int y, float r) -> float {
             if (x < 0 || y < 0 || x >= int(width) || y >= int(height)) return 1.0f;
             return r <= depth[size_t(y) * width + size_t(x)] ? 1.0f : 0.0f;
         };
-        l00 = lit(xi, yi, r00), l10 = lit(xi + 1, yi, r10);
-        l01 = lit(xi, yi + 1, r01), l11 = lit(xi + 1, yi + 1, r11);
+        l00 = lit(xi, yi, t.r00), l10 = lit(xi + 1, yi, t.r10);
+        l01 = lit(xi, yi + 1, t.r01), l11 = lit(xi + 1, yi + 1, t.r11);
     }
-    const float a = l00 + wx * (l10 - l00);
-    const float b = l01 + wx * (l11 - l01);
-    return a + wy * (b - a);
+    return shared::bakeShadowBlend(t, l00, l10, l01, l11);
 }
 
 // Builds the map for light direction `light` covering `points` (the hit points and probe
@@ -225,6 +226,36 @@ void projectProbes(const BakeSettings& settings, uint32_t bounces, const CubeLay
                    const CaptureBatch& batch, const std::vector<float>& shade,
                    const std::vector<float>& shadeNext, std::vector<ProbeIrradiance>& out,
                    std::vector<ProbeIrradiance>& sky);
+
+// The projection's time-independent part and its finish, for sums computed elsewhere (the GPU
+// path): `sums[(probe * T + t) * kBakeSumStride + j]` are the per-time sums of the products of
+// every hit (bounce 1 and 2 in the basis and as SH fields: shaders/shared/bake_relight.h); the
+// result is what projectProbes gives from the same sums.
+void finishProjection(const BakeSettings& settings, uint32_t bounces, const CubeLayout& cube,
+                      const CaptureBatch& batch, const std::vector<float>& sums,
+                      std::vector<ProbeIrradiance>& out, std::vector<ProbeIrradiance>& sky);
+
+// Another device for the per-time work of a batch (docs/baker.md, "GPU bake"): the relight of
+// every hit and continuation point with the sector's shadow map, and the projection sums. The
+// CPU stages do the rest (capture, shadow maps, the time-independent terms, packing).
+struct ShadingJob {
+    const BakeSettings* settings = nullptr;
+    uint32_t bounces = 1;
+    const CubeLayout* cube = nullptr;
+    const CaptureBatch* batch = nullptr;
+    const std::vector<uint32_t>* probeSector = nullptr;        // per probe: index into maps
+    const std::vector<std::vector<ShadowMap>>* maps = nullptr; // [sector][time]
+    const std::vector<vec3>* lights = nullptr;                 // per time
+};
+
+class ShadingDevice {
+  public:
+    virtual ~ShadingDevice() = default;
+    // Fills sums (as finishProjection takes them); adds the seconds of the relight (uploads and
+    // shading) and of the projection (sums and their read-back).
+    virtual void relightAndSum(const ShadingJob& job, std::vector<float>& sums,
+                               double& relightSeconds, double& projectionSeconds) = 0;
+};
 
 // Chooses, for each collided probe, the nearest usable neighbour within 2 columns; returns the
 // offset (0, 0) when there is none. `usable(column)` says whether a column holds a baked probe,

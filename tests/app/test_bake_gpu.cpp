@@ -1,0 +1,119 @@
+// The GPU bake gives the CPU bake's bytes (docs/baker.md, "GPU bake"): the town baked with the
+// per-time relight and projection on Vulkan compute (lavapipe here, validation on) equals the CPU
+// bake byte for byte, in many sub-batches (a tiny device budget) and in one, and every unquantized
+// value is the same float. Small settings keep it to seconds.
+#include "bake/baker.h"
+#include "core/sun.h"
+#include "gfx/testing.h"
+#include "scene/navmesh.h"
+#include "scene/raytrace.h"
+#include "scene/scene.h"
+#include "tools/bake_gpu.h"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+
+namespace meridian::tools {
+namespace {
+
+using bake::BakeRunOptions;
+using bake::BakeScene;
+
+struct Town {
+    World world;
+    std::unique_ptr<FlatScene> flat;
+    std::unique_ptr<scene::RayScene> rays;
+    std::unique_ptr<scene::NavMesh> navmesh;
+    BakeScene scene() const {
+        BakeScene s;
+        s.world = &world;
+        s.flat = flat.get();
+        s.rays = rays.get();
+        s.navmesh = navmesh.get();
+        const GeoLocation location = world.location;
+        s.lightDirection = [location](double hour) { return mainLight(location, hour).direction; };
+        return s;
+    }
+};
+
+const Town& town() {
+    static const Town* t = [] {
+        auto* w = new Town;
+        w->world = scene::loadScene(scene::SceneSpec{"town", 60.0f, 1});
+        w->flat = std::make_unique<FlatScene>(flatten(w->world));
+        w->rays = std::make_unique<scene::RayScene>(*w->flat, &w->world);
+        w->navmesh = std::make_unique<scene::NavMesh>(scene::NavMesh::build(w->world));
+        return w;
+    }();
+    return *t;
+}
+
+probes::BakeSettings smallSettings() {
+    probes::BakeSettings s;
+    s.spacing = 4.0f;
+    s.sectorProbes = 4; // several sectors, so several shadow maps per time
+    s.faceResolution = 8;
+    s.times = {7.0f, 12.0f, 18.5f};
+    return s;
+}
+
+size_t differingBytes(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+    size_t n = a.size() == b.size() ? 0 : std::max(a.size(), b.size());
+    for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) n += a[i] != b[i];
+    return n;
+}
+
+size_t differingFloats(const std::vector<bake::ProbeFloat>& a,
+                       const std::vector<bake::ProbeFloat>& b) {
+    size_t n = 0;
+    for (size_t i = 0; i < a.size() && i < b.size(); ++i)
+        for (size_t t = 0; t < a[i].times.size() && t < b[i].times.size(); ++t)
+            n += std::memcmp(&a[i].times[t], &b[i].times[t], sizeof(probes::ProbeIrradiance)) != 0;
+    return n;
+}
+
+class GpuBake : public gfx::testing::GpuTest {};
+
+void expectSameBake(gfx::Context& ctx, const probes::BakeSettings& s, uint32_t bounces,
+                    size_t budget, bool manySubBatches) {
+    BakeRunOptions run;
+    run.threads = 2;
+    run.quiet = true;
+    run.bounces = bounces;
+    run.keepFloat = true;
+    const bake::BakeResult cpu = bake::bakeWorld(town().scene(), s, run);
+    GpuShading gpu(ctx, budget);
+    run.device = &gpu;
+    const bake::BakeResult onGpu = bake::bakeWorld(town().scene(), s, run);
+    const std::string what =
+        fmt::format("bounces {}, ambient {}, budget {} bytes", bounces, s.ambient, budget);
+    ASSERT_GT(cpu.stats.probes, 20u) << what << ": too few probes to mean anything";
+    if (manySubBatches)
+        EXPECT_GT(gpu.subBatches(), cpu.stats.sectors) << what << ": the budget split nothing";
+    EXPECT_LE(gpu.peakBytes(), std::max<size_t>(budget, 1)) << what;
+    const std::vector<uint8_t> a = serializeBake(cpu.bake), b = serializeBake(onGpu.bake);
+    const size_t bytes = differingBytes(a, b),
+                 floats = differingFloats(cpu.irradiance, onGpu.irradiance);
+    std::printf("%s: %zu probes, %zu sub-batches, %zu of %zu file bytes and %zu of %zu probe "
+                "times differ\n",
+                what.c_str(), size_t(cpu.stats.probes), gpu.subBatches(), bytes, a.size(), floats,
+                cpu.irradiance.size() * s.times.size());
+    EXPECT_EQ(bytes, 0u) << what;
+    EXPECT_EQ(floats, 0u) << what;
+}
+
+TEST_F(GpuBake, EqualsTheCpuBakeInManySubBatches) {
+    probes::BakeSettings s = smallSettings();
+    s.ambient = 0.05f; // the ambient term is shaded (and bounced) on the GPU too
+    expectSameBake(ctx(), s, 4, size_t(2) << 20, true);
+}
+
+TEST_F(GpuBake, EqualsTheCpuBakeAtTheDefaultBudget) {
+    expectSameBake(ctx(), smallSettings(), bake::kDefaultBounces, kGpuBatchBudgetBytes, false);
+}
+
+} // namespace
+} // namespace meridian::tools

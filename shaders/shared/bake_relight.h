@@ -127,8 +127,9 @@ SHARED_FN float bakeShBasis(vec3 d, int i) {
     return y;
 }
 
-// The parameters of one GPU relight or projection dispatch (std140 read-only storage block:
-// docs/gfx.md, "every per-frame constant block is a read-only storage buffer").
+// The parameters of one GPU relight or projection dispatch, a std140 read-only storage block
+// (docs/gfx.md, "lavapipe and uniform inlining: every per-frame constant block is a read-only
+// storage buffer").
 struct BakeGpuParams {
     uint hits;      // hits in the dispatch
     uint probes;    // probes in the dispatch

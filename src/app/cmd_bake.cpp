@@ -602,7 +602,8 @@ MERIDIAN_COMMAND(
         cmd.add_option("--device", o->device,
                        "Where relight and projection run: cpu, gpu (Vulkan compute) or auto (the "
                        "GPU when a discrete or integrated one is present)")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
         cmd.add_option("--walk-from", o->walkFrom,
                        "X,Y,Z where people walk (repeatable): navmesh placement keeps the regions "
                        "that hold these points instead of the glTF's spawn nodes or the default")

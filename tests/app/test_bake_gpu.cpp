@@ -1,19 +1,23 @@
 // The GPU bake gives the CPU bake's bytes (docs/baker.md, "GPU bake"): the town baked with the
 // per-time relight and projection on Vulkan compute (lavapipe here, validation on) equals the CPU
 // bake byte for byte, in many sub-batches (a tiny device budget) and in one, and every unquantized
-// value is the same float. Small settings keep it to seconds.
+// value is the same float. Small settings keep it to seconds. `bake --device`: a bad value is a
+// usage error, auto says what it chose, and the GPU path's host copies count in the memory
+// estimate.
 #include "bake/baker.h"
 #include "core/sun.h"
 #include "gfx/testing.h"
 #include "scene/navmesh.h"
 #include "scene/raytrace.h"
 #include "scene/scene.h"
+#include "support/cli.h"
 #include "tools/bake_gpu.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
 #include <memory>
 
 namespace meridian::tools {
@@ -115,6 +119,31 @@ TEST_F(GpuBake, EqualsTheCpuBakeInManySubBatches) {
 
 TEST_F(GpuBake, EqualsTheCpuBakeAtTheDefaultBudget) {
     expectSameBake(ctx(), smallSettings(), bake::kDefaultBounces, kGpuBatchBudgetBytes, false);
+}
+
+TEST(BakeDevice, ChoiceIsPrintedBadValueIsAUsageErrorGpuCountsInTheEstimate) {
+    const std::filesystem::path dir = test::testOutDir("bake_device");
+    const std::string out = (dir / "town.mbake").string();
+    const std::string small = "bake --size 40 --times 12 --face-resolution 8 --bounces 1 ";
+    const test::CommandResult bad = test::runMeridian(small + "--device tpu --out " + out);
+    EXPECT_EQ(bad.exitCode, 2) << bad.output;
+    EXPECT_NE(bad.output.find("--device"), std::string::npos) << bad.output;
+    EXPECT_EQ(test::lineCount(bad.output), 1u) << bad.output;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    // auto names the device it looked at and what it chose (the CPU on lavapipe).
+    const test::CommandResult chosen = test::runMeridian(small + "--device auto --out " + out);
+    EXPECT_EQ(chosen.exitCode, 0) << chosen.output;
+    EXPECT_NE(chosen.output.find("bake: device "), std::string::npos) << chosen.output;
+    EXPECT_NE(chosen.output.find("(auto: "), std::string::npos) << chosen.output;
+    // 200 MiB holds this bake on the CPU (about 52 MiB) but not with the GPU path's 256 MiB of
+    // host copies: refused before any work, naming the term.
+    const test::CommandResult gpu =
+        test::runMeridian(small + "--device gpu --memory-limit 200M --out " + out + ".gpu");
+    EXPECT_EQ(gpu.exitCode, 1) << gpu.output;
+    EXPECT_NE(gpu.output.find("GPU sub-batch 256.0 MiB"), std::string::npos) << gpu.output;
+    EXPECT_FALSE(std::filesystem::exists(out + ".gpu"));
+    EXPECT_EQ(test::runMeridian(small + "--device cpu --memory-limit 200M --out " + out).exitCode,
+              0);
 }
 
 } // namespace

@@ -336,7 +336,11 @@ tools::BakeDeviceChoice chooseDevice(const BakeOptions& o) {
     const std::optional<tools::BakeDevice> d = tools::parseBakeDevice(o.device);
     if (!d) throw CLI::ValidationError("--device", "must be cpu, gpu or auto");
     tools::BakeDeviceChoice c = tools::chooseBakeDevice(*d);
-    logInfo("{}", c.line);
+    // The default (cpu) bakes as before, without a line; gpu and auto say what runs.
+    if (*d == tools::BakeDevice::Cpu)
+        logDebug("{}", c.line);
+    else
+        logInfo("{}", c.line);
     return c;
 }
 

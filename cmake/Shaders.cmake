@@ -1,6 +1,11 @@
 # meridian_shaders(TARGET DIR): compiles every DIR/NAME.STAGE.glsl to
 # ${CMAKE_BINARY_DIR}/shaders/NAME.STAGE.spv with glslc. glslc writes a depfile, so a shader is
 # rebuilt when any header it includes (shaders/shared/*.h) changes.
+#
+# The target is Vulkan 1.2 (SPIR-V 1.5), which a 1.3 device runs unchanged and a 1.2 device with
+# VK_KHR_dynamic_rendering + VK_KHR_synchronization2 accepts too (docs/gfx.md): SPIR-V 1.6
+# (--target-env=vulkan1.2) is 1.3-only and declares compute sizes with LocalSizeId, which needs
+# maintenance4. No shader uses anything of SPIR-V 1.6.
 function(meridian_shaders target dir)
   file(GLOB shaders CONFIGURE_DEPENDS ${dir}/*.glsl)
   set(outputs)
@@ -16,7 +21,7 @@ function(meridian_shaders target dir)
     set(out ${CMAKE_BINARY_DIR}/shaders/${spv})
     add_custom_command(
       OUTPUT ${out}
-      COMMAND Vulkan::glslc --target-env=vulkan1.3 -fshader-stage=${stage} -O -g
+      COMMAND Vulkan::glslc --target-env=vulkan1.2 -fshader-stage=${stage} -O -g
               -I ${dir} -MD -MF ${out}.d -o ${out} ${src}
       DEPENDS ${src}
       DEPFILE ${out}.d

@@ -28,11 +28,6 @@ std::string hourRole(const probes::Bake& bake, double hour);
 void reportLightOverDay(HtmlReport& r, const probes::Bake& bake,
                         const std::vector<const WeatherPreset*>& weathers, DaySky& sky);
 
-// `meridian report --bake BAKE --weather WEATHER --out PAGE` with its defaults (cmd_report.cpp),
-// for the viewer's "write report" button; returns a line saying what was written.
-std::string writeBakeReport(const std::string& bake, const std::string& weather,
-                            const std::string& page);
-
 // The false-colour top-down map of the baked irradiance: one picture per baked hour and basis
 // direction (luminance of the stored value, de-normalized for `weather` at that hour when given),
 // one logarithmic colour scale for all, the sector borders drawn. Pictures go to dir/maps/.

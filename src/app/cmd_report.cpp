@@ -122,14 +122,18 @@ int runReport(const ReportOptions& o) {
     std::vector<const WeatherPreset*> weathers;
     for (const WeatherPreset& p : presets) weathers.push_back(&p);
     gfx::ContextPtr ctx = gfx::createContext({.validation = o.validation});
+    // "step K of N" lines: the viewer's report button shows them as its progress.
+    logInfo("report: step 1 of 5: the light over the day");
     {
         DaySky sky(*ctx);
         reportLightOverDay(r, b, weathers, sky);
     }
+    logInfo("report: step 2 of 5: the irradiance maps");
     reportIrradianceMaps(r, b, scratch.path, o.weathers.empty() ? nullptr : &presets.front());
 
     auto renderer =
         runtime::Renderer::create(*ctx, world, std::make_unique<runtime::MemorySectorSource>(bake));
+    logInfo("report: step 3 of 5: the views with and without GI");
     std::vector<GiView> views;
     for (auto [label, request] : giRequests(*world)) {
         request.weather = evaluate(presets.front(), request.hour, b.location);
@@ -147,11 +151,13 @@ int runReport(const ReportOptions& o) {
              gfx::validationMessageCount(*ctx));
     reportGiDifference(r, views, scratch.path);
 
+    logInfo("report: step 4 of 5: the Monte Carlo check");
     const FlatScene flat = flatten(*world);
     const scene::RayScene rays(flat, world.get());
     const bake::BakeScene scene{world.get(), &flat, &rays, nullptr, {}};
     const nlohmann::json accuracy =
         reportAccuracy(r, b, scene, {.probes = o.mcProbes, .samples = o.mcSamples});
+    logInfo("report: step 5 of 5: stages and memory, writing the page");
     reportStagesAndMemory(r, b, fs::file_size(o.bake), stats, *renderer);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -173,19 +179,6 @@ int runReport(const ReportOptions& o) {
 }
 
 } // namespace
-
-std::string writeBakeReport(const std::string& bake, const std::string& weather,
-                            const std::string& page) {
-    ReportOptions o;
-    o.bake = bake;
-    o.weathers = {weather};
-    o.out = page;
-    const auto t0 = std::chrono::steady_clock::now();
-    runReport(o);
-    return fmt::format(
-        "wrote {} ({} under {}) in {:.1f} s", page, bake, weather,
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-}
 
 MERIDIAN_COMMAND(
     report, "One self-contained HTML page that explains a bake's light", [](CLI::App& cmd) {

@@ -12,7 +12,9 @@
 #endif
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <sstream>
 
 namespace meridian::app {
 
@@ -44,7 +46,34 @@ struct ViewCliOptions {
     std::string fogFroxels = "160x90x64";
     std::vector<std::string> resizeAt;
     std::string memoryLimit; // "" = half the physical memory
+    std::string reportArgs;  // more options of the report button's `meridian report`
+    std::string cursor;
+    std::vector<int> writeReportAt;
+    std::string probePlot;
 };
+
+// The report button's command line: this very executable's `report` command, so the page is the
+// one `meridian report` writes (docs/viewer.md).
+std::vector<std::string> reportCommand(const std::string& extra, const std::string& bake,
+                                       const std::string& weather, const std::string& page) {
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (ec) fail("view: cannot find the meridian executable (/proc/self/exe): {}", ec.message());
+    std::vector<std::string> argv = {self.string(), "report", "--bake", bake,
+                                     "--weather",   weather,  "--out",  page};
+    std::istringstream words(extra);
+    for (std::string w; words >> w;) argv.push_back(w);
+    return argv;
+}
+
+std::pair<float, float> parseCursor(const std::string& text) {
+    float x = 0.0f, y = 0.0f;
+    char comma = 0, rest = 0;
+    std::istringstream in(text);
+    if (!(in >> x >> comma >> y) || comma != ',' || (in >> rest) || x < 0.0f || y < 0.0f)
+        throw CLI::ValidationError("--cursor", "'" + text + "' is not X,Y (window pixels)");
+    return {x, y};
+}
 
 void parseExtent(const std::string& text, const char* option, uint32_t* w, uint32_t* h) {
     const auto [a, b] = parseExtent2(text, option, 8192);
@@ -74,7 +103,17 @@ int runView(const ViewCliOptions& o, bool sceneGiven) {
     v.irradianceOverlay = o.irradianceOverlay;
     v.renderdocDir = o.renderdoc;
     v.renderdocCaptureAt = o.renderdocCaptureAt;
-    v.writeReport = writeBakeReport; // app: the viewer may not include it (module matrix)
+    // app: the viewer may not include the report (module matrix); it runs this command line.
+    v.reportCommand = [extra = o.reportArgs](const std::string& bake, const std::string& weather,
+                                             const std::string& page) {
+        return reportCommand(extra, bake, weather, page);
+    };
+    if (!o.cursor.empty()) v.cursor = parseCursor(o.cursor);
+    v.writeReportAt = o.writeReportAt;
+    v.probePlot = o.probePlot;
+    if (!o.probePlot.empty() && o.frames <= 0)
+        throw CLI::ValidationError("--probe-plot", "needs --frames N (the plot of frame N)");
+    checkOutputFile(o.probePlot, "--probe-plot");
     v.shadowMapSize = o.shadowMapSize;
     parseExtent3(o.fogFroxels, "--fog-froxels", 512, v.fogWidth, v.fogHeight, v.fogSlices);
     for (const std::string& r : o.resizeAt) {
@@ -168,6 +207,17 @@ MERIDIAN_COMMAND(
                      "Enable the Vulkan validation layer; any message is an error");
         cmd.add_option("--simulate-device-loss", o->deviceLossAt,
                        "Test hook: act as if the device was lost before frame N");
+        cmd.add_option("--report-args", o->reportArgs,
+                       "More options for the report button's `meridian report` (e.g. "
+                       "\"--mc-samples 4096\")");
+        cmd.add_option("--cursor", o->cursor,
+                       "Test hook: X,Y window pixels where the mouse is on every frame");
+        cmd.add_option("--write-report-at", o->writeReportAt,
+                       "Test hook: press the report button before frame N (repeatable)")
+            ->check(CLI::Range(0, 1000000));
+        cmd.add_option("--probe-plot", o->probePlot,
+                       "With --frames: write the last frame's plot of the probe under the "
+                       "cursor as JSON");
         cmd.add_option("--resize-at", o->resizeAt,
                        "Test hook: FRAME:WIDTHxHEIGHT resizes the window before that frame");
         return [o, scene] { return runView(*o, scene->count() > 0); };

@@ -46,23 +46,62 @@ bool hasDeviceExtension(VkPhysicalDevice device, const char* name) {
     return false;
 }
 
+// The features queried and enabled. Dynamic rendering and synchronization2 are core in Vulkan
+// 1.3 and the KHR extensions VK_KHR_dynamic_rendering / VK_KHR_synchronization2 on a 1.2 device
+// (docs/gfx.md, "Vulkan 1.2 + extensions"): their own feature structures (valid on both, unlike
+// VkPhysicalDeviceVulkan13Features on a 1.2 device) carry them.
 struct FeatureChain {
     VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     VkPhysicalDeviceVulkan11Features f11{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_FEATURES};
     VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
-    VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+    VkPhysicalDeviceDynamicRenderingFeatures rendering{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DYNAMIC_RENDERING_FEATURES};
+    VkPhysicalDeviceSynchronization2Features sync2{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SYNCHRONIZATION_2_FEATURES};
     FeatureChain() { link(); }
     FeatureChain(const FeatureChain& other)
-        : f2(other.f2), f11(other.f11), f12(other.f12), f13(other.f13) {
+        : f2(other.f2), f11(other.f11), f12(other.f12), rendering(other.rendering),
+          sync2(other.sync2) {
         link();
     }
     void link() {
         f2.pNext = &f11;
         f11.pNext = &f12;
-        f12.pNext = &f13;
-        f13.pNext = nullptr;
+        f12.pNext = &rendering;
+        rendering.pNext = &sync2;
+        sync2.pNext = nullptr;
     }
 };
+
+// What a device below Vulkan 1.3 must offer as extensions instead (the two the renderer uses
+// from 1.3; the entry points are aliased in useKhrEntryPoints).
+constexpr const char* kKhrFor13[] = {VK_KHR_DYNAMIC_RENDERING_EXTENSION_NAME,
+                                     VK_KHR_SYNCHRONIZATION_2_EXTENSION_NAME};
+
+// Why a device below 1.3 cannot stand in for it ("" when it can: 1.2 with both extensions).
+std::string below13(VkPhysicalDevice device, uint32_t apiVersion) {
+    const std::string version = fmt::format("Vulkan {}.{}", VK_API_VERSION_MAJOR(apiVersion),
+                                            VK_API_VERSION_MINOR(apiVersion));
+    if (apiVersion < VK_API_VERSION_1_2) return version + " (1.3, or 1.2 with extensions, needed)";
+    for (const char* e : kKhrFor13)
+        if (!hasDeviceExtension(device, e)) return fmt::format("{} without {}", version, e);
+    return "";
+}
+
+// On a 1.2 device the core 1.3 names volk loaded are null: they take the KHR extensions' entry
+// points, which have the same signatures and semantics (the extensions were promoted unchanged),
+// so the renderer calls vkCmdBeginRendering, vkCmdPipelineBarrier2, ... either way.
+void useKhrEntryPoints() {
+    vkCmdBeginRendering = vkCmdBeginRenderingKHR;
+    vkCmdEndRendering = vkCmdEndRenderingKHR;
+    vkCmdPipelineBarrier2 = vkCmdPipelineBarrier2KHR;
+    vkCmdWriteTimestamp2 = vkCmdWriteTimestamp2KHR;
+    vkQueueSubmit2 = vkQueueSubmit2KHR;
+    if (!vkCmdBeginRendering || !vkCmdEndRendering || !vkCmdPipelineBarrier2 ||
+        !vkCmdWriteTimestamp2 || !vkQueueSubmit2)
+        fail("gfx: the device offers VK_KHR_dynamic_rendering and VK_KHR_synchronization2 but "
+             "not all of their entry points");
+}
 
 DeviceInfo describePhysicalDevice(VkPhysicalDevice device) {
     DeviceInfo info;
@@ -99,22 +138,20 @@ DeviceInfo describePhysicalDevice(VkPhysicalDevice device) {
         }
     }
 
+    // Below 1.3 the feature structures may only be chained when the extensions are there.
+    if (info.apiVersion < VK_API_VERSION_1_3) info.unsuitable = below13(device, info.apiVersion);
     FeatureChain features;
-    vkGetPhysicalDeviceFeatures2(device, &features.f2);
-    if (info.apiVersion < VK_API_VERSION_1_3)
-        info.unsuitable =
-            fmt::format("Vulkan {}.{} (1.3 needed)", VK_API_VERSION_MAJOR(info.apiVersion),
-                        VK_API_VERSION_MINOR(info.apiVersion));
-    else if (!features.f13.dynamicRendering)
-        info.unsuitable = "no dynamicRendering";
-    else if (!features.f13.synchronization2)
-        info.unsuitable = "no synchronization2";
-    else if (!features.f13.maintenance4)
-        info.unsuitable = "no maintenance4";
-    else if (!hasDeviceExtension(device, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME))
-        info.unsuitable = "no VK_KHR_push_descriptor";
-    else if (info.queueFamily == ~0u)
-        info.unsuitable = "no queue family with graphics, compute and timestamps";
+    if (info.unsuitable.empty()) {
+        vkGetPhysicalDeviceFeatures2(device, &features.f2);
+        if (!features.rendering.dynamicRendering)
+            info.unsuitable = "no dynamicRendering";
+        else if (!features.sync2.synchronization2)
+            info.unsuitable = "no synchronization2";
+        else if (!hasDeviceExtension(device, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME))
+            info.unsuitable = "no VK_KHR_push_descriptor";
+        else if (info.queueFamily == ~0u)
+            info.unsuitable = "no queue family with graphics, compute and timestamps";
+    }
     info.suitable = info.unsuitable.empty();
     return info;
 }
@@ -251,6 +288,51 @@ std::string forcedDevice(const ContextDesc& desc) {
     return env ? env : "";
 }
 
+// Required features, then what a deferred renderer uses where the device has it (lavapipe has
+// all of these; docs/design.md, "Dependencies").
+FeatureChain featuresToEnable(VkPhysicalDevice device) {
+    FeatureChain supported;
+    vkGetPhysicalDeviceFeatures2(device, &supported.f2);
+    FeatureChain enable;
+    enable.rendering.dynamicRendering = VK_TRUE;
+    enable.sync2.synchronization2 = VK_TRUE;
+    const VkPhysicalDeviceFeatures& s = supported.f2.features;
+    VkPhysicalDeviceFeatures& e = enable.f2.features;
+    e.geometryShader = s.geometryShader;
+    e.imageCubeArray = s.imageCubeArray;
+    e.independentBlend = s.independentBlend;
+    e.depthClamp = s.depthClamp;
+    e.depthBiasClamp = s.depthBiasClamp;
+    e.fillModeNonSolid = s.fillModeNonSolid;
+    e.largePoints = s.largePoints;
+    e.samplerAnisotropy = s.samplerAnisotropy;
+    e.multiDrawIndirect = s.multiDrawIndirect;
+    e.drawIndirectFirstInstance = s.drawIndirectFirstInstance;
+    e.fragmentStoresAndAtomics = s.fragmentStoresAndAtomics;
+    e.vertexPipelineStoresAndAtomics = s.vertexPipelineStoresAndAtomics;
+    e.shaderStorageImageWriteWithoutFormat = s.shaderStorageImageWriteWithoutFormat;
+    e.shaderStorageImageReadWithoutFormat = s.shaderStorageImageReadWithoutFormat;
+    e.shaderImageGatherExtended = s.shaderImageGatherExtended;
+    e.shaderClipDistance = s.shaderClipDistance;
+    e.shaderInt16 = s.shaderInt16;
+    e.shaderInt64 = s.shaderInt64;
+    e.textureCompressionBC = s.textureCompressionBC;
+    enable.f11.shaderDrawParameters = supported.f11.shaderDrawParameters;
+    enable.f11.storageBuffer16BitAccess = supported.f11.storageBuffer16BitAccess;
+    enable.f12.scalarBlockLayout = supported.f12.scalarBlockLayout;
+    enable.f12.hostQueryReset = supported.f12.hostQueryReset;
+    enable.f12.timelineSemaphore = supported.f12.timelineSemaphore;
+    enable.f12.shaderFloat16 = supported.f12.shaderFloat16;
+    enable.f12.shaderInt8 = supported.f12.shaderInt8;
+    enable.f12.storageBuffer8BitAccess = supported.f12.storageBuffer8BitAccess;
+    enable.f12.samplerFilterMinmax = supported.f12.samplerFilterMinmax;
+    enable.f12.drawIndirectCount = supported.f12.drawIndirectCount;
+    enable.f12.separateDepthStencilLayouts = supported.f12.separateDepthStencilLayouts;
+    enable.f12.uniformBufferStandardLayout = supported.f12.uniformBufferStandardLayout;
+
+    return enable;
+}
+
 } // namespace
 
 const char* deviceTypeName(VkPhysicalDeviceType type) {
@@ -381,48 +463,7 @@ ContextPtr createContext(const ContextDesc& desc) {
     vkGetPhysicalDeviceProperties(ctx->physicalDevice, &ctx->properties);
     ctx->timestampPeriodNs = ctx->properties.limits.timestampPeriod;
 
-    // Required features, then what a deferred renderer uses where the device has it (lavapipe
-    // has all of these; docs/design.md, "Dependencies").
-    FeatureChain supported;
-    vkGetPhysicalDeviceFeatures2(ctx->physicalDevice, &supported.f2);
-    FeatureChain enable;
-    enable.f13.dynamicRendering = VK_TRUE;
-    enable.f13.synchronization2 = VK_TRUE;
-    enable.f13.maintenance4 = VK_TRUE; // glslc's SPIR-V 1.6 uses LocalSizeId
-    const VkPhysicalDeviceFeatures& s = supported.f2.features;
-    VkPhysicalDeviceFeatures& e = enable.f2.features;
-    e.geometryShader = s.geometryShader;
-    e.imageCubeArray = s.imageCubeArray;
-    e.independentBlend = s.independentBlend;
-    e.depthClamp = s.depthClamp;
-    e.depthBiasClamp = s.depthBiasClamp;
-    e.fillModeNonSolid = s.fillModeNonSolid;
-    e.largePoints = s.largePoints;
-    e.samplerAnisotropy = s.samplerAnisotropy;
-    e.multiDrawIndirect = s.multiDrawIndirect;
-    e.drawIndirectFirstInstance = s.drawIndirectFirstInstance;
-    e.fragmentStoresAndAtomics = s.fragmentStoresAndAtomics;
-    e.vertexPipelineStoresAndAtomics = s.vertexPipelineStoresAndAtomics;
-    e.shaderStorageImageWriteWithoutFormat = s.shaderStorageImageWriteWithoutFormat;
-    e.shaderStorageImageReadWithoutFormat = s.shaderStorageImageReadWithoutFormat;
-    e.shaderImageGatherExtended = s.shaderImageGatherExtended;
-    e.shaderClipDistance = s.shaderClipDistance;
-    e.shaderInt16 = s.shaderInt16;
-    e.shaderInt64 = s.shaderInt64;
-    e.textureCompressionBC = s.textureCompressionBC;
-    enable.f11.shaderDrawParameters = supported.f11.shaderDrawParameters;
-    enable.f11.storageBuffer16BitAccess = supported.f11.storageBuffer16BitAccess;
-    enable.f12.scalarBlockLayout = supported.f12.scalarBlockLayout;
-    enable.f12.hostQueryReset = supported.f12.hostQueryReset;
-    enable.f12.timelineSemaphore = supported.f12.timelineSemaphore;
-    enable.f12.shaderFloat16 = supported.f12.shaderFloat16;
-    enable.f12.shaderInt8 = supported.f12.shaderInt8;
-    enable.f12.storageBuffer8BitAccess = supported.f12.storageBuffer8BitAccess;
-    enable.f12.samplerFilterMinmax = supported.f12.samplerFilterMinmax;
-    enable.f12.drawIndirectCount = supported.f12.drawIndirectCount;
-    enable.f12.separateDepthStencilLayouts = supported.f12.separateDepthStencilLayouts;
-    enable.f12.uniformBufferStandardLayout = supported.f12.uniformBufferStandardLayout;
-
+    const FeatureChain enable = featuresToEnable(ctx->physicalDevice);
     ctx->features = enable.f2.features;
 
     float priority = 1.0f;
@@ -430,16 +471,26 @@ ContextPtr createContext(const ContextDesc& desc) {
     queueInfo.queueFamilyIndex = ctx->queueFamily;
     queueInfo.queueCount = 1;
     queueInfo.pQueuePriorities = &priority;
-    const char* extensions[] = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME,
-                                VK_KHR_SWAPCHAIN_EXTENSION_NAME};
+    // A 1.2 device also enables the KHR extensions of the 1.3 parts the renderer uses.
+    const bool khr13 = ctx->info.apiVersion < VK_API_VERSION_1_3;
+    std::vector<const char*> extensions = {VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME};
+    if (present) extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+    if (khr13) extensions.insert(extensions.end(), std::begin(kKhrFor13), std::end(kKhrFor13));
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     info.pNext = &enable.f2;
     info.queueCreateInfoCount = 1;
     info.pQueueCreateInfos = &queueInfo;
-    info.enabledExtensionCount = present ? 2 : 1;
-    info.ppEnabledExtensionNames = extensions;
+    info.enabledExtensionCount = uint32_t(extensions.size());
+    info.ppEnabledExtensionNames = extensions.data();
     VK_CHECK(vkCreateDevice(ctx->physicalDevice, &info, nullptr, &ctx->device));
     volkLoadDevice(ctx->device);
+    if (khr13) {
+        useKhrEntryPoints();
+        logInfo("gfx: {} offers Vulkan {}.{}: using VK_KHR_dynamic_rendering and "
+                "VK_KHR_synchronization2 in place of 1.3",
+                ctx->info.name, VK_API_VERSION_MAJOR(ctx->info.apiVersion),
+                VK_API_VERSION_MINOR(ctx->info.apiVersion));
+    }
     vkGetDeviceQueue(ctx->device, ctx->queueFamily, 0, &ctx->queue);
 
     VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};

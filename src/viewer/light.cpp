@@ -4,6 +4,9 @@
 #include "viewer/viewer_internal.h"
 
 #include "core/colour.h"
+#include "core/file.h"
+
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <array>
@@ -76,32 +79,57 @@ void Viewer::irradianceLegend() {
     }
 }
 
-void Viewer::probePlot() {
-    const probes::Bake& b = *source_->bake();
-    const probes::Sector& sec = b.sectors[size_t(picked_->sector)];
+ProbePlot probePlotData(const runtime::Renderer& r, const probes::Bake& b,
+                        const probes::ProbeLocation& probe, const WeatherPreset& preset) {
+    const probes::Sector& sec = b.sectors[size_t(probe.sector)];
     const uint32_t n = b.settings.sectorProbes;
-    // The stored value of every baked hour, de-normalized by that hour's main light under the
-    // weather shown: what the renderer would light with at exactly that hour.
-    std::array<std::vector<float>, 4> lum;
-    float top = 0.0f;
+    ProbePlot plot{probe, preset.name, {}, {}};
     for (uint32_t t = 0; t < b.timeCount(); ++t) {
-        const vec3 L = probeLightAt(*gpu_.renderer, b.location, preset_, b.settings.times[t]);
+        const float hour = b.settings.times[t];
+        const vec3 L = probeLightAt(r, b.location, preset, hour);
         const probes::ProbeIrradiance e =
-            probes::decodeProbe(sec, n, picked_->probe.x, picked_->probe.y, t);
-        for (size_t i = 0; i < 4; ++i) {
-            lum[i].push_back(luminance(e.basis[i] * L));
-            top = std::max(top, lum[i].back());
-        }
+            probes::decodeProbe(sec, n, probe.probe.x, probe.probe.y, t);
+        plot.hours.push_back(hour);
+        for (size_t i = 0; i < 4; ++i) plot.luminance[i].push_back(luminance(e.basis[i] * L));
     }
-    ImGui::Text("baked hours %.1f .. %.1f under %s (luminance, light units):",
-                b.settings.times.front(), b.settings.times.back(), preset_.name.c_str());
+    return plot;
+}
+
+void Viewer::probePlot() {
+    plot_ = probePlotData(*gpu_.renderer, *source_->bake(), *picked_, preset_);
+    float top = 0.0f;
+    for (const std::vector<float>& l : plot_->luminance)
+        top = std::max(top, *std::max_element(l.begin(), l.end()));
+    ImGui::Text("baked hours %.1f .. %.1f under %s (luminance, light units):", plot_->hours.front(),
+                plot_->hours.back(), preset_.name.c_str());
     for (size_t i = 0; i < 4; ++i) {
+        const std::vector<float>& l = plot_->luminance[i];
         const std::string label = fmt::format("b{}", i);
-        const std::string over =
-            fmt::format("max {:.3g}", *std::max_element(lum[i].begin(), lum[i].end()));
-        ImGui::PlotLines(label.c_str(), lum[i].data(), int(lum[i].size()), 0, over.c_str(), 0.0f,
+        const std::string over = fmt::format("max {:.3g}", *std::max_element(l.begin(), l.end()));
+        ImGui::PlotLines(label.c_str(), l.data(), int(l.size()), 0, over.c_str(), 0.0f,
                          std::max(top, 1e-6f), ImVec2(0, 36));
     }
+}
+
+void Viewer::writeProbePlot() {
+    if (o_.probePlot.empty()) return;
+    if (!plot_)
+        fail("view: --probe-plot {}: no probe was under the cursor on the last frame",
+             o_.probePlot);
+    const ProbePlot& p = *plot_;
+    std::string series;
+    for (size_t i = 0; i < 4; ++i)
+        series += fmt::format("{}[{}]", i ? ", " : "", fmt::join(p.luminance[i], ", "));
+    const vec3 x = p.probe.position;
+    writeFileAtomic(o_.probePlot,
+                    fmt::format("{{\"column\": [{}, {}], \"sector\": [{}, {}], \"index\": [{}, "
+                                "{}], \"position\": [{}, {}, {}], \"weather\": \"{}\", "
+                                "\"hours\": [{}], \"luminance\": [{}]}}\n",
+                                p.probe.column.x, p.probe.column.y, p.probe.sectorIndex.x,
+                                p.probe.sectorIndex.y, p.probe.probe.x, p.probe.probe.y, x.x, x.y,
+                                x.z, p.weather, fmt::join(p.hours, ", "), series));
+    logInfo("view: wrote the plot of probe column ({}, {}) to {}", p.probe.column.x,
+            p.probe.column.y, o_.probePlot);
 }
 
 bool Viewer::wantCapture(int frame) {
@@ -140,29 +168,6 @@ void Viewer::finishCapture() {
     logInfo("view: {}", captureMessage_);
 }
 
-void Viewer::writeReport() {
-    if (!o_.writeReport) {
-        reportMessage_ = "this viewer cannot write reports";
-    } else if (o_.bake.empty()) {
-        reportMessage_ = "the bake is in memory only (no --bake file): nothing to report on";
-    } else {
-        const std::string page =
-            std::filesystem::path(o_.bake).replace_extension(".report.html").string();
-        try {
-            // The weather shown: the --weather argument (a name or a file) or a preset's name.
-            const std::string& shown = weatherNames_[size_t(weatherIndex_)];
-            const std::string weather = loadWeather(o_.weather).name == shown ? o_.weather : shown;
-            reportMessage_ = o_.writeReport(o_.bake, weather, page);
-            if (source_->edits() > 0)
-                reportMessage_ +=
-                    fmt::format(" (of the file: {} rebaked sector(s) unsaved)", source_->edits());
-        } catch (const std::exception& e) {
-            reportMessage_ = fmt::format("report failed: {}", e.what());
-        }
-    }
-    logInfo("view: {}", reportMessage_);
-}
-
 void Viewer::startLightTools() {
     if (o_.irradianceOverlay >= 0) {
         showIrradiance_ = true;
@@ -187,9 +192,18 @@ void Viewer::irradianceUi() {
 
 void Viewer::reportAndCaptureUi() {
     if (ImGui::CollapsingHeader("Report and capture", ImGuiTreeNodeFlags_DefaultOpen)) {
+        ImGui::BeginDisabled(report_ != nullptr); // one report at a time
         if (ImGui::Button("write report")) writeReport();
+        ImGui::EndDisabled();
         ImGui::SameLine();
         ImGui::TextWrapped("the page of `meridian report` for the bake file");
+        if (report_) {
+            const ReportJob::Progress p = report_->progress();
+            ImGui::ProgressBar(
+                p.fraction, ImVec2(-1, 0),
+                fmt::format("{:.0f} %, {:.0f} s", 100 * p.fraction, p.seconds).c_str());
+            ImGui::TextWrapped("%s", p.lastLine.c_str());
+        }
         if (!reportMessage_.empty()) ImGui::TextWrapped("%s", reportMessage_.c_str());
         ImGui::TextWrapped("F12: RenderDoc capture of the next frame (%s)",
                            renderdoc_ ? "on" : "off: --renderdoc DIR");

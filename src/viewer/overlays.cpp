@@ -112,6 +112,7 @@ void Viewer::drawOverlays(const View& view) {
             }
     }
     picked_.reset();
+    plot_.reset(); // the panel plots the probe picked below, if any
     if (!showProbes_) return;
     const ImVec2 mouse = ImGui::GetIO().MousePos;
     float bestW = 1e30f;

@@ -202,6 +202,7 @@ int Viewer::run() {
                     fail("view: simulated VK_ERROR_DEVICE_LOST before frame {}", frame);
                 }
                 if (gpu_.imgui) updateCamera(dt);
+                lightToolHooks(frame);
                 const bool lastFrame = o_.frames > 0 && frame == o_.frames - 1;
                 if (wantCapture(frame)) startCapture();
                 const bool presented = renderOneFrame(lastFrame && !o_.screenshot.empty());
@@ -218,6 +219,8 @@ int Viewer::run() {
                 createGpu();
             }
         }
+        writeProbePlot();
+        finishReport();
         if (o_.validation && gpu_.ctx && gfx::validationMessageCount(*gpu_.ctx) != 0) {
             logWarn("view: the validation layer reported {} message(s)",
                     gfx::validationMessageCount(*gpu_.ctx));
@@ -226,6 +229,7 @@ int Viewer::run() {
         logInfo("view: {} frames, {} device loss(es), {} rebakes ({} changed)", frame,
                 deviceLosses_, rebakesDone_, rebakesChanged_);
     } catch (...) {
+        report_.reset(); // waits for the child: the page is written whole or not at all
         worker_.reset();
         destroyGpu(gpu_);
         ImGui_ImplGlfw_Shutdown();

@@ -39,13 +39,20 @@ struct ViewerOptions {
     // says how to turn it on). Test hook: capture frame N as if F12 were pressed before it.
     std::string renderdocDir;
     int renderdocCaptureAt = -1;
-    // The panel's "write report" button: writes the report page for `bake` under `weather` (a
-    // preset name or file) to `page` and returns
-    // a line that says what was written (app: `meridian report`, which the viewer may not
-    // include, cmake/module-matrix.txt); empty: the button says it is unavailable.
-    std::function<std::string(const std::string& bake, const std::string& weather,
-                              const std::string& page)>
-        writeReport;
+    // The panel's "write report" button: the command line that writes the report page for
+    // `bake` under `weather` (a preset name or file) to `page` (argv[0] an executable's path;
+    // app: `meridian report`, which the viewer may not include, cmake/module-matrix.txt). The
+    // viewer runs it as a child process in the background, one at a time; empty: the button
+    // says it is unavailable.
+    std::function<std::vector<std::string>(const std::string& bake, const std::string& weather,
+                                           const std::string& page)>
+        reportCommand;
+    // Test hooks for the light tools: the cursor (ImGui's mouse position) at X,Y pixels of the
+    // window on every frame; the report button pressed before each of these frames; and, with
+    // --frames, the last frame's plot of the probe under the cursor written to this JSON file.
+    std::optional<std::pair<float, float>> cursor;
+    std::vector<int> writeReportAt;
+    std::string probePlot;
     // The renderer's fixed-size resources (as `render --shadow-map-size / --fog-froxels`).
     uint32_t shadowMapSize = 1024;                           // texels per side of each cascade
     uint32_t fogWidth = 160, fogHeight = 90, fogSlices = 64; // the fog's froxel volume

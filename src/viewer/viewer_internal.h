@@ -31,8 +31,10 @@
 #include <cstring>
 
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace meridian::viewer::detail {
@@ -126,6 +128,48 @@ LogScale irradianceScale(const runtime::Renderer& r, const probes::Bake& b,
 // A false colour (core/false_colour.h viridis) as an ImGui colour.
 ImU32 falseColour(double t, int alpha = 255);
 
+// The "write report" button's job (report_job.cpp): the report's command line run as a child
+// process, its output read on a thread; the render thread only polls progress(). Destroying it
+// waits for the child.
+class ReportJob {
+  public:
+    explicit ReportJob(std::vector<std::string> argv); // throws Error when it cannot start
+    ~ReportJob();
+    ReportJob(const ReportJob&) = delete;
+    ReportJob& operator=(const ReportJob&) = delete;
+    struct Progress {
+        bool running = true;
+        int exitCode = -1;     // when finished
+        float fraction = 0.0f; // of the report's steps done ("step K of N" lines)
+        std::string lastLine;  // the child's last line of output
+        double seconds = 0.0;  // so far, or in all when finished
+    };
+    Progress progress() const;
+
+  private:
+    void readOutput(int fd);
+    Clock::time_point start_;
+    int pid_ = -1;
+    mutable std::mutex mutex_;
+    std::optional<int> exitCode_;
+    float fraction_ = 0.0f;
+    std::string lastLine_;
+    double seconds_ = 0.0;
+    std::thread thread_;
+};
+
+// The probe under the cursor over the day (light.cpp): what its plot draws.
+struct ProbePlot {
+    probes::ProbeLocation probe;
+    std::string weather;
+    std::vector<float> hours;                    // the bake's baked hours
+    std::array<std::vector<float>, 4> luminance; // per basis direction, one value per hour
+};
+// The luminance of each basis value at every baked hour, de-normalized by that hour's main light
+// under `preset` (what the renderer lights with at exactly that hour).
+ProbePlot probePlotData(const runtime::Renderer& r, const probes::Bake& b,
+                        const probes::ProbeLocation& probe, const WeatherPreset& preset);
+
 // Panel helpers (panel.cpp).
 std::string cameraString(const render::Camera& c);
 ImVec4 irradianceSwatch(vec3 e);
@@ -168,8 +212,16 @@ class Viewer {
     void startLightTools();
     void irradianceUi();
     void reportAndCaptureUi();
-    // The "write report" button: the page for the current bake (o_.writeReport).
+    // The "write report" button: starts the page for the current bake (o_.reportCommand) in
+    // the background unless one is being written; pollReport() takes a finished one's result.
     void writeReport();
+    void pollReport();
+    // The test hooks of the light tools, before each frame: the cursor where --cursor puts it,
+    // the report button pressed at --write-report-at; and the last frame's plot (--probe-plot).
+    void lightToolHooks(int frame);
+    void writeProbePlot();
+    // At exit: waits for a report being written (it finishes; the page is never left half).
+    void finishReport();
 
     ViewerOptions o_;
     GLFWwindow* window_ = nullptr;
@@ -218,6 +270,10 @@ class Viewer {
     int captures_ = 0;
     std::string captureMessage_;
     std::string reportMessage_;
+    std::unique_ptr<ReportJob> report_;
+    std::string reportPage_;
+    int reportFrames_ = 0;          // frames presented while the report was written
+    std::optional<ProbePlot> plot_; // the last frame's plot of the probe under the cursor
 };
 
 } // namespace meridian::viewer::detail

@@ -216,6 +216,9 @@ bool Viewer::renderOneFrame(bool screenshot) {
 
     ImGui_ImplVulkan_NewFrame();
     ImGui_ImplGlfw_NewFrame();
+    // Test hook (--cursor): ImGui's mouse where the GLFW backend would put the cursor's position;
+    // picking and the panel read it from there as they do for a real mouse.
+    if (o_.cursor) ImGui::GetIO().MousePos = ImVec2(o_.cursor->first, o_.cursor->second);
     ImGui::NewFrame();
     if (showUi_) {
         drawOverlays(view);

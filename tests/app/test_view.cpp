@@ -1,14 +1,18 @@
 // `meridian view` (docs/viewer.md): the windowed viewer under Xvfb, and its background rebake
 // worker without a window.
 #include "bake/baker.h"
+#include "core/colour.h"
 #include "core/false_colour.h"
+#include "core/file.h"
 #include "core/image.h"
+#include "render/camera.h"
 #include "scene/scene.h"
 #include "support/cli.h"
 #include "tools/rebake.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <map>
@@ -220,6 +224,157 @@ TEST_F(ViewCli, RenderDocWithoutTheLibraryIsAClearError) {
         << r.output;
 }
 
+// The pixel (right of the panel) of a baked probe that no nearer probe overlaps: the probe the
+// viewer picks with the cursor there. The projection is the camera's own (render/camera.h), as
+// the frame and the overlay use it.
+std::optional<std::pair<vec2, ivec2>> probePixel(const probes::Bake& b, const std::string& camera,
+                                                 vec2 size) {
+    const render::Camera cam = render::parseCamera(camera);
+    const mat4 viewProj = cam.projection(size.x / size.y) * cam.view();
+    struct Seen {
+        vec2 pixel;
+        float w;
+        ivec2 column;
+    };
+    std::vector<Seen> seen;
+    const uint32_t n = b.settings.sectorProbes;
+    for (const probes::Sector& s : b.sectors)
+        for (uint32_t v = 0; v < n; ++v)
+            for (uint32_t u = 0; u < n; ++u) {
+                const probes::ProbeInfo& p = s.probes[v * n + u];
+                if (p.state != probes::ProbeState::Baked) continue;
+                const ivec2 column = s.index * int(n) + ivec2(int(u), int(v));
+                const vec4 c = viewProj * vec4(probes::columnPosition(b, column, p.z), 1.0f);
+                if (c.w < 0.05f) continue;
+                seen.push_back({(vec2(c) / c.w * 0.5f + 0.5f) * size, c.w, column});
+            }
+    std::sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& c) { return a.w < c.w; });
+    for (size_t i = 0; i < seen.size(); ++i) {
+        const vec2 q = seen[i].pixel;
+        if (q.x < 420 || q.x > size.x - 30 || q.y < 40 || q.y > size.y - 40) continue;
+        bool covered = false; // a nearer probe's disc (at most 12 + 4 px) reaches this pixel
+        for (size_t k = 0; k < i && !covered; ++k) covered = glm::length(seen[k].pixel - q) < 24;
+        if (!covered) return std::make_pair(q, seen[i].column);
+    }
+    return std::nullopt;
+}
+
+// The probe under the cursor over the day: the cursor hook puts the mouse on a probe; the
+// viewer's plot (written with --probe-plot, the very series ImGui::PlotLines draws) holds, per
+// basis direction and baked hour, the luminance `meridian probe --all --weather` gives for that
+// probe, de-normalized by app::dayLight rather than the renderer's lightingFor.
+TEST_F(ViewCli, ProbePlotUnderTheCursorEqualsMeridianProbe) {
+    ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
+    const probes::Bake b = probes::readBake(bakeFile());
+    const auto target = probePixel(b, kCamera, vec2(640, 400));
+    ASSERT_TRUE(target.has_value()) << "no probe right of the panel";
+    const fs::path plotFile = testOutDir("view_cli") / "probe_plot.json";
+    fs::remove(plotFile);
+    CommandResult v = runView(fmt::format(
+        "--bake {} --time 10 --weather overcast --camera {} --resolution 640x400 --frames 2 "
+        "--validation --cursor {:.1f},{:.1f} --probe-plot {}",
+        bakeFile().string(), kCamera, target->first.x, target->first.y, plotFile.string()));
+    ASSERT_EQ(v.exitCode, 0) << v.output;
+    const nlohmann::json plot = nlohmann::json::parse(readTextFile(plotFile));
+    EXPECT_EQ(plot["column"][0].get<int>(), target->second.x) << plot.dump();
+    EXPECT_EQ(plot["column"][1].get<int>(), target->second.y) << plot.dump();
+    EXPECT_EQ(plot["weather"], "overcast");
+    ASSERT_EQ(plot["hours"].size(), b.timeCount());
+
+    CommandResult p = runMeridian(fmt::format("probe --bake {} --all --format json --weather "
+                                              "overcast",
+                                              bakeFile().string()),
+                                  false);
+    ASSERT_EQ(p.exitCode, 0) << p.output;
+    const nlohmann::json all = nlohmann::json::parse(p.output);
+    const nlohmann::json* record = nullptr;
+    for (const nlohmann::json& r : all["probes"])
+        if (r["column"] == plot["column"]) record = &r;
+    ASSERT_NE(record, nullptr) << "probe column " << plot["column"].dump() << " not in --all";
+    float lo = 1e30f, hi = 0.0f;
+    for (uint32_t t = 0; t < b.timeCount(); ++t) {
+        const std::string hour = fmt::format("{:g}", b.settings.times[t]);
+        EXPECT_FLOAT_EQ(plot["hours"][t].get<float>(), b.settings.times[t]);
+        for (size_t i = 0; i < 4; ++i) {
+            const nlohmann::json& e = (*record)["irradiance_weather"][hour][i];
+            const float expected =
+                luminance(vec3(e[0].get<float>(), e[1].get<float>(), e[2].get<float>()));
+            const float plotted = plot["luminance"][i][t].get<float>();
+            EXPECT_NEAR(plotted, expected, 1e-4f * std::max(1.0f, expected))
+                << "basis " << i << " at " << hour << " h";
+            lo = std::min(lo, plotted);
+            hi = std::max(hi, plotted);
+        }
+    }
+    // A plot of something: the values change over the day (night and noon differ).
+    EXPECT_GT(hi, 0.0f);
+    EXPECT_GT(hi, 2.0f * lo);
+}
+
+// The report button (pressed twice by the hook) writes the page in the background: the viewer
+// keeps presenting frames meanwhile, refuses a second report while one runs, and the page is the
+// whole of `meridian report`'s (every section, every picture embedded, nothing left beside it).
+// A version-1 weather keeps the report to seconds: its sky needs no sky pass per quarter hour
+// (docs/report.md), which takes most of a minute on lavapipe.
+TEST_F(ViewCli, ReportButtonWritesThePageInTheBackground) {
+    ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
+    const fs::path page = fs::path(bakeFile()).replace_extension(".report.html");
+    fs::remove(page);
+    CommandResult v = runView(fmt::format(
+        "--bake {} --time 10 --weather {} --camera {} --resolution 320x200 --frames 12 "
+        "--validation --write-report-at 1 --write-report-at 3 "
+        "--report-args \"--resolution 64x36 --mc-probes 2 --mc-samples 32\"",
+        bakeFile().string(), (testDataDir() / "weather" / "clear_v1.json").string(), kCamera));
+    ASSERT_EQ(v.exitCode, 0) << v.output;
+    EXPECT_NE(v.output.find("in the background"), std::string::npos) << v.output;
+    EXPECT_NE(v.output.find("a report is already being written"), std::string::npos) << v.output;
+    EXPECT_NE(v.output.find("step 4 of 5"), std::string::npos) << v.output; // the child's log
+    const size_t wrote = v.output.find("view: wrote " + page.string());
+    ASSERT_NE(wrote, std::string::npos) << v.output;
+    int meanwhile = -1;
+    const size_t paren = v.output.find(" (", wrote);
+    ASSERT_NE(paren, std::string::npos);
+    std::sscanf(v.output.c_str() + paren, " (%d frames presented meanwhile)", &meanwhile);
+    EXPECT_GE(meanwhile, 2) << "the viewer froze while the report was written";
+
+    ASSERT_TRUE(fs::exists(page));
+    const std::string html = readTextFile(page);
+    EXPECT_EQ(html.rfind("</html>"), html.find_last_not_of(" \n") - 6) << "the page is cut short";
+    for (const char* section :
+         {"The light over the day", "Baked irradiance, top down", "What the probes add",
+          "How right is the light", "Bake stages and memory"})
+        EXPECT_NE(html.find(section), std::string::npos) << section;
+    size_t images = 0;
+    for (size_t at = html.find("<img"); at != std::string::npos; at = html.find("<img", at + 1))
+        images += html.compare(html.find("src=\"", at) + 5, 22, "data:image/png;base64,") == 0;
+    EXPECT_EQ(images, 4 * size_t(probes::readBake(bakeFile()).timeCount()) +
+                          2); // the maps, the 2 GI differences
+    for (const auto& e : fs::directory_iterator(page.parent_path()))
+        EXPECT_EQ(e.path().filename().string().find(".town.report.html."), std::string::npos)
+            << "scratch left: " << e.path();
+}
+
+// F12 (the hook presses it before frame 1) with --renderdoc: a real capture of that frame, its
+// offscreen passes, overlays and panel, through RenderDoc's in-application API (the library is a
+// declared test dependency, scripts/install-deps.sh).
+TEST_F(ViewCli, F12CapturesAFrameThroughRenderDoc) {
+    ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
+    const fs::path dir = testOutDir("view_cli") / "captures";
+    fs::remove_all(dir);
+    CommandResult r = runView(
+        fmt::format("--bake {} --time 10 --camera {} --resolution 160x120 --frames 3 --renderdoc "
+                    "{} --renderdoc-capture-at 1",
+                    bakeFile().string(), kCamera, dir.string()));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const fs::path rdc = dir / "view-0001.rdc";
+    EXPECT_NE(r.output.find("captured " + rdc.string()), std::string::npos) << r.output;
+    ASSERT_TRUE(fs::exists(rdc)) << r.output;
+    EXPECT_GT(fs::file_size(rdc), 100u * 1024u);
+    const std::vector<uint8_t> bytes = readFile(rdc);
+    EXPECT_EQ(std::string(bytes.begin(), bytes.begin() + 4), "RDOC");
+    EXPECT_FALSE(fs::exists(dir / "view-0002.rdc")) << "one frame, one capture";
+}
+
 TEST_F(ViewCli, BadInputsAreErrors) {
     ASSERT_EQ(bakeExit_, 0) << *bakeOutput_;
     CommandResult r = runMeridian("view --bake /nonexistent.mbake --frames 1");
@@ -228,6 +383,16 @@ TEST_F(ViewCli, BadInputsAreErrors) {
     r = runMeridian(fmt::format("view --bake {} --screenshot x.png", bakeFile().string()));
     EXPECT_EQ(r.exitCode, 2) << r.output;
     EXPECT_NE(r.output.find("--frames"), std::string::npos) << r.output;
+    // The light tools' hooks: checked before any window opens.
+    r = runMeridian(fmt::format("view --bake {} --probe-plot p.json", bakeFile().string()));
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_NE(r.output.find("--frames"), std::string::npos) << r.output;
+    for (const char* cursor : {"5", "nan,5", "3,-1", "1,2,3"}) {
+        r = runMeridian(
+            fmt::format("view --bake {} --frames 1 --cursor {}", bakeFile().string(), cursor));
+        EXPECT_EQ(r.exitCode, 2) << cursor << ": " << r.output;
+        EXPECT_NE(r.output.find("--cursor"), std::string::npos) << r.output;
+    }
 }
 
 // ---- The rebake worker, without a window ----

@@ -46,9 +46,9 @@ bool hasDeviceExtension(VkPhysicalDevice device, const char* name) {
     return false;
 }
 
-// The features queried and enabled. Dynamic rendering and synchronization2 are core in Vulkan
-// 1.3 and the KHR extensions VK_KHR_dynamic_rendering / VK_KHR_synchronization2 on a 1.2 device
-// (docs/gfx.md, "Vulkan 1.2 + extensions"): their own feature structures (valid on both, unlike
+// The features queried and enabled. Dynamic rendering, synchronization2 and maintenance4 are
+// core in Vulkan 1.3 and the KHR extensions of the same names on a 1.2 device (docs/gfx.md,
+// "Vulkan 1.2 + extensions"): their own feature structures (valid on both, unlike
 // VkPhysicalDeviceVulkan13Features on a 1.2 device) carry them.
 struct FeatureChain {
     VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
@@ -58,10 +58,12 @@ struct FeatureChain {
         VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DYNAMIC_RENDERING_FEATURES};
     VkPhysicalDeviceSynchronization2Features sync2{
         VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SYNCHRONIZATION_2_FEATURES};
+    VkPhysicalDeviceMaintenance4Features maintenance4{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_4_FEATURES};
     FeatureChain() { link(); }
     FeatureChain(const FeatureChain& other)
         : f2(other.f2), f11(other.f11), f12(other.f12), rendering(other.rendering),
-          sync2(other.sync2) {
+          sync2(other.sync2), maintenance4(other.maintenance4) {
         link();
     }
     void link() {
@@ -69,14 +71,18 @@ struct FeatureChain {
         f11.pNext = &f12;
         f12.pNext = &rendering;
         rendering.pNext = &sync2;
-        sync2.pNext = nullptr;
+        sync2.pNext = &maintenance4;
+        maintenance4.pNext = nullptr;
     }
 };
 
-// What a device below Vulkan 1.3 must offer as extensions instead (the two the renderer uses
-// from 1.3; the entry points are aliased in useKhrEntryPoints).
+// What a device below Vulkan 1.3 must offer as extensions instead: the three parts of 1.3 the
+// renderer uses (the entry points of the first two are aliased in useKhrEntryPoints;
+// maintenance4 is for its relaxed shader interface matching: a fullscreen vertex shader's output
+// that a fragment shader does not read, which the validation layer flags without it).
 constexpr const char* kKhrFor13[] = {VK_KHR_DYNAMIC_RENDERING_EXTENSION_NAME,
-                                     VK_KHR_SYNCHRONIZATION_2_EXTENSION_NAME};
+                                     VK_KHR_SYNCHRONIZATION_2_EXTENSION_NAME,
+                                     VK_KHR_MAINTENANCE_4_EXTENSION_NAME};
 
 // Why a device below 1.3 cannot stand in for it ("" when it can: 1.2 with both extensions).
 std::string below13(VkPhysicalDevice device, uint32_t apiVersion) {
@@ -147,6 +153,8 @@ DeviceInfo describePhysicalDevice(VkPhysicalDevice device) {
             info.unsuitable = "no dynamicRendering";
         else if (!features.sync2.synchronization2)
             info.unsuitable = "no synchronization2";
+        else if (!features.maintenance4.maintenance4)
+            info.unsuitable = "no maintenance4";
         else if (!hasDeviceExtension(device, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME))
             info.unsuitable = "no VK_KHR_push_descriptor";
         else if (info.queueFamily == ~0u)
@@ -296,6 +304,7 @@ FeatureChain featuresToEnable(VkPhysicalDevice device) {
     FeatureChain enable;
     enable.rendering.dynamicRendering = VK_TRUE;
     enable.sync2.synchronization2 = VK_TRUE;
+    enable.maintenance4.maintenance4 = VK_TRUE;
     const VkPhysicalDeviceFeatures& s = supported.f2.features;
     VkPhysicalDeviceFeatures& e = enable.f2.features;
     e.geometryShader = s.geometryShader;
@@ -486,8 +495,8 @@ ContextPtr createContext(const ContextDesc& desc) {
     volkLoadDevice(ctx->device);
     if (khr13) {
         useKhrEntryPoints();
-        logInfo("gfx: {} offers Vulkan {}.{}: using VK_KHR_dynamic_rendering and "
-                "VK_KHR_synchronization2 in place of 1.3",
+        logInfo("gfx: {} offers Vulkan {}.{}: using VK_KHR_dynamic_rendering, "
+                "VK_KHR_synchronization2 and VK_KHR_maintenance4 in place of 1.3",
                 ctx->info.name, VK_API_VERSION_MAJOR(ctx->info.apiVersion),
                 VK_API_VERSION_MINOR(ctx->info.apiVersion));
     }

@@ -7,10 +7,10 @@
 // Device choice (never "the first one"): MERIDIAN_DEVICE (or ContextDesc::device) names a
 // substring of the device name to force one; otherwise the best suitable device by type
 // (discrete > integrated > virtual > CPU, so Mesa lavapipe only when there is no GPU), then by
-// device-local memory. Suitable: Vulkan 1.3 (or 1.2 with VK_KHR_dynamic_rendering and
-// VK_KHR_synchronization2, whose entry points then stand in for the core ones: docs/gfx.md),
-// dynamicRendering, synchronization2, VK_KHR_push_descriptor, a queue family with graphics +
-// compute + timestamps.
+// device-local memory. Suitable: Vulkan 1.3 (or 1.2 with VK_KHR_dynamic_rendering,
+// VK_KHR_synchronization2 and VK_KHR_maintenance4, whose entry points then stand in for the core
+// ones: docs/gfx.md), dynamicRendering, synchronization2, maintenance4, VK_KHR_push_descriptor,
+// a queue family with graphics + compute + timestamps.
 #pragma once
 
 #include "gfx/memory.h"

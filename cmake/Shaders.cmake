@@ -3,9 +3,9 @@
 # rebuilt when any header it includes (shaders/shared/*.h) changes.
 #
 # The target is Vulkan 1.2 (SPIR-V 1.5), which a 1.3 device runs unchanged and a 1.2 device with
-# the KHR extensions of the renderer's 1.3 parts accepts too (docs/gfx.md, "Vulkan 1.2 +
-# extensions"): SPIR-V 1.6 (what --target-env=vulkan1.3 emits) is 1.3-only. No shader uses
-# anything of 1.6.
+# the KHR extensions of the renderer's 1.3 parts accepts too (docs/gfx.md,
+# "Vulkan 1.2 + extensions"): SPIR-V 1.6 (what --target-env=vulkan1.3 emits) is 1.3-only. No
+# shader uses anything of 1.6.
 function(meridian_shaders target dir)
   file(GLOB shaders CONFIGURE_DEPENDS ${dir}/*.glsl)
   set(outputs)

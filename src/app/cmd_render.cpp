@@ -129,7 +129,7 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     } catch (const Error& e) {
         if (!capture) throw;
         // RenderDoc's layer sits between the program and the driver and may offer less than the
-        // driver does (Debian's RenderDoc 1.24 on lavapipe reports Vulkan 1.2: docs/renderer.md).
+        // driver does (RenderDoc 1.24 reports lavapipe as Vulkan 1.2: docs/renderer.md).
         fail("renderdoc: with RenderDoc's capture layer active, {}", e.what());
     }
     auto renderer = runtime::Renderer::create(*ctx, world, std::move(source), settings);

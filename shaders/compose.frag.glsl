@@ -11,8 +11,9 @@
 // docs/rain.md): combined = combined (1 - rain.a) + rain.rgb.
 // With the physically based sky (L.terms.w = 1, docs/sky.md) the background is the sky-view
 // LUTs of the sun and the night light times their irradiances, the sun's limb-darkened disc
-// through the transmittance LUT, under the overcast layer (cover c: (1 - c) clear + c overcast),
-// plus the night-sky floor.
+// and the moon's sunlit face through the transmittance LUT, under the overcast layer (cover c: (1 -
+// c) clear + c overcast), plus the night-sky floor. A surface beyond the fog's range is seen
+// through the aerial-perspective volume's air first (aerialPerspective), then the fog's.
 #version 460
 #include "shared/atmosphere.h"
 #include "shared/fog.h"
@@ -31,14 +32,14 @@ layout(set = 0, binding = 3) uniform sampler2D gPosition;
 layout(std140, set = 0, binding = 4) readonly buffer LightingBlock {
     LightingConstants L;
 };
-layout(set = 0, binding = 5) uniform sampler2D ssao; // r = AO (render/ssao_pass.h)
-layout(set = 0, binding = 6) uniform sampler2D ssr;  // rgb reflected radiance, a reflectance
+layout(set = 0, binding = 5) uniform sampler2D ssao;      // r = AO (render/ssao_pass.h)
+layout(set = 0, binding = 6) uniform sampler2D ssr;       // rgb reflected radiance, a reflectance
 layout(set = 0, binding = 7) uniform sampler3D fogVolume; // render/fog_pass.h FogPass::integrated
 layout(std140, set = 0, binding = 8) readonly buffer FogBlock {
     FogConstants F;
 };
-layout(set = 0, binding = 9) uniform sampler2D rainLayer; // premultiplied rgb, a coverage
-layout(set = 0, binding = 10) uniform sampler2D skyViewSun;   // render/sky_pass.h
+layout(set = 0, binding = 9) uniform sampler2D rainLayer;   // premultiplied rgb, a coverage
+layout(set = 0, binding = 10) uniform sampler2D skyViewSun; // render/sky_pass.h
 layout(set = 0, binding = 11) uniform sampler2D skyViewNight;
 layout(set = 0, binding = 12) uniform sampler2D transmittanceLut;
 layout(std140, set = 0, binding = 13) readonly buffer SunBlock {
@@ -47,14 +48,24 @@ layout(std140, set = 0, binding = 13) readonly buffer SunBlock {
 layout(std140, set = 0, binding = 14) readonly buffer NightBlock {
     AtmosphereConstants N;
 };
+layout(set = 0, binding = 15) uniform sampler3D aerialVolume; // render/sky_pass.h
+
+// A surface's radiance through the air beyond the fog's range, from the aerial-perspective
+// volume at the surface's view depth (docs/sky.md "Aerial perspective"); the fog's volume then
+// carries it to the camera. Within the range the air is the fog's.
+vec3 aerialPerspective(vec3 c, float viewDepth) {
+    if (L.terms.w < 0.5 || S.aerial.z < 0.5 || viewDepth <= S.view.w) return c;
+    vec2 w = atmosphereAerialCoord(viewDepth, S.view.w, S.aerial.x * 1000.0, S.aerial.y);
+    return atmosphereAerialApply(c, textureLod(aerialVolume, vec3(inUv, w.x), 0.0), w.y);
+}
 
 // The physically based sky's radiance along the unit world direction d.
 vec3 physicalSky(vec3 d) {
     float r = S.radii.x + S.camera.w;
     vec3 s = S.sunDirection.xyz;
-    vec3 clear = atmosphereSampleSkyView(skyViewSun, S, r, d, s) * S.sunIrradiance.rgb +
-                 atmosphereSampleSkyView(skyViewNight, N, r, d, N.sunDirection.xyz) *
-                     N.sunIrradiance.rgb;
+    vec3 clear =
+        atmosphereSampleSkyView(skyViewSun, S, r, d, s) * S.sunIrradiance.rgb +
+        atmosphereSampleSkyView(skyViewNight, N, r, d, N.sunDirection.xyz) * N.sunIrradiance.rgb;
     // The sun's disc, limb-darkened, seen through the atmosphere (nothing below the horizon).
     float angle = acos(clamp(dot(d, s), -1.0, 1.0));
     if (angle < S.radii.w) {
@@ -62,6 +73,10 @@ vec3 physicalSky(vec3 d) {
         clear += S.sunIrradiance.rgb * T * atmosphereLimbDarkening(angle, S.radii.w) *
                  atmosphereSunDiscRadiance(S.radii.w);
     }
+    // The moon's disc: its sunlit face (the phase from the sun's and the moon's true positions),
+    // uniformly bright, seen through the same atmosphere (docs/sky.md "The moon").
+    if (S.moon.w > 0.0 && atmosphereMoonLit(d, S.moon.xyz, s, S.moon.w) > 0.0)
+        clear += S.moonRadiance.rgb * atmosphereSampleTransmittance(transmittanceLut, S, r, d.z);
     float cover = S.cloud.x;
     return (1.0 - cover) * clear + cover * S.overcast.rgb + S.skyFloor.rgb;
 }
@@ -73,9 +88,8 @@ vec4 overRain(vec3 c, ivec2 px) {
 
 // The fog between the camera and view depth `viewDepth` at this pixel: the one fetch.
 vec4 fogTexel(float viewDepth) {
-    return textureLod(fogVolume,
-                      fogVolumeCoord(inUv, viewDepth, F.camera.w, F.forward.w, float(F.grid.z)),
-                      0.0);
+    return textureLod(
+        fogVolume, fogVolumeCoord(inUv, viewDepth, F.camera.w, F.forward.w, float(F.grid.z)), 0.0);
 }
 
 void main() {
@@ -88,8 +102,9 @@ void main() {
         outLit = vec4(c, 1.0);
         vec4 reflection = texelFetch(ssr, px, 0);
         c = mix(c, reflection.rgb, reflection.a);
-        outFog = fogTexel(fogViewDepth(position.xyz, F.camera.xyz, F.forward.xyz));
-        outCombined = overRain(fogApply(c, outFog), px);
+        float viewDepth = fogViewDepth(position.xyz, F.camera.xyz, F.forward.xyz);
+        outFog = fogTexel(viewDepth);
+        outCombined = overRain(fogApply(aerialPerspective(c, viewDepth), outFog), px);
         return;
     }
     vec2 ndc = inUv * 2.0 - 1.0;

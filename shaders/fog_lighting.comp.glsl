@@ -24,6 +24,22 @@ layout(std140, set = 0, binding = 4) readonly buffer FogBlock {
 layout(std430, set = 0, binding = 5) readonly buffer LightBlock {
     FogLight lights[];
 };
+// The sky pass's multiple-scattering LUT (render/sky_pass.h; a 1 x 1 stand-in when unbound).
+layout(set = 0, binding = 6) uniform sampler2D multiScatterLut;
+
+// The light reaching p already scattered in the air, as isotropic radiance (docs/fog.md "Air"):
+// Psi_ms at p's altitude for each light's cos(zenith) times its irradiance at the top (Hillaire
+// 2020, equation 11), under the overcast layer as the sky is (docs/sky.md "Clouds"). The planet's
+// curvature is nil over the froxel range, so cos(zenith) is the light's world z.
+vec3 airMultiScatter(vec3 p) {
+    if (F.airSun.w < 0.5) return F.ambient.rgb;
+    AtmosphereConstants a;
+    a.radii = vec4(F.airSunMs.w, F.airNight.w, 0.0, 0.0);
+    float h = max(p.z, 0.0) * 0.001;
+    return atmosphereSampleMultiScatter(multiScatterLut, a, h, F.airSun.z) * F.airSunMs.rgb +
+           atmosphereSampleMultiScatter(multiScatterLut, a, h, F.airNight.z) * F.airNightMs.rgb +
+           F.airSkyMs.rgb;
+}
 
 // One hardware 2 x 2 comparison tap of the first cascade that holds p: the froxels are far
 // larger than a shadow texel, and the jitter and temporal blend filter the rest.
@@ -62,8 +78,8 @@ void cullLights() {
     if (c < 8u) {
         vec2 uv = vec2(float((c & 1u) != 0u ? hi.x : lo.x) / float(F.grid.x),
                        float((c & 2u) != 0u ? hi.y : lo.y) / float(F.grid.y));
-        float z = fogSliceDepth(float((c & 4u) != 0u ? hi.z : lo.z) / float(F.grid.z),
-                                F.camera.w, F.forward.w);
+        float z = fogSliceDepth(float((c & 4u) != 0u ? hi.z : lo.z) / float(F.grid.z), F.camera.w,
+                                F.forward.w);
         tileCorners[c] = fogPointAtDepth(F.camera.xyz, F.forward.xyz,
                                          fogRayDirection(F.invViewProj, F.camera.xyz, uv), z);
     }
@@ -89,8 +105,8 @@ void main() {
     if (any(greaterThanEqual(id, F.grid.xyz))) return;
     vec3 v = fogRayDirection(F.invViewProj, F.camera.xyz, fogFroxelUv(id, F.grid.xyz));
     float t = (float(id.z) + F.noise.z) / float(F.grid.z);
-    vec3 p = fogPointAtDepth(F.camera.xyz, F.forward.xyz, v,
-                             fogSliceDepth(t, F.camera.w, F.forward.w));
+    vec3 p =
+        fogPointAtDepth(F.camera.xyz, F.forward.xyz, v, fogSliceDepth(t, F.camera.w, F.forward.w));
     float rho = imageLoad(densityIn, id).r;
     float g = F.absorption.w;
 
@@ -114,12 +130,12 @@ void main() {
         }
     }
     // The atmosphere's air, the same medium (docs/fog.md "Air"): lit by the main light through
-    // the same shadow and by the sky, with its own phase functions; the point lights are left
-    // to the fog (the air scatters 10^-5 of them per metre).
+    // the same shadow and by its multiple scattering, with its own phase functions; the point
+    // lights are left to the fog (the air scatters 10^-5 of them per metre).
     vec3 air = vec3(0.0);
     if (F.airRayleigh.w > 0.0) {
         MediumSample m = fogAirMedium(F.airRayleigh, F.airMie, F.airExtinction, F.airAbsorption, p);
-        air = fogAirSource(m, dot(l, v), F.airExtinction.w, sun, F.ambient.rgb);
+        air = fogAirSource(m, dot(l, v), F.airExtinction.w, sun, airMultiScatter(p));
     }
     vec4 current = vec4(rho * F.scattering.rgb * radiance + air, rho);
 

@@ -30,12 +30,19 @@ struct AtmosphereConstants {
     vec4 sunDirection;    // 112: xyz unit world vector towards the sun (+Z up); w unused
     vec4 camera;          // 128: xyz camera position (m, world); w camera altitude (km)
     mat4 invViewProj;     // 144: clip -> world (aerial-perspective froxel rays)
-    vec4 aerial;          // 208: x volume range (km), y slices, zw unused
+    vec4 aerial;          // 208: x volume range (km), y slices, z 1: the volume holds this
+                          //      frame's view (compose applies it); w unused
     vec4 cloud;           // 224: x cloud cover 0..1 (compose), yzw unused
     vec4 overcast;        // 240: rgb radiance of the overcast layer (compose); w unused
     vec4 skyFloor;        // 256: rgb the night-sky floor's radiance (compose); w unused
+    vec4 moon;            // 272: xyz unit world vector towards the moon's centre (compose's disc,
+                          //      its true position); w its angular radius (rad), 0: no disc
+    vec4 moonRadiance;    // 288: rgb radiance of the moon's lit face at the top of the
+                          //      atmosphere (compose); w unused
+    vec4 view;            // 304: xyz the camera's unit view direction (aerial-perspective
+                          //      slices); w the view depth (m) where the volume starts
 };
-SHARED_SIZE_CHECK(AtmosphereConstants, 272);
+SHARED_SIZE_CHECK(AtmosphereConstants, 320);
 
 // The look-up tables' sizes (Hillaire 2020, section 5: transmittance 256 x 64, multiple
 // scattering 32 x 32, sky view 192 x 108, aerial perspective 32 x 32 x 32).
@@ -54,6 +61,8 @@ SHARED_CONST int kSkyViewSteps = 48;
 // The ambient cube's quadrature over the upper hemisphere (zenith x azimuth cells).
 SHARED_CONST int kSkyAmbientZenithCells = 32;
 SHARED_CONST int kSkyAmbientAzimuthCells = 64;
+// Midpoint steps per aerial-perspective slice (32 slices: 128 along each froxel column).
+SHARED_CONST int kAerialStepsPerSlice = 4;
 
 SHARED_FN float atmosphereClamp(float x, float lo, float hi) {
     return minF(maxF(x, lo), hi);
@@ -337,6 +346,49 @@ SHARED_FN vec3 atmosphereLimbDarkening(float angle, float sunRadius) {
 SHARED_FN float atmosphereSunDiscRadiance(float sunRadius) {
     return 1.0 / (kSharedPi * sunRadius * sunRadius);
 }
+
+// ---- The aerial-perspective volume -----------------------------------------------------------
+// Hillaire 2020, section 5.4: kAerialLutSize^3 froxels over the camera's frustum, the slices
+// linear in view depth from `start` (the fog's range, whose air the froxel fog holds: docs/fog.md
+// "Air") over `range` metres. Slice k holds the air from `start` to its far boundary
+// start + (k + 1) range / slices, seen from `start`: rgb the in-scattered radiance, a the mean of
+// the channels' transmittance (as Hillaire's, and the fog's, volume). What compose reads at view
+// depth z: x the volume's w coordinate (slice k's texel centre at its far boundary), y the weight
+// of what it fetched (before the first boundary a fraction of slice 0, so that the air grows
+// from nothing at `start`).
+SHARED_FN vec2 atmosphereAerialCoord(float z, float start, float range, float slices) {
+    float s = (z - start) / (range / slices);
+    float w = (maxF(s, 1.0) - 0.5) / slices;
+    return vec2(minF(w, 1.0 - 0.5 / slices), saturateF(s));
+}
+// A surface's radiance c through the air beyond `start` (the fog's volume then carries it on).
+SHARED_FN vec3 atmosphereAerialApply(vec3 c, vec4 froxel, float weight) {
+    float T = 1.0 - weight * (1.0 - froxel.w);
+    return c * T + vec3(froxel.x, froxel.y, froxel.z) * weight;
+}
+
+// ---- The moon's disc -----------------------------------------------------------------------
+// The moon's mean angular radius seen from the Earth: asin(1737.4 km / 384400 km), its mean
+// radius over its mean distance (the IAU's values).
+SHARED_CONST float kMoonAngularRadius = 0.004520;
+// 1 where the unit view direction d meets the moon's sunlit face, else 0: the moon a sphere of
+// angular radius `radius` towards the unit vector m, lit from the unit direction s of the sun
+// (seen from the Earth: from the moon it differs by under 0.2 degrees). At angle alpha from the
+// disc's centre the near hemisphere's normal is n = e x - m sqrt(1 - x^2), with e the unit
+// direction from m towards d across the sky and x = sin(alpha) / sin(radius); the point is lit
+// when n.s > 0. Over the disc the lit area is (1 + cos i) / 2 with cos i = -m.s (i the phase
+// angle, Meeus, "Astronomical Algorithms", chapter 48): the lit fraction the main light uses.
+SHARED_FN float atmosphereMoonLit(vec3 d, vec3 m, vec3 s, float radius) {
+    float c = dot(d, m);
+    vec3 across = d - m * c; // its length is sin(alpha)
+    float x = length(across) / sin(radius);
+    if (c <= 0.0 || x >= 1.0) return 0.0;
+    vec3 n = across / sin(radius) - m * sqrt(maxF(1.0 - x * x, 0.0));
+    return dot(n, s) > 0.0 ? 1.0 : 0.0;
+}
+// The lit face is uniformly bright (the full moon shows almost no limb darkening): at the
+// radiance atmosphereSunDiscRadiance(kMoonAngularRadius) x E its lit fraction k of the disc gives
+// the irradiance k E, the moon's light of the main light.
 
 MERIDIAN_SHARED_END
 

@@ -39,8 +39,15 @@ struct FogConstants {
     vec4 airMie;        // 624: rgb Mie sigma_s at the sea (1/m); w its scale height (m)
     vec4 airExtinction; // 640: rgb Mie sigma_t at the sea (1/m); w Mie g (Cornette-Shanks)
     vec4 airAbsorption; // 656: rgb ozone sigma_a at the camera's altitude (1/m); w unused
+    // The air's multiply-scattered light from the sky pass's multiple-scattering LUT (Hillaire
+    // 2020, equation 11; docs/fog.md "Air"): Psi_ms(h, mu_s) of each light times its irradiance.
+    vec4 airSun;     // 672: xyz unit vector towards the sun (true); w 1: the LUT is bound
+    vec4 airSunMs;   // 688: rgb sun irradiance at the top x (1 - cloud cover); w bottom radius
+    vec4 airNight;   // 704: xyz unit vector towards the night light; w top radius (km)
+    vec4 airNightMs; // 720: rgb night light's irradiance at the top x (1 - cover); w unused
+    vec4 airSkyMs;   // 736: rgb isotropic radiance: cover x overcast + night-sky floor
 };
-SHARED_SIZE_CHECK(FogConstants, 672);
+SHARED_SIZE_CHECK(FogConstants, 752);
 
 // A point or spot light as the lighting pass reads it (std430 storage buffer, 64 bytes).
 struct FogLight {
@@ -192,15 +199,16 @@ SHARED_FN MediumSample fogAirMedium(vec4 rayleigh, vec4 mie, vec4 mieExtinction,
 }
 // What the air scatters towards the camera per metre: single scattering of the main light
 // (irradiance `light`, already through the atmosphere's transmittance and the shadow map) with
-// the Rayleigh and Mie phase functions, plus the sky's radiance `ambient` scattered
-// isotropically (the light that arrives already scattered: Hillaire's multiple-scattering term
-// Psi_ms, taken from the sky the fog itself is lit by, clouds included). cosTheta = dot(l, v)
-// as for fogPhaseHG.
-SHARED_FN vec3 fogAirSource(MediumSample m, float cosTheta, float g, vec3 light, vec3 ambient) {
+// the Rayleigh and Mie phase functions, plus the light that arrives already scattered, `ms`,
+// scattered isotropically: Hillaire's sigma_s Psi_ms E (equation 11), Psi_ms from the sky pass's
+// multiple-scattering LUT (fog_lighting.comp.glsl airMultiScatter); without the LUT (the fog
+// pass alone, no sky pass) the sky's mean radiance the fog is lit by. cosTheta = dot(l, v) as
+// for fogPhaseHG.
+SHARED_FN vec3 fogAirSource(MediumSample m, float cosTheta, float g, vec3 light, vec3 ms) {
     return (m.rayleighScatter * atmospherePhaseRayleigh(cosTheta) +
             m.mieScatter * atmospherePhaseMie(cosTheta, g)) *
                light +
-           (m.rayleighScatter + m.mieScatter) * ambient;
+           (m.rayleighScatter + m.mieScatter) * ms;
 }
 // ---- Phase function ------------------------------------------------------------------------
 // Henyey-Greenstein, normalized over the sphere (its integral over all directions is 1):

@@ -337,6 +337,7 @@ int Demo::run() {
     renderHero();
     renderGiPairs();
     renderStrip();
+    renderSkies();
 
     if (opts_.validation)
         logInfo("demo: validation messages: {}", gfx::validationMessageCount(*ctx_));

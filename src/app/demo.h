@@ -63,6 +63,17 @@ struct Plan {
     // Frames rendered per picture, the last one written: SSAO accumulates its three kernel
     // rotations (docs/ssao.md), the fog's temporal filter settles and the rain falls.
     int framesPerPicture = 3;
+    // The sky at the harbour (docs/demo.md "The sky at two places"): a northern city in winter
+    // beside the town's own place, with a small bake of its own at the four hours shown.
+    GeoLocation north{.latitudeDeg = 59.91,
+                      .longitudeDeg = 10.75,
+                      .year = 2026,
+                      .month = 12,
+                      .day = 21,
+                      .timezoneHours = 1.0};
+    std::string northName = "Oslo, 21 December";
+    float northSpacing = 8.0f;        // m between probes (the main bake: 2)
+    uint32_t northFaceResolution = 8; // capture cube face (the main bake: 16)
 };
 
 Plan makePlan(const DemoOptions& o);
@@ -127,6 +138,10 @@ class Demo {
     void renderHero();
     void renderGiPairs();
     void renderStrip();
+    // Sunrise, noon, sunset and night at the harbour, here and in the northern city
+    // (demo_sky.cpp); the northern city's bake is DIR/north.mbake.
+    void renderSkies();
+    void reportSkies(HtmlReport& r);
     // The HTML report and report.json (demo_report.cpp), section by section.
     void writeReport(const PlacementMap& map);
     void reportHead(HtmlReport& r);
@@ -178,6 +193,16 @@ class Demo {
     std::vector<GiPair> giPairs_;
     std::string stripFile_;
     render::Camera heroCam_;
+    struct SkyCell {
+        std::string label, file;
+        double hour = 0.0, sunElevationDeg = 0.0;
+    };
+    struct SkyRow {
+        std::string place;
+        std::vector<SkyCell> cells;
+    };
+    std::vector<SkyRow> skyRows_;
+    DemoBake northBake_;
 };
 
 } // namespace meridian::app

@@ -114,10 +114,10 @@ std::string bakeMismatch(const probes::BakeHeader& header, const World& world,
 }
 
 DemoBake ensureBake(DemoWorld& world, const probes::BakeSettings& settings,
-                    const std::filesystem::path& dir, bool quiet) {
+                    const std::filesystem::path& dir, bool quiet, const std::string& stem) {
     DemoBake out;
-    out.file = dir / "town.mbake";
-    const std::filesystem::path sidecar = dir / "town.bake.json";
+    out.file = dir / (stem + ".mbake");
+    const std::filesystem::path sidecar = dir / (stem + ".bake.json");
     const World& w = world.town.world;
     const auto t0 = Clock::now();
 

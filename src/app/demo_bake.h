@@ -30,9 +30,9 @@ struct DemoWorld {
     std::unique_ptr<FlatScene> flat;
     std::unique_ptr<scene::RayScene> rays;
     std::unique_ptr<scene::NavMesh>
-        navmesh;                      // built only when a bake is made (it is not needed otherwise)
-    double generateSeconds = 0.0;     // generateTownWithInfo
-    double flattenSeconds = 0.0;      // flatten + BVH build
+        navmesh;                  // built only when a bake is made (it is not needed otherwise)
+    double generateSeconds = 0.0; // generateTownWithInfo
+    double flattenSeconds = 0.0;  // flatten + BVH build
     double navmeshSeconds = 0.0;
 };
 
@@ -58,7 +58,8 @@ struct DemoBake {
 
 // Reuses DIR/town.mbake when bakeMismatch says it can and it reads back; bakes otherwise (building
 // the navmesh first). Prints one progress line per step.
+// `stem` names the files: DIR/STEM.mbake and DIR/STEM.bake.json.
 DemoBake ensureBake(DemoWorld& world, const probes::BakeSettings& settings,
-                    const std::filesystem::path& dir, bool quiet);
+                    const std::filesystem::path& dir, bool quiet, const std::string& stem = "town");
 
 } // namespace meridian::app

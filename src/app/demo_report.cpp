@@ -272,6 +272,7 @@ void Demo::writeReport(const PlacementMap& map) {
     reportHero(r);
     reportViews(r);
     reportGi(r);
+    reportSkies(r);
     const nlohmann::json accuracy = reportLight(r);
     reportPlacement(r, map);
     reportBake(r);

@@ -30,6 +30,9 @@ shared::AtmosphereConstants makeAtmosphereConstants(const AtmosphereParams& p, v
     a.cloud = vec4(0.0f);
     a.overcast = vec4(0.0f);
     a.skyFloor = vec4(0.0f);
+    a.moon = vec4(0.0f);
+    a.moonRadiance = vec4(0.0f);
+    a.view = vec4(0.0f, 1.0f, 0.0f, 0.0f);
     return a;
 }
 

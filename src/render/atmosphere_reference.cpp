@@ -149,6 +149,26 @@ vec3 AtmosphereReference::skyRadiance(float r, vec3 d, vec3 sun, int steps) cons
     return vec3(L);
 }
 
+AtmosphereReference::AirSegment AtmosphereReference::airSegment(float r, vec3 d, vec3 sun, float t0,
+                                                                float t1, int steps) const {
+    const float Rb = a_.radii.x;
+    const vec3 origin(0.0f, 0.0f, r);
+    const float cosTheta = glm::dot(d, sun);
+    const double dt = double(t1 - t0) / steps;
+    glm::dvec3 L(0.0), T(1.0);
+    for (int s = 0; s < steps; ++s) {
+        const vec3 p = origin + d * float(t0 + (s + 0.5) * dt);
+        const float rp = glm::length(p);
+        const float muS = glm::dot(p, sun) / rp;
+        const sh::MediumSample m = sh::atmosphereMedium(a_, rp - Rb);
+        const vec3 S = sh::atmosphereSource(m, cosTheta, a_.radii.z, sunTransmittance(rp, muS),
+                                            multiScatter(rp - Rb, muS));
+        L += T * glm::dvec3(sh::atmosphereSegment(S, m.extinction, float(dt)));
+        T *= glm::exp(-glm::dvec3(m.extinction) * dt);
+    }
+    return {vec3(L), vec3(T)};
+}
+
 std::array<vec3, 6> AtmosphereReference::ambientCube(float r, vec3 sun, int nt, int np) const {
     static const std::array<vec3, 6> normals = {vec3(1, 0, 0),  vec3(-1, 0, 0), vec3(0, 1, 0),
                                                 vec3(0, -1, 0), vec3(0, 0, 1),  vec3(0, 0, -1)};

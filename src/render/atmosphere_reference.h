@@ -35,6 +35,15 @@ class AtmosphereReference {
     // direction d (+Z up) with the light towards `sun` (unit, local): single scattering plus
     // Psi_ms, `steps` segments (quadratic spacing) to the ground or the top.
     vec3 skyRadiance(float r, vec3 d, vec3 sun, int steps = 1024) const;
+    // The air between distances t0 and t1 (km) along the unit local direction d from radius r,
+    // per unit irradiance of the light towards `sun`: the in-scattered radiance seen from t0
+    // (single scattering plus Psi_ms, as skyRadiance) and the transmittance, `steps` uniform
+    // midpoint segments. What one froxel of the aerial-perspective volume holds.
+    struct AirSegment {
+        vec3 radiance{0.0f};
+        vec3 transmittance{1.0f};
+    };
+    AirSegment airSegment(float r, vec3 d, vec3 sun, float t0, float t1, int steps = 512) const;
     // The ambient cube per unit irradiance of the light (+X, -X, +Y, -Y, +Z, -Z, world axes =
     // local axes): the upper hemisphere's radiance integrated by the midpoint rule over
     // zenith x azimuth cells.

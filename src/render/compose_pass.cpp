@@ -46,6 +46,7 @@ void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
         .use(sky.skyViewLut[0], sampled(fs))
         .use(sky.skyViewLut[1], sampled(fs))
         .use(sky.transmittanceLut, sampled(fs))
+        .use(sky.aerialVolume, sampled(fs))
         .use(pass.combined, colorAttachment().discarding())
         .use(pass.lit, colorAttachment().discarding())
         .use(pass.fog, colorAttachment().discarding());
@@ -69,7 +70,8 @@ void record(VkCommandBuffer cmd, ComposePass& pass, const GBufferPass& gbuffer,
                      .sampled(11, sky.skyViewLut[1].view, sky.linearSampler)
                      .sampled(12, sky.transmittanceLut.view, sky.linearSampler)
                      .buffer(13, sky.constantsUbo[0])
-                     .buffer(14, sky.constantsUbo[1]));
+                     .buffer(14, sky.constantsUbo[1])
+                     .sampled(15, sky.aerialVolume.view, sky.linearSampler));
     vkCmdDraw(cmd, 3, 1, 0, 0);
     endRendering(cmd);
 }

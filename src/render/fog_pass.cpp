@@ -12,6 +12,7 @@ namespace {
 
 constexpr VkFormat kDensityFormat = kFogDensityFormat;
 constexpr VkFormat kVolumeFormat = kFogVolumeFormat;
+constexpr VkFormat kVolumeFormat2D = VK_FORMAT_R16G16B16A16_SFLOAT; // the LUT stand-in
 constexpr VkImageUsageFlags kVolumeUsage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
 gfx::Image createVolume(gfx::Context& ctx, VkFormat format, const FogSettings& s,
                         const char* name) {
@@ -133,6 +134,19 @@ void setAir(shared::FogConstants& c, const shared::AtmosphereConstants& a) {
     c.airAbsorption = vec4(vec3(a.ozoneAbsorption) * (ozone * perM), 0.0f);
 }
 
+// The air's multiply-scattered light (docs/fog.md "Air"): the sky pass's lights at the top of
+// the atmosphere under the overcast layer, as its visible sky is (docs/sky.md "Clouds").
+void setAirMultiScatter(shared::FogConstants& c, const SkyPass& sky) {
+    const shared::AtmosphereConstants& sun = sky.constants[0];
+    const shared::AtmosphereConstants& night = sky.constants[1];
+    const float clear = 1.0f - std::clamp(sun.cloud.x, 0.0f, 1.0f);
+    c.airSun = vec4(vec3(sun.sunDirection), 1.0f);
+    c.airSunMs = vec4(vec3(sun.sunIrradiance) * clear, sun.radii.x);
+    c.airNight = vec4(vec3(night.sunDirection), sun.radii.y);
+    c.airNightMs = vec4(vec3(night.sunIrradiance) * clear, 0.0f);
+    c.airSkyMs = vec4(vec3(sun.overcast) * sun.cloud.x + vec3(sun.skyFloor), 0.0f);
+}
+
 } // namespace
 
 void validate(const FogSettings& s) {
@@ -184,6 +198,20 @@ FogPass createFogPass(gfx::Context& ctx, const FogSettings& settings) {
                                                   .maxLod = 0.0f,
                                                   .name = "fog linear"});
     pass.noShadow = createUnshadowedMap(ctx, "fog no shadow");
+    pass.noMultiScatter = gfx::createImage(
+        ctx, {.format = kVolumeFormat2D,
+              .width = 1,
+              .height = 1,
+              .usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+              .name = "fog no multiple scattering"});
+    gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
+        gfx::use(cmd, pass.noMultiScatter, gfx::transferWrite().discarding());
+        const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        const VkClearColorValue zero{{0.0f, 0.0f, 0.0f, 0.0f}};
+        vkCmdClearColorImage(cmd, pass.noMultiScatter.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                             &zero, 1, &range);
+        gfx::publish(cmd, pass.noMultiScatter, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    });
     createVolumes(ctx, pass);
     return pass;
 }
@@ -264,7 +292,10 @@ shared::FogConstants makeFogConstants(const FogSettings& s, const FogInputs& in,
         c.shadow = vec4(1.0f, 0.0f, 0.0f, 0.0f);
     }
     c.counts = glm::ivec4(0, int(s.boxes.size()), 0, 0);
-    if (in.atmosphere && s.air) setAir(c, *in.atmosphere);
+    if (in.atmosphere && s.air) {
+        setAir(c, *in.atmosphere);
+        if (in.skyPass && in.skyPass->valid) setAirMultiScatter(c, *in.skyPass);
+    }
     return c;
 }
 
@@ -335,6 +366,9 @@ void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTim
     const VkImageView shadowView = shadows ? in.shadows->maps.view : pass.noShadow.image.view;
     const VkSampler shadowSampler =
         shadows ? in.shadows->compareSampler : pass.noShadow.compareSampler;
+    const gfx::Image& multiScatter =
+        c.airSun.w > 0.5f && in.skyPass ? in.skyPass->multiScatterLut : pass.noMultiScatter;
+    use(cmd, multiScatter, sampled(cs));
     pushBindings(cmd, pass.lighting,
                  Bindings()
                      .image(0, pass.densityVolume.view, VK_IMAGE_LAYOUT_GENERAL)
@@ -342,7 +376,8 @@ void record(VkCommandBuffer cmd, FogPass& pass, const FogInputs& in, gfx::GpuTim
                      .sampled(2, history.view, pass.linearSampler, VK_IMAGE_LAYOUT_GENERAL)
                      .sampled(3, shadowView, shadowSampler)
                      .buffer(4, pass.constantsUbo)
-                     .buffer(5, pass.lightsSsbo));
+                     .buffer(5, pass.lightsSsbo)
+                     .sampled(6, multiScatter.view, pass.linearSampler));
     dispatchThreads(cmd, pass.lighting, s.width, s.height, s.slices);
     if (timer) timerEnd(cmd, *timer);
     use(cmd, lightOut, storageRead(cs));
@@ -457,6 +492,7 @@ ImageF readFogSlice(gfx::Context& ctx, const FogPass& pass, FogVolume volume, ui
 void destroy(gfx::Context& ctx, FogPass& pass) {
     destroyVolumes(ctx, pass);
     destroy(ctx, pass.noShadow);
+    gfx::destroyImage(ctx, pass.noMultiScatter);
     gfx::destroyBuffer(ctx, pass.constantsUbo);
     gfx::destroySampler(ctx, pass.linearSampler);
     for (gfx::Pipeline* p : {&pass.density, &pass.lighting, &pass.accumulate, &pass.apply})

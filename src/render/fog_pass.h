@@ -28,6 +28,7 @@
 #include "render/camera.h"
 #include "render/cascades.h"
 #include "render/shadow_pass.h"
+#include "render/sky_pass.h"
 #include "shaders/shared/fog.h"
 
 #include <array>
@@ -101,6 +102,10 @@ struct FogInputs {
     // The physically based sky's atmosphere (render/atmosphere.h; its camera altitude is used):
     // its air joins the fog's medium (aerial perspective, docs/fog.md "Air"). Unset: no air.
     std::optional<shared::AtmosphereConstants> atmosphere;
+    // The sky pass after this frame's update and clouds (render/sky_pass.h): the air's
+    // multiply-scattered light from its multiple-scattering LUT, for the sun and the night light
+    // (docs/fog.md "Air"). Null: the air takes the sky's mean radiance instead (the fog alone).
+    const SkyPass* skyPass = nullptr;
 };
 
 enum class FogVolume { Density, Lighting, Integrated };
@@ -113,6 +118,7 @@ struct FogPass {
     std::array<gfx::Image, 2> lightVolumes; // RGBA16F: rgb sigma_s L_in, a density; ping-pong
     gfx::Image integrated;                  // RGBA16F: rgb in-scattering, a transmittance
     UnshadowedMap noShadow;                 // bound when no shadow map is given
+    gfx::Image noMultiScatter;              // 1 x 1, bound when no sky pass is given
     gfx::Buffer constantsUbo;               // FogConstants, Upload memory
     gfx::Buffer lightsSsbo;                 // FogLight[maxLights], Upload memory
     gfx::Buffer boxesSsbo;                  // FogBox[boxes], Upload memory

@@ -62,7 +62,7 @@ FrameRenderer::~FrameRenderer() {
 
 // The physically based sky (docs/sky.md): its LUTs and ambient cubes, recomputed in their own
 // submission only when the sun, the night light, the atmosphere or the camera's altitude changed
-// enough; the clouds and the night-sky floor are applied here, every frame.
+// enough; the moon's disc, the clouds and the night-sky floor are applied here, every frame.
 void FrameRenderer::updateSky(const Camera& camera, const FrameLighting& light) {
     configure(ctx_, sky_, settings_.atmosphere);
     ambient_ = light.sky;
@@ -71,7 +71,42 @@ void FrameRenderer::updateSky(const Camera& camera, const FrameLighting& light) 
     SkyInputs in = light.skyInputs;
     in.camera = camera.position;
     skyUpdated_ = update(ctx_, sky_, in);
+    setMoonDisc(sky_, in);
     ambient_ = applyClouds(sky_, light.clouds);
+}
+
+// Volumetric fog (docs/fog.md): the froxel volume of this view, lit by the main light through
+// the cascades just rendered, the sky and the world's lights; its own timer scopes ("fog
+// density", "fog lighting", "fog accumulate"). Compose applies it; rain reads it. With the
+// physically based sky, the air joins the fog's medium within its range (docs/fog.md "Air") and
+// the aerial-perspective volume holds the air beyond it (docs/sky.md, scope "sky aerial").
+void FrameRenderer::recordFogAndAir(VkCommandBuffer cmd, const Camera& camera, float aspect,
+                                    const FrameLighting& light, vec3 toLight,
+                                    const mat4& invViewProj) {
+    FogInputs fogIn;
+    fogIn.camera = camera;
+    fogIn.aspect = aspect;
+    fogIn.fog = light.fog;
+    fogIn.lightDirection = toLight;
+    fogIn.lightIrradiance = light.lightIrradiance;
+    fogIn.sky = ambient_;
+    fogIn.shadows = settings_.shadows ? &shadow_ : nullptr;
+    fogIn.cascades = settings_.shadows ? &cascades_ : nullptr;
+    fogIn.lights = lights_;
+    fogIn.nightLights = light.nightLights;
+    fogIn.time = light.time;
+    if (light.atmosphere) {
+        fogIn.atmosphere = sky_.constants[0]; // its air (docs/fog.md "Air")
+        fogIn.skyPass = &sky_;                // and the air's multiple scattering
+    }
+    record(cmd, fog_, fogIn, &timer_);
+    if (!light.atmosphere) return;
+    // The volume starts where the froxel fog's air ends (no double count); with the fog or its
+    // air off, at the camera.
+    const bool fogAir = fog_.constants.airRayleigh.w > 0.0f;
+    setAerialView(sky_, AerialView{invViewProj, camera.position, camera.forward(),
+                                   fogAir ? fog_.constants.camera.w : 0.0f});
+    recordAerial(cmd, sky_, &timer_);
 }
 
 void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameLighting& light,
@@ -146,23 +181,7 @@ void FrameRenderer::render(const Camera& camera, VkExtent2D extent, const FrameL
     record(cmd, ssr_, gbuffer_,
            SsrInputs{&lightingPass_.direct, &lightingPass_.sky, &lightingPass_.indirect, &ssao_.ao},
            SsrView{viewProj, camera.position, ambient_}, &timer_);
-    // Volumetric fog (docs/fog.md): the froxel volume of this view, lit by the main light
-    // through the cascades just rendered, the sky and the world's lights; its own timer scopes
-    // ("fog density", "fog lighting", "fog accumulate"). Compose applies it; rain reads it.
-    FogInputs fogIn;
-    fogIn.camera = camera;
-    fogIn.aspect = aspect;
-    fogIn.fog = light.fog;
-    fogIn.lightDirection = toLight;
-    fogIn.lightIrradiance = light.lightIrradiance;
-    fogIn.sky = ambient_;
-    fogIn.shadows = settings_.shadows ? &shadow_ : nullptr;
-    fogIn.cascades = settings_.shadows ? &cascades_ : nullptr;
-    fogIn.lights = lights_;
-    fogIn.nightLights = light.nightLights;
-    fogIn.time = light.time;
-    if (light.atmosphere) fogIn.atmosphere = sky_.constants[0]; // its air (docs/fog.md "Air")
-    record(cmd, fog_, fogIn, &timer_);
+    recordFogAndAir(cmd, camera, aspect, light, toLight, L.invViewProj);
     // Rain (docs/rain.md), two passes: one simulation step against this frame's G-buffer, then the
     // streaks into the rain layer, lit by the main light (through its shadow cascades) and sky
     // and fogged by the volume just built; compose lays the layer over the fogged frame. Scopes

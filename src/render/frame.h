@@ -145,6 +145,9 @@ class FrameRenderer {
   private:
     // The sky's LUTs for this frame (when the atmosphere is on) and the frame's ambient cube.
     void updateSky(const Camera& camera, const FrameLighting& light);
+    // The fog's froxel volume and, with the atmosphere, the aerial-perspective volume.
+    void recordFogAndAir(VkCommandBuffer cmd, const Camera& camera, float aspect,
+                         const FrameLighting& light, vec3 toLight, const mat4& invViewProj);
 
     gfx::Context& ctx_;
     FrameSettings settings_;

@@ -48,6 +48,13 @@ PhysicalLight physicalMainLight(const MainLight& ml, const AtmosphereParams& atm
     p.moonTop = kMoonIrradianceTop * p.moonPhase * p.moonWeight;
     p.night = kNightLightFloor + p.moonTop * p.moonTransmittance;
     p.irradiance = ml.intensityScale * (ml.isSun ? p.sun : p.night);
+    // The moon's disc (docs/sky.md "The moon"): its lit face uniformly bright, so that the lit
+    // fraction gives the moon's irradiance; by night the project's moon, by day the true ratio to
+    // the sun (the night's would outshine the day sky), blended by the sun's weight.
+    const float day = std::clamp(ml.sunWeight, 0.0f, 1.0f);
+    const vec3 full =
+        (1.0f - day) * kMoonIrradianceTop + day * vec3(kSunIrradianceTop * kMoonToSunIrradiance);
+    p.moonDisc = full * shared::atmosphereSunDiscRadiance(shared::kMoonAngularRadius);
     return p;
 }
 
@@ -79,6 +86,8 @@ FrameLighting frameLighting(const MainLight& ml, double hour, const WeatherState
     l.skyInputs.sunIrradiance = vec3(kSunIrradianceTop);
     l.skyInputs.nightDirection = lightDirectionOf(ml.moon);
     l.skyInputs.nightIrradiance = p.moonTop;
+    l.skyInputs.moonDirection = ml.moon.direction;
+    l.skyInputs.moonRadiance = p.moonDisc;
     l.clouds = weather.clouds;
     l.exposure = weather.exposureMultiplier() * exposureScale;
     l.wetness = weather.wetness;

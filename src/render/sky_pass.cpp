@@ -48,10 +48,21 @@ SkyPass createSkyPass(gfx::Context& ctx, const SkySettings& settings) {
     pass.multiScatterCs = gfx::loadShader(ctx, "sky_multiscatter.comp");
     pass.viewCs = gfx::loadShader(ctx, "sky_view.comp");
     pass.ambientCs = gfx::loadShader(ctx, "sky_ambient.comp");
+    pass.aerialCs = gfx::loadShader(ctx, "sky_aerial.comp");
     pass.transmittance = gfx::createComputePipeline(ctx, pass.transmittanceCs);
     pass.multiScatter = gfx::createComputePipeline(ctx, pass.multiScatterCs);
     pass.view = gfx::createComputePipeline(ctx, pass.viewCs);
     pass.ambient = gfx::createComputePipeline(ctx, pass.ambientCs);
+    pass.aerial = gfx::createComputePipeline(ctx, pass.aerialCs);
+    const uint32_t ap = uint32_t(shared::kAerialLutSize);
+    pass.aerialVolume =
+        gfx::createImage(ctx, {.kind = gfx::ImageKind::Image3D,
+                               .format = kLutFormat,
+                               .width = ap,
+                               .height = ap,
+                               .depth = ap,
+                               .usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+                               .name = "sky aerial perspective"});
     using shared::kSkyViewLutHeight, shared::kSkyViewLutWidth;
     pass.transmittanceLut = createLut(ctx, shared::kTransmittanceLutWidth,
                                       shared::kTransmittanceLutHeight, "sky transmittance");
@@ -83,9 +94,9 @@ SkyPass createSkyPass(gfx::Context& ctx, const SkySettings& settings) {
     // Every LUT starts as zeros, ready to be sampled, so that compose may bind them before the
     // first update (a frame without the atmosphere never updates them).
     gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
-        const std::array<const gfx::Image*, 4> luts = {&pass.transmittanceLut,
+        const std::array<const gfx::Image*, 5> luts = {&pass.transmittanceLut,
                                                        &pass.multiScatterLut, &pass.skyViewLut[0],
-                                                       &pass.skyViewLut[1]};
+                                                       &pass.skyViewLut[1], &pass.aerialVolume};
         {
             gfx::Barriers b(cmd);
             for (const gfx::Image* l : luts) b.use(*l, gfx::transferWrite().discarding());
@@ -268,6 +279,43 @@ std::array<vec3, 6> applyClouds(SkyPass& pass, const CloudState& clouds) {
     return ambient;
 }
 
+void setMoonDisc(SkyPass& pass, const SkyInputs& in) {
+    shared::AtmosphereConstants& a = pass.constants[0];
+    const float len = glm::length(in.moonDirection);
+    const bool shines = len > 0.0f && glm::length(in.moonRadiance) > 0.0f;
+    a.moon = vec4(shines ? in.moonDirection / len : vec3(0.0f, 0.0f, -1.0f),
+                  shines ? shared::kMoonAngularRadius : 0.0f);
+    a.moonRadiance = vec4(shines ? in.moonRadiance : vec3(0.0f), 0.0f);
+    std::memcpy(pass.constantsUbo[0].data, &a, sizeof(a));
+}
+
+void setAerialView(SkyPass& pass, const AerialView& view) {
+    shared::AtmosphereConstants& a = pass.constants[0];
+    a.invViewProj = view.invViewProj;
+    a.camera = vec4(view.camera, a.camera.w); // the altitude stays the LUTs'
+    a.view = vec4(glm::normalize(view.forward), std::max(view.start, 0.0f));
+    a.aerial = vec4(a.aerial.x, a.aerial.y, 1.0f, 0.0f);
+    std::memcpy(pass.constantsUbo[0].data, &a, sizeof(a));
+}
+
+void recordAerial(VkCommandBuffer cmd, SkyPass& pass, gfx::GpuTimer* timer) {
+    using namespace gfx;
+    const PassScope scope(cmd, timer, "sky aerial");
+    Barriers(cmd)
+        .use(pass.transmittanceLut, sampled(kCs))
+        .use(pass.multiScatterLut, sampled(kCs))
+        .use(pass.aerialVolume, storageWrite(kCs).discarding());
+    bindPipeline(cmd, pass.aerial);
+    pushBindings(cmd, pass.aerial,
+                 Bindings()
+                     .image(0, pass.aerialVolume.view, VK_IMAGE_LAYOUT_GENERAL)
+                     .sampled(1, pass.transmittanceLut.view, pass.linearSampler)
+                     .sampled(2, pass.multiScatterLut.view, pass.linearSampler)
+                     .buffer(3, pass.constantsUbo[0])
+                     .buffer(4, pass.constantsUbo[1]));
+    dispatchThreads(cmd, pass.aerial, shared::kAerialLutSize, shared::kAerialLutSize);
+}
+
 std::vector<float> readSkyLut(gfx::Context& ctx, const SkyPass& pass, SkyLut lut) {
     const gfx::Image* image = nullptr;
     switch (lut) {
@@ -283,6 +331,9 @@ std::vector<float> readSkyLut(gfx::Context& ctx, const SkyPass& pass, SkyLut lut
     case SkyLut::SkyViewNight:
         image = &pass.skyViewLut[1];
         break;
+    case SkyLut::Aerial:
+        image = &pass.aerialVolume;
+        break;
     }
     if (!image || !image->image) fail("sky: no such LUT (no sky pass created)");
     return gfx::readImageFloat(ctx, *image);
@@ -292,14 +343,16 @@ void destroy(gfx::Context& ctx, SkyPass& pass) {
     gfx::destroyImage(ctx, pass.transmittanceLut);
     gfx::destroyImage(ctx, pass.multiScatterLut);
     for (gfx::Image& i : pass.skyViewLut) gfx::destroyImage(ctx, i);
+    gfx::destroyImage(ctx, pass.aerialVolume);
     for (gfx::Buffer& b : pass.constantsUbo) gfx::destroyBuffer(ctx, b);
     for (gfx::Buffer& b : pass.cubeSsbo) gfx::destroyBuffer(ctx, b);
     gfx::destroySampler(ctx, pass.linearSampler);
     gfx::destroyGpuTimer(ctx, pass.timer);
-    for (gfx::Pipeline* p : {&pass.transmittance, &pass.multiScatter, &pass.view, &pass.ambient})
+    for (gfx::Pipeline* p :
+         {&pass.transmittance, &pass.multiScatter, &pass.view, &pass.ambient, &pass.aerial})
         gfx::destroyPipeline(ctx, *p);
-    for (gfx::Shader* s :
-         {&pass.transmittanceCs, &pass.multiScatterCs, &pass.viewCs, &pass.ambientCs})
+    for (gfx::Shader* s : {&pass.transmittanceCs, &pass.multiScatterCs, &pass.viewCs,
+                           &pass.ambientCs, &pass.aerialCs})
         gfx::destroyShader(ctx, *s);
     pass = {};
 }

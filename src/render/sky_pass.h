@@ -6,11 +6,14 @@
 //   3. sky view           192 x 108  the sky's radiance from the camera's altitude, once for
 //                                    the sun and once for the night light (sky_view);
 //   4. ambient cube       6 faces    each face's irradiance integrated from the sky view
-//                                    (sky_ambient), read back for the frame's constants.
-// None of them depends on the view direction: they are recomputed (in their own submission,
+//                                    (sky_ambient), read back for the frame's constants;
+//   5. aerial perspective 32^3       the air of the camera's frustum beyond the fog's range
+//                                    (sky_aerial): view-dependent, recorded in the frame.
+// 1 to 4 do not depend on the view direction: they are recomputed (in their own submission,
 // timed) only when the atmosphere changes, a light moves by more than
-// SkySettings::updateAngleDeg, or the camera's altitude by more than updateAltitudeM. Compose
-// reads the sky view and transmittance LUTs for the visible sky and the sun disc.
+// SkySettings::updateAngleDeg, or the camera's altitude by more than updateAltitudeM. The frame
+// records 5 every frame (setAerialView, recordAerial). Compose reads the sky view and
+// transmittance LUTs for the visible sky and the sun and moon discs, and the aerial volume.
 //
 // Lifecycle, the pass contract (render/pass.h): createSkyPass, configure, resize (nothing to do),
 // record (the four LUT passes, each in its timer scope, every use declared with gfx/sync.h),
@@ -51,17 +54,30 @@ struct SkyInputs {
     vec3 nightDirection{0.0f, 0.0f, 1.0f}; // unit, the night light
     vec3 nightIrradiance{0.0f};            // at the top of the atmosphere; 0: no night light
     vec3 camera{0.0f};                     // world position (m); z is the altitude
+    // The moon's disc in the visible sky (docs/sky.md "The moon"): not in any LUT, so a change
+    // never recomputes them; written into the constants every frame (setMoonDisc).
+    vec3 moonDirection{0.0f, 0.0f, -1.0f}; // unit, the moon's true position
+    vec3 moonRadiance{0.0f};               // its lit face at the top of the atmosphere; 0: none
 };
 
-enum class SkyLut { Transmittance, MultiScatter, SkyViewSun, SkyViewNight };
+enum class SkyLut { Transmittance, MultiScatter, SkyViewSun, SkyViewNight, Aerial };
+
+// The view the aerial-perspective volume is built for.
+struct AerialView {
+    mat4 invViewProj{1.0f};         // clip -> world
+    vec3 camera{0.0f};              // world position (m)
+    vec3 forward{0.0f, 1.0f, 0.0f}; // unit view direction
+    float start = 0.0f;             // view depth (m) where the volume starts (the fog's range)
+};
 
 struct SkyPass {
     SkySettings settings;
-    gfx::Shader transmittanceCs, multiScatterCs, viewCs, ambientCs;
-    gfx::Pipeline transmittance, multiScatter, view, ambient;
-    gfx::Image transmittanceLut;             // RGBA32F, SHADER_READ_ONLY_OPTIMAL between updates
-    gfx::Image multiScatterLut;              // RGBA32F
-    std::array<gfx::Image, 2> skyViewLut;    // RGBA32F: 0 sun, 1 night light
+    gfx::Shader transmittanceCs, multiScatterCs, viewCs, ambientCs, aerialCs;
+    gfx::Pipeline transmittance, multiScatter, view, ambient, aerial;
+    gfx::Image transmittanceLut;          // RGBA32F, SHADER_READ_ONLY_OPTIMAL between updates
+    gfx::Image multiScatterLut;           // RGBA32F
+    std::array<gfx::Image, 2> skyViewLut; // RGBA32F: 0 sun, 1 night light
+    gfx::Image aerialVolume;              // RGBA32F 32^3: rgb in-scattering, a mean transmittance
     std::array<gfx::Buffer, 2> constantsUbo; // AtmosphereConstants per source, Upload
     std::array<gfx::Buffer, 2> cubeSsbo;     // vec4[6] per source, Readback
     std::array<shared::AtmosphereConstants, 2> constants{};
@@ -96,6 +112,15 @@ std::array<vec3, 6> ambientCube(const SkyPass& pass);
 // overcast radiance and the night-sky floor into the sun's constants (what compose draws) and
 // returns the frame's ambient cube, (1 - cover) clear + cover overcast + floor.
 std::array<vec3, 6> applyClouds(SkyPass& pass, const CloudState& clouds);
+// The moon's disc for compose: writes `in`'s moon direction, radiance and kMoonAngularRadius into
+// the sun's constants (what compose draws), every frame, after update.
+void setMoonDisc(SkyPass& pass, const SkyInputs& in);
+// The view of this frame's aerial-perspective volume: written into the sun's constants (with
+// aerial.z = 1, which tells compose to apply it), every frame, after update.
+void setAerialView(SkyPass& pass, const AerialView& view);
+// Records the aerial-perspective volume for the constants as written (scope "sky aerial"),
+// leaving it ready for compose's fragment shader.
+void recordAerial(VkCommandBuffer cmd, SkyPass& pass, gfx::GpuTimer* timer = nullptr);
 // A LUT's texels after an update (RGBA floats, rows bottom to top as stored).
 std::vector<float> readSkyLut(gfx::Context& ctx, const SkyPass& pass, SkyLut lut);
 void destroy(gfx::Context& ctx, SkyPass& pass);

@@ -177,9 +177,15 @@ nlohmann::json statsJson(const FrameStats& s) {
     for (const auto& t : s.gpuMs)
         if (t.name.starts_with("fog ")) fogMs += t.ms;
     // The sky's LUT passes ("sky ..."; docs/sky.md): present only on frames that recomputed them.
-    double skyMs = 0.0;
-    for (const auto& t : s.gpuMs)
-        if (t.name.starts_with("sky ")) skyMs += t.ms;
+    // The aerial-perspective volume ("sky aerial", the air beyond the fog's range) runs every
+    // frame with the atmosphere: its own figure, the air's.
+    double skyMs = 0.0, airMs = 0.0;
+    for (const auto& t : s.gpuMs) {
+        if (t.name == "sky aerial")
+            airMs += t.ms;
+        else if (t.name.starts_with("sky "))
+            skyMs += t.ms;
+    }
     // GPU rain's passes together ("rain simulate", "rain draw"; docs/rain.md).
     double rainMs = 0.0;
     for (const auto& t : s.gpuMs)
@@ -191,6 +197,7 @@ nlohmann::json statsJson(const FrameStats& s) {
         {"gpu_ms_total", s.gpuTotalMs},
         {"gpu_ms_fog", fogMs},
         {"gpu_ms_sky", skyMs},
+        {"gpu_ms_air", airMs},
         {"gpu_ms_rain", rainMs},
         {"rain",
          {{"simulated", s.rain.simulated},

@@ -142,8 +142,9 @@ TEST(Demo, QuickRunWritesReportAndReusesItsBake) {
     ASSERT_TRUE(fs::is_regular_file(dir / "index.html"));
     ASSERT_TRUE(fs::is_regular_file(dir / "town.mbake"));
 
-    // Views (4 cameras x 3 hours x 2 weathers), the decomposition, GI pairs, the strip, the map.
-    EXPECT_GE(checkReport(dir), 24u + 8u + 3u + 1u + 1u);
+    // Views (4 cameras x 3 hours x 2 weathers), the decomposition, GI pairs, the strip, the map,
+    // the sky at two places.
+    EXPECT_GE(checkReport(dir), 24u + 8u + 3u + 1u + 1u + 8u);
     const nlohmann::json report = readJson(dir / "report.json");
     EXPECT_FALSE(report["bake"]["reused"].get<bool>());
     EXPECT_EQ(report["bake"]["file_bytes"].get<uint64_t>(), fs::file_size(dir / "town.mbake"));
@@ -170,6 +171,16 @@ TEST(Demo, QuickRunWritesReportAndReusesItsBake) {
     const Image8 strip = readPng(dir / "timelapse.png");
     EXPECT_EQ(strip.height, 72u);
     EXPECT_EQ(strip.width, 6u * 128u + 5u * 2u);
+    // The sky at two places (docs/demo.md): 4 hours at the town's place and 4 in Oslo in
+    // December, the latter from its own small bake; its winter noon is another picture.
+    ASSERT_TRUE(fs::is_regular_file(dir / "north.mbake"));
+    const Image8 homeNoon = readPng(dir / "sky/home_noon.png");
+    const Image8 northNoon = readPng(dir / "sky/north_noon.png");
+    EXPECT_EQ(northNoon.width, 160u);
+    EXPECT_GT(meanAbsDifference(homeNoon, northNoon), 2.0);
+    for (const char* f : {"sky/home_sunrise.png", "sky/home_sunset.png", "sky/home_night.png",
+                          "sky/north_sunrise.png", "sky/north_sunset.png", "sky/north_night.png"})
+        EXPECT_TRUE(fs::is_regular_file(dir / f)) << f;
 
     const auto mtime = fs::last_write_time(dir / "town.mbake");
     const test::CommandResult second = test::runMeridian("demo --quick --out " + dir.string());

@@ -95,6 +95,10 @@ TEST(CliRender, WritesImageLayersAndStats) {
     for (const char* pass : {"sky transmittance", "sky multiscatter", "sky view", "sky ambient"})
         EXPECT_FALSE(stats["gpu_ms"].contains(pass)) << pass;
     EXPECT_EQ(stats["gpu_ms_sky"].get<double>(), 0.0);
+    // The air beyond the fog's range (the aerial-perspective volume, docs/sky.md) depends on the
+    // view: every frame times it, in its own scope and figure.
+    EXPECT_GT(stats["gpu_ms"]["sky aerial"].get<double>(), 0.0);
+    EXPECT_EQ(stats["gpu_ms_air"].get<double>(), stats["gpu_ms"]["sky aerial"].get<double>());
     // A single frame computes them and times each pass.
     const auto one = test::runMeridian("render --bake " + townBake().string() +
                                        " --time 9.5 --weather overcast --resolution 32x18 --out " +

@@ -5,12 +5,15 @@
 // 64 and 128 slices agree; the density follows the height fog, noise, wind and boxes; a box casts
 // a volumetric shadow where the geometry says; point and spot lights light their froxels).
 #include "render/atmosphere.h"
+#include "render/atmosphere_reference.h"
 #include "render/cascades.h"
 #include "render/fog_pass.h"
 #include "render/frame.h"
 #include "render/scene_gpu.h"
 #include "render/shadow_pass.h"
+#include "render/sky_pass.h"
 #include "shaders/shared/fog.h"
+#include "shaders/shared/sky.h"
 
 #include "core/error.h"
 #include "core/file.h"
@@ -22,6 +25,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <optional>
 
 using namespace meridian;
 using namespace meridian::render;
@@ -337,7 +342,8 @@ TEST_F(Fog, HomogeneousMediumMatchesTheClosedFormAtFroxelsAndPixels) {
 // in closed form, (S / sigma_t) (1 - exp(-sigma_t d)) and exp(-sigma_t d) per channel, the
 // stored transmittance their mean.
 void expectUniformAirAndFog(const std::vector<float>& v, const sh::FogConstants& c,
-                            const FogInputs& in, const char* what) {
+                            const FogInputs& in, const char* what,
+                            std::optional<vec3> airMs = std::nullopt, float tolerance = 0.01f) {
     const vec3 sigmaF = in.fog.extinction();
     float worstT = 0.0f, worstS = 0.0f;
     for (int k = 0; k < c.grid.z; ++k)
@@ -350,7 +356,7 @@ void expectUniformAirAndFog(const std::vector<float>& v, const sh::FogConstants&
                 const vec3 src =
                     in.fog.scattering * incidentRadiance(c, dir) +
                     sh::fogAirSource(m, glm::dot(vec3(c.lightDirection), dir), c.airExtinction.w,
-                                     vec3(c.lightIrradiance), vec3(c.ambient));
+                                     vec3(c.lightIrradiance), airMs.value_or(vec3(c.ambient)));
                 const vec3 sigmaT = sigmaF + m.extinction;
                 const vec3 t = glm::exp(-sigmaT * froxelFarDistance(c, x, y, k));
                 const vec3 expected = src / sigmaT * (vec3(1.0f) - t);
@@ -360,7 +366,7 @@ void expectUniformAirAndFog(const std::vector<float>& v, const sh::FogConstants&
                     worstS = std::max(worstS, relativeError(got[ch], expected[ch], 1e-4f));
             }
     EXPECT_LT(worstT, 0.01f) << what << ": transmittance";
-    EXPECT_LT(worstS, 0.01f) << what << ": in-scattering";
+    EXPECT_LT(worstS, tolerance) << what << ": in-scattering";
 }
 
 // Aerial perspective (docs/fog.md "Air"): the atmosphere's air in the froxel medium. A thick
@@ -401,6 +407,50 @@ TEST_F(Fog, AirJoinsTheFogAsOneMediumAndTheirTransmittancesMultiply) {
     }
     EXPECT_LT(minT, 0.7f) << "the thick air must attenuate over the range";
     EXPECT_LT(worst, 0.01f) << "T(fog and air) = T(fog) T(air)";
+}
+
+// The air's multiply-scattered light comes from the sky pass's multiple-scattering LUT, not the
+// ambient cube (Hillaire 2020, equation 11; docs/fog.md "Air"): the thick uniform air above, no
+// fog and no main light, so that all its light is sigma_s Psi_ms E, against Psi_ms of the CPU
+// reference (render/atmosphere_reference.h, the paper's integrals with twice the steps) at the
+// ground for the sun at a texel column of the LUT. The ambient cube is made 10 x brighter than
+// the sky, so that taking it instead would fail.
+TEST_F(Fog, AirsMultipleScatteringComesFromTheLutAndMatchesTheReference) {
+    FogInputs in = homogeneousInputs();
+    in.fog.scattering = in.fog.absorption = vec3(0.0f);
+    in.lightIrradiance = vec3(0.0f);
+    const float muS = 2.0f * 24.0f / float(sh::kMultiScatterLutSize - 1) - 1.0f;
+    const vec3 sun(std::sqrt(1.0f - muS * muS), 0.0f, muS);
+    in.lightDirection = sun;
+    SkyPass sky = createSkyPass(ctx());
+    SkyInputs skyIn;
+    skyIn.sunDirection = sun;
+    skyIn.sunIrradiance = vec3(kSunIrradianceTop);
+    skyIn.camera = in.camera.position;
+    ASSERT_TRUE(update(ctx(), sky, skyIn));
+    applyClouds(sky, CloudState{});
+    sh::AtmosphereConstants a = sky.constants[0];
+    for (vec4* v : {&a.rayleighScatter, &a.mieScatter, &a.mieExtinction})
+        *v = vec4(vec3(*v) * 300.0f, v->w);
+    a.rayleighScatter.w = a.mieScatter.w = 1e6f;
+    in.atmosphere = a;
+    in.skyPass = &sky;
+    in.sky.fill(vec3(10.0f * sh::kSharedPi) * sky.cubes[0][sh::kSkyCubePosZ]);
+
+    FogPass pass = createFogPass(ctx(), smallGrid(32));
+    gfx::submitOnce(ctx(), [&](VkCommandBuffer cmd) { record(cmd, pass, in); });
+    const sh::FogConstants c = pass.constants;
+    const std::vector<float> v = readFogVolume(ctx(), pass, FogVolume::Integrated);
+    EXPECT_EQ(c.airSun.w, 1.0f);
+    const AtmosphereReference ref(sky.constants[0]);
+    const vec3 psi = ref.multiScatterDirect(0.001f, muS);
+    const vec3 ms = psi * kSunIrradianceTop + kNightSkyFloorRadiance;
+    std::printf("air Psi_ms at the ground, mu_s %.3f: %.5f %.5f %.5f (ambient instead: %.5f)\n",
+                muS, psi.x, psi.y, psi.z, c.ambient.z);
+    EXPECT_GT(c.ambient.z, 3.0f * ms.z) << "the ambient cube must differ from the LUT's light";
+    expectUniformAirAndFog(v, c, in, "air's multiple scattering", ms, 0.03f);
+    destroy(ctx(), pass);
+    destroy(ctx(), sky);
 }
 
 // The air's height profiles on a tiny volume (8 x 6 x 16), read back and checked against the

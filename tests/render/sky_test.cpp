@@ -10,6 +10,7 @@
 #include "core/weather.h"
 #include "render/atmosphere.h"
 #include "render/atmosphere_reference.h"
+#include "render/camera.h"
 #include "render/frame_lighting.h"
 #include "render/sky_light.h"
 #include "render/sky_pass.h"
@@ -273,6 +274,65 @@ TEST_F(Sky, LutsUpdateOnlyWhenTheSunMovesBeyondTheSetAngle) {
         std::printf("%s: %.2f ms GPU\n", name.c_str(), ms);
         EXPECT_GE(ms, 0.0);
     }
+}
+
+// The aerial-perspective volume (Hillaire 2020, section 5.4; docs/sky.md "Aerial perspective")
+// against the reference's march of the same froxels (airSegment: 512 steps against the GPU's 4
+// a slice, its own fine transmittance and multiple-scattering tables): 180 froxels of 5 slices
+// from 1 to 32 km beyond a 100 m start, the sun at 10 degrees, in-scattering within 3 % and the
+// mean transmittance within 0.5 %.
+TEST_F(Sky, AerialPerspectiveVolumeMatchesTheReference) {
+    SkyPass pass = createSkyPass(ctx());
+    PassGuard guard{ctx(), pass};
+    const vec3 sun = sunAtElevation(10.0f);
+    ASSERT_TRUE(update(ctx(), pass, inputsFor(sun)));
+    // Looking 30 degrees up, across the sun's azimuth: every column above the horizon.
+    Camera cam;
+    cam.position = vec3(0.0f, 0.0f, 20.0f);
+    cam.target = cam.position + vec3(0.6f, 0.6f, 0.49f);
+    const mat4 inv = glm::inverse(cam.projection(1.0f) * cam.view());
+    const float start = 100.0f;
+    setAerialView(pass, AerialView{inv, cam.position, cam.forward(), start});
+    gfx::submitOnce(ctx(), [&](VkCommandBuffer cmd) {
+        gfx::timerReset(cmd, pass.timer);
+        recordAerial(cmd, pass, &pass.timer);
+    });
+    for (const auto& [name, ms] : gfx::timerResults(ctx(), pass.timer))
+        std::printf("%s: %.2f ms GPU\n", name.c_str(), ms);
+    const std::vector<float> v = readSkyLut(ctx(), pass, SkyLut::Aerial);
+    const int n = sh::kAerialLutSize;
+    ASSERT_EQ(v.size(), size_t(n) * size_t(n) * size_t(n) * 4);
+    const AtmosphereReference ref(pass.constants[0]);
+    const float r = pass.constants[0].radii.x + pass.constants[0].camera.w;
+    const float sliceM = pass.constants[0].aerial.x * 1000.0f / float(n);
+    float worstL = 0.0f, worstT = 0.0f, peak = 0.0f;
+    int checked = 0;
+    for (int k : {0, 2, 7, 15, 31}) {
+        for (int y = 1; y < n; y += 6)
+            for (int x = 1; x < n; x += 6) {
+                const vec2 ndc = (vec2(float(x), float(y)) + 0.5f) / float(n) * 2.0f - 1.0f;
+                const vec4 far = inv * vec4(ndc, 1.0f, 1.0f);
+                const vec3 d = glm::normalize(vec3(far) / far.w - cam.position);
+                ASSERT_GT(d.z, 0.0f);
+                const float perDepth = 0.001f / glm::dot(d, cam.forward());
+                const auto seg = ref.airSegment(r, d, sun, start * perDepth,
+                                                (start + float(k + 1) * sliceM) * perDepth);
+                const vec3 want = seg.radiance * kSunIrradianceTop;
+                const float* got = &v[((size_t(k) * size_t(n) + size_t(y)) * size_t(n) + x) * 4];
+                peak = std::max(peak, want.z);
+                for (int c = 0; c < 3; ++c)
+                    worstL = std::max(worstL, relErr(got[c], want[c], 1e-3f * peak));
+                const vec3 t = seg.transmittance;
+                worstT = std::max(worstT, relErr(got[3], (t.x + t.y + t.z) / 3.0f, 1e-3f));
+                ++checked;
+            }
+    }
+    std::printf("aerial perspective: %d froxels, worst in-scattering %.4f, transmittance %.4f\n",
+                checked, worstL, worstT);
+    EXPECT_EQ(checked, 180);
+    EXPECT_GT(peak, 0.0f);
+    EXPECT_LT(worstL, 0.03f);
+    EXPECT_LT(worstT, 0.005f);
 }
 
 // Oslo on 21 December 2026 (UTC+1): the northern winter city of the sky's checks.

@@ -1,9 +1,9 @@
 // `meridian render` as a user runs it: a bake file alone rebuilds its world; outputs, layers and
 // stats are written; a --scene that is not the bake's world and bad options are refused with one
 // clear line and the right exit code, and no output is left behind.
-#include "probes/bakefile.h"
 #include "core/file.h"
 #include "core/image.h"
+#include "probes/bakefile.h"
 #include "scene/town.h"
 
 #include "support/cli.h"

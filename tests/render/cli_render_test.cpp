@@ -1,9 +1,9 @@
 // `meridian render` as a user runs it: a bake file alone rebuilds its world; outputs, layers and
 // stats are written; a --scene that is not the bake's world and bad options are refused with one
 // clear line and the right exit code, and no output is left behind.
-#include "probes/bakefile.h"
 #include "core/file.h"
 #include "core/image.h"
+#include "probes/bakefile.h"
 #include "scene/town.h"
 
 #include "support/cli.h"
@@ -95,6 +95,10 @@ TEST(CliRender, WritesImageLayersAndStats) {
     for (const char* pass : {"sky transmittance", "sky multiscatter", "sky view", "sky ambient"})
         EXPECT_FALSE(stats["gpu_ms"].contains(pass)) << pass;
     EXPECT_EQ(stats["gpu_ms_sky"].get<double>(), 0.0);
+    // The air beyond the fog's range (the aerial-perspective volume, docs/sky.md) depends on the
+    // view: every frame times it, in its own scope and figure.
+    EXPECT_GT(stats["gpu_ms"]["sky aerial"].get<double>(), 0.0);
+    EXPECT_EQ(stats["gpu_ms_air"].get<double>(), stats["gpu_ms"]["sky aerial"].get<double>());
     // A single frame computes them and times each pass.
     const auto one = test::runMeridian("render --bake " + townBake().string() +
                                        " --time 9.5 --weather overcast --resolution 32x18 --out " +

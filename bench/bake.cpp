@@ -7,18 +7,27 @@
 // encoding and the file's scaled cube-root one (shaders/shared/encoding.h), read back from the
 // bake. `--only far-field` bakes the navmesh town at the default (or --capture-distance) and at
 // --far metres (default 1000) and prints the upper-direction energy the shorter distance loses
-// and the ratio of their bake times.
+// and the ratio of their bake times. `--only sky` bakes the navmesh town and prints the sky
+// set's encoding error (read back from the bake) and, at --sky-points probes (default 24) and as
+// many points midway between two probes, the sky term of each renderer combination (world AO
+// alone, probe sky alone, probe sky x AO / AO at the probes) against the Monte Carlo reference's
+// unit-sky irradiance with the same bounces (docs/renderer.md, "The sky in the probes").
 // `--shards N` bakes the navmesh town (--navmesh-size, default here 120 m) with the `meridian`
 // program as one process and as N shard processes plus the merge (bench/bake_shards.h).
 //   bench_bake [--navmesh-size M] [--grid-size M] [--threads N] [--seed N] [--bounces N]
-//              [--only navmesh|grid|bounces|encoding|far-field] [--capture-distance M] [--far M]
+//              [--only navmesh|grid|bounces|encoding|far-field|sky] [--capture-distance M]
+//              [--far M] [--sky-points N]
 //              [--shards N [--meridian PATH]] [--json]
 #include "bake/baker.h"
+#include "bake/reference.h"
 #include "bench/bake_shards.h"
 #include "bench/bench_report.h"
 #include "core/sun.h"
+#include "render/world_ao.h"
 #include "scene/navmesh.h"
 #include "scene/scene.h"
+#include "shaders/shared/basis.h"
+#include "shaders/shared/probe_sky.h"
 
 #include <fmt/format.h>
 
@@ -28,6 +37,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <functional>
+#include <map>
 #include <memory>
 #include <numeric>
 #include <string>
@@ -123,9 +134,14 @@ void encodingReport(const std::vector<bake::ProbeFloat>& probes, const probes::B
     }
 }
 
+// Called with the world while it is alive (the sky report traces the reference in it).
+using AfterBake =
+    std::function<void(const bake::BakeScene&, const probes::BakeSettings&, const RunResult&)>;
+
 RunResult run(const char* label, float size, uint32_t seed, probes::Placement placement,
               int threads, bench::Report* report, uint32_t bounces = bake::kDefaultBounces,
-              bool keepFloat = false, float captureDistance = 0.0f) {
+              bool keepFloat = false, float captureDistance = 0.0f,
+              const AfterBake& after = nullptr) {
     auto t0 = Clock::now();
     World world = generateTown(TownParams{seed, size});
     const double generate = since(t0);
@@ -189,7 +205,159 @@ RunResult run(const char* label, float size, uint32_t seed, probes::Placement pl
         report->add(l + ": throughput", s.probes / std::max(1e-9, s.total), "probes/s");
         report->add(l + ": bake CPU", cpu, "s");
     }
-    return RunResult{s.total, cpu, std::move(r.irradiance), std::move(r.bake)};
+    RunResult out{s.total, cpu, std::move(r.irradiance), std::move(r.bake)};
+    if (after) after(scene, settings, out);
+    return out;
+}
+
+// The sky set as the file holds it (SKYS) for a probe column.
+probes::ProbeIrradiance storedSky(const probes::Bake& bake, ivec2 column) {
+    const int n = int(bake.settings.sectorProbes);
+    const ivec2 s(column.x / n, column.y / n);
+    const probes::Sector& sec = bake.sectors[size_t(bake.findSector(s))];
+    return probes::decodeProbeSky(sec, uint32_t(n), uint32_t(column.x - s.x * n),
+                                  uint32_t(column.y - s.y * n));
+}
+
+// The sky set's encoding error over every baked probe, as encodingReport measures the probes'
+// (the file's per-probe scale, and one fixed scale kSkyScaleMax for comparison).
+void skyEncodingReport(const std::vector<bake::ProbeFloat>& probes, const probes::Bake& bake,
+                       bench::Report& report) {
+    double sumRms[2] = {0, 0}, worstRms[2] = {0, 0}, worstRel[2] = {0, 0};
+    size_t count = 0;
+    for (const bake::ProbeFloat& p : probes) {
+        if (p.state != probes::ProbeState::Baked) continue;
+        float m = 0.0f;
+        for (int b = 0; b < 4; ++b)
+            for (int c = 0; c < 3; ++c) m = std::max(m, p.sky.basis[b][c]);
+        if (!(m > 0.0f)) continue;
+        ++count;
+        const probes::ProbeIrradiance stored = storedSky(bake, p.column);
+        for (int k = 0; k < 2; ++k) {
+            double sse = 0.0;
+            for (int b = 0; b < 4; ++b)
+                for (int c = 0; c < 3; ++c) {
+                    const float e = p.sky.basis[b][c];
+                    const float back =
+                        k == 0 ? stored.basis[b][c]
+                               : shared::decodeIrradianceScaled(
+                                     shared::encodeIrradianceScaled(e, shared::kSkyScaleMax),
+                                     shared::kSkyScaleMax);
+                    const double err = double(back - e);
+                    sse += err * err;
+                    if (e >= 0.01f * m) worstRel[k] = std::max(worstRel[k], std::abs(err) / e);
+                }
+            const double rms = std::sqrt(sse / 12.0) / double(m);
+            sumRms[k] += rms;
+            worstRms[k] = std::max(worstRms[k], rms);
+        }
+    }
+    const char* names[2] = {"sky set, file: M (q/255)^3, M per probe",
+                            "sky set, one fixed scale 4 (q/255)^3"};
+    fmt::print("sky-set encoding over {} baked probes:\n", count);
+    for (int k = 0; k < 2; ++k) {
+        const double mean = 100.0 * sumRms[k] / double(std::max<size_t>(1, count));
+        fmt::print("  {:40s} RMS of the probe's largest: mean {:.3f} %, worst {:.3f} %; values "
+                   ">= 1 %: worst {:.2f} %\n",
+                   names[k], mean, 100.0 * worstRms[k], 100.0 * worstRel[k]);
+        report.add(std::string(names[k]) + ": RMS of the probe's largest, mean", mean, "%");
+        report.add(std::string(names[k]) + ": worst relative error, values >= 1 %",
+                   100.0 * worstRel[k], "%");
+    }
+}
+
+// Squared error and reference sums of one renderer combination.
+struct SkyScore {
+    double sse = 0.0, model = 0.0, reference = 0.0;
+    size_t n = 0;
+    void add(vec3 m, vec3 r) {
+        for (int c = 0; c < 3; ++c) {
+            sse += double(m[c] - r[c]) * double(m[c] - r[c]);
+            model += m[c];
+            reference += r[c];
+            ++n;
+        }
+    }
+    double rms() const {
+        return std::sqrt(sse / double(std::max<size_t>(1, n))) * double(n) /
+               std::max(1e-12, reference);
+    }
+    double bias() const { return model / std::max(1e-12, reference) - 1.0; }
+};
+
+// The sky term's combinations against the reference's unit-sky irradiance per basis direction,
+// at probes and midway between two neighbouring probes (where the AO refinement can act). The
+// ambient cube of a uniform unit sky (per pi) is U = (1/2, 1/2, 1/2, 1/2, 1, 0) (docs/sky.md).
+void skyCombinationReport(const bake::BakeScene& scene, const probes::BakeSettings& settings,
+                          const RunResult& r, uint32_t bounces, uint32_t points,
+                          bench::Report& report) {
+    render::WorldAoTexture ao;
+    ao.blurred = r.bake.maps.aoBlurred;
+    ao.top = r.bake.maps.aoTop;
+    const render::WorldAoSettings aoSettings;
+    auto aoAt = [&](vec3 p, vec3 n) { return render::evaluateWorldAo(ao, aoSettings, p, n); };
+    const vec3 h(0.5f);
+    auto uniformCube = [&](vec3 n) {
+        return shared::skyAmbientCube(n, h, h, h, h, vec3(1.0f), vec3(0.0f));
+    };
+    std::vector<const bake::ProbeFloat*> baked;
+    std::map<std::pair<int, int>, const bake::ProbeFloat*> byColumn;
+    for (const bake::ProbeFloat& p : r.irradiance)
+        if (p.state == probes::ProbeState::Baked) {
+            baked.push_back(&p);
+            byColumn[{p.column.x, p.column.y}] = &p;
+        }
+    const char* names[3] = {"world AO x ambient cube (seed)", "probe sky",
+                            "probe sky x AO/AO_probes"};
+    SkyScore atProbe[3], between[3];
+    const vec3 light = bake::bakeLightDirection(scene, 12.0);
+    const uint32_t samples = 1024;
+    uint32_t done = 0, mids = 0;
+    for (size_t k = 0; k < baked.size() && done < points;
+         k += std::max<size_t>(1, baked.size() / points)) {
+        const bake::ProbeFloat& p = *baked[k];
+        ++done;
+        const bake::ReferenceResult ref =
+            bake::referenceIrradiance(scene, settings, p.position, light, samples, 7, bounces);
+        const probes::ProbeIrradiance sky = storedSky(r.bake, p.column);
+        for (int i = 0; i < 4; ++i) {
+            const vec3 b = shared::basisDirection(i);
+            atProbe[0].add(aoAt(p.position, b) * uniformCube(b), ref.sky[size_t(i)]);
+            atProbe[1].add(sky.basis[size_t(i)], ref.sky[size_t(i)]);
+            atProbe[2].add(sky.basis[size_t(i)], ref.sky[size_t(i)]); // AO ratio 1 at the probe
+        }
+        // Midway to the east neighbour when its height is within 1 m (bilinear weights 1/2).
+        auto it = byColumn.find({p.column.x + 1, p.column.y});
+        if (it == byColumn.end() || std::abs(it->second->position.z - p.position.z) > 1.0f)
+            continue;
+        const bake::ProbeFloat& q = *it->second;
+        const vec3 m = 0.5f * (p.position + q.position);
+        const bake::ReferenceResult refM =
+            bake::referenceIrradiance(scene, settings, m, light, samples, 7, bounces);
+        const probes::ProbeIrradiance skyQ = storedSky(r.bake, q.column);
+        ++mids;
+        for (int i = 0; i < 4; ++i) {
+            const vec3 b = shared::basisDirection(i);
+            const vec3 s = 0.5f * (sky.basis[size_t(i)] + skyQ.basis[size_t(i)]);
+            const float aoM = aoAt(m, b);
+            const float aoProbes = 0.5f * (aoAt(p.position, b) + aoAt(q.position, b));
+            between[0].add(aoM * uniformCube(b), refM.sky[size_t(i)]);
+            between[1].add(s, refM.sky[size_t(i)]);
+            between[2].add(s * std::min(aoM / std::max(aoProbes, 0.05f), 2.0f),
+                           refM.sky[size_t(i)]);
+        }
+    }
+    fmt::print("sky term vs the Monte Carlo reference ({} bounces, {} samples per direction), "
+               "RMS of the error / mean reference, and bias:\n",
+               bounces, samples);
+    for (int c = 0; c < 3; ++c) {
+        fmt::print("  {:34s} at {} probes: RMS {:.1f} %, bias {:+.1f} %; midway at {} points: "
+                   "RMS {:.1f} %, bias {:+.1f} %\n",
+                   names[c], done, 100.0 * atProbe[c].rms(), 100.0 * atProbe[c].bias(), mids,
+                   100.0 * between[c].rms(), 100.0 * between[c].bias());
+        report.add(std::string(names[c]) + ": RMS at probes", 100.0 * atProbe[c].rms(), "%");
+        report.add(std::string(names[c]) + ": RMS midway", 100.0 * between[c].rms(), "%");
+    }
 }
 
 // The far field (docs/baker.md, "Capture"): the upper-direction energy (basis directions 0..2,
@@ -255,6 +423,7 @@ int main(int argc, char** argv) {
     uint32_t shards = 0;
     bool haveSize = false;
     float captureDistance = 0.0f, farDistance = 1000.0f;
+    uint32_t skyPoints = 24;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!std::strcmp(argv[i], "--navmesh-size"))
             navSize = std::strtof(argv[i + 1], nullptr), haveSize = true;
@@ -274,6 +443,8 @@ int main(int argc, char** argv) {
             captureDistance = std::strtof(argv[i + 1], nullptr);
         else if (!std::strcmp(argv[i], "--far"))
             farDistance = std::strtof(argv[i + 1], nullptr);
+        else if (!std::strcmp(argv[i], "--sky-points"))
+            skyPoints = uint32_t(std::atoi(argv[i + 1]));
         else if (!std::strcmp(argv[i], "--only"))
             only = argv[i + 1];
         else {
@@ -293,6 +464,16 @@ int main(int argc, char** argv) {
         const RunResult r = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
                                 threads, nullptr, bounces, true);
         encodingReport(r.irradiance, r.bake, report);
+        return report.finish(0);
+    }
+    if (only == "sky") {
+        run("navmesh placement", navSize, seed, probes::Placement::Navmesh, threads, nullptr,
+            bounces, true, captureDistance,
+            [&](const bake::BakeScene& scene, const probes::BakeSettings& settings,
+                const RunResult& r) {
+                skyEncodingReport(r.irradiance, r.bake, report);
+                skyCombinationReport(scene, settings, r, bounces, skyPoints, report);
+            });
         return report.finish(0);
     }
     if (only == "far-field") {

@@ -52,6 +52,7 @@ MAX_GRID_TEXELS = 1 << 26
 ENCODING_SQUARE = 1  # the seed's E = 2 (q / 255)^2: no longer read
 ENCODING_SCALED_CUBE = 2  # E = M (q / 255)^3, M per probe in PSCL
 IRRADIANCE_MAX = 2.0
+SKY_SCALE_MAX = 4.0  # SKYS: the largest sky-set scale
 MAX_ABS_COORDINATE = 1.0e7
 DEFAULT_CACHE_SECTORS = 16
 SECTION_REQUIRED = 1
@@ -67,8 +68,8 @@ def tag(s):
 
 
 TAG_INFO, TAG_LITE, TAG_STAB, TAG_SDAT = tag("INFO"), tag("LITE"), tag("STAB"), tag("SDAT")
-TAG_WAOM, TAG_RAIN, TAG_PSCL = tag("WAOM"), tag("RAIN"), tag("PSCL")
-KNOWN_TAGS = (TAG_INFO, TAG_LITE, TAG_STAB, TAG_SDAT, TAG_WAOM, TAG_RAIN, TAG_PSCL)
+TAG_WAOM, TAG_RAIN, TAG_PSCL, TAG_SKYS = tag("WAOM"), tag("RAIN"), tag("PSCL"), tag("SKYS")
+KNOWN_TAGS = (TAG_INFO, TAG_LITE, TAG_STAB, TAG_SDAT, TAG_WAOM, TAG_RAIN, TAG_PSCL, TAG_SKYS)
 
 
 def tag_name(t):
@@ -195,6 +196,19 @@ class Header:
         n = self.settings.sector_probes
         return n * n * 4 + 4
 
+    def sky_texture_bytes(self):
+        n = self.settings.sector_probes
+        return 3 * n * n * 4
+
+    def sky_block_bytes(self):
+        """One sector's block of SKYS: N * N f32 sky scales, (3N) x N RGBA8 sky texels, then the
+        CRC-32 of those bytes."""
+        n = self.settings.sector_probes
+        return n * n * 4 + self.sky_texture_bytes() + 4
+
+    def has_sky(self):
+        return self.section(TAG_SKYS) is not None
+
     def section(self, t):
         for s in self.sections:
             if s.tag == t:
@@ -215,6 +229,13 @@ class SectorData:
     def __init__(self, i, j, texture, probes, n):
         self.i, self.j, self.texture, self.probes, self._n = i, j, texture, probes, n
         self.scales = []  # N * N: each probe's encoding scale M (PSCL), 0 when empty
+        # The sky set (SKYS; empty when the file has none): N * N sky scales and (3N) x N RGBA8
+        # texels laid out as one baked time of `texture`.
+        self.sky_scales = []
+        self.sky_texture = b""
+
+    def has_sky(self):
+        return bool(self.sky_scales)
 
     def texture_array(self):
         """The texture as a numpy array (T N, 3N, 4) of uint8; needs numpy."""
@@ -444,6 +465,11 @@ class File:
         if scales.bytes != scale_bytes:
             _fail(nm, "section PSCL has ", scales.bytes, " bytes, ", scale_bytes,
                   " expected for ", len(h.sectors), " sectors")
+        sky = h.section(TAG_SKYS)
+        if sky is not None and sky.bytes != len(h.sectors) * h.sky_block_bytes():
+            _fail(nm, "section SKYS has ", sky.bytes, " bytes, ",
+                  len(h.sectors) * h.sky_block_bytes(), " expected for ", len(h.sectors),
+                  " sectors")
 
     def _parse_directory(self, head, count):
         nm, h = self.name, self.header
@@ -617,7 +643,50 @@ class File:
             probes.append(ProbeRecord(z, state, dx, dy))
         out = SectorData(e.i, e.j, bytes(b[:tex]), probes, n)
         self._read_scales(index, out)
+        if h.has_sky():
+            self._read_sky(index, out)
         return out
+
+    def _read_sky(self, index, out):
+        """Sector `index`'s block of SKYS (docs/bake-format.md, "SKYS"): N * N sky scales, the
+        sky texels and their CRC; a scale is in [0, 4], an empty probe has scale 0 and zero
+        texels."""
+        nm, h = self.name, self.header
+        n = h.settings.sector_probes
+        size = h.sky_block_bytes()
+        at = h.section(TAG_SKYS).offset + index * size
+        block = self.data[at:at + size]
+        e = h.sectors[index]
+        where = "sector (%d, %d) sky set" % (e.i, e.j)
+        r = _Bytes(block, nm, at)
+        scales = [r.f32("sky scale") for _ in out.probes]
+        texture = bytes(block[n * n * 4:n * n * 4 + h.sky_texture_bytes()])
+        stored = struct.unpack_from("<I", block, size - 4)[0]
+        crc = crc32(block[:size - 4])
+        if crc != stored:
+            _fail(nm, where, ": is corrupt: CRC-32 %08x, stored %08x" % (crc, stored))
+        for p, m in enumerate(scales):
+            probe = "%s: probe %d" % (where, p)
+            if not (0.0 <= m <= SKY_SCALE_MAX):
+                _fail(nm, probe, ": sky scale ", _num(m), " is outside [0, ", _num(SKY_SCALE_MAX),
+                      "]")
+            if out.probes[p].state == PROBE_EMPTY:
+                u, v = p % n, p // n
+                texels = any(texture[sector_texel_offset(n, u, v, c, 0) + i]
+                             for c in range(3) for i in range(4))
+                if m != 0.0 or texels:
+                    _fail(nm, probe, ": an empty probe has sky scale 0 and zero sky texels")
+        out.sky_scales, out.sky_texture = scales, texture
+
+    def decode_sky(self, sector, u, v):
+        """Probe (u, v)'s sky set: 4 (R, G, B) irradiances from a sky of unit radiance / pi
+        (zero when the file has none)."""
+        n = self.header.settings.sector_probes
+        if not sector.has_sky():
+            return [(0.0, 0.0, 0.0)] * 4
+        scale = sector.sky_scales[v * n + u]
+        return [tuple(decode_irradiance(sector.sky_texture[sector_texel_offset(n, u, v, c, 0) + i],
+                                        scale) for c in range(3)) for i in range(4)]
 
     def _read_scales(self, index, out):
         """Sector `index`'s block of PSCL (docs/bake-format.md, "PSCL"): N * N scales and their
@@ -763,9 +832,13 @@ class SampleSettings:
 
 
 class Sample:
-    def __init__(self, basis, normalized, weight, confidence):
+    def __init__(self, basis, normalized, weight, confidence, sky_basis=None, sky=None):
         self.basis, self.normalized, self.weight, self.confidence = (
             basis, normalized, weight, confidence)
+        # The sky sets (SKYS) weighted like `basis`, per direction and for the normal; zero
+        # without them (mbake.h Sample::skyBasis, ::sky).
+        self.sky_basis = sky_basis or [(0.0, 0.0, 0.0)] * 4
+        self.sky = sky or (0.0, 0.0, 0.0)
 
     def irradiance(self, light):
         return denormalize(self.normalized, light)
@@ -825,6 +898,7 @@ class Sampler:
         gx0, gy0 = math.floor(gxf), math.floor(gyf)
         fx, fy = f32(gxf - gx0), f32(gyf - gy0)
         sums = [[0.0] * 4 for _ in range(3)]
+        sky_sums = [[0.0] * 4 for _ in range(3)]
         sum_w = 0.0
         fade_start, fade_end = f32(st.height_fade_start), f32(st.height_fade_end)
         ph = h.settings.probe_height
@@ -850,6 +924,10 @@ class Sampler:
                     value = _mix(decode_irradiance(sec.texture[a + i], scale),
                                  decode_irradiance(sec.texture[b + i], scale), t)
                     sums[c][i] = f32(sums[c][i] + f32(value * w))
+                    if sec.has_sky():
+                        sky = decode_irradiance(sec.sky_texture[sector_texel_offset(n, u, v, c, 0) + i],
+                                                sec.sky_scales[v * n + u])
+                        sky_sums[c][i] = f32(sky_sums[c][i] + f32(sky * w))
             sum_w = f32(sum_w + w)
         inv = f32(1.0 / sum_w) if sum_w > f32(1e-6) else 0.0
         basis = [tuple(f32(sums[c][i] * inv) for c in range(3)) for i in range(4)]
@@ -857,4 +935,5 @@ class Sampler:
         conf = min(max(f32(sum_w * f32(st.confidence_scale)), 0.0), 1.0)
         neutral = tuple(f32(x) for x in st.neutral)
         normalized = tuple(_mix(neutral[c], e[c], conf) for c in range(3))
-        return Sample(basis, normalized, sum_w, conf)
+        sky_basis = [tuple(f32(sky_sums[c][i] * inv) for c in range(3)) for i in range(4)]
+        return Sample(basis, normalized, sum_w, conf, sky_basis, reconstruct(normal, sky_basis))

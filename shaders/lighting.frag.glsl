@@ -2,11 +2,13 @@
 // shadow mask (cascade selection + PCF), the probe GI, and the sky light with world AO.
 // Outputs (src/render/lighting_pass.h), linear radiance:
 //   0 direct   rgb: albedo / pi * E_light * max(n.l, 0) * shadow; a: the shadow mask
-//   1 sky      rgb: albedo / pi * E_sky(n) * worldAO;              a: world AO
+//   1 sky      rgb: albedo / pi * E_sky (shaders/shared/probe_sky.h: the probes' sky sets,
+//              world AO x ambient cube beyond them);                 a: world AO
 //   2 indirect rgb: probe GI (shaders/shared/probe_gi.h);          a: GI confidence * fade
 #version 460
 #include "shared/frame.h"
 #include "shared/probe_gi.h"
+#include "shared/probe_sky.h"
 #include "shared/shadow.h"
 #include "shared/sky.h"
 #include "shared/worldao.h"
@@ -21,7 +23,7 @@ layout(set = 0, binding = 1) uniform sampler2D gNormal;
 layout(set = 0, binding = 2) uniform sampler2D gPosition;
 layout(set = 0, binding = 3) uniform sampler2DArrayShadow shadowMaps;
 layout(set = 0, binding = 4) uniform sampler2D probeAtlas;    // RGBA8 UNORM, texelFetch only
-layout(set = 0, binding = 5) uniform sampler2D probeInfo;     // RG32F: z, valid
+layout(set = 0, binding = 5) uniform sampler2D probeInfo;     // RGBA32F: z, valid, scale, sky scale
 layout(set = 0, binding = 6) uniform sampler2D worldAoHeight; // RG32F: r blurred height
 layout(std140, set = 0, binding = 7) readonly buffer LightingBlock {
     LightingConstants L;
@@ -76,9 +78,11 @@ void main() {
     vec3 direct = albedo * invPi * L.lightIrradiance.rgb * (nl * mask);
 
     float ao = worldAoEvaluate(worldAoHeight, L.worldAoSize, L.worldAoField, L.worldAoParams, p, n);
-    vec3 sky = albedo * invPi * ao *
-               skyAmbientCube(n, L.sky[0].rgb, L.sky[1].rgb, L.sky[2].rgb, L.sky[3].rgb,
-                              L.sky[4].rgb, L.sky[5].rgb);
+    ProbeSkySample ps = probeSkySample(probeAtlas, probeInfo, gi, worldAoHeight, L.worldAoSize,
+                                       L.worldAoField, L.worldAoParams, p, n);
+    vec3 sky = albedo * invPi *
+               probeSkyIrradiance(ps, ao, n, int(gi.neutral.w + 0.5), L.sky[0].rgb, L.sky[1].rgb,
+                                  L.sky[2].rgb, L.sky[3].rgb, L.sky[4].rgb, L.sky[5].rgb);
 
     vec4 e = probeGiIrradiance(probeAtlas, probeInfo, gi, p, n);
     vec3 indirect = probeIndirectRadiance(e.rgb, gi.light.rgb, albedo);

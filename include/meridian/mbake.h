@@ -65,6 +65,7 @@ inline constexpr uint64_t kMaxGridTexels = uint64_t(1) << 26;
 inline constexpr uint32_t kEncodingSquare = 1;     // the seed's E = 2 (q / 255)^2: no longer read
 inline constexpr uint32_t kEncodingScaledCube = 2; // E = M (q / 255)^3, M per probe in PSCL
 inline constexpr float kIrradianceMax = 2.0f;
+inline constexpr float kSkyScaleMax = 4.0f;          // SKYS: the largest sky-set scale (encoding.h)
 inline constexpr double kMaxAbsCoordinate = 1.0e7;   // metres: grid origins and map origins
 inline constexpr uint32_t kDefaultCacheSectors = 16; // Sampler: decoded sectors kept (LRU)
 
@@ -80,6 +81,7 @@ inline constexpr uint32_t kTagData = tag("SDAT");    // the sector blocks
 inline constexpr uint32_t kTagWorldAo = tag("WAOM"); // world-AO height maps (blurred, top)
 inline constexpr uint32_t kTagRain = tag("RAIN");    // rain-occlusion height map
 inline constexpr uint32_t kTagScales = tag("PSCL");  // per-probe encoding scales, per sector
+inline constexpr uint32_t kTagSky = tag("SKYS");     // per-probe sky sets, per sector (optional)
 inline constexpr uint32_t kSectionRequired = 1u;     // flag: a reader must understand it
 
 inline std::string tagName(uint32_t t) {
@@ -225,6 +227,16 @@ struct Header {
     size_t scaleBlockBytes() const {
         return size_t(settings.sectorProbes) * settings.sectorProbes * 4 + 4;
     }
+    // One sector's block in SKYS: N * N f32 sky scales, the (3N) x N RGBA8 sky texels, then the
+    // CRC-32 of those bytes (docs/bake-format.md, "SKYS").
+    size_t skyTextureBytes() const {
+        return size_t(3) * settings.sectorProbes * settings.sectorProbes * 4;
+    }
+    size_t skyBlockBytes() const {
+        return size_t(settings.sectorProbes) * settings.sectorProbes * 4 + skyTextureBytes() + 4;
+    }
+    // Whether the file holds the probes' sky sets (the optional SKYS section).
+    bool hasSky() const { return section(kTagSky) != nullptr; }
     const Section* section(uint32_t t) const {
         for (const Section& s : sections)
             if (s.tag == t) return &s;
@@ -252,6 +264,13 @@ struct SectorData {
     std::vector<uint8_t> texture;    // (3N) x (T N) RGBA8, docs/bake-format.md "SDAT"
     std::vector<ProbeRecord> probes; // N * N, probes[v * N + u]
     std::vector<float> scales;       // N * N: each probe's encoding scale M (PSCL), 0 when empty
+    // The sky set (SKYS; both empty when the file has none): per probe the irradiance in the 4
+    // basis directions from a sky of unit radiance, divided by pi, one set for every hour;
+    // texels laid out as one baked time of `texture` (x = u * 3 + channel, y = v), decoded with
+    // the probe's sky scale.
+    std::vector<float> skyScales;    // N * N, 0 when empty
+    std::vector<uint8_t> skyTexture; // (3N) x N RGBA8
+    bool hasSky() const { return !skyScales.empty(); }
 };
 
 // A height map (WAOM, RAIN): texel (x, y) covers [origin + x * texel, origin + (x + 1) * texel)
@@ -530,6 +549,7 @@ class File {
         source_->read(e.offset, bytes.data(), bytes.size());
         SectorData out = decodeSector(bytes.data(), bytes.size(), index);
         readScales(index, &out);
+        if (header_.hasSky()) readSky(index, &out);
         return out;
     }
     // Checks every sector's CRC without keeping them (memory: one sector at a time).
@@ -599,6 +619,7 @@ class File {
     void parseSectorTable(const std::vector<uint8_t>& bytes, const Section& s);
     SectorData decodeSector(const uint8_t* data, size_t size, size_t index) const;
     void readScales(size_t index, SectorData* out) const;
+    void readSky(size_t index, SectorData* out) const;
 
     std::unique_ptr<Source> source_;
     Header header_;
@@ -680,7 +701,7 @@ inline void File::parse() {
                  num(s.offset), ", the file has ", num(h.fileBytes));
         const bool known = s.tag == kTagInfo || s.tag == kTagLights || s.tag == kTagSectors ||
                            s.tag == kTagData || s.tag == kTagWorldAo || s.tag == kTagRain ||
-                           s.tag == kTagScales;
+                           s.tag == kTagScales || s.tag == kTagSky;
         if (!known && (s.flags & kSectionRequired))
             fail(nm, "section ", t, " is required but not understood by this reader");
         expected = (s.offset + s.bytes + 7) & ~uint64_t(7);
@@ -714,6 +735,13 @@ inline void File::parse() {
     if (scales->bytes != scaleBytes)
         fail(nm, "section PSCL has ", num(scales->bytes), " bytes, ", num(scaleBytes),
              " expected for ", num(uint64_t(h.sectors.size())), " sectors");
+    // The sky sets (optional): one block per stored sector, in table order.
+    if (const Section* sky = h.section(kTagSky)) {
+        const uint64_t skyBytes = uint64_t(h.sectors.size()) * h.skyBlockBytes();
+        if (sky->bytes != skyBytes)
+            fail(nm, "section SKYS has ", num(sky->bytes), " bytes, ", num(skyBytes),
+                 " expected for ", num(uint64_t(h.sectors.size())), " sectors");
+    }
 }
 
 inline void File::parseInfo(const std::vector<uint8_t>& bytes, const Section& s) {
@@ -918,6 +946,53 @@ inline void File::readScales(size_t index, SectorData* out) const {
     }
 }
 
+// Sector `index`'s block of SKYS: N * N sky scales, the sky texels and their CRC
+// (docs/bake-format.md, "SKYS"). A scale is finite, in [0, kSkyScaleMax], and an empty probe has
+// scale 0 and zero texels.
+inline void File::readSky(size_t index, SectorData* out) const {
+    using detail::fail;
+    using detail::num;
+    const std::string& nm = name();
+    const Header& h = header_;
+    const Section& s = *h.section(kTagSky);
+    const size_t bytes = h.skyBlockBytes();
+    std::vector<uint8_t> block(bytes);
+    const uint64_t at = s.offset + uint64_t(index) * bytes;
+    source_->read(at, block.data(), bytes);
+    const SectorEntry& e = h.sectors[index];
+    const std::string where = "sector (" + num(e.i) + ", " + num(e.j) + ") sky set";
+    detail::Bytes r(block.data(), bytes, nm, at);
+    const uint32_t n = h.settings.sectorProbes;
+    out->skyScales.resize(out->probes.size());
+    for (float& m : out->skyScales) m = r.f32("sky scale");
+    const size_t texAt = out->skyScales.size() * 4;
+    out->skyTexture.assign(block.begin() + std::ptrdiff_t(texAt),
+                           block.begin() + std::ptrdiff_t(texAt + h.skyTextureBytes()));
+    const uint32_t crc = crc32(block.data(), bytes - 4);
+    uint32_t stored = 0;
+    for (int k = 0; k < 4; ++k) stored |= uint32_t(block[bytes - 4 + size_t(k)]) << (8 * k);
+    if (crc != stored) {
+        char b[96];
+        std::snprintf(b, sizeof b, ": is corrupt: CRC-32 %08x, stored %08x", crc, stored);
+        fail(nm, where, b);
+    }
+    for (size_t p = 0; p < out->skyScales.size(); ++p) {
+        const float m = out->skyScales[p];
+        const std::string probe = where + ": probe " + num(uint64_t(p));
+        if (!(m >= 0.0f && m <= kSkyScaleMax))
+            fail(nm, probe, ": sky scale ", num(m), " is outside [0, ", num(kSkyScaleMax), "]");
+        if (out->probes[p].state != ProbeState::Empty) continue;
+        bool zero = m == 0.0f;
+        for (uint32_t c = 0; c < 3; ++c)
+            for (int b = 0; b < 4; ++b)
+                zero =
+                    zero &&
+                    out->skyTexture[sectorTexelOffset(n, uint32_t(p % n), uint32_t(p / n), c, 0) +
+                                    size_t(b)] == 0;
+        if (!zero) fail(nm, probe, ": an empty probe has sky scale 0 and zero sky texels");
+    }
+}
+
 // ---- Evaluation (docs/bake-format.md, "Evaluating a probe") ----
 
 // The 4 basis irradiances of one probe at one baked time (normalized, linear RGB).
@@ -932,6 +1007,21 @@ inline BasisIrradiance decodeProbe(const Header& h, const SectorData& s, uint32_
     const float scale = s.scales[size_t(v) * n + u];
     for (uint32_t c = 0; c < 3; ++c) {
         const uint8_t* texel = &s.texture[sectorTexelOffset(n, u, v, c, time)];
+        for (int b = 0; b < 4; ++b) out.rgb[b][c] = shared::decodeIrradianceScaled(texel[b], scale);
+    }
+    return out;
+}
+
+// The sky set of one probe (SKYS): the 4 basis irradiances from a sky of unit radiance, divided
+// by pi (an open surface facing up gets 1). All zero when the file has no sky sets.
+inline BasisIrradiance decodeProbeSky(const Header& h, const SectorData& s, uint32_t u,
+                                      uint32_t v) {
+    BasisIrradiance out;
+    if (!s.hasSky()) return out;
+    const uint32_t n = h.settings.sectorProbes;
+    const float scale = s.skyScales[size_t(v) * n + u];
+    for (uint32_t c = 0; c < 3; ++c) {
+        const uint8_t* texel = &s.skyTexture[sectorTexelOffset(n, u, v, c, 0)];
         for (int b = 0; b < 4; ++b) out.rgb[b][c] = shared::decodeIrradianceScaled(texel[b], scale);
     }
     return out;
@@ -962,6 +1052,12 @@ struct Sample {
     float normalized[3] = {}; // for the normal, faded to neutral by confidence
     float weight = 0.0f;      // sum of the probe weights (bilinear x valid x height)
     float confidence = 0.0f;  // saturate(weight * confidenceScale)
+    // The sky sets (SKYS; zero when the file has none), weighted like the basis values: per basis
+    // direction and for the normal, irradiance from a sky of unit radiance divided by pi, before
+    // any fade. The renderer multiplies it by the weather's sky (docs/renderer.md, "The sky in
+    // the probes") and falls back to its world AO where the confidence is low.
+    float skyBasis[4][3] = {};
+    float sky[3] = {};
     // De-normalized irradiance for a main light of irradiance `light` (colour x intensity).
     void irradiance(const float light[3], float out[3]) const {
         for (int c = 0; c < 3; ++c) out[c] = normalized[c] * light[c];
@@ -993,6 +1089,7 @@ class Sampler {
         const int gx0 = int(std::floor(g.x)), gy0 = int(std::floor(g.y));
         const shared::vec2 f(g.x - float(gx0), g.y - float(gy0));
         shared::vec4 sum[3] = {shared::vec4(0.0), shared::vec4(0.0), shared::vec4(0.0)};
+        shared::vec4 skySum[3] = {shared::vec4(0.0), shared::vec4(0.0), shared::vec4(0.0)};
         float sumW = 0.0f;
         for (int k = 0; k < 4; ++k) {
             const int gx = gx0 + (k & 1), gy = gy0 + (k >> 1);
@@ -1013,6 +1110,12 @@ class Sampler {
                 const shared::vec4 value =
                     shared::probeBlendChannel(unorm(lo), unorm(hi), tb.t, scale);
                 sum[c] = sum[c] + value * w;
+                if (sec->hasSky()) {
+                    const uint8_t* q = &sec->skyTexture[sectorTexelOffset(n, u, v, c, 0)];
+                    skySum[c] = skySum[c] + shared::decodeIrradianceScaledUnorm4(
+                                                unorm(q), sec->skyScales[size_t(v) * n + u]) *
+                                                w;
+                }
             }
             sumW += w;
         }
@@ -1020,8 +1123,16 @@ class Sampler {
         out.weight = sumW;
         const float inv = sumW > 1e-6f ? 1.0f / sumW : 0.0f;
         for (int b = 0; b < 4; ++b)
-            for (int c = 0; c < 3; ++c) out.basis[b][c] = sum[c][b] * inv;
+            for (int c = 0; c < 3; ++c) {
+                out.basis[b][c] = sum[c][b] * inv;
+                out.skyBasis[b][c] = skySum[c][b] * inv;
+            }
         const shared::vec3 nrm(normal[0], normal[1], normal[2]);
+        const shared::vec3 sky =
+            shared::probeReconstruct(nrm, skySum[0], skySum[1], skySum[2], sumW);
+        out.sky[0] = sky.x;
+        out.sky[1] = sky.y;
+        out.sky[2] = sky.z;
         const shared::vec3 e = shared::probeReconstruct(nrm, sum[0], sum[1], sum[2], sumW);
         const shared::vec3 neutral(settings_.neutral[0], settings_.neutral[1],
                                    settings_.neutral[2]);

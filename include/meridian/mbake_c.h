@@ -90,6 +90,8 @@ typedef struct mbake_file_info {
     float times[MBAKE_MAX_TIMES];  /* baked hours, time_count of them */
     uint32_t sector_count;         /* stored sectors */
     uint32_t sector_texture_bytes; /* 3N * T N * 4: one sector's RGBA8 texture */
+    uint32_t has_sky;              /* 1 when the file holds the probes' sky sets (SKYS) */
+    uint32_t sky_texture_bytes;    /* 3N * N * 4: one sector's RGBA8 sky texels (0 without SKYS) */
 } mbake_file_info;
 
 /* The main light of one baked time (LITE). */
@@ -129,6 +131,11 @@ typedef struct mbake_sample_result {
     float basis[4][3];   /* the weighted, time-blended basis irradiances (before the fade) */
     float weight;        /* sum of the probe weights */
     float confidence;    /* saturate(weight * confidence_scale) */
+    /* The sky sets (SKYS; zero without them), weighted like basis[]: irradiance from a sky of
+     * unit radiance divided by pi, for the normal and per basis direction, before any fade
+     * (docs/bake-format.md, "SKYS"). */
+    float sky[3];
+    float sky_basis[4][3];
 } mbake_sample_result;
 
 /* Opens and validates a bake (header, tables, their CRCs). NULL on failure, with the message in
@@ -156,6 +163,14 @@ MBAKE_API int32_t mbake_find_sector(mbake_file* file, int32_t i, int32_t j);
  * (probes[v * N + u]). Either buffer may be NULL; a non-NULL one must have the size given. */
 MBAKE_API int mbake_read_sector(mbake_file* file, uint32_t index, uint8_t* texture,
                                 size_t texture_bytes, mbake_probe* probes, size_t probe_count);
+
+/* Reads sector `index`'s sky set (SKYS), CRC-checked: sky_texture_bytes bytes of RGBA8 texels
+ * (x = u * 3 + channel, y = v; texel RGBA = basis directions 0..3) and N * N sky scales
+ * (sky_scales[v * N + u]: a byte q decodes to scale (q / 255)^3). Either buffer may be NULL.
+ * Fails when the file has no sky sets (has_sky 0). */
+MBAKE_API int mbake_read_sector_sky(mbake_file* file, uint32_t index, uint8_t* sky_texture,
+                                    size_t sky_texture_bytes, float* sky_scales,
+                                    size_t scale_count);
 
 MBAKE_API void mbake_default_sample_settings(mbake_sample_settings* out);
 /* Replaces the interpolation settings (and empties the sector cache). */

@@ -21,6 +21,11 @@ MERIDIAN_SHARED_BEGIN
 
 // Largest representable normalized irradiance.
 SHARED_CONST float kIrradianceMax = 2.0;
+// Largest scale of a probe's sky set (docs/bake-format.md, "SKYS"): irradiance from a sky of unit
+// radiance divided by pi is 1 on an open surface facing up; the bounces add at most a geometric
+// series of the albedo (0.85 at most in the town: 1 / (1 - 0.85) < 7 in theory, under 1.5
+// measured), so 4 clamps nothing a real bake holds.
+SHARED_CONST float kSkyScaleMax = 4.0;
 
 // x clamped to [0, 1]; written out so that C++ (float against double literals) and GLSL agree.
 SHARED_FN float encodingSaturate(float x) {

@@ -48,7 +48,8 @@ struct ProbeGiConstants {
     vec4 fade;    // x, y: distance fade start, end (m, XY from the camera); z: confidence scale;
                   // w: 1 when probe GI is on, 0 when off (then the neutral colour alone)
     vec4 camera;  // xyz: camera position (m)
-    vec4 neutral; // rgb: the normalized irradiance used where no probe applies
+    vec4 neutral; // rgb: the normalized irradiance used where no probe applies; w: the sky term
+                  // (kProbeSky* in probe_sky.h: 0 world AO alone, 1 probe sky, 2 refined)
     vec4 light;   // rgb: main-light colour * intensity (de-normalization)
     ivec4 slotTag[25]; // per slot: xy sector (i, j) it stands for, z state (kSlot*), w unused
 };
@@ -73,16 +74,30 @@ SHARED_FN int probeSlotOfSector(ivec2 sector) {
 }
 
 // The probe atlas: the 25 slots' sector textures side by side, slot (sx, sy) = (s mod 5, s / 5) at
-// texel offset (sx * 3N, sy * T N); each sector texture keeps its bake layout (x = u * 3 + channel,
-// y = time * N + v). Beside it the info atlas, one texel per probe: slot offset (sx * N, sy * N),
-// texel (u, v) holding (probe z, 1 if the probe is not empty else 0, the probe's encoding scale M,
-// 0): the scale comes with the texel the pass fetches anyway, so decoding stays one fetch per
-// channel set.
+// texel offset (sx * 3N, sy * (T + 1) N); each sector texture keeps its bake layout (x = u * 3 +
+// channel, y = time * N + v), and its sky set (the file's SKYS) follows as one more "time", T.
+// Beside it the info atlas, one texel per probe: slot offset (sx * N, sy * N), texel (u, v)
+// holding (probe z, 1 if the probe is not empty else 0, the probe's encoding scale M, its sky
+// scale or -1 when its sector has no sky set): the scales come with the texel the pass fetches
+// anyway, so decoding stays one fetch per channel set.
 SHARED_FN ivec2 probeAtlasTexel(int slot, int u, int v, int channel, int time, int n, int times) {
     int sx = slot % kProbeWindowSide;
     int sy = slot / kProbeWindowSide;
-    return ivec2(sx * 3 * n + u * 3 + channel, sy * times * n + time * n + v);
+    return ivec2(sx * 3 * n + u * 3 + channel, sy * (times + 1) * n + time * n + v);
 }
+SHARED_FN ivec2 probeAtlasSkyTexel(int slot, int u, int v, int channel, int n, int times) {
+    return probeAtlasTexel(slot, u, v, channel, times, n, times);
+}
+
+// Steps 1 and 2 for corner k of the 4 columns around p (g0 = floor of the column coordinate, f
+// its fraction): the probe's slot, (u, v), info texel and weight (0 when it does not count).
+struct ProbeCorner {
+    int slot;
+    int u;
+    int v;
+    vec4 info;
+    float weight;
+};
 SHARED_FN ivec2 probeInfoTexel(int slot, int u, int v, int n) {
     return ivec2((slot % kProbeWindowSide) * n + u, (slot / kProbeWindowSide) * n + v);
 }
@@ -111,6 +126,31 @@ SHARED_FN float probeHeightWeight(float pixelZ, float probeZ, float probeHeight,
 SHARED_FN float probeDistanceFade(vec2 pixelXY, vec2 cameraXY, float fadeStart, float fadeEnd) {
     float d = length(pixelXY - cameraXY);
     return 1.0 - smoothStepF(fadeStart, fadeEnd, d);
+}
+
+SHARED_FN ProbeCorner probeCorner(SharedTexture2D info, ProbeGiConstants c, vec3 p, ivec2 g0,
+                                  vec2 f, int k) {
+    ProbeCorner r;
+    r.slot = 0;
+    r.u = 0;
+    r.v = 0;
+    r.info = vec4(0.0);
+    r.weight = 0.0;
+    int nProbes = c.sizes.x;
+    // Step 1: the column, its sector, the slot the streamer put that sector in.
+    ivec2 col = g0 + ivec2(k & 1, k >> 1);
+    ivec2 sector = ivec2(probeFloorDiv(col.x, nProbes), probeFloorDiv(col.y, nProbes));
+    r.slot = probeSlotOfSector(sector);
+    ivec4 tag = c.slotTag[r.slot];
+    if (tag.z != kSlotLoaded || tag.x != sector.x || tag.y != sector.y) return r;
+    r.u = col.x - sector.x * nProbes;
+    r.v = col.y - sector.y * nProbes;
+    r.info = sharedFetch(info, probeInfoTexel(r.slot, r.u, r.v, nProbes));
+    if (r.info.y < 0.5) return r;
+    // Step 2.
+    r.weight = probeBilinearWeight(k, f) *
+               probeHeightWeight(p.z, r.info.x, c.blend.y, c.blend.z, c.blend.w);
+    return r;
 }
 
 // Step 3 for one colour channel texel: 4 basis values at time lo and hi (UNORM fetches), decoded
@@ -162,20 +202,13 @@ SHARED_FN vec4 probeGiIrradiance(SharedTexture2D atlas, SharedTexture2D info, Pr
     vec4 sumB = vec4(0.0);
     float sumW = 0.0;
     for (int k = 0; k < 4; ++k) {
-        // Step 1: the column, its sector, the slot the streamer put that sector in.
-        ivec2 col = g0 + ivec2(k & 1, k >> 1);
-        ivec2 sector = ivec2(probeFloorDiv(col.x, nProbes), probeFloorDiv(col.y, nProbes));
-        int slot = probeSlotOfSector(sector);
-        ivec4 tag = c.slotTag[slot];
-        if (tag.z != kSlotLoaded || tag.x != sector.x || tag.y != sector.y) continue;
-        int u = col.x - sector.x * nProbes;
-        int v = col.y - sector.y * nProbes;
-        vec4 inf = sharedFetch(info, probeInfoTexel(slot, u, v, nProbes));
-        if (inf.y < 0.5) continue;
-        // Step 2.
-        float w = probeBilinearWeight(k, f) *
-                  probeHeightWeight(p.z, inf.x, c.blend.y, c.blend.z, c.blend.w);
+        ProbeCorner pc = probeCorner(info, c, p, g0, f, k);
+        float w = pc.weight;
         if (w <= 0.0) continue;
+        int slot = pc.slot;
+        int u = pc.u;
+        int v = pc.v;
+        vec4 inf = pc.info;
         // Step 3: per colour channel, the 4 basis values at the two times around the hour.
         vec4 r = probeBlendChannel(
             sharedFetch(atlas, probeAtlasTexel(slot, u, v, 0, c.sizes.z, nProbes, times)),

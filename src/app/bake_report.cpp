@@ -224,13 +224,12 @@ void reportIrradianceMaps(HtmlReport& r, const probes::Bake& b, const fs::path& 
     r.table(rows, "views");
 }
 
-void reportGiDifference(HtmlReport& r, const std::vector<GiView>& views, const fs::path& dir) {
-    r.heading("What the probes add");
-    r.paragraph("Per view, the luminance of the HDR frame with probe GI on minus the same frame "
-                "with it off (the neutral constant instead), before tone mapping: red where the "
-                "probes add light, blue where they give less than the neutral constant. Each "
-                "view has its own symmetric scale, from its 99th percentile of |difference|.");
-    fs::create_directories(dir / "gi-diff");
+void reportGiDifference(HtmlReport& r, const std::vector<GiView>& views, const fs::path& dir,
+                        const DifferenceLabels& labels) {
+    r.heading(labels.heading);
+    r.paragraph(labels.intro + " Each view has its own symmetric scale, from its 99th percentile "
+                               "of |difference|.");
+    fs::create_directories(dir / labels.folder);
     std::vector<std::vector<std::string>> table = {
         {"view", "mean difference", "99th percentile |difference|", "pixels brighter by > 1 %",
          "pixels darker by > 1 %"}};
@@ -258,7 +257,7 @@ void reportGiDifference(HtmlReport& r, const std::vector<GiView>& views, const f
             const vec3 c = divergingBlueRed(d[i] / s);
             for (int k = 0; k < 3; ++k) img.rgba[i * 4 + k] = uint8_t(std::lround(c[k] * 255.0f));
         }
-        const std::string file = fmt::format("gi-diff/view{}.png", v);
+        const std::string file = fmt::format("{}/view{}.png", labels.folder, v);
         writePng(dir / file, img);
         const std::vector<ColourTick> ticks = {{0.0, fmt::format("{:.3g}", -s)},
                                                {0.25, fmt::format("{:.3g}", -s / 2)},
@@ -266,10 +265,12 @@ void reportGiDifference(HtmlReport& r, const std::vector<GiView>& views, const f
                                                {0.75, fmt::format("{:.3g}", s / 2)},
                                                {1.0, fmt::format("{:.3g}", s)}};
         r.raw("<h3>" + htmlEscape(g.label) + "</h3>\n<div class=\"pair\">" +
-              r.figure(file, g.label + ": GI on − GI off", int(std::max(320u, g.on.width))) +
+              r.figure(file, g.label + ": " + labels.on + " − " + labels.off,
+                       int(std::max(320u, g.on.width))) +
               "</div>\n" +
               colourBarSvg([](double t) { return divergingBlueRed(2.0 * t - 1.0); }, ticks,
-                           "luminance difference, GI on − off (radiance, light units per sr)"));
+                           "luminance difference, " + labels.on + " − " + labels.off +
+                               " (radiance, light units per sr)"));
         table.push_back({htmlEscape(g.label), fmt::format("{:.4g}", sum / double(count)),
                          fmt::format("{:.4g}", s),
                          fmt::format("{:.1f} %", 100.0 * double(brighter) / double(count)),

@@ -46,8 +46,19 @@ struct GiView {
 };
 // Per view: the luminance difference on - off in false colour on one symmetric scale per view
 // with its legend. Pictures go to dir/gi-diff/.
+// The words and folder of a difference section: probe GI on - off by default; the demo's sky
+// term (probe sky sets - world AO alone) uses the same section with its own.
+struct DifferenceLabels {
+    std::string heading = "What the probes add";
+    std::string intro = "Per view, the luminance of the HDR frame with probe GI on minus the same "
+                        "frame with it off (the neutral constant instead), before tone mapping: "
+                        "red where the probes add light, blue where they give less than the "
+                        "neutral constant.";
+    std::string folder = "gi-diff";
+    std::string on = "GI on", off = "GI off";
+};
 void reportGiDifference(HtmlReport& r, const std::vector<GiView>& views,
-                        const std::filesystem::path& dir);
+                        const std::filesystem::path& dir, const DifferenceLabels& labels = {});
 
 struct AccuracyOptions {
     uint32_t probes = 24;    // baked probes sampled, evenly through the file

@@ -196,7 +196,7 @@ void Demo::renderHero() {
         cells.push_back({std::move(img), label});
     };
     add("direct (sun/moon + shadow)", "direct", toneMapped(L.direct, exposure));
-    add("sky x world AO", "sky_worldao", toneMapped(L.sky, exposure));
+    add("sky: probes + world AO", "sky_worldao", toneMapped(L.sky, exposure));
     add("indirect (probe GI)", "indirect", toneMapped(L.indirect, exposure));
     add("combined", "combined", toneMapped(L.combined, exposure));
     if (!L.ssao.rgba.empty()) {
@@ -246,15 +246,33 @@ void Demo::renderGiPairs() {
         const runtime::FrameOutput off = render(cam.camera, hour, "clear", plan_.pair, true);
         gi.enabled = true;
         const runtime::FrameLayers& L = *on.layers;
-        double ind = 0.0, all = 0.0;
+        double ind = 0.0, all = 0.0, sky = 0.0, direct = 0.0;
+        auto lum = [](const ImageF& im, size_t i) {
+            return double(luminance(vec3(im.rgba[i], im.rgba[i + 1], im.rgba[i + 2])));
+        };
         for (size_t i = 0; i < L.indirect.rgba.size(); i += 4) {
             if (!(L.distance.rgba[i] > 0.0f)) continue; // sky
-            ind +=
-                luminance(vec3(L.indirect.rgba[i], L.indirect.rgba[i + 1], L.indirect.rgba[i + 2]));
-            all +=
-                luminance(vec3(L.combined.rgba[i], L.combined.rgba[i + 1], L.combined.rgba[i + 2]));
+            ind += lum(L.indirect, i);
+            all += lum(L.combined, i);
+            sky += lum(L.sky, i);
+            direct += lum(L.direct, i);
         }
         p.indirectShare = all > 0.0 ? ind / all : 0.0;
+        p.skyShare = sky + ind > 0.0 ? sky / (sky + ind) : 0.0;
+        p.bounceShare = sky + ind > 0.0 ? ind / (sky + ind) : 0.0;
+        p.directShare = direct + sky + ind > 0.0 ? direct / (direct + sky + ind) : 0.0;
+        // The sky term off (the seed's world AO x ambient cube) for the first two views only, to
+        // keep the demo's time small.
+        if (giPairs_.size() < 2) {
+            gi.sky = shared::kProbeSkyOff;
+            const runtime::FrameOutput skyOff = render(cam.camera, hour, "clear", plan_.pair, true);
+            gi.sky = render::ProbeGiSettings::kDefaultProbeSky;
+            Image8 img = skyOff.final;
+            drawLabel(img, "sky: world AO", 2);
+            p.skyOff = stem + "_skyoff.png";
+            writeImage(p.skyOff, img);
+            p.skyOffHdr = skyOff.combined;
+        }
         double diff = 0.0;
         for (size_t i = 0; i < on.final.rgba.size(); ++i)
             if (i % 4 != 3) diff += std::abs(int(on.final.rgba[i]) - int(off.final.rgba[i]));

@@ -16,6 +16,7 @@
 #include "probes/bakefile.h"
 #include "probes/lights.h"
 #include "shaders/shared/basis.h"
+#include "shaders/shared/probe_sky.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -132,6 +133,28 @@ std::string csvLine(const std::vector<std::string>& cells) {
     return s + "\n";
 }
 
+// The weather's light at an hour with its ambient cube: a version-2 weather's cube comes from the
+// sky pass, so it takes a (lavapipe or GPU) context, made only then.
+DayLight weatherLight(const probes::Bake& b, const WeatherPreset& weather, double hour) {
+    DayLight dl = dayLight(dayLightSource(b), weather, hour);
+    if (dl.hasSky) return dl;
+    gfx::ContextPtr ctx = gfx::createContext({});
+    DaySky sky(*ctx);
+    return dayLight(dayLightSource(b), weather, hour, &sky);
+}
+
+// The sky set de-normalized by the weather's sky as the renderer does where probes exist
+// (shaders/shared/probe_sky.h probeSkyDenormalization), per basis direction.
+probes::ProbeIrradiance skyForWeather(const probes::ProbeIrradiance& sky, const DayLight& dl) {
+    probes::ProbeIrradiance out;
+    for (int i = 0; i < 4; ++i)
+        out.basis[size_t(i)] =
+            sky.basis[size_t(i)] * shared::probeSkyDenormalization(shared::basisDirection(i),
+                                                                   dl.sky[0], dl.sky[1], dl.sky[2],
+                                                                   dl.sky[3], dl.sky[4]);
+    return out;
+}
+
 // Every stored probe, in file order (sectors by (j, i), probes by (v, u)).
 int dumpAll(const ProbeOptions& o, const probes::Bake& b, const WeatherPreset* weather) {
     const uint32_t n = b.settings.sectorProbes;
@@ -212,6 +235,10 @@ int runProbe(const ProbeOptions& o) {
     const vec3 light =
         probes::lightAtHour(b.lights, b.settings.times, b.location, o.time).direction;
     const Json record = probeRecord(b, loc, nullptr);
+    const probes::Sector& sector = b.sectors[size_t(loc.sector)];
+    const bool hasSky = sector.hasSky();
+    const probes::ProbeIrradiance sky =
+        probes::decodeProbeSky(sector, b.settings.sectorProbes, loc.probe.x, loc.probe.y);
 
     Json j;
     for (const char* k : {"position", "sector", "index"}) j[k] = record[k];
@@ -220,6 +247,8 @@ int runProbe(const ProbeOptions& o) {
     for (int i = 0; i < 4; ++i) basis.push_back(arr(shared::basisDirection(i)));
     j["basis"] = basis;
     j["irradiance"] = basisJson(e, vec3(1.0f));
+    // The sky set (SKYS): irradiance from a sky of unit radiance / pi, the same at every hour.
+    j["sky"] = hasSky ? basisJson(sky, vec3(1.0f)) : Json();
     vec3 ne(0.0f);
     if (!o.normal.empty()) {
         ne = shared::reconstructIrradiance(normal, e.basis[0], e.basis[1], e.basis[2], e.basis[3]);
@@ -230,10 +259,26 @@ int runProbe(const ProbeOptions& o) {
     vec3 L(0.0f);
     if (weather) {
         // Step 6 of docs/bake-format.md, "Evaluating a probe", at the asked hour.
-        L = dayLight(dayLightSource(b), *weather, o.time).irradiance;
+        const DayLight dl = hasSky && o.json ? weatherLight(b, *weather, o.time)
+                                             : dayLight(dayLightSource(b), *weather, o.time);
+        L = dl.irradiance;
         j["weather"] = {
             {"name", weather->name}, {"light_irradiance", arr(L)}, {"irradiance", basisJson(e, L)}};
         if (!o.normal.empty()) j["weather"]["normal_irradiance"] = arr(ne * L);
+        if (hasSky && dl.hasSky) {
+            // The two parts of the ambient light where the probe stands and their sum, per basis
+            // direction (docs/renderer.md, "The sky in the probes"): what to compare with a path
+            // tracer's sun + sky.
+            const probes::ProbeIrradiance skyW = skyForWeather(sky, dl);
+            probes::ProbeIrradiance sum;
+            for (size_t i = 0; i < 4; ++i) sum.basis[i] = e.basis[i] * L + skyW.basis[i];
+            Json cube = Json::array();
+            for (const vec3& c : dl.sky) cube.push_back(arr(c));
+            j["weather"]["ambient_cube"] = cube;
+            j["weather"]["sun_bounce"] = basisJson(e, L);
+            j["weather"]["sky"] = basisJson(skyW, vec3(1.0f));
+            j["weather"]["total"] = basisJson(sum, vec3(1.0f));
+        }
     }
     if (o.json) {
         fmt::print("{}\n", j.dump());

@@ -11,12 +11,14 @@
 #include "gfx/renderdoc.h"
 #include "probes/bakefile.h"
 #include "render/frame_memory.h"
+#include "render/probe_gi.h"
 #include "runtime/output.h"
 #include "runtime/renderer.h"
 #include "tools/bake_world.h"
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 
 namespace meridian::app {
@@ -37,6 +39,7 @@ struct RenderOptions {
     float size = 200.0f;
     uint32_t seed = 1;
     bool gi = true;
+    int skyTerm = render::ProbeGiSettings::kDefaultProbeSky; // shared::kProbeSky*
     float exposure = 1.0f;
     uint32_t shadowMapSize = 1024;
     render::WorldAoSettings worldAo;
@@ -106,6 +109,7 @@ int runRender(const RenderOptions& o, bool sceneGiven) {
     settings.frame.rain.enabled = o.rain;
     if (!o.rainPath.empty()) settings.frame.rain.path = render::parseRainRenderPath(o.rainPath);
     settings.probes.enabled = o.gi;
+    settings.probes.sky = o.skyTerm;
     // Bounded memory: a resolution, froxel volume or shadow map size over the budget is refused
     // before any work (docs/renderer.md "Memory budget").
     render::checkFrameMemory(settings.frame, extent, limit, "render");
@@ -217,6 +221,16 @@ MERIDIAN_COMMAND(
         cmd.add_option("--exposure", o->exposure, "Exposure multiplier on top of the weather's")
             ->check(CLI::Range(1e-4f, 1e4f));
         cmd.add_flag("!--no-gi", o->gi, "Probe GI off (the neutral colour instead)");
+        cmd.add_option("--sky-term", o->skyTerm,
+                       "The sky light: ao (world AO x ambient cube, the seed's), probe (the "
+                       "probes' sky sets, world AO beyond them) or refined (probe x AO / AO at "
+                       "the probes); docs/renderer.md, \"The sky in the probes\"")
+            ->transform(CLI::CheckedTransformer(
+                std::map<std::string, int>{{"ao", shared::kProbeSkyOff},
+                                           {"probe", shared::kProbeSkyAlone},
+                                           {"refined", shared::kProbeSkyRefined}},
+                CLI::ignore_case))
+            ->capture_default_str();
         cmd.add_option("--shadow-map-size", o->shadowMapSize,
                        "Texels per side of each of the 4 cascades")
             ->check(CLI::Range(64u, 8192u))

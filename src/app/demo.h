@@ -174,6 +174,13 @@ class Demo {
         double indirectShare = 0.0; // probe GI / combined light, luminance over the geometry
         double meanDiff = 0.0;      // mean |on - off| of the 8-bit images, all channels
         ImageF onHdr, offHdr;       // the combined HDR frames, for the difference image
+        // The sky term (docs/renderer.md, "The sky in the probes"): the frame with the seed's
+        // world AO x ambient cube instead of the probes' sky sets (empty when not rendered), and
+        // the share of the ambient light (sky + indirect layers, luminance over the geometry)
+        // that the sky and the probes' sun bounce carry, and the direct light's share of all.
+        std::string skyOff;
+        ImageF skyOffHdr;
+        double skyShare = 0.0, bounceShare = 0.0, directShare = 0.0;
     };
     std::vector<GiPair> giPairs_;
     std::string stripFile_;

@@ -327,13 +327,16 @@ void Demo::reportHero(HtmlReport& r) {
                                           hourLabel(plan_.heroHour), plan_.hero.width,
                                           plan_.hero.height, hdrFile_)) +
           "</div>\n");
-    r.raw("<div>" +
-          r.figure(sheetFile_, "Decomposition: direct + sky x world AO + indirect = combined; "
-                               "SSAO darkens the ambient terms (combined x ssao), SSR adds "
-                               "reflections, the fog volume scatters in; tone mapped = final. "
-                               "Lighting layers are shown through the frame's own exposure and "
-                               "tone curve.") +
-          "</div>\n");
+    r.raw(
+        "<div>" +
+        r.figure(
+            sheetFile_,
+            "Decomposition: direct + sky (probe sky sets, world AO beyond) + indirect = combined; "
+            "SSAO darkens the ambient terms (combined x ssao), SSR adds "
+            "reflections, the fog volume scatters in; tone mapped = final. "
+            "Lighting layers are shown through the frame's own exposure and "
+            "tone curve.") +
+        "</div>\n");
     {
         std::string cells;
         for (const auto& [label, file] : layerFiles_) cells += r.figure(file, label);
@@ -408,6 +411,43 @@ void Demo::reportGi(HtmlReport& r) {
     for (const GiPair& p : giPairs_)
         views.push_back({fmt::format("{} {}", p.camera, hourLabel(p.hour)), p.onHdr, p.offHdr});
     reportGiDifference(r, views, dir_);
+
+    // ---- The sky term ----
+    r.heading("The sky in the probes");
+    r.paragraph("The same frames with the sky light from the probes' sky sets (the default: what "
+                "each probe sees of a unit sky, directly and after the bounces, times the "
+                "weather's sky) and with the seed's sky term, the top-down world AO times the "
+                "ambient cube, everywhere. The shares are of the ambient light on the geometry "
+                "(the sky and indirect layers, luminance), and of the direct light in all.");
+    std::vector<GiView> skyViews;
+    std::vector<std::vector<std::string>> shares = {{"view", "sky share of the ambient",
+                                                     "sun-bounce share of the ambient",
+                                                     "direct share of all"}};
+    for (const GiPair& p : giPairs_) {
+        shares.push_back({fmt::format("{} {}", p.camera, hourLabel(p.hour)),
+                          fmt::format("{:.1f} %", 100.0 * p.skyShare),
+                          fmt::format("{:.1f} %", 100.0 * p.bounceShare),
+                          fmt::format("{:.1f} %", 100.0 * p.directShare)});
+        if (p.skyOff.empty()) continue;
+        r.raw("<div class=\"grid\" style=\"grid-template-columns: repeat(2, 1fr)\">" +
+              r.figure(p.skyOff, fmt::format("{} {} clear, sky: world AO x ambient cube", p.camera,
+                                             hourLabel(p.hour))) +
+              r.figure(p.on, fmt::format("{} {} clear, sky: the probes' sky sets", p.camera,
+                                         hourLabel(p.hour))) +
+              "</div>\n");
+        skyViews.push_back(
+            {fmt::format("{} {}", p.camera, hourLabel(p.hour)), p.onHdr, p.skyOffHdr});
+    }
+    r.table(shares);
+    DifferenceLabels labels;
+    labels.heading = "What the probes' sky sets change";
+    labels.intro = "Per view, the luminance of the HDR frame with the probes' sky sets minus the "
+                   "same frame with the world AO x ambient cube, before tone mapping: red where "
+                   "the sky sets give more light, blue where they give less.";
+    labels.folder = "sky-diff";
+    labels.on = "probe sky";
+    labels.off = "world AO sky";
+    reportGiDifference(r, skyViews, dir_, labels);
 
     // ---- Time-lapse ----
     r.heading("Time-lapse");

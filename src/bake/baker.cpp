@@ -280,12 +280,18 @@ void runWithThreads(int threads, BakeStats& stats, F&& f) {
     }
 }
 
-Sector emptySector(ivec2 index, const BakeSettings& s) {
+// A sector with no probe; with the sky-set arrays (SKYS) unless `withSky` is false (an update of
+// a bake made without them).
+Sector emptySector(ivec2 index, const BakeSettings& s, bool withSky = true) {
     Sector sec;
     sec.index = index;
     sec.texture.assign(sectorTextureBytes(s.sectorProbes, uint32_t(s.times.size())), 0);
     sec.probes.assign(size_t(s.sectorProbes) * s.sectorProbes, ProbeInfo{});
     sec.scales.assign(size_t(s.sectorProbes) * s.sectorProbes, 0.0f);
+    if (withSky) {
+        sec.skyScales.assign(size_t(s.sectorProbes) * s.sectorProbes, 0.0f);
+        sec.skyTexture.assign(probes::skyTextureBytes(s.sectorProbes), 0);
+    }
     return sec;
 }
 
@@ -296,6 +302,7 @@ void clearProbe(Sector& sec, const BakeSettings& s, uint32_t u, uint32_t v) {
     for (uint32_t t = 0; t < s.times.size(); ++t)
         for (uint32_t c = 0; c < 3; ++c)
             std::fill_n(&sec.texture[sectorTexelOffset(n, u, v, c, t)], 4, uint8_t(0));
+    encodeProbeSky(sec, n, u, v, ProbeIrradiance{}); // scale 0, zero texels (none: no-op)
 }
 
 void recordPlacement(const PlacementResult& placed, double seconds, BakeStats& stats) {
@@ -437,6 +444,7 @@ std::vector<ProbeInfo> replaceCollided(const std::vector<PlacedProbe>& placed, c
         const int32_t src = sel.slot[size_t(columns.at(sel.probes[i].column + link))];
         if (src < 0) {
             ++stats.crossLinks; // the source is another shard's: merge copies its bytes
+            res.sky[i] = ProbeIrradiance{};
             continue;
         }
         for (size_t t = 0; t < times; ++t)
@@ -471,6 +479,7 @@ std::vector<Sector> packSectors(const std::vector<PlacedProbe>& probes,
         const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
         sec.probes[v * uint32_t(n) + u] = info[i];
         encodeProbe(sec, uint32_t(n), u, v, &res.irradiance[i * times], times);
+        encodeProbeSky(sec, uint32_t(n), u, v, res.sky[i]);
     }
     return sectors;
 }
@@ -663,6 +672,14 @@ class UpdateView {
         return decodeProbe(sec, uint32_t(n_), uint32_t(c.x - s.x * n_), uint32_t(c.y - s.y * n_),
                            uint32_t(t));
     }
+    // Its sky set, likewise (zero when the bake has none).
+    ProbeIrradiance skyOf(ivec2 c) const {
+        if (inRegion(c)) return res_.sky[size_t(newIndex(c))];
+        ivec2 s = sectorOfColumn(c, n_);
+        const Sector& sec = bake_.sectors[size_t(bake_.findSector(s))];
+        return decodeProbeSky(sec, uint32_t(n_), uint32_t(c.x - s.x * n_),
+                              uint32_t(c.y - s.y * n_));
+    }
 
   private:
     int32_t newIndex(ivec2 c) const {
@@ -690,6 +707,7 @@ class UpdateView {
 struct UpdatedProbes {
     std::vector<ProbeInfo> info;
     std::vector<ProbeIrradiance> data; // [probe * T + t]
+    std::vector<ProbeIrradiance> sky;  // [probe]
 };
 
 UpdatedProbes replaceInRegion(const UpdateView& view, const PlacementResult& placed,
@@ -697,6 +715,7 @@ UpdatedProbes replaceInRegion(const UpdateView& view, const PlacementResult& pla
     UpdatedProbes up;
     up.info.resize(placed.probes.size());
     up.data.resize(placed.probes.size() * times);
+    up.sky = res.sky;
     auto usable = [&](ivec2 c) { return view.usable(c); };
     auto positionOf = [&](ivec2 c) { return view.positionOf(c); };
     for (size_t i = 0; i < placed.probes.size(); ++i) {
@@ -712,6 +731,7 @@ UpdatedProbes replaceInRegion(const UpdateView& view, const PlacementResult& pla
             ++stats.unresolved;
             info = ProbeInfo{};
             for (size_t t = 0; t < times; ++t) up.data[i * times + t] = ProbeIrradiance{};
+            up.sky[i] = ProbeIrradiance{};
             continue;
         }
         ++stats.replaced;
@@ -720,6 +740,7 @@ UpdatedProbes replaceInRegion(const UpdateView& view, const PlacementResult& pla
         info.linkDy = int8_t(link.y);
         for (size_t t = 0; t < times; ++t)
             up.data[i * times + t] = view.dataOf(placed.probes[i].column + link, t);
+        up.sky[i] = view.skyOf(placed.probes[i].column + link);
     }
     return up;
 }
@@ -749,7 +770,9 @@ void writeRegion(Bake& bake, const UpdateView& view, const PlacementResult& plac
                 anyNew = true;
         if (idx < 0) {
             if (!anyNew) continue;
-            Sector sec = emptySector(s, settings);
+            // A bake made without sky sets stays without (the writer wants all or none).
+            const bool withSky = bake.sectors.empty() || bake.sectors.front().hasSky();
+            Sector sec = emptySector(s, settings, withSky);
             auto it =
                 std::lower_bound(bake.sectors.begin(), bake.sectors.end(), s,
                                  [](const Sector& a, ivec2 b) { return sectorLess(a.index, b); });
@@ -769,6 +792,7 @@ void writeRegion(Bake& bake, const UpdateView& view, const PlacementResult& plac
         const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
         sec.probes[v * uint32_t(n) + u] = up.info[i];
         encodeProbe(sec, uint32_t(n), u, v, &up.data[i * times], times);
+        encodeProbeSky(sec, uint32_t(n), u, v, up.sky[i]);
     }
 }
 

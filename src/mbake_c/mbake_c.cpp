@@ -146,6 +146,8 @@ int mbake_info(mbake_file* file, mbake_file_info* out) {
         std::copy(s.times.begin(), s.times.end(), i.times);
         i.sector_count = uint32_t(h.sectors.size());
         i.sector_texture_bytes = uint32_t(h.sectorTextureBytes());
+        i.has_sky = h.hasSky() ? 1u : 0u;
+        i.sky_texture_bytes = h.hasSky() ? uint32_t(h.skyTextureBytes()) : 0u;
         *out = i;
         return MBAKE_OK;
     });
@@ -209,6 +211,27 @@ int mbake_read_sector(mbake_file* file, uint32_t index, uint8_t* texture, size_t
     });
 }
 
+int mbake_read_sector_sky(mbake_file* file, uint32_t index, uint8_t* skyTexture,
+                          size_t skyTextureBytes, float* skyScales, size_t scaleCount) {
+    return guarded(file, [&] {
+        const mb::Header& h = file->file->header();
+        const size_t n = h.settings.sectorProbes;
+        if (!h.hasSky())
+            return argumentError(file, "mbake_read_sector_sky: the file has no sky sets (SKYS)");
+        if (skyTexture && skyTextureBytes != h.skyTextureBytes())
+            return argumentError(file, "mbake_read_sector_sky: texture buffer of " +
+                                           std::to_string(skyTextureBytes) + " bytes, " +
+                                           std::to_string(h.skyTextureBytes()) + " needed");
+        if (skyScales && scaleCount != n * n)
+            return argumentError(file, "mbake_read_sector_sky: " + std::to_string(scaleCount) +
+                                           " sky scales, " + std::to_string(n * n) + " needed");
+        const mb::SectorData d = file->file->readSector(index); // throws for a bad index too
+        if (skyTexture) std::memcpy(skyTexture, d.skyTexture.data(), d.skyTexture.size());
+        if (skyScales) std::copy(d.skyScales.begin(), d.skyScales.end(), skyScales);
+        return MBAKE_OK;
+    });
+}
+
 void mbake_default_sample_settings(mbake_sample_settings* out) {
     if (!out) return;
     const mb::SampleSettings d;
@@ -245,6 +268,8 @@ int mbake_sample(mbake_file* file, const float position[3], float hour, const fl
         for (int b = 0; b < 4; ++b) std::copy(s.basis[b], s.basis[b] + 3, out->basis[b]);
         out->weight = s.weight;
         out->confidence = s.confidence;
+        std::copy(s.sky, s.sky + 3, out->sky);
+        for (int b = 0; b < 4; ++b) std::copy(s.skyBasis[b], s.skyBasis[b] + 3, out->sky_basis[b]);
         return MBAKE_OK;
     });
 }

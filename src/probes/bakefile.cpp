@@ -97,6 +97,7 @@ BakeHeader fromMbake(const mbake::Header& m) {
     h.fileBytes = m.fileBytes;
     h.hasWorldAo = m.section(mbake::kTagWorldAo) != nullptr;
     h.hasRainMap = m.section(mbake::kTagRain) != nullptr;
+    h.hasSky = m.hasSky();
     return h;
 }
 
@@ -105,6 +106,8 @@ Sector fromMbake(const mbake::SectorData& d) {
     s.index = ivec2(d.i, d.j);
     s.texture = d.texture;
     s.scales = d.scales;
+    s.skyScales = d.skyScales;
+    s.skyTexture = d.skyTexture;
     s.probes.resize(d.probes.size());
     for (size_t i = 0; i < d.probes.size(); ++i)
         s.probes[i] = ProbeInfo{d.probes[i].z, ProbeState(uint8_t(d.probes[i].state)),
@@ -180,12 +183,11 @@ ProbeIrradiance decodeProbe(const Sector& sector, uint32_t n, uint32_t u, uint32
     return out;
 }
 
-float probeScale(const ProbeIrradiance* values, size_t times) {
-    float m = 0.0f;
-    for (size_t t = 0; t < times; ++t)
-        for (const vec3& b : values[t].basis) m = std::max({m, b.x, b.y, b.z});
-    // Values above the range clamp, as they did with the seed's curve (and NaN encodes 0).
-    m = std::min(m, shared::kIrradianceMax);
+namespace {
+
+// A scale rounded up to a float with 8 mantissa bits, at most `top` (probeScale says why).
+float roundScaleUp(float m, float top) {
+    m = std::min(m, top);
     // Rounded up to a float with 8 mantissa bits (a relative step of 1/256, finer than one code
     // step at the top, 3/255): the bake's sums can differ in their last bits between a full bake
     // and a partial rebake of the same world, which the 8-bit texels hide, and the scale must
@@ -194,7 +196,61 @@ float probeScale(const ProbeIrradiance* values, size_t times) {
     std::memcpy(&bits, &m, 4);
     if (bits & 0x7FFFu) bits = (bits | 0x7FFFu) + 1u;
     std::memcpy(&m, &bits, 4);
-    return std::min(m, shared::kIrradianceMax);
+    return std::min(m, top);
+}
+
+} // namespace
+
+float probeScale(const ProbeIrradiance* values, size_t times) {
+    float m = 0.0f;
+    for (size_t t = 0; t < times; ++t)
+        for (const vec3& b : values[t].basis) m = std::max({m, b.x, b.y, b.z});
+    // Values above the range clamp, as they did with the seed's curve (and NaN encodes 0).
+    return roundScaleUp(m, shared::kIrradianceMax);
+}
+
+float skySetScale(const ProbeIrradiance& sky) {
+    float m = 0.0f;
+    for (const vec3& b : sky.basis) m = std::max({m, b.x, b.y, b.z});
+    return roundScaleUp(m, shared::kSkyScaleMax);
+}
+
+void encodeProbeSky(Sector& sector, uint32_t n, uint32_t u, uint32_t v,
+                    const ProbeIrradiance& sky) {
+    if (!sector.hasSky()) return;
+    const float scale = skySetScale(sky);
+    sector.skyScales[size_t(v) * n + u] = scale;
+    for (uint32_t c = 0; c < 3; ++c) {
+        uint8_t* texel = &sector.skyTexture[sectorTexelOffset(n, u, v, c, 0)];
+        for (int b = 0; b < 4; ++b)
+            texel[b] = uint8_t(shared::encodeIrradianceScaled(sky.basis[b][c], scale));
+    }
+}
+
+ProbeIrradiance decodeProbeSky(const Sector& sector, uint32_t n, uint32_t u, uint32_t v) {
+    ProbeIrradiance out;
+    if (!sector.hasSky()) return out;
+    const float scale = sector.skyScales[size_t(v) * n + u];
+    for (uint32_t c = 0; c < 3; ++c) {
+        const uint8_t* texel = &sector.skyTexture[sectorTexelOffset(n, u, v, c, 0)];
+        for (int b = 0; b < 4; ++b)
+            out.basis[b][c] = shared::decodeIrradianceScaled(texel[b], scale);
+    }
+    return out;
+}
+
+void copyProbeData(Sector& to, uint32_t u, uint32_t v, const Sector& from, uint32_t su, uint32_t sv,
+                   uint32_t n, uint32_t times) {
+    for (uint32_t t = 0; t < times; ++t)
+        for (uint32_t c = 0; c < 3; ++c)
+            std::copy_n(&from.texture[sectorTexelOffset(n, su, sv, c, t)], 4,
+                        &to.texture[sectorTexelOffset(n, u, v, c, t)]);
+    to.scales[v * n + u] = from.scales[sv * n + su];
+    if (!to.hasSky() || !from.hasSky()) return;
+    for (uint32_t c = 0; c < 3; ++c)
+        std::copy_n(&from.skyTexture[sectorTexelOffset(n, su, sv, c, 0)], 4,
+                    &to.skyTexture[sectorTexelOffset(n, u, v, c, 0)]);
+    to.skyScales[v * n + u] = from.skyScales[sv * n + su];
 }
 
 void encodeProbe(Sector& sector, uint32_t n, uint32_t u, uint32_t v, const ProbeIrradiance* values,
@@ -397,6 +453,35 @@ std::vector<uint8_t> scaleSection(const Bake& bake) {
     return std::move(out.bytes);
 }
 
+// SKYS: per stored sector, in table order, N * N f32 sky scales, the (3N) x N RGBA8 sky texels
+// and the CRC-32 of those bytes; empty (no section) when no sector holds sky sets.
+std::vector<uint8_t> skySection(const Bake& bake) {
+    const uint32_t n = bake.settings.sectorProbes;
+    size_t with = 0;
+    for (const Sector& sec : bake.sectors) with += sec.hasSky() ? 1 : 0;
+    if (with == 0) return {};
+    Writer out;
+    for (const Sector& sec : bake.sectors) {
+        if (!sec.hasSky() || sec.skyScales.size() != size_t(n) * n ||
+            sec.skyTexture.size() != skyTextureBytes(n))
+            fail("bake: sector ({}, {}) has no sky set of {} x {} probes, other sectors have one",
+                 sec.index.x, sec.index.y, n, n);
+        const size_t start = out.bytes.size();
+        for (size_t p = 0; p < sec.skyScales.size(); ++p) {
+            const float m = sec.skyScales[p];
+            if (!(m >= 0.0f && m <= shared::kSkyScaleMax) ||
+                (sec.probes[p].state == ProbeState::Empty && m != 0.0f))
+                fail("bake: sector ({}, {}) probe {}: sky scale {} is not valid", sec.index.x,
+                     sec.index.y, p, m);
+            out.f32(m);
+        }
+        out.raw(sec.skyTexture.data(), sec.skyTexture.size());
+        out.u32(
+            crc32(std::span<const uint8_t>(out.bytes.data() + start, out.bytes.size() - start)));
+    }
+    return std::move(out.bytes);
+}
+
 size_t align8(size_t n) {
     return (n + 7) & ~size_t(7);
 }
@@ -440,6 +525,9 @@ std::vector<uint8_t> serializeBake(const Bake& bake) {
     parts.push_back({mbake::kTagData, mbake::kSectionRequired, {}});
     // Required: the texels mean nothing without their probes' scales.
     parts.push_back({mbake::kTagScales, mbake::kSectionRequired, scaleSection(bake)});
+    // Optional: an engine that does not know it lights with its own sky term.
+    if (std::vector<uint8_t> sky = skySection(bake); !sky.empty())
+        parts.push_back({mbake::kTagSky, 0, std::move(sky)});
     if (!bake.maps.aoBlurred.heights.empty())
         parts.push_back({mbake::kTagWorldAo, 0,
                          gridSection({&bake.maps.aoBlurred, &bake.maps.aoTop}, "world-AO")});
@@ -497,7 +585,8 @@ std::vector<uint8_t> serializeBake(const Bake& bake) {
         out.u64(p.size);
         // SDAT's blocks are covered by their own CRCs in STAB, PSCL's by the CRC after each block
         // (a streaming reader never reads the whole section); their directory CRC is 0.
-        const bool blocks = p.tag == mbake::kTagData || p.tag == mbake::kTagScales;
+        const bool blocks =
+            p.tag == mbake::kTagData || p.tag == mbake::kTagScales || p.tag == mbake::kTagSky;
         out.u32(blocks ? 0u : crc32(std::span<const uint8_t>(p.bytes)));
         out.u32(0);
     }

@@ -107,6 +107,12 @@ struct Sector {
     std::vector<uint8_t> texture;  // (3N) x (T*N) x RGBA8, layout above
     std::vector<ProbeInfo> probes; // N*N, probes[v * N + u]
     std::vector<float> scales;     // N*N: each probe's encoding scale M (0 when Empty)
+    // The probes' sky sets (the file's SKYS section; both empty in a bake without them): per
+    // probe the 4 basis irradiances from a sky of unit radiance / pi, one set for every hour,
+    // laid out as one baked time of `texture` ((3N) x N RGBA8) with their own scale per probe.
+    std::vector<float> skyScales;    // N*N (0 when Empty)
+    std::vector<uint8_t> skyTexture; // (3N) x N x RGBA8
+    bool hasSky() const { return !skyScales.empty(); }
 };
 
 // A partial bake's mark (the optional SHRD section, docs/bake-format.md): shard `index` of
@@ -147,6 +153,11 @@ inline uint32_t sectorTextureHeight(uint32_t n, uint32_t times) {
 inline size_t sectorTextureBytes(uint32_t n, uint32_t times) {
     return size_t(sectorTextureWidth(n)) * sectorTextureHeight(n, times) * 4;
 }
+// Bytes of a sector's sky texels ((3N) x N RGBA8; the texel of probe (u, v), channel c is at
+// sectorTexelOffset(n, u, v, c, 0)).
+inline size_t skyTextureBytes(uint32_t n) {
+    return size_t(sectorTextureWidth(n)) * n * 4;
+}
 // Byte offset of the texel (probe u, v; colour channel c; time t) in a sector texture.
 inline size_t sectorTexelOffset(uint32_t n, uint32_t u, uint32_t v, uint32_t c, uint32_t t) {
     return (size_t(t * n + v) * sectorTextureWidth(n) + u * 3 + c) * 4;
@@ -166,6 +177,17 @@ float probeScale(const ProbeIrradiance* values, size_t times);
 // same bytes and scale.
 void encodeProbe(Sector& sector, uint32_t n, uint32_t u, uint32_t v, const ProbeIrradiance* values,
                  size_t times);
+
+// The sky set of a probe (SKYS): its scale is its largest colour value over the 4 directions,
+// at most kSkyScaleMax, rounded up as probeScale rounds; the texels use the same cube-root curve
+// (docs/bake-format.md, "SKYS"). Decoding a sector without sky sets gives zero.
+float skySetScale(const ProbeIrradiance& sky);
+void encodeProbeSky(Sector& sector, uint32_t n, uint32_t u, uint32_t v, const ProbeIrradiance& sky);
+ProbeIrradiance decodeProbeSky(const Sector& sector, uint32_t n, uint32_t u, uint32_t v);
+// Copies probe (su, sv) of `from` to probe (u, v) of `to`: the texels of every time, the scale
+// and the sky set (a replaced probe holds its source's bytes).
+void copyProbeData(Sector& to, uint32_t u, uint32_t v, const Sector& from, uint32_t su, uint32_t sv,
+                   uint32_t n, uint32_t times);
 
 // Blends two baked times as the runtime does (shaders/shared/encoding.h timeBlend): the decoded
 // values of the two nearest baked times around `hour`, lerped.
@@ -210,6 +232,7 @@ struct BakeHeader {
     std::vector<SectorEntry> sectors; // sorted by (j, i)
     uint64_t fileBytes = 0;
     bool hasWorldAo = false, hasRainMap = false;
+    bool hasSky = false; // the SKYS section: the probes' sky sets
 
     int findSector(ivec2 index) const;
 };

@@ -105,13 +105,9 @@ uint64_t copyLinkedData(Bake& bake, const std::vector<int32_t>& partOf,
                         "is not a baked probe of any part",
                         parts[size_t(partOf[si])].name, col.x, col.y, src.x, src.y);
                 if (partOf[size_t(k)] != partOf[si]) ++cross;
-                const Sector& from = bake.sectors[size_t(k)];
-                for (uint32_t t = 0; t < times; ++t)
-                    for (uint32_t c = 0; c < 3; ++c)
-                        std::copy_n(&from.texture[sectorTexelOffset(n, su, sv, c, t)], 4,
-                                    &sec.texture[sectorTexelOffset(n, u, v, c, t)]);
-                // The scale is the source's too (PSCL): the full bake encodes the same floats.
-                sec.scales[v * n + u] = from.scales[sv * n + su];
+                // The texels, the scale (PSCL) and the sky set (SKYS) are the source's: the full
+                // bake encodes the same floats.
+                copyProbeData(sec, u, v, bake.sectors[size_t(k)], su, sv, n, times);
             }
     }
     return cross;

@@ -29,6 +29,17 @@ void ProbeAtlasImage::uploadSector(int slot, const probes::Sector& sector) {
         size_t dst = (size_t(t.y) + y) * irradianceWidth() * 4 + size_t(t.x) * 4;
         std::memcpy(&irradiance[dst], &sector.texture[size_t(y) * rowBytes], rowBytes);
     }
+    // The sky set (SKYS) as time T; zero when the sector has none (its probes say so: -1).
+    const bool sky = sector.hasSky() && sector.skyTexture.size() == probes::skyTextureBytes(n) &&
+                     sector.skyScales.size() == size_t(n) * n;
+    for (uint32_t v = 0; v < n; ++v) {
+        ivec2 t = shared::probeAtlasSkyTexel(slot, 0, int(v), 0, int(n), int(times));
+        uint8_t* dst = &irradiance[size_t(t.y) * irradianceWidth() * 4 + size_t(t.x) * 4];
+        if (sky)
+            std::memcpy(dst, &sector.skyTexture[size_t(v) * rowBytes], rowBytes);
+        else
+            std::memset(dst, 0, rowBytes);
+    }
     for (uint32_t v = 0; v < n; ++v)
         for (uint32_t u = 0; u < n; ++u) {
             const probes::ProbeInfo& p = sector.probes[size_t(v) * n + u];
@@ -37,7 +48,7 @@ void ProbeAtlasImage::uploadSector(int slot, const probes::Sector& sector) {
             dst[0] = p.z;
             dst[1] = p.state == probes::ProbeState::Empty ? 0.0f : 1.0f;
             dst[2] = sector.scales[size_t(v) * n + u];
-            dst[3] = 0.0f;
+            dst[3] = sky ? sector.skyScales[size_t(v) * n + u] : -1.0f;
         }
 }
 
@@ -45,7 +56,7 @@ void ProbeAtlasImage::clearSlot(int slot) {
     const uint32_t n = probesPerSide;
     if (slot < 0 || slot >= 25) fail("probe atlas: slot {} is outside 0..24", slot);
     const uint32_t rowBytes = probes::sectorTextureWidth(n) * 4;
-    for (uint32_t y = 0; y < probes::sectorTextureHeight(n, times); ++y) {
+    for (uint32_t y = 0; y < probes::sectorTextureHeight(n, times + 1); ++y) {
         ivec2 t = shared::probeAtlasTexel(slot, 0, 0, 0, 0, int(n), int(times));
         size_t dst = (size_t(t.y) + y) * irradianceWidth() * 4 + size_t(t.x) * 4;
         std::memset(&irradiance[dst], 0, rowBytes);
@@ -112,7 +123,7 @@ StagedUploads stageUploads(ProbeAtlas& atlas) {
         // The staging buffer holds both images whole, in their own row layout, so one slot is
         // a sub-rectangle with bufferRowLength = the atlas width.
         const ivec2 o = shared::probeAtlasTexel(slot, 0, 0, 0, 0, int(n), int(t));
-        const uint32_t w = 3 * n, h = t * n;
+        const uint32_t w = 3 * n, h = (t + 1) * n; // the sector texture and its sky set
         for (uint32_t y = 0; y < h; ++y) {
             size_t off = ((size_t(o.y) + y) * atlas.cpu.irradianceWidth() + size_t(o.x)) * 4;
             std::memcpy(staging + off, atlas.cpu.irradiance.data() + off, size_t(w) * 4);

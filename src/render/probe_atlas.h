@@ -20,16 +20,19 @@ namespace meridian::render {
 // the GPU images hold, byte for byte. The GPU atlas uploads from it; the CPU evaluation
 // (render/probe_gi_reference.h) reads it through the same shared kernel as the shader.
 struct ProbeAtlasImage {
-    uint32_t probesPerSide = 16;     // N
-    uint32_t times = 8;              // T
-    std::vector<uint8_t> irradiance; // (5 * 3N) x (5 * T N) RGBA8, row y at y * width * 4
+    uint32_t probesPerSide = 16; // N
+    uint32_t times = 8;          // T
+    // (5 * 3N) x (5 * (T + 1) N) RGBA8, row y at y * width * 4: per slot the sector texture,
+    // then its sky texels (SKYS) as one more time
+    std::vector<uint8_t> irradiance;
     static constexpr uint32_t kInfoChannels = 4;
-    std::vector<float> info; // (5N) x (5N) x 4 floats: probe z, valid, encoding scale, 0
+    // (5N) x (5N) x 4 floats: probe z, valid, encoding scale, sky scale (-1: no sky set)
+    std::vector<float> info;
 
     ProbeAtlasImage() = default;
     ProbeAtlasImage(uint32_t n, uint32_t times);
     uint32_t irradianceWidth() const { return 5 * 3 * probesPerSide; }
-    uint32_t irradianceHeight() const { return 5 * times * probesPerSide; }
+    uint32_t irradianceHeight() const { return 5 * (times + 1) * probesPerSide; }
     uint32_t infoSide() const { return 5 * probesPerSide; }
 
     // The same operations the GPU atlas performs (below).
@@ -42,7 +45,7 @@ struct ProbeAtlasImage {
 };
 
 struct ProbeAtlas {
-    gfx::Image irradiance; // (5 * 3N) x (5 * T N), R8G8B8A8_UNORM
+    gfx::Image irradiance; // (5 * 3N) x (5 * (T + 1) N), R8G8B8A8_UNORM
     gfx::Image info;       // (5N) x (5N), R32G32B32A32_SFLOAT
     gfx::Buffer staging;   // Upload memory: the irradiance image's bytes, then the info image's
     ProbeAtlasImage cpu;

@@ -24,6 +24,8 @@ void validate(const ProbeGiSettings& s) {
     if (!(s.neutral.x >= 0.0f && s.neutral.y >= 0.0f && s.neutral.z >= 0.0f) ||
         !finite(s.neutral.x + s.neutral.y + s.neutral.z))
         fail("probe GI: neutral colour must be finite and non-negative");
+    if (s.sky < shared::kProbeSkyOff || s.sky > shared::kProbeSkyRefined)
+        fail("probe GI: sky term {} is not 0 (world AO), 1 (probe sky) or 2 (refined)", s.sky);
 }
 
 shared::ProbeGiConstants makeProbeGiConstants(const ProbeGiSettings& settings,
@@ -46,7 +48,7 @@ shared::ProbeGiConstants makeProbeGiConstants(const ProbeGiSettings& settings,
     }
     c.fade = vec4(fadeStart, fadeEnd, settings.confidenceScale, settings.enabled ? 1.0f : 0.0f);
     c.camera = vec4(camera, 0.0f);
-    c.neutral = vec4(settings.neutral, 0.0f);
+    c.neutral = vec4(settings.neutral, float(settings.sky));
     c.light = vec4(lightColorIntensity, 0.0f);
     for (size_t i = 0; i < slots.size(); ++i)
         c.slotTag[i] = glm::ivec4(slots[i].sector, slots[i].state, 0);

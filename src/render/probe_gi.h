@@ -6,6 +6,7 @@
 
 #include "probes/bakefile.h"
 #include "shaders/shared/probe_gi.h"
+#include "shaders/shared/probe_sky.h"
 
 #include <array>
 
@@ -22,6 +23,10 @@ struct ProbeGiSettings {
     float distanceFadeEnd = 0.0f;
     float confidenceScale = 2.0f;      // probe weight sum that counts as full coverage is 1 / this
     vec3 neutral{0.06f, 0.06f, 0.06f}; // normalized irradiance where no probe applies
+    // The sky term (shaders/shared/probe_sky.h; docs/renderer.md, "The sky in the probes"):
+    // kProbeSkyOff (world AO x ambient cube everywhere), kProbeSkyAlone, kProbeSkyRefined.
+    int sky = kDefaultProbeSky;
+    static constexpr int kDefaultProbeSky = 1; // chosen by measurement (docs/renderer.md)
 };
 
 // Checks ranges; throws Error naming the field.

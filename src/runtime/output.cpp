@@ -88,7 +88,7 @@ Image8 downscale(const Image8& in, uint32_t factor) {
 Image8 contactSheet(const FrameLayers& layers, float exposure, uint32_t tileWidth) {
     std::vector<std::pair<std::string, Image8>> tiles = {
         {"direct (sun/moon + shadow)", toneMappedView(layers.direct, exposure)},
-        {"sky x world AO", toneMappedView(layers.sky, exposure)},
+        {"sky: probes + world AO", toneMappedView(layers.sky, exposure)},
         {"indirect (probe GI)", toneMappedView(layers.indirect, exposure)},
         {"combined", toneMappedView(layers.combined, exposure)},
         {"final (tone mapped)", opaque(layers.final)},

@@ -99,6 +99,27 @@ TEST(ProbeCli, WeatherDeNormalizesByTheMainLight) {
                     j["normal_irradiance"][c].get<float>() * L[c], 1e-6f);
     }
     EXPECT_GT(j["weather"]["irradiance"][0][0].get<float>(), 0.0f);
+    // The sky set (SKYS) and its de-normalization by the weather's ambient cube, and the sum the
+    // ambient light is (docs/renderer.md, "The sky in the probes"). The down direction's is the
+    // up face's irradiance times the set (D(-Z) = C[+Z] / 1); every sum is sun bounce + sky.
+    ASSERT_TRUE(j["sky"].is_array()) << r.output;
+    const nlohmann::json& sw = j["weather"];
+    ASSERT_TRUE(sw["sky"].is_array()) << r.output;
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_GT(sw["ambient_cube"][4][c].get<float>(), 0.0f);
+        EXPECT_NEAR(sw["sky"][3][c].get<float>(),
+                    j["sky"][3][c].get<float>() * sw["ambient_cube"][4][c].get<float>(), 1e-5f);
+        for (int i = 0; i < 4; ++i) {
+            EXPECT_GE(j["sky"][i][c].get<float>(), 0.0f);
+            EXPECT_LE(j["sky"][i][c].get<float>(), 4.0f);
+            EXPECT_NEAR(sw["sun_bounce"][i][c].get<float>(), sw["irradiance"][i][c].get<float>(),
+                        1e-6f);
+            EXPECT_NEAR(sw["total"][i][c].get<float>(),
+                        sw["sun_bounce"][i][c].get<float>() + sw["sky"][i][c].get<float>(),
+                        1e-5f);
+        }
+    }
+    EXPECT_GT(j["sky"][0][0].get<float>(), 0.05f) << "an up direction of a street probe sees sky";
 }
 
 // One CSV line split at commas (the dump quotes nothing: its cells are numbers and words).

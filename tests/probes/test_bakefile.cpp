@@ -98,6 +98,68 @@ TEST(BakeFile, RoundTrip) {
     EXPECT_EQ(stored, crc32(std::span<const uint8_t>(bytes.data() + pscl + scaleBlock, 16)));
 }
 
+// The sky sets (SKYS, docs/bake-format.md): round trip, byte layout, CRC, range checks, and a
+// bake without them (no section, sectors read back without sky sets).
+TEST(BakeFile, SkySetsRoundTripAndAreChecked) {
+    Bake b = smallBake();
+    const ProbeIrradiance sky{{vec3(0.9f, 0.8f, 0.7f), vec3(0.45f, 0.4f, 0.3f),
+                               vec3(0.05f, 0.04f, 0.03f), vec3(0.11f, 0.1f, 0.09f)}};
+    for (Sector& s : b.sectors) {
+        s.skyScales.assign(4, 0.0f);
+        s.skyTexture.assign(skyTextureBytes(2), 0);
+        for (uint32_t p : {0u, 1u, 3u}) encodeProbeSky(s, 2, p % 2, p / 2, sky);
+    }
+    const std::vector<uint8_t> bytes = serializeBake(b);
+    const Bake r = parseBake(bytes, "mem");
+    ASSERT_TRUE(r.sectors[1].hasSky());
+    EXPECT_EQ(r.sectors[1].skyScales, b.sectors[1].skyScales);
+    EXPECT_EQ(r.sectors[1].skyTexture, b.sectors[1].skyTexture);
+    EXPECT_EQ(serializeBake(r), bytes);
+    EXPECT_TRUE(parseBakeHeader(bytes, "mem").hasSky);
+    // The scale is the largest value rounded up (8 mantissa bits): 0.9 -> 0.900390625; the
+    // decoded values are within the cube-root curve's half step of the truth.
+    EXPECT_EQ(b.sectors[0].skyScales[0], 0.900390625f);
+    const ProbeIrradiance back = decodeProbeSky(r.sectors[0], 2, 1, 1);
+    for (int k = 0; k < 4; ++k)
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(back.basis[k][c], sky.basis[k][c], 0.03f * sky.basis[k][c] + 1e-4f);
+    // Layout: SKYS follows PSCL (after its padding) and ends the file: per sector 4 scales, the
+    // (3N) x N RGBA8 texels, their CRC.
+    const BakeHeader h = parseBakeHeader(bytes, "mem");
+    const size_t pscl = (h.sectors[1].offset + h.sectors[1].bytes + 7) & ~size_t(7);
+    const size_t skys = (pscl + 2 * 20 + 7) & ~size_t(7);
+    const size_t block = 4 * 4 + 3 * 2 * 2 * 4 + 4;
+    EXPECT_EQ(skys + 2 * block, bytes.size());
+    float m;
+    std::memcpy(&m, bytes.data() + skys + block + 12, 4);
+    EXPECT_EQ(m, b.sectors[1].skyScales[3]);
+    EXPECT_EQ(bytes[skys + block + 16 + sectorTexelOffset(2, 1, 1, 2, 0) + 1],
+              b.sectors[1].skyTexture[sectorTexelOffset(2, 1, 1, 2, 0) + 1]);
+    uint32_t stored;
+    std::memcpy(&stored, bytes.data() + skys + block + block - 4, 4);
+    EXPECT_EQ(stored, crc32(std::span<const uint8_t>(bytes.data() + skys + block, block - 4)));
+    // A flipped texel byte: the block's CRC names the sector.
+    std::vector<uint8_t> bad = bytes;
+    bad[skys + block + 20] ^= 0x10;
+    const std::string err = errorOf(bad);
+    EXPECT_NE(err.find("sector (0, 1) sky set: is corrupt"), std::string::npos) << err;
+    // The writer refuses what the reader would: a sky scale on an empty probe, one out of range,
+    // one sector with sky sets and one without.
+    Bake w = b;
+    w.sectors[0].skyScales[2] = 0.5f;
+    EXPECT_THROW(serializeBake(w), Error);
+    w = b;
+    w.sectors[0].skyScales[0] = 4.5f;
+    EXPECT_THROW(serializeBake(w), Error);
+    w = b;
+    w.sectors[1].skyScales.clear();
+    EXPECT_THROW(serializeBake(w), Error);
+    // Without sky sets: no SKYS, sectors without them.
+    const Bake plain = parseBake(serializeBake(smallBake()), "mem");
+    EXPECT_FALSE(plain.sectors[0].hasSky());
+    EXPECT_EQ(decodeProbeSky(plain.sectors[0], 2, 0, 0).basis[0], vec3(0.0f));
+}
+
 TEST(BakeFile, ScalesAreCheckedAndRequired) {
     const std::vector<uint8_t> bytes = serializeBake(smallBake());
     BakeHeader h = parseBakeHeader(bytes, "mem");

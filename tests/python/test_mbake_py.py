@@ -54,7 +54,8 @@ class FileInfo(ctypes.Structure):
         ("grid_origin", ctypes.c_float * 2), ("sectors_x", ctypes.c_uint32),
         ("sectors_y", ctypes.c_uint32), ("sector_size", ctypes.c_float),
         ("time_count", ctypes.c_uint32), ("times", ctypes.c_float * 24),
-        ("sector_count", ctypes.c_uint32), ("sector_texture_bytes", ctypes.c_uint32)]
+        ("sector_count", ctypes.c_uint32), ("sector_texture_bytes", ctypes.c_uint32),
+        ("has_sky", ctypes.c_uint32), ("sky_texture_bytes", ctypes.c_uint32)]
 
 
 class Probe(ctypes.Structure):
@@ -64,7 +65,8 @@ class Probe(ctypes.Structure):
 
 class SampleResult(ctypes.Structure):
     _fields_ = [("normalized", ctypes.c_float * 3), ("basis", (ctypes.c_float * 3) * 4),
-                ("weight", ctypes.c_float), ("confidence", ctypes.c_float)]
+                ("weight", ctypes.c_float), ("confidence", ctypes.c_float),
+                ("sky", ctypes.c_float * 3), ("sky_basis", (ctypes.c_float * 3) * 4)]
 
 
 class CReader:
@@ -79,6 +81,9 @@ class CReader:
         lib.mbake_info.argtypes = [ctypes.c_void_p, ctypes.POINTER(FileInfo)]
         lib.mbake_read_sector.argtypes = [ctypes.c_void_p, ctypes.c_uint32, ctypes.c_char_p,
                                           ctypes.c_size_t, ctypes.POINTER(Probe), ctypes.c_size_t]
+        lib.mbake_read_sector_sky.argtypes = [ctypes.c_void_p, ctypes.c_uint32, ctypes.c_char_p,
+                                              ctypes.c_size_t, ctypes.POINTER(ctypes.c_float),
+                                              ctypes.c_size_t]
         lib.mbake_sample.argtypes = [ctypes.c_void_p, ctypes.c_float * 3, ctypes.c_float,
                                      ctypes.c_float * 3, ctypes.POINTER(SampleResult)]
         self.lib = lib
@@ -121,7 +126,9 @@ def compare_bake(c, path, samples, rng):
         (info.bounces, s.bounces), (tuple(info.grid_origin), (h.grid.origin_x, h.grid.origin_y)),
         (info.sectors_x, h.grid.sectors_x), (info.sector_size, h.sector_size()),
         (list(info.times)[:info.time_count], s.times), (info.sector_count, len(h.sectors)),
-        (info.sector_texture_bytes, h.sector_texture_bytes())]
+        (info.sector_texture_bytes, h.sector_texture_bytes()),
+        (info.has_sky, int(h.has_sky())),
+        (info.sky_texture_bytes, h.sky_texture_bytes() if h.has_sky() else 0)]
     for k, (a, b) in enumerate(same):
         check(a == b, "%s: info field %d: C++ %r, Python %r" % (name, k, a, b))
     n = s.sector_probes
@@ -140,10 +147,19 @@ def compare_bake(c, path, samples, rng):
         scales = [p.scale for p in probes]
         check(scales == [float(ctypes.c_float(m).value) for m in sec.scales],
               "%s: sector %d scales" % (name, k))
+        # The sky sets (SKYS): the same texels and bit-equal scales.
+        if h.has_sky():
+            sky = ctypes.create_string_buffer(h.sky_texture_bytes())
+            sky_scales = (ctypes.c_float * (n * n))()
+            check(c.lib.mbake_read_sector_sky(handle, k, sky, len(sky), sky_scales, n * n) == 0,
+                  "%s: mbake_read_sector_sky %d" % (name, k))
+            check(sky.raw == sec.sky_texture, "%s: sector %d sky texels" % (name, k))
+            check(list(sky_scales) == [float(ctypes.c_float(m).value) for m in sec.sky_scales],
+                  "%s: sector %d sky scales" % (name, k))
     # Random positions over the grid (and a little beyond), hours and unit normals.
     sampler = mb.Sampler(py)
     lru = mb.Sampler(py, mb.SampleSettings(cache_sectors=2))
-    worst, lit = 0.0, 0
+    worst, lit, sky_lit = 0.0, 0, 0
     x0, y0 = h.grid.origin_x, h.grid.origin_y
     w, d = h.grid.sectors_x * h.sector_size(), h.grid.sectors_y * h.sector_size()
     # Two thirds of the points near a probe (within a column spacing, within 4 m of its ground),
@@ -176,10 +192,16 @@ def compare_bake(c, path, samples, rng):
         diffs = [abs(out.normalized[i] - got.normalized[i]) for i in range(3)]
         diffs += [abs(out.basis[b][i] - got.basis[b][i]) for b in range(4) for i in range(3)]
         diffs += [abs(out.weight - got.weight), abs(out.confidence - got.confidence)]
+        diffs += [abs(out.sky[i] - got.sky[i]) for i in range(3)]
+        diffs += [abs(out.sky_basis[b][i] - got.sky_basis[b][i]) for b in range(4) for i in range(3)]
+        sky_lit += any(x > 0.0 for x in got.sky)
         worst = max(worst, max(diffs))
         lit += got.weight > 0
     check(worst <= TOLERANCE, "%s: largest difference %.3g > %g" % (name, worst, TOLERANCE))
     check(lit > samples // 2, "%s: only %d of %d samples near probes" % (name, lit, samples))
+    check(not h.has_sky() or sky_lit > samples // 2,
+          "%s: only %d of %d samples with a sky set" % (name, sky_lit, samples))
+    check(h.has_sky(), "%s: the bake holds the probes' sky sets (SKYS)" % name)
     print("%s: %d samples (%d with probe weight), %d sectors, largest |Python - C++| %.3g"
           % (name, samples, lit, len(h.sectors), worst))
     c.lib.mbake_close(handle)
@@ -198,7 +220,7 @@ def repair_crcs(b):
         for k in range(count):
             e = 32 + 32 * k
             t, _, off, size = struct.unpack_from("<IIQQ", b, e)
-            if t not in (mb.TAG_SDAT, mb.TAG_PSCL) and off + size <= len(b):
+            if t not in (mb.TAG_SDAT, mb.TAG_PSCL, mb.TAG_SKYS) and off + size <= len(b):
                 struct.pack_into("<I", b, e + 24, zlib.crc32(bytes(b[off:off + size])))
         struct.pack_into("<I", b, header_bytes - 4, zlib.crc32(bytes(b[:header_bytes - 4])))
     except struct.error:
@@ -243,6 +265,45 @@ def scale_cases(data, info, rng):
     return cases
 
 
+def sky_cases(data, info, rng):
+    """Damaged SKYS blocks: raw flips (the block CRC decides), sky scales out of range or NaN and
+    texels on an empty probe with the block CRC repaired (the range checks decide), and a SKYS of
+    the wrong size."""
+    sky = info.section(mb.TAG_SKYS)
+    if sky is None:
+        return []
+    n = info.settings.sector_probes
+    block = info.sky_block_bytes()
+    first = mb.open_memory(data, "x").read_sector(0)
+    empty = [p for p, r in enumerate(first.probes) if r.state == mb.PROBE_EMPTY]
+    cases = []
+    for k in range(12):
+        b = bytearray(data)
+        at = sky.offset + rng.randrange(sky.bytes)
+        b[at] ^= 1 << rng.randrange(8)
+        cases.append(("sky-flip@%d" % at, bytes(b)))
+    for k, value in enumerate([4.5, -0.25, float("nan"), 0.5, 4.0, "texel"]):
+        b = bytearray(data)
+        on_empty = value in (0.5, "texel")  # an empty probe of sector 0
+        at = sky.offset + (0 if on_empty else rng.randrange(len(info.sectors))) * block
+        p = empty[0] if on_empty else rng.randrange(n * n)
+        if value == "texel":
+            b[at + 4 * n * n + mb.sector_texel_offset(n, p % n, p // n, 1, 0) + 2] = 7
+        else:
+            struct.pack_into("<f", b, at + 4 * p, value)
+        struct.pack_into("<I", b, at + block - 4, zlib.crc32(bytes(b[at:at + block - 4])))
+        cases.append(("sky=%r@%d" % (value, p), bytes(b)))
+    b = bytearray(data)
+    for k in range(len(info.sections)):
+        e = 32 + 32 * k
+        if struct.unpack_from("<I", b, e)[0] == mb.TAG_SKYS:
+            size, = struct.unpack_from("<Q", b, e + 16)
+            struct.pack_into("<Q", b, e + 16, size - 4)  # the next section still starts there
+    repair_crcs(b)
+    cases.append(("SKYS-size", bytes(b)))
+    return cases
+
+
 def compare_validation(c, path, rng):
     data = open(path, "rb").read()
     info = mb.open(path).header  # the sections of the undamaged file
@@ -263,6 +324,7 @@ def compare_validation(c, path, rng):
     for cut in sorted(rng.sample(range(len(data)), 40)) + [0, 11, 31, 35]:
         cases.append(("cut@%d" % cut, data[:cut]))
     cases += scale_cases(data, info, rng)
+    cases += sky_cases(data, info, rng)
     refused, before = 0, len(failures)
     for label, b in cases:
         name = "case-" + label

@@ -1,7 +1,8 @@
 // The frame on the GPU against the formulas: the indirect layer read back at every pixel equals
 // the CPU evaluation of the same shared header with the same probe data and blending (within
-// 1/255), so does the sky layer (ambient cube x world AO), and a closed-form scene (a lit plane and
-// a wall) renders its direct, sky and indirect layers within 2% of the analytic values.
+// 1/255), so does the sky layer (the probes' sky sets de-normalized by the ambient cube, world AO
+// beyond them: shaders/shared/probe_sky.h), and a closed-form scene (a lit plane and a wall)
+// renders its direct, sky and indirect layers within 2% of the analytic values.
 #include "render/frame.h"
 #include "render/probe_gi.h"
 #include "render/probe_gi_reference.h"
@@ -56,7 +57,7 @@ TEST_F(Frame, IndirectAndSkyLayersMatchTheCpuEvaluation) {
     const FlatScene flat = flatten(world);
     // 4 x 4 probes of 2 m per sector (8 m sectors), so that the 5 x 5 window's edge and several
     // sectors are in view; a few probes are empty and heights vary.
-    const probes::Bake b = test::syntheticBake(
+    probes::Bake b = test::syntheticBake(
         vec2(-48.0f, -48.0f), ivec2(12, 12), 4, 2.0f,
         [](ivec2 col, uint32_t t) {
             probes::ProbeIrradiance p;
@@ -76,6 +77,15 @@ TEST_F(Frame, IndirectAndSkyLayersMatchTheCpuEvaluation) {
             return info;
         });
 
+    // Sky sets in [0, 1.2]: every probe sees a different sky.
+    test::addSkySets(b, [](ivec2 col) {
+        probes::ProbeIrradiance p;
+        for (int k = 0; k < 4; ++k)
+            p.basis[size_t(k)] =
+                vec3(1.2f * hash01(col.x, col.y, 40 + k), 1.1f * hash01(col.y, 40 + k, col.x),
+                     1.0f * hash01(40 + k, col.x, col.y));
+        return p;
+    });
     FrameSettings settings;
     settings.cascades.mapSize = 256;
     FrameRenderer renderer =
@@ -106,7 +116,7 @@ TEST_F(Frame, IndirectAndSkyLayersMatchTheCpuEvaluation) {
     const ImageF position = renderer.readLayer(Layer::Position);
     const ImageF normal = renderer.readLayer(Layer::Normal);
     const ImageF albedo = renderer.readLayer(Layer::Albedo);
-    int compared = 0, probeLit = 0, faded = 0, occluded = 0;
+    int compared = 0, probeLit = 0, faded = 0, occluded = 0, probeSky = 0;
     float worst = 0.0f;
     for (uint32_t y = 0; y < indirect.height; ++y)
         for (uint32_t x = 0; x < indirect.width; ++x) {
@@ -123,12 +133,17 @@ TEST_F(Frame, IndirectAndSkyLayersMatchTheCpuEvaluation) {
                 worst = std::max(worst, d);
                 EXPECT_LE(d, 1.0f / 255.0f) << "pixel " << x << "," << y << " channel " << c;
             }
-            // The sky layer: the same ambient cube and world-AO formula on the CPU.
+            // The sky layer: the same probe sky sets, ambient cube and world-AO formula on the
+            // CPU (probe_sky.h, in the default mode).
             const float ao = evaluateWorldAo(renderer.worldAo(), settings.worldAo, p, n);
-            const vec3 cube =
-                shared::skyAmbientCube(n, lighting.sky[0], lighting.sky[1], lighting.sky[2],
-                                       lighting.sky[3], lighting.sky[4], lighting.sky[5]);
-            const vec3 wantSky = a / kPi * cube * ao;
+            const vec3 wantSky =
+                a / kPi *
+                evaluateSkyLight(renderer.atlas().cpu, constants, renderer.worldAo(),
+                                 settings.worldAo, lighting.sky, p, n);
+            if (evaluateProbeSky(renderer.atlas().cpu, constants, renderer.worldAo(),
+                                 settings.worldAo, p, n)
+                    .confidence > 0.99f)
+                ++probeSky;
             for (int c = 0; c < 3; ++c)
                 EXPECT_LE(std::abs(sky.pixel(x, y)[c] - wantSky[c]), 1.0f / 255.0f)
                     << "sky at pixel " << x << "," << y;
@@ -144,6 +159,8 @@ TEST_F(Frame, IndirectAndSkyLayersMatchTheCpuEvaluation) {
     EXPECT_GT(probeLit, 500) << compared << " compared, " << faded << " faded";
     EXPECT_GT(faded, 50) << compared << " compared, " << probeLit << " probe-lit";
     EXPECT_GT(occluded, 50) << "world AO darkened too few pixels to test it";
+    EXPECT_EQ(constants.neutral.w, float(ProbeGiSettings::kDefaultProbeSky));
+    EXPECT_GT(probeSky, 500) << "too few pixels lit by the probes' sky sets";
     RecordProperty("worst_abs_difference", std::to_string(worst));
 }
 

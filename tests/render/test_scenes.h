@@ -114,6 +114,23 @@ probes::Bake syntheticBake(vec2 origin, ivec2 sectors, uint32_t n, float spacing
     return b;
 }
 
+// Gives every sector of a bake its sky sets (SKYS): `sky(column)` the 4 basis values of each
+// non-empty probe.
+template <typename SkyFn>
+void addSkySets(probes::Bake& b, SkyFn sky) {
+    const uint32_t n = b.settings.sectorProbes;
+    for (probes::Sector& s : b.sectors) {
+        s.skyScales.assign(size_t(n) * n, 0.0f);
+        s.skyTexture.assign(probes::skyTextureBytes(n), 0);
+        for (uint32_t v = 0; v < n; ++v)
+            for (uint32_t u = 0; u < n; ++u) {
+                if (s.probes[size_t(v) * n + u].state == probes::ProbeState::Empty) continue;
+                const ivec2 col(s.index.x * int(n) + int(u), s.index.y * int(n) + int(v));
+                probes::encodeProbeSky(s, n, u, v, sky(col));
+            }
+    }
+}
+
 // A synthetic bake over a town (16 x 16 probes of 2 m per sector): probes 1.5 m above the
 // street, holding the irradiance of a ground of albedo 0.35 lit by each baked hour's main light
 // (view factor (1 - b.z) / 2, as in the radiometry test), slightly warm. The images it gives test

@@ -115,8 +115,7 @@ TEST(ProbeCli, WeatherDeNormalizesByTheMainLight) {
             EXPECT_NEAR(sw["sun_bounce"][i][c].get<float>(), sw["irradiance"][i][c].get<float>(),
                         1e-6f);
             EXPECT_NEAR(sw["total"][i][c].get<float>(),
-                        sw["sun_bounce"][i][c].get<float>() + sw["sky"][i][c].get<float>(),
-                        1e-5f);
+                        sw["sun_bounce"][i][c].get<float>() + sw["sky"][i][c].get<float>(), 1e-5f);
         }
     }
     EXPECT_GT(j["sky"][0][0].get<float>(), 0.05f) << "an up direction of a street probe sees sky";

@@ -154,8 +154,9 @@ TEST(Demo, QuickRunWritesReportAndReusesItsBake) {
     EXPECT_EQ(pl["kept"].get<uint64_t>() + pl["trimmed"].get<uint64_t>() +
                   pl["replaced"].get<uint64_t>(),
               pl["grid"].get<uint64_t>());
+    // 25 slots of 48 x (8 + 1) 16 texels: 8 baked times and the sky sets (SKYS).
     EXPECT_EQ(report["memory"]["gpu_resident_sector_texture_bytes"].get<uint64_t>(),
-              25u * 48u * 128u * 4u);
+              25u * 48u * 144u * 4u);
 
     const Image8 noon = readPng(dir / "views/street_clear_1200.png");
     EXPECT_EQ(noon.width, 160u);

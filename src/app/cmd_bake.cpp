@@ -57,7 +57,8 @@ struct BakeOptions {
     std::string stats;
     std::string update;
     std::string region;
-    std::string shard; // --shard I/N
+    std::string shard;                // --shard I/N
+    std::string shardWorld = "whole"; // --shard-world whole|local
     double lockWait = 600.0;
     std::string memoryLimit;            // "" = half the physical memory
     std::vector<std::string> walkFrom;  // --walk-from X,Y,Z, repeatable
@@ -341,6 +342,114 @@ void applyLocation(const BakeOptions& o, GeoLocation& where) {
                                    problem);
 }
 
+// ---- a shard's own world (docs/baker.md, "A shard's own world") ----------------------------
+
+// The whole town's meshes and their flattening, per square metre, which a shard of its own world
+// holds while it plans: an upper bound from the 1 km town (docs/baker.md, "A shard's own world":
+// its local shards peaked at 347-441 MiB in all, against 32 MiB + 400 bytes per m² = 414 MiB for
+// the planning alone).
+constexpr double kTownMeshBytesPerM2 = 400.0;
+
+double flatBytes(const FlatScene& f) {
+    return double(f.positions.capacity() * sizeof(vec3) + f.normals.capacity() * sizeof(vec3) +
+                  f.tangents.capacity() * sizeof(vec4) + f.uvs.capacity() * sizeof(vec2) +
+                  f.indices.capacity() * 4 + f.triangleMaterial.capacity() * 4);
+}
+
+// Before the world exists: what planning a shard holds, the whole world's meshes and their
+// flattening (a town from its size; a glTF from its files, as the world term).
+MemoryEstimate estimateShardPlanning(const SceneSpec& spec) {
+    MemoryEstimate e;
+    e.world = spec.scene == "town"
+                  ? 32.0 * 1024 * 1024 + kTownMeshBytesPerM2 * double(spec.size) * double(spec.size)
+                  : worldBytes(spec);
+    return e;
+}
+
+// Once planned: the larger of the planning (the whole world's meshes and flattening, freed before
+// the ray scene is built) and the world term of the shard's region; the probe and batch terms
+// of its sectors.
+MemoryEstimate estimateShard(const SceneSpec& spec, double planningBytes, const Aabb& bounds,
+                             const bake::ShardPlan& plan, const probes::BakeSettings& s) {
+    const vec2 lo = glm::max(plan.world.min, vec2(bounds.min)),
+               hi = glm::min(plan.world.max, vec2(bounds.max));
+    const vec2 whole = glm::max(vec2(bounds.extent()), vec2(1e-3f));
+    const double fraction =
+        std::clamp(double(std::max(0.0f, hi.x - lo.x)) * double(std::max(0.0f, hi.y - lo.y)) /
+                       (double(whole.x) * double(whole.y)),
+                   0.0, 1.0);
+    const double base = 32.0 * 1024 * 1024;
+    const double region = base + (worldBytes(spec) - base) * fraction;
+    MemoryEstimate e =
+        estimateBake(std::max(region, planningBytes), plan.sectors.max - plan.sectors.min, s);
+    return e;
+}
+
+// Loads the world, plans the shard on all of it, and keeps only the shard's region for the ray
+// scene and the navmesh. The whole world is needed only to plan: its bounds (the grid, the
+// shadow lattice, the navmesh tiles, the map grids are the whole world's) and every sector's
+// work estimate; its meshes are dropped before the ray scene is built.
+std::unique_ptr<LoadedWorld> loadShardWorld(const BakeOptions& o, bool navmesh,
+                                            const std::vector<probes::BakedLight>& lights,
+                                            const bake::ShardSpec& shard, double limit,
+                                            std::vector<uint32_t>* owner) {
+    auto t0 = Clock::now();
+    auto w = std::make_unique<LoadedWorld>();
+    w->world = loadScene(o.spec);
+    applyLocation(o, w->world.location);
+    FlatScene whole = flatten(w->world);
+    if (whole.indices.empty()) fail("{}: the world has no triangles to bake", o.spec.scene);
+    const double planning = 2.0 * flatBytes(whole); // the world's meshes hold about as much
+    bake::BakeScene scene;
+    scene.world = &w->world;
+    scene.flat = &whole;
+    scene.lightDirection = bake::lightDirections(lights, o.settings.times, w->world.location);
+    const bake::ShardPlan p = bake::planShard(scene, o.settings, o.bounces, shard);
+    checkMemory(estimateShard(o.spec, planning, whole.bounds, p, o.settings), limit,
+                fmt::format("bake {} --shard {}/{}", o.spec.scene, shard.index, shard.count));
+    *owner = p.owner;
+    // Spawn nodes are walk seeds: the whole world (bool shardWorldIsLocal says why).
+    const bool local = p.cropped && !(navmesh && !w->world.spawns.empty());
+    if (!local) {
+        if (p.cropped) logInfo("{}: spawn nodes: the shard loads the whole world", o.spec.scene);
+        w->flat = std::make_unique<FlatScene>(std::move(whole));
+        w->rays = std::make_unique<RayScene>(*w->flat, &w->world);
+        if (navmesh) w->navmesh = buildNavmesh(w->world, w->flat->bounds, o.spec.scene, {}, true);
+        w->seconds = secondsSince(t0);
+        return w;
+    }
+    w->flat = std::make_unique<FlatScene>(scene::cropFlatScene(whole, p.world.min, p.world.max));
+    logInfo("shard {}/{}: its world is ({:.1f}, {:.1f}) to ({:.1f}, {:.1f}) m of the whole "
+            "({:.1f}, {:.1f}) to ({:.1f}, {:.1f}): {} of {} triangles",
+            shard.index, shard.count, p.world.min.x, p.world.min.y, p.world.max.x, p.world.max.y,
+            whole.bounds.min.x, whole.bounds.min.y, whole.bounds.max.x, whole.bounds.max.y,
+            w->flat->indices.size() / 3, whole.indices.size() / 3);
+    whole = FlatScene{};
+    // The meshes are not read again (materials and textures are); the instances go with them.
+    w->world.meshes = {};
+    w->world.instances = {};
+    if (w->flat->indices.empty()) fail("{}: the shard's region has no triangles", o.spec.scene);
+    w->rays = std::make_unique<RayScene>(*w->flat, &w->world);
+    if (navmesh)
+        w->navmesh = buildNavmesh(w->world, w->flat->bounds, o.spec.scene, {}, true, w->flat.get());
+    w->seconds = secondsSince(t0);
+    logInfo("world: {} triangles (the shard's), loaded in {:.2f} s", w->flat->indices.size() / 3,
+            w->seconds);
+    return w;
+}
+
+// Whether a shard bakes its own region: not with walk seeds or spawn nodes (whether a region
+// far away reaches them is a question about the whole navmesh), nor with --shard-world whole.
+bool shardWorldIsLocal(const BakeOptions& o, const std::vector<WalkSeed>& seeds) {
+    if (o.shardWorld != "local") return false;
+    if (o.settings.placement != probes::Placement::Navmesh) return true;
+    if (!seeds.empty()) {
+        logInfo("--walk-from: the shard loads the whole world (reachability from the seeds)");
+        return false;
+    }
+    return true;
+}
+
 void writeStats(const std::string& path, const bake::BakeStats& stats, double worldSeconds) {
     if (path.empty()) return;
     nlohmann::json j = stats.toJson();
@@ -461,24 +570,30 @@ int runBake(BakeOptions& o) {
         throw CLI::ValidationError("--walk-from", "only goes with --placement navmesh");
 
     // Bounded memory: refused up front when the estimate is over the budget.
+    // A shard of its own world is estimated for planning now and for its region once planned.
     const double limit = memoryLimitBytes(o.memoryLimit);
-    checkMemory(estimateBake(o.spec, s), limit,
+    const bool localShard = shard && shardWorldIsLocal(o, seeds);
+    checkMemory(localShard ? estimateShardPlanning(o.spec) : estimateBake(o.spec, s), limit,
                 fmt::format("bake {} {}", o.spec.scene,
                             o.spec.scene == "town" ? fmt::format("{} m", o.spec.size) : ""));
     // One writer at a time (docs/baker.md); a dead writer's temporary file goes.
     WriterLock lock(o.out, o.lockWait);
     removeStaleTemporaries(o.out);
-    auto w = loadWorld(o.spec, s.placement == probes::Placement::Navmesh, seeds);
+    const bool navmesh = s.placement == probes::Placement::Navmesh;
+    std::vector<uint32_t> owner;
+    auto w = localShard ? loadShardWorld(o, navmesh, lights, *shard, limit, &owner)
+                        : loadWorld(o.spec, navmesh, seeds);
     // A glTF world's area is known now: the probe and batch terms, before any probe work.
-    if (o.spec.scene != "town")
+    if (o.spec.scene != "town" && !localShard)
         checkMemory(estimateBake(worldBytes(o.spec), vec2(w->flat->bounds.extent()), s), limit,
                     fmt::format("bake {}", o.spec.scene));
-    applyLocation(o, w->world.location);
+    if (!localShard) applyLocation(o, w->world.location);
     bake::BakeRunOptions run;
     run.threads = o.threads;
     run.quiet = o.quiet;
     run.bounces = o.bounces;
     run.shard = shard;
+    run.shardOwner = owner;
     bake::BakeResult result = bake::bakeWorld(sceneOf(*w, lights, s.times), s, run);
     auto t0 = Clock::now();
     std::vector<uint8_t> bytes = probes::serializeBake(result.bake);
@@ -550,6 +665,11 @@ MERIDIAN_COMMAND(
         cmd.add_option(
             "--shard", o->shard,
             "I/N: bake only shard I (0-based) of N, a partial bake for `meridian merge`");
+        cmd.add_option("--shard-world", o->shardWorld,
+                       "whole: a shard builds the whole world (default; merges to the single "
+                       "bake's bytes); local: only the geometry its sectors need (bounded "
+                       "memory; not byte-identical yet, docs/baker.md)")
+            ->check(CLI::IsMember({"local", "whole"}));
         cmd.add_option("--lock-wait", o->lockWait,
                        "Seconds to wait while another bake writes the same file (0: fail at once)")
             ->capture_default_str()

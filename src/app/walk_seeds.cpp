@@ -45,7 +45,8 @@ std::vector<WalkSeed> parseSeeds(const std::vector<std::string>& texts) {
 // are options: exit 2), else the world's spawn nodes, else the default rule (docs/navmesh.md).
 std::unique_ptr<NavMesh> buildNavmesh(const World& world, const Aabb& bounds,
                                       const std::string& sceneName,
-                                      const std::vector<WalkSeed>& seeds, bool requireWalkable) {
+                                      const std::vector<WalkSeed>& seeds, bool requireWalkable,
+                                      const FlatScene* flat) {
     for (const WalkSeed& s : seeds) {
         // A seed may stand up to the search distance outside the geometry's box.
         const vec3 lo = bounds.min - vec3(1.0f, 1.0f, 2.0f),
@@ -60,7 +61,9 @@ std::unique_ptr<NavMesh> buildNavmesh(const World& world, const Aabb& bounds,
     }
     ReachRule rule;
     rule.useWorldSpawns = seeds.empty();
-    auto nav = std::make_unique<NavMesh>(NavMesh::build(world, NavAgent{}, rule));
+    // `flat`: a shard's cropped world (docs/baker.md, "A shard's own world").
+    auto nav = std::make_unique<NavMesh>(flat ? NavMesh::build(world, *flat, NavAgent{}, rule)
+                                              : NavMesh::build(world, NavAgent{}, rule));
     if (requireWalkable && nav->polygons().empty())
         fail("{}: no walkable surface: the navmesh is empty (no surface within {}° of horizontal "
              "with {} m of headroom); --placement grid places probes without it",

@@ -20,6 +20,6 @@ std::vector<scene::WalkSeed> parseSeeds(const std::vector<std::string>& texts);
 std::unique_ptr<scene::NavMesh> buildNavmesh(const World& world, const Aabb& bounds,
                                              const std::string& sceneName,
                                              const std::vector<scene::WalkSeed>& seeds,
-                                             bool requireWalkable);
+                                             bool requireWalkable, const FlatScene* flat = nullptr);
 
 } // namespace meridian::app

@@ -333,13 +333,11 @@ struct Selection {
     std::vector<ivec2> sectors;      // a shard's sectors (stored or not), sorted by (j, i)
 };
 
-Selection selectProbes(const BakeScene& scene, const BakeSettings& settings, const Bake& bake,
+Selection selectProbes(const BakeSettings& settings, const Bake& bake,
                        const std::vector<PlacedProbe>& placed,
-                       const std::optional<ShardSpec>& shard) {
+                       const std::optional<ShardSpec>& shard, const std::vector<uint32_t>& owner) {
     Selection sel;
     sel.slot.assign(placed.size(), -1);
-    std::vector<uint32_t> owner;
-    if (shard) owner = assignShards(bake.grid, settings, *scene.flat, placed, shard->count);
     const int n = int(settings.sectorProbes);
     for (size_t i = 0; i < placed.size(); ++i) {
         const ivec2 s = sectorOfColumn(placed[i].column, n);
@@ -526,9 +524,13 @@ nlohmann::json BakeStats::toJson() const {
     j["shadow_maps"] = shadowMaps;
     j["threads"] = threads;
     if (shardCount > 0)
-        j["shard"] = {{"index", shardIndex},       {"count", shardCount},
-                      {"sectors", shardSectors},   {"baked_probes", shardProbes},
-                      {"halo_probes", haloProbes}, {"cross_links", crossLinks}};
+        j["shard"] = {{"index", shardIndex},
+                      {"count", shardCount},
+                      {"sectors", shardSectors},
+                      {"baked_probes", shardProbes},
+                      {"halo_probes", haloProbes},
+                      {"cross_links", crossLinks},
+                      {"world_triangles", worldTriangles}};
     return j;
 }
 
@@ -547,13 +549,36 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
     bake.grid = makeSectorGrid(scene.flat->bounds, settings);
     const size_t times = settings.times.size();
 
+    // A shard of the whole world places every column (its work estimate counts the placed
+    // probes); a shard of its own world (run.shardOwner planned on the whole world) places the
+    // columns of its sectors and the 2 columns round them, the neighbours the replacement of a
+    // collided probe looks at.
+    std::vector<uint32_t> owner = run.shardOwner;
+    std::optional<Region> columns = run.onlyRegion;
+    if (run.shard && !owner.empty()) {
+        if (owner.size() != size_t(bake.grid.sectorsX) * bake.grid.sectorsY)
+            fail("bake: internal error: the shard plan has {} sectors, the grid {} x {}",
+                 owner.size(), bake.grid.sectorsX, bake.grid.sectorsY);
+        Region sectors, mine;
+        shardBoxes(bake.grid, settings, owner, run.shard->index, &sectors, &mine);
+        if (columns) {
+            columns->min = glm::max(columns->min, mine.min);
+            columns->max = glm::min(columns->max, mine.max);
+        } else {
+            columns = mine;
+        }
+    }
+    stats.worldTriangles = scene.flat->indices.size() / 3;
+
     runWithThreads(run.threads, stats, [&] {
         auto t0 = Clock::now();
-        // A shard places every column too: its work estimate and its neighbours need them.
         PlacementResult placed =
-            placeProbes(scene, settings, bake.grid, run.onlyRegion ? &*run.onlyRegion : nullptr);
+            placeProbes(scene, settings, bake.grid, columns ? &*columns : nullptr);
         recordPlacement(placed, secondsSince(t0), stats);
-        const Selection sel = selectProbes(scene, settings, bake, placed.probes, run.shard);
+        if (run.shard && owner.empty())
+            owner =
+                assignShards(bake.grid, settings, *scene.flat, &placed.probes, run.shard->count);
+        const Selection sel = selectProbes(settings, bake, placed.probes, run.shard, owner);
 
         ProbeResults res = bakeProbes(scene, settings, sel.probes, run.bounces, stats, run.quiet);
 
@@ -576,7 +601,11 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
         stats.pack = secondsSince(t0);
     });
     bake.lights = bakedLights(scene, settings);
-    bake.maps = buildWorldMaps(*scene.rays, scene.flat->bounds);
+    // A shard traces the map texels of its own sectors (its world may be only its region).
+    bake.maps = run.shard ? buildShardMaps(*scene.rays, scene.flat->bounds, bake.grid,
+                                           settings.spacing * float(settings.sectorProbes), owner,
+                                           run.shard->index)
+                          : buildWorldMaps(*scene.rays, scene.flat->bounds);
     stats.total = secondsSince(start);
     return result;
 }

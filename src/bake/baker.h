@@ -69,6 +69,21 @@ struct ShardSpec {
     uint32_t count = 1;
 };
 
+// A shard's part of the world (docs/baker.md, "A shard's own world"), planned on the whole
+// world's triangles before any ray scene or navmesh exists.
+struct ShardPlan {
+    std::vector<uint32_t> owner; // the shard of every sector [j * sectorsX + i]
+    Region sectors;              // XY box of this shard's sectors
+    Region columns;              // the columns it places: its sectors and 2 columns round them
+    Region world;                // the geometry it needs (rays, shadow maps, maps, navmesh tiles)
+    bool cropped = false;        // `world` leaves out part of the world
+};
+
+// `whole` needs only the world (location), its flattened triangles (all of them) and the light
+// direction.
+ShardPlan planShard(const BakeScene& whole, const BakeSettings& settings, uint32_t bounces,
+                    const ShardSpec& shard);
+
 struct BakeRunOptions {
     int threads = 0; // 0 = all cores (oneTBB default)
     // Surfaces on a light path from the main light (or the sky) to the probe; 1 is the single
@@ -82,6 +97,9 @@ struct BakeRunOptions {
     // bakeWorld only: bake the sectors of this shard alone (a partial bake, Bake::shard set);
     // `meridian merge` of all N parts gives the bytes of the full bake.
     std::optional<ShardSpec> shard;
+    // With `shard`: the shard of every sector (ShardPlan::owner), planned on the whole world when
+    // the scene is the shard's cropped world; empty: planned here on scene.flat.
+    std::vector<uint32_t> shardOwner;
 };
 
 // Seconds (wall clock) and work per stage; `toJson` gives the --stats file.
@@ -103,6 +121,7 @@ struct BakeStats {
     // only to choose replacements (halo), and replaced probes whose source another shard bakes.
     uint32_t shardIndex = 0, shardCount = 0;
     uint64_t shardSectors = 0, shardProbes = 0, haloProbes = 0, crossLinks = 0;
+    uint64_t worldTriangles = 0; // triangles of the world the bake ray-traced (a shard's own)
 
     nlohmann::json toJson() const;
 };

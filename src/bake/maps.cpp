@@ -3,6 +3,7 @@
 #include "bake/baker.h"
 #include "core/error.h"
 #include "probes/lights.h"
+#include "probes/merge.h"
 #include "scene/heightfield.h"
 
 #include <algorithm>
@@ -44,6 +45,56 @@ probes::WorldMaps buildWorldMaps(const RayScene& rays, const Aabb& bounds,
     maps.aoBlurred = blurHeightField7x7(maps.aoTop);
     mapGrid(bounds, settings.rainTexel, &origin, &size, &texel);
     maps.rain = buildRainOcclusion(rays, origin, size, texel);
+    return maps;
+}
+
+float largestMapTexel(const Aabb& bounds, const MapSettings& settings) {
+    vec2 origin, size;
+    float ao, rain;
+    mapGrid(bounds, settings.worldAoTexel, &origin, &size, &ao);
+    mapGrid(bounds, settings.rainTexel, &origin, &size, &rain);
+    return std::max(ao, rain);
+}
+
+probes::WorldMaps buildShardMaps(const RayScene& rays, const Aabb& bounds,
+                                 const probes::SectorGrid& grid, float sectorSize,
+                                 const std::vector<uint32_t>& owner, uint32_t index,
+                                 const MapSettings& settings) {
+    HeightField frame; // the texel lattice of a map (origin, texel) for mapTexelSector
+    auto mine = [&](int x, int y) {
+        return owner[probes::mapTexelSector(frame, x, y, grid, sectorSize)] == index;
+    };
+    // Texels within the blur's radius (3) of one of the shard's: the 7x7 window's corners and
+    // centre when a sector is at least 7 texels wide (the window then meets at most 2 x 2
+    // sectors), else every texel of it.
+    auto near = [&](int x, int y) {
+        if (sectorSize >= 7.0f * frame.texelSize)
+            return mine(x, y) || mine(x - 3, y - 3) || mine(x + 3, y - 3) || mine(x - 3, y + 3) ||
+                   mine(x + 3, y + 3);
+        for (int dy = -3; dy <= 3; ++dy)
+            for (int dx = -3; dx <= 3; ++dx)
+                if (mine(x + dx, y + dy)) return true;
+        return false;
+    };
+    probes::WorldMaps maps;
+    vec2 origin, size;
+    float texel;
+    mapGrid(bounds, settings.worldAoTexel, &origin, &size, &texel);
+    frame.origin = origin;
+    frame.texelSize = texel;
+    maps.aoTop = buildHeightField(rays, origin, size, texel, near);
+    maps.aoBlurred = blurHeightField7x7(maps.aoTop);
+    for (uint32_t y = 0; y < maps.aoTop.height; ++y)
+        for (uint32_t x = 0; x < maps.aoTop.width; ++x)
+            if (!mine(int(x), int(y))) {
+                const size_t k = size_t(y) * maps.aoTop.width + x;
+                maps.aoTop.heights[k] = maps.aoTop.minZ;
+                maps.aoBlurred.heights[k] = maps.aoBlurred.minZ;
+            }
+    mapGrid(bounds, settings.rainTexel, &origin, &size, &texel);
+    frame.origin = origin;
+    frame.texelSize = texel;
+    maps.rain = buildRainOcclusion(rays, origin, size, texel, mine);
     return maps;
 }
 

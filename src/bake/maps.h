@@ -21,6 +21,17 @@ struct MapSettings {
 probes::WorldMaps buildWorldMaps(const scene::RayScene& rays, const Aabb& bounds,
                                  const MapSettings& settings = {});
 
+// The maps of shard `index` alone: the texels whose sector (probes::mapTexelSector) `owner`
+// gives to it are those of the whole world's maps; every other texel is the map's minZ. The merge
+// takes each texel from its sector's part (docs/baker.md, "A shard's own world").
+probes::WorldMaps buildShardMaps(const scene::RayScene& rays, const Aabb& bounds,
+                                 const probes::SectorGrid& grid, float sectorSize,
+                                 const std::vector<uint32_t>& owner, uint32_t index,
+                                 const MapSettings& settings = {});
+
+// The largest texel of the two maps over `bounds` (they grow past 4096 texels a side), metres.
+float largestMapTexel(const Aabb& bounds, const MapSettings& settings = {});
+
 // The main light of each baked time: the direction the bake used (BakeScene::lightDirection),
 // with the kind and intensity scale of core/sun.h mainLight when that is where the direction came
 // from, else kind Other at full intensity (an art-directed light).

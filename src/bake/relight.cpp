@@ -65,6 +65,38 @@ void traceLattice(const RayScene& rays, vec3 l, vec3 axisU, vec3 axisV, float te
 
 } // namespace
 
+Region shadowFootprint(const Aabb& worldBounds, vec3 light, float texel, const Region& points) {
+    const vec3 l = glm::normalize(light);
+    // A light at the horizon (or below it) sweeps the whole world.
+    if (!(l.z > 1e-3f)) return Region{vec2(worldBounds.min), vec2(worldBounds.max)};
+    vec3 axisU, axisV;
+    lightFrame(l, &axisU, &axisV);
+    const float z0 = worldBounds.min.z - 1.0f, z1 = worldBounds.max.z + 1.0f;
+    float umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
+    for (int c = 0; c < 8; ++c) {
+        const vec3 p((c & 1) ? points.max.x : points.min.x, (c & 2) ? points.max.y : points.min.y,
+                     (c & 4) ? z1 : z0);
+        umin = std::min(umin, glm::dot(p, axisU)), umax = std::max(umax, glm::dot(p, axisU));
+        vmin = std::min(vmin, glm::dot(p, axisV)), vmax = std::max(vmax, glm::dot(p, axisV));
+    }
+    // The covering rectangle's margin is 4 texels (cover); 64 allow for a map whose texel was
+    // doubled to fit (buildShadowMap) and the rounding to whole texels.
+    const float margin = 64.0f * texel;
+    Region out{vec2(INFINITY), vec2(-INFINITY)};
+    for (int c = 0; c < 4; ++c) {
+        const vec3 base = axisU * ((c & 1) ? umax + margin : umin - margin) +
+                          axisV * ((c & 2) ? vmax + margin : vmin - margin);
+        // The ray through this corner, from where it enters the world's heights to where it
+        // leaves them.
+        for (float z : {z0, z1}) {
+            const vec2 p = vec2(base + l * ((z - base.z) / l.z));
+            out.min = glm::min(out.min, p);
+            out.max = glm::max(out.max, p);
+        }
+    }
+    return out;
+}
+
 ShadowTiles::ShadowTiles(const RayScene& rays, const Aabb& worldBounds, vec3 l, float texelSize)
     : light(glm::normalize(l)), texel(texelSize), rays_(&rays) {
     lightFrame(light, &axisU, &axisV);

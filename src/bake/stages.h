@@ -32,14 +32,28 @@ PlacementResult placeProbes(const BakeScene& scene, const BakeSettings& settings
                             const SectorGrid& grid, const Region* region);
 
 // The shard of every sector of the grid ([j * sectorsX + i], in 0..count-1): runs of sectors in
-// (j, i) order with about equal estimated work (docs/baker.md, "Shards"). It depends only on the
-// world, the settings, the placed probes of the whole grid and `count`.
+// (j, i) order with about equal estimated work (docs/baker.md, "Shards"). With `probes` (every
+// column of the grid placed: a shard of the whole world) the work counts the placed probes;
+// without (a shard of its own world, planned before anything is placed) it estimates them from
+// the standable triangles (sectorWork). Either depends only on the whole world, the settings
+// and `count`.
 std::vector<uint32_t> assignShards(const SectorGrid& grid, const BakeSettings& settings,
-                                   const FlatScene& flat, const std::vector<PlacedProbe>& probes,
+                                   const FlatScene& flat, const std::vector<PlacedProbe>* probes,
                                    uint32_t count);
-// The work estimate of every sector ([j * sectorsX + i]) that assignShards balances.
+// The work estimate of every sector ([j * sectorsX + i]) from the triangles alone.
 std::vector<uint64_t> sectorWork(const SectorGrid& grid, const BakeSettings& settings,
-                                 const FlatScene& flat, const std::vector<PlacedProbe>& probes);
+                                 const FlatScene& flat);
+
+// The XY box of a shard's sectors, and of the columns it places (those sectors and the 2 columns
+// round them that the replacement of a collided probe looks at).
+void shardBoxes(const SectorGrid& grid, const BakeSettings& settings,
+                const std::vector<uint32_t>& owner, uint32_t index, Region* sectors,
+                Region* columns);
+
+// The XY box of the geometry the shadow rays of a map over `points` (an XY box, any height in the
+// world) meet, for one light direction: the lattice rectangle that covers the points, each of its
+// rays from where it enters the world's height range to where it leaves it.
+Region shadowFootprint(const Aabb& worldBounds, vec3 light, float texel, const Region& points);
 
 // The grid over a world: origin on a multiple of the spacing at or below the bounds' minimum.
 SectorGrid makeSectorGrid(const Aabb& bounds, const BakeSettings& settings);

@@ -8,6 +8,7 @@
 #include "core/error.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <string>
 
@@ -19,9 +20,10 @@ bool sectorLess(ivec2 a, ivec2 b) {
     return a.y != b.y ? a.y < b.y : a.x < b.x;
 }
 
-bool sameMap(const HeightField& a, const HeightField& b) {
+// The same texel grid (each part traces only its own sectors' texels: assembleMaps).
+bool sameMapGrid(const HeightField& a, const HeightField& b) {
     return a.width == b.width && a.height == b.height && a.origin == b.origin &&
-           a.texelSize == b.texelSize && a.minZ == b.minZ && a.heights == b.heights;
+           a.texelSize == b.texelSize && a.minZ == b.minZ && a.heights.size() == b.heights.size();
 }
 
 bool sameLights(const std::vector<BakedLight>& a, const std::vector<BakedLight>& b) {
@@ -53,9 +55,9 @@ void checkPart(const Part& p, const Part& first, std::map<uint32_t, std::string>
              "{:016x})",
              p.name, s.settingsHash, first.name, f.settingsHash);
     if (!sameLights(p.bake.lights, first.bake.lights) ||
-        !sameMap(p.bake.maps.aoBlurred, first.bake.maps.aoBlurred) ||
-        !sameMap(p.bake.maps.aoTop, first.bake.maps.aoTop) ||
-        !sameMap(p.bake.maps.rain, first.bake.maps.rain))
+        !sameMapGrid(p.bake.maps.aoBlurred, first.bake.maps.aoBlurred) ||
+        !sameMapGrid(p.bake.maps.aoTop, first.bake.maps.aoTop) ||
+        !sameMapGrid(p.bake.maps.rain, first.bake.maps.rain))
         fail("{}: its main lights or world maps (LITE, WAOM, RAIN) differ from those of {}", p.name,
              first.name);
     auto [it, fresh] = seen.emplace(s.index, p.name);
@@ -64,8 +66,8 @@ void checkPart(const Part& p, const Part& first, std::map<uint32_t, std::string>
              it->second);
 }
 
-// Every sector of the grid is held by exactly one part.
-void checkCoverage(const std::vector<Part>& parts) {
+// Every sector of the grid is held by exactly one part; returns the holder of each.
+std::vector<int32_t> checkCoverage(const std::vector<Part>& parts) {
     const SectorGrid& g = parts[0].bake.grid;
     std::vector<int32_t> holder(size_t(g.sectorsX) * g.sectorsY, -1);
     for (size_t k = 0; k < parts.size(); ++k)
@@ -80,6 +82,25 @@ void checkCoverage(const std::vector<Part>& parts) {
         if (holder[k] < 0)
             fail("{}: sector ({}, {}) is held by no part", parts[0].name, k % g.sectorsX,
                  k / g.sectorsX);
+    return holder;
+}
+
+// Each texel of each world map from the part that holds its sector (the part traced it).
+void assembleMaps(std::vector<Part>& parts, const std::vector<int32_t>& holder) {
+    const Bake& first = parts[0].bake;
+    const float sectorSize = first.settings.spacing * float(first.settings.sectorProbes);
+    auto assemble = [&](HeightField WorldMaps::*which) {
+        HeightField& out = parts[0].bake.maps.*which;
+        for (uint32_t y = 0; y < out.height; ++y)
+            for (uint32_t x = 0; x < out.width; ++x) {
+                const size_t s = mapTexelSector(out, int(x), int(y), first.grid, sectorSize);
+                const size_t k = size_t(y) * out.width + x;
+                out.heights[k] = (parts[size_t(holder[s])].bake.maps.*which).heights[k];
+            }
+    };
+    assemble(&WorldMaps::aoBlurred);
+    assemble(&WorldMaps::aoTop);
+    assemble(&WorldMaps::rain);
 }
 
 // Replaced probes get their source's bytes (those of another part, or already equal).
@@ -119,6 +140,16 @@ uint64_t copyLinkedData(Bake& bake, const std::vector<int32_t>& partOf,
 
 } // namespace
 
+size_t mapTexelSector(const HeightField& map, int x, int y, const SectorGrid& grid,
+                      float sectorSize) {
+    const vec2 c = map.texelCenter(x, y);
+    const float fx = std::floor((c.x - grid.origin.x) / sectorSize);
+    const float fy = std::floor((c.y - grid.origin.y) / sectorSize);
+    const size_t i = size_t(std::clamp(fx, 0.0f, float(grid.sectorsX) - 1.0f));
+    const size_t j = size_t(std::clamp(fy, 0.0f, float(grid.sectorsY) - 1.0f));
+    return j * grid.sectorsX + i;
+}
+
 Bake mergeParts(const std::vector<std::filesystem::path>& paths, MergeStats* stats) {
     if (paths.empty()) fail("merge: no parts given");
     std::vector<Part> parts;
@@ -142,7 +173,7 @@ Bake mergeParts(const std::vector<std::filesystem::path>& paths, MergeStats* sta
     if (!missing.empty())
         fail("merge: shard {} of {} missing ({} parts given, the first {})", missing, count,
              parts.size(), parts[0].name);
-    checkCoverage(parts);
+    assembleMaps(parts, checkCoverage(parts));
 
     Bake merged = std::move(parts[0].bake);
     std::vector<std::pair<Sector, int32_t>> all;

@@ -10,7 +10,8 @@
 
 namespace meridian::scene {
 
-HeightField buildHeightField(const RayScene& rays, vec2 origin, vec2 size, float texelSize) {
+HeightField buildHeightField(const RayScene& rays, vec2 origin, vec2 size, float texelSize,
+                             const std::function<bool(int x, int y)>& wanted) {
     if (!(texelSize > 0.0f) || !std::isfinite(texelSize))
         fail("height field: texel size {} m is not a positive number", texelSize);
     if (!(size.x > 0.0f) || !(size.y > 0.0f) || !std::isfinite(size.x) || !std::isfinite(size.y))
@@ -50,6 +51,11 @@ HeightField buildHeightField(const RayScene& rays, vec2 origin, vec2 size, float
             // A row of texels is a coherent packet of parallel rays (Embree's 16-wide path).
             for (uint32_t x0 = 0; x0 < field.width; x0 += 16) {
                 const int count = int(std::min<uint32_t>(16, field.width - x0));
+                if (wanted) {
+                    bool any = false;
+                    for (int i = 0; i < count && !any; ++i) any = wanted(int(x0) + i, int(y));
+                    if (!any) continue;
+                }
                 for (int i = 0; i < count; ++i)
                     origins[i] = vec3(field.texelCenter(int(x0) + i, int(y)), top);
                 rays.intersect16(count, origins.data(), dirs.data(), 0.0f, tfar, hits.data());
@@ -111,9 +117,10 @@ HeightField blurHeightField7x7(const HeightField& field) {
     return out;
 }
 
-HeightField buildRainOcclusion(const RayScene& rays, vec2 origin, vec2 size, float texelSize) {
+HeightField buildRainOcclusion(const RayScene& rays, vec2 origin, vec2 size, float texelSize,
+                               const std::function<bool(int x, int y)>& wanted) {
     // The first surface a vertical ray meets from above is where a falling drop stops.
-    return buildHeightField(rays, origin, size, texelSize);
+    return buildHeightField(rays, origin, size, texelSize, wanted);
 }
 
 } // namespace meridian::scene

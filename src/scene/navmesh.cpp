@@ -620,6 +620,11 @@ double NavMesh::buildSeconds() const {
 }
 
 NavMesh NavMesh::build(const World& world, const NavAgent& agent, const ReachRule& rule) {
+    return build(world, flatten(world), agent, rule);
+}
+
+NavMesh NavMesh::build(const World& world, const FlatScene& flat, const NavAgent& agent,
+                       const ReachRule& rule) {
     NavAgent a = agent;
     // A centimetre above the sea: the sea surface itself and anything under it is water.
     if (world.hasSea) a.minWalkableZ = std::max(a.minWalkableZ, world.seaLevel + 0.01f);
@@ -627,7 +632,30 @@ NavMesh NavMesh::build(const World& world, const NavAgent& agent, const ReachRul
     if (r.seeds.empty() && r.useWorldSpawns)
         for (const SpawnPoint& sp : world.spawns)
             r.seeds.push_back({sp.position, fmt::format("spawn node '{}'", sp.name)});
-    return build(flatten(world), a, r);
+    return build(flat, a, r);
+}
+
+void navmeshFootprint(const Aabb& bounds, const NavAgent& agent, vec2 lo, vec2 hi, vec2* outLo,
+                      vec2* outHi) {
+    checkAgent(agent);
+    FlatScene box;
+    box.bounds = bounds;
+    BuildInput in;
+    configureBuild(box, agent, in);
+    // Recast x is world x; Recast z is -world y (docs/navmesh.md, "Axes").
+    auto tiles = [&](float a, float b, float origin, int count, int* t0, int* t1) {
+        *t0 = std::clamp(int(std::floor((a - origin) / in.tileWorld)), 0, count - 1);
+        *t1 = std::clamp(int(std::floor((b - origin) / in.tileWorld)), 0, count - 1);
+    };
+    int x0, x1, z0, z1;
+    tiles(lo.x, hi.x, in.rbmin[0], in.tilesX, &x0, &x1);
+    tiles(-hi.y, -lo.y, in.rbmin[2], in.tilesZ, &z0, &z1);
+    // One voxel more than the border: the binning's rounding.
+    const float border = float(in.base.borderSize + 1) * in.base.cs;
+    *outLo = vec2(in.rbmin[0] + float(x0) * in.tileWorld - border,
+                  -(in.rbmin[2] + float(z1 + 1) * in.tileWorld) - border);
+    *outHi = vec2(in.rbmin[0] + float(x1 + 1) * in.tileWorld + border,
+                  -(in.rbmin[2] + float(z0) * in.tileWorld) + border);
 }
 
 NavMesh NavMesh::build(const FlatScene& scene, const NavAgent& agent, const ReachRule& rule) {

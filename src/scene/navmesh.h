@@ -73,6 +73,13 @@ struct NavRegion {
     std::string why; // one phrase: why it is kept or not
 };
 
+// The XY rectangle of geometry that the navmesh tiles over [lo, hi] read: the tiles (of the grid
+// a build over `bounds` uses) that the rectangle touches, grown by Recast's border. A world
+// cropped to hold this rectangle builds those tiles exactly as the whole world does
+// (docs/baker.md, "A shard's own world").
+void navmeshFootprint(const Aabb& bounds, const NavAgent& agent, vec2 lo, vec2 hi, vec2* outLo,
+                      vec2* outHi);
+
 class NavMesh {
   public:
     // Builds the navmesh over the flat scene and keeps regions by `rule` (chooseRegions).
@@ -85,6 +92,10 @@ class NavMesh {
     // Without seeds in `rule`, the world's spawn points (World::spawns) are the seeds (unless
     // rule.useWorldSpawns is false).
     static NavMesh build(const World& world, const NavAgent& agent = {},
+                         const ReachRule& rule = {});
+    // The same over a given flattening of the world (a shard's cropped one: scene/scene.h
+    // cropFlatScene), with the world's sea and spawn points.
+    static NavMesh build(const World& world, const FlatScene& flat, const NavAgent& agent = {},
                          const ReachRule& rule = {});
     NavMesh();
     ~NavMesh();

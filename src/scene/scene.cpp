@@ -4,6 +4,8 @@
 #include "core/error.h"
 #include "core/file.h"
 
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 
 namespace meridian::scene {
@@ -139,6 +141,36 @@ World loadScene(const SceneSpec& spec) {
     world.identity.path = spec.scene;
     world.identity.contentHash = hashWorld(world);
     return world;
+}
+
+FlatScene cropFlatScene(const FlatScene& flat, vec2 lo, vec2 hi) {
+    FlatScene out;
+    out.bounds = flat.bounds;
+    const bool normals = !flat.normals.empty(), tangents = !flat.tangents.empty(),
+               uvs = !flat.uvs.empty(), materials = !flat.triangleMaterial.empty();
+    std::vector<uint32_t> remap(flat.positions.size(), UINT32_MAX);
+    for (size_t t = 0; t + 2 < flat.indices.size(); t += 3) {
+        vec2 mn(INFINITY), mx(-INFINITY);
+        for (int k = 0; k < 3; ++k) {
+            const vec3& p = flat.positions[flat.indices[t + size_t(k)]];
+            mn = glm::min(mn, vec2(p));
+            mx = glm::max(mx, vec2(p));
+        }
+        if (mx.x < lo.x || mn.x > hi.x || mx.y < lo.y || mn.y > hi.y) continue;
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t v = flat.indices[t + size_t(k)];
+            if (remap[v] == UINT32_MAX) {
+                remap[v] = uint32_t(out.positions.size());
+                out.positions.push_back(flat.positions[v]);
+                if (normals) out.normals.push_back(flat.normals[v]);
+                if (tangents) out.tangents.push_back(flat.tangents[v]);
+                if (uvs) out.uvs.push_back(flat.uvs[v]);
+            }
+            out.indices.push_back(remap[v]);
+        }
+        if (materials) out.triangleMaterial.push_back(flat.triangleMaterial[t / 3]);
+    }
+    return out;
 }
 
 } // namespace meridian::scene

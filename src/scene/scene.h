@@ -41,6 +41,12 @@ struct SceneSpec {
 // The world a spec names; identity and content hash filled in.
 World loadScene(const SceneSpec& spec);
 
+// The triangles of `flat` whose XY bounds overlap the rectangle [lo, hi] (closed), in their
+// order, with their vertices compacted; `bounds` stays the uncropped world's, so that the sector
+// grid, the shadow lattice, the navmesh tiles and the map grids of a cropped world are the whole
+// world's (docs/baker.md, "A shard's own world").
+FlatScene cropFlatScene(const FlatScene& flat, vec2 lo, vec2 hi);
+
 // FNV-1a 64 over the geometry, materials and lights (not over names), so a bake can tell whether
 // it belongs to a world.
 uint64_t hashWorld(const World& world);

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <set>
@@ -102,6 +103,62 @@ TEST(ShardedBake, MergeOfAnyShardCountIsTheSingleBake) {
         crossTotal += std::stoull(r.output.substr(at + 9));
     }
     EXPECT_GT(crossTotal, 0u) << "no replaced probe linked across parts: the halo is untested";
+}
+
+// A town larger than a shard's reach (capture distance 4 m, one bounce, noon only: the region a
+// shard needs is its band of sectors plus some 50 m), so a shard of its own world
+// (--shard-world local) builds only part of it.
+const std::string kLocalArgs =
+    "bake --scene town --size 240 --seed 2 --spacing 4 --sector-probes 4 --face-resolution 4 "
+    "--capture-distance 4 --bounces 1 --times 12 --threads 1";
+
+TEST(ShardedBake, AShardOfItsOwnWorldBuildsOnlyItsRegion) {
+    const fs::path dir = testOutDir("shard-local");
+    const fs::path single = dir / "single.mbake";
+    CommandResult r = runMeridian(kLocalArgs + " --quiet --out " + q(single));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const uint32_t n = 4;
+    std::vector<fs::path> parts, local;
+    for (uint32_t i = 0; i < n; ++i) {
+        // The default (the whole world in every shard): the single bake's bytes once merged.
+        const fs::path p = dir / fmt::format("part{}.mbake", i);
+        r = runMeridian(fmt::format("{} --quiet --shard {}/{} --out {}", kLocalArgs, i, n, q(p)));
+        ASSERT_EQ(r.exitCode, 0) << r.output;
+        parts.push_back(p);
+        // Its own region: fewer triangles than the world (its log line: "M of N triangles").
+        const fs::path l = dir / fmt::format("local{}.mbake", i);
+        const fs::path js = dir / fmt::format("local{}.json", i);
+        r = runMeridian(fmt::format("{} --shard {}/{} --shard-world local --out {} --stats {}",
+                                    kLocalArgs, i, n, q(l), q(js)));
+        ASSERT_EQ(r.exitCode, 0) << r.output;
+        const size_t at = r.output.find(" triangles\n");
+        const size_t of = r.output.rfind(" of ", at);
+        ASSERT_TRUE(at != std::string::npos && of != std::string::npos) << r.output;
+        const uint64_t whole = std::stoull(r.output.substr(of + 4, at - of - 4));
+        const nlohmann::json j = nlohmann::json::parse(readTextFile(js));
+        const uint64_t mine = j["shard"]["world_triangles"].get<uint64_t>();
+        EXPECT_GT(mine, 0u);
+        EXPECT_LT(double(mine), 0.85 * double(whole))
+            << "shard " << i << " built " << mine << " of the world's " << whole;
+        local.push_back(l);
+    }
+    const fs::path merged = dir / "merged.mbake";
+    r = merge(parts, merged);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_TRUE(readFile(merged) == readFile(single)) << "merge of 4 parts != single bake";
+    // The parts of shards of their own worlds make one bake too (same grids and sectors; their
+    // bytes are not yet the single bake's: docs/baker.md, "A shard's own world").
+    r = merge(local, dir / "merged-local.mbake");
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+
+    // The memory estimate is the shard's own: a limit the single bake is refused under lets a
+    // shard of its own world bake.
+    const std::string limit = " --memory-limit 95M --out " + q(dir / "limited.mbake");
+    r = runMeridian(kLocalArgs + limit);
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("refused"), std::string::npos) << r.output;
+    r = runMeridian(kLocalArgs + " --shard 1/4 --shard-world local" + limit);
+    EXPECT_EQ(r.exitCode, 0) << r.output;
 }
 
 TEST(ShardedBake, MergeRefusesPartsThatDoNotMakeOneBake) {

@@ -48,7 +48,7 @@ std::vector<uint64_t> sectorWork(const SectorGrid& grid, const BakeSettings& set
 }
 
 // The work of a sector from its placed probes (the whole grid placed: a shard of the whole world,
-// docs/baker.md, "Which sectors"): 6 R^2 per probe and one per triangle whose centroid lies over
+// docs/baker.md, "Shards"): 6 R^2 per probe and one per triangle whose centroid lies over
 // it.
 std::vector<uint64_t> sectorWorkPlaced(const SectorGrid& grid, const BakeSettings& settings,
                                        const FlatScene& flat,

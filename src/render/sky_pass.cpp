@@ -147,9 +147,9 @@ bool needsUpdate(const SkyPass& pass, const SkyInputs& in) {
     return std::abs(o.camera.z - in.camera.z) > pass.settings.updateAltitudeM;
 }
 
-void record(VkCommandBuffer cmd, SkyPass& pass, gfx::GpuTimer* timer) {
+void record(VkCommandBuffer cmd, SkyPass& pass, gfx::GpuTimer* timer, bool atmosphereLuts) {
     using namespace gfx;
-    {
+    if (atmosphereLuts) {
         const PassScope scope(cmd, timer, "sky transmittance");
         use(cmd, pass.transmittanceLut, storageWrite(kCs).discarding());
         bindPipeline(cmd, pass.transmittance);
@@ -160,7 +160,7 @@ void record(VkCommandBuffer cmd, SkyPass& pass, gfx::GpuTimer* timer) {
         dispatchThreads(cmd, pass.transmittance, shared::kTransmittanceLutWidth,
                         shared::kTransmittanceLutHeight);
     }
-    {
+    if (atmosphereLuts) {
         const PassScope scope(cmd, timer, "sky multiscatter");
         Barriers(cmd)
             .use(pass.transmittanceLut, sampled(kCs))
@@ -177,6 +177,7 @@ void record(VkCommandBuffer cmd, SkyPass& pass, gfx::GpuTimer* timer) {
     {
         const PassScope scope(cmd, timer, "sky view");
         Barriers(cmd)
+            .use(pass.transmittanceLut, sampled(kCs))
             .use(pass.multiScatterLut, sampled(kCs))
             .use(pass.skyViewLut[0], storageWrite(kCs).discarding())
             .use(pass.skyViewLut[1], storageWrite(kCs).discarding());
@@ -214,6 +215,10 @@ void record(VkCommandBuffer cmd, SkyPass& pass, gfx::GpuTimer* timer) {
 
 bool update(gfx::Context& ctx, SkyPass& pass, const SkyInputs& in, bool force) {
     if (!force && !needsUpdate(pass, in)) return false;
+    // Transmittance and multiple scattering are tabulated over every altitude and sun zenith
+    // (Hillaire 2020, sections 5.1 and 5.5): they depend on the atmosphere alone, so a moving
+    // sun, light or camera reuses them and only the sky view and the cubes are recomputed.
+    const bool atmosphereLuts = force || !pass.valid || !(pass.last.atmosphere == in.atmosphere);
     const std::array<vec3, 2> dirs = {in.sunDirection, in.nightDirection};
     const std::array<vec3, 2> irr = {in.sunIrradiance, in.nightIrradiance};
     for (size_t i = 0; i < 2; ++i) {
@@ -225,7 +230,7 @@ bool update(gfx::Context& ctx, SkyPass& pass, const SkyInputs& in, bool force) {
     // Their own submission: the frame's constants need the ambient cubes read back.
     gfx::submitOnce(ctx, [&](VkCommandBuffer cmd) {
         gfx::timerReset(cmd, pass.timer);
-        record(cmd, pass, &pass.timer);
+        record(cmd, pass, &pass.timer, atmosphereLuts);
     });
     for (size_t i = 0; i < 2; ++i) {
         vec4 faces[6];

@@ -99,8 +99,10 @@ void configure(gfx::Context& ctx, SkyPass& pass, const SkySettings& settings);
 void resize(gfx::Context& ctx, SkyPass& pass, VkExtent2D extent);
 // Records the four LUT passes for pass.constants as written to constantsUbo (scopes "sky
 // transmittance", "sky multiscatter", "sky view", "sky ambient"), leaving the cubes' buffers
-// ready for the host to read after the submission finished.
-void record(VkCommandBuffer cmd, SkyPass& pass, gfx::GpuTimer* timer = nullptr);
+// ready for the host to read after the submission finished. Without atmosphereLuts the first
+// two are skipped: they depend on the atmosphere only, and the LUTs already hold it.
+void record(VkCommandBuffer cmd, SkyPass& pass, gfx::GpuTimer* timer = nullptr,
+            bool atmosphereLuts = true);
 // Whether `in` differs from what the LUTs hold enough to recompute them.
 bool needsUpdate(const SkyPass& pass, const SkyInputs& in);
 // Recomputes every LUT and both ambient cubes in one submission and waits for it, when

@@ -255,7 +255,7 @@ TEST_F(Sky, NoonZenithIsBluerThanTheHorizonAndTheLowSunIsRed) {
     EXPECT_LT(t90.x / t90.z, 1.4f);
 }
 
-TEST_F(Sky, LutsUpdateOnlyWhenTheSunMovesBeyondTheSetAngle) {
+TEST_F(Sky, LutsUpdateOnlyWhenTheSunMovesBeyondTheSetAngleAndKeepTheAtmospheresTables) {
     SkyPass pass = createSkyPass(ctx(), SkySettings{.updateAngleDeg = 0.5f});
     PassGuard guard{ctx(), pass};
     ASSERT_TRUE(update(ctx(), pass, inputsFor(sunAtElevation(30.0f))));
@@ -265,9 +265,29 @@ TEST_F(Sky, LutsUpdateOnlyWhenTheSunMovesBeyondTheSetAngle) {
     moonDown.nightDirection = glm::normalize(vec3(1.0f, 0.0f, 0.2f));
     EXPECT_FALSE(update(ctx(), pass, moonDown));
     EXPECT_TRUE(update(ctx(), pass, inputsFor(sunAtElevation(30.8f))));
+    // A moving sun keeps the transmittance and multiple-scattering LUTs (they depend on the
+    // atmosphere only) and recomputes the sky view and the cubes, which equal a fresh pass's.
+    auto timed = [&](const char* name) {
+        for (const auto& [n, ms] : pass.timings)
+            if (n == name) return true;
+        return false;
+    };
+    EXPECT_FALSE(timed("sky multiscatter"));
+    EXPECT_FALSE(timed("sky transmittance"));
+    EXPECT_TRUE(timed("sky view"));
+    {
+        SkyPass fresh = createSkyPass(ctx());
+        PassGuard freshGuard{ctx(), fresh};
+        ASSERT_TRUE(update(ctx(), fresh, inputsFor(sunAtElevation(30.8f))));
+        for (size_t f = 0; f < 6; ++f)
+            EXPECT_LE(glm::length(fresh.cubes[0][f] - pass.cubes[0][f]),
+                      1e-6f * glm::length(fresh.cubes[0][f]) + 1e-9f)
+                << "face " << f;
+    }
     SkyInputs hazy = inputsFor(sunAtElevation(30.8f));
     hazy.atmosphere.turbidity = 3.0f;
     EXPECT_TRUE(update(ctx(), pass, hazy));
+    EXPECT_TRUE(timed("sky multiscatter")); // another atmosphere: every LUT again
     EXPECT_EQ(pass.updates, 3u);
     ASSERT_FALSE(pass.timings.empty());
     for (const auto& [name, ms] : pass.timings) {

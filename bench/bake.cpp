@@ -8,12 +8,18 @@
 // bake. `--only far-field` bakes the navmesh town at the default (or --capture-distance) and at
 // --far metres (default 1000) and prints the upper-direction energy the shorter distance loses
 // and the ratio of their bake times.
+// `--only basis` compares probe bases at a sample of the navmesh town's probes (--navmesh-size,
+// default here 60 m) against the Monte Carlo reference for random normals (bench/bake_basis.h,
+// docs/probe-basis.md): --probes N (16), --normals N (24), --samples N (2048), --sky-weight W
+// (0.15).
 // `--shards N` bakes the navmesh town (--navmesh-size, default here 120 m) with the `meridian`
 // program as one process and as N shard processes plus the merge (bench/bake_shards.h).
 //   bench_bake [--navmesh-size M] [--grid-size M] [--threads N] [--seed N] [--bounces N]
-//              [--only navmesh|grid|bounces|encoding|far-field] [--capture-distance M] [--far M]
+//              [--only navmesh|grid|bounces|encoding|far-field|basis] [--capture-distance M]
+//              [--far M] [--probes N] [--normals N] [--samples N] [--sky-weight W]
 //              [--shards N [--meridian PATH]] [--json]
 #include "bake/baker.h"
+#include "bench/bake_basis.h"
 #include "bench/bake_shards.h"
 #include "bench/bench_report.h"
 #include "core/sun.h"
@@ -242,6 +248,37 @@ void farFieldReport(const RunResult& near, const RunResult& far, bench::Report& 
     report.add("far field: CPU time ratio", far.cpuSeconds / std::max(1e-9, near.cpuSeconds), "x");
 }
 
+// --only basis: the town's baked probe positions (a 1-bounce bake at noon: placement does not
+// depend on either), then bench::basisReport on the same world.
+int basisBench(float size, uint32_t seed, int threads, const bench::BasisBenchOptions& o,
+               bench::Report& report) {
+    World world = generateTown(TownParams{seed, size});
+    const FlatScene flat = flatten(world);
+    const RayScene rays(flat);
+    const NavMesh nav = NavMesh::build(world);
+    bake::BakeScene scene;
+    scene.world = &world;
+    scene.flat = &flat;
+    scene.rays = &rays;
+    scene.navmesh = &nav;
+    const GeoLocation where = world.location;
+    scene.lightDirection = [where](double h) { return mainLight(where, h).direction; };
+    probes::BakeSettings settings;
+    settings.times = {12.0f};
+    bake::BakeRunOptions opts;
+    opts.threads = threads;
+    opts.quiet = true;
+    opts.bounces = 1;
+    opts.keepFloat = true;
+    const bake::BakeResult r = bake::bakeWorld(scene, settings, opts);
+    std::vector<vec3> positions;
+    for (const bake::ProbeFloat& p : r.irradiance)
+        if (p.state == probes::ProbeState::Baked) positions.push_back(p.position);
+    fmt::print("basis: town {} m, {} baked probes\n", size, positions.size());
+    bench::basisReport(scene, positions, o, report);
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -255,6 +292,7 @@ int main(int argc, char** argv) {
     uint32_t shards = 0;
     bool haveSize = false;
     float captureDistance = 0.0f, farDistance = 1000.0f;
+    bench::BasisBenchOptions basis;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!std::strcmp(argv[i], "--navmesh-size"))
             navSize = std::strtof(argv[i + 1], nullptr), haveSize = true;
@@ -274,6 +312,14 @@ int main(int argc, char** argv) {
             captureDistance = std::strtof(argv[i + 1], nullptr);
         else if (!std::strcmp(argv[i], "--far"))
             farDistance = std::strtof(argv[i + 1], nullptr);
+        else if (!std::strcmp(argv[i], "--probes"))
+            basis.probes = uint32_t(std::atoi(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--normals"))
+            basis.normals = uint32_t(std::atoi(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--samples"))
+            basis.samples = uint32_t(std::atoi(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--sky-weight"))
+            basis.skyWeight = std::strtof(argv[i + 1], nullptr);
         else if (!std::strcmp(argv[i], "--only"))
             only = argv[i + 1];
         else {
@@ -289,6 +335,10 @@ int main(int argc, char** argv) {
     if (shards > 0)
         return report.finish(bench::benchShards(report, meridian, shards,
                                                 haveSize ? navSize : 120.0f, seed, threads));
+    if (only == "basis") {
+        basis.bounces = bounces;
+        return report.finish(basisBench(haveSize ? navSize : 60.0f, seed, threads, basis, report));
+    }
     if (only == "encoding") {
         const RunResult r = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
                                 threads, nullptr, bounces, true);

@@ -298,8 +298,8 @@ def validate_settings(s, name):
         _fail(name, "unsupported irradiance encoding (range ", _num(s.irradiance_max), ", curve ",
               s.encoding_curve, "); this reader reads range 2, curve 2")
     _check_range(name, "bounces", s.bounces, 1, 16)
-    if s.basis != 0:
-        _fail(name, "unknown basis ", s.basis)
+    if s.basis > 1:
+        _fail(name, "unknown basis ", s.basis, " (0 seed, 1 SH L1)")
     if not s.times:
         _fail(name, "no baked times")
     if len(s.times) > MAX_TIMES:
@@ -734,16 +734,27 @@ def basis_weights(n):
     return [f32(x / d) for x in w]
 
 
-def reconstruct(normal, basis):
-    """Irradiance for a unit normal from the 4 basis irradiances basis[i] = (R, G, B)."""
+BASIS_SEED, BASIS_SH1 = 0, 1
+
+
+def basis_weights_sh1(n):
+    """SH L1: the linear function through the 4 values (basis.h basisWeightsSh1)."""
+    m = f32(f32(1.0 - f32(f32(1.7320508) * n[2])) * f32(0.36602540))
+    mi = f32(m * f32(0.57735027))
+    return [f32(_dot3(n, b) + mi) for b in BASIS[:3]] + [m]
+
+
+def reconstruct(normal, basis, kind=BASIS_SEED):
+    """Irradiance for a unit normal from the 4 basis irradiances basis[i] = (R, G, B) of the
+    file's basis `kind` (INFO basis; basis.h reconstructIrradianceFor)."""
     n = tuple(f32(c) for c in normal)
-    w = basis_weights(n)
+    w = basis_weights_sh1(n) if kind == BASIS_SH1 else basis_weights(n)
     out = []
     for c in range(3):
         acc = f32(w[0] * basis[0][c])
         for i in (1, 2, 3):
             acc = f32(acc + f32(w[i] * basis[i][c]))
-        out.append(acc)
+        out.append(max(acc, 0.0) if kind == BASIS_SH1 else acc)
     return tuple(out)
 
 
@@ -853,7 +864,7 @@ class Sampler:
             sum_w = f32(sum_w + w)
         inv = f32(1.0 / sum_w) if sum_w > f32(1e-6) else 0.0
         basis = [tuple(f32(sums[c][i] * inv) for c in range(3)) for i in range(4)]
-        e = reconstruct(normal, basis)
+        e = reconstruct(normal, basis, h.settings.basis)
         conf = min(max(f32(sum_w * f32(st.confidence_scale)), 0.0), 1.0)
         neutral = tuple(f32(x) for x in st.neutral)
         normalized = tuple(_mix(neutral[c], e[c], conf) for c in range(3))

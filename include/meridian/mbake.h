@@ -157,7 +157,7 @@ struct Settings {
     float irradianceMax = kIrradianceMax;
     uint32_t encodingCurve = kEncodingScaledCube;
     uint32_t bounces = 1;
-    uint32_t basis = 0;       // 0: the 4-direction basis of shaders/shared/basis.h
+    uint32_t basis = 0;       // 0 seed, 1 SH L1 (shaders/shared/basis.h kBasisSeed, kBasisSh1)
     std::vector<float> times; // T baked hours, sorted, distinct, in [0, 24)
 };
 
@@ -450,7 +450,7 @@ inline void validateSettings(const Settings& s, const std::string& name) {
         fail(name, "unsupported irradiance encoding (range ", num(s.irradianceMax), ", curve ",
              num(s.encodingCurve), "); this reader reads range 2, curve 2");
     checkRange(name, "bounces", s.bounces, 1, 16);
-    if (s.basis != 0) fail(name, "unknown basis ", num(s.basis));
+    if (s.basis > 1) fail(name, "unknown basis ", num(s.basis), " (0 seed, 1 SH L1)");
     if (s.times.empty()) fail(name, "no baked times");
     if (s.times.size() > kMaxTimes)
         fail(name, num(uint64_t(s.times.size())), " baked times, at most ", num(kMaxTimes));
@@ -1022,7 +1022,8 @@ class Sampler {
         for (int b = 0; b < 4; ++b)
             for (int c = 0; c < 3; ++c) out.basis[b][c] = sum[c][b] * inv;
         const shared::vec3 nrm(normal[0], normal[1], normal[2]);
-        const shared::vec3 e = shared::probeReconstruct(nrm, sum[0], sum[1], sum[2], sumW);
+        const shared::vec3 e =
+            shared::probeReconstruct(int(h.settings.basis), nrm, sum[0], sum[1], sum[2], sumW);
         const shared::vec3 neutral(settings_.neutral[0], settings_.neutral[1],
                                    settings_.neutral[2]);
         const shared::vec3 faded =

@@ -163,6 +163,9 @@ inline float min(float a, float b) {
 inline vec4 max(vec4 a, vec4 b) {
     return apply(a, b, [](float p, float q) { return p > q ? p : q; });
 }
+inline vec3 max(vec3 a, vec3 b) {
+    return vec3(a.x > b.x ? a.x : b.x, a.y > b.y ? a.y : b.y, a.z > b.z ? a.z : b.z);
+}
 inline vec4 min(vec4 a, vec4 b) {
     return apply(a, b, [](float p, float q) { return p < q ? p : q; });
 }

@@ -14,7 +14,7 @@
 //     shaders/shared/encoding.h decodeIrradianceScaledUnorm4) are
 //     blended between the two baked times around the hour (encoding.h timeBlend), then the weighted
 //     mean over the probes with weights w_k = b_k v_k h_k is taken per basis direction and
-//     reconstructed for n with basis.h reconstructIrradiance.
+//     reconstructed for n with basis.h reconstructIrradianceFor and the bake's basis.
 //  4. Confidence c = saturate(sum(w_k) * confidenceScale) (with the default 2, probes covering half
 //     the bilinear footprint count fully) times the distance fade f = 1 - smoothstep(fadeStart,
 //     fadeEnd, |p.xy - camera.xy|), which reaches 0 before the edge of the 5 x 5 window. The
@@ -47,7 +47,7 @@ struct ProbeGiConstants {
                   // z, w: height fade start, end (m)
     vec4 fade;    // x, y: distance fade start, end (m, XY from the camera); z: confidence scale;
                   // w: 1 when probe GI is on, 0 when off (then the neutral colour alone)
-    vec4 camera;  // xyz: camera position (m)
+    vec4 camera;  // xyz: camera position (m); w: the bake's basis (basis.h kBasisSeed, kBasisSh1)
     vec4 neutral; // rgb: the normalized irradiance used where no probe applies
     vec4 light;   // rgb: main-light colour * intensity (de-normalization)
     ivec4 slotTag[25]; // per slot: xy sector (i, j) it stands for, z state (kSlot*), w unused
@@ -121,14 +121,15 @@ SHARED_FN vec4 probeBlendChannel(vec4 unormLo, vec4 unormHi, float t, float scal
 }
 
 // Step 3 end: reconstruct for normal n from the weighted sums of the red, green and blue texels
-// (each holding basis directions 0..3 in x..w), divided by the total weight.
-SHARED_FN vec3 probeReconstruct(vec3 n, vec4 sumR, vec4 sumG, vec4 sumB, float sumW) {
+// (each holding basis directions 0..3 in x..w), divided by the total weight, with the bake's basis
+// (basis.h reconstructIrradianceFor).
+SHARED_FN vec3 probeReconstruct(int basis, vec3 n, vec4 sumR, vec4 sumG, vec4 sumB, float sumW) {
     float inv = sumW > 1e-6 ? 1.0 / sumW : 0.0;
     vec4 r = sumR * inv;
     vec4 g = sumG * inv;
     vec4 b = sumB * inv;
-    return reconstructIrradiance(n, vec3(r.x, g.x, b.x), vec3(r.y, g.y, b.y), vec3(r.z, g.z, b.z),
-                                 vec3(r.w, g.w, b.w));
+    return reconstructIrradianceFor(basis, n, vec3(r.x, g.x, b.x), vec3(r.y, g.y, b.y),
+                                    vec3(r.z, g.z, b.z), vec3(r.w, g.w, b.w));
 }
 
 // Step 4: the normalized irradiance after the fades.
@@ -194,7 +195,7 @@ SHARED_FN vec4 probeGiIrradiance(SharedTexture2D atlas, SharedTexture2D info, Pr
         sumB += w * b;
         sumW += w;
     }
-    vec3 e = probeReconstruct(n, sumR, sumG, sumB, sumW);
+    vec3 e = probeReconstruct(int(c.camera.w + 0.5), n, sumR, sumG, sumB, sumW);
     // Step 4.
     float fade = probeDistanceFade(vec2(p), vec2(c.camera), c.fade.x, c.fade.y);
     float confidence = saturateF(sumW * c.fade.z) * fade;

@@ -48,6 +48,7 @@ struct BakeOptions {
     SceneSpec spec;
     probes::BakeSettings settings;
     std::string placement = "navmesh";
+    std::string basis = bake::kDefaultBasis == 1 ? "sh1" : "seed";
     std::string times;
     double lat = 0.0, lon = 0.0, tz = 0.0;
     std::string date;
@@ -447,6 +448,7 @@ int runBake(BakeOptions& o) {
     checkOutputFile(o.stats, "--stats");
     probes::BakeSettings& s = o.settings;
     s.placement = o.placement == "grid" ? probes::Placement::Grid : probes::Placement::Navmesh;
+    s.basis = o.basis == "sh1" ? 1u : 0u;
     const std::vector<probes::BakedLight> lights = parseTimesAndLights(o, s);
     try {
         probes::validateSettings(s, "bake");
@@ -511,6 +513,11 @@ MERIDIAN_COMMAND(
                        "navmesh (walkable, reachable) or grid (every column)")
             ->capture_default_str()
             ->check(CLI::IsMember({"navmesh", "grid"}));
+        cmd.add_option("--basis", o->basis,
+                       "What the 4 values per probe hold: sh1 (SH L1) or seed (irradiance facing "
+                       "each direction, squared-cosine blend); docs/probe-basis.md")
+            ->capture_default_str()
+            ->check(CLI::IsMember({"seed", "sh1"}));
         cmd.add_option("--sector-probes", s.sectorProbes, "Probes per sector side")
             ->capture_default_str()
             ->check(CLI::Range(1, 64));

@@ -222,7 +222,8 @@ int runProbe(const ProbeOptions& o) {
     j["irradiance"] = basisJson(e, vec3(1.0f));
     vec3 ne(0.0f);
     if (!o.normal.empty()) {
-        ne = shared::reconstructIrradiance(normal, e.basis[0], e.basis[1], e.basis[2], e.basis[3]);
+        ne = shared::reconstructIrradianceFor(int(b.settings.basis), normal, e.basis[0], e.basis[1],
+                                              e.basis[2], e.basis[3]);
         j["normal_irradiance"] = arr(ne);
     }
     j["main_light"] = {{"direction", arr(light)}};

@@ -117,7 +117,8 @@ class ProbeBaker {
     ProbeBaker(const BakeScene& scene, const BakeSettings& settings,
                const std::vector<PlacedProbe>& probes, uint32_t bounces, BakeStats& stats)
         : scene_(scene), settings_(settings), probes_(probes), bounces_(bounces), stats_(stats),
-          cube_(makeCubeLayout(settings.faceResolution)), times_(settings.times.size()) {
+          cube_(makeCubeLayout(settings.faceResolution, basisProjection(settings.basis))),
+          times_(settings.times.size()) {
         tpp_ = cube_.texelCount();
         collisionLimit_ = kCollisionBackfaceFraction * 4.0f * kPi;
         lights_.resize(times_);
@@ -590,7 +591,9 @@ ProbeFloat bakeProbeAt(const BakeScene& scene, const BakeSettings& settings, vec
     ProbeFloat out;
     BakeStats stats;
     runWithThreads(run.threads, stats, [&] {
-        const CubeLayout cube = makeCubeLayout(settings.faceResolution);
+        const CubeLayout cube =
+            makeCubeLayout(settings.faceResolution,
+                           run.projection ? *run.projection : basisProjection(settings.basis));
         const size_t times = settings.times.size();
         CaptureBatch batch;
         captureProbes(scene, settings, run.bounces, cube, {PlacedProbe{ivec2(0), position}}, batch);

@@ -3,6 +3,7 @@
 // Everything runs on the CPU (Embree + oneTBB); the result does not depend on the thread count.
 #pragma once
 
+#include "bake/cube.h"
 #include "probes/bakefile.h"
 #include "scene/navmesh.h"
 #include "scene/raytrace.h"
@@ -62,6 +63,10 @@ struct Region {
 inline constexpr uint32_t kDefaultBounces = 3;
 inline constexpr uint32_t kMaxBounces = 16;
 
+// The basis `meridian bake` stores by default (INFO basis: 0 seed, 1 SH L1; docs/probe-basis.md,
+// "Which basis": chosen by measurement).
+inline constexpr uint32_t kDefaultBasis = 1;
+
 // One shard of a bake split over N processes or machines (docs/baker.md, "Shards"): shard
 // `index` of `count`, 0-based.
 struct ShardSpec {
@@ -82,6 +87,9 @@ struct BakeRunOptions {
     // bakeWorld only: bake the sectors of this shard alone (a partial bake, Bake::shard set);
     // `meridian merge` of all N parts gives the bytes of the full bake.
     std::optional<ShardSpec> shard;
+    // bakeProbeAt only: project onto these 4 functionals instead of the settings' basis (the
+    // basis comparison of bench_bake --only basis, docs/probe-basis.md).
+    std::optional<Projection> projection;
 };
 
 // Seconds (wall clock) and work per stage; `toJson` gives the --stats file.

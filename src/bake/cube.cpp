@@ -39,7 +39,16 @@ double cubeFaceSolidAngle(double a0, double b0, double a1, double b1) {
            faceAreaIntegral(a0, b0);
 }
 
-CubeLayout makeCubeLayout(uint32_t resolution) {
+Projection basisProjection(uint32_t basis) {
+    if (basis > uint32_t(shared::kBasisSh1)) fail("bake: unknown basis {}", basis);
+    Projection p;
+    p.kernel = basis == uint32_t(shared::kBasisSh1) ? ProjectionKernel::ShL1
+                                                    : ProjectionKernel::ClampedCosine;
+    for (int i = 0; i < 4; ++i) p.directions[size_t(i)] = shared::basisDirection(i);
+    return p;
+}
+
+CubeLayout makeCubeLayout(uint32_t resolution, const Projection& projection) {
     if (resolution == 0) fail("cube capture: face resolution must be at least 1");
     CubeLayout cube;
     cube.resolution = resolution;
@@ -48,8 +57,7 @@ CubeLayout makeCubeLayout(uint32_t resolution) {
     cube.solidAngle.resize(n);
     cube.basisWeight.resize(n);
     const double r = double(resolution);
-    vec3 basis[4];
-    for (int i = 0; i < 4; ++i) basis[i] = shared::basisDirection(i);
+    const bool sh = projection.kernel == ProjectionKernel::ShL1;
     for (uint32_t f = 0; f < 6; ++f) {
         vec3 major, ua, va;
         cubeFaceFrame(f, &major, &ua, &va);
@@ -64,7 +72,10 @@ CubeLayout makeCubeLayout(uint32_t resolution) {
                 cube.direction[i] = d;
                 cube.solidAngle[i] = omega;
                 vec4 w;
-                for (int k = 0; k < 4; ++k) w[k] = omega * std::max(0.0f, glm::dot(basis[k], d));
+                for (int k = 0; k < 4; ++k) {
+                    const float c = glm::dot(projection.directions[size_t(k)], d);
+                    w[k] = omega * (sh ? 0.25f + 0.5f * c : std::max(0.0f, c));
+                }
                 cube.basisWeight[i] = w;
             }
     }

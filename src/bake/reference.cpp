@@ -134,9 +134,8 @@ uint64_t traceSegment(const PathContext& cx, uint32_t seg, SplitMix64& walk, Pac
 
 // Stage 3: one stratum row of basis direction bi: the sums and sums of squares of the estimates
 // (RGB; sun then sky) into s[6], s2[6]. Returns the rays traced.
-uint64_t traceRow(const PathContext& cx, vec3 probe, int bi, uint32_t row, uint32_t side,
+uint64_t traceRow(const PathContext& cx, vec3 probe, vec3 bdir, int bi, uint32_t row, uint32_t side,
                   uint64_t seed, double s[6], double s2[6]) {
-    const vec3 bdir = shared::basisDirection(bi);
     SplitMix64 rng{seed * 0x9E3779B97F4A7C15ull + uint64_t(bi) * 1000003ull + row};
     // The continuations draw from their own stream, so that the first bounce uses the very
     // samples it did before bounces existed.
@@ -163,9 +162,10 @@ uint64_t traceRow(const PathContext& cx, vec3 probe, int bi, uint32_t row, uint3
 
 } // namespace
 
-ReferenceResult referenceIrradiance(const BakeScene& scene, const BakeSettings& settings,
-                                    vec3 probe, vec3 lightDirection, uint32_t samples,
-                                    uint64_t seed, uint32_t bounces) {
+ReferenceNormals referenceIrradianceAt(const BakeScene& scene, const BakeSettings& settings,
+                                       vec3 probe, vec3 lightDirection,
+                                       const std::vector<vec3>& normals, uint32_t samples,
+                                       uint64_t seed, uint32_t bounces) {
     const PathContext cx{*scene.rays,
                          *scene.world,
                          !scene.flat->uvs.empty(),
@@ -175,17 +175,20 @@ ReferenceResult referenceIrradiance(const BakeScene& scene, const BakeSettings& 
                          std::max(1u, bounces)};
     const uint32_t side = std::max(1u, uint32_t(std::sqrt(double(samples))));
     const uint32_t total = side * side;
-    ReferenceResult result;
+    ReferenceNormals result;
+    for (auto* v : {&result.irradiance, &result.stdError, &result.sky, &result.skyStdError})
+        v->assign(normals.size(), vec3(0.0f));
     std::atomic<uint64_t> rayCount{0};
-    for (int bi = 0; bi < 4; ++bi) {
+    for (size_t bi = 0; bi < normals.size(); ++bi) {
+        const vec3 bdir = normals[bi];
         // Per stratum row: sum and sum of squares of the estimates (RGB; sun then sky).
         std::vector<double> sum(size_t(side) * 6, 0.0), sum2(size_t(side) * 6, 0.0);
         tbb::parallel_for(
             tbb::blocked_range<uint32_t>(0, side), [&](const tbb::blocked_range<uint32_t>& r) {
                 uint64_t localRays = 0;
                 for (uint32_t row = r.begin(); row != r.end(); ++row)
-                    localRays += traceRow(cx, probe, bi, row, side, seed, &sum[size_t(row) * 6],
-                                          &sum2[size_t(row) * 6]);
+                    localRays += traceRow(cx, probe, bdir, int(bi), row, side, seed,
+                                          &sum[size_t(row) * 6], &sum2[size_t(row) * 6]);
                 rayCount += localRays;
             });
         double s[6] = {}, s2[6] = {};
@@ -209,6 +212,24 @@ ReferenceResult referenceIrradiance(const BakeScene& scene, const BakeSettings& 
         }
     }
     result.rays = rayCount.load();
+    return result;
+}
+
+ReferenceResult referenceIrradiance(const BakeScene& scene, const BakeSettings& settings,
+                                    vec3 probe, vec3 lightDirection, uint32_t samples,
+                                    uint64_t seed, uint32_t bounces) {
+    std::vector<vec3> dirs;
+    for (int bi = 0; bi < 4; ++bi) dirs.push_back(shared::basisDirection(bi));
+    const ReferenceNormals r =
+        referenceIrradianceAt(scene, settings, probe, lightDirection, dirs, samples, seed, bounces);
+    ReferenceResult result;
+    for (size_t bi = 0; bi < 4; ++bi) {
+        result.irradiance[bi] = r.irradiance[bi];
+        result.stdError[bi] = r.stdError[bi];
+        result.sky[bi] = r.sky[bi];
+        result.skyStdError[bi] = r.skyStdError[bi];
+    }
+    result.rays = r.rays;
     return result;
 }
 

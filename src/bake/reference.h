@@ -11,6 +11,7 @@
 #include "bake/baker.h"
 
 #include <array>
+#include <vector>
 
 namespace meridian::bake {
 
@@ -27,5 +28,17 @@ struct ReferenceResult {
 ReferenceResult referenceIrradiance(const BakeScene& scene, const BakeSettings& settings,
                                     vec3 probe, vec3 lightDirection, uint32_t samples,
                                     uint64_t seed = 1, uint32_t bounces = 1);
+
+// The same estimates for any unit normals (the basis comparison, docs/probe-basis.md): element i
+// is what referenceIrradiance gives for basis direction i when normals[i] is that direction (the
+// same stratified samples, drawn from the same streams).
+struct ReferenceNormals {
+    std::vector<vec3> irradiance, stdError, sky, skyStdError;
+    uint64_t rays = 0;
+};
+ReferenceNormals referenceIrradianceAt(const BakeScene& scene, const BakeSettings& settings,
+                                       vec3 probe, vec3 lightDirection,
+                                       const std::vector<vec3>& normals, uint32_t samples,
+                                       uint64_t seed = 1, uint32_t bounces = 1);
 
 } // namespace meridian::bake

@@ -225,6 +225,8 @@ ExportResult exportBake(const Bake& bake, const std::filesystem::path& dir, Expo
                          {"units", "normalized irradiance (main light of irradiance 1)"}};
     }
     m["basis"] = basis;
+    // How the 4 values rebuild irradiance for a normal (INFO basis, docs/probe-basis.md).
+    m["basis_kind"] = bake.settings.basis == 1 ? "sh1" : "seed";
     m["times"] = bake.settings.times;
     m["spacing"] = bake.settings.spacing;
     m["sector_probes"] = n;

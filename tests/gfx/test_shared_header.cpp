@@ -5,6 +5,7 @@
 
 #include "shaders/shared/test_basis_io.h"
 
+#include <algorithm>
 #include <random>
 
 namespace meridian::gfx {
@@ -15,7 +16,7 @@ class SharedHeader : public testing::GpuTest {};
 TEST_F(SharedHeader, BasisReconstructionMatchesCpp) {
     using shared::BasisTestInput;
     using shared::BasisTestOutput;
-    static_assert(sizeof(BasisTestInput) == 80 && sizeof(BasisTestOutput) == 32,
+    static_assert(sizeof(BasisTestInput) == 80 && sizeof(BasisTestOutput) == 64,
                   "std430 layout of the test records");
     Context& c = ctx();
     const uint32_t count = 20000;
@@ -69,8 +70,10 @@ TEST_F(SharedHeader, BasisReconstructionMatchesCpp) {
     size_t failures = 0;
     for (uint32_t i = 0; i < count; ++i) {
         BasisTestOutput cpu = shared::runBasisTest(inputs[i]);
-        float err = std::max(glm::length(cpu.weights - gpu[i].weights),
-                             glm::length(cpu.irradiance - gpu[i].irradiance) / 4.0f);
+        float err = std::max({glm::length(cpu.weights - gpu[i].weights),
+                              glm::length(cpu.irradiance - gpu[i].irradiance) / 4.0f,
+                              glm::length(cpu.weightsSh1 - gpu[i].weightsSh1),
+                              glm::length(cpu.irradianceSh1 - gpu[i].irradianceSh1) / 4.0f});
         worst = std::max(worst, err);
         if (err > tolerance && failures++ < 5)
             ADD_FAILURE() << "input " << i << ": weights cpu (" << cpu.weights.x << ", "
@@ -80,7 +83,18 @@ TEST_F(SharedHeader, BasisReconstructionMatchesCpp) {
     }
     EXPECT_EQ(failures, 0u) << "worst error " << worst;
     // The first four inputs lie on the basis directions: weight 1 on that direction.
-    for (int i = 0; i < 4; ++i) EXPECT_NEAR(gpu[i].weights[i], 1.0f, 1e-5f) << i;
+    // The SH L1 weights too, and they sum to 1 for every normal (a linear function through the
+    // 4 values: a constant is returned unchanged).
+    for (int i = 0; i < 4; ++i) {
+        EXPECT_NEAR(gpu[i].weights[i], 1.0f, 1e-5f) << i;
+        EXPECT_NEAR(gpu[i].weightsSh1[i], 1.0f, 1e-5f) << i;
+        for (int j = 0; j < 4; ++j)
+            if (j != i) EXPECT_NEAR(gpu[i].weightsSh1[j], 0.0f, 1e-5f) << i << " " << j;
+    }
+    for (uint32_t i = 0; i < count; ++i) {
+        const glm::vec4 w = gpu[i].weightsSh1;
+        EXPECT_NEAR(w.x + w.y + w.z + w.w, 1.0f, 1e-5f) << i;
+    }
     RecordProperty("worst_error", std::to_string(worst));
 
     destroyBuffer(c, out);

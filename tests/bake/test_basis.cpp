@@ -1,0 +1,117 @@
+// The stored basis against the Monte Carlo reference for random normals (docs/probe-basis.md,
+// "Which basis"): a few navmesh probes of a small town, baked as `meridian bake` bakes them (the
+// default basis, 3 bounces), reconstructed for random normals with the file's reconstruction
+// (basis.h reconstructIrradianceFor) and compared with bake::referenceIrradianceAt for those
+// normals. The bounds are the errors bench_bake --only basis measured on the town plus a margin
+// for this test's small sample; the other basis, measured the same way here, must stay worse.
+#include "bake/reference.h"
+#include "core/sun.h"
+#include "scene/scene.h"
+#include "shaders/shared/basis.h"
+#include "worlds.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+namespace meridian::bake::test {
+namespace {
+
+// docs/probe-basis.md, "Which basis": the default basis's RMS on the town (bench_bake --only
+// basis), plus a margin for this test's 48 normals and 1024 reference paths each.
+constexpr double kSunRmsBound = 0.16 + 0.08;
+constexpr double kSkyRmsBound = 0.12 + 0.06;
+constexpr double kBiasBound = 0.06;
+
+struct Errors {
+    double sumSq = 0.0, sumErr = 0.0, sumRef = 0.0;
+    size_t count = 0;
+    double rms() const { return std::sqrt(sumSq / double(std::max<size_t>(1, count))); }
+    double bias() const { return sumRef > 0.0 ? sumErr / sumRef : 0.0; }
+};
+
+float mean3(vec3 v) {
+    return (v.x + v.y + v.z) / 3.0f;
+}
+
+vec3 rebuild(int basis, vec3 n, const ProbeIrradiance& e) {
+    return shared::reconstructIrradianceFor(basis, n, e.basis[0], e.basis[1], e.basis[2],
+                                            e.basis[3]);
+}
+
+// Errors relative to the probe's mean reference irradiance over its normals (the bench's
+// definition), for the sun set and the sky set.
+void accumulate(int basis, const std::vector<vec3>& normals, const ReferenceNormals& ref,
+                const ProbeFloat& p, Errors& sun, Errors& sky) {
+    double meanSun = 0.0, meanSky = 0.0;
+    for (size_t j = 0; j < normals.size(); ++j) {
+        meanSun += mean3(ref.irradiance[j]) / double(normals.size());
+        meanSky += mean3(ref.sky[j]) / double(normals.size());
+    }
+    for (size_t j = 0; j < normals.size(); ++j) {
+        const double ds = mean3(rebuild(basis, normals[j], p.times[0])) - mean3(ref.irradiance[j]);
+        const double dk = mean3(rebuild(basis, normals[j], p.sky)) - mean3(ref.sky[j]);
+        sun.sumSq += ds * ds / (meanSun * meanSun);
+        sun.sumErr += ds;
+        sun.sumRef += mean3(ref.irradiance[j]);
+        ++sun.count;
+        sky.sumSq += dk * dk / (meanSky * meanSky);
+        sky.sumErr += dk;
+        sky.sumRef += mean3(ref.sky[j]);
+        ++sky.count;
+    }
+}
+
+TEST(Basis, StoredBasisMatchesMonteCarloForRandomNormals) {
+    TestScene ts;
+    ts.world = scene::generateTown(scene::TownParams{1, 60.0f});
+    ts.light = mainLight(ts.world.location, 9.0).direction;
+    ts.build(true);
+    BakeSettings s;
+    s.times = {9.0f};
+    s.basis = kDefaultBasis;
+    BakeRunOptions run;
+    run.quiet = true;
+    run.keepFloat = true;
+    run.onlyRegion = Region{vec2(-10.0f), vec2(10.0f)};
+    const BakeResult r = bakeWorld(ts.scene(), s, run);
+    std::vector<const ProbeFloat*> chosen;
+    for (const ProbeFloat& p : r.irradiance)
+        if (p.state == ProbeState::Baked) chosen.push_back(&p);
+    ASSERT_GE(chosen.size(), 3u);
+    const int other =
+        int(kDefaultBasis) == shared::kBasisSh1 ? shared::kBasisSeed : shared::kBasisSh1;
+    BakeSettings o = s;
+    o.basis = uint32_t(other);
+    std::mt19937 rng(7);
+    std::normal_distribution<float> gauss;
+    Errors sun, sky, otherSun, otherSky;
+    for (size_t k = 0; k < 3; ++k) {
+        const ProbeFloat& p = *chosen[k * chosen.size() / 3];
+        std::vector<vec3> normals(16);
+        for (vec3& n : normals)
+            n = glm::normalize(vec3(gauss(rng), gauss(rng), gauss(rng)) + 1e-4f);
+        const ReferenceNormals ref = referenceIrradianceAt(ts.scene(), s, p.position, ts.light,
+                                                           normals, 1024, 1 + k, run.bounces);
+        accumulate(int(kDefaultBasis), normals, ref, p, sun, sky);
+        BakeRunOptions single = run;
+        const ProbeFloat q = bakeProbeAt(ts.scene(), o, p.position, single);
+        accumulate(other, normals, ref, q, otherSun, otherSky);
+    }
+    std::printf("basis %u: sun RMS %.2f %%, bias %+.2f %%; sky RMS %.2f %%, bias %+.2f %% (other "
+                "basis: sun RMS %.2f %%, sky RMS %.2f %%)\n",
+                kDefaultBasis, 100 * sun.rms(), 100 * sun.bias(), 100 * sky.rms(), 100 * sky.bias(),
+                100 * otherSun.rms(), 100 * otherSky.rms());
+    // Town figures of docs/probe-basis.md for the default basis plus a margin (this test's 48
+    // normals, 1024 reference paths each).
+    EXPECT_LT(sun.rms(), kSunRmsBound);
+    EXPECT_LT(sky.rms(), kSkyRmsBound);
+    EXPECT_LT(std::abs(sun.bias()), kBiasBound);
+    EXPECT_LT(std::abs(sky.bias()), kBiasBound);
+    EXPECT_LT(sun.rms() + sky.rms(), otherSun.rms() + otherSky.rms());
+}
+
+} // namespace
+} // namespace meridian::bake::test

@@ -53,6 +53,10 @@ extern "C" {
 /* Placement (INFO placement). */
 #define MBAKE_PLACEMENT_NAVMESH 0
 #define MBAKE_PLACEMENT_GRID 1
+/* What the 4 values per probe are (INFO basis, docs/probe-basis.md); mbake_sample reconstructs
+   with the file's. */
+#define MBAKE_BASIS_SEED 0
+#define MBAKE_BASIS_SH1 1
 /* Kind of a baked time's main light (LITE kind). */
 #define MBAKE_LIGHT_SUN 0
 #define MBAKE_LIGHT_MOON 1
@@ -82,7 +86,7 @@ typedef struct mbake_file_info {
     float probe_height;
     uint32_t face_resolution;
     float capture_distance, shadow_texel, ambient, irradiance_max;
-    uint32_t encoding_curve, bounces, basis;
+    uint32_t encoding_curve, bounces, basis; /* basis: MBAKE_BASIS_* */
     float grid_origin[2]; /* world XY of the grid's south-west corner */
     uint32_t sectors_x, sectors_y;
     float sector_size; /* spacing * N, metres */

@@ -343,8 +343,13 @@ nlohmann::json reportAccuracy(HtmlReport& r, const probes::Bake& b, const bake::
         "evenly through the file, at every baked hour, {} samples per basis direction ({} rays), "
         "against the 8-bit values the file holds. Error = (baked − reference) / the probe's "
         "largest reference value at that hour; the baker's own tests accept 5 % of it plus 4 "
-        "standard errors (docs/baker.md, \"Checking the numbers\").",
-        b.settings.bounces, want, baked.size(), o.samples, rays));
+        "standard errors (docs/baker.md, \"Checking the numbers\").{}",
+        b.settings.bounces, want, baked.size(), o.samples, rays,
+        b.settings.basis == 1
+            ? " This bake stores SH L1 (basis 1): a stored value is the SH L1 irradiance in its "
+              "direction, so the error also holds the basis's own error there "
+              "(docs/probe-basis.md, \"Which basis: measured\")."
+            : ""));
     nlohmann::json j = {{"probes", want}, {"samples", o.samples}, {"rays", rays}};
     if (points.empty()) {
         r.paragraph("The bake holds no baked probe.");

@@ -219,6 +219,7 @@ int runProbe(const ProbeOptions& o) {
     Json basis = Json::array();
     for (int i = 0; i < 4; ++i) basis.push_back(arr(shared::basisDirection(i)));
     j["basis"] = basis;
+    j["basis_kind"] = b.settings.basis == 1 ? "sh1" : "seed"; // docs/probe-basis.md
     j["irradiance"] = basisJson(e, vec3(1.0f));
     vec3 ne(0.0f);
     if (!o.normal.empty()) {

@@ -12,9 +12,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 namespace meridian::bake::test {
 namespace {
@@ -25,11 +27,26 @@ constexpr double kSunRmsBound = 0.16 + 0.08;
 constexpr double kSkyRmsBound = 0.12 + 0.06;
 constexpr double kBiasBound = 0.06;
 
+// Per normal: the error, the reference and the probe's mean reference (the bench's records).
 struct Errors {
-    double sumSq = 0.0, sumErr = 0.0, sumRef = 0.0;
-    size_t count = 0;
-    double rms() const { return std::sqrt(sumSq / double(std::max<size_t>(1, count))); }
-    double bias() const { return sumRef > 0.0 ? sumErr / sumRef : 0.0; }
+    std::vector<double> err, ref, probeMean;
+    // RMS of err relative to the probe's mean, floored at 10 % of the mean over all (the bench's
+    // kBasisScaleFloor: a probe the sun does not reach would turn noise into large figures).
+    double rms() const {
+        double sumRef = 0.0, s = 0.0;
+        for (double r : ref) sumRef += r;
+        const double floor = 0.1 * sumRef / double(std::max<size_t>(1, ref.size()));
+        for (size_t i = 0; i < err.size(); ++i) {
+            const double scale = std::max(probeMean[i], floor);
+            s += err[i] * err[i] / (scale * scale);
+        }
+        return std::sqrt(s / double(std::max<size_t>(1, err.size())));
+    }
+    double bias() const {
+        double e = 0.0, r = 0.0;
+        for (size_t i = 0; i < err.size(); ++i) e += err[i], r += ref[i];
+        return r > 0.0 ? e / r : 0.0;
+    }
 };
 
 float mean3(vec3 v) {
@@ -41,8 +58,7 @@ vec3 rebuild(int basis, vec3 n, const ProbeIrradiance& e) {
                                             e.basis[3]);
 }
 
-// Errors relative to the probe's mean reference irradiance over its normals (the bench's
-// definition), for the sun set and the sky set.
+// One probe's normals into the sun-set and sky-set records.
 void accumulate(int basis, const std::vector<vec3>& normals, const ReferenceNormals& ref,
                 const ProbeFloat& p, Errors& sun, Errors& sky) {
     double meanSun = 0.0, meanSky = 0.0;
@@ -51,16 +67,12 @@ void accumulate(int basis, const std::vector<vec3>& normals, const ReferenceNorm
         meanSky += mean3(ref.sky[j]) / double(normals.size());
     }
     for (size_t j = 0; j < normals.size(); ++j) {
-        const double ds = mean3(rebuild(basis, normals[j], p.times[0])) - mean3(ref.irradiance[j]);
-        const double dk = mean3(rebuild(basis, normals[j], p.sky)) - mean3(ref.sky[j]);
-        sun.sumSq += ds * ds / (meanSun * meanSun);
-        sun.sumErr += ds;
-        sun.sumRef += mean3(ref.irradiance[j]);
-        ++sun.count;
-        sky.sumSq += dk * dk / (meanSky * meanSky);
-        sky.sumErr += dk;
-        sky.sumRef += mean3(ref.sky[j]);
-        ++sky.count;
+        sun.err.push_back(mean3(rebuild(basis, normals[j], p.times[0])) - mean3(ref.irradiance[j]));
+        sun.ref.push_back(mean3(ref.irradiance[j]));
+        sun.probeMean.push_back(meanSun);
+        sky.err.push_back(mean3(rebuild(basis, normals[j], p.sky)) - mean3(ref.sky[j]));
+        sky.ref.push_back(mean3(ref.sky[j]));
+        sky.probeMean.push_back(meanSky);
     }
 }
 

@@ -335,13 +335,17 @@ TEST_F(BakeCli, ProbeJsonHasTheDocumentedKeys) {
     EXPECT_EQ(j["irradiance"][0].size(), 3u);
     EXPECT_EQ(j["normal_irradiance"].size(), 3u);
     EXPECT_EQ(j["main_light"]["direction"].size(), 3u);
-    // Straight up, the reconstruction is the mean of the three upper directions.
+    // The default basis is SH L1 (docs/probe-basis.md): straight up, the linear function through
+    // the 4 values gives (1/sqrt(3) + m/sqrt(3)) (E_0 + E_1 + E_2) + m E_3 with
+    // m = (1 - sqrt(3)) / (1 + sqrt(3)), clamped at 0.
+    EXPECT_EQ(j["basis_kind"], "sh1");
+    const double m = (1.0 - std::sqrt(3.0)) / (1.0 + std::sqrt(3.0));
     for (int c = 0; c < 3; ++c) {
-        const float mean =
-            (j["irradiance"][0][c].get<float>() + j["irradiance"][1][c].get<float>() +
-             j["irradiance"][2][c].get<float>()) /
-            3.0f;
-        EXPECT_NEAR(j["normal_irradiance"][c].get<float>(), mean, 1e-5f);
+        const double up = j["irradiance"][0][c].get<double>() +
+                          j["irradiance"][1][c].get<double>() + j["irradiance"][2][c].get<double>();
+        const double want = std::max(0.0, (1.0 + m) / std::sqrt(3.0) * up +
+                                              m * j["irradiance"][3][c].get<double>());
+        EXPECT_NEAR(j["normal_irradiance"][c].get<float>(), want, 1e-5);
     }
     // 10.5 h lies half-way between the baked 9 h and 12 h: the blend of the two.
     probes::Bake b = probes::readBake(file());
@@ -413,9 +417,23 @@ TEST_F(BakeCli, BadFilesAndOptionsGiveOneClearError) {
     EXPECT_EQ(runMeridian("bake --placement sideways --out x.mbake").exitCode, 2);
     EXPECT_EQ(runMeridian("bake --times 3,25 --out x.mbake").exitCode, 2);
     EXPECT_EQ(runMeridian("bake --spacing 0 --out x.mbake").exitCode, 2);
+    EXPECT_EQ(runMeridian("bake --basis sh2 --out x.mbake").exitCode, 2);
     EXPECT_EQ(runMeridian("bake --lat 95 --out x.mbake").exitCode, 2);
     EXPECT_EQ(runMeridian("bake").exitCode, 2); // --out missing
     EXPECT_FALSE(fs::exists("x.mbake"));
+}
+
+// `--basis seed` keeps the seed's basis (docs/probe-basis.md), and the file says so; the default
+// is SH L1.
+TEST(BakeCliBasis, TheFileRecordsTheChosenBasis) {
+    const fs::path dir = testOutDir("bake_cli_basis");
+    const std::string args = "bake --scene town --size 24 --seed 1 --spacing 4 --times 12 "
+                             "--face-resolution 4 --bounces 1 --threads 2 --quiet --out ";
+    const fs::path seed = dir / "seed.mbake", sh1 = dir / "sh1.mbake";
+    ASSERT_EQ(runMeridian(args + seed.string() + " --basis seed").exitCode, 0);
+    ASSERT_EQ(runMeridian(args + sh1.string()).exitCode, 0);
+    EXPECT_EQ(probes::readBake(seed).settings.basis, 0u);
+    EXPECT_EQ(probes::readBake(sh1).settings.basis, 1u);
 }
 
 } // namespace

@@ -109,8 +109,10 @@ inline void basisAccumulate(const std::vector<vec3>& normals, const bake::Refere
 
 // mean |e|, RMS e and the RMS of the reference's standard error, e relative to the probe-time's
 // scale; energy bias = sum of errors / sum of references.
+// perNormal: the RMS of e relative to each normal's own reference (floored at 10 % of the
+// probe-time's mean), which counts a dim normal's error in full.
 struct BasisFigures {
-    double mean = 0.0, rms = 0.0, bias = 0.0, noise = 0.0;
+    double mean = 0.0, rms = 0.0, bias = 0.0, noise = 0.0, perNormal = 0.0;
 };
 inline BasisFigures basisFigures(const BasisError& e) {
     BasisFigures f;
@@ -125,7 +127,10 @@ inline BasisFigures basisFigures(const BasisError& e) {
         f.mean += std::abs(e.err[i]) / scale / double(n);
         f.rms += e.err[i] * e.err[i] / (scale * scale) / double(n);
         f.noise += e.noise[i] * e.noise[i] / (scale * scale) / double(n);
+        const double own = std::max(e.ref[i], kBasisScaleFloor * scale);
+        f.perNormal += e.err[i] * e.err[i] / (own * own) / double(n);
     }
+    f.perNormal = std::sqrt(f.perNormal);
     f.rms = std::sqrt(f.rms);
     f.noise = std::sqrt(f.noise);
     f.bias = sumRef > 0.0 ? sumErr / sumRef : 0.0;
@@ -143,18 +148,19 @@ inline void basisPrint(const BasisError err[4][3], size_t probeTimes, const Basi
         "{} bounces; errors relative to the probe-time's mean reference irradiance (at least "
         "{} of the mean over all); sum = sun + {} sky\n",
         probeTimes, o.normals, o.samples, o.bounces, kBasisScaleFloor, o.skyWeight);
-    fmt::print("  {:40s} {:>5s} {:>9s} {:>9s} {:>12s}\n", "basis", "part", "mean |e|", "RMS",
-               "energy bias");
+    fmt::print("  {:40s} {:>5s} {:>9s} {:>9s} {:>12s} {:>11s}\n", "basis", "part", "mean |e|",
+               "RMS", "energy bias", "RMS/normal");
     for (int b = 0; b < 4; ++b)
         for (int c = 0; c < 3; ++c) {
             const BasisFigures f = basisFigures(err[b][c]);
             const double mean = 100.0 * f.mean, rms = 100.0 * f.rms, bias = 100.0 * f.bias;
-            fmt::print("  {:40s} {:>5s} {:8.2f} % {:8.2f} % {:+10.2f} %\n", c == 0 ? names[b] : "",
-                       comps[c], mean, rms, bias);
+            fmt::print("  {:40s} {:>5s} {:8.2f} % {:8.2f} % {:+10.2f} % {:9.2f} %\n",
+                       c == 0 ? names[b] : "", comps[c], mean, rms, bias, 100.0 * f.perNormal);
             const std::string l = std::string("basis ") + names[b] + ", " + comps[c];
             report.add(l + ": mean |error|", mean, "%");
             report.add(l + ": RMS error", rms, "%");
             report.add(l + ": energy bias", bias, "%");
+            report.add(l + ": RMS error per normal", 100.0 * f.perNormal, "%");
         }
     for (int c = 0; c < 3; ++c) {
         const double noise = 100.0 * basisFigures(err[0][c]).noise;

@@ -311,9 +311,11 @@ TEST_F(BakeCli, ExportBc6hKeepsRelativeError) {
         // Issue 16 asks for a 95th percentile <= 3 %; single-region BC6H cannot reach it on
         // this bake (docs/export.md, "What BC6H cannot do": a 4x4 block of neighbouring probes
         // spans several octaves, 16 levels give steps of range / 15). This bound holds what the
-        // encoder reaches (10.8 % here) so that a regression fails; BC3 was at 44 %.
+        // encoder reaches so that a regression fails (10.8 % with the seed's basis, 12.4 % with
+        // SH L1, the default since docs/probe-basis.md "Which basis: measured": its values spread
+        // more within a block of neighbours); BC3 was at 44 %.
         EXPECT_LE(p50, 0.02);
-        EXPECT_LE(p95, 0.12);
+        EXPECT_LE(p95, 0.13);
         // The manifest's summary is the same measurement.
         EXPECT_EQ(m["compression"]["values"].get<size_t>(), errors.size());
         EXPECT_NEAR(m["compression"]["relative_error"]["p95"].get<double>(), p95, 0.002);
@@ -427,7 +429,7 @@ TEST_F(BakeCli, BadFilesAndOptionsGiveOneClearError) {
 // is SH L1.
 TEST(BakeCliBasis, TheFileRecordsTheChosenBasis) {
     const fs::path dir = testOutDir("bake_cli_basis");
-    const std::string args = "bake --scene town --size 24 --seed 1 --spacing 4 --times 12 "
+    const std::string args = "bake --scene town --size 40 --seed 1 --spacing 4 --times 12 "
                              "--face-resolution 4 --bounces 1 --threads 2 --quiet --out ";
     const fs::path seed = dir / "seed.mbake", sh1 = dir / "sh1.mbake";
     ASSERT_EQ(runMeridian(args + seed.string() + " --basis seed").exitCode, 0);

@@ -86,7 +86,8 @@ typedef struct mbake_file_info {
     float probe_height;
     uint32_t face_resolution;
     float capture_distance, shadow_texel, ambient, irradiance_max;
-    uint32_t encoding_curve, bounces, basis; /* basis: MBAKE_BASIS_* */
+    /* basis: MBAKE_BASIS_* */
+    uint32_t encoding_curve, bounces, basis;
     float grid_origin[2]; /* world XY of the grid's south-west corner */
     uint32_t sectors_x, sectors_y;
     float sector_size; /* spacing * N, metres */

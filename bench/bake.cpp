@@ -12,17 +12,23 @@
 // many points midway between two probes, the sky term of each renderer combination (world AO
 // alone, probe sky alone, probe sky x AO / AO at the probes) against the Monte Carlo reference's
 // unit-sky irradiance with the same bounces (docs/renderer.md, "The sky in the probes").
+// `--only basis` compares probe bases at a sample of the navmesh town's probes (--navmesh-size,
+// default here 60 m) against the Monte Carlo reference for random normals (bench/bake_basis.h,
+// docs/probe-basis.md): --probes N (16), --normals N (24), --samples N (2048), --sky-weight W
+// (0.15).
 // `--device both` bakes the navmesh town on the CPU and with the GPU path (docs/baker.md, "GPU
 // bake": relight and projection sums as Vulkan compute) and prints the per-stage seconds of both,
 // their ratio and how many file bytes differ; `--device gpu` bakes with the GPU path only.
 // `--shards N` bakes the navmesh town (--navmesh-size, default here 120 m) with the `meridian`
 // program as one process and as N shard processes plus the merge (bench/bake_shards.h).
 //   bench_bake [--navmesh-size M] [--grid-size M] [--threads N] [--seed N] [--bounces N]
-//              [--only navmesh|grid|bounces|encoding|far-field|sky] [--capture-distance M]
-//              [--far M] [--sky-points N]
+//              [--only navmesh|grid|bounces|encoding|far-field|sky|basis]
+//              [--capture-distance M] [--far M] [--sky-points N]
+//              [--probes N] [--normals N] [--samples N] [--sky-weight W]
 //              [--shards N [--meridian PATH]] [--device cpu|gpu|both] [--json]
 #include "bake/baker.h"
 #include "bake/reference.h"
+#include "bench/bake_basis.h"
 #include "bench/bake_shards.h"
 #include "bench/bench_report.h"
 #include "core/sun.h"
@@ -453,6 +459,37 @@ int compareDevices(float size, uint32_t seed, int threads, uint32_t bounces,
     return differ == 0 ? 0 : 1;
 }
 
+// --only basis: the town's baked probe positions (a 1-bounce bake at noon: placement does not
+// depend on either), then bench::basisReport on the same world.
+int basisBench(float size, uint32_t seed, int threads, const bench::BasisBenchOptions& o,
+               bench::Report& report) {
+    World world = generateTown(TownParams{seed, size});
+    const FlatScene flat = flatten(world);
+    const RayScene rays(flat);
+    const NavMesh nav = NavMesh::build(world);
+    bake::BakeScene scene;
+    scene.world = &world;
+    scene.flat = &flat;
+    scene.rays = &rays;
+    scene.navmesh = &nav;
+    const GeoLocation where = world.location;
+    scene.lightDirection = [where](double h) { return mainLight(where, h).direction; };
+    probes::BakeSettings settings;
+    settings.times = {12.0f};
+    bake::BakeRunOptions opts;
+    opts.threads = threads;
+    opts.quiet = true;
+    opts.bounces = 1;
+    opts.keepFloat = true;
+    const bake::BakeResult r = bake::bakeWorld(scene, settings, opts);
+    std::vector<vec3> positions;
+    for (const bake::ProbeFloat& p : r.irradiance)
+        if (p.state == probes::ProbeState::Baked) positions.push_back(p.position);
+    fmt::print("basis: town {} m, {} baked probes\n", size, positions.size());
+    bench::basisReport(scene, positions, o, report);
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -467,6 +504,7 @@ int main(int argc, char** argv) {
     bool haveSize = false;
     float captureDistance = 0.0f, farDistance = 1000.0f;
     uint32_t skyPoints = 24;
+    bench::BasisBenchOptions basis;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!std::strcmp(argv[i], "--navmesh-size"))
             navSize = std::strtof(argv[i + 1], nullptr), haveSize = true;
@@ -488,6 +526,14 @@ int main(int argc, char** argv) {
             farDistance = std::strtof(argv[i + 1], nullptr);
         else if (!std::strcmp(argv[i], "--sky-points"))
             skyPoints = uint32_t(std::atoi(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--probes"))
+            basis.probes = uint32_t(std::atoi(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--normals"))
+            basis.normals = uint32_t(std::atoi(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--samples"))
+            basis.samples = uint32_t(std::atoi(argv[i + 1]));
+        else if (!std::strcmp(argv[i], "--sky-weight"))
+            basis.skyWeight = std::strtof(argv[i + 1], nullptr);
         else if (!std::strcmp(argv[i], "--only"))
             only = argv[i + 1];
         else if (!std::strcmp(argv[i], "--device"))
@@ -519,6 +565,10 @@ int main(int argc, char** argv) {
     if (shards > 0)
         return report.finish(bench::benchShards(report, meridian, shards,
                                                 haveSize ? navSize : 120.0f, seed, threads));
+    if (only == "basis") {
+        basis.bounces = bounces;
+        return report.finish(basisBench(haveSize ? navSize : 60.0f, seed, threads, basis, report));
+    }
     if (only == "encoding") {
         const RunResult r = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
                                 threads, nullptr, bounces, true);

@@ -86,7 +86,7 @@ SHARED_FN ProbeSkySample probeSkySample(SharedTexture2D atlas, SharedTexture2D i
         sumW += w;
     }
     ProbeSkySample s;
-    s.sky = probeReconstruct(n, sumR, sumG, sumB, sumW);
+    s.sky = probeReconstruct(int(c.camera.w + 0.5), n, sumR, sumG, sumB, sumW);
     float fade = probeDistanceFade(vec2(p), vec2(c.camera), c.fade.x, c.fade.y);
     s.confidence = saturateF(sumW * c.fade.z) * fade;
     s.aoProbes = sumW > 1e-6 ? sumAo / sumW : 1.0;

@@ -246,12 +246,14 @@ int runProbe(const ProbeOptions& o) {
     Json basis = Json::array();
     for (int i = 0; i < 4; ++i) basis.push_back(arr(shared::basisDirection(i)));
     j["basis"] = basis;
+    j["basis_kind"] = b.settings.basis == 1 ? "sh1" : "seed"; // docs/probe-basis.md
     j["irradiance"] = basisJson(e, vec3(1.0f));
     // The sky set (SKYS): irradiance from a sky of unit radiance / pi, the same at every hour.
     j["sky"] = hasSky ? basisJson(sky, vec3(1.0f)) : Json();
     vec3 ne(0.0f);
     if (!o.normal.empty()) {
-        ne = shared::reconstructIrradiance(normal, e.basis[0], e.basis[1], e.basis[2], e.basis[3]);
+        ne = shared::reconstructIrradianceFor(int(b.settings.basis), normal, e.basis[0], e.basis[1],
+                                              e.basis[2], e.basis[3]);
         j["normal_irradiance"] = arr(ne);
     }
     j["main_light"] = {{"direction", arr(light)}};

@@ -5,16 +5,18 @@
 // prints the ratio of their bake times (wall clock and process CPU time). `--only encoding` bakes
 // the navmesh town and prints the 8-bit encoding error over all its probes for the seed's
 // encoding and the file's scaled cube-root one (shaders/shared/encoding.h), read back from the
-// bake. `--only far-field` bakes the navmesh town at the default (or --capture-distance) and at
-// --far metres (default 1000) and prints the upper-direction energy the shorter distance loses
-// and the ratio of their bake times.
+// bake. `--only far-field` bakes the navmesh town at --far metres (default 1000) and at each
+// distance of --capture-distance (a comma-separated list; default: the default distance) and
+// prints, per distance, the upper-direction energy it loses, the bake-time ratio far / it and
+// its CPU time against the first distance of the list.
 // `--device both` bakes the navmesh town on the CPU and with the GPU path (docs/baker.md, "GPU
 // bake": relight and projection sums as Vulkan compute) and prints the per-stage seconds of both,
 // their ratio and how many file bytes differ; `--device gpu` bakes with the GPU path only.
 // `--shards N` bakes the navmesh town (--navmesh-size, default here 120 m) with the `meridian`
 // program as one process and as N shard processes plus the merge (bench/bake_shards.h).
 //   bench_bake [--navmesh-size M] [--grid-size M] [--threads N] [--seed N] [--bounces N]
-//              [--only navmesh|grid|bounces|encoding|far-field] [--capture-distance M] [--far M]
+//              [--only navmesh|grid|bounces|encoding|far-field] [--capture-distance M[,M...]]
+//              [--far M]
 //              [--shards N [--meridian PATH]] [--device cpu|gpu|both] [--json]
 #include "bake/baker.h"
 #include "bench/bake_shards.h"
@@ -178,6 +180,8 @@ RunResult run(const char* label, float size, uint32_t seed, probes::Placement pl
                bytes.size());
     fmt::print("  rays: placement {:.2f} M, capture {:.1f} M, shadows {:.1f} M ({} maps)\n",
                s.raysPlacement * 1e-6, s.raysCapture * 1e-6, s.raysShadow * 1e-6, s.shadowMaps);
+    fmt::print("  shadow maps: {:.1f} M texels in all, peak {:.1f} MiB in one batch\n",
+               s.shadowMapTexels * 1e-6, double(s.shadowMapPeakBytes) / (1024.0 * 1024.0));
     fmt::print("  seconds: generate {:.2f}, BVH {:.2f}, navmesh {:.2f} | placement {:.2f}, "
                "capture {:.2f}, shadows {:.2f}, relight {:.2f}, projection {:.2f}, pack {:.2f}, "
                "serialize {:.2f}\n",
@@ -204,7 +208,8 @@ RunResult run(const char* label, float size, uint32_t seed, probes::Placement pl
 // bake at `far` metres, over all baked probes (total, and per probe: mean, 95th percentile,
 // worst), and the same for the sky set (which a short capture distance over-counts: geometry
 // beyond it is taken as sky).
-void farFieldReport(const RunResult& near, const RunResult& far, bench::Report& report) {
+void farFieldReport(const RunResult& near, const RunResult& far, bench::Report& report,
+                    const std::string& label) {
     auto upper = [](const probes::ProbeIrradiance& e) {
         double s = 0.0;
         for (int b = 0; b < 3; ++b) s += double(e.basis[b].x + e.basis[b].y + e.basis[b].z);
@@ -241,12 +246,26 @@ void farFieldReport(const RunResult& near, const RunResult& far, bench::Report& 
     fmt::print("bake time far / default: {:.3f} (wall clock), {:.3f} (CPU time)\n",
                far.bakeSeconds / std::max(1e-9, near.bakeSeconds),
                far.cpuSeconds / std::max(1e-9, near.cpuSeconds));
-    report.add("far field: upper energy lost, total", 100.0 * total, "%");
-    report.add("far field: upper energy lost, probe mean", 100.0 * mean, "%");
-    report.add("far field: upper energy lost, probe p95", 100.0 * p95, "%");
-    report.add("far field: upper energy lost, worst probe", 100.0 * worst, "%");
-    report.add("far field: sky set over-counted", 100.0 * sky, "%");
-    report.add("far field: CPU time ratio", far.cpuSeconds / std::max(1e-9, near.cpuSeconds), "x");
+    report.add(label + ": far field: upper energy lost, total", 100.0 * total, "%");
+    report.add(label + ": far field: upper energy lost, probe mean", 100.0 * mean, "%");
+    report.add(label + ": far field: upper energy lost, probe p95", 100.0 * p95, "%");
+    report.add(label + ": far field: upper energy lost, worst probe", 100.0 * worst, "%");
+    report.add(label + ": far field: sky set over-counted", 100.0 * sky, "%");
+    report.add(label + ": far field: CPU time ratio",
+               far.cpuSeconds / std::max(1e-9, near.cpuSeconds), "x");
+}
+
+// "48,64": the capture distances of --capture-distance (0 for an empty or bad item: the default).
+std::vector<float> parseDistances(const char* text) {
+    std::vector<float> out;
+    for (const char* p = text; *p;) {
+        char* end = nullptr;
+        out.push_back(std::max(0.0f, std::strtof(p, &end)));
+        p = end == p ? p + 1 : end;
+        while (*p == ',') ++p;
+    }
+    if (out.empty()) out.push_back(0.0f);
+    return out;
 }
 
 // `--device both`: the same bake on the CPU and with the GPU path, stage by stage.
@@ -298,7 +317,8 @@ int main(int argc, char** argv) {
     std::string only, device = "cpu", meridian = bench::meridianBeside(argv[0]);
     uint32_t shards = 0;
     bool haveSize = false;
-    float captureDistance = 0.0f, farDistance = 1000.0f;
+    std::vector<float> captureDistances{0.0f}; // 0: the default
+    float farDistance = 1000.0f;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (!std::strcmp(argv[i], "--navmesh-size"))
             navSize = std::strtof(argv[i + 1], nullptr), haveSize = true;
@@ -315,7 +335,7 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[i], "--bounces"))
             bounces = uint32_t(std::atoi(argv[i + 1]));
         else if (!std::strcmp(argv[i], "--capture-distance"))
-            captureDistance = std::strtof(argv[i + 1], nullptr);
+            captureDistances = parseDistances(argv[i + 1]);
         else if (!std::strcmp(argv[i], "--far"))
             farDistance = std::strtof(argv[i + 1], nullptr);
         else if (!std::strcmp(argv[i], "--only"))
@@ -356,12 +376,21 @@ int main(int argc, char** argv) {
         return report.finish(0);
     }
     if (only == "far-field") {
-        const RunResult near = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
-                                   threads, &report, bounces, true, captureDistance);
+        // Every distance of the list against one bake at --far; CPU time against the first.
         const RunResult far =
             run("navmesh placement, far", navSize, seed, probes::Placement::Navmesh, threads,
                 &report, bounces, true, farDistance);
-        farFieldReport(near, far, report);
+        double firstCpu = 0.0;
+        for (float d : captureDistances) {
+            const std::string label = fmt::format("navmesh placement, {} m", d);
+            const RunResult near = run(label.c_str(), navSize, seed, probes::Placement::Navmesh,
+                                       threads, &report, bounces, true, d);
+            if (firstCpu == 0.0) firstCpu = near.cpuSeconds;
+            farFieldReport(near, far, report, label);
+            fmt::print("CPU time {} m / {} m: {:.3f}\n", d, captureDistances.front(),
+                       near.cpuSeconds / std::max(1e-9, firstCpu));
+            report.add(label + ": CPU time / first distance", near.cpuSeconds / firstCpu, "x");
+        }
         return report.finish(0);
     }
     if (only == "bounces") {

@@ -257,6 +257,12 @@ class ProbeBaker {
         });
         for (uint64_t r : directRays) stats_.raysShadow += r;
         stats_.shadowMaps += sectors * times;
+        uint64_t batchTexels = 0;
+        for (const std::vector<ShadowMap>& sm : maps)
+            for (const ShadowMap& m : sm) batchTexels += m.depth.size();
+        stats_.shadowMapTexels += batchTexels;
+        stats_.shadowMapPeakBytes =
+            std::max(stats_.shadowMapPeakBytes, batchTexels * uint64_t(sizeof(float)));
         for (size_t t = 0; t < times; ++t)
             tiles_[t]->evict([&](int64_t tx, int64_t ty) {
                 auto it = lastUse_[t].find({tx, ty});
@@ -547,6 +553,8 @@ nlohmann::json BakeStats::toJson() const {
                  {"shadows", raysShadow},
                  {"total", raysPlacement + raysCapture + raysShadow}};
     j["shadow_maps"] = shadowMaps;
+    j["shadow_map_texels"] = shadowMapTexels;
+    j["shadow_map_peak_bytes"] = shadowMapPeakBytes;
     j["threads"] = threads;
     if (shardCount > 0)
         j["shard"] = {{"index", shardIndex},       {"count", shardCount},

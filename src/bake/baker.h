@@ -103,6 +103,9 @@ struct BakeStats {
     uint64_t bytes = 0; // size of the bake file
     uint64_t raysPlacement = 0, raysCapture = 0, raysShadow = 0;
     uint64_t shadowMaps = 0;
+    // Texels of all sector shadow maps (sum), and the most map bytes one batch held at once (its
+    // sectors' maps of every time, 4 bytes a texel): the term that grows with the capture distance.
+    uint64_t shadowMapTexels = 0, shadowMapPeakBytes = 0;
     double placement = 0, capture = 0, shadows = 0, relight = 0, projection = 0, pack = 0,
            write = 0, total = 0;
     int threads = 0;

@@ -114,7 +114,7 @@ class Settings:
         self.sector_probes = 16
         self.probe_height = 1.5
         self.face_resolution = 32
-        self.capture_distance = 32.0
+        self.capture_distance = 56.0
         self.shadow_texel = 0.25
         self.ambient = 0.0
         self.irradiance_max = IRRADIANCE_MAX

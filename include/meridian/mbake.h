@@ -151,7 +151,7 @@ struct Settings {
     uint32_t sectorProbes = 16; // N
     float probeHeight = 1.5f;
     uint32_t faceResolution = 32;
-    float captureDistance = 32.0f;
+    float captureDistance = 56.0f; // < 1 % of the far field lost (docs/baker.md)
     float shadowTexel = 0.25f;
     float ambient = 0.0f;
     float irradianceMax = kIrradianceMax;

@@ -31,7 +31,7 @@ void buildYard(TestScene& ts) {
 TEST(Reference, BakerMatchesMonteCarloAtChosenProbes) {
     TestScene ts;
     buildYard(ts);
-    BakeSettings s; // the defaults: 32 x 32 faces, 32 m capture distance, 0.25 m shadow texels
+    BakeSettings s; // the defaults: 32 x 32 faces, 56 m capture distance, 0.25 m shadow texels
     s.placement = Placement::Grid;
     s.times = {12.0f};
     BakeRunOptions run;

@@ -2,8 +2,8 @@
 // sector textures as images and a JSON manifest (docs/export.md) — what an engine imports.
 #include "app/cli_checks.h"
 #include "app/command.h"
-#include "probes/export.h"
 #include "core/log.h"
+#include "probes/export.h"
 
 #include <fmt/format.h>
 
@@ -30,13 +30,15 @@ int runExport(const ExportOptions& o) {
                                                o.compress));
     const probes::Bake b = probes::readBake(o.bake);
     const probes::ExportFormat format = o.format == "dds"    ? probes::ExportFormat::Dds
-                                      : o.format == "ktx2" ? probes::ExportFormat::Ktx2
-                                                           : probes::ExportFormat::Png;
+                                        : o.format == "ktx2" ? probes::ExportFormat::Ktx2
+                                                             : probes::ExportFormat::Png;
     const probes::ExportCompression compression =
         o.compress == "bc6h" ? probes::ExportCompression::Bc6h : probes::ExportCompression::None;
     const probes::ExportResult r = probes::exportBake(b, o.dir, format, compression, o.bake);
     logInfo("exported {} sectors as {}{} and {}", r.images.size(), o.format,
-            compression == probes::ExportCompression::Bc6h ? " (BC6H)" : " (RGBA8, lossless)",
+            compression == probes::ExportCompression::Bc6h
+                ? " (BC6H grey planes: 12 values, 4 scales, one per basis direction)"
+                : " (RGBA8, lossless)",
             r.manifest.string());
     if (r.error)
         logInfo("BC6H relative error on {} values (>= 1 % of their probe's largest): median "

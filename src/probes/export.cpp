@@ -100,27 +100,30 @@ Bc6hSector compressSectorBc6h(const Bake& bake, const Sector& sector) {
     auto empty = [&](uint32_t u, uint32_t v) {
         return sector.probes[v * n + u].state == ProbeState::Empty;
     };
-    // Plane 12: each probe's largest colour value at that time (S). The value planes hold E / S'
-    // with S' the scale as BC6H decodes it, so the scale's own error cancels: E' = texel * S'.
-    std::vector<float> decodedScale(size_t(n) * n * times, 0.0f);
+    // Planes 12 + k: each probe's largest colour value of basis direction k at that time (S_k).
+    // The value planes of direction k hold E / S_k' with S_k' the scale as BC6H decodes it, so
+    // the scale's own error cancels: E' = texel * S_k'. One scale per direction (not per probe)
+    // puts the dominant channel of every direction near 1, which narrows a value block's range.
+    std::vector<float> decodedScale(size_t(n) * n * times * 4, 0.0f);
+    auto scaleAt = [&](uint32_t t, uint32_t k, uint32_t u, uint32_t v) -> float& {
+        return decodedScale[((size_t(t) * 4 + k) * n + v) * n + u];
+    };
     for (uint32_t t = 0; t < times; ++t)
-        for (uint32_t v0 = 0; v0 < n; v0 += 4)
-            for (uint32_t u0 = 0; u0 < n; u0 += 4)
-                encodeProbeBlock(
-                    grid, 12, t, u0, v0, n, tile,
-                    [&](uint32_t u, uint32_t v) {
-                        float largest = 0.0f;
-                        for (const vec3& e : s.values[(size_t(t) * n + v) * n + u].basis)
-                            largest = std::max({largest, e.x, e.y, e.z});
-                        return std::pair{largest, empty(u, v) || largest <= 0.0f ? 0.0f : 1.0f};
-                    },
-                    [&](uint32_t u, uint32_t v, float d) {
-                        decodedScale[(size_t(t) * n + v) * n + u] = d;
-                    });
+        for (uint32_t k = 0; k < 4; ++k)
+            for (uint32_t v0 = 0; v0 < n; v0 += 4)
+                for (uint32_t u0 = 0; u0 < n; u0 += 4)
+                    encodeProbeBlock(
+                        grid, kBc6hValuePlanes + k, t, u0, v0, n, tile,
+                        [&](uint32_t u, uint32_t v) {
+                            const vec3& e = s.values[(size_t(t) * n + v) * n + u].basis[k];
+                            const float largest = std::max({e.x, e.y, e.z, 0.0f});
+                            return std::pair{largest, empty(u, v) || largest <= 0.0f ? 0.0f : 1.0f};
+                        },
+                        [&](uint32_t u, uint32_t v, float d) { scaleAt(t, k, u, v) = d; });
     // Planes basis * 3 + channel: 4x4 neighbouring probes' values of one basis direction and
-    // colour channel at one time, relative to S'.
+    // colour channel at one time, relative to S_k'.
     for (uint32_t t = 0; t < times; ++t)
-        for (uint32_t plane = 0; plane < 12; ++plane)
+        for (uint32_t plane = 0; plane < kBc6hValuePlanes; ++plane)
             for (uint32_t v0 = 0; v0 < n; v0 += 4)
                 for (uint32_t u0 = 0; u0 < n; u0 += 4) {
                     auto stored = [&](uint32_t u, uint32_t v) {
@@ -133,7 +136,7 @@ Bc6hSector compressSectorBc6h(const Bake& bake, const Sector& sector) {
                     encodeProbeBlock(
                         grid, plane, t, u0, v0, n, tile,
                         [&](uint32_t u, uint32_t v) {
-                            const float scale = decodedScale[(size_t(t) * n + v) * n + u];
+                            const float scale = scaleAt(t, plane / 3, u, v);
                             const float value = scale > 0.0f ? stored(u, v) / scale : 0.0f;
                             // Values below 1 % of the probe's largest count 1e-4: dark beside the
                             // rest of the probe whatever their error, they should not widen the
@@ -144,7 +147,7 @@ Bc6hSector compressSectorBc6h(const Bake& bake, const Sector& sector) {
                         },
                         [&](uint32_t u, uint32_t v, float d) {
                             if (!measured(u, v)) return;
-                            const float e = d * decodedScale[(size_t(t) * n + v) * n + u];
+                            const float e = d * scaleAt(t, plane / 3, u, v);
                             out.relativeError.push_back(std::abs(e - stored(u, v)) / stored(u, v));
                         });
                 }
@@ -254,14 +257,16 @@ ExportResult exportBake(const Bake& bake, const std::filesystem::path& dir, Expo
                                    "VK_FORMAT_BC6H_UFLOAT_BLOCK), grey: R = G = B"},
                         {"tile", tile},
                         {"planes", kBc6hPlanes},
-                        {"x", "plane * tile + probe_u; plane basis * 3 + channel (0..11: basis "
-                              "direction 0..3, channel 0 red, 1 green, 2 blue), or 12: scale"},
+                        {"x",
+                         "plane * tile + probe_u; plane basis * 3 + channel (0..11: basis "
+                         "direction 0..3, channel 0 red, 1 green, 2 blue), or 12 + basis: that "
+                         "direction's scale"},
                         {"y", "time * tile + probe_v (row 0 first)"},
                         {"padding", "probe_u or probe_v >= sector_probes: no probe"}};
         m["encoding"] = {{"curve", "none"},
                          {"decode",
-                          "E = texel(plane basis * 3 + channel) * texel(plane 12), same probe "
-                          "and time (linear half floats, red channel)"},
+                          "E = texel(plane basis * 3 + channel) * texel(plane 12 + basis), same "
+                          "probe and time (linear half floats, red channel)"},
                          {"units", "normalized irradiance (main light of irradiance 1)"}};
         const CompressionError e = summarize(std::move(errors));
         result.error = e;

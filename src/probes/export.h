@@ -4,8 +4,9 @@
 //
 // Formats: PNG, DDS (DX10 header) or KTX2, lossless RGBA8 by default (the stored sector bytes
 // unchanged); with compression Bc6h, the sector is re-laid into grey planes (one basis direction
-// and colour channel of 4x4 neighbouring probes per block, relative to a 13th plane holding each
-// probe's largest value at that time) and compressed to BC6H (probes/bc6h.h).
+// and colour channel of 4x4 neighbouring probes per block, relative to one of 4 scale planes
+// holding each probe's largest channel per basis direction and time) and compressed to BC6H
+// (probes/bc6h.h).
 #pragma once
 
 #include "probes/bakefile.h"
@@ -40,11 +41,13 @@ ExportResult exportBake(const Bake& bake, const std::filesystem::path& dir, Expo
                         ExportCompression compression, const std::string& sourceName);
 
 // The BC6H layout of one sector (docs/export.md): tile = sectorProbes rounded up to a multiple of
-// 4; the image is (13 * tile) x (T * tile) grey texels (R = G = B). Texel (p * tile + u,
+// 4; the image is (16 * tile) x (T * tile) grey texels (R = G = B). Texel (p * tile + u,
 // time * tile + v) of plane p = basis * 3 + channel (0..11) holds probe (u, v)'s value in that
-// basis direction and channel at that time divided by the texel of plane 12 at (12 * tile + u,
-// time * tile + v), the probe's largest value at that time. u, v >= sectorProbes are padding.
-inline constexpr uint32_t kBc6hPlanes = 13;
+// basis direction and channel at that time divided by the texel of plane 12 + basis at
+// ((12 + basis) * tile + u, time * tile + v), the probe's largest of red, green and blue in that
+// basis direction at that time. u, v >= sectorProbes are padding.
+inline constexpr uint32_t kBc6hValuePlanes = 12;
+inline constexpr uint32_t kBc6hPlanes = kBc6hValuePlanes + 4;
 uint32_t bc6hTile(uint32_t sectorProbes);
 
 struct Bc6hSector {

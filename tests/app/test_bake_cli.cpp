@@ -264,7 +264,7 @@ TEST_F(BakeCli, ExportBc6hKeepsRelativeError) {
         nlohmann::json m = nlohmann::json::parse(readTextFile(dir / "manifest.json"));
         EXPECT_EQ(m["image_format"], fmt::format("{}-bc6h", format));
         EXPECT_EQ(m["texture"]["tile"], tile);
-        EXPECT_EQ(m["texture"]["planes"], 13);
+        EXPECT_EQ(m["texture"]["planes"], 16);
         std::vector<double> errors;
         for (size_t i = 0; i < b.sectors.size(); ++i) {
             const probes::Sector& s = b.sectors[i];
@@ -273,7 +273,7 @@ TEST_F(BakeCli, ExportBc6hKeepsRelativeError) {
             const ParsedTexture t = std::string(format) == "dds" ? parseDds(f) : parseKtx2(f);
             for (const std::string& p : t.problems) ADD_FAILURE() << format << ": " << p;
             ASSERT_EQ(t.format, std::string(format) == "dds" ? 95u : 143u);
-            ASSERT_EQ(t.width, 13 * tile);
+            ASSERT_EQ(t.width, 16 * tile);
             ASSERT_EQ(t.height, times * tile);
             const uint32_t bw = t.width / 4;
             for (uint32_t v = 0; v < n; ++v)
@@ -287,7 +287,8 @@ TEST_F(BakeCli, ExportBc6hKeepsRelativeError) {
                             largest = std::max({largest, e.x, e.y, e.z});
                     }
                     // docs/export.md: grey texels (R = G = B); E = texel of plane basis * 3 +
-                    // channel at (plane * tile + u, time * tile + v) times the texel of plane 12.
+                    // channel at (plane * tile + u, time * tile + v) times the texel of plane
+                    // 12 + basis (that direction's scale) at the same probe and time.
                     auto texel = [&](uint32_t plane, uint32_t time) {
                         const uint32_t x = plane * tile + u, y = time * tile + v;
                         float texels[16][3];
@@ -304,7 +305,7 @@ TEST_F(BakeCli, ExportBc6hKeepsRelativeError) {
                             for (uint32_t c = 0; c < 3; ++c) {
                                 const float stored = p[time].basis[k][c];
                                 if (stored <= 0.0f || stored < 0.01f * largest) continue;
-                                const float e = texel(k * 3 + c, time) * texel(12, time);
+                                const float e = texel(k * 3 + c, time) * texel(12 + k, time);
                                 errors.push_back(std::abs(e - stored) / stored);
                             }
                 }
@@ -315,9 +316,11 @@ TEST_F(BakeCli, ExportBc6hKeepsRelativeError) {
         std::printf("%s BC6H: %zu values, relative error median %.2f %%, p95 %.2f %%, max "
                     "%.2f %%\n",
                     format, errors.size(), 100 * p50, 100 * p95, 100 * errors.back());
-        // Issue 16: a 95th percentile of at most 3 % (the RGB layout reached 10.8 %, BC3 44 %).
-        EXPECT_LE(p50, 0.02);
-        EXPECT_LE(p95, 0.03);
+        // Issue 16: a 95th percentile of at most 3 %. One scale plane per basis direction reaches
+        // 1.08 % here, one per probe 3.28 % with SH L1, the RGB layout 10.8 %, BC3 44 %
+        // (docs/export.md): the bound leaves room for bake changes and catches the old layout.
+        EXPECT_LE(p50, 0.005);
+        EXPECT_LE(p95, 0.02);
         // The manifest's summary is the same measurement.
         EXPECT_EQ(m["compression"]["values"].get<size_t>(), errors.size());
         EXPECT_NEAR(m["compression"]["relative_error"]["p95"].get<double>(), p95, 0.002);

@@ -203,19 +203,20 @@ TEST(ExportBc6h, LayoutPaddingAndEmptyProbes) {
     EXPECT_EQ(probes::bc6hTile(6), 8u);
     EXPECT_EQ(probes::bc6hTile(16), 16u);
     const probes::Bc6hSector c = probes::compressSectorBc6h(b, b.sectors[0]);
-    ASSERT_EQ(c.width, 104u); // 13 planes (4 basis directions x 3 channels, a scale) x tile 8
+    // 16 planes (4 basis directions x 3 channels, then a scale per direction) x tile 8
+    ASSERT_EQ(c.width, 128u);
     ASSERT_EQ(c.height, 16u); // 2 times x tile 8
-    ASSERT_EQ(c.blocks.size(), size_t(26 * 4) * 16);
+    ASSERT_EQ(c.blocks.size(), size_t(32 * 4) * 16);
     // The texel at (x, y) as the test's decoder reads it: grey, R = G = B.
     auto texel = [&](uint32_t x, uint32_t y) {
         float texels[16][3];
-        EXPECT_TRUE(decodeBc6hUnsigned(&c.blocks[((y / 4) * 26 + x / 4) * 16], texels, nullptr));
+        EXPECT_TRUE(decodeBc6hUnsigned(&c.blocks[((y / 4) * 32 + x / 4) * 16], texels, nullptr));
         const float* rgb = texels[(y % 4) * 4 + x % 4];
         EXPECT_TRUE(rgb[0] == rgb[1] && rgb[0] == rgb[2]) << x << " " << y;
         return rgb[0];
     };
     // Every stored value of a non-empty probe comes back where the layout says, as
-    // texel(plane basis * 3 + channel) * texel(plane 12).
+    // texel(plane basis * 3 + channel) * texel(plane 12 + basis).
     size_t measured = 0;
     std::vector<double> errors;
     for (uint32_t t = 0; t < 2; ++t)
@@ -223,9 +224,9 @@ TEST(ExportBc6h, LayoutPaddingAndEmptyProbes) {
             for (uint32_t u = 0; u < 6; ++u) {
                 if (b.sectors[0].probes[v * 6 + u].state == probes::ProbeState::Empty) continue;
                 const probes::ProbeIrradiance p = probes::decodeProbe(b.sectors[0], 6, u, v, t);
-                const float scale = texel(12 * 8 + u, t * 8 + v);
                 for (uint32_t k = 0; k < 4; ++k)
                     for (uint32_t ch = 0; ch < 3; ++ch) {
+                        const float scale = texel((12 + k) * 8 + u, t * 8 + v);
                         const float want = p.basis[k][ch];
                         const float got = texel((k * 3 + ch) * 8 + u, t * 8 + v) * scale;
                         errors.push_back(std::abs(got - want) / want);

@@ -509,6 +509,44 @@ int basisBench(float size, uint32_t seed, int threads, const bench::BasisBenchOp
     return 0;
 }
 
+// --only far-field: every distance of the list against one bake at --far; CPU time against
+// the first distance.
+int farFieldBench(float navSize, uint32_t seed, int threads, uint32_t bounces,
+                  const std::vector<float>& captureDistances, float farDistance,
+                  bench::Report& report) {
+    const RunResult far = run("navmesh placement, far", navSize, seed, probes::Placement::Navmesh,
+                              threads, &report, bounces, true, farDistance);
+    double firstCpu = 0.0;
+    for (float d : captureDistances) {
+        const std::string label = fmt::format("navmesh placement, {} m", d);
+        const RunResult near = run(label.c_str(), navSize, seed, probes::Placement::Navmesh,
+                                   threads, &report, bounces, true, d);
+        if (firstCpu == 0.0) firstCpu = near.cpuSeconds;
+        farFieldReport(near, far, report, label);
+        fmt::print("CPU time {} m / {} m: {:.3f}\n", d, captureDistances.front(),
+                   near.cpuSeconds / std::max(1e-9, firstCpu));
+        report.add(label + ": CPU time / first distance", near.cpuSeconds / firstCpu, "x");
+    }
+    return 0;
+}
+
+// --only bounces: 1 bounce against --bounces N, wall clock and process CPU time.
+int bouncesBench(float navSize, uint32_t seed, int threads, uint32_t bounces,
+                 bench::Report& report) {
+    const RunResult one =
+        run("navmesh placement", navSize, seed, probes::Placement::Navmesh, threads, &report, 1);
+    const RunResult many = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
+                               threads, &report, bounces);
+    fmt::print("bake time {} bounces / 1 bounce: {:.3f} (wall clock), {:.3f} (CPU time)\n", bounces,
+               many.bakeSeconds / std::max(1e-9, one.bakeSeconds),
+               many.cpuSeconds / std::max(1e-9, one.cpuSeconds));
+    report.add("bounces/1 bounce: wall clock ratio",
+               many.bakeSeconds / std::max(1e-9, one.bakeSeconds), "x");
+    report.add("bounces/1 bounce: CPU time ratio", many.cpuSeconds / std::max(1e-9, one.cpuSeconds),
+               "x");
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -605,38 +643,11 @@ int main(int argc, char** argv) {
             });
         return report.finish(0);
     }
-    if (only == "far-field") {
-        // Every distance of the list against one bake at --far; CPU time against the first.
-        const RunResult far =
-            run("navmesh placement, far", navSize, seed, probes::Placement::Navmesh, threads,
-                &report, bounces, true, farDistance);
-        double firstCpu = 0.0;
-        for (float d : captureDistances) {
-            const std::string label = fmt::format("navmesh placement, {} m", d);
-            const RunResult near = run(label.c_str(), navSize, seed, probes::Placement::Navmesh,
-                                       threads, &report, bounces, true, d);
-            if (firstCpu == 0.0) firstCpu = near.cpuSeconds;
-            farFieldReport(near, far, report, label);
-            fmt::print("CPU time {} m / {} m: {:.3f}\n", d, captureDistances.front(),
-                       near.cpuSeconds / std::max(1e-9, firstCpu));
-            report.add(label + ": CPU time / first distance", near.cpuSeconds / firstCpu, "x");
-        }
-        return report.finish(0);
-    }
-    if (only == "bounces") {
-        const RunResult one = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
-                                  threads, &report, 1);
-        const RunResult many = run("navmesh placement", navSize, seed, probes::Placement::Navmesh,
-                                   threads, &report, bounces);
-        fmt::print("bake time {} bounces / 1 bounce: {:.3f} (wall clock), {:.3f} (CPU time)\n",
-                   bounces, many.bakeSeconds / std::max(1e-9, one.bakeSeconds),
-                   many.cpuSeconds / std::max(1e-9, one.cpuSeconds));
-        report.add("bounces/1 bounce: wall clock ratio",
-                   many.bakeSeconds / std::max(1e-9, one.bakeSeconds), "x");
-        report.add("bounces/1 bounce: CPU time ratio",
-                   many.cpuSeconds / std::max(1e-9, one.cpuSeconds), "x");
-        return report.finish(0);
-    }
+    if (only == "far-field")
+        return report.finish(
+            farFieldBench(navSize, seed, threads, bounces, captureDistances, farDistance, report));
+    if (only == "bounces")
+        return report.finish(bouncesBench(navSize, seed, threads, bounces, report));
     if (only != "grid")
         run("navmesh placement", navSize, seed, probes::Placement::Navmesh, threads, &report,
             bounces);

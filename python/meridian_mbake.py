@@ -806,6 +806,14 @@ def basis_weights(n):
 BASIS_SEED, BASIS_SH1 = 0, 1
 
 
+def _unit(normal):
+    """The sampler's normal made unit in f32 as mbake.h does (SH L1 is linear in n)."""
+    n = tuple(f32(c) for c in normal)
+    nl = f32(math.sqrt(f32(f32(f32(n[0] * n[0]) + f32(n[1] * n[1])) + f32(n[2] * n[2]))))
+    ns = f32(1.0 / nl) if nl > 0.0 else 0.0
+    return tuple(f32(c * ns) for c in n)
+
+
 def basis_weights_sh1(n):
     """SH L1: the linear function through the 4 values (basis.h basisWeightsSh1)."""
     m = f32(f32(1.0 - f32(f32(1.7320508) * n[2])) * f32(0.36602540))
@@ -942,9 +950,11 @@ class Sampler:
             sum_w = f32(sum_w + w)
         inv = f32(1.0 / sum_w) if sum_w > f32(1e-6) else 0.0
         basis = [tuple(f32(sums[c][i] * inv) for c in range(3)) for i in range(4)]
+        normal = _unit(normal)
         e = reconstruct(normal, basis, h.settings.basis)
         conf = min(max(f32(sum_w * f32(st.confidence_scale)), 0.0), 1.0)
         neutral = tuple(f32(x) for x in st.neutral)
         normalized = tuple(_mix(neutral[c], e[c], conf) for c in range(3))
         sky_basis = [tuple(f32(sky_sums[c][i] * inv) for c in range(3)) for i in range(4)]
-        return Sample(basis, normalized, sum_w, conf, sky_basis, reconstruct(normal, sky_basis, h.settings.basis))
+        return Sample(basis, normalized, sum_w, conf, sky_basis,
+                      reconstruct(normal, sky_basis, h.settings.basis))

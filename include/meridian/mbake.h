@@ -1127,7 +1127,11 @@ class Sampler {
                 out.basis[b][c] = sum[c][b] * inv;
                 out.skyBasis[b][c] = skySum[c][b] * inv;
             }
-        const shared::vec3 nrm(normal[0], normal[1], normal[2]);
+        // The normal is made unit: SH L1 is linear in n, so a longer normal would scale it.
+        const float nl =
+            std::sqrt((normal[0] * normal[0] + normal[1] * normal[1]) + normal[2] * normal[2]);
+        const float ns = nl > 0.0f ? 1.0f / nl : 0.0f;
+        const shared::vec3 nrm(normal[0] * ns, normal[1] * ns, normal[2] * ns);
         const int basis = int(h.settings.basis);
         const shared::vec3 sky =
             shared::probeReconstruct(basis, nrm, skySum[0], skySum[1], skySum[2], sumW);

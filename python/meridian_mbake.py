@@ -68,7 +68,13 @@ def tag(s):
 
 TAG_INFO, TAG_LITE, TAG_STAB, TAG_SDAT = tag("INFO"), tag("LITE"), tag("STAB"), tag("SDAT")
 TAG_WAOM, TAG_RAIN, TAG_PSCL = tag("WAOM"), tag("RAIN"), tag("PSCL")
-KNOWN_TAGS = (TAG_INFO, TAG_LITE, TAG_STAB, TAG_SDAT, TAG_WAOM, TAG_RAIN, TAG_PSCL)
+TAG_LAYR = tag("LAYR")  # height layers: further probes per column (docs/bake-format.md, "LAYR")
+KNOWN_TAGS = (TAG_INFO, TAG_LITE, TAG_STAB, TAG_SDAT, TAG_WAOM, TAG_RAIN, TAG_PSCL, TAG_LAYR)
+MAX_LAYERS = 8
+LAYER_HEADER_BYTES, LAYER_ENTRY_BYTES = 16, 16
+# A pixel takes a column's highest layer whose ground is at most this far above it
+# (shaders/shared/probe_gi.h kProbeLayerTolerance, probeLayerCovers).
+PROBE_LAYER_TOLERANCE = 0.15
 
 
 def tag_name(t):
@@ -122,6 +128,7 @@ class Settings:
         self.bounces = 1
         self.basis = 0
         self.times = []
+        self.layers = 1  # K: probes per column at most (LAYR; 1 without it)
 
 
 class World:
@@ -175,6 +182,8 @@ class Header:
         self.sections = []
         self.sectors = []  # sorted by (j, i)
         self._index = {}
+        self.layer_sectors = {}  # (i, j) -> (extra layers, first block) from LAYR's table
+        self.layer_data_offset = 0
 
     def time_count(self):
         return len(self.settings.times)
@@ -194,6 +203,11 @@ class Header:
         """One sector's block of PSCL: N * N f32 scales, then the CRC-32 of those bytes."""
         n = self.settings.sector_probes
         return n * n * 4 + 4
+
+    def layer_block_bytes(self):
+        """One LAYR block: a sector block, N * N f32 scales, the CRC-32 of both."""
+        n = self.settings.sector_probes
+        return self.sector_bytes() + n * n * 4 + 4
 
     def section(self, t):
         for s in self.sections:
@@ -215,6 +229,7 @@ class SectorData:
     def __init__(self, i, j, texture, probes, n):
         self.i, self.j, self.texture, self.probes, self._n = i, j, texture, probes, n
         self.scales = []  # N * N: each probe's encoding scale M (PSCL), 0 when empty
+        self.layers = []  # extra height layers 1, 2, ... (LAYR), each a SectorData
 
     def texture_array(self):
         """The texture as a numpy array (T N, 3N, 4) of uint8; needs numpy."""
@@ -444,6 +459,55 @@ class File:
         if scales.bytes != scale_bytes:
             _fail(nm, "section PSCL has ", scales.bytes, " bytes, ", scale_bytes,
                   " expected for ", len(h.sectors), " sectors")
+        layers = h.section(TAG_LAYR)
+        if layers is not None:
+            self._parse_layers(layers)
+
+    def _parse_layers(self, s):
+        """LAYR's header and table (docs/bake-format.md, "LAYR")."""
+        h = self.header
+        what = self.name + ": section LAYR"
+        if s.crc != 0:
+            _fail(what, "has directory CRC ", s.crc, ", 0 expected (see its table)")
+        if s.bytes < LAYER_HEADER_BYTES:
+            _fail(what, "truncated: ", s.bytes, " bytes")
+        r = _Bytes(self.data[s.offset:s.offset + LAYER_HEADER_BYTES], what, s.offset)
+        k, count, blocks, table_crc = (r.u32("layers per column"), r.u32("sectors with layers"),
+                                       r.u32("layer blocks"), r.u32("table CRC"))
+        _check_range(what, "layers per column", k, 2, MAX_LAYERS)
+        h.settings.layers = k
+        if count > len(h.sectors):
+            _fail(what, count, " sectors with layers, the file stores ", len(h.sectors))
+        table_bytes = count * LAYER_ENTRY_BYTES
+        expected = LAYER_HEADER_BYTES + table_bytes + blocks * h.layer_block_bytes()
+        if blocks > count * (MAX_LAYERS - 1) or s.bytes != expected:
+            _fail(what, "has ", s.bytes, " bytes, ", expected, " expected for ", count,
+                  " sectors and ", blocks, " layer blocks")
+        at = s.offset + LAYER_HEADER_BYTES
+        table = self.data[at:at + table_bytes]
+        crc = crc32(table)
+        if crc != table_crc:
+            _fail(what, "table is corrupt: CRC-32 %08x, stored %08x" % (crc, table_crc))
+        t = _Bytes(table, what, at)
+        nxt, prev = 0, None
+        for _ in range(count):
+            i, j, extra, first = t.i32("sector index"), t.i32("sector index"), t.u32(
+                "sector layers"), t.u32("first block")
+            where = "sector (%d, %d)" % (i, j)
+            if h.find_sector(i, j) < 0:
+                _fail(what, where, " has layers but is not stored")
+            if prev is not None and not (prev[1] < j or (prev[1] == j and prev[0] < i)):
+                _fail(what, "table is not sorted by (j, i) at ", where)
+            if not (1 <= extra < k):
+                _fail(what, where, ": ", extra, " extra layers, 1..", k - 1, " expected")
+            if first != nxt:
+                _fail(what, where, ": first block ", first, ", ", nxt, " expected")
+            h.layer_sectors[(i, j)] = (extra, first)
+            nxt += extra
+            prev = (i, j)
+        if nxt != blocks:
+            _fail(what, "the table names ", nxt, " layer blocks, the header ", blocks)
+        h.layer_data_offset = at + table_bytes
 
     def _parse_directory(self, head, count):
         nm, h = self.name, self.header
@@ -586,9 +650,41 @@ class File:
         crc = crc32(b)
         if crc != e.crc:
             _fail(nm, where, ": is corrupt: CRC-32 %08x, the table says %08x" % (crc, e.crc))
+        out = self._decode_records(b, e.offset, where, e.i, e.j, 0)
+        self._read_scales(index, out)
+        self._read_layers(out)
+        return out
+
+    def _read_layers(self, out):
+        """The extra height layers of sector `out` (LAYR blocks), each CRC-checked."""
+        nm, h = self.name, self.header
+        entry = h.layer_sectors.get((out.i, out.j))
+        if entry is None:
+            return
+        extra, first = entry
+        size, n = h.layer_block_bytes(), h.settings.sector_probes
+        for l in range(extra):
+            at = h.layer_data_offset + (first + l) * size
+            block = self.data[at:at + size]
+            where = "sector (%d, %d) layer %d" % (out.i, out.j, l + 1)
+            stored = struct.unpack("<I", block[size - 4:])[0]
+            crc = crc32(block[:size - 4])
+            if crc != stored:
+                _fail(nm, where, ": is corrupt: CRC-32 %08x, stored %08x" % (crc, stored))
+            layer = self._decode_records(block[:h.sector_bytes()], at, where, out.i, out.j, l + 1)
+            r = _Bytes(block[h.sector_bytes():size - 4], nm, at + h.sector_bytes())
+            layer.scales = [r.f32("probe scale") for _ in range(n * n)]
+            self._check_scales(where + " scales", layer)
+            out.layers.append(layer)
+
+    def _decode_records(self, b, base, where, si, sj, layer):
+        """The texture and probe records of a sector block (layer 0) or a LAYR block (layer > 0,
+        whose probes are never replaced)."""
+        nm, h = self.name, self.header
+        e_i, e_j = si, sj
         n = h.settings.sector_probes
         tex = h.sector_texture_bytes()
-        r = _Bytes(b[tex:], nm, e.offset + tex)
+        r = _Bytes(b[tex:], nm, base + tex)
         columns_x, columns_y = h.grid.sectors_x * n, h.grid.sectors_y * n
         probes = []
         for p in range(n * n):
@@ -600,6 +696,8 @@ class File:
             probe = "%s probe %d" % (where, p)
             if state > PROBE_REPLACED:
                 _fail(nm, probe, ": unknown state ", state)
+            if layer > 0 and state == PROBE_REPLACED:
+                _fail(nm, probe, ": a probe of an extra layer is never replaced")
             if reserved != 0:
                 _fail(nm, probe, ": reserved byte is ", reserved, ", not 0")
             if not math.isfinite(z) or abs(z) > MAX_ABS_COORDINATE:
@@ -611,13 +709,11 @@ class File:
             if state == PROBE_REPLACED:
                 if dx == 0 and dy == 0:
                     _fail(nm, probe, ": replaced probe links to itself")
-                gx, gy = e.i * n + p % n + dx, e.j * n + p // n + dy
+                gx, gy = e_i * n + p % n + dx, e_j * n + p // n + dy
                 if gx < 0 or gy < 0 or gx >= columns_x or gy >= columns_y:
                     _fail(nm, probe, ": link (", dx, ", ", dy, ") points outside the grid")
             probes.append(ProbeRecord(z, state, dx, dy))
-        out = SectorData(e.i, e.j, bytes(b[:tex]), probes, n)
-        self._read_scales(index, out)
-        return out
+        return SectorData(e_i, e_j, bytes(b[:tex]), probes, n)
 
     def _read_scales(self, index, out):
         """Sector `index`'s block of PSCL (docs/bake-format.md, "PSCL"): N * N scales and their
@@ -634,6 +730,10 @@ class File:
         crc = crc32(block[:size - 4])
         if crc != stored:
             _fail(nm, where, ": are corrupt: CRC-32 %08x, stored %08x" % (crc, stored))
+        self._check_scales(where, out)
+
+    def _check_scales(self, where, out):
+        nm, h = self.name, self.header
         top = h.settings.irradiance_max
         for p, m in enumerate(out.scales):
             probe = "%s: probe %d" % (where, p)
@@ -799,7 +899,10 @@ class Sampler:
         self._cache[index] = s
         return s
 
-    def _column(self, gx, gy):
+    def _column(self, gx, gy, z):
+        """The sector of column (gx, gy) and the record of its layer that a point at height z
+        takes (probe_gi.h probeLayerCovers, as the renderer picks it); (None, None) where there
+        is no probe."""
         h = self.file.header
         n = h.settings.sector_probes
         if gx < 0 or gy < 0:
@@ -811,7 +914,17 @@ class Sampler:
         if index < 0:
             return None, None
         sec = self._sector(index)
-        return sec, sec.probes[(gy - sj * n) * n + (gx - si * n)]
+        p = (gy - sj * n) * n + (gx - si * n)
+        chosen = (None, None)
+        ph = h.settings.probe_height
+        for layer in [sec] + sec.layers:
+            rec = layer.probes[p]
+            if rec.state == PROBE_EMPTY:
+                continue
+            chosen = (layer, rec)
+            if f32(rec.z - ph) <= f32(z + f32(PROBE_LAYER_TOLERANCE)):
+                break
+        return chosen
 
     def sample(self, position, hour, normal):
         h = self.file.header
@@ -830,8 +943,8 @@ class Sampler:
         ph = h.settings.probe_height
         for k in range(4):
             gx, gy = gx0 + (k & 1), gy0 + (k >> 1)
-            sec, rec = self._column(gx, gy)
-            if sec is None or rec.state == PROBE_EMPTY:
+            sec, rec = self._column(gx, gy, p[2])
+            if sec is None:
                 continue
             wx = fx if k in (1, 3) else f32(1.0 - fx)
             wy = fy if k >= 2 else f32(1.0 - fy)

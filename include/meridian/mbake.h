@@ -67,6 +67,9 @@ inline constexpr uint32_t kEncodingScaledCube = 2; // E = M (q / 255)^3, M per p
 inline constexpr float kIrradianceMax = 2.0f;
 inline constexpr double kMaxAbsCoordinate = 1.0e7;   // metres: grid origins and map origins
 inline constexpr uint32_t kDefaultCacheSectors = 16; // Sampler: decoded sectors kept (LRU)
+inline constexpr uint32_t kMaxLayers = 8;            // probes per column (LAYR K)
+inline constexpr size_t kLayerHeaderBytes = 16;      // LAYR: K, S_L, B, table CRC
+inline constexpr size_t kLayerEntryBytes = 16;       // LAYR table: i, j, layers, first block
 
 // Section tags: four ASCII characters, stored as the u32 whose little-endian bytes spell them.
 constexpr uint32_t tag(const char (&s)[5]) {
@@ -80,6 +83,7 @@ inline constexpr uint32_t kTagData = tag("SDAT");    // the sector blocks
 inline constexpr uint32_t kTagWorldAo = tag("WAOM"); // world-AO height maps (blurred, top)
 inline constexpr uint32_t kTagRain = tag("RAIN");    // rain-occlusion height map
 inline constexpr uint32_t kTagScales = tag("PSCL");  // per-probe encoding scales, per sector
+inline constexpr uint32_t kTagLayers = tag("LAYR");  // height layers: further probes per column
 inline constexpr uint32_t kSectionRequired = 1u;     // flag: a reader must understand it
 
 inline std::string tagName(uint32_t t) {
@@ -159,6 +163,9 @@ struct Settings {
     uint32_t bounces = 1;
     uint32_t basis = 0;       // 0: the 4-direction basis of shaders/shared/basis.h
     std::vector<float> times; // T baked hours, sorted, distinct, in [0, 24)
+    // K: probes per column at most, on different walkable levels (docs/bake-format.md, "LAYR";
+    // stored in LAYR, which a bake with K = 1 does not have).
+    uint32_t layers = 1;
 };
 
 struct World {
@@ -200,6 +207,12 @@ struct SectorEntry {
     uint32_t bytes = 0, crc = 0;
 };
 
+// A sector's height layers in LAYR: extra layers 1..layers, blocks first..first + layers - 1.
+struct LayerEntry {
+    int32_t i = 0, j = 0;
+    uint32_t layers = 0, first = 0;
+};
+
 struct Header {
     uint32_t version = kVersion;
     uint64_t fileBytes = 0;
@@ -210,7 +223,9 @@ struct Header {
     Grid grid;
     std::vector<TimeLight> lights; // one per baked time
     std::vector<Section> sections;
-    std::vector<SectorEntry> sectors; // sorted by (j, i)
+    std::vector<SectorEntry> sectors;     // sorted by (j, i)
+    std::vector<LayerEntry> layerSectors; // LAYR's table, sorted by (j, i); empty without LAYR
+    uint64_t layerDataOffset = 0;         // where LAYR's first layer block is
 
     uint32_t timeCount() const { return uint32_t(settings.times.size()); }
     float sectorSize() const { return settings.spacing * float(settings.sectorProbes); }
@@ -224,6 +239,20 @@ struct Header {
     // One sector's block in PSCL: N * N f32 scales, then the CRC-32 of those bytes.
     size_t scaleBlockBytes() const {
         return size_t(settings.sectorProbes) * settings.sectorProbes * 4 + 4;
+    }
+    // One layer block in LAYR: a sector block (texture + records), N * N scales, a CRC-32.
+    size_t layerBlockBytes() const {
+        return sectorBytes() + size_t(settings.sectorProbes) * settings.sectorProbes * 4 + 4;
+    }
+    // Index into `layerSectors`, or -1 when sector (i, j) has no extra layer.
+    int findLayers(int32_t i, int32_t j) const {
+        auto less = [](const LayerEntry& e, std::pair<int32_t, int32_t> v) {
+            return e.j != v.second ? e.j < v.second : e.i < v.first;
+        };
+        auto it =
+            std::lower_bound(layerSectors.begin(), layerSectors.end(), std::make_pair(i, j), less);
+        if (it == layerSectors.end() || it->i != i || it->j != j) return -1;
+        return int(it - layerSectors.begin());
     }
     const Section* section(uint32_t t) const {
         for (const Section& s : sections)
@@ -252,6 +281,9 @@ struct SectorData {
     std::vector<uint8_t> texture;    // (3N) x (T N) RGBA8, docs/bake-format.md "SDAT"
     std::vector<ProbeRecord> probes; // N * N, probes[v * N + u]
     std::vector<float> scales;       // N * N: each probe's encoding scale M (PSCL), 0 when empty
+    // The extra height layers 1, 2, ... of this sector (LAYR), each laid out as layer 0 above;
+    // a column's layers are ordered from the highest probe down (docs/bake-format.md, "LAYR").
+    std::vector<SectorData> layers;
 };
 
 // A height map (WAOM, RAIN): texel (x, y) covers [origin + x * texel, origin + (x + 1) * texel)
@@ -451,6 +483,7 @@ inline void validateSettings(const Settings& s, const std::string& name) {
              num(s.encodingCurve), "); this reader reads range 2, curve 2");
     checkRange(name, "bounces", s.bounces, 1, 16);
     if (s.basis != 0) fail(name, "unknown basis ", num(s.basis));
+    checkRange(name, "layers per column", s.layers, 1, kMaxLayers);
     if (s.times.empty()) fail(name, "no baked times");
     if (s.times.size() > kMaxTimes)
         fail(name, num(uint64_t(s.times.size())), " baked times, at most ", num(kMaxTimes));
@@ -530,6 +563,7 @@ class File {
         source_->read(e.offset, bytes.data(), bytes.size());
         SectorData out = decodeSector(bytes.data(), bytes.size(), index);
         readScales(index, &out);
+        readLayers(&out);
         return out;
     }
     // Checks every sector's CRC without keeping them (memory: one sector at a time).
@@ -598,7 +632,12 @@ class File {
     void parseLights(const std::vector<uint8_t>& bytes, const Section& s);
     void parseSectorTable(const std::vector<uint8_t>& bytes, const Section& s);
     SectorData decodeSector(const uint8_t* data, size_t size, size_t index) const;
+    void decodeRecords(const uint8_t* data, size_t size, uint64_t at, const std::string& where,
+                       int layer, SectorData* out) const;
     void readScales(size_t index, SectorData* out) const;
+    void checkScales(const std::string& where, const SectorData& s) const;
+    void parseLayers(const Section& s);
+    void readLayers(SectorData* out) const;
 
     std::unique_ptr<Source> source_;
     Header header_;
@@ -680,7 +719,7 @@ inline void File::parse() {
                  num(s.offset), ", the file has ", num(h.fileBytes));
         const bool known = s.tag == kTagInfo || s.tag == kTagLights || s.tag == kTagSectors ||
                            s.tag == kTagData || s.tag == kTagWorldAo || s.tag == kTagRain ||
-                           s.tag == kTagScales;
+                           s.tag == kTagScales || s.tag == kTagLayers;
         if (!known && (s.flags & kSectionRequired))
             fail(nm, "section ", t, " is required but not understood by this reader");
         expected = (s.offset + s.bytes + 7) & ~uint64_t(7);
@@ -714,6 +753,102 @@ inline void File::parse() {
     if (scales->bytes != scaleBytes)
         fail(nm, "section PSCL has ", num(scales->bytes), " bytes, ", num(scaleBytes),
              " expected for ", num(uint64_t(h.sectors.size())), " sectors");
+    if (const Section* layers = h.section(kTagLayers)) parseLayers(*layers);
+}
+
+// LAYR's header and table (docs/bake-format.md, "LAYR"); the blocks are read with their sector.
+inline void File::parseLayers(const Section& s) {
+    using detail::fail;
+    using detail::num;
+    Header& h = header_;
+    const std::string what = name() + ": section LAYR";
+    if (s.crc != 0) fail(what, "has directory CRC ", num(s.crc), ", 0 expected (see its table)");
+    if (s.bytes < kLayerHeaderBytes) fail(what, "truncated: ", num(s.bytes), " bytes");
+    uint8_t head[kLayerHeaderBytes];
+    source_->read(s.offset, head, kLayerHeaderBytes);
+    detail::Bytes r(head, kLayerHeaderBytes, what, s.offset);
+    h.settings.layers = r.u32("layers per column");
+    const uint32_t count = r.u32("sectors with layers");
+    const uint32_t blocks = r.u32("layer blocks");
+    const uint32_t tableCrc = r.u32("table CRC");
+    detail::checkRange(what, "layers per column", h.settings.layers, 2, kMaxLayers);
+    if (count > h.sectors.size())
+        fail(what, num(count), " sectors with layers, the file stores ",
+             num(uint64_t(h.sectors.size())));
+    const uint64_t tableBytes = uint64_t(count) * kLayerEntryBytes;
+    const uint64_t expected =
+        kLayerHeaderBytes + tableBytes + uint64_t(blocks) * h.layerBlockBytes();
+    if (blocks > uint64_t(count) * (kMaxLayers - 1) || s.bytes != expected)
+        fail(what, "has ", num(s.bytes), " bytes, ", num(expected), " expected for ", num(count),
+             " sectors and ", num(blocks), " layer blocks");
+    std::vector<uint8_t> table(static_cast<size_t>(tableBytes));
+    source_->read(s.offset + kLayerHeaderBytes, table.data(), table.size());
+    const uint32_t crc = crc32(table.data(), table.size());
+    if (crc != tableCrc) {
+        char b[96];
+        std::snprintf(b, sizeof b, "table is corrupt: CRC-32 %08x, stored %08x", crc, tableCrc);
+        fail(what, b);
+    }
+    detail::Bytes t(table.data(), table.size(), what, s.offset + kLayerHeaderBytes);
+    h.layerSectors.resize(count);
+    uint32_t next = 0;
+    for (uint32_t k = 0; k < count; ++k) {
+        LayerEntry& e = h.layerSectors[k];
+        e.i = t.i32("sector index");
+        e.j = t.i32("sector index");
+        e.layers = t.u32("sector layers");
+        e.first = t.u32("first block");
+        const std::string where = "sector (" + num(e.i) + ", " + num(e.j) + ")";
+        if (h.findSector(e.i, e.j) < 0) fail(what, where, " has layers but is not stored");
+        if (k > 0) {
+            const LayerEntry& p = h.layerSectors[k - 1];
+            if (!(p.j < e.j || (p.j == e.j && p.i < e.i)))
+                fail(what, "table is not sorted by (j, i) at ", where);
+        }
+        if (e.layers < 1 || e.layers >= h.settings.layers)
+            fail(what, where, ": ", num(e.layers), " extra layers, 1..", num(h.settings.layers - 1),
+                 " expected");
+        if (e.first != next)
+            fail(what, where, ": first block ", num(e.first), ", ", num(next), " expected");
+        next += e.layers;
+    }
+    if (next != blocks)
+        fail(what, "the table names ", num(next), " layer blocks, the header ", num(blocks));
+    h.layerDataOffset = s.offset + kLayerHeaderBytes + tableBytes;
+}
+
+// The extra layers of sector `out` (LAYR blocks), each CRC-checked and validated like layer 0.
+inline void File::readLayers(SectorData* out) const {
+    using detail::num;
+    const Header& h = header_;
+    const int k = h.findLayers(out->i, out->j);
+    if (k < 0) return;
+    const LayerEntry& e = h.layerSectors[size_t(k)];
+    const size_t bytes = h.layerBlockBytes();
+    const size_t n2 = size_t(h.settings.sectorProbes) * h.settings.sectorProbes;
+    std::vector<uint8_t> block(bytes);
+    out->layers.resize(e.layers);
+    for (uint32_t l = 0; l < e.layers; ++l) {
+        const uint64_t at = h.layerDataOffset + uint64_t(e.first + l) * bytes;
+        source_->read(at, block.data(), bytes);
+        const std::string where = "sector (" + num(e.i) + ", " + num(e.j) + ") layer " + num(l + 1);
+        uint32_t stored = 0;
+        for (int b = 0; b < 4; ++b) stored |= uint32_t(block[bytes - 4 + size_t(b)]) << (8 * b);
+        const uint32_t crc = crc32(block.data(), bytes - 4);
+        if (crc != stored) {
+            char b[96];
+            std::snprintf(b, sizeof b, ": is corrupt: CRC-32 %08x, stored %08x", crc, stored);
+            detail::fail(name(), where, b);
+        }
+        SectorData& layer = out->layers[l];
+        layer.i = e.i;
+        layer.j = e.j;
+        decodeRecords(block.data(), h.sectorBytes(), at, where, int(l + 1), &layer);
+        detail::Bytes r(block.data() + h.sectorBytes(), n2 * 4, name(), at + h.sectorBytes());
+        layer.scales.resize(n2);
+        for (float& m : layer.scales) m = r.f32("probe scale");
+        checkScales(where + " scales", layer);
+    }
 }
 
 inline void File::parseInfo(const std::vector<uint8_t>& bytes, const Section& s) {
@@ -831,11 +966,9 @@ inline void File::parseSectorTable(const std::vector<uint8_t>& bytes, const Sect
 
 inline SectorData File::decodeSector(const uint8_t* data, size_t size, size_t index) const {
     using detail::fail;
-    using detail::num;
     const std::string& nm = name();
-    const Header& h = header_;
-    const SectorEntry& e = h.sectors[index];
-    const std::string where = "sector (" + num(e.i) + ", " + num(e.j) + ")";
+    const SectorEntry& e = header_.sectors[index];
+    const std::string where = "sector (" + detail::num(e.i) + ", " + detail::num(e.j) + ")";
     if (size != e.bytes) fail(nm, where, ": truncated");
     uint32_t crc = crc32(data, size);
     if (crc != e.crc) {
@@ -843,17 +976,29 @@ inline SectorData File::decodeSector(const uint8_t* data, size_t size, size_t in
         std::snprintf(b, sizeof b, ": is corrupt: CRC-32 %08x, the table says %08x", crc, e.crc);
         fail(nm, where, b);
     }
-    const uint32_t n = h.settings.sectorProbes;
-    const size_t texBytes = h.sectorTextureBytes();
     SectorData out;
     out.i = e.i;
     out.j = e.j;
-    out.texture.assign(data, data + texBytes);
-    out.probes.resize(size_t(n) * n);
-    detail::Bytes r(data + texBytes, size - texBytes, nm, e.offset + texBytes);
+    decodeRecords(data, size, e.offset, where, 0, &out);
+    return out;
+}
+
+// The texture and the probe records of one sector block (layer 0 in SDAT, or a LAYR block at
+// `layer` > 0, whose probes are never replaced); out->i, j are set.
+inline void File::decodeRecords(const uint8_t* data, size_t size, uint64_t at,
+                                const std::string& where, int layer, SectorData* out) const {
+    using detail::fail;
+    using detail::num;
+    const std::string& nm = name();
+    const Header& h = header_;
+    const uint32_t n = h.settings.sectorProbes;
+    const size_t texBytes = h.sectorTextureBytes();
+    out->texture.assign(data, data + texBytes);
+    out->probes.resize(size_t(n) * n);
+    detail::Bytes r(data + texBytes, size - texBytes, nm, at + texBytes);
     const int64_t columnsX = int64_t(h.grid.sectorsX) * n, columnsY = int64_t(h.grid.sectorsY) * n;
-    for (size_t p = 0; p < out.probes.size(); ++p) {
-        ProbeRecord& rec = out.probes[p];
+    for (size_t p = 0; p < out->probes.size(); ++p) {
+        ProbeRecord& rec = out->probes[p];
         rec.z = r.f32("probe height");
         uint8_t state = r.u8("probe state");
         rec.linkDx = int8_t(r.u8("probe link"));
@@ -863,6 +1008,8 @@ inline SectorData File::decodeSector(const uint8_t* data, size_t size, size_t in
         if (state > uint8_t(ProbeState::Replaced))
             fail(nm, probe, ": unknown state ", num(int(state)));
         rec.state = ProbeState(state);
+        if (layer > 0 && rec.state == ProbeState::Replaced)
+            fail(nm, probe, ": a probe of an extra layer is never replaced");
         if (reserved != 0) fail(nm, probe, ": reserved byte is ", num(int(reserved)), ", not 0");
         if (!std::isfinite(rec.z) || std::fabs(rec.z) > kMaxAbsCoordinate)
             fail(nm, probe, ": height ", num(rec.z), " is out of range");
@@ -873,14 +1020,13 @@ inline SectorData File::decodeSector(const uint8_t* data, size_t size, size_t in
         if (rec.state == ProbeState::Replaced) {
             if (rec.linkDx == 0 && rec.linkDy == 0)
                 fail(nm, probe, ": replaced probe links to itself");
-            const int64_t gx = int64_t(e.i) * n + int64_t(p % n) + rec.linkDx;
-            const int64_t gy = int64_t(e.j) * n + int64_t(p / n) + rec.linkDy;
+            const int64_t gx = int64_t(out->i) * n + int64_t(p % n) + rec.linkDx;
+            const int64_t gy = int64_t(out->j) * n + int64_t(p / n) + rec.linkDy;
             if (gx < 0 || gy < 0 || gx >= columnsX || gy >= columnsY)
                 fail(nm, probe, ": link (", num(int(rec.linkDx)), ", ", num(int(rec.linkDy)),
                      ") points outside the grid");
         }
     }
-    return out;
 }
 
 // Sector `index`'s block of PSCL: N * N scales and their CRC (docs/bake-format.md, "PSCL"). A
@@ -907,14 +1053,21 @@ inline void File::readScales(size_t index, SectorData* out) const {
         std::snprintf(b, sizeof b, ": are corrupt: CRC-32 %08x, stored %08x", crc, stored);
         fail(nm, where, b);
     }
-    for (size_t p = 0; p < out->scales.size(); ++p) {
-        const float m = out->scales[p];
+    checkScales(where, *out);
+}
+
+// A scale is finite, in [0, irradianceMax], and 0 for an empty probe.
+inline void File::checkScales(const std::string& where, const SectorData& s) const {
+    using detail::num;
+    const Header& h = header_;
+    for (size_t p = 0; p < s.scales.size(); ++p) {
+        const float m = s.scales[p];
         const std::string probe = where + ": probe " + num(uint64_t(p));
         if (!(m >= 0.0f && m <= h.settings.irradianceMax))
-            fail(nm, probe, ": scale ", num(m), " is outside [0, ", num(h.settings.irradianceMax),
-                 "]");
-        if (out->probes[p].state == ProbeState::Empty && m != 0.0f)
-            fail(nm, probe, ": an empty probe has scale 0");
+            detail::fail(name(), probe, ": scale ", num(m), " is outside [0, ",
+                         num(h.settings.irradianceMax), "]");
+        if (s.probes[p].state == ProbeState::Empty && m != 0.0f)
+            detail::fail(name(), probe, ": an empty probe has scale 0");
     }
 }
 
@@ -997,8 +1150,8 @@ class Sampler {
         for (int k = 0; k < 4; ++k) {
             const int gx = gx0 + (k & 1), gy = gy0 + (k >> 1);
             const ProbeRecord* rec = nullptr;
-            const SectorData* sec = column(gx, gy, &rec);
-            if (!sec || rec->state == ProbeState::Empty) continue;
+            const SectorData* sec = column(gx, gy, position[2], &rec);
+            if (!sec) continue;
             const float w =
                 shared::probeBilinearWeight(k, f) *
                 shared::probeHeightWeight(position[2], rec->z, h.settings.probeHeight,
@@ -1038,8 +1191,10 @@ class Sampler {
     static shared::vec4 unorm(const uint8_t* q) {
         return shared::vec4(q[0] / 255.0f, q[1] / 255.0f, q[2] / 255.0f, q[3] / 255.0f);
     }
-    // The sector holding grid column (gx, gy) and its record; nullptr outside or not stored.
-    const SectorData* column(int gx, int gy, const ProbeRecord** rec) const {
+    // The layer of grid column (gx, gy) that a point at height z takes (shaders/shared/probe_gi.h
+    // probeLayerCovers, as the renderer picks it) and its record; nullptr outside the grid, not
+    // stored, or without a probe in that column.
+    const SectorData* column(int gx, int gy, float z, const ProbeRecord** rec) const {
         const Header& h = file_.header();
         const int n = int(h.settings.sectorProbes);
         if (gx < 0 || gy < 0) return nullptr;
@@ -1048,8 +1203,16 @@ class Sampler {
         const int index = h.findSector(si, sj);
         if (index < 0) return nullptr;
         const SectorData& sector = cached(index);
-        *rec = &sector.probes[size_t((gy - sj * n) * n + (gx - si * n))];
-        return &sector;
+        const size_t p = size_t((gy - sj * n) * n + (gx - si * n));
+        const SectorData* chosen = nullptr;
+        for (size_t l = 0; l <= sector.layers.size(); ++l) {
+            const SectorData& layer = l == 0 ? sector : sector.layers[l - 1];
+            if (layer.probes[p].state == ProbeState::Empty) continue;
+            chosen = &layer;
+            *rec = &layer.probes[p];
+            if (shared::probeLayerCovers(z, layer.probes[p].z, h.settings.probeHeight)) break;
+        }
+        return chosen;
     }
     // Sector `index`, decoded; the least recently used entry makes room when the cache is full.
     // The reference stays valid until the next call (sample() uses it before that).

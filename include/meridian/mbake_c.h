@@ -90,6 +90,7 @@ typedef struct mbake_file_info {
     float times[MBAKE_MAX_TIMES];  /* baked hours, time_count of them */
     uint32_t sector_count;         /* stored sectors */
     uint32_t sector_texture_bytes; /* 3N * T N * 4: one sector's RGBA8 texture */
+    uint32_t layers; /* K: height layers, probes per column at most (LAYR; 1 without) */
 } mbake_file_info;
 
 /* The main light of one baked time (LITE). */
@@ -113,7 +114,8 @@ typedef struct mbake_probe {
     float z;       /* world height, 0 when empty */
     uint8_t state; /* MBAKE_PROBE_* */
     int8_t link_dx, link_dy;
-    float scale;   /* encoding scale M (PSCL): a texel byte q decodes to M (q / 255)^3; 0 when empty */
+    float
+        scale; /* encoding scale M (PSCL): a texel byte q decodes to M (q / 255)^3; 0 when empty */
 } mbake_probe;
 
 /* Interpolation settings (mbake::SampleSettings; the renderer's defaults). */
@@ -156,6 +158,13 @@ MBAKE_API int32_t mbake_find_sector(mbake_file* file, int32_t i, int32_t j);
  * (probes[v * N + u]). Either buffer may be NULL; a non-NULL one must have the size given. */
 MBAKE_API int mbake_read_sector(mbake_file* file, uint32_t index, uint8_t* texture,
                                 size_t texture_bytes, mbake_probe* probes, size_t probe_count);
+/* Height layers (docs/bake-format.md, "LAYR"): the extra layers sector `index` stores (0 .. K - 1;
+ * -1 on failure), and layer `layer` of it (0 is mbake_read_sector's; 1 .. that count the extra
+ * ones, laid out as layer 0), with the buffers as mbake_read_sector's. */
+MBAKE_API int32_t mbake_sector_layers(mbake_file* file, uint32_t index);
+MBAKE_API int mbake_read_sector_layer(mbake_file* file, uint32_t index, uint32_t layer,
+                                      uint8_t* texture, size_t texture_bytes, mbake_probe* probes,
+                                      size_t probe_count);
 
 MBAKE_API void mbake_default_sample_settings(mbake_sample_settings* out);
 /* Replaces the interpolation settings (and empties the sector cache). */

@@ -7,6 +7,11 @@
 //  1. The 4 probe columns around p.xy (column centres at origin + (g + 0.5) * spacing) get bilinear
 //     weights b_k. Each column's probe is looked up in its sector's slot (toroidal, as the streamer
 //     places it); a probe counts only if its sector is resident and the probe is not empty (v_k).
+//     A column may hold up to K probes on different walkable levels (height layers, ordered from
+//     the highest down; docs/bake-format.md, "LAYR"): the pixel takes the highest layer whose
+//     ground (probe z - probeHeight) lies at most kProbeLayerTolerance above it, or the lowest
+//     layer when it is below all of them (probeLayerCovers) — the arcade floor under a gallery,
+//     the gallery's own floor on it. One layer per column, so K = 1 is the 2.5D evaluation.
 //  2. Height weight h_k: 1 while the pixel is within heightFadeStart of the ground the probe stands
 //     on (probe z - probeHeight), falling linearly to 0 at heightFadeEnd (a roof pixel gets
 //     nothing from a street probe 8 m below it).
@@ -47,7 +52,7 @@ struct ProbeGiConstants {
                   // z, w: height fade start, end (m)
     vec4 fade;    // x, y: distance fade start, end (m, XY from the camera); z: confidence scale;
                   // w: 1 when probe GI is on, 0 when off (then the neutral colour alone)
-    vec4 camera;  // xyz: camera position (m)
+    vec4 camera;  // xyz: camera position (m); w: height layers K in the atlas (1..8)
     vec4 neutral; // rgb: the normalized irradiance used where no probe applies
     vec4 light;   // rgb: main-light colour * intensity (de-normalization)
     ivec4 slotTag[25]; // per slot: xy sector (i, j) it stands for, z state (kSlot*), w unused
@@ -85,6 +90,28 @@ SHARED_FN ivec2 probeAtlasTexel(int slot, int u, int v, int channel, int time, i
 }
 SHARED_FN ivec2 probeInfoTexel(int slot, int u, int v, int n) {
     return ivec2((slot % kProbeWindowSide) * n + u, (slot / kProbeWindowSide) * n + v);
+}
+
+// Height layers: layer l of both atlases lies below layer l - 1, each 5 sector rows tall (the
+// irradiance atlas 5 T N texels per layer, the info atlas 5 N), so layer 0 is the 2.5D atlas.
+SHARED_CONST int kMaxProbeLayers = 8;
+SHARED_FN ivec2 probeAtlasLayerTexel(int slot, int layer, int u, int v, int channel, int time,
+                                     int n, int times) {
+    return probeAtlasTexel(slot, u, v, channel, time, n, times) +
+           ivec2(0, layer * kProbeWindowSide * times * n);
+}
+SHARED_FN ivec2 probeInfoLayerTexel(int slot, int layer, int u, int v, int n) {
+    return probeInfoTexel(slot, u, v, n) + ivec2(0, layer * kProbeWindowSide * n);
+}
+
+// Step 1, layers: whether a pixel at pixelZ takes a column's layer whose probe stands at probeZ
+// (its ground probeZ - probeHeight at most this far above the pixel). Layers are tried from the
+// highest down; the first that covers the pixel is taken, else the lowest. The tolerance is below
+// a floor slab's thickness (the gallery's underside belongs to the arcade below it) and above the
+// 0.1 m of rounding between a ray's hit and a G-buffer position on the same floor.
+SHARED_CONST float kProbeLayerTolerance = 0.15;
+SHARED_FN bool probeLayerCovers(float pixelZ, float probeZ, float probeHeight) {
+    return probeZ - probeHeight <= pixelZ + kProbeLayerTolerance;
 }
 
 // Continuous column coordinate of p.xy: column g has its centre at origin + (g + 0.5) * spacing.
@@ -154,6 +181,8 @@ SHARED_FN vec4 probeGiIrradiance(SharedTexture2D atlas, SharedTexture2D info, Pr
     if (c.fade.w < 0.5) return vec4(neutral, 0.0);
     int nProbes = c.sizes.x;
     int times = c.sizes.y;
+    int layers = int(c.camera.w + 0.5);
+    layers = layers < 1 ? 1 : (layers > kMaxProbeLayers ? kMaxProbeLayers : layers);
     vec2 g = probeGridCoord(vec2(p), vec2(c.grid), c.grid.z);
     ivec2 g0 = ivec2(floor(g));
     vec2 f = g - vec2(g0);
@@ -170,24 +199,39 @@ SHARED_FN vec4 probeGiIrradiance(SharedTexture2D atlas, SharedTexture2D info, Pr
         if (tag.z != kSlotLoaded || tag.x != sector.x || tag.y != sector.y) continue;
         int u = col.x - sector.x * nProbes;
         int v = col.y - sector.y * nProbes;
-        vec4 inf = sharedFetch(info, probeInfoTexel(slot, u, v, nProbes));
-        if (inf.y < 0.5) continue;
+        // The column's layer for this pixel's height (layer 0 alone when K = 1).
+        int layer = -1;
+        vec4 inf = vec4(0.0);
+        for (int l = 0; l < layers; ++l) {
+            vec4 il = sharedFetch(info, probeInfoLayerTexel(slot, l, u, v, nProbes));
+            if (il.y < 0.5) continue;
+            layer = l;
+            inf = il;
+            if (probeLayerCovers(p.z, il.x, c.blend.y)) break;
+        }
+        if (layer < 0) continue;
         // Step 2.
         float w = probeBilinearWeight(k, f) *
                   probeHeightWeight(p.z, inf.x, c.blend.y, c.blend.z, c.blend.w);
         if (w <= 0.0) continue;
         // Step 3: per colour channel, the 4 basis values at the two times around the hour.
         vec4 r = probeBlendChannel(
-            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 0, c.sizes.z, nProbes, times)),
-            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 0, c.sizes.w, nProbes, times)),
+            sharedFetch(atlas,
+                        probeAtlasLayerTexel(slot, layer, u, v, 0, c.sizes.z, nProbes, times)),
+            sharedFetch(atlas,
+                        probeAtlasLayerTexel(slot, layer, u, v, 0, c.sizes.w, nProbes, times)),
             c.blend.x, inf.z);
         vec4 gch = probeBlendChannel(
-            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 1, c.sizes.z, nProbes, times)),
-            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 1, c.sizes.w, nProbes, times)),
+            sharedFetch(atlas,
+                        probeAtlasLayerTexel(slot, layer, u, v, 1, c.sizes.z, nProbes, times)),
+            sharedFetch(atlas,
+                        probeAtlasLayerTexel(slot, layer, u, v, 1, c.sizes.w, nProbes, times)),
             c.blend.x, inf.z);
         vec4 b = probeBlendChannel(
-            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 2, c.sizes.z, nProbes, times)),
-            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 2, c.sizes.w, nProbes, times)),
+            sharedFetch(atlas,
+                        probeAtlasLayerTexel(slot, layer, u, v, 2, c.sizes.z, nProbes, times)),
+            sharedFetch(atlas,
+                        probeAtlasLayerTexel(slot, layer, u, v, 2, c.sizes.w, nProbes, times)),
             c.blend.x, inf.z);
         sumR += w * r;
         sumG += w * gch;

@@ -66,7 +66,7 @@ struct BakeOptions {
     bool quiet = false;
     // Which options were given (CLI11 fills these after parsing).
     bool haveLat = false, haveLon = false, haveTz = false, haveScene = false, haveSize = false,
-         haveSeed = false;
+         haveSeed = false, haveLayers = false;
 };
 
 std::vector<float> parseList(const std::string& text, const char* option) {
@@ -447,6 +447,12 @@ int runBake(BakeOptions& o) {
     checkOutputFile(o.stats, "--stats");
     probes::BakeSettings& s = o.settings;
     s.placement = o.placement == "grid" ? probes::Placement::Grid : probes::Placement::Navmesh;
+    // Height layers stand on the navmesh's levels; grid placement keeps one probe per column.
+    if (s.placement == probes::Placement::Grid) {
+        if (o.haveLayers && s.layers > 1)
+            throw CLI::ValidationError("--layers", "K > 1 only goes with --placement navmesh");
+        s.layers = 1;
+    }
     const std::vector<probes::BakedLight> lights = parseTimesAndLights(o, s);
     try {
         probes::validateSettings(s, "bake");
@@ -496,6 +502,7 @@ MERIDIAN_COMMAND(
     bake, "Bake the irradiance probes of a world into a .mbake file", [](CLI::App& cmd) {
         auto o = std::make_shared<BakeOptions>();
         probes::BakeSettings& s = o->settings;
+        s.layers = bake::kDefaultLayers;
         auto* scene =
             cmd.add_option("--scene", o->spec.scene, "town (built in) or a .gltf/.glb file")
                 ->capture_default_str();
@@ -514,6 +521,12 @@ MERIDIAN_COMMAND(
         cmd.add_option("--sector-probes", s.sectorProbes, "Probes per sector side")
             ->capture_default_str()
             ->check(CLI::Range(1, 64));
+        auto* layers =
+            cmd.add_option("--layers", s.layers,
+                           "Height layers: probes per column at most, on different walkable levels "
+                           "(navmesh placement; 1 = one per column)")
+                ->capture_default_str()
+                ->check(CLI::Range(1u, mbake::kMaxLayers));
         cmd.add_option("--times", o->times, "Baked hours, comma separated (default 0,3,...,21)");
         cmd.add_option("--probe-height", s.probeHeight, "Metres above the surface")
             ->capture_default_str()
@@ -568,7 +581,8 @@ MERIDIAN_COMMAND(
                        "X,Y,Z where people walk (repeatable): navmesh placement keeps the regions "
                        "that hold these points instead of the glTF's spawn nodes or the default")
             ->take_all();
-        return [o, scene, size, seed, lat, lon, tz] {
+        return [o, scene, size, seed, lat, lon, tz, layers] {
+            o->haveLayers = layers->count() > 0;
             o->haveScene = scene->count() > 0;
             o->haveSize = size->count() > 0;
             o->haveSeed = seed->count() > 0;

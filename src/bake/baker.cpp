@@ -475,6 +475,53 @@ std::vector<Sector> packSectors(const std::vector<PlacedProbe>& probes,
     return sectors;
 }
 
+// Height layers (docs/baker.md, "Height layers"): writes the uncollided probes of `extra` (layers
+// 1.. of their columns, by (gy, gx, layer)) into the sectors' layers, numbering each column's
+// layers 1, 2, ... from the highest down (a collided one is left out: a replacement from another
+// level's neighbour would light it wrongly). Sectors not stored yet are added; layers left empty
+// at the end of a sector are dropped. Returns the probes written.
+uint64_t addLayerProbes(std::vector<Sector>& sectors, const std::vector<PlacedProbe>& extra,
+                        const ProbeResults& res, const BakeSettings& settings) {
+    const int n = int(settings.sectorProbes);
+    const size_t times = settings.times.size();
+    uint64_t written = 0;
+    for (size_t i = 0; i < extra.size(); ++i) {
+        if (res.collided[i]) continue;
+        const ivec2 c = extra[i].column, s = sectorOfColumn(c, n);
+        auto it = std::lower_bound(sectors.begin(), sectors.end(), s,
+                                   [](const Sector& a, ivec2 b) { return sectorLess(a.index, b); });
+        if (it == sectors.end() || it->index != s)
+            it = sectors.insert(it, emptySector(s, settings));
+        const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
+        const size_t p = size_t(v) * size_t(n) + u;
+        // The column's next free layer (its layers above are written first: extra is sorted).
+        size_t l = 0;
+        while (l < it->layers.size() && it->layers[l].probes[p].state != ProbeState::Empty) ++l;
+        if (l == it->layers.size()) it->layers.push_back(emptySector(s, settings));
+        Sector& layer = it->layers[l];
+        layer.probes[p] = ProbeInfo{extra[i].position.z, ProbeState::Baked, 0, 0};
+        encodeProbe(layer, uint32_t(n), u, v, &res.irradiance[i * times], times);
+        ++written;
+    }
+    for (Sector& sec : sectors)
+        while (!sec.layers.empty() &&
+               std::all_of(sec.layers.back().probes.begin(), sec.layers.back().probes.end(),
+                           [](const ProbeInfo& p) { return p.state == ProbeState::Empty; }))
+            sec.layers.pop_back();
+    return written;
+}
+
+// The extra-layer probes a bake computes: those of the selected columns (a shard's sectors).
+std::vector<PlacedProbe> selectLayers(const std::vector<PlacedProbe>& extra, const Selection& sel,
+                                      const ColumnIndex& columns) {
+    std::vector<PlacedProbe> out;
+    for (const PlacedProbe& p : extra) {
+        const int32_t i = columns.at(p.column);
+        if (i >= 0 && sel.slot[size_t(i)] >= 0) out.push_back(p);
+    }
+    return out;
+}
+
 std::vector<ProbeFloat> floatResults(const std::vector<PlacedProbe>& probes,
                                      const std::vector<ProbeInfo>& info, const ProbeResults& res,
                                      size_t times) {
@@ -511,8 +558,10 @@ vec3 bakeLightDirection(const BakeScene& scene, double hour) {
 
 nlohmann::json BakeStats::toJson() const {
     nlohmann::json j;
-    j["probes"] = {{"grid", gridProbes},   {"navmesh", navmeshProbes}, {"placed", probes},
-                   {"collided", collided}, {"replaced", replaced},     {"unresolved", unresolved}};
+    j["probes"] = {{"grid", gridProbes},    {"navmesh", navmeshProbes},
+                   {"placed", probes},      {"collided", collided},
+                   {"replaced", replaced},  {"unresolved", unresolved},
+                   {"layers", layerProbes}, {"layers_collided", layerCollided}};
     j["sectors"] = sectors;
     j["bytes"] = bytes;
     j["seconds"] = {{"placement", placement},   {"capture", capture},
@@ -564,6 +613,13 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
         const std::vector<ProbeInfo> info =
             replaceCollided(placed.probes, sel, collided, columns, times, res, stats);
         bake.sectors = packSectors(sel.probes, info, res, settings);
+        if (!placed.layers.empty()) {
+            const std::vector<PlacedProbe> extra = selectLayers(placed.layers, sel, columns);
+            const ProbeResults layerRes =
+                bakeProbes(scene, settings, extra, run.bounces, stats, run.quiet);
+            stats.layerProbes = addLayerProbes(bake.sectors, extra, layerRes, settings);
+            stats.layerCollided = extra.size() - stats.layerProbes;
+        }
         stats.sectors = bake.sectors.size();
         if (run.keepFloat) result.irradiance = floatResults(sel.probes, info, res, times);
         if (run.shard) {
@@ -772,6 +828,18 @@ void writeRegion(Bake& bake, const UpdateView& view, const PlacementResult& plac
     }
 }
 
+// The height layers of the region's columns, cleared before an update writes them anew.
+void clearRegionLayers(Bake& bake, const UpdateView& view) {
+    const uint32_t n = bake.settings.sectorProbes;
+    for (Sector& sec : bake.sectors)
+        for (Sector& layer : sec.layers)
+            for (uint32_t v = 0; v < n; ++v)
+                for (uint32_t u = 0; u < n; ++u)
+                    if (view.inRegion(
+                            {sec.index.x * int(n) + int(u), sec.index.y * int(n) + int(v)}))
+                        clearProbe(layer, bake.settings, u, v);
+}
+
 } // namespace
 
 BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
@@ -803,6 +871,13 @@ BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
         const UpdateView view(bake, region, placed, res);
         const UpdatedProbes up = replaceInRegion(view, placed, res, settings.times.size(), stats);
         writeRegion(bake, view, placed, up);
+        if (settings.layers > 1) {
+            clearRegionLayers(bake, view);
+            const ProbeResults layerRes =
+                bakeProbes(scene, settings, placed.layers, bounces, stats, run.quiet);
+            stats.layerProbes = addLayerProbes(bake.sectors, placed.layers, layerRes, settings);
+            stats.layerCollided = placed.layers.size() - stats.layerProbes;
+        }
         stats.sectors = bake.sectors.size();
         stats.pack = secondsSince(t0);
     });

@@ -58,6 +58,10 @@ struct Region {
     vec2 max{0.0f};
 };
 
+// `meridian bake`'s default height layers per column (docs/baker.md, "Height layers": chosen by
+// measurement on the courtyard and the town). Library callers' settings default to 1 layer.
+inline constexpr uint32_t kDefaultLayers = 2;
+
 // Default number of light bounces (docs/baker.md, "Bounces": chosen by measurement).
 inline constexpr uint32_t kDefaultBounces = 3;
 inline constexpr uint32_t kMaxBounces = 16;
@@ -92,6 +96,8 @@ struct BakeStats {
     uint64_t collided = 0;      // placed probes found inside geometry
     uint64_t replaced = 0;      // collided probes given a neighbour's data
     uint64_t unresolved = 0;    // collided probes with no neighbour within 2 columns (left Empty)
+    uint64_t layerProbes = 0;   // probes of height layers 1.. written (--layers K > 1)
+    uint64_t layerCollided = 0; // height-layer probes found inside geometry (left out)
     uint64_t sectors = 0;
     uint64_t bytes = 0; // size of the bake file
     uint64_t raysPlacement = 0, raysCapture = 0, raysShadow = 0;

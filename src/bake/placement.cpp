@@ -17,8 +17,11 @@ using scene::RayScene;
 
 namespace {
 
-// Surfaces followed per column (roof, balcony, arcade, street, ...).
-constexpr int kMaxLayers = 8;
+// Surfaces followed per column and probe layer (roof, balcony, arcade, street, ...): 8 for one
+// layer, as before height layers, 8 more per further layer.
+constexpr int kSurfacesPerLayer = 8;
+// Probes per column at most (mbake.h kMaxLayers).
+constexpr int kMaxLayers = int(mbake::kMaxLayers);
 // A surface counts as standable when its normal is within ~72° of straight up.
 constexpr float kMinUpNormal = 0.3f;
 // Vertical half-size of the navmesh search box around a surface point (Recast polygons lie
@@ -78,8 +81,8 @@ void collectColumns(const SectorGrid& grid, const BakeSettings& settings, const 
 }
 
 struct ColumnResult {
-    uint8_t grid = 0, chosen = 0;
-    vec3 position{0.0f};
+    uint8_t grid = 0, chosen = 0; // chosen: probes placed in the column (its height layers)
+    vec3 position[kMaxLayers]{};  // from the highest down
 };
 
 // What every column's downward walk needs.
@@ -88,6 +91,7 @@ struct ColumnTrace {
     const BakeSettings& settings;
     const SectorGrid& grid;
     bool navmesh = false;
+    int layers = 1;     // probes per column at most (settings.layers)
     float top = 0.0f;   // rays start here, above everything
     float reach = 0.0f; // and go at most this far
 };
@@ -123,7 +127,7 @@ uint64_t traceBlock(const ColumnTrace& c, const std::vector<ivec2>& columns, siz
         active[i] = true;
         done[i] = false;
     }
-    for (int layer = 0; layer < kMaxLayers; ++layer) {
+    for (int surface = 0; surface < kSurfacesPerLayer * c.layers; ++surface) {
         // Gather the still-active lanes into one packet.
         int lanes[16], m = 0;
         vec3 o[16], d[16];
@@ -150,20 +154,22 @@ uint64_t traceBlock(const ColumnTrace& c, const std::vector<ivec2>& columns, siz
             const bool standable = standableHit(*c.scene.world, rays, h);
             const float headroom = ceiling[i] - p.z;
             const float lift = std::min(c.settings.probeHeight, 0.5f * headroom);
-            if (layer == 0) {
+            if (surface == 0) {
                 // Grid placement: the highest surface of the column, whatever it is.
                 res.grid = 1;
                 if (!c.navmesh) {
                     res.chosen = 1;
-                    res.position = vec3(p.x, p.y, p.z + c.settings.probeHeight);
+                    res.position[0] = vec3(p.x, p.y, p.z + c.settings.probeHeight);
                     done[i] = true;
                 }
             }
+            // Navmesh: the highest reachable surface, then (height layers) each further one
+            // below it with kLayerHeadroom under the surface above it.
             if (c.navmesh && !done[i] && standable &&
+                (res.chosen == 0 || headroom >= kLayerHeadroom) &&
                 c.scene.navmesh->isReachable(p + vec3(0.0f, 0.0f, 0.1f), 0.5f * sp, kNavSearchZ)) {
-                res.chosen = 1;
-                res.position = vec3(p.x, p.y, p.z + lift);
-                done[i] = true;
+                res.position[res.chosen++] = vec3(p.x, p.y, p.z + lift);
+                done[i] = res.chosen >= c.layers;
             }
             if (done[i]) {
                 active[i] = false;
@@ -191,8 +197,14 @@ PlacementResult placeProbes(const BakeScene& scene, const BakeSettings& settings
     std::vector<ColumnResult> results(columns.size());
     std::atomic<uint64_t> rayCount{0};
     if (!bounds.valid() || columns.empty()) return {};
-    const ColumnTrace trace{
-        scene, settings, grid, navmesh, bounds.max.z + 1.0f, bounds.max.z - bounds.min.z + 2.0f};
+    const ColumnTrace trace{scene,
+                            settings,
+                            grid,
+                            navmesh,
+                            navmesh ? int(std::clamp(settings.layers, 1u, uint32_t(kMaxLayers)))
+                                    : 1,
+                            bounds.max.z + 1.0f,
+                            bounds.max.z - bounds.min.z + 2.0f};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, (columns.size() + 15) / 16),
                       [&](const tbb::blocked_range<size_t>& r) {
                           uint64_t localRays = 0;
@@ -211,7 +223,9 @@ PlacementResult placeProbes(const BakeScene& scene, const BakeSettings& settings
         if (!keep[i]) continue;
         out.gridProbes += results[i].grid;
         if (!results[i].chosen) continue;
-        out.probes.push_back({columns[i], results[i].position});
+        out.probes.push_back({columns[i], results[i].position[0], 0});
+        for (uint32_t l = 1; l < results[i].chosen; ++l)
+            out.layers.push_back({columns[i], results[i].position[l], l});
     }
     out.navmeshProbes = navmesh ? out.probes.size() : out.gridProbes;
     return out;

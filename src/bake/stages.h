@@ -18,10 +18,17 @@ namespace meridian::bake::detail {
 struct PlacedProbe {
     ivec2 column{0}; // grid column (gx, gy)
     vec3 position{0.0f};
+    uint32_t layer = 0; // height layer in its column: 0 the highest, then downwards
 };
 
+// Headroom an extra height layer needs between its ground and the surface above it (docs/baker.md,
+// "Height layers"): the navmesh agent's 1.8 m rounded up, so that the probe, lifted by at most
+// half the headroom, stands at least 1 m up and 1 m under the ceiling.
+constexpr float kLayerHeadroom = 2.0f;
+
 struct PlacementResult {
-    std::vector<PlacedProbe> probes; // sorted by (gy, gx)
+    std::vector<PlacedProbe> probes; // layer 0 (one per column, the 2.5D placement), by (gy, gx)
+    std::vector<PlacedProbe> layers; // layers 1.. (navmesh placement, K > 1), by (gy, gx, layer)
     uint64_t gridProbes = 0;
     uint64_t navmeshProbes = 0;
     uint64_t rays = 0;

@@ -146,6 +146,7 @@ int mbake_info(mbake_file* file, mbake_file_info* out) {
         std::copy(s.times.begin(), s.times.end(), i.times);
         i.sector_count = uint32_t(h.sectors.size());
         i.sector_texture_bytes = uint32_t(h.sectorTextureBytes());
+        i.layers = s.layers;
         *out = i;
         return MBAKE_OK;
     });
@@ -189,6 +190,24 @@ int32_t mbake_find_sector(mbake_file* file, int32_t i, int32_t j) {
 
 int mbake_read_sector(mbake_file* file, uint32_t index, uint8_t* texture, size_t textureBytes,
                       mbake_probe* probes, size_t probeCount) {
+    return mbake_read_sector_layer(file, index, 0, texture, textureBytes, probes, probeCount);
+}
+
+int32_t mbake_sector_layers(mbake_file* file, uint32_t index) {
+    if (!file) return -1;
+    file->error.clear();
+    const mb::Header& h = file->file->header();
+    if (index >= h.sectors.size()) {
+        argumentError(file, "sector " + std::to_string(index) + " does not exist (" +
+                                std::to_string(h.sectors.size()) + " sectors)");
+        return -1;
+    }
+    const int k = h.findLayers(h.sectors[index].i, h.sectors[index].j);
+    return k < 0 ? 0 : int32_t(h.layerSectors[size_t(k)].layers);
+}
+
+int mbake_read_sector_layer(mbake_file* file, uint32_t index, uint32_t layer, uint8_t* texture,
+                            size_t textureBytes, mbake_probe* probes, size_t probeCount) {
     return guarded(file, [&] {
         const mb::Header& h = file->file->header();
         const size_t n = h.settings.sectorProbes;
@@ -199,7 +218,12 @@ int mbake_read_sector(mbake_file* file, uint32_t index, uint8_t* texture, size_t
         if (probes && probeCount != n * n)
             return argumentError(file, "mbake_read_sector: " + std::to_string(probeCount) +
                                            " probe records, " + std::to_string(n * n) + " needed");
-        const mb::SectorData d = file->file->readSector(index); // throws for a bad index too
+        const mb::SectorData all = file->file->readSector(index); // throws for a bad index too
+        if (layer > all.layers.size())
+            return argumentError(file, "sector " + std::to_string(index) + " has no layer " +
+                                           std::to_string(layer) + " (" +
+                                           std::to_string(all.layers.size()) + " extra layers)");
+        const mb::SectorData& d = layer == 0 ? all : all.layers[layer - 1];
         if (texture) std::memcpy(texture, d.texture.data(), d.texture.size());
         if (probes)
             for (size_t p = 0; p < d.probes.size(); ++p)

@@ -109,6 +109,7 @@ Sector fromMbake(const mbake::SectorData& d) {
     for (size_t i = 0; i < d.probes.size(); ++i)
         s.probes[i] = ProbeInfo{d.probes[i].z, ProbeState(uint8_t(d.probes[i].state)),
                                 d.probes[i].linkDx, d.probes[i].linkDy};
+    for (const mbake::SectorData& l : d.layers) s.layers.push_back(fromMbake(l));
     return s;
 }
 
@@ -401,6 +402,63 @@ size_t align8(size_t n) {
     return (n + 7) & ~size_t(7);
 }
 
+// One sector block as SDAT holds it: the texture, then the N * N probe records.
+void putSectorBlock(Writer& out, const Sector& sec) {
+    out.raw(sec.texture.data(), sec.texture.size());
+    for (const ProbeInfo& p : sec.probes) {
+        out.f32(p.z);
+        out.u8(uint8_t(p.state));
+        out.u8(uint8_t(p.linkDx));
+        out.u8(uint8_t(p.linkDy));
+        out.u8(0);
+    }
+}
+
+// LAYR (docs/bake-format.md, "LAYR"): K, the sectors with extra layers and their blocks, each
+// block a sector block, its N * N scales and the CRC-32 of both (one block is read at a time).
+std::vector<uint8_t> layerSection(const Bake& bake) {
+    const uint32_t k = bake.settings.layers;
+    Writer table, blocks;
+    uint32_t sectors = 0, count = 0;
+    for (const Sector& sec : bake.sectors) {
+        if (sec.layers.empty()) continue;
+        if (sec.layers.size() >= k)
+            fail("bake: sector ({}, {}) has {} extra layers, at most {}", sec.index.x, sec.index.y,
+                 sec.layers.size(), k - 1);
+        table.i32(sec.index.x);
+        table.i32(sec.index.y);
+        table.u32(uint32_t(sec.layers.size()));
+        table.u32(count);
+        for (const Sector& layer : sec.layers) {
+            if (layer.texture.size() != sec.texture.size() ||
+                layer.probes.size() != sec.probes.size() ||
+                layer.scales.size() != sec.probes.size())
+                fail("bake: sector ({}, {}): a layer has the wrong size", sec.index.x, sec.index.y);
+            const size_t start = blocks.bytes.size();
+            putSectorBlock(blocks, layer);
+            for (size_t p = 0; p < layer.scales.size(); ++p) {
+                if (layer.probes[p].state == ProbeState::Replaced ||
+                    (layer.probes[p].state == ProbeState::Empty && layer.scales[p] != 0.0f))
+                    fail("bake: sector ({}, {}) layer probe {} is not valid", sec.index.x,
+                         sec.index.y, p);
+                blocks.f32(layer.scales[p]);
+            }
+            blocks.u32(crc32(std::span<const uint8_t>(blocks.bytes.data() + start,
+                                                      blocks.bytes.size() - start)));
+            ++count;
+        }
+        ++sectors;
+    }
+    Writer out;
+    out.u32(k);
+    out.u32(sectors);
+    out.u32(count);
+    out.u32(crc32(std::span<const uint8_t>(table.bytes)));
+    out.raw(table.bytes.data(), table.bytes.size());
+    out.raw(blocks.bytes.data(), blocks.bytes.size());
+    return std::move(out.bytes);
+}
+
 } // namespace
 
 std::vector<uint8_t> serializeBake(const Bake& bake) {
@@ -445,6 +503,14 @@ std::vector<uint8_t> serializeBake(const Bake& bake) {
                          gridSection({&bake.maps.aoBlurred, &bake.maps.aoTop}, "world-AO")});
     if (!bake.maps.rain.heights.empty())
         parts.push_back({mbake::kTagRain, 0, gridSection({&bake.maps.rain}, "rain")});
+    // Optional: a reader that skips it evaluates layer 0, the 2.5D bake. K = 1 writes none.
+    if (s.layers > 1)
+        parts.push_back({mbake::kTagLayers, 0, layerSection(bake)});
+    else
+        for (const Sector& sec : bake.sectors)
+            if (!sec.layers.empty())
+                fail("bake: sector ({}, {}) has layers in a bake of one layer", sec.index.x,
+                     sec.index.y);
     if (bake.shard)
         parts.push_back({kTagShard, 0, shardSection(*bake.shard, bake, parts[0].bytes)});
     parts[2].size = bake.sectors.size() * mbake::kSectorEntryBytes;
@@ -465,14 +531,7 @@ std::vector<uint8_t> serializeBake(const Bake& bake) {
     Writer table;
     for (const Sector& sec : bake.sectors) {
         const size_t start = data.bytes.size();
-        data.raw(sec.texture.data(), sec.texture.size());
-        for (const ProbeInfo& p : sec.probes) {
-            data.f32(p.z);
-            data.u8(uint8_t(p.state));
-            data.u8(uint8_t(p.linkDx));
-            data.u8(uint8_t(p.linkDy));
-            data.u8(0);
-        }
+        putSectorBlock(data, sec);
         table.i32(sec.index.x);
         table.i32(sec.index.y);
         table.u64(parts[3].offset + start);
@@ -495,9 +554,10 @@ std::vector<uint8_t> serializeBake(const Bake& bake) {
         out.u32(p.flags);
         out.u64(p.offset);
         out.u64(p.size);
-        // SDAT's blocks are covered by their own CRCs in STAB, PSCL's by the CRC after each block
-        // (a streaming reader never reads the whole section); their directory CRC is 0.
-        const bool blocks = p.tag == mbake::kTagData || p.tag == mbake::kTagScales;
+        // SDAT's blocks are covered by their own CRCs in STAB, PSCL's and LAYR's by the CRC after
+        // each block (a streaming reader never reads the whole section); their directory CRC is 0.
+        const bool blocks =
+            p.tag == mbake::kTagData || p.tag == mbake::kTagScales || p.tag == mbake::kTagLayers;
         out.u32(blocks ? 0u : crc32(std::span<const uint8_t>(p.bytes)));
         out.u32(0);
     }

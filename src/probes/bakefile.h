@@ -2,7 +2,8 @@
 // byte by byte). Reading goes through include/meridian/mbake.h, the one reader of the format (the
 // engine header); this module converts to the program's types and writes files.
 //
-// A bake is a grid of probe columns (spacing `settings.spacing`, one probe per column) cut into
+// A bake is a grid of probe columns (spacing `settings.spacing`, up to settings.layers probes per
+// column on different walkable levels: layer 0 here, the others in Sector::layers) cut into
 // sectors of N x N columns (N = settings.sectorProbes, default 16). Each stored sector holds one
 // RGBA8 texture of (3N) x (T*N) texels (48 x 128 for N = 16 and T = 8 baked times), laid out as
 // docs/bake-format.md, "SDAT" says:
@@ -107,6 +108,11 @@ struct Sector {
     std::vector<uint8_t> texture;  // (3N) x (T*N) x RGBA8, layout above
     std::vector<ProbeInfo> probes; // N*N, probes[v * N + u]
     std::vector<float> scales;     // N*N: each probe's encoding scale M (0 when Empty)
+    // Height layers 1, 2, ... (the file's LAYR section): each one laid out as this sector (its
+    // own texture, records and scales; no layers of its own, never Replaced probes). In a column
+    // the layers go from the highest probe (layer 0) down; a sector stores as many as its fullest
+    // column needs, at most settings.layers - 1 (docs/bake-format.md, "LAYR").
+    std::vector<Sector> layers;
 };
 
 // A partial bake's mark (the optional SHRD section, docs/bake-format.md): shard `index` of

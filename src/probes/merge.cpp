@@ -52,6 +52,9 @@ void checkPart(const Part& p, const Part& first, std::map<uint32_t, std::string>
         fail("{}: other settings, place, date or world arguments (settings hash {:016x}; {} has "
              "{:016x})",
              p.name, s.settingsHash, first.name, f.settingsHash);
+    if (p.bake.settings.layers != first.bake.settings.layers)
+        fail("{}: {} height layers per column (LAYR), {} has {}", p.name, p.bake.settings.layers,
+             first.name, first.bake.settings.layers);
     if (!sameLights(p.bake.lights, first.bake.lights) ||
         !sameMap(p.bake.maps.aoBlurred, first.bake.maps.aoBlurred) ||
         !sameMap(p.bake.maps.aoTop, first.bake.maps.aoTop) ||

@@ -17,12 +17,12 @@ static_assert(ConfigurablePass<SsaoPass, SsaoSettings> && ConfigurablePass<SsrPa
 
 FrameRenderer::FrameRenderer(gfx::Context& ctx, const World& world, const FlatScene& flat,
                              const probes::WorldMaps& maps, uint32_t probesPerSide, uint32_t times,
-                             const FrameSettings& settings)
+                             const FrameSettings& settings, uint32_t probeLayers)
     : ctx_(ctx), settings_(settings) {
     validate(settings.worldAo);
     scene_ = createSceneGpu(ctx, world, flat);
     worldAo_ = createWorldAo(ctx, maps, settings.worldAo);
-    atlas_ = createProbeAtlas(ctx, probesPerSide, times);
+    atlas_ = createProbeAtlas(ctx, probesPerSide, times, probeLayers);
     gbuffer_ = createGBufferPass(ctx);
     shadow_ = createShadowPass(ctx, settings.cascades.mapSize);
     lightingPass_ = createLightingPass(ctx);

@@ -91,11 +91,12 @@ struct PassTiming {
 
 class FrameRenderer {
   public:
-    // Uploads the scene and the bake's world maps (world AO, rain occlusion). `probesPerSide` and
-    // `times` size the probe atlas for the bake that will be streamed into it.
+    // Uploads the scene and the bake's world maps (world AO, rain occlusion). `probesPerSide`,
+    // `times` and `probeLayers` (the bake's height layers K) size the probe atlas for the bake
+    // that will be streamed into it.
     FrameRenderer(gfx::Context& ctx, const World& world, const FlatScene& flat,
                   const probes::WorldMaps& maps, uint32_t probesPerSide, uint32_t times,
-                  const FrameSettings& settings = {});
+                  const FrameSettings& settings = {}, uint32_t probeLayers = 1);
     ~FrameRenderer();
     FrameRenderer(const FrameRenderer&) = delete;
     FrameRenderer& operator=(const FrameRenderer&) = delete;

@@ -22,15 +22,17 @@ namespace meridian::render {
 struct ProbeAtlasImage {
     uint32_t probesPerSide = 16;     // N
     uint32_t times = 8;              // T
-    std::vector<uint8_t> irradiance; // (5 * 3N) x (5 * T N) RGBA8, row y at y * width * 4
+    uint32_t layers = 1;             // K: height layers, stacked (layer l below layer l - 1)
+    std::vector<uint8_t> irradiance; // (5 * 3N) x (5 * T N * K) RGBA8, row y at y * width * 4
     static constexpr uint32_t kInfoChannels = 4;
-    std::vector<float> info; // (5N) x (5N) x 4 floats: probe z, valid, encoding scale, 0
+    std::vector<float> info; // (5N) x (5N * K) x 4 floats: probe z, valid, encoding scale, 0
 
     ProbeAtlasImage() = default;
-    ProbeAtlasImage(uint32_t n, uint32_t times);
+    ProbeAtlasImage(uint32_t n, uint32_t times, uint32_t layers = 1);
     uint32_t irradianceWidth() const { return 5 * 3 * probesPerSide; }
-    uint32_t irradianceHeight() const { return 5 * times * probesPerSide; }
-    uint32_t infoSide() const { return 5 * probesPerSide; }
+    uint32_t irradianceHeight() const { return 5 * times * probesPerSide * layers; }
+    uint32_t infoSide() const { return 5 * probesPerSide; } // the info atlas's width
+    uint32_t infoHeight() const { return infoSide() * layers; }
 
     // The same operations the GPU atlas performs (below).
     void uploadSector(int slot, const probes::Sector& sector);
@@ -42,16 +44,18 @@ struct ProbeAtlasImage {
 };
 
 struct ProbeAtlas {
-    gfx::Image irradiance; // (5 * 3N) x (5 * T N), R8G8B8A8_UNORM
-    gfx::Image info;       // (5N) x (5N), R32G32B32A32_SFLOAT
+    gfx::Image irradiance; // (5 * 3N) x (5 * T N * K), R8G8B8A8_UNORM
+    gfx::Image info;       // (5N) x (5N * K), R32G32B32A32_SFLOAT
     gfx::Buffer staging;   // Upload memory: the irradiance image's bytes, then the info image's
     ProbeAtlasImage cpu;
-    std::array<bool, 25> dirty{};
+    std::array<bool, 25> dirty{}; // per slot, all its layers
     bool initialized = false;     // images transitioned out of UNDEFINED
     uint32_t uploadsRecorded = 0; // slots copied by the last recordUploads()
 };
 
-ProbeAtlas createProbeAtlas(gfx::Context& ctx, uint32_t probesPerSide, uint32_t times);
+// `layers`: the bake's height layers K (settings.layers); the GPU images are K times layer 0's.
+ProbeAtlas createProbeAtlas(gfx::Context& ctx, uint32_t probesPerSide, uint32_t times,
+                            uint32_t layers = 1);
 void uploadSector(ProbeAtlas& atlas, int slot, const probes::Sector& sector);
 void clearSlot(ProbeAtlas& atlas, int slot);
 // The CPU half of recordUploads: copies the changed slots' texels from the CPU copy into the

@@ -45,7 +45,7 @@ shared::ProbeGiConstants makeProbeGiConstants(const ProbeGiSettings& settings,
         fadeEnd = 2.0f * sectorSize;
     }
     c.fade = vec4(fadeStart, fadeEnd, settings.confidenceScale, settings.enabled ? 1.0f : 0.0f);
-    c.camera = vec4(camera, 0.0f);
+    c.camera = vec4(camera, float(bakeSettings.layers)); // w: the atlas's height layers
     c.neutral = vec4(settings.neutral, 0.0f);
     c.light = vec4(lightColorIntensity, 0.0f);
     for (size_t i = 0; i < slots.size(); ++i)

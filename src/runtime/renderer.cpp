@@ -33,7 +33,7 @@ std::unique_ptr<Renderer> Renderer::create(gfx::Context& ctx, std::shared_ptr<co
     const auto& bs = r->source_->settings();
     r->frame_ = std::make_unique<render::FrameRenderer>(ctx, *r->world_, flat, r->source_->maps(),
                                                         bs.sectorProbes, uint32_t(bs.times.size()),
-                                                        settings.frame);
+                                                        settings.frame, bs.layers);
     r->sink_ = std::make_unique<AtlasSink>(r->frame_->atlas());
     r->runtime_ = std::make_unique<WorldRuntime>(*r->source_, *r->sink_, settings.probes);
     return r;

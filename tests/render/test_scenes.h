@@ -181,10 +181,11 @@ inline render::SlotTags residentWindow(render::ProbeAtlas& atlas, const probes::
 inline render::FrameRenderer frameRenderer(gfx::Context& ctx, const World& world,
                                            const FlatScene& flat, uint32_t probesPerSide,
                                            uint32_t times,
-                                           const render::FrameSettings& settings = {}) {
+                                           const render::FrameSettings& settings = {},
+                                           uint32_t probeLayers = 1) {
     const scene::RayScene rays(flat, &world);
     return render::FrameRenderer(ctx, world, flat, bake::buildWorldMaps(rays, flat.bounds),
-                                 probesPerSide, times, settings);
+                                 probesPerSide, times, settings, probeLayers);
 }
 
 // Renders `frames` frames of one view in a row with nothing read back between them (a

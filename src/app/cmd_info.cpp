@@ -1,7 +1,7 @@
 // `meridian info FILE`: the summary of a .mbake file (every sector CRC-checked on the way).
 #include "app/command.h"
-#include "probes/bakefile.h"
 #include "core/error.h"
+#include "probes/bakefile.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -22,13 +22,18 @@ int runInfo(const InfoOptions& o) {
     const probes::BakeHeader header = probes::readBakeHeader(o.file);
     const probes::Bake b = probes::readBake(o.file);
     const probes::BakeSettings& s = b.settings;
-    uint64_t baked = 0, replaced = 0, empty = 0;
-    for (const probes::Sector& sec : b.sectors)
+    uint64_t baked = 0, replaced = 0, empty = 0, layered = 0, layerSectors = 0;
+    for (const probes::Sector& sec : b.sectors) {
         for (const probes::ProbeInfo& p : sec.probes) {
             baked += p.state == probes::ProbeState::Baked;
             replaced += p.state == probes::ProbeState::Replaced;
             empty += p.state == probes::ProbeState::Empty;
         }
+        layerSectors += !sec.layers.empty();
+        for (const probes::Sector& l : sec.layers)
+            for (const probes::ProbeInfo& p : l.probes)
+                layered += p.state != probes::ProbeState::Empty;
+    }
     const uint32_t n = s.sectorProbes;
     const std::string placement = s.placement == probes::Placement::Navmesh ? "navmesh" : "grid";
     const std::string date =
@@ -60,6 +65,7 @@ int runInfo(const InfoOptions& o) {
                      {"sectors", {b.grid.sectorsX, b.grid.sectorsY}}};
         j["sectors"] = b.sectors.size();
         j["probes"] = {{"baked", baked}, {"replaced", replaced}, {"empty", empty}};
+        j["layers"] = {{"k", s.layers}, {"probes", layered}, {"sectors", layerSectors}};
         j["texture"] = {{"width", probes::sectorTextureWidth(n)},
                         {"height", probes::sectorTextureHeight(n, b.timeCount())}};
         fmt::print("{}\n", j.dump(2));
@@ -89,6 +95,8 @@ int runInfo(const InfoOptions& o) {
                probes::sectorTextureBytes(n, b.timeCount()));
     fmt::print("probes: {} ({} baked, {} replaced by a neighbour), {} empty columns\n",
                baked + replaced, baked, replaced, empty);
+    fmt::print("height layers: {} per column at most, {} probes in layers 1.. over {} sectors\n",
+               s.layers, layered, layerSectors);
     return 0;
 }
 

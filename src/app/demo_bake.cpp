@@ -110,6 +110,7 @@ std::string bakeMismatch(const probes::BakeHeader& header, const World& world,
         return differs("shadow texel", s.shadowTexel, t.shadowTexel);
     if (s.ambient != t.ambient) return differs("ambient", s.ambient, t.ambient);
     if (s.times != t.times) return differs("times", timesText(s.times), timesText(t.times));
+    if (s.layers != t.layers) return differs("height layers", s.layers, t.layers);
     return {};
 }
 

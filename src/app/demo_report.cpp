@@ -513,9 +513,13 @@ Demo::MemoryFigures Demo::reportMemory(HtmlReport& r) {
     const uint64_t atlasInfo = uint64_t(atlas.info.extent.width) * atlas.info.extent.height * 16;
     const uint64_t probes =
         st.is_object() && st.contains("probes") ? st["probes"].value("placed", uint64_t(0)) : 0;
-    uint64_t stored = 0;
-    for (const probes::Sector& s : b.sectors)
+    uint64_t stored = 0, layered = 0;
+    for (const probes::Sector& s : b.sectors) {
         for (const probes::ProbeInfo& p : s.probes) stored += p.state != probes::ProbeState::Empty;
+        for (const probes::Sector& l : s.layers)
+            for (const probes::ProbeInfo& p : l.probes)
+                layered += p.state != probes::ProbeState::Empty;
+    }
     r.table(
         {{"figure", "bytes", ""},
          {"bake file (town.mbake)", fmt::format("{}", bake_.fileBytes), bytesText(bake_.fileBytes)},
@@ -533,7 +537,11 @@ Demo::MemoryFigures Demo::reportMemory(HtmlReport& r) {
           fmt::format("{} x {} RGBA32F ({})", atlas.info.extent.width, atlas.info.extent.height,
                       bytesText(atlasInfo))},
          {"probes stored in the bake", fmt::format("{}", stored),
-          probes ? fmt::format("{} placed by the baker", probes) : ""}});
+          probes ? fmt::format("{} placed by the baker", probes) : ""},
+         {"height layers (K) and their probes", fmt::format("{}", b.settings.layers),
+          fmt::format("{} probes in layers 1.. (the atlas holds K layers: docs/renderer.md, "
+                      "\"Height layers\")",
+                      layered)}});
     m.texBytes = texBytes;
     m.atlasTex = atlasTex;
     m.atlasInfo = atlasInfo;

@@ -15,10 +15,11 @@
 namespace meridian {
 namespace {
 
-// The command that made tests/data/example/example.mbake (docs/bake-format.md lists it too).
+// The command that made tests/data/example/example.mbake (docs/bake-format.md lists it too). One
+// height layer: the file has the bytes it had before height layers existed.
 const char* kExampleArgs =
     "bake --scene town --size 40 --seed 2 --spacing 4 --times 6,12,18 --face-resolution 8 "
-    "--threads 2 --quiet";
+    "--threads 2 --quiet --layers 1";
 
 std::filesystem::path examplePath() {
     return test::testDataDir() / "example" / "example.mbake";
@@ -44,6 +45,46 @@ TEST(ExampleBake, RebakingGivesTheSameBytes) {
     while (first < made.size() && made[first] == golden[first]) ++first;
     EXPECT_EQ(first, made.size()) << "first differing byte at offset " << first
                                   << ": the bake changed without a format version change";
+}
+
+// The default height layers (bake::kDefaultLayers) keep the town's result: its streets have no
+// second walkable level, so every sector's layer 0 is the example's, byte for byte, and LAYR
+// holds no block (docs/baker.md, "Height layers").
+TEST(ExampleBake, DefaultLayersKeepTheTownsProbes) {
+    const auto dir = test::testOutDir("example_bake_layers");
+    const auto out = dir / "layers.mbake";
+    std::string args = kExampleArgs;
+    args.resize(args.size() - std::string(" --layers 1").size());
+    const test::CommandResult r = test::runMeridian(args + " --out " + out.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const probes::Bake made = probes::readBake(out), golden = probes::readBake(examplePath());
+    EXPECT_GT(made.settings.layers, 1u);
+    EXPECT_EQ(golden.settings.layers, 1u);
+    ASSERT_EQ(made.sectors.size(), golden.sectors.size());
+    size_t layerProbes = 0;
+    for (size_t i = 0; i < made.sectors.size(); ++i) {
+        const probes::Sector &a = made.sectors[i], &b = golden.sectors[i];
+        EXPECT_EQ(a.index, b.index);
+        EXPECT_EQ(a.texture, b.texture);
+        EXPECT_EQ(a.scales, b.scales);
+        for (size_t p = 0; p < a.probes.size(); ++p) {
+            EXPECT_EQ(a.probes[p].z, b.probes[p].z);
+            EXPECT_EQ(a.probes[p].state, b.probes[p].state);
+        }
+        for (const probes::Sector& l : a.layers)
+            for (const probes::ProbeInfo& p : l.probes)
+                layerProbes += p.state != probes::ProbeState::Empty;
+    }
+    EXPECT_EQ(layerProbes, 0u) << "a second walkable level in the 40 m town";
+    // Exit 2, nothing written, for K out of 1..8.
+    for (const char* k : {"0", "9"}) {
+        const auto bad = dir / (std::string("bad") + k + ".mbake");
+        const test::CommandResult e =
+            test::runMeridian(args + " --layers " + k + " --out " + bad.string(), true);
+        EXPECT_EQ(e.exitCode, 2) << e.output;
+        EXPECT_NE(e.output.find("--layers"), std::string::npos) << e.output;
+        EXPECT_FALSE(std::filesystem::exists(bad));
+    }
 }
 
 // The values docs/bake-format.md lists for the example (normalized irradiance for the normal at

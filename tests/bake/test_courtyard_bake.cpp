@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 namespace meridian::bake::test {
 
 using scene::CourtyardFloor;
@@ -130,6 +132,82 @@ TEST(CourtyardBake, ProbesPerLevelNoneOnARoofNoneInsideGeometry) {
     EXPECT_GE(inSolid, 7) << "the seven gallery pillars each hold a placed probe";
     EXPECT_EQ(r.stats.collided, r.stats.replaced + r.stats.unresolved);
     EXPECT_GE(r.stats.collided, uint64_t(inSolid));
+}
+
+// Height layers (docs/baker.md, "Height layers"): with K = 2 the columns under the gallery and
+// the bridge hold a second probe on the ground below; layer 0 is the one-layer placement.
+TEST(CourtyardBake, HeightLayersPutAProbeUnderTheGalleryAndTheBridge) {
+    const CourtyardInfo info = generateCourtyard().info;
+    TestScene ts;
+    ts.world = loadGltf(meridian::test::testDataDir() / "courtyard" / "courtyard.glb");
+    ts.light = glm::normalize(vec3(0.3f, -0.4f, 0.85f));
+    ts.build(false);
+    ts.navmesh = std::make_unique<NavMesh>(NavMesh::build(ts.world));
+    BakeSettings s;
+    s.faceResolution = 4;
+    s.times = {12.0f};
+    s.captureDistance = 16.0f;
+    s.sectorProbes = 8;
+    s.layers = 2;
+    BakeRunOptions run;
+    run.quiet = true;
+    run.keepFloat = true; // layer 0's probes
+    const BakeResult r = bakeWorld(ts.scene(), s, run);
+    const Bake& b = r.bake;
+
+    // Layer 0 is the one-layer placement: every gallery and bridge column has its upper probe.
+    auto inFloor = [](const CourtyardFloor& f, vec3 p) {
+        return p.x > f.min.x && p.x < f.max.x && p.y > f.min.y && p.y < f.max.y &&
+               std::abs(p.z - probeZ(f)) < 0.3f;
+    };
+    int gallery0 = 0, bridge0 = 0;
+    for (const ProbeFloat& p : r.irradiance) {
+        gallery0 += inFloor(info.gallery, p.position);
+        bridge0 += inFloor(info.bridge, p.position);
+    }
+    EXPECT_EQ(gallery0, columnsIn(info.gallery.min, info.gallery.max));
+    EXPECT_EQ(bridge0, columnsIn(info.bridge.min, info.bridge.max));
+
+    // Layer 1: per level, and in the same column as an upper probe.
+    const uint32_t n = s.sectorProbes;
+    int arcade1 = 0, street1 = 0, other1 = 0, sameColumn = 0, inSolid = 0;
+    for (const Sector& sec : b.sectors) {
+        ASSERT_LE(sec.layers.size(), 1u);
+        for (const Sector& layer : sec.layers)
+            for (uint32_t p = 0; p < n * n; ++p) {
+                const ProbeInfo& lo = layer.probes[p];
+                if (lo.state == ProbeState::Empty) continue;
+                EXPECT_EQ(lo.state, ProbeState::Baked);
+                const ivec2 col = sec.index * int(n) + ivec2(int(p % n), int(p / n));
+                const vec3 pos = columnPosition(b, col, lo.z);
+                const vec3 up = columnPosition(b, col, sec.probes[p].z);
+                EXPECT_NE(sec.probes[p].state, ProbeState::Empty);
+                EXPECT_GE(up.z - pos.z, 2.0f) << "layers stand on different levels";
+                const bool arcade = inFloor(info.arcade, pos), street = inFloor(info.street, pos);
+                arcade1 += arcade;
+                street1 += street;
+                other1 += !arcade && !street;
+                sameColumn += arcade && inFloor(info.gallery, up);
+                for (const Aabb& box : info.solids) inSolid += inside(box, pos, 0.02f);
+                EXPECT_LT(pos.z, info.gallery.ceiling) << "no layer probe on a roof";
+            }
+    }
+    // Every arcade column but those of the gallery's pillars (their probes are inside geometry
+    // and left out), every street column under the bridge.
+    EXPECT_GE(arcade1, columnsIn(info.arcade.min, info.arcade.max) - 7);
+    EXPECT_LE(arcade1, columnsIn(info.arcade.min, info.arcade.max));
+    EXPECT_EQ(street1, columnsIn(info.street.min, info.street.max));
+    EXPECT_EQ(other1, 0) << "a second probe only under the gallery and the bridge";
+    EXPECT_EQ(sameColumn, arcade1) << "each arcade probe has the gallery's above it";
+    EXPECT_EQ(inSolid, 0) << "no layer probe inside geometry";
+    EXPECT_EQ(r.stats.layerProbes, uint64_t(arcade1 + street1));
+    // bake --update over the arcade and the gallery, same world: the very same file.
+    Bake same = b;
+    updateBake(same, ts.scene(), Region{info.arcade.min - vec2(1.0f), info.arcade.max + vec2(1.0f)},
+               run);
+    EXPECT_EQ(serializeBake(same), serializeBake(b));
+    RecordProperty("layer_probes", std::to_string(r.stats.layerProbes));
+    RecordProperty("layer_collided", std::to_string(r.stats.layerCollided));
 }
 
 } // namespace

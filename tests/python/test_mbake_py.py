@@ -54,7 +54,8 @@ class FileInfo(ctypes.Structure):
         ("grid_origin", ctypes.c_float * 2), ("sectors_x", ctypes.c_uint32),
         ("sectors_y", ctypes.c_uint32), ("sector_size", ctypes.c_float),
         ("time_count", ctypes.c_uint32), ("times", ctypes.c_float * 24),
-        ("sector_count", ctypes.c_uint32), ("sector_texture_bytes", ctypes.c_uint32)]
+        ("sector_count", ctypes.c_uint32), ("sector_texture_bytes", ctypes.c_uint32),
+        ("layers", ctypes.c_uint32)]
 
 
 class Probe(ctypes.Structure):
@@ -79,6 +80,11 @@ class CReader:
         lib.mbake_info.argtypes = [ctypes.c_void_p, ctypes.POINTER(FileInfo)]
         lib.mbake_read_sector.argtypes = [ctypes.c_void_p, ctypes.c_uint32, ctypes.c_char_p,
                                           ctypes.c_size_t, ctypes.POINTER(Probe), ctypes.c_size_t]
+        lib.mbake_sector_layers.restype = ctypes.c_int32
+        lib.mbake_sector_layers.argtypes = [ctypes.c_void_p, ctypes.c_uint32]
+        lib.mbake_read_sector_layer.argtypes = [
+            ctypes.c_void_p, ctypes.c_uint32, ctypes.c_uint32, ctypes.c_char_p, ctypes.c_size_t,
+            ctypes.POINTER(Probe), ctypes.c_size_t]
         lib.mbake_sample.argtypes = [ctypes.c_void_p, ctypes.c_float * 3, ctypes.c_float,
                                      ctypes.c_float * 3, ctypes.POINTER(SampleResult)]
         self.lib = lib
@@ -121,25 +127,33 @@ def compare_bake(c, path, samples, rng):
         (info.bounces, s.bounces), (tuple(info.grid_origin), (h.grid.origin_x, h.grid.origin_y)),
         (info.sectors_x, h.grid.sectors_x), (info.sector_size, h.sector_size()),
         (list(info.times)[:info.time_count], s.times), (info.sector_count, len(h.sectors)),
-        (info.sector_texture_bytes, h.sector_texture_bytes())]
+        (info.sector_texture_bytes, h.sector_texture_bytes()), (info.layers, s.layers)]
     for k, (a, b) in enumerate(same):
         check(a == b, "%s: info field %d: C++ %r, Python %r" % (name, k, a, b))
     n = s.sector_probes
+    layer_probes = 0
     for k in range(len(h.sectors)):
-        tex = ctypes.create_string_buffer(h.sector_texture_bytes())
-        probes = (Probe * (n * n))()
-        check(c.lib.mbake_read_sector(handle, k, tex, len(tex), probes, n * n) == 0,
-              "%s: mbake_read_sector %d" % (name, k))
         sec = py.read_sector(k)
-        check(tex.raw == sec.texture, "%s: sector %d texture" % (name, k))
-        for p, q in zip(probes, sec.probes):
-            if (p.z, p.state, p.link_dx, p.link_dy) != (q.z, q.state, q.link_dx, q.link_dy):
-                check(False, "%s: sector %d probe records" % (name, k))
-                break
-        # The encoding scales (PSCL) as the C API gives them with the records: bit-equal floats.
-        scales = [p.scale for p in probes]
-        check(scales == [float(ctypes.c_float(m).value) for m in sec.scales],
-              "%s: sector %d scales" % (name, k))
+        check(c.lib.mbake_sector_layers(handle, k) == len(sec.layers),
+              "%s: sector %d height layers" % (name, k))
+        for layer, data in enumerate([sec] + sec.layers):
+            tex = ctypes.create_string_buffer(h.sector_texture_bytes())
+            probes = (Probe * (n * n))()
+            check(c.lib.mbake_read_sector_layer(handle, k, layer, tex, len(tex), probes,
+                                                n * n) == 0,
+                  "%s: mbake_read_sector_layer %d %d" % (name, k, layer))
+            where = "%s: sector %d layer %d" % (name, k, layer)
+            check(tex.raw == data.texture, where + " texture")
+            for p, q in zip(probes, data.probes):
+                if (p.z, p.state, p.link_dx, p.link_dy) != (q.z, q.state, q.link_dx, q.link_dy):
+                    check(False, where + " probe records")
+                    break
+            # The encoding scales as the C API gives them with the records: bit-equal floats.
+            scales = [p.scale for p in probes]
+            check(scales == [float(ctypes.c_float(m).value) for m in data.scales],
+                  where + " scales")
+            if layer > 0:
+                layer_probes += sum(q.state != mb.PROBE_EMPTY for q in data.probes)
     # Random positions over the grid (and a little beyond), hours and unit normals.
     sampler = mb.Sampler(py)
     lru = mb.Sampler(py, mb.SampleSettings(cache_sectors=2))
@@ -150,10 +164,13 @@ def compare_bake(c, path, samples, rng):
     # the rest anywhere over the grid and a little beyond.
     probes = []
     for k, e in enumerate(h.sectors):
-        for q, r in enumerate(py.read_sector(k).probes):
-            if r.state != mb.PROBE_EMPTY:
-                probes.append((x0 + (e.i * n + q % n + 0.5) * s.spacing,
-                               y0 + (e.j * n + q // n + 0.5) * s.spacing, r.z - s.probe_height))
+        sec = py.read_sector(k)
+        for layer in [sec] + sec.layers:  # points on every height layer's level too
+            for q, r in enumerate(layer.probes):
+                if r.state != mb.PROBE_EMPTY:
+                    probes.append((x0 + (e.i * n + q % n + 0.5) * s.spacing,
+                                   y0 + (e.j * n + q // n + 0.5) * s.spacing,
+                                   r.z - s.probe_height))
     for k in range(samples):
         px, py_, pz = rng.choice(probes)
         if k % 3 == 2:
@@ -180,8 +197,9 @@ def compare_bake(c, path, samples, rng):
         lit += got.weight > 0
     check(worst <= TOLERANCE, "%s: largest difference %.3g > %g" % (name, worst, TOLERANCE))
     check(lit > samples // 2, "%s: only %d of %d samples near probes" % (name, lit, samples))
-    print("%s: %d samples (%d with probe weight), %d sectors, largest |Python - C++| %.3g"
-          % (name, samples, lit, len(h.sectors), worst))
+    print("%s: %d samples (%d with probe weight), %d sectors, %d height-layer probes, largest "
+          "|Python - C++| %.3g" % (name, samples, lit, len(h.sectors), layer_probes, worst))
+    return layer_probes
     c.lib.mbake_close(handle)
 
 
@@ -324,8 +342,17 @@ def main():
     subprocess.run([args.meridian, "bake", "--scene", "town", "--size", "64", "--seed", "5",
                     "--spacing", "2.5", "--face-resolution", "8", "--threads", "2", "--quiet",
                     "--out", town], check=True)
+    # The courtyard with two height layers (docs/bake-format.md, "LAYR"): the arcade under the
+    # gallery and the street under the bridge hold a second probe.
+    court = os.path.join(args.work, "courtyard.mbake")
+    subprocess.run([args.meridian, "bake", "--scene",
+                    os.path.join(os.path.dirname(args.example), "..", "courtyard", "courtyard.glb"),
+                    "--layers", "2", "--sector-probes", "8", "--face-resolution", "4", "--times",
+                    "9,15", "--capture-distance", "16", "--threads", "2", "--quiet",
+                    "--out", court], check=True)
     compare_bake(c, args.example, 300, rng)
     compare_bake(c, town, 600, rng)
+    check(compare_bake(c, court, 600, rng) > 20, "courtyard: height-layer probes")
     compare_validation(c, args.example, rng)
     if failures:
         print("%d checks failed" % len(failures))

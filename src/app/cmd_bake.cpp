@@ -438,6 +438,8 @@ int runBake(BakeOptions& o) {
     o.quiet = o.quiet || logLevel() > LogLevel::Info;
     if (!o.update.empty() && !o.shard.empty())
         throw CLI::ValidationError("--shard", "does not go with --update");
+    if (!o.update.empty() && o.haveLayers)
+        throw CLI::ValidationError("--layers", "does not go with --update (the file's K is kept)");
     if (!o.update.empty()) return runUpdate(o);
     std::optional<bake::ShardSpec> shard;
     if (!o.shard.empty()) shard = parseShard(o.shard);

@@ -38,9 +38,9 @@ probes::ProbeIrradiance uniform(vec3 e) {
     return p;
 }
 
-// 2 x 2 sectors of 8 x 8 columns of 2 m from (-32, -32); layer 1 under the slab.
+// 2 x 2 sectors of 8 x 8 columns of 2 m from (-16, -16); layer 1 under the slab.
 probes::Bake galleryBake() {
-    const vec2 origin(-32.0f);
+    const vec2 origin(-16.0f);
     auto centre = [&](ivec2 col) { return origin + (vec2(col) + 0.5f) * 2.0f; };
     probes::Bake b = test::syntheticBake(
         origin, ivec2(2, 2), 8, 2.0f,

@@ -17,8 +17,8 @@ using scene::RayScene;
 
 namespace {
 
-// Surfaces followed per column and probe layer (roof, balcony, arcade, street, ...): 8 for one
-// layer, as before height layers, 8 more per further layer.
+// Surfaces followed per column for its layer-0 probe (roof, balcony, arcade, street, ...), and
+// as many more below it per further height layer.
 constexpr int kSurfacesPerLayer = 8;
 // Probes per column at most (mbake.h kMaxLayers).
 constexpr int kMaxLayers = int(mbake::kMaxLayers);
@@ -108,34 +108,32 @@ bool standableHit(const World& world, const RayScene& rays, const RayHit& h) {
     return nz > kMinUpNormal || (doubleSided && nz < -kMinUpNormal);
 }
 
-// Traces one packet of up to 16 columns (columns[first..first+count)) down through their
-// surfaces, choosing each column's probe; returns the rays cast.
-uint64_t traceBlock(const ColumnTrace& c, const std::vector<ivec2>& columns, size_t first,
-                    int count, ColumnResult* results) {
+// One packet's downward walk: per lane, where the next ray starts and the surface above it.
+struct Walk {
+    vec3 origin[16];
+    float ceiling[16]; // z of the surface above the current one
+    bool active[16];
+};
+
+// Walks the active lanes of `w` down through at most `surfaces` surfaces each. Pass 0 chooses
+// each column's layer-0 probe (grid: the highest surface; navmesh: the highest standable,
+// reachable one) and stops the lane there, exactly as one-layer placement always has (the same
+// rays in the same packets, so K does not change layer 0); pass 1 goes on below it for the
+// further height layers. Returns the rays cast.
+uint64_t walkDown(const ColumnTrace& c, int count, int surfaces, bool layers, Walk& w,
+                  ColumnResult* results) {
     const RayScene& rays = *c.scene.rays;
     const float sp = c.settings.spacing;
     uint64_t localRays = 0;
-    vec3 origin[16], dir[16];
-    float ceiling[16]; // z of the surface above the current one
-    bool active[16], done[16];
-    for (int i = 0; i < count; ++i) {
-        ivec2 col = columns[first + i];
-        vec2 xy = c.grid.origin + (vec2(col) + 0.5f) * sp;
-        origin[i] = vec3(xy, c.top);
-        dir[i] = vec3(0.0f, 0.0f, -1.0f);
-        ceiling[i] = INFINITY;
-        active[i] = true;
-        done[i] = false;
-    }
-    for (int surface = 0; surface < kSurfacesPerLayer * c.layers; ++surface) {
+    for (int surface = 0; surface < surfaces; ++surface) {
         // Gather the still-active lanes into one packet.
         int lanes[16], m = 0;
         vec3 o[16], d[16];
         for (int i = 0; i < count; ++i)
-            if (active[i]) {
+            if (w.active[i]) {
                 lanes[m] = i;
-                o[m] = origin[i];
-                d[m] = dir[i];
+                o[m] = w.origin[i];
+                d[m] = vec3(0.0f, 0.0f, -1.0f);
                 ++m;
             }
         if (m == 0) break;
@@ -146,41 +144,56 @@ uint64_t traceBlock(const ColumnTrace& c, const std::vector<ivec2>& columns, siz
             const int i = lanes[k];
             const RayHit& h = hits[k];
             if (!h.hit()) {
-                active[i] = false;
+                w.active[i] = false;
                 continue;
             }
             vec3 p = o[k] + d[k] * h.t;
             ColumnResult& res = results[i];
             const bool standable = standableHit(*c.scene.world, rays, h);
-            const float headroom = ceiling[i] - p.z;
+            const float headroom = w.ceiling[i] - p.z;
             const float lift = std::min(c.settings.probeHeight, 0.5f * headroom);
-            if (surface == 0) {
+            bool done = false;
+            if (!layers && surface == 0) {
                 // Grid placement: the highest surface of the column, whatever it is.
                 res.grid = 1;
                 if (!c.navmesh) {
                     res.chosen = 1;
                     res.position[0] = vec3(p.x, p.y, p.z + c.settings.probeHeight);
-                    done[i] = true;
+                    done = true;
                 }
             }
             // Navmesh: the highest reachable surface, then (height layers) each further one
             // below it with kLayerHeadroom under the surface above it.
-            if (c.navmesh && !done[i] && standable &&
-                (res.chosen == 0 || headroom >= kLayerHeadroom) &&
+            if (c.navmesh && !done && standable && (!layers || headroom >= kLayerHeadroom) &&
                 c.scene.navmesh->isReachable(p + vec3(0.0f, 0.0f, 0.1f), 0.5f * sp, kNavSearchZ)) {
                 res.position[res.chosen++] = vec3(p.x, p.y, p.z + lift);
-                done[i] = res.chosen >= c.layers;
+                done = !layers || res.chosen >= c.layers;
             }
-            if (done[i]) {
-                active[i] = false;
-                continue;
-            }
-            ceiling[i] = p.z;
-            // Continue just below this surface.
-            origin[i] = vec3(p.x, p.y, p.z - 1e-3f);
+            w.ceiling[i] = p.z;
+            // Continue just below this surface (pass 1 starts there after pass 0's probe).
+            w.origin[i] = vec3(p.x, p.y, p.z - 1e-3f);
+            if (done) w.active[i] = false;
         }
     }
     return localRays;
+}
+
+// Traces one packet of up to 16 columns (columns[first..first+count)) down through their
+// surfaces, choosing each column's probes; returns the rays cast.
+uint64_t traceBlock(const ColumnTrace& c, const std::vector<ivec2>& columns, size_t first,
+                    int count, ColumnResult* results) {
+    Walk w;
+    for (int i = 0; i < count; ++i) {
+        const vec2 xy = c.grid.origin + (vec2(columns[first + i]) + 0.5f) * c.settings.spacing;
+        w.origin[i] = vec3(xy, c.top);
+        w.ceiling[i] = INFINITY;
+        w.active[i] = true;
+    }
+    uint64_t rays = walkDown(c, count, kSurfacesPerLayer, false, w, results);
+    if (c.layers <= 1) return rays;
+    // Height layers: the columns that have their layer-0 probe walk on below it.
+    for (int i = 0; i < count; ++i) w.active[i] = results[i].chosen == 1;
+    return rays + walkDown(c, count, kSurfacesPerLayer * (c.layers - 1), true, w, results);
 }
 
 } // namespace

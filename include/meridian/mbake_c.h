@@ -53,6 +53,10 @@ extern "C" {
 /* Placement (INFO placement). */
 #define MBAKE_PLACEMENT_NAVMESH 0
 #define MBAKE_PLACEMENT_GRID 1
+/* What the 4 values per probe are (INFO basis, docs/probe-basis.md); mbake_sample reconstructs
+   with the file's. */
+#define MBAKE_BASIS_SEED 0
+#define MBAKE_BASIS_SH1 1
 /* Kind of a baked time's main light (LITE kind). */
 #define MBAKE_LIGHT_SUN 0
 #define MBAKE_LIGHT_MOON 1
@@ -82,6 +86,7 @@ typedef struct mbake_file_info {
     float probe_height;
     uint32_t face_resolution;
     float capture_distance, shadow_texel, ambient, irradiance_max;
+    /* basis: MBAKE_BASIS_* */
     uint32_t encoding_curve, bounces, basis;
     float grid_origin[2]; /* world XY of the grid's south-west corner */
     uint32_t sectors_x, sectors_y;
@@ -90,6 +95,8 @@ typedef struct mbake_file_info {
     float times[MBAKE_MAX_TIMES];  /* baked hours, time_count of them */
     uint32_t sector_count;         /* stored sectors */
     uint32_t sector_texture_bytes; /* 3N * T N * 4: one sector's RGBA8 texture */
+    uint32_t has_sky;              /* 1 when the file holds the probes' sky sets (SKYS) */
+    uint32_t sky_texture_bytes;    /* 3N * N * 4: one sector's RGBA8 sky texels (0 without SKYS) */
     uint32_t layers; /* K: height layers, probes per column at most (LAYR; 1 without) */
 } mbake_file_info;
 
@@ -131,6 +138,11 @@ typedef struct mbake_sample_result {
     float basis[4][3];   /* the weighted, time-blended basis irradiances (before the fade) */
     float weight;        /* sum of the probe weights */
     float confidence;    /* saturate(weight * confidence_scale) */
+    /* The sky sets (SKYS; zero without them), weighted like basis[]: irradiance from a sky of
+     * unit radiance divided by pi, for the normal and per basis direction, before any fade
+     * (docs/bake-format.md, "SKYS"). */
+    float sky[3];
+    float sky_basis[4][3];
 } mbake_sample_result;
 
 /* Opens and validates a bake (header, tables, their CRCs). NULL on failure, with the message in
@@ -165,6 +177,14 @@ MBAKE_API int32_t mbake_sector_layers(mbake_file* file, uint32_t index);
 MBAKE_API int mbake_read_sector_layer(mbake_file* file, uint32_t index, uint32_t layer,
                                       uint8_t* texture, size_t texture_bytes, mbake_probe* probes,
                                       size_t probe_count);
+
+/* Reads sector `index`'s sky set (SKYS), CRC-checked: sky_texture_bytes bytes of RGBA8 texels
+ * (x = u * 3 + channel, y = v; texel RGBA = basis directions 0..3) and N * N sky scales
+ * (sky_scales[v * N + u]: a byte q decodes to scale (q / 255)^3). Either buffer may be NULL.
+ * Fails when the file has no sky sets (has_sky 0). */
+MBAKE_API int mbake_read_sector_sky(mbake_file* file, uint32_t index, uint8_t* sky_texture,
+                                    size_t sky_texture_bytes, float* sky_scales,
+                                    size_t scale_count);
 
 MBAKE_API void mbake_default_sample_settings(mbake_sample_settings* out);
 /* Replaces the interpolation settings (and empties the sector cache). */

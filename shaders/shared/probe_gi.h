@@ -19,7 +19,7 @@
 //     shaders/shared/encoding.h decodeIrradianceScaledUnorm4) are
 //     blended between the two baked times around the hour (encoding.h timeBlend), then the weighted
 //     mean over the probes with weights w_k = b_k v_k h_k is taken per basis direction and
-//     reconstructed for n with basis.h reconstructIrradiance.
+//     reconstructed for n with basis.h reconstructIrradianceFor and the bake's basis.
 //  4. Confidence c = saturate(sum(w_k) * confidenceScale) (with the default 2, probes covering half
 //     the bilinear footprint count fully) times the distance fade f = 1 - smoothstep(fadeStart,
 //     fadeEnd, |p.xy - camera.xy|), which reaches 0 before the edge of the 5 x 5 window. The
@@ -52,9 +52,11 @@ struct ProbeGiConstants {
                   // z, w: height fade start, end (m)
     vec4 fade;    // x, y: distance fade start, end (m, XY from the camera); z: confidence scale;
                   // w: 1 when probe GI is on, 0 when off (then the neutral colour alone)
-    vec4 camera;  // xyz: camera position (m); w: height layers K in the atlas (1..8)
-    vec4 neutral; // rgb: the normalized irradiance used where no probe applies
-    vec4 light;   // rgb: main-light colour * intensity (de-normalization)
+    vec4 camera;  // xyz: camera position (m); w: the bake's basis (basis.h kBasisSeed, kBasisSh1)
+    vec4 neutral; // rgb: the normalized irradiance used where no probe applies; w: the sky term
+                  // (kProbeSky* in probe_sky.h: 0 world AO alone, 1 probe sky, 2 refined)
+    vec4 light;   // rgb: main-light colour * intensity (de-normalization); w: height layers K in
+                  // the atlas (1..kMaxProbeLayers)
     ivec4 slotTag[25]; // per slot: xy sector (i, j) it stands for, z state (kSlot*), w unused
 };
 SHARED_SIZE_CHECK(ProbeGiConstants, 7 * 16 + 25 * 16);
@@ -78,27 +80,49 @@ SHARED_FN int probeSlotOfSector(ivec2 sector) {
 }
 
 // The probe atlas: the 25 slots' sector textures side by side, slot (sx, sy) = (s mod 5, s / 5) at
-// texel offset (sx * 3N, sy * T N); each sector texture keeps its bake layout (x = u * 3 + channel,
-// y = time * N + v). Beside it the info atlas, one texel per probe: slot offset (sx * N, sy * N),
-// texel (u, v) holding (probe z, 1 if the probe is not empty else 0, the probe's encoding scale M,
-// 0): the scale comes with the texel the pass fetches anyway, so decoding stays one fetch per
-// channel set.
+// texel offset (sx * 3N, sy * (T + 1) N); each sector texture keeps its bake layout (x = u * 3 +
+// channel, y = time * N + v), and its sky set (the file's SKYS) follows as one more "time", T.
+// Beside it the info atlas, one texel per probe: slot offset (sx * N, sy * N), texel (u, v)
+// holding (probe z, 1 if the probe is not empty else 0, the probe's encoding scale M, its sky
+// scale or -1 when its sector has no sky set): the scales come with the texel the pass fetches
+// anyway, so decoding stays one fetch per channel set.
 SHARED_FN ivec2 probeAtlasTexel(int slot, int u, int v, int channel, int time, int n, int times) {
     int sx = slot % kProbeWindowSide;
     int sy = slot / kProbeWindowSide;
-    return ivec2(sx * 3 * n + u * 3 + channel, sy * times * n + time * n + v);
+    return ivec2(sx * 3 * n + u * 3 + channel, sy * (times + 1) * n + time * n + v);
 }
+SHARED_FN ivec2 probeAtlasSkyTexel(int slot, int u, int v, int channel, int n, int times) {
+    return probeAtlasTexel(slot, u, v, channel, times, n, times);
+}
+
+// Steps 1 and 2 for corner k of the 4 columns around p (g0 = floor of the column coordinate, f
+// its fraction): the probe's slot, height layer, (u, v), info texel and weight (0 when it does not
+// count). Probe GI and the probe sky (probe_sky.h) both take their corners from here, so both use
+// the same layer of a column.
+struct ProbeCorner {
+    int slot;
+    int layer; // the column's height layer this pixel takes (0 when K = 1)
+    int u;
+    int v;
+    vec4 info;
+    float weight;
+};
 SHARED_FN ivec2 probeInfoTexel(int slot, int u, int v, int n) {
     return ivec2((slot % kProbeWindowSide) * n + u, (slot / kProbeWindowSide) * n + v);
 }
 
 // Height layers: layer l of both atlases lies below layer l - 1, each 5 sector rows tall (the
-// irradiance atlas 5 T N texels per layer, the info atlas 5 N), so layer 0 is the 2.5D atlas.
+// irradiance atlas 5 (T + 1) N texels per layer: the T times and the sky row; the info atlas 5 N),
+// so layer 0 is the 2.5D atlas.
 SHARED_CONST int kMaxProbeLayers = 8;
 SHARED_FN ivec2 probeAtlasLayerTexel(int slot, int layer, int u, int v, int channel, int time,
                                      int n, int times) {
     return probeAtlasTexel(slot, u, v, channel, time, n, times) +
-           ivec2(0, layer * kProbeWindowSide * times * n);
+           ivec2(0, layer * kProbeWindowSide * (times + 1) * n);
+}
+SHARED_FN ivec2 probeAtlasLayerSkyTexel(int slot, int layer, int u, int v, int channel, int n,
+                                        int times) {
+    return probeAtlasLayerTexel(slot, layer, u, v, channel, times, n, times);
 }
 SHARED_FN ivec2 probeInfoLayerTexel(int slot, int layer, int u, int v, int n) {
     return probeInfoTexel(slot, u, v, n) + ivec2(0, layer * kProbeWindowSide * n);
@@ -140,6 +164,43 @@ SHARED_FN float probeDistanceFade(vec2 pixelXY, vec2 cameraXY, float fadeStart, 
     return 1.0 - smoothStepF(fadeStart, fadeEnd, d);
 }
 
+SHARED_FN ProbeCorner probeCorner(SharedTexture2D info, ProbeGiConstants c, vec3 p, ivec2 g0,
+                                  vec2 f, int k) {
+    ProbeCorner r;
+    r.slot = 0;
+    r.layer = 0;
+    r.u = 0;
+    r.v = 0;
+    r.info = vec4(0.0);
+    r.weight = 0.0;
+    int nProbes = c.sizes.x;
+    // Step 1: the column, its sector, the slot the streamer put that sector in.
+    ivec2 col = g0 + ivec2(k & 1, k >> 1);
+    ivec2 sector = ivec2(probeFloorDiv(col.x, nProbes), probeFloorDiv(col.y, nProbes));
+    r.slot = probeSlotOfSector(sector);
+    ivec4 tag = c.slotTag[r.slot];
+    if (tag.z != kSlotLoaded || tag.x != sector.x || tag.y != sector.y) return r;
+    r.u = col.x - sector.x * nProbes;
+    r.v = col.y - sector.y * nProbes;
+    // The column's layer for this pixel's height (layer 0 alone when K = 1).
+    int layers = int(c.light.w + 0.5);
+    layers = layers < 1 ? 1 : (layers > kMaxProbeLayers ? kMaxProbeLayers : layers);
+    int layer = -1;
+    for (int l = 0; l < layers; ++l) {
+        vec4 il = sharedFetch(info, probeInfoLayerTexel(r.slot, l, r.u, r.v, nProbes));
+        if (il.y < 0.5) continue;
+        layer = l;
+        r.info = il;
+        if (probeLayerCovers(p.z, il.x, c.blend.y)) break;
+    }
+    if (layer < 0) return r;
+    r.layer = layer;
+    // Step 2.
+    r.weight = probeBilinearWeight(k, f) *
+               probeHeightWeight(p.z, r.info.x, c.blend.y, c.blend.z, c.blend.w);
+    return r;
+}
+
 // Step 3 for one colour channel texel: 4 basis values at time lo and hi (UNORM fetches), decoded
 // with the probe's scale M (docs/bake-format.md, "PSCL") and blended.
 SHARED_FN vec4 probeBlendChannel(vec4 unormLo, vec4 unormHi, float t, float scale) {
@@ -148,14 +209,15 @@ SHARED_FN vec4 probeBlendChannel(vec4 unormLo, vec4 unormHi, float t, float scal
 }
 
 // Step 3 end: reconstruct for normal n from the weighted sums of the red, green and blue texels
-// (each holding basis directions 0..3 in x..w), divided by the total weight.
-SHARED_FN vec3 probeReconstruct(vec3 n, vec4 sumR, vec4 sumG, vec4 sumB, float sumW) {
+// (each holding basis directions 0..3 in x..w), divided by the total weight, with the bake's basis
+// (basis.h reconstructIrradianceFor).
+SHARED_FN vec3 probeReconstruct(int basis, vec3 n, vec4 sumR, vec4 sumG, vec4 sumB, float sumW) {
     float inv = sumW > 1e-6 ? 1.0 / sumW : 0.0;
     vec4 r = sumR * inv;
     vec4 g = sumG * inv;
     vec4 b = sumB * inv;
-    return reconstructIrradiance(n, vec3(r.x, g.x, b.x), vec3(r.y, g.y, b.y), vec3(r.z, g.z, b.z),
-                                 vec3(r.w, g.w, b.w));
+    return reconstructIrradianceFor(basis, n, vec3(r.x, g.x, b.x), vec3(r.y, g.y, b.y),
+                                    vec3(r.z, g.z, b.z), vec3(r.w, g.w, b.w));
 }
 
 // Step 4: the normalized irradiance after the fades.
@@ -181,8 +243,6 @@ SHARED_FN vec4 probeGiIrradiance(SharedTexture2D atlas, SharedTexture2D info, Pr
     if (c.fade.w < 0.5) return vec4(neutral, 0.0);
     int nProbes = c.sizes.x;
     int times = c.sizes.y;
-    int layers = int(c.camera.w + 0.5);
-    layers = layers < 1 ? 1 : (layers > kMaxProbeLayers ? kMaxProbeLayers : layers);
     vec2 g = probeGridCoord(vec2(p), vec2(c.grid), c.grid.z);
     ivec2 g0 = ivec2(floor(g));
     vec2 f = g - vec2(g0);
@@ -191,29 +251,14 @@ SHARED_FN vec4 probeGiIrradiance(SharedTexture2D atlas, SharedTexture2D info, Pr
     vec4 sumB = vec4(0.0);
     float sumW = 0.0;
     for (int k = 0; k < 4; ++k) {
-        // Step 1: the column, its sector, the slot the streamer put that sector in.
-        ivec2 col = g0 + ivec2(k & 1, k >> 1);
-        ivec2 sector = ivec2(probeFloorDiv(col.x, nProbes), probeFloorDiv(col.y, nProbes));
-        int slot = probeSlotOfSector(sector);
-        ivec4 tag = c.slotTag[slot];
-        if (tag.z != kSlotLoaded || tag.x != sector.x || tag.y != sector.y) continue;
-        int u = col.x - sector.x * nProbes;
-        int v = col.y - sector.y * nProbes;
-        // The column's layer for this pixel's height (layer 0 alone when K = 1).
-        int layer = -1;
-        vec4 inf = vec4(0.0);
-        for (int l = 0; l < layers; ++l) {
-            vec4 il = sharedFetch(info, probeInfoLayerTexel(slot, l, u, v, nProbes));
-            if (il.y < 0.5) continue;
-            layer = l;
-            inf = il;
-            if (probeLayerCovers(p.z, il.x, c.blend.y)) break;
-        }
-        if (layer < 0) continue;
-        // Step 2.
-        float w = probeBilinearWeight(k, f) *
-                  probeHeightWeight(p.z, inf.x, c.blend.y, c.blend.z, c.blend.w);
+        ProbeCorner pc = probeCorner(info, c, p, g0, f, k);
+        float w = pc.weight;
         if (w <= 0.0) continue;
+        int slot = pc.slot;
+        int u = pc.u;
+        int v = pc.v;
+        int layer = pc.layer;
+        vec4 inf = pc.info;
         // Step 3: per colour channel, the 4 basis values at the two times around the hour.
         vec4 r = probeBlendChannel(
             sharedFetch(atlas,
@@ -238,7 +283,7 @@ SHARED_FN vec4 probeGiIrradiance(SharedTexture2D atlas, SharedTexture2D info, Pr
         sumB += w * b;
         sumW += w;
     }
-    vec3 e = probeReconstruct(n, sumR, sumG, sumB, sumW);
+    vec3 e = probeReconstruct(int(c.camera.w + 0.5), n, sumR, sumG, sumB, sumW);
     // Step 4.
     float fade = probeDistanceFade(vec2(p), vec2(c.camera), c.fade.x, c.fade.y);
     float confidence = saturateF(sumW * c.fade.z) * fade;

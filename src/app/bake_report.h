@@ -28,11 +28,6 @@ std::string hourRole(const probes::Bake& bake, double hour);
 void reportLightOverDay(HtmlReport& r, const probes::Bake& bake,
                         const std::vector<const WeatherPreset*>& weathers, DaySky& sky);
 
-// `meridian report --bake BAKE --weather WEATHER --out PAGE` with its defaults (cmd_report.cpp),
-// for the viewer's "write report" button; returns a line saying what was written.
-std::string writeBakeReport(const std::string& bake, const std::string& weather,
-                            const std::string& page);
-
 // The false-colour top-down map of the baked irradiance: one picture per baked hour and basis
 // direction (luminance of the stored value, de-normalized for `weather` at that hour when given),
 // one logarithmic colour scale for all, the sector borders drawn. Pictures go to dir/maps/.
@@ -46,8 +41,19 @@ struct GiView {
 };
 // Per view: the luminance difference on - off in false colour on one symmetric scale per view
 // with its legend. Pictures go to dir/gi-diff/.
+// The words and folder of a difference section: probe GI on - off by default; the demo's sky
+// term (probe sky sets - world AO alone) uses the same section with its own.
+struct DifferenceLabels {
+    std::string heading = "What the probes add";
+    std::string intro = "Per view, the luminance of the HDR frame with probe GI on minus the same "
+                        "frame with it off (the neutral constant instead), before tone mapping: "
+                        "red where the probes add light, blue where they give less than the "
+                        "neutral constant.";
+    std::string folder = "gi-diff";
+    std::string on = "GI on", off = "GI off";
+};
 void reportGiDifference(HtmlReport& r, const std::vector<GiView>& views,
-                        const std::filesystem::path& dir);
+                        const std::filesystem::path& dir, const DifferenceLabels& labels = {});
 
 struct AccuracyOptions {
     uint32_t probes = 24;    // baked probes sampled, evenly through the file

@@ -13,6 +13,7 @@
 #include "probes/lights.h"
 #include "scene/navmesh.h"
 #include "scene/scene.h"
+#include "tools/bake_gpu.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -48,6 +49,7 @@ struct BakeOptions {
     SceneSpec spec;
     probes::BakeSettings settings;
     std::string placement = "navmesh";
+    std::string basis = bake::kDefaultBasis == 1 ? "sh1" : "seed";
     std::string times;
     double lat = 0.0, lon = 0.0, tz = 0.0;
     std::string date;
@@ -57,12 +59,14 @@ struct BakeOptions {
     std::string stats;
     std::string update;
     std::string region;
-    std::string shard; // --shard I/N
+    std::string shard;                // --shard I/N
+    std::string shardWorld = "whole"; // --shard-world whole|local
     double lockWait = 600.0;
     std::string memoryLimit;            // "" = half the physical memory
     std::vector<std::string> walkFrom;  // --walk-from X,Y,Z, repeatable
     std::vector<std::string> lightDirs; // --light-dir X,Y,Z, repeatable, one per --times entry
     std::string lightFile;              // --light-from-file F (docs/sun-and-weather.md)
+    std::string device = "cpu";         // --device cpu|gpu|auto (docs/baker.md, "GPU bake")
     bool quiet = false;
     // Which options were given (CLI11 fills these after parsing).
     bool haveLat = false, haveLon = false, haveTz = false, haveScene = false, haveSize = false,
@@ -185,7 +189,8 @@ struct MemoryEstimate {
     double probes = 0.0;  // per column: placement, irradiance of every probe, sectors, file bytes
     double batches = 0.0; // capture + shade arrays of one batch (kBatchBudgetBytes, baker.cpp)
     double file = 0.0;    // --update: the existing bake in memory and its rewritten bytes
-    double total() const { return world + probes + batches + file; }
+    double gpu = 0.0;     // --device gpu: the host copies of one GPU sub-batch (bake_gpu.h)
+    double total() const { return world + probes + batches + file + gpu; }
 };
 
 std::string gib(double bytes) {
@@ -277,10 +282,11 @@ void checkMemory(const MemoryEstimate& e, double limit, const std::string& what)
         logDebug("{}: estimated peak memory {} (limit {})", what, gib(e.total()), gib(limit));
         return;
     }
-    fail("{}: refused: the estimated peak memory {} (world {}, probes {}, capture batches {}{}) "
+    fail("{}: refused: the estimated peak memory {} (world {}, probes {}, capture batches {}{}{}) "
          "is over the memory limit {} (--memory-limit; the default is half the physical memory)",
          what, gib(e.total()), gib(e.world), gib(e.probes), gib(e.batches),
-         e.file > 0.0 ? fmt::format(", the file {}", gib(e.file)) : "", gib(limit));
+         e.file > 0.0 ? fmt::format(", the file {}", gib(e.file)) : "",
+         e.gpu > 0.0 ? fmt::format(", GPU sub-batch {}", gib(e.gpu)) : "", gib(limit));
 }
 
 // The world the options name, its flattened triangles, ray scene and (when needed) navmesh.
@@ -320,6 +326,34 @@ bake::BakeScene sceneOf(const LoadedWorld& w, const std::vector<probes::BakedLig
     return scene;
 }
 
+// --device (docs/baker.md, "GPU bake"): the chosen device, and for the GPU its Vulkan context
+// and the shading device the baker runs the per-time stages on.
+struct BakeDeviceRun {
+    tools::BakeDeviceChoice choice;
+    gfx::ContextPtr ctx;
+    std::unique_ptr<tools::GpuShading> gpu;
+};
+
+tools::BakeDeviceChoice chooseDevice(const BakeOptions& o) {
+    const std::optional<tools::BakeDevice> d = tools::parseBakeDevice(o.device);
+    if (!d) throw CLI::ValidationError("--device", "must be cpu, gpu or auto");
+    tools::BakeDeviceChoice c = tools::chooseBakeDevice(*d);
+    // The default (cpu) bakes as before, without a line; gpu and auto say what runs.
+    if (*d == tools::BakeDevice::Cpu)
+        logDebug("{}", c.line);
+    else
+        logInfo("{}", c.line);
+    return c;
+}
+
+void openDevice(BakeDeviceRun& dev, bake::BakeRunOptions& run) {
+    if (!dev.choice.gpu) return;
+    dev.ctx = gfx::createContext({});
+    dev.gpu = std::make_unique<tools::GpuShading>(*dev.ctx);
+    logInfo("bake: GPU {}", gfx::describeDevice(dev.ctx->info));
+    run.device = dev.gpu.get();
+}
+
 void applyLocation(const BakeOptions& o, GeoLocation& where) {
     if (o.haveLat) where.latitudeDeg = o.lat;
     if (o.haveLon) where.longitudeDeg = o.lon;
@@ -339,6 +373,114 @@ void applyLocation(const BakeOptions& o, GeoLocation& where) {
                                    : problem.starts_with("time zone") ? "--tz"
                                                                       : "--date",
                                    problem);
+}
+
+// ---- a shard's own world (docs/baker.md, "A shard's own world") ----------------------------
+
+// The whole town's meshes and their flattening, per square metre, which a shard of its own world
+// holds while it plans: an upper bound from the 1 km town (docs/baker.md, "A shard's own world":
+// its local shards peaked at 347-441 MiB in all, against 32 MiB + 400 bytes per m² = 414 MiB for
+// the planning alone).
+constexpr double kTownMeshBytesPerM2 = 400.0;
+
+double flatBytes(const FlatScene& f) {
+    return double(f.positions.capacity() * sizeof(vec3) + f.normals.capacity() * sizeof(vec3) +
+                  f.tangents.capacity() * sizeof(vec4) + f.uvs.capacity() * sizeof(vec2) +
+                  f.indices.capacity() * 4 + f.triangleMaterial.capacity() * 4);
+}
+
+// Before the world exists: what planning a shard holds, the whole world's meshes and their
+// flattening (a town from its size; a glTF from its files, as the world term).
+MemoryEstimate estimateShardPlanning(const SceneSpec& spec) {
+    MemoryEstimate e;
+    e.world = spec.scene == "town"
+                  ? 32.0 * 1024 * 1024 + kTownMeshBytesPerM2 * double(spec.size) * double(spec.size)
+                  : worldBytes(spec);
+    return e;
+}
+
+// Once planned: the larger of the planning (the whole world's meshes and flattening, freed before
+// the ray scene is built) and the world term of the shard's region; the probe and batch terms
+// of its sectors.
+MemoryEstimate estimateShard(const SceneSpec& spec, double planningBytes, const Aabb& bounds,
+                             const bake::ShardPlan& plan, const probes::BakeSettings& s) {
+    const vec2 lo = glm::max(plan.world.min, vec2(bounds.min)),
+               hi = glm::min(plan.world.max, vec2(bounds.max));
+    const vec2 whole = glm::max(vec2(bounds.extent()), vec2(1e-3f));
+    const double fraction =
+        std::clamp(double(std::max(0.0f, hi.x - lo.x)) * double(std::max(0.0f, hi.y - lo.y)) /
+                       (double(whole.x) * double(whole.y)),
+                   0.0, 1.0);
+    const double base = 32.0 * 1024 * 1024;
+    const double region = base + (worldBytes(spec) - base) * fraction;
+    MemoryEstimate e =
+        estimateBake(std::max(region, planningBytes), plan.sectors.max - plan.sectors.min, s);
+    return e;
+}
+
+// Loads the world, plans the shard on all of it, and keeps only the shard's region for the ray
+// scene and the navmesh. The whole world is needed only to plan: its bounds (the grid, the
+// shadow lattice, the navmesh tiles, the map grids are the whole world's) and every sector's
+// work estimate; its meshes are dropped before the ray scene is built.
+std::unique_ptr<LoadedWorld> loadShardWorld(const BakeOptions& o, bool navmesh,
+                                            const std::vector<probes::BakedLight>& lights,
+                                            const bake::ShardSpec& shard, double limit,
+                                            std::vector<uint32_t>* owner) {
+    auto t0 = Clock::now();
+    auto w = std::make_unique<LoadedWorld>();
+    w->world = loadScene(o.spec);
+    applyLocation(o, w->world.location);
+    FlatScene whole = flatten(w->world);
+    if (whole.indices.empty()) fail("{}: the world has no triangles to bake", o.spec.scene);
+    const double planning = 2.0 * flatBytes(whole); // the world's meshes hold about as much
+    bake::BakeScene scene;
+    scene.world = &w->world;
+    scene.flat = &whole;
+    scene.lightDirection = bake::lightDirections(lights, o.settings.times, w->world.location);
+    const bake::ShardPlan p = bake::planShard(scene, o.settings, o.bounces, shard);
+    checkMemory(estimateShard(o.spec, planning, whole.bounds, p, o.settings), limit,
+                fmt::format("bake {} --shard {}/{}", o.spec.scene, shard.index, shard.count));
+    *owner = p.owner;
+    // Spawn nodes are walk seeds: the whole world (bool shardWorldIsLocal says why).
+    const bool local = p.cropped && !(navmesh && !w->world.spawns.empty());
+    if (!local) {
+        if (p.cropped) logInfo("{}: spawn nodes: the shard loads the whole world", o.spec.scene);
+        w->flat = std::make_unique<FlatScene>(std::move(whole));
+        w->rays = std::make_unique<RayScene>(*w->flat, &w->world);
+        if (navmesh) w->navmesh = buildNavmesh(w->world, w->flat->bounds, o.spec.scene, {}, true);
+        w->seconds = secondsSince(t0);
+        return w;
+    }
+    w->flat = std::make_unique<FlatScene>(scene::cropFlatScene(whole, p.world.min, p.world.max));
+    logInfo("shard {}/{}: its world is ({:.1f}, {:.1f}) to ({:.1f}, {:.1f}) m of the whole "
+            "({:.1f}, {:.1f}) to ({:.1f}, {:.1f}): {} of {} triangles",
+            shard.index, shard.count, p.world.min.x, p.world.min.y, p.world.max.x, p.world.max.y,
+            whole.bounds.min.x, whole.bounds.min.y, whole.bounds.max.x, whole.bounds.max.y,
+            w->flat->indices.size() / 3, whole.indices.size() / 3);
+    whole = FlatScene{};
+    // The meshes are not read again (materials and textures are); the instances go with them.
+    w->world.meshes = {};
+    w->world.instances = {};
+    if (w->flat->indices.empty()) fail("{}: the shard's region has no triangles", o.spec.scene);
+    w->rays = std::make_unique<RayScene>(*w->flat, &w->world);
+    if (navmesh)
+        w->navmesh = buildNavmesh(w->world, w->flat->bounds, o.spec.scene, {}, true, w->flat.get());
+    w->seconds = secondsSince(t0);
+    logInfo("world: {} triangles (the shard's), loaded in {:.2f} s", w->flat->indices.size() / 3,
+            w->seconds);
+    return w;
+}
+
+// Whether a shard bakes its own region: not with walk seeds or spawn nodes (whether a region
+// far away reaches them is a question about the whole navmesh), nor with --shard-world whole.
+bool shardWorldIsLocal(const BakeOptions& o, const std::vector<WalkSeed>& seeds) {
+    if (o.shardWorld != "local") return false;
+    if (o.settings.placement != probes::Placement::Navmesh) return true;
+    if (!seeds.empty()) {
+        logInfo("--walk-from: the shard loads the whole world (reachability from the seeds)");
+        return false;
+    }
+    return true;
 }
 
 void writeStats(const std::string& path, const bake::BakeStats& stats, double worldSeconds) {
@@ -406,9 +548,11 @@ int runUpdate(BakeOptions& o) {
     const vec2 grid(float(existing.grid.sectorsX) * sectorSize,
                     float(existing.grid.sectorsY) * sectorSize);
     const vec2 area = glm::min(vec2(r[2] - r[0], r[3] - r[1]), grid);
-    checkMemory(
-        estimateUpdate(spec, existing.settings, area, double(std::filesystem::file_size(o.update))),
-        limit, fmt::format("bake --update {}", o.update));
+    BakeDeviceRun dev{chooseDevice(o)};
+    MemoryEstimate estimate =
+        estimateUpdate(spec, existing.settings, area, double(std::filesystem::file_size(o.update)));
+    if (dev.choice.gpu) estimate.gpu = double(tools::kGpuHostBytes);
+    checkMemory(estimate, limit, fmt::format("bake --update {}", o.update));
     auto w = loadWorld(spec, existing.settings.placement == probes::Placement::Navmesh,
                        parseSeeds(o.walkFrom));
     // The sun path stays the file's: the other sectors were relit for it.
@@ -420,6 +564,7 @@ int runUpdate(BakeOptions& o) {
     run.threads = o.threads;
     run.quiet = o.quiet;
     run.bounces = o.bounces;
+    openDevice(dev, run);
     bake::Region region{vec2(r[0], r[1]), vec2(r[2], r[3])};
     // An art-directed light stays the file's too.
     bake::BakeStats stats = bake::updateBake(
@@ -455,6 +600,7 @@ int runBake(BakeOptions& o) {
             throw CLI::ValidationError("--layers", "K > 1 only goes with --placement navmesh");
         s.layers = 1;
     }
+    s.basis = o.basis == "sh1" ? 1u : 0u;
     const std::vector<probes::BakedLight> lights = parseTimesAndLights(o, s);
     try {
         probes::validateSettings(s, "bake");
@@ -469,24 +615,34 @@ int runBake(BakeOptions& o) {
         throw CLI::ValidationError("--walk-from", "only goes with --placement navmesh");
 
     // Bounded memory: refused up front when the estimate is over the budget.
+    // A shard of its own world is estimated for planning now and for its region once planned.
     const double limit = memoryLimitBytes(o.memoryLimit);
-    checkMemory(estimateBake(o.spec, s), limit,
+    BakeDeviceRun dev{chooseDevice(o)};
+    const bool localShard = shard && shardWorldIsLocal(o, seeds);
+    MemoryEstimate estimate = localShard ? estimateShardPlanning(o.spec) : estimateBake(o.spec, s);
+    if (dev.choice.gpu) estimate.gpu = double(tools::kGpuHostBytes);
+    checkMemory(estimate, limit,
                 fmt::format("bake {} {}", o.spec.scene,
                             o.spec.scene == "town" ? fmt::format("{} m", o.spec.size) : ""));
     // One writer at a time (docs/baker.md); a dead writer's temporary file goes.
     WriterLock lock(o.out, o.lockWait);
     removeStaleTemporaries(o.out);
-    auto w = loadWorld(o.spec, s.placement == probes::Placement::Navmesh, seeds);
+    const bool navmesh = s.placement == probes::Placement::Navmesh;
+    std::vector<uint32_t> owner;
+    auto w = localShard ? loadShardWorld(o, navmesh, lights, *shard, limit, &owner)
+                        : loadWorld(o.spec, navmesh, seeds);
     // A glTF world's area is known now: the probe and batch terms, before any probe work.
-    if (o.spec.scene != "town")
+    if (o.spec.scene != "town" && !localShard)
         checkMemory(estimateBake(worldBytes(o.spec), vec2(w->flat->bounds.extent()), s), limit,
                     fmt::format("bake {}", o.spec.scene));
-    applyLocation(o, w->world.location);
+    if (!localShard) applyLocation(o, w->world.location);
     bake::BakeRunOptions run;
     run.threads = o.threads;
     run.quiet = o.quiet;
     run.bounces = o.bounces;
     run.shard = shard;
+    run.shardOwner = owner;
+    openDevice(dev, run);
     bake::BakeResult result = bake::bakeWorld(sceneOf(*w, lights, s.times), s, run);
     auto t0 = Clock::now();
     std::vector<uint8_t> bytes = probes::serializeBake(result.bake);
@@ -520,6 +676,11 @@ MERIDIAN_COMMAND(
                        "navmesh (walkable, reachable) or grid (every column)")
             ->capture_default_str()
             ->check(CLI::IsMember({"navmesh", "grid"}));
+        cmd.add_option("--basis", o->basis,
+                       "What the 4 values per probe hold: sh1 (SH L1) or seed (irradiance facing "
+                       "each direction, squared-cosine blend); docs/probe-basis.md")
+            ->capture_default_str()
+            ->check(CLI::IsMember({"seed", "sh1"}));
         cmd.add_option("--sector-probes", s.sectorProbes, "Probes per sector side")
             ->capture_default_str()
             ->check(CLI::Range(1, 64));
@@ -565,6 +726,11 @@ MERIDIAN_COMMAND(
         cmd.add_option(
             "--shard", o->shard,
             "I/N: bake only shard I (0-based) of N, a partial bake for `meridian merge`");
+        cmd.add_option("--shard-world", o->shardWorld,
+                       "whole: a shard builds the whole world (default; merges to the single "
+                       "bake's bytes); local: only the geometry its sectors need (bounded "
+                       "memory; not byte-identical yet, docs/baker.md)")
+            ->check(CLI::IsMember({"local", "whole"}));
         cmd.add_option("--lock-wait", o->lockWait,
                        "Seconds to wait while another bake writes the same file (0: fail at once)")
             ->capture_default_str()
@@ -579,6 +745,11 @@ MERIDIAN_COMMAND(
         cmd.add_option("--light-from-file", o->lightFile,
                        "Art-directed light: a file of lines HOUR X Y Z (the hours are the baked "
                        "times; docs/sun-and-weather.md)");
+        cmd.add_option("--device", o->device,
+                       "Where relight and projection run: cpu, gpu (Vulkan compute) or auto (the "
+                       "GPU when a discrete or integrated one is present)")
+            ->capture_default_str()
+            ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
         cmd.add_option("--walk-from", o->walkFrom,
                        "X,Y,Z where people walk (repeatable): navmesh placement keeps the regions "
                        "that hold these points instead of the glTF's spawn nodes or the default")

@@ -115,9 +115,11 @@ TileUse planTileUse(const ShadowTiles& tiles, const BatchPlan& plan,
 class ProbeBaker {
   public:
     ProbeBaker(const BakeScene& scene, const BakeSettings& settings,
-               const std::vector<PlacedProbe>& probes, uint32_t bounces, BakeStats& stats)
+               const std::vector<PlacedProbe>& probes, uint32_t bounces, BakeStats& stats,
+               ShadingDevice* device)
         : scene_(scene), settings_(settings), probes_(probes), bounces_(bounces), stats_(stats),
-          cube_(makeCubeLayout(settings.faceResolution)), times_(settings.times.size()) {
+          cube_(makeCubeLayout(settings.faceResolution, basisProjection(settings.basis))),
+          times_(settings.times.size()), device_(device) {
         tpp_ = cube_.texelCount();
         collisionLimit_ = kCollisionBackfaceFraction * 4.0f * kPi;
         lights_.resize(times_);
@@ -166,13 +168,11 @@ class ProbeBaker {
             shadowMaps(bi, sectorPoints(index, probeSector, range.end - range.first));
         stats_.shadows += secondsSince(t0);
 
+        if (device_)
+            shadeOnDevice(probeSector, maps);
+        else
+            shadeOnCpu(probeSector, maps);
         t0 = Clock::now();
-        relightProbes(settings_, bounces_, batch_, probeSector, maps, lights_, shade_, shadeNext_);
-        stats_.relight += secondsSince(t0);
-
-        t0 = Clock::now();
-        projectProbes(settings_, bounces_, cube_, batch_, shade_, shadeNext_, projected_,
-                      projectedSky_);
         for (size_t p = 0; p < list.size(); ++p) {
             for (size_t t = 0; t < times_; ++t)
                 out_.irradiance[index[p] * times_ + t] = projected_[p * times_ + t];
@@ -180,6 +180,28 @@ class ProbeBaker {
         }
         stats_.projection += secondsSince(t0);
         return list.size();
+    }
+
+    // Relight and projection on the CPU.
+    void shadeOnCpu(const std::vector<uint32_t>& probeSector,
+                    const std::vector<std::vector<ShadowMap>>& maps) {
+        auto t0 = Clock::now();
+        relightProbes(settings_, bounces_, batch_, probeSector, maps, lights_, shade_, shadeNext_);
+        stats_.relight += secondsSince(t0);
+        t0 = Clock::now();
+        projectProbes(settings_, bounces_, cube_, batch_, shade_, shadeNext_, projected_,
+                      projectedSky_);
+        stats_.projection += secondsSince(t0);
+    }
+
+    // The per-time relight and projection sums on the device, the rest of the projection here.
+    void shadeOnDevice(const std::vector<uint32_t>& probeSector,
+                       const std::vector<std::vector<ShadowMap>>& maps) {
+        const ShadingJob job{&settings_, bounces_, &cube_, &batch_, &probeSector, &maps, &lights_};
+        device_->relightAndSum(job, sums_, stats_.relight, stats_.projection);
+        const auto t0 = Clock::now();
+        finishProjection(settings_, bounces_, cube_, batch_, sums_, projected_, projectedSky_);
+        stats_.projection += secondsSince(t0);
     }
 
     // The points each sector's shadow maps cover: its probes, their hits and (from 2 bounces on,
@@ -258,14 +280,15 @@ class ProbeBaker {
     std::vector<TileUse> lastUse_;
     ProbeResults out_;
     CaptureBatch batch_;
-    std::vector<float> shade_, shadeNext_;
+    std::vector<float> shade_, shadeNext_, sums_;
     std::vector<ProbeIrradiance> projected_, projectedSky_;
+    ShadingDevice* device_ = nullptr;
 };
 
 ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
                         const std::vector<PlacedProbe>& probes, uint32_t bounces, BakeStats& stats,
-                        bool quiet) {
-    return ProbeBaker(scene, settings, probes, bounces, stats).run(quiet);
+                        const BakeRunOptions& run) {
+    return ProbeBaker(scene, settings, probes, bounces, stats, run.device).run(run.quiet);
 }
 
 template <typename F>
@@ -280,12 +303,18 @@ void runWithThreads(int threads, BakeStats& stats, F&& f) {
     }
 }
 
-Sector emptySector(ivec2 index, const BakeSettings& s) {
+// A sector with no probe; with the sky-set arrays (SKYS) unless `withSky` is false (an update of
+// a bake made without them).
+Sector emptySector(ivec2 index, const BakeSettings& s, bool withSky = true) {
     Sector sec;
     sec.index = index;
     sec.texture.assign(sectorTextureBytes(s.sectorProbes, uint32_t(s.times.size())), 0);
     sec.probes.assign(size_t(s.sectorProbes) * s.sectorProbes, ProbeInfo{});
     sec.scales.assign(size_t(s.sectorProbes) * s.sectorProbes, 0.0f);
+    if (withSky) {
+        sec.skyScales.assign(size_t(s.sectorProbes) * s.sectorProbes, 0.0f);
+        sec.skyTexture.assign(probes::skyTextureBytes(s.sectorProbes), 0);
+    }
     return sec;
 }
 
@@ -296,6 +325,7 @@ void clearProbe(Sector& sec, const BakeSettings& s, uint32_t u, uint32_t v) {
     for (uint32_t t = 0; t < s.times.size(); ++t)
         for (uint32_t c = 0; c < 3; ++c)
             std::fill_n(&sec.texture[sectorTexelOffset(n, u, v, c, t)], 4, uint8_t(0));
+    encodeProbeSky(sec, n, u, v, ProbeIrradiance{}); // scale 0, zero texels (none: no-op)
 }
 
 void recordPlacement(const PlacementResult& placed, double seconds, BakeStats& stats) {
@@ -333,13 +363,11 @@ struct Selection {
     std::vector<ivec2> sectors;      // a shard's sectors (stored or not), sorted by (j, i)
 };
 
-Selection selectProbes(const BakeScene& scene, const BakeSettings& settings, const Bake& bake,
+Selection selectProbes(const BakeSettings& settings, const Bake& bake,
                        const std::vector<PlacedProbe>& placed,
-                       const std::optional<ShardSpec>& shard) {
+                       const std::optional<ShardSpec>& shard, const std::vector<uint32_t>& owner) {
     Selection sel;
     sel.slot.assign(placed.size(), -1);
-    std::vector<uint32_t> owner;
-    if (shard) owner = assignShards(bake.grid, settings, *scene.flat, placed, shard->count);
     const int n = int(settings.sectorProbes);
     for (size_t i = 0; i < placed.size(); ++i) {
         const ivec2 s = sectorOfColumn(placed[i].column, n);
@@ -437,6 +465,7 @@ std::vector<ProbeInfo> replaceCollided(const std::vector<PlacedProbe>& placed, c
         const int32_t src = sel.slot[size_t(columns.at(sel.probes[i].column + link))];
         if (src < 0) {
             ++stats.crossLinks; // the source is another shard's: merge copies its bytes
+            res.sky[i] = ProbeIrradiance{};
             continue;
         }
         for (size_t t = 0; t < times; ++t)
@@ -471,6 +500,7 @@ std::vector<Sector> packSectors(const std::vector<PlacedProbe>& probes,
         const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
         sec.probes[v * uint32_t(n) + u] = info[i];
         encodeProbe(sec, uint32_t(n), u, v, &res.irradiance[i * times], times);
+        encodeProbeSky(sec, uint32_t(n), u, v, res.sky[i]);
     }
     return sectors;
 }
@@ -491,13 +521,15 @@ uint64_t addLayerProbes(std::vector<Sector>& sectors, const std::vector<PlacedPr
         auto it = std::lower_bound(sectors.begin(), sectors.end(), s,
                                    [](const Sector& a, ivec2 b) { return sectorLess(a.index, b); });
         if (it == sectors.end() || it->index != s)
-            it = sectors.insert(it, emptySector(s, settings));
+            it = sectors.insert(
+                it, emptySector(s, settings, sectors.empty() || sectors.front().hasSky()));
         const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
         const size_t p = size_t(v) * size_t(n) + u;
         // The column's next free layer (its layers above are written first: extra is sorted).
         size_t l = 0;
         while (l < it->layers.size() && it->layers[l].probes[p].state != ProbeState::Empty) ++l;
-        if (l == it->layers.size()) it->layers.push_back(emptySector(s, settings));
+        // A layer has no sky set (docs/bake-format.md, "LAYR"): its probes get sky scale -1.
+        if (l == it->layers.size()) it->layers.push_back(emptySector(s, settings, false));
         Sector& layer = it->layers[l];
         layer.probes[p] = ProbeInfo{extra[i].position.z, ProbeState::Baked, 0, 0};
         encodeProbe(layer, uint32_t(n), u, v, &res.irradiance[i * times], times);
@@ -575,9 +607,13 @@ nlohmann::json BakeStats::toJson() const {
     j["shadow_maps"] = shadowMaps;
     j["threads"] = threads;
     if (shardCount > 0)
-        j["shard"] = {{"index", shardIndex},       {"count", shardCount},
-                      {"sectors", shardSectors},   {"baked_probes", shardProbes},
-                      {"halo_probes", haloProbes}, {"cross_links", crossLinks}};
+        j["shard"] = {{"index", shardIndex},
+                      {"count", shardCount},
+                      {"sectors", shardSectors},
+                      {"baked_probes", shardProbes},
+                      {"halo_probes", haloProbes},
+                      {"cross_links", crossLinks},
+                      {"world_triangles", worldTriangles}};
     return j;
 }
 
@@ -596,15 +632,38 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
     bake.grid = makeSectorGrid(scene.flat->bounds, settings);
     const size_t times = settings.times.size();
 
+    // A shard of the whole world places every column (its work estimate counts the placed
+    // probes); a shard of its own world (run.shardOwner planned on the whole world) places the
+    // columns of its sectors and the 2 columns round them, the neighbours the replacement of a
+    // collided probe looks at.
+    std::vector<uint32_t> owner = run.shardOwner;
+    std::optional<Region> columns = run.onlyRegion;
+    if (run.shard && !owner.empty()) {
+        if (owner.size() != size_t(bake.grid.sectorsX) * bake.grid.sectorsY)
+            fail("bake: internal error: the shard plan has {} sectors, the grid {} x {}",
+                 owner.size(), bake.grid.sectorsX, bake.grid.sectorsY);
+        Region sectors, mine;
+        shardBoxes(bake.grid, settings, owner, run.shard->index, &sectors, &mine);
+        if (columns) {
+            columns->min = glm::max(columns->min, mine.min);
+            columns->max = glm::min(columns->max, mine.max);
+        } else {
+            columns = mine;
+        }
+    }
+    stats.worldTriangles = scene.flat->indices.size() / 3;
+
     runWithThreads(run.threads, stats, [&] {
         auto t0 = Clock::now();
-        // A shard places every column too: its work estimate and its neighbours need them.
         PlacementResult placed =
-            placeProbes(scene, settings, bake.grid, run.onlyRegion ? &*run.onlyRegion : nullptr);
+            placeProbes(scene, settings, bake.grid, columns ? &*columns : nullptr);
         recordPlacement(placed, secondsSince(t0), stats);
-        const Selection sel = selectProbes(scene, settings, bake, placed.probes, run.shard);
+        if (run.shard && owner.empty())
+            owner =
+                assignShards(bake.grid, settings, *scene.flat, &placed.probes, run.shard->count);
+        const Selection sel = selectProbes(settings, bake, placed.probes, run.shard, owner);
 
-        ProbeResults res = bakeProbes(scene, settings, sel.probes, run.bounces, stats, run.quiet);
+        ProbeResults res = bakeProbes(scene, settings, sel.probes, run.bounces, stats, run);
 
         t0 = Clock::now();
         const ColumnIndex columns(bake.grid, int(settings.sectorProbes), placed.probes);
@@ -616,7 +675,7 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
         if (!placed.layers.empty()) {
             const std::vector<PlacedProbe> extra = selectLayers(placed.layers, sel, columns);
             const ProbeResults layerRes =
-                bakeProbes(scene, settings, extra, run.bounces, stats, run.quiet);
+                bakeProbes(scene, settings, extra, run.bounces, stats, run);
             stats.layerProbes = addLayerProbes(bake.sectors, extra, layerRes, settings);
             stats.layerCollided = extra.size() - stats.layerProbes;
         }
@@ -632,7 +691,11 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
         stats.pack = secondsSince(t0);
     });
     bake.lights = bakedLights(scene, settings);
-    bake.maps = buildWorldMaps(*scene.rays, scene.flat->bounds);
+    // A shard traces the map texels of its own sectors (its world may be only its region).
+    bake.maps = run.shard ? buildShardMaps(*scene.rays, scene.flat->bounds, bake.grid,
+                                           settings.spacing * float(settings.sectorProbes), owner,
+                                           run.shard->index)
+                          : buildWorldMaps(*scene.rays, scene.flat->bounds);
     stats.total = secondsSince(start);
     return result;
 }
@@ -646,7 +709,9 @@ ProbeFloat bakeProbeAt(const BakeScene& scene, const BakeSettings& settings, vec
     ProbeFloat out;
     BakeStats stats;
     runWithThreads(run.threads, stats, [&] {
-        const CubeLayout cube = makeCubeLayout(settings.faceResolution);
+        const CubeLayout cube =
+            makeCubeLayout(settings.faceResolution,
+                           run.projection ? *run.projection : basisProjection(settings.basis));
         const size_t times = settings.times.size();
         CaptureBatch batch;
         captureProbes(scene, settings, run.bounces, cube, {PlacedProbe{ivec2(0), position}}, batch);
@@ -719,6 +784,14 @@ class UpdateView {
         return decodeProbe(sec, uint32_t(n_), uint32_t(c.x - s.x * n_), uint32_t(c.y - s.y * n_),
                            uint32_t(t));
     }
+    // Its sky set, likewise (zero when the bake has none).
+    ProbeIrradiance skyOf(ivec2 c) const {
+        if (inRegion(c)) return res_.sky[size_t(newIndex(c))];
+        ivec2 s = sectorOfColumn(c, n_);
+        const Sector& sec = bake_.sectors[size_t(bake_.findSector(s))];
+        return decodeProbeSky(sec, uint32_t(n_), uint32_t(c.x - s.x * n_),
+                              uint32_t(c.y - s.y * n_));
+    }
 
   private:
     int32_t newIndex(ivec2 c) const {
@@ -746,6 +819,7 @@ class UpdateView {
 struct UpdatedProbes {
     std::vector<ProbeInfo> info;
     std::vector<ProbeIrradiance> data; // [probe * T + t]
+    std::vector<ProbeIrradiance> sky;  // [probe]
 };
 
 UpdatedProbes replaceInRegion(const UpdateView& view, const PlacementResult& placed,
@@ -753,6 +827,7 @@ UpdatedProbes replaceInRegion(const UpdateView& view, const PlacementResult& pla
     UpdatedProbes up;
     up.info.resize(placed.probes.size());
     up.data.resize(placed.probes.size() * times);
+    up.sky = res.sky;
     auto usable = [&](ivec2 c) { return view.usable(c); };
     auto positionOf = [&](ivec2 c) { return view.positionOf(c); };
     for (size_t i = 0; i < placed.probes.size(); ++i) {
@@ -768,6 +843,7 @@ UpdatedProbes replaceInRegion(const UpdateView& view, const PlacementResult& pla
             ++stats.unresolved;
             info = ProbeInfo{};
             for (size_t t = 0; t < times; ++t) up.data[i * times + t] = ProbeIrradiance{};
+            up.sky[i] = ProbeIrradiance{};
             continue;
         }
         ++stats.replaced;
@@ -776,6 +852,7 @@ UpdatedProbes replaceInRegion(const UpdateView& view, const PlacementResult& pla
         info.linkDy = int8_t(link.y);
         for (size_t t = 0; t < times; ++t)
             up.data[i * times + t] = view.dataOf(placed.probes[i].column + link, t);
+        up.sky[i] = view.skyOf(placed.probes[i].column + link);
     }
     return up;
 }
@@ -805,7 +882,9 @@ void writeRegion(Bake& bake, const UpdateView& view, const PlacementResult& plac
                 anyNew = true;
         if (idx < 0) {
             if (!anyNew) continue;
-            Sector sec = emptySector(s, settings);
+            // A bake made without sky sets stays without (the writer wants all or none).
+            const bool withSky = bake.sectors.empty() || bake.sectors.front().hasSky();
+            Sector sec = emptySector(s, settings, withSky);
             auto it =
                 std::lower_bound(bake.sectors.begin(), bake.sectors.end(), s,
                                  [](const Sector& a, ivec2 b) { return sectorLess(a.index, b); });
@@ -825,6 +904,7 @@ void writeRegion(Bake& bake, const UpdateView& view, const PlacementResult& plac
         const uint32_t u = uint32_t(c.x - s.x * n), v = uint32_t(c.y - s.y * n);
         sec.probes[v * uint32_t(n) + u] = up.info[i];
         encodeProbe(sec, uint32_t(n), u, v, &up.data[i * times], times);
+        encodeProbeSky(sec, uint32_t(n), u, v, up.sky[i]);
     }
 }
 
@@ -865,7 +945,7 @@ BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
         PlacementResult placed = placeProbes(scene, settings, bake.grid, &region);
         recordPlacement(placed, secondsSince(t0), stats);
 
-        ProbeResults res = bakeProbes(scene, settings, placed.probes, bounces, stats, run.quiet);
+        ProbeResults res = bakeProbes(scene, settings, placed.probes, bounces, stats, run);
 
         t0 = Clock::now();
         const UpdateView view(bake, region, placed, res);
@@ -874,7 +954,7 @@ BakeStats updateBake(Bake& bake, const BakeScene& scene, const Region& region,
         if (settings.layers > 1) {
             clearRegionLayers(bake, view);
             const ProbeResults layerRes =
-                bakeProbes(scene, settings, placed.layers, bounces, stats, run.quiet);
+                bakeProbes(scene, settings, placed.layers, bounces, stats, run);
             stats.layerProbes = addLayerProbes(bake.sectors, placed.layers, layerRes, settings);
             stats.layerCollided = placed.layers.size() - stats.layerProbes;
         }

@@ -3,6 +3,7 @@
 // Everything runs on the CPU (Embree + oneTBB); the result does not depend on the thread count.
 #pragma once
 
+#include "bake/cube.h"
 #include "probes/bakefile.h"
 #include "scene/navmesh.h"
 #include "scene/raytrace.h"
@@ -37,6 +38,10 @@ using probes::validateSettings;
 
 namespace meridian::bake {
 
+namespace detail {
+class ShadingDevice;
+}
+
 // Direction towards the main light at an hour (unit, world axes). The bake normalizes the light
 // (irradiance 1 on a surface facing it), so only the direction matters. The `meridian bake`
 // command passes core/sun.h mainLight(location, hour).direction.
@@ -66,12 +71,31 @@ inline constexpr uint32_t kDefaultLayers = 2;
 inline constexpr uint32_t kDefaultBounces = 3;
 inline constexpr uint32_t kMaxBounces = 16;
 
+// The basis `meridian bake` stores by default (INFO basis: 0 seed, 1 SH L1; docs/probe-basis.md,
+// "Which basis": chosen by measurement).
+inline constexpr uint32_t kDefaultBasis = 1;
+
 // One shard of a bake split over N processes or machines (docs/baker.md, "Shards"): shard
 // `index` of `count`, 0-based.
 struct ShardSpec {
     uint32_t index = 0;
     uint32_t count = 1;
 };
+
+// A shard's part of the world (docs/baker.md, "A shard's own world"), planned on the whole
+// world's triangles before any ray scene or navmesh exists.
+struct ShardPlan {
+    std::vector<uint32_t> owner; // the shard of every sector [j * sectorsX + i]
+    Region sectors;              // XY box of this shard's sectors
+    Region columns;              // the columns it places: its sectors and 2 columns round them
+    Region world;                // the geometry it needs (rays, shadow maps, maps, navmesh tiles)
+    bool cropped = false;        // `world` leaves out part of the world
+};
+
+// `whole` needs only the world (location), its flattened triangles (all of them) and the light
+// direction.
+ShardPlan planShard(const BakeScene& whole, const BakeSettings& settings, uint32_t bounces,
+                    const ShardSpec& shard);
 
 struct BakeRunOptions {
     int threads = 0; // 0 = all cores (oneTBB default)
@@ -86,6 +110,15 @@ struct BakeRunOptions {
     // bakeWorld only: bake the sectors of this shard alone (a partial bake, Bake::shard set);
     // `meridian merge` of all N parts gives the bytes of the full bake.
     std::optional<ShardSpec> shard;
+    // Where the per-time relight and projection run: null for the CPU, else another device
+    // (tools/bake_gpu.h: Vulkan compute). Either gives the same bytes (docs/baker.md, "GPU bake").
+    detail::ShadingDevice* device = nullptr;
+    // With `shard`: the shard of every sector (ShardPlan::owner), planned on the whole world when
+    // the scene is the shard's cropped world; empty: planned here on scene.flat.
+    std::vector<uint32_t> shardOwner;
+    // bakeProbeAt only: project onto these 4 functionals instead of the settings' basis (the
+    // basis comparison of bench_bake --only basis, docs/probe-basis.md).
+    std::optional<Projection> projection;
 };
 
 // Seconds (wall clock) and work per stage; `toJson` gives the --stats file.
@@ -109,6 +142,7 @@ struct BakeStats {
     // only to choose replacements (halo), and replaced probes whose source another shard bakes.
     uint32_t shardIndex = 0, shardCount = 0;
     uint64_t shardSectors = 0, shardProbes = 0, haloProbes = 0, crossLinks = 0;
+    uint64_t worldTriangles = 0; // triangles of the world the bake ray-traced (a shard's own)
 
     nlohmann::json toJson() const;
 };

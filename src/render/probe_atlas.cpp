@@ -17,7 +17,8 @@ ProbeAtlasImage::ProbeAtlasImage(uint32_t n, uint32_t timeCount, uint32_t layerC
 
 namespace {
 
-// Writes one layer of a slot from `layer` (a sector or one of its layers), or zeroes it.
+// Writes one layer of a slot from `layer` (a sector or one of its layers), or zeroes it: the T
+// times, the sky row and the info texels.
 void writeLayer(ProbeAtlasImage& a, int slot, int l, const probes::Sector* layer) {
     const uint32_t n = a.probesPerSide;
     const uint32_t rowBytes = probes::sectorTextureWidth(n) * 4;
@@ -30,6 +31,19 @@ void writeLayer(ProbeAtlasImage& a, int slot, int l, const probes::Sector* layer
         else
             std::memset(&a.irradiance[dst], 0, rowBytes);
     }
+    // The sky set (SKYS) as time T; zero when there is none (its probes say so: sky scale -1).
+    // Height layers have no sky set in the file (docs/bake-format.md, "LAYR").
+    const bool sky = layer && layer->hasSky() &&
+                     layer->skyTexture.size() == probes::skyTextureBytes(n) &&
+                     layer->skyScales.size() == size_t(n) * n;
+    for (uint32_t v = 0; v < n; ++v) {
+        ivec2 t = shared::probeAtlasLayerSkyTexel(slot, l, 0, int(v), 0, int(n), int(a.times));
+        uint8_t* dst = &a.irradiance[size_t(t.y) * a.irradianceWidth() * 4 + size_t(t.x) * 4];
+        if (sky)
+            std::memcpy(dst, &layer->skyTexture[size_t(v) * rowBytes], rowBytes);
+        else
+            std::memset(dst, 0, rowBytes);
+    }
     for (uint32_t v = 0; v < n; ++v)
         for (uint32_t u = 0; u < n; ++u) {
             ivec2 t = shared::probeInfoLayerTexel(slot, l, int(u), int(v), int(n));
@@ -41,6 +55,7 @@ void writeLayer(ProbeAtlasImage& a, int slot, int l, const probes::Sector* layer
             dst[0] = p.z;
             dst[1] = p.state == probes::ProbeState::Empty ? 0.0f : 1.0f;
             dst[2] = layer->scales[size_t(v) * n + u];
+            dst[3] = sky ? layer->skyScales[size_t(v) * n + u] : -1.0f;
         }
 }
 
@@ -125,7 +140,7 @@ void stageSlotLayer(ProbeAtlas& atlas, int slot, int l, StagedUploads& out) {
     // The staging buffer holds both images whole, in their own row layout, so one slot's layer
     // is a sub-rectangle with bufferRowLength = the atlas width.
     const ivec2 o = shared::probeAtlasLayerTexel(slot, l, 0, 0, 0, 0, int(n), int(t));
-    const uint32_t w = 3 * n, h = t * n;
+    const uint32_t w = 3 * n, h = (t + 1) * n; // the sector texture and its sky set
     for (uint32_t y = 0; y < h; ++y) {
         size_t off = ((size_t(o.y) + y) * atlas.cpu.irradianceWidth() + size_t(o.x)) * 4;
         std::memcpy(staging + off, atlas.cpu.irradiance.data() + off, size_t(w) * 4);

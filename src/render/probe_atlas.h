@@ -20,17 +20,20 @@ namespace meridian::render {
 // the GPU images hold, byte for byte. The GPU atlas uploads from it; the CPU evaluation
 // (render/probe_gi_reference.h) reads it through the same shared kernel as the shader.
 struct ProbeAtlasImage {
-    uint32_t probesPerSide = 16;     // N
-    uint32_t times = 8;              // T
-    uint32_t layers = 1;             // K: height layers, stacked (layer l below layer l - 1)
-    std::vector<uint8_t> irradiance; // (5 * 3N) x (5 * T N * K) RGBA8, row y at y * width * 4
+    uint32_t probesPerSide = 16; // N
+    uint32_t times = 8;          // T
+    uint32_t layers = 1;         // K: height layers, stacked (layer l below layer l - 1)
+    // (5 * 3N) x (5 * (T + 1) N * K) RGBA8, row y at y * width * 4: per layer and slot the
+    // sector texture, then its sky texels (SKYS) as one more time
+    std::vector<uint8_t> irradiance;
     static constexpr uint32_t kInfoChannels = 4;
-    std::vector<float> info; // (5N) x (5N * K) x 4 floats: probe z, valid, encoding scale, 0
+    // (5N) x (5N * K) x 4 floats: probe z, valid, encoding scale, sky scale (-1: no sky set)
+    std::vector<float> info;
 
     ProbeAtlasImage() = default;
     ProbeAtlasImage(uint32_t n, uint32_t times, uint32_t layers = 1);
     uint32_t irradianceWidth() const { return 5 * 3 * probesPerSide; }
-    uint32_t irradianceHeight() const { return 5 * times * probesPerSide * layers; }
+    uint32_t irradianceHeight() const { return 5 * (times + 1) * probesPerSide * layers; }
     uint32_t infoSide() const { return 5 * probesPerSide; } // the info atlas's width
     uint32_t infoHeight() const { return infoSide() * layers; }
 
@@ -44,7 +47,7 @@ struct ProbeAtlasImage {
 };
 
 struct ProbeAtlas {
-    gfx::Image irradiance; // (5 * 3N) x (5 * T N * K), R8G8B8A8_UNORM
+    gfx::Image irradiance; // (5 * 3N) x (5 * (T + 1) N * K), R8G8B8A8_UNORM
     gfx::Image info;       // (5N) x (5N * K), R32G32B32A32_SFLOAT
     gfx::Buffer staging;   // Upload memory: the irradiance image's bytes, then the info image's
     ProbeAtlasImage cpu;

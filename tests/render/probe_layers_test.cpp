@@ -2,7 +2,10 @@
 // floor, a bake whose columns under the slab hold two probes (the gallery's, layer 0, and the
 // arcade's, layer 1). The indirect layer read back at every pixel equals the CPU evaluation of the
 // same shared kernel, and, against the values the probes were given (not the kernel): a pixel on
-// the gallery takes the gallery's probe, a pixel on the floor under it the arcade's.
+// the gallery takes the gallery's probe, a pixel on the floor under it the arcade's. The sky layer
+// equals the CPU's too: layer 0 carries sky sets (SKYS), the layer-1 probes none (their sky scale
+// is -1, docs/bake-format.md "LAYR"), so the probe sky picks the same layer as the GI and falls
+// back to the world AO on the arcade floor.
 #include "render/frame.h"
 #include "render/probe_gi.h"
 #include "render/probe_gi_reference.h"
@@ -27,6 +30,7 @@ constexpr float kSlabHalf = 8.0f, kSlabBottom = 3.7f, kSlabTop = 4.0f;
 const vec3 kGallery(0.8f, 0.25f, 0.1f); // layer 0 under the slab: on the gallery
 const vec3 kArcade(0.15f, 0.7f, 0.2f);  // layer 1 under the slab: the arcade floor
 const vec3 kCourt(0.1f, 0.2f, 0.9f);    // layer 0 elsewhere: the open ground
+const vec3 kSkySet(0.55f, 0.6f, 0.65f); // every layer-0 probe's sky set
 
 bool underSlab(vec2 c) {
     return std::abs(c.x) < kSlabHalf && std::abs(c.y) < kSlabHalf;
@@ -52,6 +56,7 @@ probes::Bake galleryBake() {
             return info;
         });
     b.settings.layers = 2;
+    test::addSkySets(b, [](ivec2) { return uniform(kSkySet); });
     const uint32_t n = 8, times = b.timeCount();
     const std::vector<probes::ProbeIrradiance> arcade(times, uniform(kArcade));
     for (probes::Sector& s : b.sectors) {
@@ -103,13 +108,16 @@ TEST_F(ProbeLayers, GalleryAndArcadeMatchTheCpuAndTheirOwnProbes) {
     const vec3 light(1.5f, 1.4f, 1.3f);
     const shared::ProbeGiConstants constants =
         makeProbeGiConstants(gi, b.settings, b.grid, tags, blend, cam.position, light);
-    EXPECT_EQ(constants.camera.w, 2.0f);
+    EXPECT_EQ(constants.light.w, 2.0f); // K (camera.w is the basis)
     FrameLighting lighting;
     lighting.lightDirection = glm::normalize(vec3(0.3f, -0.4f, 0.8f));
     lighting.lightIrradiance = light;
+    lighting.sky = {vec3(0.5f, 0.6f, 0.7f),  vec3(0.4f, 0.5f, 0.6f), vec3(0.45f, 0.5f, 0.65f),
+                    vec3(0.35f, 0.4f, 0.5f), vec3(0.9f, 1.0f, 1.2f), vec3(0.05f)};
     test::renderFrames(renderer, cam, {96, 64}, lighting, constants);
 
     const ImageF indirect = renderer.readLayer(Layer::Indirect);
+    const ImageF sky = renderer.readLayer(Layer::Sky);
     const ImageF position = renderer.readLayer(Layer::Position);
     const ImageF normal = renderer.readLayer(Layer::Normal);
     const ImageF albedo = renderer.readLayer(Layer::Albedo);
@@ -126,6 +134,13 @@ TEST_F(ProbeLayers, GalleryAndArcadeMatchTheCpuAndTheirOwnProbes) {
             const vec3 cpu = evaluateProbeGi(renderer.atlas().cpu, constants, p, n, a);
             for (int c = 0; c < 3; ++c)
                 EXPECT_LE(std::abs(got[c] - cpu[c]), 1.0f / 255.0f) << x << "," << y << " " << c;
+            const vec3 cpuSky =
+                a / kPi *
+                evaluateSkyLight(renderer.atlas().cpu, constants, renderer.worldAo(),
+                                 settings.worldAo, lighting.sky, p, n);
+            for (int c = 0; c < 3; ++c)
+                EXPECT_LE(std::abs(sky.pixel(x, y)[c] - cpuSky[c]), 1.0f / 255.0f)
+                    << "sky at " << x << "," << y << " " << c;
             ++compared;
             // Well inside the slab's footprint all 4 columns hold both layers.
             if (!(std::abs(p.x) < kSlabHalf - 2.0f && std::abs(p.y) < kSlabHalf - 2.0f)) continue;
@@ -138,6 +153,15 @@ TEST_F(ProbeLayers, GalleryAndArcadeMatchTheCpuAndTheirOwnProbes) {
                 EXPECT_NEAR(got[c], want[c], 0.01f * std::max(want.x, std::max(want.y, want.z)))
                     << (top ? "gallery" : "arcade floor") << " pixel " << x << "," << y;
             EXPECT_GT(got[3], 0.99f);
+            // The probe sky of the same layer: the gallery's sky sets, none on the arcade floor.
+            const shared::ProbeSkySample ps = evaluateProbeSky(
+                renderer.atlas().cpu, constants, renderer.worldAo(), settings.worldAo, p, n);
+            if (top) {
+                EXPECT_GT(ps.confidence, 0.99f) << "gallery pixel " << x << "," << y;
+                for (int c = 0; c < 3; ++c) EXPECT_NEAR(ps.sky[c], kSkySet[c], 0.01f);
+            } else {
+                EXPECT_EQ(ps.confidence, 0.0f) << "arcade-floor pixel " << x << "," << y;
+            }
             (top ? onGallery : underGallery) += 1;
         }
     EXPECT_GT(compared, 96 * 64 / 2);

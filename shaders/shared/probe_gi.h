@@ -7,6 +7,11 @@
 //  1. The 4 probe columns around p.xy (column centres at origin + (g + 0.5) * spacing) get bilinear
 //     weights b_k. Each column's probe is looked up in its sector's slot (toroidal, as the streamer
 //     places it); a probe counts only if its sector is resident and the probe is not empty (v_k).
+//     A column may hold up to K probes on different walkable levels (height layers, ordered from
+//     the highest down; docs/bake-format.md, "LAYR"): the pixel takes the highest layer whose
+//     ground (probe z - probeHeight) lies at most kProbeLayerTolerance above it, or the lowest
+//     layer when it is below all of them (probeLayerCovers) — the arcade floor under a gallery,
+//     the gallery's own floor on it. One layer per column, so K = 1 is the 2.5D evaluation.
 //  2. Height weight h_k: 1 while the pixel is within heightFadeStart of the ground the probe stands
 //     on (probe z - probeHeight), falling linearly to 0 at heightFadeEnd (a roof pixel gets
 //     nothing from a street probe 8 m below it).
@@ -50,7 +55,8 @@ struct ProbeGiConstants {
     vec4 camera;  // xyz: camera position (m); w: the bake's basis (basis.h kBasisSeed, kBasisSh1)
     vec4 neutral; // rgb: the normalized irradiance used where no probe applies; w: the sky term
                   // (kProbeSky* in probe_sky.h: 0 world AO alone, 1 probe sky, 2 refined)
-    vec4 light;   // rgb: main-light colour * intensity (de-normalization)
+    vec4 light;   // rgb: main-light colour * intensity (de-normalization); w: height layers K in
+                  // the atlas (1..kMaxProbeLayers)
     ivec4 slotTag[25]; // per slot: xy sector (i, j) it stands for, z state (kSlot*), w unused
 };
 SHARED_SIZE_CHECK(ProbeGiConstants, 7 * 16 + 25 * 16);
@@ -90,9 +96,12 @@ SHARED_FN ivec2 probeAtlasSkyTexel(int slot, int u, int v, int channel, int n, i
 }
 
 // Steps 1 and 2 for corner k of the 4 columns around p (g0 = floor of the column coordinate, f
-// its fraction): the probe's slot, (u, v), info texel and weight (0 when it does not count).
+// its fraction): the probe's slot, height layer, (u, v), info texel and weight (0 when it does not
+// count). Probe GI and the probe sky (probe_sky.h) both take their corners from here, so both use
+// the same layer of a column.
 struct ProbeCorner {
     int slot;
+    int layer; // the column's height layer this pixel takes (0 when K = 1)
     int u;
     int v;
     vec4 info;
@@ -100,6 +109,33 @@ struct ProbeCorner {
 };
 SHARED_FN ivec2 probeInfoTexel(int slot, int u, int v, int n) {
     return ivec2((slot % kProbeWindowSide) * n + u, (slot / kProbeWindowSide) * n + v);
+}
+
+// Height layers: layer l of both atlases lies below layer l - 1, each 5 sector rows tall (the
+// irradiance atlas 5 (T + 1) N texels per layer: the T times and the sky row; the info atlas 5 N),
+// so layer 0 is the 2.5D atlas.
+SHARED_CONST int kMaxProbeLayers = 8;
+SHARED_FN ivec2 probeAtlasLayerTexel(int slot, int layer, int u, int v, int channel, int time,
+                                     int n, int times) {
+    return probeAtlasTexel(slot, u, v, channel, time, n, times) +
+           ivec2(0, layer * kProbeWindowSide * (times + 1) * n);
+}
+SHARED_FN ivec2 probeAtlasLayerSkyTexel(int slot, int layer, int u, int v, int channel, int n,
+                                        int times) {
+    return probeAtlasLayerTexel(slot, layer, u, v, channel, times, n, times);
+}
+SHARED_FN ivec2 probeInfoLayerTexel(int slot, int layer, int u, int v, int n) {
+    return probeInfoTexel(slot, u, v, n) + ivec2(0, layer * kProbeWindowSide * n);
+}
+
+// Step 1, layers: whether a pixel at pixelZ takes a column's layer whose probe stands at probeZ
+// (its ground probeZ - probeHeight at most this far above the pixel). Layers are tried from the
+// highest down; the first that covers the pixel is taken, else the lowest. The tolerance is below
+// a floor slab's thickness (the gallery's underside belongs to the arcade below it) and above the
+// 0.1 m of rounding between a ray's hit and a G-buffer position on the same floor.
+SHARED_CONST float kProbeLayerTolerance = 0.15;
+SHARED_FN bool probeLayerCovers(float pixelZ, float probeZ, float probeHeight) {
+    return probeZ - probeHeight <= pixelZ + kProbeLayerTolerance;
 }
 
 // Continuous column coordinate of p.xy: column g has its centre at origin + (g + 0.5) * spacing.
@@ -132,6 +168,7 @@ SHARED_FN ProbeCorner probeCorner(SharedTexture2D info, ProbeGiConstants c, vec3
                                   vec2 f, int k) {
     ProbeCorner r;
     r.slot = 0;
+    r.layer = 0;
     r.u = 0;
     r.v = 0;
     r.info = vec4(0.0);
@@ -145,8 +182,19 @@ SHARED_FN ProbeCorner probeCorner(SharedTexture2D info, ProbeGiConstants c, vec3
     if (tag.z != kSlotLoaded || tag.x != sector.x || tag.y != sector.y) return r;
     r.u = col.x - sector.x * nProbes;
     r.v = col.y - sector.y * nProbes;
-    r.info = sharedFetch(info, probeInfoTexel(r.slot, r.u, r.v, nProbes));
-    if (r.info.y < 0.5) return r;
+    // The column's layer for this pixel's height (layer 0 alone when K = 1).
+    int layers = int(c.light.w + 0.5);
+    layers = layers < 1 ? 1 : (layers > kMaxProbeLayers ? kMaxProbeLayers : layers);
+    int layer = -1;
+    for (int l = 0; l < layers; ++l) {
+        vec4 il = sharedFetch(info, probeInfoLayerTexel(r.slot, l, r.u, r.v, nProbes));
+        if (il.y < 0.5) continue;
+        layer = l;
+        r.info = il;
+        if (probeLayerCovers(p.z, il.x, c.blend.y)) break;
+    }
+    if (layer < 0) return r;
+    r.layer = layer;
     // Step 2.
     r.weight = probeBilinearWeight(k, f) *
                probeHeightWeight(p.z, r.info.x, c.blend.y, c.blend.z, c.blend.w);
@@ -209,19 +257,26 @@ SHARED_FN vec4 probeGiIrradiance(SharedTexture2D atlas, SharedTexture2D info, Pr
         int slot = pc.slot;
         int u = pc.u;
         int v = pc.v;
+        int layer = pc.layer;
         vec4 inf = pc.info;
         // Step 3: per colour channel, the 4 basis values at the two times around the hour.
         vec4 r = probeBlendChannel(
-            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 0, c.sizes.z, nProbes, times)),
-            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 0, c.sizes.w, nProbes, times)),
+            sharedFetch(atlas,
+                        probeAtlasLayerTexel(slot, layer, u, v, 0, c.sizes.z, nProbes, times)),
+            sharedFetch(atlas,
+                        probeAtlasLayerTexel(slot, layer, u, v, 0, c.sizes.w, nProbes, times)),
             c.blend.x, inf.z);
         vec4 gch = probeBlendChannel(
-            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 1, c.sizes.z, nProbes, times)),
-            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 1, c.sizes.w, nProbes, times)),
+            sharedFetch(atlas,
+                        probeAtlasLayerTexel(slot, layer, u, v, 1, c.sizes.z, nProbes, times)),
+            sharedFetch(atlas,
+                        probeAtlasLayerTexel(slot, layer, u, v, 1, c.sizes.w, nProbes, times)),
             c.blend.x, inf.z);
         vec4 b = probeBlendChannel(
-            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 2, c.sizes.z, nProbes, times)),
-            sharedFetch(atlas, probeAtlasTexel(slot, u, v, 2, c.sizes.w, nProbes, times)),
+            sharedFetch(atlas,
+                        probeAtlasLayerTexel(slot, layer, u, v, 2, c.sizes.z, nProbes, times)),
+            sharedFetch(atlas,
+                        probeAtlasLayerTexel(slot, layer, u, v, 2, c.sizes.w, nProbes, times)),
             c.blend.x, inf.z);
         sumR += w * r;
         sumG += w * gch;

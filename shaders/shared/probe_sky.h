@@ -8,8 +8,9 @@
 // A probe's sky set S_i is the irradiance in basis direction i from a sky of unit radiance,
 // divided by pi: directly (what the probe sees of the sky) and after the bounces (sky light the
 // world reflects). Per pixel:
-//  1. The 4 probes around p with the probe-GI weights (probe_gi.h probeCorner), decoded with the
-//     probe's sky scale (info.w; -1: the sector has no sky set, the probe does not count), their
+//  1. The 4 probes around p with the probe-GI weights and height layer (probe_gi.h probeCorner),
+//     decoded with the probe's sky scale (info.w; -1: the sector has no sky set or the probe is a
+//     height layer's, docs/bake-format.md "LAYR": the probe does not count), their
 //     weighted mean reconstructed for n: S(n). Confidence c = saturate(sum w * confidenceScale)
 //     times the camera-distance fade, as for probe GI.
 //  2. De-normalization by the weather's sky: S is for a uniform sky of unit radiance, for which
@@ -66,18 +67,18 @@ SHARED_FN ProbeSkySample probeSkySample(SharedTexture2D atlas, SharedTexture2D i
         float w = pc.weight;
         if (w <= 0.0 || pc.info.w < 0.0) continue;
         float scale = pc.info.w;
-        sumR +=
-            w * decodeIrradianceScaledUnorm4(
-                    sharedFetch(atlas, probeAtlasSkyTexel(pc.slot, pc.u, pc.v, 0, nProbes, times)),
-                    scale);
-        sumG +=
-            w * decodeIrradianceScaledUnorm4(
-                    sharedFetch(atlas, probeAtlasSkyTexel(pc.slot, pc.u, pc.v, 1, nProbes, times)),
-                    scale);
-        sumB +=
-            w * decodeIrradianceScaledUnorm4(
-                    sharedFetch(atlas, probeAtlasSkyTexel(pc.slot, pc.u, pc.v, 2, nProbes, times)),
-                    scale);
+        sumR += w * decodeIrradianceScaledUnorm4(
+                        sharedFetch(atlas, probeAtlasLayerSkyTexel(pc.slot, pc.layer, pc.u, pc.v, 0,
+                                                                   nProbes, times)),
+                        scale);
+        sumG += w * decodeIrradianceScaledUnorm4(
+                        sharedFetch(atlas, probeAtlasLayerSkyTexel(pc.slot, pc.layer, pc.u, pc.v, 1,
+                                                                   nProbes, times)),
+                        scale);
+        sumB += w * decodeIrradianceScaledUnorm4(
+                        sharedFetch(atlas, probeAtlasLayerSkyTexel(pc.slot, pc.layer, pc.u, pc.v, 2,
+                                                                   nProbes, times)),
+                        scale);
         // The probe stands at its column's centre.
         ivec2 col = g0 + ivec2(k & 1, k >> 1);
         vec3 at = vec3(c.grid.x + (float(col.x) + 0.5) * c.grid.z,

@@ -17,8 +17,11 @@ using scene::RayScene;
 
 namespace {
 
-// Surfaces followed per column (roof, balcony, arcade, street, ...).
-constexpr int kMaxLayers = 8;
+// Surfaces followed per column for its layer-0 probe (roof, balcony, arcade, street, ...), and
+// as many more below it per further height layer.
+constexpr int kSurfacesPerLayer = 8;
+// Probes per column at most (mbake.h kMaxLayers).
+constexpr int kMaxLayers = int(mbake::kMaxLayers);
 // A surface counts as standable when its normal is within ~72° of straight up.
 constexpr float kMinUpNormal = 0.3f;
 // Vertical half-size of the navmesh search box around a surface point (Recast polygons lie
@@ -78,8 +81,8 @@ void collectColumns(const SectorGrid& grid, const BakeSettings& settings, const 
 }
 
 struct ColumnResult {
-    uint8_t grid = 0, chosen = 0;
-    vec3 position{0.0f};
+    uint8_t grid = 0, chosen = 0; // chosen: probes placed in the column (its height layers)
+    vec3 position[kMaxLayers]{};  // from the highest down
 };
 
 // What every column's downward walk needs.
@@ -88,6 +91,7 @@ struct ColumnTrace {
     const BakeSettings& settings;
     const SectorGrid& grid;
     bool navmesh = false;
+    int layers = 1;     // probes per column at most (settings.layers)
     float top = 0.0f;   // rays start here, above everything
     float reach = 0.0f; // and go at most this far
 };
@@ -104,34 +108,32 @@ bool standableHit(const World& world, const RayScene& rays, const RayHit& h) {
     return nz > kMinUpNormal || (doubleSided && nz < -kMinUpNormal);
 }
 
-// Traces one packet of up to 16 columns (columns[first..first+count)) down through their
-// surfaces, choosing each column's probe; returns the rays cast.
-uint64_t traceBlock(const ColumnTrace& c, const std::vector<ivec2>& columns, size_t first,
-                    int count, ColumnResult* results) {
+// One packet's downward walk: per lane, where the next ray starts and the surface above it.
+struct Walk {
+    vec3 origin[16];
+    float ceiling[16]; // z of the surface above the current one
+    bool active[16];
+};
+
+// Walks the active lanes of `w` down through at most `surfaces` surfaces each. Pass 0 chooses
+// each column's layer-0 probe (grid: the highest surface; navmesh: the highest standable,
+// reachable one) and stops the lane there, exactly as one-layer placement always has (the same
+// rays in the same packets, so K does not change layer 0); pass 1 goes on below it for the
+// further height layers. Returns the rays cast.
+uint64_t walkDown(const ColumnTrace& c, int count, int surfaces, bool layers, Walk& w,
+                  ColumnResult* results) {
     const RayScene& rays = *c.scene.rays;
     const float sp = c.settings.spacing;
     uint64_t localRays = 0;
-    vec3 origin[16], dir[16];
-    float ceiling[16]; // z of the surface above the current one
-    bool active[16], done[16];
-    for (int i = 0; i < count; ++i) {
-        ivec2 col = columns[first + i];
-        vec2 xy = c.grid.origin + (vec2(col) + 0.5f) * sp;
-        origin[i] = vec3(xy, c.top);
-        dir[i] = vec3(0.0f, 0.0f, -1.0f);
-        ceiling[i] = INFINITY;
-        active[i] = true;
-        done[i] = false;
-    }
-    for (int layer = 0; layer < kMaxLayers; ++layer) {
+    for (int surface = 0; surface < surfaces; ++surface) {
         // Gather the still-active lanes into one packet.
         int lanes[16], m = 0;
         vec3 o[16], d[16];
         for (int i = 0; i < count; ++i)
-            if (active[i]) {
+            if (w.active[i]) {
                 lanes[m] = i;
-                o[m] = origin[i];
-                d[m] = dir[i];
+                o[m] = w.origin[i];
+                d[m] = vec3(0.0f, 0.0f, -1.0f);
                 ++m;
             }
         if (m == 0) break;
@@ -142,39 +144,56 @@ uint64_t traceBlock(const ColumnTrace& c, const std::vector<ivec2>& columns, siz
             const int i = lanes[k];
             const RayHit& h = hits[k];
             if (!h.hit()) {
-                active[i] = false;
+                w.active[i] = false;
                 continue;
             }
             vec3 p = o[k] + d[k] * h.t;
             ColumnResult& res = results[i];
             const bool standable = standableHit(*c.scene.world, rays, h);
-            const float headroom = ceiling[i] - p.z;
+            const float headroom = w.ceiling[i] - p.z;
             const float lift = std::min(c.settings.probeHeight, 0.5f * headroom);
-            if (layer == 0) {
+            bool done = false;
+            if (!layers && surface == 0) {
                 // Grid placement: the highest surface of the column, whatever it is.
                 res.grid = 1;
                 if (!c.navmesh) {
                     res.chosen = 1;
-                    res.position = vec3(p.x, p.y, p.z + c.settings.probeHeight);
-                    done[i] = true;
+                    res.position[0] = vec3(p.x, p.y, p.z + c.settings.probeHeight);
+                    done = true;
                 }
             }
-            if (c.navmesh && !done[i] && standable &&
+            // Navmesh: the highest reachable surface, then (height layers) each further one
+            // below it with kLayerHeadroom under the surface above it.
+            if (c.navmesh && !done && standable && (!layers || headroom >= kLayerHeadroom) &&
                 c.scene.navmesh->isReachable(p + vec3(0.0f, 0.0f, 0.1f), 0.5f * sp, kNavSearchZ)) {
-                res.chosen = 1;
-                res.position = vec3(p.x, p.y, p.z + lift);
-                done[i] = true;
+                res.position[res.chosen++] = vec3(p.x, p.y, p.z + lift);
+                done = !layers || res.chosen >= c.layers;
             }
-            if (done[i]) {
-                active[i] = false;
-                continue;
-            }
-            ceiling[i] = p.z;
-            // Continue just below this surface.
-            origin[i] = vec3(p.x, p.y, p.z - 1e-3f);
+            w.ceiling[i] = p.z;
+            // Continue just below this surface (pass 1 starts there after pass 0's probe).
+            w.origin[i] = vec3(p.x, p.y, p.z - 1e-3f);
+            if (done) w.active[i] = false;
         }
     }
     return localRays;
+}
+
+// Traces one packet of up to 16 columns (columns[first..first+count)) down through their
+// surfaces, choosing each column's probes; returns the rays cast.
+uint64_t traceBlock(const ColumnTrace& c, const std::vector<ivec2>& columns, size_t first,
+                    int count, ColumnResult* results) {
+    Walk w;
+    for (int i = 0; i < count; ++i) {
+        const vec2 xy = c.grid.origin + (vec2(columns[first + i]) + 0.5f) * c.settings.spacing;
+        w.origin[i] = vec3(xy, c.top);
+        w.ceiling[i] = INFINITY;
+        w.active[i] = true;
+    }
+    uint64_t rays = walkDown(c, count, kSurfacesPerLayer, false, w, results);
+    if (c.layers <= 1) return rays;
+    // Height layers: the columns that have their layer-0 probe walk on below it.
+    for (int i = 0; i < count; ++i) w.active[i] = results[i].chosen == 1;
+    return rays + walkDown(c, count, kSurfacesPerLayer * (c.layers - 1), true, w, results);
 }
 
 } // namespace
@@ -191,8 +210,14 @@ PlacementResult placeProbes(const BakeScene& scene, const BakeSettings& settings
     std::vector<ColumnResult> results(columns.size());
     std::atomic<uint64_t> rayCount{0};
     if (!bounds.valid() || columns.empty()) return {};
-    const ColumnTrace trace{
-        scene, settings, grid, navmesh, bounds.max.z + 1.0f, bounds.max.z - bounds.min.z + 2.0f};
+    const ColumnTrace trace{scene,
+                            settings,
+                            grid,
+                            navmesh,
+                            navmesh ? int(std::clamp(settings.layers, 1u, uint32_t(kMaxLayers)))
+                                    : 1,
+                            bounds.max.z + 1.0f,
+                            bounds.max.z - bounds.min.z + 2.0f};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, (columns.size() + 15) / 16),
                       [&](const tbb::blocked_range<size_t>& r) {
                           uint64_t localRays = 0;
@@ -211,7 +236,9 @@ PlacementResult placeProbes(const BakeScene& scene, const BakeSettings& settings
         if (!keep[i]) continue;
         out.gridProbes += results[i].grid;
         if (!results[i].chosen) continue;
-        out.probes.push_back({columns[i], results[i].position});
+        out.probes.push_back({columns[i], results[i].position[0], 0});
+        for (uint32_t l = 1; l < results[i].chosen; ++l)
+            out.layers.push_back({columns[i], results[i].position[l], l});
     }
     out.navmeshProbes = navmesh ? out.probes.size() : out.gridProbes;
     return out;

@@ -49,7 +49,7 @@ shared::ProbeGiConstants makeProbeGiConstants(const ProbeGiSettings& settings,
     c.fade = vec4(fadeStart, fadeEnd, settings.confidenceScale, settings.enabled ? 1.0f : 0.0f);
     c.camera = vec4(camera, float(bakeSettings.basis));
     c.neutral = vec4(settings.neutral, float(settings.sky));
-    c.light = vec4(lightColorIntensity, 0.0f);
+    c.light = vec4(lightColorIntensity, float(bakeSettings.layers)); // w: the atlas's height layers
     for (size_t i = 0; i < slots.size(); ++i)
         c.slotTag[i] = glm::ivec4(slots[i].sector, slots[i].state, 0);
     return c;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <initializer_list>
 
 namespace meridian::tools {
 
@@ -30,6 +31,27 @@ constexpr size_t kSum = shared::kBakeSumStride;
 
 // Device bytes per hit: six vec4 arrays, three uint arrays, and its shading at every time (hit and
 // continuation point); per probe: its hit range and its sums.
+// Both bake shaders read storage buffers bound at 0..R-1 and write those bound after them: the
+// barriers, the bindings in that order and the dispatch.
+void recordStorageDispatch(VkCommandBuffer cmd, const gfx::Pipeline& pipeline,
+                           std::initializer_list<const gfx::Buffer*> reads,
+                           std::initializer_list<const gfx::Buffer*> writes, uint32_t x,
+                           uint32_t y = 1) {
+    gfx::Bindings bindings;
+    uint32_t binding = 0;
+    for (const gfx::Buffer* b : reads) {
+        gfx::use(cmd, *b, gfx::storageRead(kCompute));
+        bindings.buffer(binding++, *b);
+    }
+    for (const gfx::Buffer* b : writes) {
+        gfx::use(cmd, *b, gfx::storageWrite(kCompute));
+        bindings.buffer(binding++, *b);
+    }
+    gfx::bindPipeline(cmd, pipeline);
+    gfx::pushBindings(cmd, pipeline, bindings);
+    gfx::dispatchThreads(cmd, pipeline, x, y);
+}
+
 size_t bytesPerHit(size_t times) {
     return 6 * sizeof(vec4) + 3 * sizeof(uint32_t) + 2 * times * sizeof(float);
 }
@@ -246,28 +268,11 @@ void GpuShading::runSubBatch(const ShadingJob& job, Range range, std::vector<flo
         gfx::Buffer depthBuf = storageOf(ctx_, depths, "bake shadow depths");
         peakBytes_ = std::max(peakBytes_, held + frameBuf.size + depthBuf.size);
         gfx::submitOnce(ctx_, [&](VkCommandBuffer cmd) {
-            for (gfx::Buffer* b :
-                 {&hb.position, &hb.normal, &hb.nextPosition, &hb.nextNormal, &hb.sector,
-                  &hb.nextKind, &lightBuf, &paramBuf, &frameBuf, &depthBuf})
-                gfx::use(cmd, *b, gfx::storageRead(kCompute));
-            gfx::use(cmd, hb.shade, gfx::storageWrite(kCompute));
-            gfx::use(cmd, hb.shadeNext, gfx::storageWrite(kCompute));
-            gfx::bindPipeline(cmd, relight_);
-            gfx::pushBindings(cmd, relight_,
-                              gfx::Bindings()
-                                  .buffer(0, paramBuf)
-                                  .buffer(1, lightBuf)
-                                  .buffer(2, frameBuf)
-                                  .buffer(3, depthBuf)
-                                  .buffer(4, hb.sector)
-                                  .buffer(5, hb.position)
-                                  .buffer(6, hb.normal)
-                                  .buffer(7, hb.nextPosition)
-                                  .buffer(8, hb.nextNormal)
-                                  .buffer(9, hb.nextKind)
-                                  .buffer(10, hb.shade)
-                                  .buffer(11, hb.shadeNext));
-            gfx::dispatchThreads(cmd, relight_, std::max<uint32_t>(1, uint32_t(hits.count())));
+            recordStorageDispatch(
+                cmd, relight_,
+                {&paramBuf, &lightBuf, &frameBuf, &depthBuf, &hb.sector, &hb.position, &hb.normal,
+                 &hb.nextPosition, &hb.nextNormal, &hb.nextKind},
+                {&hb.shade, &hb.shadeNext}, std::max<uint32_t>(1, uint32_t(hits.count())));
         });
         for (gfx::Buffer* b : {&paramBuf, &frameBuf, &depthBuf}) gfx::destroyBuffer(ctx_, *b);
     }
@@ -280,27 +285,11 @@ void GpuShading::runSubBatch(const ShadingJob& job, Range range, std::vector<flo
     gfx::Buffer sumBuf =
         storageEmpty(ctx_, hits.probeHits.size() * times * kSum * sizeof(float), "bake sums");
     gfx::submitOnce(ctx_, [&](VkCommandBuffer cmd) {
-        for (gfx::Buffer* b :
-             {&paramBuf, &cubeDirection_, &cubeSolidAngle_, &cubeBasisWeight_, &hb.probeHits,
-              &hb.texel, &hb.albedo, &hb.nextAlbedo, &hb.nextKind, &hb.shade, &hb.shadeNext})
-            gfx::use(cmd, *b, gfx::storageRead(kCompute));
-        gfx::use(cmd, sumBuf, gfx::storageWrite(kCompute));
-        gfx::bindPipeline(cmd, project_);
-        gfx::pushBindings(cmd, project_,
-                          gfx::Bindings()
-                              .buffer(0, paramBuf)
-                              .buffer(1, cubeDirection_)
-                              .buffer(2, cubeSolidAngle_)
-                              .buffer(3, cubeBasisWeight_)
-                              .buffer(4, hb.probeHits)
-                              .buffer(5, hb.texel)
-                              .buffer(6, hb.albedo)
-                              .buffer(7, hb.nextAlbedo)
-                              .buffer(8, hb.nextKind)
-                              .buffer(9, hb.shade)
-                              .buffer(10, hb.shadeNext)
-                              .buffer(11, sumBuf));
-        gfx::dispatchThreads(cmd, project_, uint32_t(hits.probeHits.size()), uint32_t(times));
+        recordStorageDispatch(cmd, project_,
+                              {&paramBuf, &cubeDirection_, &cubeSolidAngle_, &cubeBasisWeight_,
+                               &hb.probeHits, &hb.texel, &hb.albedo, &hb.nextAlbedo, &hb.nextKind,
+                               &hb.shade, &hb.shadeNext},
+                              {&sumBuf}, uint32_t(hits.probeHits.size()), uint32_t(times));
     });
     const std::vector<float> got = gfx::readBufferAs<float>(ctx_, sumBuf);
     std::copy(got.begin(), got.begin() + long(hits.probeHits.size() * times * kSum),

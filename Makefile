@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 DEMO_OUT ?= demo-out
 CMAKE_FLAGS ?=
 
-.PHONY: deps build demo test test-asan fuzz clean format
+.PHONY: deps build demo test test-asan fuzz clean format pathtracer
 
 deps:
 	bash scripts/install-deps.sh
@@ -19,6 +19,15 @@ demo: build
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# The full ambient light at 40 town probes against Cycles (Blender), an independent path tracer:
+# about 10-30 minutes on 2 cores (docs/baker.md, "Against Cycles"). PATHTRACER_ARGS: more options
+# of bench/pathtracer/ambient_vs_cycles.py.
+PATHTRACER_ARGS ?=
+pathtracer: build
+	bash scripts/install-deps.sh --pathtracer
+	/usr/bin/python3 bench/pathtracer/ambient_vs_cycles.py --meridian $(BUILD)/bin/meridian \
+	  --work $(BUILD)/pathtracer --json $(BUILD)/pathtracer/results.json $(PATHTRACER_ARGS)
 
 # The same tests built with AddressSanitizer and UBSan (benchmarks are left out of this build).
 # Line tables only (-g1): enough for the sanitizers' file:line stack traces, and about a quarter

@@ -1,7 +1,7 @@
 // Bake benchmark (docs/baker.md): the generated town at a size that gives about
 // 30,000 navmesh probes (spacing 2 m, 8 times of day), then a brute-force grid-placement bake of a
 // town of about 110,000 probes. Prints probes, seconds per stage and the total.
-// `--only bounces` bakes the navmesh town with 1 bounce and with --bounces N (default 3) and
+// `--only bounces` bakes the navmesh town with 1 bounce and with --bounces N (default 6) and
 // prints the ratio of their bake times (wall clock and process CPU time). `--only encoding` bakes
 // the navmesh town and prints the 8-bit encoding error over all its probes for the seed's
 // encoding and the file's scaled cube-root one (shaders/shared/encoding.h), read back from the

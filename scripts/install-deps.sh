@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Installs the Debian packages Meridian needs, and only those that are missing.
 # Idempotent: prints what it installs, and prints one line and does nothing when all is present.
+#   scripts/install-deps.sh [--pathtracer]
+# --pathtracer: also Blender (Cycles) and numpy for its glTF importer (about 170 packages more),
+# which only the check of the ambient light against an outside path tracer needs:
+# `make pathtracer`, docs/baker.md, "Against Cycles".
 set -euo pipefail
 
 packages=(
@@ -21,6 +25,12 @@ packages=(
   chromium
   librenderdoc librenderdoc-dev
 )
+if [ "${1:-}" = "--pathtracer" ]; then
+  packages+=(blender python3-numpy)
+elif [ $# -gt 0 ]; then
+  echo "usage: scripts/install-deps.sh [--pathtracer]" >&2
+  exit 2
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -68,7 +68,7 @@ struct Region {
 inline constexpr uint32_t kDefaultLayers = 2;
 
 // Default number of light bounces (docs/baker.md, "Bounces": chosen by measurement).
-inline constexpr uint32_t kDefaultBounces = 3;
+inline constexpr uint32_t kDefaultBounces = 6;
 inline constexpr uint32_t kMaxBounces = 16;
 
 // The basis `meridian bake` stores by default (INFO basis: 0 seed, 1 SH L1; docs/probe-basis.md,

@@ -110,8 +110,10 @@ vec3 AtmosphereReference::multiScatterDirect(float h, float muS) const {
 
 vec3 AtmosphereReference::multiScatter(float h, float muS) const {
     const int n = sh::kMultiScatterLutSize;
-    if (ms_.empty()) {
-        // Built on first use (it is the reference's expensive part).
+    // Built on first use (it is the reference's expensive part), once even when several threads
+    // ask at the same time (`meridian sky` evaluates the sky in parallel: a thread that read the
+    // table while another filled it saw zeros, 20 % of the clear sky's light).
+    std::call_once(*msOnce_, [&] {
         ms_.resize(size_t(n) * size_t(n));
         for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i) {
@@ -119,7 +121,7 @@ vec3 AtmosphereReference::multiScatter(float h, float muS) const {
                                                                 float(j) / float(n - 1));
                 ms_[size_t(j) * size_t(n) + size_t(i)] = multiScatterDirect(hm.x, hm.y);
             }
-    }
+    });
     // The inverse of atmosphereMultiScatterTexel (the ground row is at h = 0 in unit terms).
     return bilinear(ms_, n, n, muS * 0.5f + 0.5f, h / (a_.radii.y - a_.radii.x));
 }

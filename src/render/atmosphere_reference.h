@@ -1,13 +1,16 @@
 // A CPU reference of the atmosphere of shaders/shared/atmosphere.h, by brute force: the same
 // media and phase functions, integrated with many more steps and directions than the LUT passes
 // and without their look-up tables for the view rays (docs/sky.md "Tests"). Used by the tests to
-// check the GPU LUTs, and by nothing at run time.
+// check the GPU LUTs, and by `meridian sky` for the sky map an outside renderer is lit by; never
+// by the renderer. Its methods may be called from several threads.
 #pragma once
 
 #include "core/math.h"
 #include "shaders/shared/atmosphere.h"
 
 #include <array>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 namespace meridian::render {
@@ -55,6 +58,7 @@ class AtmosphereReference {
     int tw_ = 512, th_ = 128; // fine transmittance table
     std::vector<vec3> trans_;
     mutable std::vector<vec3> ms_; // kMultiScatterLutSize^2, built by the first multiScatter()
+    std::unique_ptr<std::once_flag> msOnce_ = std::make_unique<std::once_flag>();
 };
 
 } // namespace meridian::render

@@ -38,6 +38,10 @@ struct ProbeResults {
     std::vector<ProbeIrradiance> irradiance; // [probe * T + t]
     std::vector<ProbeIrradiance> sky;        // [probe]
     std::vector<uint8_t> collided;           // per probe
+    // BakeRunOptions::keepOneBounce: what a one-bounce bake of the same capture gives (empty
+    // otherwise).
+    std::vector<ProbeIrradiance> irradiance1; // [probe * T + t]
+    std::vector<ProbeIrradiance> sky1;        // [probe]
 };
 
 ivec2 sectorOfColumn(ivec2 column, int n) {
@@ -116,10 +120,10 @@ class ProbeBaker {
   public:
     ProbeBaker(const BakeScene& scene, const BakeSettings& settings,
                const std::vector<PlacedProbe>& probes, uint32_t bounces, BakeStats& stats,
-               ShadingDevice* device)
+               ShadingDevice* device, bool keepOneBounce)
         : scene_(scene), settings_(settings), probes_(probes), bounces_(bounces), stats_(stats),
           cube_(makeCubeLayout(settings.faceResolution, basisProjection(settings.basis))),
-          times_(settings.times.size()), device_(device) {
+          times_(settings.times.size()), device_(device), keepOne_(keepOneBounce) {
         tpp_ = cube_.texelCount();
         collisionLimit_ = kCollisionBackfaceFraction * 4.0f * kPi;
         lights_.resize(times_);
@@ -136,6 +140,10 @@ class ProbeBaker {
         out_.irradiance.assign(probes.size() * times_, ProbeIrradiance{});
         out_.sky.assign(probes.size(), ProbeIrradiance{});
         out_.collided.assign(probes.size(), 0);
+        if (keepOne_) {
+            out_.irradiance1.assign(probes.size() * times_, ProbeIrradiance{});
+            out_.sky1.assign(probes.size(), ProbeIrradiance{});
+        }
     }
 
     ProbeResults run(bool quiet) {
@@ -177,6 +185,10 @@ class ProbeBaker {
             for (size_t t = 0; t < times_; ++t)
                 out_.irradiance[index[p] * times_ + t] = projected_[p * times_ + t];
             out_.sky[index[p]] = projectedSky_[p];
+            if (!keepOne_) continue;
+            for (size_t t = 0; t < times_; ++t)
+                out_.irradiance1[index[p] * times_ + t] = projected1_[p * times_ + t];
+            out_.sky1[index[p]] = projectedSky1_[p];
         }
         stats_.projection += secondsSince(t0);
         return list.size();
@@ -190,7 +202,7 @@ class ProbeBaker {
         stats_.relight += secondsSince(t0);
         t0 = Clock::now();
         projectProbes(settings_, bounces_, cube_, batch_, shade_, shadeNext_, projected_,
-                      projectedSky_);
+                      projectedSky_, oneBounceOut());
         stats_.projection += secondsSince(t0);
     }
 
@@ -200,8 +212,13 @@ class ProbeBaker {
         const ShadingJob job{&settings_, bounces_, &cube_, &batch_, &probeSector, &maps, &lights_};
         device_->relightAndSum(job, sums_, stats_.relight, stats_.projection);
         const auto t0 = Clock::now();
-        finishProjection(settings_, bounces_, cube_, batch_, sums_, projected_, projectedSky_);
+        finishProjection(settings_, bounces_, cube_, batch_, sums_, projected_, projectedSky_,
+                         oneBounceOut());
         stats_.projection += secondsSince(t0);
+    }
+
+    OneBounceOut oneBounceOut() {
+        return keepOne_ ? OneBounceOut{&projected1_, &projectedSky1_} : OneBounceOut{};
     }
 
     // The points each sector's shadow maps cover: its probes, their hits and (from 2 bounces on,
@@ -287,14 +304,16 @@ class ProbeBaker {
     ProbeResults out_;
     CaptureBatch batch_;
     std::vector<float> shade_, shadeNext_, sums_;
-    std::vector<ProbeIrradiance> projected_, projectedSky_;
+    std::vector<ProbeIrradiance> projected_, projectedSky_, projected1_, projectedSky1_;
     ShadingDevice* device_ = nullptr;
+    bool keepOne_ = false;
 };
 
 ProbeResults bakeProbes(const BakeScene& scene, const BakeSettings& settings,
                         const std::vector<PlacedProbe>& probes, uint32_t bounces, BakeStats& stats,
                         const BakeRunOptions& run) {
-    return ProbeBaker(scene, settings, probes, bounces, stats, run.device).run(run.quiet);
+    return ProbeBaker(scene, settings, probes, bounces, stats, run.device, run.keepOneBounce)
+        .run(run.quiet);
 }
 
 template <typename F>
@@ -462,6 +481,11 @@ std::vector<ProbeInfo> replaceCollided(const std::vector<PlacedProbe>& placed, c
             info[i] = ProbeInfo{};
             for (size_t t = 0; t < times; ++t) res.irradiance[i * times + t] = ProbeIrradiance{};
             res.sky[i] = ProbeIrradiance{};
+            if (!res.sky1.empty()) {
+                for (size_t t = 0; t < times; ++t)
+                    res.irradiance1[i * times + t] = ProbeIrradiance{};
+                res.sky1[i] = ProbeIrradiance{};
+            }
             continue;
         }
         ++stats.replaced;
@@ -472,11 +496,16 @@ std::vector<ProbeInfo> replaceCollided(const std::vector<PlacedProbe>& placed, c
         if (src < 0) {
             ++stats.crossLinks; // the source is another shard's: merge copies its bytes
             res.sky[i] = ProbeIrradiance{};
+            if (!res.sky1.empty()) res.sky1[i] = ProbeIrradiance{};
             continue;
         }
         for (size_t t = 0; t < times; ++t)
             res.irradiance[i * times + t] = res.irradiance[size_t(src) * times + t];
         res.sky[i] = res.sky[size_t(src)];
+        if (res.sky1.empty()) continue;
+        for (size_t t = 0; t < times; ++t)
+            res.irradiance1[i * times + t] = res.irradiance1[size_t(src) * times + t];
+        res.sky1[i] = res.sky1[size_t(src)];
     }
     return info;
 }
@@ -576,6 +605,31 @@ std::vector<ProbeFloat> floatResults(const std::vector<PlacedProbe>& probes,
     return out;
 }
 
+// The one-bounce values of a run (BakeRunOptions::keepOneBounce) as the packing takes them.
+ProbeResults oneBounceResults(const ProbeResults& r) {
+    ProbeResults o;
+    o.irradiance = r.irradiance1;
+    o.sky = r.sky1;
+    o.collided = r.collided;
+    return o;
+}
+
+// The one-bounce bake beside `bake`: the same identity, grid, lights and maps, its own sectors,
+// the bounce count a one-bounce bake records.
+Bake oneBounceBake(const Bake& bake, std::vector<Sector> sectors) {
+    Bake one;
+    one.settings = bake.settings;
+    one.settings.bounces = 1;
+    one.world = bake.world;
+    one.location = bake.location;
+    one.grid = bake.grid;
+    one.lights = bake.lights;
+    one.sectors = std::move(sectors);
+    one.maps = bake.maps;
+    one.shard = bake.shard;
+    return one;
+}
+
 void checkRun(const BakeScene& scene, const BakeRunOptions& run, const char* what) {
     if (!scene.world || !scene.flat || !scene.rays) fail("{}: no world to bake", what);
     if (run.bounces < 1 || run.bounces > kMaxBounces)
@@ -660,6 +714,7 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
         }
     }
     stats.worldTriangles = scene.flat->indices.size() / 3;
+    std::vector<Sector> oneSectors; // keepOneBounce
 
     runWithThreads(run.threads, stats, [&] {
         auto t0 = Clock::now();
@@ -680,12 +735,16 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
         const std::vector<ProbeInfo> info =
             replaceCollided(placed.probes, sel, collided, columns, times, res, stats);
         bake.sectors = packSectors(sel.probes, info, res, settings);
+        if (run.keepOneBounce)
+            oneSectors = packSectors(sel.probes, info, oneBounceResults(res), settings);
         if (!placed.layers.empty()) {
             const std::vector<PlacedProbe> extra = selectLayers(placed.layers, sel, columns);
             const ProbeResults layerRes =
                 bakeProbes(scene, settings, extra, run.bounces, stats, run);
             stats.layerProbes = addLayerProbes(bake.sectors, extra, layerRes, settings);
             stats.layerCollided = extra.size() - stats.layerProbes;
+            if (run.keepOneBounce)
+                addLayerProbes(oneSectors, extra, oneBounceResults(layerRes), settings);
         }
         stats.sectors = bake.sectors.size();
         if (run.keepFloat) result.irradiance = floatResults(sel.probes, info, res, times);
@@ -704,6 +763,7 @@ BakeResult bakeWorld(const BakeScene& scene, const BakeSettings& settings,
                                            settings.spacing * float(settings.sectorProbes), owner,
                                            run.shard->index)
                           : buildWorldMaps(*scene.rays, scene.flat->bounds);
+    if (run.keepOneBounce) result.oneBounce = oneBounceBake(bake, std::move(oneSectors));
     stats.total = secondsSince(start);
     return result;
 }

@@ -104,6 +104,11 @@ struct BakeRunOptions {
     uint32_t bounces = kDefaultBounces;
     bool quiet = false;     // no progress output
     bool keepFloat = false; // BakeResult::irradiance: the unquantized values of every probe
+    // bakeWorld only: BakeResult::oneBounce, the bake that `bounces = 1` would give, from the same
+    // run: surface 1 of the sun-driven light and the sky sets' direct and one-surface parts are
+    // terms of the N-bounce sums (the capture and its continuation rays are the same), so it costs
+    // a second packing, no rays (docs/baker.md, "The one-bounce bake of the same run").
+    bool keepOneBounce = false;
     // bakeWorld only: place probes only in columns whose centre lies in this region (the grid
     // still spans the whole world). For tests and previews.
     std::optional<Region> onlyRegion;
@@ -163,6 +168,7 @@ struct BakeResult {
     Bake bake;
     BakeStats stats;
     std::vector<ProbeFloat> irradiance; // keepFloat only; placed probes in (gy, gx) order
+    std::optional<Bake> oneBounce;      // keepOneBounce only; settings.bounces = 1
 };
 
 // Bakes the whole world. `world` and `location` fill the bake's identity. Throws Error on bad

@@ -457,14 +457,17 @@ static_assert(kStride == shared::kBakeSumStride, "the GPU sums the same products
 
 namespace {
 
-// Runs `perTime(p, pt, aw)` for every probe after its time-independent terms and sky set.
+// Runs `perTime(p, pt, aw)` for every probe after its time-independent terms and sky set (and,
+// with `sky1`, the sky set a one-bounce bake gives: direct and one surface).
 template <typename PerTime>
 void eachProbe(uint32_t bounces, const CubeLayout& cube, const CaptureBatch& batch,
-               std::vector<ProbeIrradiance>& sky, PerTime&& perTime) {
+               std::vector<ProbeIrradiance>& sky, std::vector<ProbeIrradiance>* sky1,
+               PerTime&& perTime) {
     const size_t probes = batch.hitCount.size();
     const size_t tpp = batch.texelsPerProbe;
     const uint32_t n = std::max(1u, bounces);
     sky.assign(probes, ProbeIrradiance{});
+    if (sky1) sky1->assign(probes, ProbeIrradiance{});
     const bool needG = n >= 5; // F_j, S_j = G X_{j-2} from j = 3 (n >= 5)
     tbb::enumerable_thread_specific<std::vector<float>> scratch;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, probes, 4),
@@ -475,6 +478,7 @@ void eachProbe(uint32_t bounces, const CubeLayout& cube, const CaptureBatch& bat
                               ProbeTerms pt;
                               gatherProbeTerms(cube, batch, p, needG, aw, pt);
                               sky[p] = skySet(pt, n);
+                              if (sky1) (*sky1)[p] = skySet(pt, 1);
                               perTime(p, pt, aw);
                           }
                       });
@@ -485,32 +489,40 @@ void eachProbe(uint32_t bounces, const CubeLayout& cube, const CaptureBatch& bat
 void projectProbes(const BakeSettings& settings, uint32_t bounces, const CubeLayout& cube,
                    const CaptureBatch& batch, const std::vector<float>& shade,
                    const std::vector<float>& shadeNext, std::vector<ProbeIrradiance>& out,
-                   std::vector<ProbeIrradiance>& sky) {
+                   std::vector<ProbeIrradiance>& sky, OneBounceOut one) {
     const size_t times = settings.times.size();
     const size_t tpp = batch.texelsPerProbe;
     const uint32_t n = std::max(1u, bounces);
     out.assign(batch.hitCount.size() * times, ProbeIrradiance{});
-    eachProbe(bounces, cube, batch, sky,
+    if (one.irradiance) one.irradiance->assign(out.size(), ProbeIrradiance{});
+    eachProbe(bounces, cube, batch, sky, one.sky,
               [&](size_t p, const ProbeTerms& pt, const std::vector<float>& aw) {
                   for (size_t t = 0; t < times; ++t) {
                       float acc[kStride] = {};
                       sumTime(aw, batch.hitCount[p], &shade[(p * times + t) * tpp],
                               &shadeNext[(p * times + t) * tpp], n, acc);
                       out[p * times + t] = finishTime(pt, acc, n);
+                      // Surface 1 alone: the first 12 sums, what a one-bounce bake stores.
+                      if (one.irradiance) (*one.irradiance)[p * times + t] = finishTime(pt, acc, 1);
                   }
               });
 }
 
 void finishProjection(const BakeSettings& settings, uint32_t bounces, const CubeLayout& cube,
                       const CaptureBatch& batch, const std::vector<float>& sums,
-                      std::vector<ProbeIrradiance>& out, std::vector<ProbeIrradiance>& sky) {
+                      std::vector<ProbeIrradiance>& out, std::vector<ProbeIrradiance>& sky,
+                      OneBounceOut one) {
     const size_t times = settings.times.size();
     const uint32_t n = std::max(1u, bounces);
     out.assign(batch.hitCount.size() * times, ProbeIrradiance{});
-    eachProbe(bounces, cube, batch, sky,
+    if (one.irradiance) one.irradiance->assign(out.size(), ProbeIrradiance{});
+    eachProbe(bounces, cube, batch, sky, one.sky,
               [&](size_t p, const ProbeTerms& pt, const std::vector<float>&) {
-                  for (size_t t = 0; t < times; ++t)
-                      out[p * times + t] = finishTime(pt, &sums[(p * times + t) * kStride], n);
+                  for (size_t t = 0; t < times; ++t) {
+                      const float* acc = &sums[(p * times + t) * kStride];
+                      out[p * times + t] = finishTime(pt, acc, n);
+                      if (one.irradiance) (*one.irradiance)[p * times + t] = finishTime(pt, acc, 1);
+                  }
               });
 }
 

@@ -243,10 +243,18 @@ void relightProbes(const BakeSettings& settings, uint32_t bounces, const Capture
 // bounces through the probe's own captured radiance in SH (docs/baker.md, "Bounces"). `sky`, per
 // probe: the irradiance from a sky of unit radiance, direct and with up to `bounces` surfaces on
 // the way, divided by pi.
+//
+// With `one` (BakeRunOptions::keepOneBounce), also what a one-bounce bake of the same capture
+// gives, per probe and time and per probe: surface 1 alone (the first 12 sums) and the sky set's
+// direct and one-surface parts. Both are terms of the N-bounce sums, so they cost no rays.
+struct OneBounceOut {
+    std::vector<ProbeIrradiance>* irradiance = nullptr; // [probe * T + t]
+    std::vector<ProbeIrradiance>* sky = nullptr;        // [probe]
+};
 void projectProbes(const BakeSettings& settings, uint32_t bounces, const CubeLayout& cube,
                    const CaptureBatch& batch, const std::vector<float>& shade,
                    const std::vector<float>& shadeNext, std::vector<ProbeIrradiance>& out,
-                   std::vector<ProbeIrradiance>& sky);
+                   std::vector<ProbeIrradiance>& sky, OneBounceOut one = {});
 
 // The projection's time-independent part and its finish, for sums computed elsewhere (the GPU
 // path): `sums[(probe * T + t) * kBakeSumStride + j]` are the per-time sums of the products of
@@ -254,7 +262,8 @@ void projectProbes(const BakeSettings& settings, uint32_t bounces, const CubeLay
 // result is what projectProbes gives from the same sums.
 void finishProjection(const BakeSettings& settings, uint32_t bounces, const CubeLayout& cube,
                       const CaptureBatch& batch, const std::vector<float>& sums,
-                      std::vector<ProbeIrradiance>& out, std::vector<ProbeIrradiance>& sky);
+                      std::vector<ProbeIrradiance>& out, std::vector<ProbeIrradiance>& sky,
+                      OneBounceOut one = {});
 
 // Another device for the per-time work of a batch (docs/baker.md, "GPU bake"): the relight of
 // every hit and continuation point with the sector's shadow map, and the projection sums. The

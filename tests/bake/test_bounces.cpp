@@ -3,6 +3,8 @@
 // which path traces the same N bounces and the same sky with exact shadow rays.
 #include "bake/baker.h"
 #include "bake/reference.h"
+#include "scene/scene.h"
+#include "support/cli.h"
 #include "worlds.h"
 
 #include <gtest/gtest.h>
@@ -138,6 +140,44 @@ TEST(Bounces, ClosedBoxWithASmallOpeningStaysBelowTheSeries) {
     EXPECT_GT(total[16], 0.8 * bound);
     std::printf("box: bounce sums 1: %.4f, 2: %.4f, 3: %.4f, 16: %.4f, series bound %.4f\n",
                 total[1], total[2], total[3], total[16], bound);
+}
+
+// BakeRunOptions::keepOneBounce: the one-bounce bake handed back by a 3-bounce run is, byte for
+// byte, the bake a separate `bounces = 1` run gives (the same capture, continuation rays and
+// shadow-map lattice; surface 1 and the sky's direct and one-surface parts are terms of the
+// 3-bounce sums), and asking for it leaves the 3-bounce bake's bytes alone.
+TEST(Bounces, OneBounceOfTheSameRunIsTheOneBounceBake) {
+    // The two-level courtyard: collided probes replaced by neighbours, and height layers.
+    TestScene ts;
+    ts.world = scene::loadGltf(meridian::test::testDataDir() / "courtyard" / "courtyard.glb");
+    ts.light = glm::normalize(vec3(0.3f, -0.4f, 0.8f));
+    ts.build();
+    ts.navmesh = std::make_unique<scene::NavMesh>(scene::NavMesh::build(ts.world));
+    BakeSettings s;
+    s.faceResolution = 8;
+    s.layers = 2;
+    s.times = {9.0f, 15.0f};
+    BakeRunOptions run;
+    run.quiet = true;
+    run.bounces = 3;
+    BakeRunOptions withOne = run;
+    withOne.keepOneBounce = true;
+    BakeRunOptions single = run;
+    single.bounces = 1;
+    const BakeResult multi = bakeWorld(ts.scene(), s, run);
+    const BakeResult both = bakeWorld(ts.scene(), s, withOne);
+    const BakeResult one = bakeWorld(ts.scene(), s, single);
+    ASSERT_FALSE(multi.oneBounce.has_value());
+    ASSERT_TRUE(both.oneBounce.has_value());
+    ASSERT_GT(one.bake.sectors.size(), 0u);
+    EXPECT_GT(both.stats.replaced + both.stats.unresolved, 0u) << "no collided probe to copy";
+    EXPECT_GT(both.stats.layerProbes, 0u) << "no height-layer probe";
+    EXPECT_EQ(both.oneBounce->settings.bounces, 1u);
+    EXPECT_TRUE(probes::serializeBake(both.bake) == probes::serializeBake(multi.bake))
+        << "keepOneBounce changed the 3-bounce bake";
+    EXPECT_TRUE(probes::serializeBake(*both.oneBounce) == probes::serializeBake(one.bake))
+        << "the handed-back one-bounce bake is not the one-bounce bake";
+    EXPECT_FALSE(probes::serializeBake(*both.oneBounce) == probes::serializeBake(both.bake));
 }
 
 } // namespace

@@ -231,10 +231,81 @@ void Demo::renderHero() {
             plan_.hero.height, cells.size(), secondsSince(t0));
 }
 
+namespace {
+
+// Luminance sums of a frame's layers over the geometry (the sky's pixels left out).
+struct LayerSums {
+    double indirect = 0.0, combined = 0.0, sky = 0.0, direct = 0.0;
+};
+LayerSums sumLayers(const runtime::FrameLayers& L) {
+    auto lum = [](const ImageF& im, size_t i) {
+        return double(luminance(vec3(im.rgba[i], im.rgba[i + 1], im.rgba[i + 2])));
+    };
+    LayerSums s;
+    for (size_t i = 0; i < L.indirect.rgba.size(); i += 4) {
+        if (!(L.distance.rgba[i] > 0.0f)) continue; // sky
+        s.indirect += lum(L.indirect, i);
+        s.combined += lum(L.combined, i);
+        s.sky += lum(L.sky, i);
+        s.direct += lum(L.direct, i);
+    }
+    return s;
+}
+
+// The ambient light (sky + indirect layers) of a frame, tone mapped at `exposure`.
+Image8 ambientImage(const runtime::FrameLayers& L, float exposure) {
+    ImageF a = L.sky;
+    for (size_t i = 0; i < a.rgba.size(); ++i)
+        if (i % 4 != 3) a.rgba[i] += L.indirect.rgba[i];
+    return toneMapped(a, exposure);
+}
+
+} // namespace
+
+void Demo::renderBouncePair(GiPair& p, const render::Camera& camera, const runtime::FrameOutput& on,
+                            const std::string& stem) {
+    std::swap(renderer_, oneBounceRenderer_);
+    const runtime::FrameOutput one = render(camera, p.hour, "clear", plan_.pair, true);
+    std::swap(renderer_, oneBounceRenderer_);
+    const LayerSums m = sumLayers(*on.layers), o = sumLayers(*one.layers);
+    const double ambient = m.sky + m.indirect;
+    if (ambient > 0.0) {
+        p.sunOneShare = o.indirect / ambient;
+        p.sunMoreShare = (m.indirect - o.indirect) / ambient;
+        p.skyOneShare = o.sky / ambient;
+        p.skyMoreShare = (m.sky - o.sky) / ambient;
+    }
+    // Both ambient pictures at the N-bounce frame's exposure x4 (the frames' exposures are the
+    // weather's, the same for both), so that they compare pixel by pixel.
+    const float exposure = on.stats.exposure * 4.0f;
+    Image8 img = one.final, ambOne = ambientImage(*one.layers, exposure),
+           ambMulti = ambientImage(*on.layers, exposure);
+    // The ambient pictures carry no label (their captions say what they are): they compare
+    // pixel by pixel (tests/app/test_demo.cpp).
+    drawLabel(img, "1 bounce", 2);
+    p.oneBounce = stem + "_1bounce.png";
+    p.ambientOne = stem + "_ambient_1bounce.png";
+    p.ambientMulti = stem + "_ambient.png";
+    writeImage(p.oneBounce, img);
+    writeImage(p.ambientOne, ambOne);
+    writeImage(p.ambientMulti, ambMulti);
+    p.oneBounceHdr = one.combined;
+    logInfo("demo: bounce pair {} {}: of the ambient light, sun bounce 1 {:.1f} %, sun bounces "
+            "2..{} {:.1f} %, sky direct + 1 surface {:.1f} %, sky surfaces 2..{} {:.1f} %; "
+            "bounces 2..{} carry {:.1f} %",
+            p.camera, hourLabel(p.hour), 100.0 * p.sunOneShare, bake_.bake->settings.bounces,
+            100.0 * p.sunMoreShare, 100.0 * p.skyOneShare, bake_.bake->settings.bounces,
+            100.0 * p.skyMoreShare, bake_.bake->settings.bounces,
+            100.0 * (p.sunMoreShare + p.skyMoreShare));
+}
+
 void Demo::renderGiPairs() {
     const auto t0 = Clock::now();
     std::filesystem::create_directories(dir_ / "gi");
     render::ProbeGiSettings& gi = renderer_->runtime().settings();
+    if (bake_.oneBounce && !oneBounceRenderer_)
+        oneBounceRenderer_ = runtime::Renderer::create(
+            *ctx_, worldPtr_, std::make_unique<runtime::MemorySectorSource>(bake_.oneBounce));
     for (const auto& [name, hour] : plan_.giViews) {
         const DemoCamera& cam = camera(name);
         GiPair p{cam.name, hour, "", "", ""};
@@ -246,17 +317,8 @@ void Demo::renderGiPairs() {
         const runtime::FrameOutput off = render(cam.camera, hour, "clear", plan_.pair, true);
         gi.enabled = true;
         const runtime::FrameLayers& L = *on.layers;
-        double ind = 0.0, all = 0.0, sky = 0.0, direct = 0.0;
-        auto lum = [](const ImageF& im, size_t i) {
-            return double(luminance(vec3(im.rgba[i], im.rgba[i + 1], im.rgba[i + 2])));
-        };
-        for (size_t i = 0; i < L.indirect.rgba.size(); i += 4) {
-            if (!(L.distance.rgba[i] > 0.0f)) continue; // sky
-            ind += lum(L.indirect, i);
-            all += lum(L.combined, i);
-            sky += lum(L.sky, i);
-            direct += lum(L.direct, i);
-        }
+        const LayerSums sums = sumLayers(L);
+        const double ind = sums.indirect, all = sums.combined, sky = sums.sky, direct = sums.direct;
         p.indirectShare = all > 0.0 ? ind / all : 0.0;
         p.skyShare = sky + ind > 0.0 ? sky / (sky + ind) : 0.0;
         p.bounceShare = sky + ind > 0.0 ? ind / (sky + ind) : 0.0;
@@ -272,6 +334,8 @@ void Demo::renderGiPairs() {
             p.skyOff = stem + "_skyoff.png";
             writeImage(p.skyOff, img);
             p.skyOffHdr = skyOff.combined;
+            // One bounce against N, for the same two views.
+            if (oneBounceRenderer_) renderBouncePair(p, cam.camera, on, stem);
         }
         double diff = 0.0;
         for (size_t i = 0; i < on.final.rgba.size(); ++i)
@@ -325,7 +389,8 @@ int Demo::run() {
     phase("flatten + ray scene", world_.flattenSeconds);
 
     const auto tb = Clock::now();
-    bake_ = ensureBake(world_, probes::BakeSettings{}, dir_, false);
+    // With the one-bounce probes of the same run (the GI pairs' one bounce against N).
+    bake_ = ensureBake(world_, probes::BakeSettings{}, dir_, false, "town", true);
     phase(bake_.reused ? "bake (reused: read the file)" : "bake (navmesh + bake + write)",
           secondsSince(tb));
 
@@ -345,9 +410,9 @@ int Demo::run() {
     t0 = Clock::now();
     ctx_ = gfx::createContext({.validation = opts_.validation});
     device_ = gfx::describeDevice(ctx_->info);
-    auto worldPtr = std::make_shared<const World>(world_.town.world);
+    worldPtr_ = std::make_shared<const World>(world_.town.world);
     renderer_ = runtime::Renderer::create(
-        *ctx_, worldPtr, std::make_unique<runtime::MemorySectorSource>(bake_.bake));
+        *ctx_, worldPtr_, std::make_unique<runtime::MemorySectorSource>(bake_.bake));
     phase("GPU device + scene upload", secondsSince(t0));
     logInfo("demo: device {} ready in {:.2f} s", device_, secondsSince(t0));
 
@@ -356,6 +421,7 @@ int Demo::run() {
     renderGiPairs();
     renderStrip();
     renderSkies();
+    oneBounceRenderer_.reset();
 
     if (opts_.validation)
         logInfo("demo: validation messages: {}", gfx::validationMessageCount(*ctx_));

@@ -137,6 +137,11 @@ class Demo {
     void renderViews();
     void renderHero();
     void renderGiPairs();
+    // The one-bounce frame of a GI view (the one-bounce probes of the same bake) and the shares
+    // of the ambient light each bounce term carries (docs/demo.md, "One bounce against N").
+    struct GiPair;
+    void renderBouncePair(GiPair& p, const render::Camera& camera, const runtime::FrameOutput& on,
+                          const std::string& stem);
     void renderStrip();
     // Sunrise, noon, sunset and night at the harbour, here and in the northern city
     // (demo_sky.cpp); the northern city's bake is DIR/north.mbake.
@@ -148,6 +153,7 @@ class Demo {
     void reportHero(HtmlReport& r);
     void reportViews(HtmlReport& r);
     void reportGi(HtmlReport& r);
+    void reportBounces(HtmlReport& r);
     // The sections shared with `meridian report` (bake_report.h): light over the day, the
     // irradiance maps, the Monte Carlo check. Returns the check's figures for report.json.
     nlohmann::json reportLight(HtmlReport& r);
@@ -174,6 +180,8 @@ class Demo {
     std::map<std::string, WeatherPreset> presets_;
     gfx::ContextPtr ctx_;
     std::unique_ptr<runtime::Renderer> renderer_;
+    std::unique_ptr<runtime::Renderer> oneBounceRenderer_; // the one-bounce probes (GI pairs)
+    std::shared_ptr<const World> worldPtr_;
     FrameTotals totals_;
     std::string device_;
 
@@ -196,6 +204,14 @@ class Demo {
         std::string skyOff;
         ImageF skyOffHdr;
         double skyShare = 0.0, bounceShare = 0.0, directShare = 0.0;
+        // One bounce against N (docs/demo.md): the frame from the one-bounce probes of the same
+        // bake (empty when not rendered), the ambient (sky + indirect layers) of both at 4x
+        // exposure, and the shares of the N-bounce ambient (luminance over the geometry) that the
+        // sun's first bounce, its bounces 2..N, the sky sets' direct and one-surface part and
+        // their surfaces 2..N carry: they add up to 1.
+        std::string oneBounce, ambientOne, ambientMulti;
+        ImageF oneBounceHdr;
+        double sunOneShare = 0.0, sunMoreShare = 0.0, skyOneShare = 0.0, skyMoreShare = 0.0;
     };
     std::vector<GiPair> giPairs_;
     std::string stripFile_;

@@ -114,34 +114,84 @@ std::string bakeMismatch(const probes::BakeHeader& header, const World& world,
     return {};
 }
 
+namespace {
+
+// The cached file at `file` when it can be reused for `world` with `settings` (and, when
+// `oneBounce`, it holds one bounce); else null, with `reason` saying why.
+std::shared_ptr<const probes::Bake> readCached(const std::filesystem::path& file, const World& w,
+                                               const probes::BakeSettings& settings, bool oneBounce,
+                                               std::string& reason, uint64_t& fileBytes) {
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec)) {
+        reason = "no cached bake";
+        return nullptr;
+    }
+    try {
+        const probes::BakeHeader header = probes::readBakeHeader(file);
+        reason = bakeMismatch(header, w, settings);
+        if (reason.empty() && oneBounce && header.settings.bounces != 1)
+            reason = fmt::format("bounces {} is not 1", header.settings.bounces);
+        if (!reason.empty()) return nullptr;
+        // Reading the whole file checks every sector's CRC: a damaged cache is rebaked, never
+        // rendered.
+        auto bake = std::make_shared<const probes::Bake>(probes::readBake(file));
+        reason = "reused";
+        fileBytes = header.fileBytes;
+        return bake;
+    } catch (const Error& e) {
+        reason = fmt::format("cached bake unreadable ({})", e.what());
+        return nullptr;
+    }
+}
+
+bake::BakeScene bakeSceneOf(const DemoWorld& world) {
+    bake::BakeScene scene;
+    const World& w = world.town.world;
+    scene.world = &w;
+    scene.flat = world.flat.get();
+    scene.rays = world.rays.get();
+    scene.navmesh = world.navmesh.get();
+    const GeoLocation location = w.location;
+    scene.lightDirection = [location](double hour) { return mainLight(location, hour).direction; };
+    return scene;
+}
+
+// The one-bounce file beside a reused main bake: reused when it can be, else baked alone (a
+// one-bounce bake: no continuation lighting, so cheaper than the main one).
+void ensureOneBounce(DemoWorld& world, const probes::BakeSettings& settings, bool quiet,
+                     DemoBake& out) {
+    const auto t0 = Clock::now();
+    uint64_t bytes = 0;
+    out.oneBounce =
+        readCached(out.oneBounceFile, world.town.world, settings, true, out.oneBounceReason, bytes);
+    if (!out.oneBounce) {
+        if (!quiet) logInfo("demo: baking the one-bounce probes alone ({})", out.oneBounceReason);
+        out.oneBounceReason = "baked alone (" + out.oneBounceReason + ")";
+        buildNavmesh(world);
+        bake::BakeRunOptions run;
+        run.quiet = quiet;
+        run.bounces = 1;
+        bake::BakeResult result = bake::bakeWorld(bakeSceneOf(world), settings, run);
+        probes::writeBake(out.oneBounceFile, result.bake);
+        out.oneBounce = std::make_shared<const probes::Bake>(std::move(result.bake));
+    }
+    out.oneBounceSeconds = secondsSince(t0);
+}
+
+} // namespace
+
 DemoBake ensureBake(DemoWorld& world, const probes::BakeSettings& settings,
-                    const std::filesystem::path& dir, bool quiet, const std::string& stem) {
+                    const std::filesystem::path& dir, bool quiet, const std::string& stem,
+                    bool oneBounce) {
     DemoBake out;
     out.file = dir / (stem + ".mbake");
+    if (oneBounce) out.oneBounceFile = dir / (stem + "-1bounce.mbake");
     const std::filesystem::path sidecar = dir / (stem + ".bake.json");
     const World& w = world.town.world;
     const auto t0 = Clock::now();
 
-    std::error_code ec;
-    if (!std::filesystem::exists(out.file, ec)) {
-        out.reason = "no cached bake";
-    } else {
-        try {
-            const probes::BakeHeader header = probes::readBakeHeader(out.file);
-            out.reason = bakeMismatch(header, w, settings);
-            if (out.reason.empty()) {
-                // Reading the whole file checks every sector's CRC: a damaged cache is rebaked,
-                // never rendered.
-                out.bake = std::make_shared<const probes::Bake>(probes::readBake(out.file));
-                out.reused = true;
-                out.reason = "reused";
-                out.fileBytes = header.fileBytes;
-            }
-        } catch (const Error& e) {
-            out.reason = fmt::format("cached bake unreadable ({})", e.what());
-            out.bake.reset();
-        }
-    }
+    out.bake = readCached(out.file, w, settings, false, out.reason, out.fileBytes);
+    out.reused = out.bake != nullptr;
 
     if (out.reused) {
         out.seconds = secondsSince(t0);
@@ -158,26 +208,28 @@ DemoBake ensureBake(DemoWorld& world, const probes::BakeSettings& settings,
         if (!quiet)
             logInfo("demo: bake reused: {} ({} bytes, read in {:.2f} s)", out.file.string(),
                     out.fileBytes, out.seconds);
+        if (oneBounce) ensureOneBounce(world, settings, quiet, out);
         return out;
     }
 
     if (!quiet) logInfo("demo: baking ({})", out.reason);
     buildNavmesh(world);
     if (!quiet) logInfo("demo: navmesh built in {:.2f} s", world.navmeshSeconds);
-    bake::BakeScene scene;
-    scene.world = &w;
-    scene.flat = world.flat.get();
-    scene.rays = world.rays.get();
-    scene.navmesh = world.navmesh.get();
-    const GeoLocation location = w.location;
-    scene.lightDirection = [location](double hour) { return mainLight(location, hour).direction; };
     bake::BakeRunOptions run;
     run.quiet = quiet;
-    bake::BakeResult result = bake::bakeWorld(scene, settings, run);
+    run.keepOneBounce = oneBounce;
+    bake::BakeResult result = bake::bakeWorld(bakeSceneOf(world), settings, run);
 
     const auto tw = Clock::now();
     probes::writeBake(out.file, result.bake);
     result.stats.write = secondsSince(tw);
+    if (result.oneBounce) {
+        const auto to = Clock::now();
+        probes::writeBake(out.oneBounceFile, *result.oneBounce);
+        out.oneBounce = std::make_shared<const probes::Bake>(std::move(*result.oneBounce));
+        out.oneBounceReason = "from the same run";
+        out.oneBounceSeconds = secondsSince(to);
+    }
     out.fileBytes = std::filesystem::file_size(out.file);
     result.stats.bytes = out.fileBytes;
     out.stats = result.stats.toJson();

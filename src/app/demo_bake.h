@@ -54,12 +54,22 @@ struct DemoBake {
     nlohmann::json stats;        // BakeStats::toJson of the bake that made the file (+ "write")
     bool statsKnown = false;     // false when the file was reused without its sidecar
     double navmeshSeconds = 0.0; // of the run that made the file
+    // With `oneBounce` (ensureBake): the one-bounce bake of the same world and settings
+    // (BakeRunOptions::keepOneBounce: handed back by the same run, no second bake), cached as
+    // DIR/STEM-1bounce.mbake beside the main file; how it was got, and the seconds that took.
+    std::shared_ptr<const probes::Bake> oneBounce;
+    std::filesystem::path oneBounceFile;
+    std::string oneBounceReason; // "reused", "from the same run", or why it was baked alone
+    double oneBounceSeconds = 0.0;
 };
 
 // Reuses DIR/town.mbake when bakeMismatch says it can and it reads back; bakes otherwise (building
 // the navmesh first). Prints one progress line per step.
-// `stem` names the files: DIR/STEM.mbake and DIR/STEM.bake.json.
+// `stem` names the files: DIR/STEM.mbake and DIR/STEM.bake.json. With `oneBounce` also
+// DIR/STEM-1bounce.mbake (DemoBake::oneBounce), reused under the same rules (and its header must
+// say one bounce); when the main bake is reused and that file is not, only it is baked.
 DemoBake ensureBake(DemoWorld& world, const probes::BakeSettings& settings,
-                    const std::filesystem::path& dir, bool quiet, const std::string& stem = "town");
+                    const std::filesystem::path& dir, bool quiet, const std::string& stem = "town",
+                    bool oneBounce = false);
 
 } // namespace meridian::app

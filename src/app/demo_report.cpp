@@ -449,12 +449,55 @@ void Demo::reportGi(HtmlReport& r) {
     labels.on = "probe sky";
     labels.off = "world AO sky";
     reportGiDifference(r, skyViews, dir_, labels);
+    reportBounces(r);
 
     // ---- Time-lapse ----
     r.heading("Time-lapse");
     r.paragraph(fmt::format("The {} view through the day under clear weather, {} frames.",
                             plan_.stripCamera, plan_.stripHours.size()));
     r.raw("<div class=\"scroll\">" + r.figure(stripFile_, "") + "</div>\n");
+}
+
+void Demo::reportBounces(HtmlReport& r) {
+    // ---- One bounce against N ----
+    const uint32_t n = bake_.bake->settings.bounces;
+    r.heading(fmt::format("One bounce against {}", n));
+    r.paragraph(fmt::format(
+        "The same frames lit by the one-bounce probes of the same bake (the sun's first surface "
+        "alone, the sky sets' direct light and first surface: what <code>bake --bounces 1</code> "
+        "stores; handed back by the same run, {}) and by the {}-bounce probes the demo uses, with "
+        "their ambient light (sky + indirect layers) at four times the exposure. The shares are of "
+        "the {}-bounce ambient light on the geometry (luminance) and add up to 100 %.",
+        htmlEscape(bake_.oneBounceReason), n, n));
+    std::vector<GiView> views;
+    std::vector<std::vector<std::string>> shares = {
+        {"view", "sun bounce 1", fmt::format("sun bounces 2..{}", n), "sky: direct + 1 surface",
+         fmt::format("sky: surfaces 2..{}", n), fmt::format("bounces 2..{}", n)}};
+    for (const GiPair& p : giPairs_) {
+        if (p.oneBounce.empty()) continue;
+        const std::string view = fmt::format("{} {}", p.camera, hourLabel(p.hour));
+        r.raw("<div class=\"grid\" style=\"grid-template-columns: repeat(4, 1fr)\">" +
+              r.figure(p.oneBounce, view + " clear, 1 bounce") +
+              r.figure(p.on, fmt::format("{} clear, {} bounces", view, n)) +
+              r.figure(p.ambientOne, "ambient light, 1 bounce, x4") +
+              r.figure(p.ambientMulti, fmt::format("ambient light, {} bounces, x4", n)) +
+              "</div>\n");
+        auto pct = [](double v) { return fmt::format("{:.1f} %", 100.0 * v); };
+        shares.push_back({view, pct(p.sunOneShare), pct(p.sunMoreShare), pct(p.skyOneShare),
+                          pct(p.skyMoreShare), pct(p.sunMoreShare + p.skyMoreShare)});
+        views.push_back({view, p.onHdr, p.oneBounceHdr});
+    }
+    r.table(shares);
+    DifferenceLabels labels;
+    labels.heading = fmt::format("What bounces 2..{} add", n);
+    labels.intro = fmt::format("Per view, the luminance of the HDR frame with the {}-bounce "
+                               "probes minus the same frame with the one-bounce probes, before "
+                               "tone mapping: red where the further bounces add light.",
+                               n);
+    labels.folder = "bounce-diff";
+    labels.on = fmt::format("{} bounces", n);
+    labels.off = "1 bounce";
+    reportGiDifference(r, views, dir_, labels);
 }
 
 void Demo::reportPlacement(HtmlReport& r, const PlacementMap& map) {
@@ -632,7 +675,24 @@ void Demo::writeReportJson(const HtmlReport& r, const PlacementMap& map, const M
                  {"reason", bake_.reason},
                  {"file_bytes", bake_.fileBytes},
                  {"sectors", b.sectors.size()},
-                 {"stats", bake_.statsKnown ? bake_.stats : nlohmann::json()}};
+                 {"stats", bake_.statsKnown ? bake_.stats : nlohmann::json()},
+                 {"one_bounce",
+                  {{"file", bake_.oneBounceFile.filename().string()},
+                   {"reason", bake_.oneBounceReason},
+                   {"seconds", bake_.oneBounceSeconds}}}};
+    // The GI views' one bounce against N: the shares of the N-bounce ambient light.
+    nlohmann::ordered_json bounces = nlohmann::ordered_json::array();
+    for (const GiPair& p : giPairs_)
+        if (!p.oneBounce.empty())
+            bounces.push_back({{"view", fmt::format("{} {}", p.camera, hourLabel(p.hour))},
+                               {"one_bounce", p.oneBounce},
+                               {"ambient_one_bounce", p.ambientOne},
+                               {"ambient", p.ambientMulti},
+                               {"sun_bounce_1", p.sunOneShare},
+                               {"sun_bounces_2_n", p.sunMoreShare},
+                               {"sky_direct_1", p.skyOneShare},
+                               {"sky_surfaces_2_n", p.skyMoreShare}});
+    j["bounces"] = {{"n", b.settings.bounces}, {"views", bounces}};
     j["placement"] = {
         {"grid", c.grid}, {"kept", c.kept}, {"trimmed", c.trimmed}, {"replaced", c.replaced}};
     j["memory"] = {{"bake_file_bytes", bake_.fileBytes},

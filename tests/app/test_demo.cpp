@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -132,6 +134,67 @@ double meanAbsDifference(const Image8& a, const Image8& b) {
     return sum / (3.0 * double(a.width) * a.height);
 }
 
+// One bounce against N (docs/demo.md): the pictures exist, the N-bounce ambient is brighter than
+// the one-bounce ambient (the further bounces only add light) and never darker by more than the
+// probes' 8-bit encoding noise, and the printed shares of the ambient add up.
+void checkBouncePair(const fs::path& dir, const nlohmann::json& report, const std::string& log) {
+    const nlohmann::json& b = report["bounces"];
+    const uint32_t n = b["n"].get<uint32_t>();
+    EXPECT_GE(n, 2u);
+    ASSERT_EQ(b["views"].size(), 1u) << "the quick run has one GI view";
+    const nlohmann::json& v = b["views"][0];
+    EXPECT_TRUE(fs::is_regular_file(dir / v["one_bounce"].get<std::string>()));
+    const Image8 one = readPng(dir / v["ambient_one_bounce"].get<std::string>());
+    const Image8 multi = readPng(dir / v["ambient"].get<std::string>());
+    ASSERT_EQ(one.width, multi.width);
+    ASSERT_EQ(one.height, multi.height);
+    size_t darker = 0, brighter = 0;
+    int worstDarker = 0;
+    for (size_t i = 0; i < one.rgba.size(); ++i) {
+        if (i % 4 == 3) continue;
+        const int d = int(multi.rgba[i]) - int(one.rgba[i]);
+        worstDarker = std::max(worstDarker, -d);
+        darker += d < -2;
+        brighter += d > 2;
+    }
+    const size_t values = 3 * size_t(one.width) * one.height;
+    // Both are tone mapped at the same exposure: the tone curve keeps the order of the radiances.
+    EXPECT_GT(meanValue(multi), meanValue(one) + 2.0);
+    EXPECT_GT(brighter, values / 4) << "the further bounces brighten the ambient on most pixels";
+    EXPECT_LT(darker, values / 200) << "worst " << worstDarker << " / 255 darker";
+    EXPECT_LE(worstDarker, 6);
+    std::printf("one bounce against %u: ambient mean %.2f -> %.2f / 255, %.1f %% of the values "
+                "brighter by > 2, %.2f %% darker by > 2, worst %d darker\n",
+                n, meanValue(one), meanValue(multi), 100.0 * double(brighter) / double(values),
+                100.0 * double(darker) / double(values), worstDarker);
+    // The four shares of the N-bounce ambient add up; bounces 2..N carry a real part of it.
+    const double sunOne = v["sun_bounce_1"], sunMore = v["sun_bounces_2_n"],
+                 skyOne = v["sky_direct_1"], skyMore = v["sky_surfaces_2_n"];
+    EXPECT_NEAR(sunOne + sunMore + skyOne + skyMore, 1.0, 1e-9);
+    EXPECT_GT(sunMore, 0.02);
+    EXPECT_GT(skyMore, 0.0);
+    EXPECT_GT(sunOne, 0.0);
+    EXPECT_GT(skyOne, 0.0);
+    // The printed line: its four percentages add up to 100 within their rounding, and the share
+    // of bounces 2..N is the sum of its two.
+    const size_t at = log.find("bounce pair ");
+    ASSERT_NE(at, std::string::npos) << log;
+    const std::string line = log.substr(at, log.find('\n', at) - at);
+    double p[5] = {};
+    unsigned n1 = 0, n2 = 0, n3 = 0;
+    ASSERT_EQ(std::sscanf(line.c_str() + line.find(": of") + 2,
+                          "of the ambient light, sun bounce 1 %lf %%, sun bounces 2..%u %lf %%, "
+                          "sky direct + 1 surface %lf %%, sky surfaces 2..%u %lf %%; bounces "
+                          "2..%u carry %lf %%",
+                          &p[0], &n1, &p[1], &p[2], &n2, &p[3], &n3, &p[4]),
+              8)
+        << line;
+    EXPECT_EQ(n1, n);
+    EXPECT_NEAR(p[0] + p[1] + p[2] + p[3], 100.0, 0.2) << line;
+    EXPECT_NEAR(p[1] + p[3], p[4], 0.1) << line;
+    EXPECT_NEAR(p[4], 100.0 * (sunMore + skyMore), 0.05) << line;
+}
+
 TEST(Demo, QuickRunWritesReportAndReusesItsBake) {
     const fs::path dir = test::testOutDir("demo_quick");
     const test::CommandResult first =
@@ -141,11 +204,16 @@ TEST(Demo, QuickRunWritesReportAndReusesItsBake) {
     EXPECT_THAT(first.output, HasSubstr("baking (no cached bake)"));
     ASSERT_TRUE(fs::is_regular_file(dir / "index.html"));
     ASSERT_TRUE(fs::is_regular_file(dir / "town.mbake"));
+    // The one-bounce probes come from the same run: no second bake.
+    ASSERT_TRUE(fs::is_regular_file(dir / "town-1bounce.mbake"));
+    EXPECT_THAT(first.output, Not(HasSubstr("baking the one-bounce probes alone")));
 
     // Views (4 cameras x 3 hours x 2 weathers), the decomposition, GI pairs, the strip, the map,
-    // the sky at two places.
-    EXPECT_GE(checkReport(dir), 24u + 8u + 3u + 1u + 1u + 8u);
+    // the sky at two places, one bounce against N (3 pictures and a difference image).
+    EXPECT_GE(checkReport(dir), 24u + 8u + 3u + 1u + 1u + 8u + 4u);
     const nlohmann::json report = readJson(dir / "report.json");
+    checkBouncePair(dir, report, first.output);
+    EXPECT_EQ(report["bake"]["one_bounce"]["reason"].get<std::string>(), "from the same run");
     EXPECT_FALSE(report["bake"]["reused"].get<bool>());
     EXPECT_EQ(report["bake"]["file_bytes"].get<uint64_t>(), fs::file_size(dir / "town.mbake"));
     // The placement counts add up: every grid probe is kept, trimmed or replaced.
@@ -184,13 +252,17 @@ TEST(Demo, QuickRunWritesReportAndReusesItsBake) {
         EXPECT_TRUE(fs::is_regular_file(dir / f)) << f;
 
     const auto mtime = fs::last_write_time(dir / "town.mbake");
+    const auto mtimeOne = fs::last_write_time(dir / "town-1bounce.mbake");
     const test::CommandResult second = test::runMeridian("demo --quick --out " + dir.string());
     ASSERT_EQ(second.exitCode, 0) << second.output;
     EXPECT_THAT(second.output, HasSubstr("bake reused"));
     EXPECT_EQ(fs::last_write_time(dir / "town.mbake"), mtime) << "the cached bake was rewritten";
+    EXPECT_EQ(fs::last_write_time(dir / "town-1bounce.mbake"), mtimeOne)
+        << "the cached one-bounce bake was rewritten";
     const nlohmann::json again = readJson(dir / "report.json");
     EXPECT_TRUE(again["bake"]["reused"].get<bool>());
     EXPECT_EQ(again["bake"]["reason"].get<std::string>(), "reused");
+    EXPECT_EQ(again["bake"]["one_bounce"]["reason"].get<std::string>(), "reused");
     // The stage times of the original bake survive the reuse (town.bake.json).
     EXPECT_EQ(again["bake"]["stats"]["seconds"], report["bake"]["stats"]["seconds"]);
     EXPECT_THAT(readTextFile(dir / "index.html"), HasSubstr("<b>reused</b>"));

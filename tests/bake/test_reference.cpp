@@ -3,6 +3,8 @@
 // direction and colour channel, is argued in docs/baker.md ("Checking the numbers"): the capture
 // resolution and the shadow map, not noise.
 #include "bake/reference.h"
+#include "core/sun.h"
+#include "scene/town.h"
 #include "worlds.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 namespace meridian::bake::test {
 namespace {
@@ -122,6 +126,164 @@ TEST(Reference, ThreeBouncesAndSkyMatchMonteCarloAtChosenProbes) {
                 100 * worstSun, 100 * rmsSun, 100 * worstSky, 100 * rmsSky);
     EXPECT_LT(rmsSun, 0.03);
     EXPECT_LT(rmsSky, 0.03);
+}
+
+// Probes of a generated town by kind (docs/town.md, scene/town.h TownInfo), found with rays so
+// that they hold for the town's layout: each is 1.5 m over open ground (an arcade's: half way
+// up under its roof), with the first surface straight down at the height TownInfo says.
+struct TownProbe {
+    const char* kind;
+    vec3 position;
+};
+
+// Free distance from p along d (up to `far`).
+float freeDistance(const scene::RayScene& rays, vec3 p, vec3 d, float far = 40.0f) {
+    const scene::RayHit h = rays.intersect(p, d, 0.0f, far);
+    return h.hit() ? h.t : far;
+}
+
+// The ground height straight under (x, y), or NaN when the first surface there is not ground
+// facing up.
+float groundUnder(const scene::RayScene& rays, float x, float y, float from) {
+    const scene::RayHit h = rays.intersect(vec3(x, y, from), vec3(0, 0, -1));
+    if (!h.hit() || h.geometricNormal.z < 0.9f) return NAN;
+    return from - h.t;
+}
+
+std::vector<TownProbe> townProbes(const scene::Town& town, const scene::RayScene& rays) {
+    const scene::TownInfo& info = town.info;
+    std::vector<TownProbe> out;
+    // The largest plaza's middle, and the largest arcade or balcony with 2.5 m of headroom.
+    const Aabb* plaza = nullptr;
+    for (const Aabb& a : info.plazas)
+        if (!plaza || (a.max.x - a.min.x) * (a.max.y - a.min.y) >
+                          (plaza->max.x - plaza->min.x) * (plaza->max.y - plaza->min.y))
+            plaza = &a;
+    // On the plaza: the point nearest its middle (rings of 1 m) with the platform's top straight
+    // down and the sky straight up (the middle may hold a fountain or a tree).
+    bool onPlaza = false;
+    for (float r = 0.0f; plaza && r < 12.0f && !onPlaza; r += 1.0f)
+        for (float a = 0.0f; a < 6.28f && !onPlaza; a += 0.5f) {
+            const vec2 xy =
+                vec2(plaza->min + plaza->max) * 0.5f + r * vec2(std::cos(a), std::sin(a));
+            const float g = groundUnder(rays, xy.x, xy.y, 200.0f);
+            if (!(std::abs(g - plaza->max.z) < 0.3f)) continue;
+            const vec3 p(xy, g + 1.5f);
+            if (freeDistance(rays, p, vec3(0, 0, 1), 100.0f) < 100.0f) continue;
+            out.push_back({"plaza", p});
+            onPlaza = true;
+        }
+    const Aabb* arcade = nullptr;
+    for (const Aabb& a : info.overhangs)
+        if (a.max.z - a.min.z >= 2.5f &&
+            (!arcade || (a.max.x - a.min.x) * (a.max.y - a.min.y) >
+                            (arcade->max.x - arcade->min.x) * (arcade->max.y - arcade->min.y)))
+            arcade = &a;
+    if (arcade)
+        out.push_back({"arcade", vec3(vec2(arcade->min + arcade->max) * 0.5f,
+                                      arcade->min.z +
+                                          std::min(1.5f, 0.5f * (arcade->max.z - arcade->min.z)))});
+    // Street level on a 1 m lattice: a street (walls 2..7 m away on both sides of one axis, free
+    // 10 m both ways along the other) and a spot 0.7..1.2 m from a wall; both open to the sky.
+    const float top = 200.0f, half = info.halfSize - 4.0f;
+    bool street = false, wall = false;
+    for (float y = info.quayNorthY + 4.0f; y < half && !(street && wall); y += 1.0f)
+        for (float x = -half; x < half && !(street && wall); x += 1.0f) {
+            const float g = groundUnder(rays, x, y, top);
+            if (!(std::abs(g - info.groundHeight(y)) < 0.3f)) continue;
+            const vec3 p(x, y, g + 1.5f);
+            if (freeDistance(rays, p, vec3(0, 0, 1), 100.0f) < 100.0f) continue; // covered
+            const float ex = freeDistance(rays, p, vec3(1, 0, 0)),
+                        wx = freeDistance(rays, p, vec3(-1, 0, 0)),
+                        ny = freeDistance(rays, p, vec3(0, 1, 0)),
+                        sy = freeDistance(rays, p, vec3(0, -1, 0));
+            auto walled = [](float a, float b) {
+                return a >= 2.0f && a <= 7.0f && b >= 2.0f && b <= 7.0f;
+            };
+            if (!street && ((walled(ex, wx) && ny >= 10.0f && sy >= 10.0f) ||
+                            (walled(ny, sy) && ex >= 10.0f && wx >= 10.0f))) {
+                out.push_back({"street", p});
+                street = true;
+            } else if (!wall && std::min({ex, wx, ny, sy}) >= 0.7f &&
+                       std::min({ex, wx, ny, sy}) <= 1.2f && std::max({ex, wx, ny, sy}) >= 10.0f) {
+                out.push_back({"wall", p});
+                wall = true;
+            }
+        }
+    // The quay promenade, half way between the shore and its northern edge, where its ground is
+    // open (no building or awning on it).
+    const float qy = 0.5f * (info.shoreY + info.quayNorthY);
+    for (float x = 0.0f; x < half; x += 1.0f) {
+        const float qg = groundUnder(rays, x, qy, top);
+        if (!(std::abs(qg - info.quayHeight) < 0.3f)) continue;
+        const vec3 p(x, qy, qg + 1.5f);
+        if (freeDistance(rays, p, vec3(0, 0, 1), 100.0f) < 100.0f) continue;
+        out.push_back({"quay", p});
+        break;
+    }
+    return out;
+}
+
+// The full ambient a weather gives, E = E_sun * (sun-bounce value) + E_sky * (sky-set value), at
+// probes of a small generated town (street, plaza, under an arcade, near a wall, the quay), with
+// 3 bounces and the sky, against the extended Monte Carlo reference's irradiance and sky with the
+// same weights (the check: <= 3 % RMS per basis direction of the probe's scale). E_sun is
+// the sun's irradiance on a surface facing it (1: the bake's normalized light), E_sky the
+// irradiance a uniform sky gives an open surface facing up (the sky set is that irradiance's
+// fraction): 0.1 (a clear day's sky beside the sun) and 0.3 (a hazier one).
+TEST(Reference, FullAmbientMatchesMonteCarloInTheTown) {
+    TestScene ts;
+    scene::Town town = scene::generateTownWithInfo(scene::TownParams{1, 120.0f});
+    ts.world = std::move(town.world);
+    ts.light = mainLight(ts.world.location, 9.0).direction;
+    ts.build();
+    const std::vector<TownProbe> chosen = townProbes(town, *ts.rays);
+    for (const char* kind : {"street", "plaza", "arcade", "wall", "quay"})
+        EXPECT_TRUE(std::any_of(chosen.begin(), chosen.end(),
+                                [&](const TownProbe& p) { return std::string(p.kind) == kind; }))
+            << "no " << kind << " probe in the town";
+    BakeSettings s;
+    s.times = {9.0f};
+    BakeRunOptions run;
+    run.quiet = true;
+    run.bounces = 3;
+    const float skyWeights[] = {0.1f, 0.3f};
+    double sse[2] = {}, worst[2] = {};
+    int count = 0;
+    for (const TownProbe& tp : chosen) {
+        const ProbeFloat p = bakeProbeAt(ts.scene(), s, tp.position, run);
+        ASSERT_EQ(p.state, ProbeState::Baked) << tp.kind;
+        const ReferenceResult ref =
+            referenceIrradiance(ts.scene(), s, p.position, ts.light, 1 << 16, 1, run.bounces);
+        for (int m = 0; m < 2; ++m) {
+            const double w = skyWeights[m];
+            double scale = 0.0, probeSse = 0.0;
+            for (int b = 0; b < 4; ++b)
+                for (int c = 0; c < 3; ++c)
+                    scale = std::max(scale, ref.irradiance[b][c] + w * ref.sky[b][c]);
+            ASSERT_GT(scale, 0.0) << tp.kind;
+            for (int b = 0; b < 4; ++b)
+                for (int c = 0; c < 3; ++c) {
+                    const double e = p.times[0].basis[b][c] + w * p.sky.basis[b][c];
+                    const double r = ref.irradiance[b][c] + w * ref.sky[b][c];
+                    const double d = (e - r) / scale;
+                    probeSse += d * d;
+                    worst[m] = std::max(worst[m], std::abs(d));
+                }
+            sse[m] += probeSse;
+            std::printf("%-6s (%6.1f, %6.1f, %5.1f) sky %.1f: RMS %.2f %% of its scale %.4f\n",
+                        tp.kind, tp.position.x, tp.position.y, tp.position.z, w,
+                        100.0 * std::sqrt(probeSse / 12.0), scale);
+        }
+        count += 12;
+    }
+    for (int m = 0; m < 2; ++m) {
+        const double rms = std::sqrt(sse[m] / std::max(count, 1));
+        std::printf("town, 3 bounces, sun 1 + sky %.1f: RMS %.2f %%, worst %.2f %% of the probe's "
+                    "scale (%d values)\n",
+                    skyWeights[m], 100.0 * rms, 100.0 * worst[m], count);
+        EXPECT_LT(rms, 0.03) << "sky weight " << skyWeights[m];
+    }
 }
 
 TEST(Reference, ReferenceOnThePlaneIsTheClosedForm) {

@@ -88,6 +88,7 @@ void expectSameBake(gfx::Context& ctx, const probes::BakeSettings& s, uint32_t b
     run.quiet = true;
     run.bounces = bounces;
     run.keepFloat = true;
+    run.keepOneBounce = true; // the one-bounce bake of the same run, from the GPU's sums too
     const bake::BakeResult cpu = bake::bakeWorld(town().scene(), s, run);
     GpuShading gpu(ctx, budget);
     run.device = &gpu;
@@ -108,6 +109,9 @@ void expectSameBake(gfx::Context& ctx, const probes::BakeSettings& s, uint32_t b
                 cpu.irradiance.size() * s.times.size());
     EXPECT_EQ(bytes, 0u) << what;
     EXPECT_EQ(floats, 0u) << what;
+    ASSERT_TRUE(cpu.oneBounce && onGpu.oneBounce) << what;
+    EXPECT_EQ(differingBytes(serializeBake(*cpu.oneBounce), serializeBake(*onGpu.oneBounce)), 0u)
+        << what << ": the one-bounce bake";
 }
 
 TEST_F(GpuBake, EqualsTheCpuBakeInManySubBatches) {

@@ -264,9 +264,12 @@ Image8 ambientImage(const runtime::FrameLayers& L, float exposure) {
 
 void Demo::renderBouncePair(GiPair& p, const render::Camera& camera, const runtime::FrameOutput& on,
                             const std::string& stem) {
-    std::swap(renderer_, oneBounceRenderer_);
+    // The same renderer with the one-bounce sectors: the streamer reads the 5 x 5 window again.
+    source_->useOneBounce(true);
+    renderer_->runtime().streamer().reset();
     const runtime::FrameOutput one = render(camera, p.hour, "clear", plan_.pair, true);
-    std::swap(renderer_, oneBounceRenderer_);
+    source_->useOneBounce(false);
+    renderer_->runtime().streamer().reset();
     const LayerSums m = sumLayers(*on.layers), o = sumLayers(*one.layers);
     const double ambient = m.sky + m.indirect;
     if (ambient > 0.0) {
@@ -303,9 +306,6 @@ void Demo::renderGiPairs() {
     const auto t0 = Clock::now();
     std::filesystem::create_directories(dir_ / "gi");
     render::ProbeGiSettings& gi = renderer_->runtime().settings();
-    if (bake_.oneBounce && !oneBounceRenderer_)
-        oneBounceRenderer_ = runtime::Renderer::create(
-            *ctx_, worldPtr_, std::make_unique<runtime::MemorySectorSource>(bake_.oneBounce));
     for (const auto& [name, hour] : plan_.giViews) {
         const DemoCamera& cam = camera(name);
         GiPair p{cam.name, hour, "", "", ""};
@@ -335,7 +335,7 @@ void Demo::renderGiPairs() {
             writeImage(p.skyOff, img);
             p.skyOffHdr = skyOff.combined;
             // One bounce against N, for the same two views.
-            if (oneBounceRenderer_) renderBouncePair(p, cam.camera, on, stem);
+            if (source_->hasOneBounce()) renderBouncePair(p, cam.camera, on, stem);
         }
         double diff = 0.0;
         for (size_t i = 0; i < on.final.rgba.size(); ++i)
@@ -410,9 +410,10 @@ int Demo::run() {
     t0 = Clock::now();
     ctx_ = gfx::createContext({.validation = opts_.validation});
     device_ = gfx::describeDevice(ctx_->info);
-    worldPtr_ = std::make_shared<const World>(world_.town.world);
-    renderer_ = runtime::Renderer::create(
-        *ctx_, worldPtr_, std::make_unique<runtime::MemorySectorSource>(bake_.bake));
+    auto worldPtr = std::make_shared<const World>(world_.town.world);
+    auto source = std::make_unique<BounceSource>(bake_.bake, bake_.oneBounce);
+    source_ = source.get();
+    renderer_ = runtime::Renderer::create(*ctx_, worldPtr, std::move(source));
     phase("GPU device + scene upload", secondsSince(t0));
     logInfo("demo: device {} ready in {:.2f} s", device_, secondsSince(t0));
 
@@ -421,7 +422,6 @@ int Demo::run() {
     renderGiPairs();
     renderStrip();
     renderSkies();
-    oneBounceRenderer_.reset();
 
     if (opts_.validation)
         logInfo("demo: validation messages: {}", gfx::validationMessageCount(*ctx_));

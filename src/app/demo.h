@@ -118,6 +118,31 @@ struct FrameTotals {
     }
 };
 
+// The renderer's sectors from the bake or from its one-bounce bake (docs/demo.md, "One bounce
+// against N"): both have the same grid, settings (but the bounce count), lights and maps, so one
+// renderer draws either; after a switch the streamer must be reset to read the sectors again.
+// One renderer instead of two: a second one would build every pipeline again.
+class BounceSource final : public runtime::SectorSource {
+  public:
+    BounceSource(std::shared_ptr<const probes::Bake> bake,
+                 std::shared_ptr<const probes::Bake> oneBounce)
+        : bake_(std::move(bake)), one_(std::move(oneBounce)) {}
+    bool hasOneBounce() const { return one_ != nullptr; }
+    void useOneBounce(bool one) { used_ = one && one_ ? one_.get() : bake_.get(); }
+    const probes::BakeSettings& settings() const override { return bake_->settings; }
+    const probes::SectorGrid& grid() const override { return bake_->grid; }
+    const WorldIdentity& world() const override { return bake_->world; }
+    const GeoLocation& location() const override { return bake_->location; }
+    const std::vector<probes::BakedLight>& lights() const override { return bake_->lights; }
+    int find(ivec2 sector) const override { return used_->findSector(sector); }
+    probes::Sector read(int entry) override { return used_->sectors[size_t(entry)]; }
+    probes::WorldMaps maps() const override { return bake_->maps; }
+
+  private:
+    std::shared_ptr<const probes::Bake> bake_, one_;
+    const probes::Bake* used_ = bake_.get();
+};
+
 class Demo {
   public:
     Demo(DemoOptions o) : opts_(std::move(o)), plan_(makePlan(opts_)), dir_(opts_.out) {}
@@ -180,8 +205,7 @@ class Demo {
     std::map<std::string, WeatherPreset> presets_;
     gfx::ContextPtr ctx_;
     std::unique_ptr<runtime::Renderer> renderer_;
-    std::unique_ptr<runtime::Renderer> oneBounceRenderer_; // the one-bounce probes (GI pairs)
-    std::shared_ptr<const World> worldPtr_;
+    BounceSource* source_ = nullptr; // renderer_'s source: the bake or its one-bounce bake
     FrameTotals totals_;
     std::string device_;
 

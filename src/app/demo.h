@@ -118,6 +118,31 @@ struct FrameTotals {
     }
 };
 
+// The renderer's sectors from the bake or from its one-bounce bake (docs/demo.md, "One bounce
+// against N"): both have the same grid, settings (but the bounce count), lights and maps, so one
+// renderer draws either; after a switch the streamer must be reset to read the sectors again.
+// One renderer instead of two: a second one would build every pipeline again.
+class BounceSource final : public runtime::SectorSource {
+  public:
+    BounceSource(std::shared_ptr<const probes::Bake> bake,
+                 std::shared_ptr<const probes::Bake> oneBounce)
+        : bake_(std::move(bake)), one_(std::move(oneBounce)) {}
+    bool hasOneBounce() const { return one_ != nullptr; }
+    void useOneBounce(bool one) { used_ = one && one_ ? one_.get() : bake_.get(); }
+    const probes::BakeSettings& settings() const override { return bake_->settings; }
+    const probes::SectorGrid& grid() const override { return bake_->grid; }
+    const WorldIdentity& world() const override { return bake_->world; }
+    const GeoLocation& location() const override { return bake_->location; }
+    const std::vector<probes::BakedLight>& lights() const override { return bake_->lights; }
+    int find(ivec2 sector) const override { return used_->findSector(sector); }
+    probes::Sector read(int entry) override { return used_->sectors[size_t(entry)]; }
+    probes::WorldMaps maps() const override { return bake_->maps; }
+
+  private:
+    std::shared_ptr<const probes::Bake> bake_, one_;
+    const probes::Bake* used_ = bake_.get();
+};
+
 class Demo {
   public:
     Demo(DemoOptions o) : opts_(std::move(o)), plan_(makePlan(opts_)), dir_(opts_.out) {}
@@ -137,6 +162,11 @@ class Demo {
     void renderViews();
     void renderHero();
     void renderGiPairs();
+    // The one-bounce frame of a GI view (the one-bounce probes of the same bake) and the shares
+    // of the ambient light each bounce term carries (docs/demo.md, "One bounce against N").
+    struct GiPair;
+    void renderBouncePair(GiPair& p, const render::Camera& camera, const runtime::FrameOutput& on,
+                          const std::string& stem);
     void renderStrip();
     // Sunrise, noon, sunset and night at the harbour, here and in the northern city
     // (demo_sky.cpp); the northern city's bake is DIR/north.mbake.
@@ -148,6 +178,7 @@ class Demo {
     void reportHero(HtmlReport& r);
     void reportViews(HtmlReport& r);
     void reportGi(HtmlReport& r);
+    void reportBounces(HtmlReport& r);
     // The sections shared with `meridian report` (bake_report.h): light over the day, the
     // irradiance maps, the Monte Carlo check. Returns the check's figures for report.json.
     nlohmann::json reportLight(HtmlReport& r);
@@ -174,6 +205,7 @@ class Demo {
     std::map<std::string, WeatherPreset> presets_;
     gfx::ContextPtr ctx_;
     std::unique_ptr<runtime::Renderer> renderer_;
+    BounceSource* source_ = nullptr; // renderer_'s source: the bake or its one-bounce bake
     FrameTotals totals_;
     std::string device_;
 
@@ -196,6 +228,14 @@ class Demo {
         std::string skyOff;
         ImageF skyOffHdr;
         double skyShare = 0.0, bounceShare = 0.0, directShare = 0.0;
+        // One bounce against N (docs/demo.md): the frame from the one-bounce probes of the same
+        // bake (empty when not rendered), the ambient (sky + indirect layers) of both at 4x
+        // exposure, and the shares of the N-bounce ambient (luminance over the geometry) that the
+        // sun's first bounce, its bounces 2..N, the sky sets' direct and one-surface part and
+        // their surfaces 2..N carry: they add up to 1.
+        std::string oneBounce, ambientOne, ambientMulti;
+        ImageF oneBounceHdr;
+        double sunOneShare = 0.0, sunMoreShare = 0.0, skyOneShare = 0.0, skyMoreShare = 0.0;
     };
     std::vector<GiPair> giPairs_;
     std::string stripFile_;

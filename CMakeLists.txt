@@ -74,6 +74,10 @@ meridian_module(probes PUBLIC meridian_core PRIVATE PkgConfig::STB)
 meridian_module(scene PUBLIC meridian_core embree TBB::tbb PRIVATE TinyGLTF::TinyGLTF recast
   draco::draco meshoptimizer::meshoptimizer)
 meridian_module(bake PUBLIC meridian_probes meridian_scene embree TBB::tbb)
+# The shadow lattice rasterizer and the relight must not fuse a multiply and an add into an FMA
+# (shaders/shared/bake_shadow.h, bake_relight.h): the GPU path evaluates them unfused.
+set_source_files_properties(src/bake/lattice.cpp src/bake/relight.cpp
+  TARGET_DIRECTORY meridian_bake PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 meridian_module(gfx PUBLIC meridian_core volk PRIVATE PkgConfig::SPIRV_CROSS)
 meridian_module(render PUBLIC meridian_gfx meridian_probes)
 meridian_module(runtime PUBLIC meridian_render meridian_probes)

@@ -197,8 +197,9 @@ class ProbeBaker {
     // The per-time relight and projection sums on the device, the rest of the projection here.
     void shadeOnDevice(const std::vector<uint32_t>& probeSector,
                        const std::vector<std::vector<ShadowMap>>& maps) {
-        const ShadingJob job{&settings_, bounces_, &cube_, &batch_, &probeSector, &maps, &lights_};
-        device_->relightAndSum(job, sums_, stats_.relight, stats_.projection);
+        const ShadingJob job{&settings_,   bounces_, &cube_,   &batch_,
+                             &probeSector, &maps,    &lights_, &rasters_};
+        device_->relightAndSum(job, sums_, stats_.shadows, stats_.relight, stats_.projection);
         const auto t0 = Clock::now();
         finishProjection(settings_, bounces_, cube_, batch_, sums_, projected_, projectedSky_);
         stats_.projection += secondsSince(t0);
@@ -235,6 +236,9 @@ class ProbeBaker {
         std::vector<std::vector<ShadowTiles::Rect>> rects(times,
                                                           std::vector<ShadowTiles::Rect>(sectors));
         std::vector<uint8_t> direct(sectors * times, 0);
+        const bool onDevice =
+            device_ && device_->rendersShadows() && !tiles_.empty() && tiles_[0]->rasterized();
+        rasters_.assign(onDevice ? times : 0, ShadowRaster{});
         for (size_t t = 0; t < times; ++t) {
             std::vector<ShadowTiles::Rect> wanted;
             for (size_t s = 0; s < sectors; ++s) {
@@ -244,7 +248,13 @@ class ProbeBaker {
                 else
                     wanted.push_back(rects[t][s]);
             }
-            stats_.raysShadow += tiles_[t]->ensure(wanted);
+            if (onDevice) { // binned here, rendered and assembled by the device
+                rasters_[t] = tiles_[t]->bin(ShadowTiles::tilesOf(wanted));
+                stats_.raysShadow +=
+                    uint64_t(rasters_[t].tiles.size()) * ShadowTiles::kTile * ShadowTiles::kTile;
+            } else {
+                stats_.raysShadow += tiles_[t]->ensure(wanted);
+            }
         }
         std::vector<uint64_t> directRays(sectors * times, 0);
         tbb::parallel_for(size_t(0), sectors * times, [&](size_t m) {
@@ -252,6 +262,8 @@ class ProbeBaker {
             if (direct[m])
                 directRays[m] = buildShadowMap(*scene_.rays, scene_.flat->bounds, lights_[t],
                                                settings_.shadowTexel, points[s], maps[s][t]);
+            else if (onDevice)
+                tiles_[t]->frame(rects[t][s], maps[s][t]);
             else
                 tiles_[t]->assemble(rects[t][s], maps[s][t]);
         });
@@ -259,7 +271,7 @@ class ProbeBaker {
         stats_.shadowMaps += sectors * times;
         uint64_t batchTexels = 0;
         for (const std::vector<ShadowMap>& sm : maps)
-            for (const ShadowMap& m : sm) batchTexels += m.depth.size();
+            for (const ShadowMap& m : sm) batchTexels += uint64_t(m.width) * m.height;
         stats_.shadowMapTexels += batchTexels;
         stats_.shadowMapPeakBytes =
             std::max(stats_.shadowMapPeakBytes, batchTexels * uint64_t(sizeof(float)));
@@ -287,6 +299,7 @@ class ProbeBaker {
     ProbeResults out_;
     CaptureBatch batch_;
     std::vector<float> shade_, shadeNext_, sums_;
+    std::vector<ShadowRaster> rasters_; // per time, when the device renders the lattice
     std::vector<ProbeIrradiance> projected_, projectedSky_;
     ShadingDevice* device_ = nullptr;
 };

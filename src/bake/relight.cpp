@@ -131,38 +131,29 @@ ShadowTiles::Rect ShadowTiles::cover(const Aabb& box) const {
 
 uint64_t ShadowTiles::ensure(const std::vector<Rect>& rects) {
     std::vector<std::pair<int64_t, int64_t>> missing;
-    std::map<uint64_t, bool> seen;
-    for (const Rect& r : rects) {
-        if (r.empty()) continue;
-        for (int64_t ty = tileOf(r.y0); ty <= tileOf(r.y1 - 1); ++ty)
-            for (int64_t tx = tileOf(r.x0); tx <= tileOf(r.x1 - 1); ++tx) {
-                const uint64_t k = key(tx, ty);
-                if (tiles_.count(k) || seen.count(k)) continue;
-                seen[k] = true;
-                missing.emplace_back(tx, ty);
-            }
+    for (const auto& tile : tilesOf(rects))
+        if (!tiles_.count(key(tile.first, tile.second))) missing.push_back(tile);
+    std::vector<std::vector<float>> rendered(missing.size());
+    if (rasterized()) {
+        const ShadowRaster raster = bin(missing);
+        tbb::parallel_for(size_t(0), missing.size(), [&](size_t i) {
+            rendered[i].resize(size_t(kTile) * kTile);
+            rasterizeTile(raster, i, rendered[i].data());
+        });
+    } else {
+        tbb::parallel_for(size_t(0), missing.size(), [&](size_t i) {
+            rendered[i].resize(size_t(kTile) * kTile);
+            traceLattice(*rays_, light, axisU, axisV, texel, top, tfar, missing[i].first * kTile,
+                         missing[i].second * kTile, kTile, kTile, rendered[i].data(), kTile);
+        });
     }
-    std::vector<std::vector<float>> traced(missing.size());
-    tbb::parallel_for(size_t(0), missing.size(), [&](size_t i) {
-        traced[i].resize(size_t(kTile) * kTile);
-        traceLattice(*rays_, light, axisU, axisV, texel, top, tfar, missing[i].first * kTile,
-                     missing[i].second * kTile, kTile, kTile, traced[i].data(), kTile);
-    });
     for (size_t i = 0; i < missing.size(); ++i)
-        tiles_[key(missing[i].first, missing[i].second)] = std::move(traced[i]);
+        tiles_[key(missing[i].first, missing[i].second)] = std::move(rendered[i]);
     return uint64_t(missing.size()) * kTile * kTile;
 }
 
 void ShadowTiles::assemble(const Rect& r, ShadowMap& map) const {
-    map.light = light;
-    map.axisU = axisU;
-    map.axisV = axisV;
-    map.texel = texel;
-    map.top = top;
-    map.x0 = r.x0;
-    map.y0 = r.y0;
-    map.width = uint32_t(r.x1 - r.x0);
-    map.height = uint32_t(r.y1 - r.y0);
+    frame(r, map);
     map.depth.resize(size_t(map.width) * map.height);
     for (int64_t y = r.y0; y < r.y1; ++y) {
         const int64_t ty = tileOf(y);
@@ -190,20 +181,19 @@ uint64_t buildShadowMap(const RayScene& rays, const Aabb& worldBounds, vec3 ligh
         frame = ShadowTiles(rays, worldBounds, light, size);
         r = frame.cover(points);
     }
-    map.light = frame.light;
-    map.axisU = frame.axisU;
-    map.axisV = frame.axisV;
-    map.texel = size;
-    map.top = frame.top;
-    map.x0 = r.x0;
-    map.y0 = r.y0;
-    map.width = uint32_t(r.x1 - r.x0);
-    map.height = uint32_t(r.y1 - r.y0);
-    map.depth.assign(size_t(map.width) * map.height, INFINITY);
     if (r.empty()) {
+        frame.frame(r, map);
         map.width = map.height = 0;
         return 0;
     }
+    if (frame.rasterized()) {
+        // Rendered through the tiles: the very texels a tiled map of this lattice holds.
+        const uint64_t texels = frame.ensure({r});
+        frame.assemble(r, map);
+        return texels;
+    }
+    frame.frame(r, map);
+    map.depth.assign(size_t(map.width) * map.height, INFINITY);
     tbb::parallel_for(tbb::blocked_range<uint32_t>(0, map.height, 8),
                       [&](const tbb::blocked_range<uint32_t>& rows) {
                           traceLattice(rays, map.light, map.axisU, map.axisV, size, map.top,

@@ -7,6 +7,7 @@
 #include "bake/baker.h"
 #include "bake/cube.h"
 #include "shaders/shared/bake_relight.h"
+#include "shaders/shared/bake_shadow.h"
 
 #include <array>
 #include <cmath>
@@ -172,6 +173,23 @@ inline float ShadowMap::visibility(vec3 p, vec3 n, float ndotl) const {
 uint64_t buildShadowMap(const scene::RayScene& rays, const Aabb& worldBounds, vec3 light,
                         float texel, const std::vector<vec3>& points, ShadowMap& map);
 
+// The world's triangles binned to lattice tiles for one light direction (docs/baker.md,
+// "Relight"): the light-space triangles (shaders/shared/bake_shadow.h) whose box overlaps one of
+// `tiles`, and per tile the list of them (in triangle order). The input of the rasterizer, on
+// the CPU (rasterizeTile) and on the GPU (bake_shadow.comp).
+struct ShadowRaster {
+    float texel = 0.25f;
+    std::vector<std::pair<int64_t, int64_t>> tiles; // (tx, ty)
+    std::vector<uint32_t> first, count;             // per tile: its range of triIndex
+    std::vector<uint32_t> triIndex;                 // into triangles
+    std::vector<shared::BakeLatticeTriangle> triangles;
+    size_t tileIndex(int64_t tx, int64_t ty) const; // SIZE_MAX when not binned
+};
+
+// Renders tile i of `raster` into kTile x kTile depths (row-major, +inf where nothing covers a
+// texel centre) with the shared rasterizer, texel by texel within each triangle's box.
+void rasterizeTile(const ShadowRaster& raster, size_t i, float* depth);
+
 // The shadow lattice of one light direction (one baked time), traced in square tiles on demand
 // and shared by the shadow maps of all sectors: neighbouring sectors' maps overlap by twice the
 // capture distance, and a tile is traced once however many sector maps cover it. A sector's map is
@@ -196,8 +214,18 @@ class ShadowTiles {
     Rect cover(const std::vector<vec3>& points) const;
     Rect cover(const Aabb& box) const; // the 8 corners of a box
 
-    // Traces every tile of `rects` not yet held (in parallel); returns rays traced.
+    // Renders every tile of `rects` not yet held (in parallel); returns texels rendered.
     uint64_t ensure(const std::vector<Rect>& rects);
+    // The tiles `rects` touch, each once, in order of first appearance.
+    static std::vector<std::pair<int64_t, int64_t>> tilesOf(const std::vector<Rect>& rects);
+    // The world's triangles binned to `tiles` (the rasterizer's input for them).
+    ShadowRaster bin(const std::vector<std::pair<int64_t, int64_t>>& tiles) const;
+    // Whether the lattice is rasterized from the triangles: true unless the world has
+    // alpha-masked triangles, whose cut-outs only the Embree filter knows (then it is traced).
+    bool rasterized() const;
+    // A map's frame over `rect` (light, axes, texel, origin and size) with no depths: the GPU
+    // path assembles them on the device.
+    void frame(const Rect& rect, ShadowMap& map) const;
     // A map over `rect` copied from held tiles (all of them must be held).
     void assemble(const Rect& rect, ShadowMap& map) const;
     // Drops the tiles for which keep(tx, ty) is false.
@@ -256,9 +284,10 @@ void finishProjection(const BakeSettings& settings, uint32_t bounces, const Cube
                       const CaptureBatch& batch, const std::vector<float>& sums,
                       std::vector<ProbeIrradiance>& out, std::vector<ProbeIrradiance>& sky);
 
-// Another device for the per-time work of a batch (docs/baker.md, "GPU bake"): the relight of
-// every hit and continuation point with the sector's shadow map, and the projection sums. The
-// CPU stages do the rest (capture, shadow maps, the time-independent terms, packing).
+// Another device for the per-time work of a batch (docs/baker.md, "GPU bake"): the shadow
+// lattice from the binned triangles and the sector maps assembled from it, the relight of every
+// hit and continuation point with the sector's shadow map, and the projection sums. The CPU
+// stages do the rest (capture, binning, the time-independent terms, packing).
 struct ShadingJob {
     const BakeSettings* settings = nullptr;
     uint32_t bounces = 1;
@@ -267,15 +296,23 @@ struct ShadingJob {
     const std::vector<uint32_t>* probeSector = nullptr;        // per probe: index into maps
     const std::vector<std::vector<ShadowMap>>* maps = nullptr; // [sector][time]
     const std::vector<vec3>* lights = nullptr;                 // per time
+    // Per time, when the device renders the shadow lattice (ShadingDevice::rendersShadows): the
+    // triangles binned to the tiles of every map that has a frame but no depths; the device
+    // renders those tiles and assembles the maps from them. Maps with depths are uploaded.
+    const std::vector<ShadowRaster>* rasters = nullptr;
 };
 
 class ShadingDevice {
   public:
     virtual ~ShadingDevice() = default;
-    // Fills sums (as finishProjection takes them); adds the seconds of the relight (uploads and
-    // shading) and of the projection (sums and their read-back).
+    // Whether the device renders the shadow lattice from ShadingJob::rasters.
+    virtual bool rendersShadows() const { return false; }
+    // Fills sums (as finishProjection takes them); adds the seconds of the shadow maps (the
+    // upload of the binned triangles, the lattice and the assembly of the maps), of the relight
+    // (uploads and shading) and of the projection (sums and their read-back).
     virtual void relightAndSum(const ShadingJob& job, std::vector<float>& sums,
-                               double& relightSeconds, double& projectionSeconds) = 0;
+                               double& shadowSeconds, double& relightSeconds,
+                               double& projectionSeconds) = 0;
 };
 
 // Chooses, for each collided probe, the nearest usable neighbour within 2 columns; returns the

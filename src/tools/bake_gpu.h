@@ -10,11 +10,13 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <unordered_map>
 
 namespace meridian::tools {
 
 // Device memory of one sub-batch: its hits' G-buffer, their shading at every time, the probes'
-// sums, and the shadow maps of one time (docs/baker.md, "GPU bake").
+// sums, and the shadow maps of one time with the lattice tiles, binned triangles and bins they
+// are rendered from (docs/baker.md, "GPU bake").
 inline constexpr size_t kGpuBatchBudgetBytes = size_t(128) << 20;
 
 // Bytes the GPU path adds to the bake's peak memory (the host copies of one sub-batch's arrays:
@@ -29,12 +31,20 @@ class GpuShading final : public bake::detail::ShadingDevice {
     GpuShading(const GpuShading&) = delete;
     GpuShading& operator=(const GpuShading&) = delete;
 
+    bool rendersShadows() const override { return true; }
     void relightAndSum(const bake::detail::ShadingJob& job, std::vector<float>& sums,
-                       double& relightSeconds, double& projectionSeconds) override;
+                       double& shadowSeconds, double& relightSeconds,
+                       double& projectionSeconds) override;
+
+    // Renders every tile of `raster` with bake_shadow.comp and reads the depths back (tile i at
+    // [i * 64 * 64], rows of 64): for the test against the CPU's rasterizeTile.
+    std::vector<float> renderTiles(const bake::detail::ShadowRaster& raster);
 
     // The most device memory one sub-batch held (bytes) and the number of sub-batches run.
     size_t peakBytes() const { return peakBytes_; }
     size_t subBatches() const { return subBatches_; }
+    // Lattice tiles rendered on the device (a tile shared by two sub-batches counts twice).
+    size_t tilesRendered() const { return tilesRendered_; }
 
   private:
     struct Range {
@@ -42,16 +52,23 @@ class GpuShading final : public bake::detail::ShadingDevice {
     };
     std::vector<Range> planSubBatches(const bake::detail::ShadingJob& job) const;
     void runSubBatch(const bake::detail::ShadingJob& job, Range range, std::vector<float>& sums,
-                     double& relightSeconds, double& projectionSeconds);
+                     double* seconds);
+    // Renders the tiles of the sub-batch's device maps at time t and assembles the maps into
+    // `depths` (frames[i].offset where sector first + i starts); returns the device bytes held.
+    size_t renderShadows(const bake::detail::ShadingJob& job, size_t t, uint32_t first,
+                         uint32_t last, const std::vector<shared::BakeShadowFrame>& frames,
+                         const gfx::Buffer& depths);
     void uploadCube(const bake::CubeLayout& cube);
 
     gfx::Context& ctx_;
     size_t budget_;
-    gfx::Shader relightShader_, projectShader_;
-    gfx::Pipeline relight_, project_;
+    gfx::Shader relightShader_, projectShader_, shadowShader_, assembleShader_;
+    gfx::Pipeline relight_, project_, shadow_, assemble_;
+    // Per time of the current job: lattice tile key -> index into its raster's tiles.
+    std::vector<std::unordered_map<uint64_t, uint32_t>> rasterTiles_;
     uint32_t cubeResolution_ = 0;
     gfx::Buffer cubeDirection_, cubeSolidAngle_, cubeBasisWeight_;
-    size_t peakBytes_ = 0, subBatches_ = 0;
+    size_t peakBytes_ = 0, subBatches_ = 0, tilesRendered_ = 0;
 };
 
 // `bake --device`: what was asked and what runs.

@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -99,6 +100,8 @@ void expectSameBake(gfx::Context& ctx, const probes::BakeSettings& s, uint32_t b
         EXPECT_GT(gpu.subBatches(), 2u) << what << ": the budget split nothing";
     }
     EXPECT_LE(gpu.peakBytes(), std::max<size_t>(budget, 1)) << what;
+    EXPECT_GT(gpu.tilesRendered(), 0u)
+        << what << ": the shadow lattice was not rendered on the GPU";
     const std::vector<uint8_t> a = serializeBake(cpu.bake), b = serializeBake(onGpu.bake);
     const size_t bytes = differingBytes(a, b),
                  floats = differingFloats(cpu.irradiance, onGpu.irradiance);
@@ -119,6 +122,36 @@ TEST_F(GpuBake, EqualsTheCpuBakeInManySubBatches) {
 
 TEST_F(GpuBake, EqualsTheCpuBakeAtTheDefaultBudget) {
     expectSameBake(ctx(), smallSettings(), bake::kDefaultBounces, kGpuBatchBudgetBytes, false);
+}
+
+// The lattice tiles the GPU renders (bake_shadow.comp) equal the CPU rasterizer's bit for bit:
+// the whole 60 m town at 0.25 m texels, for three suns.
+TEST_F(GpuBake, ShadowTilesEqualTheCpuRasterizerBitForBit) {
+    const Town& w = town();
+    GpuShading gpu(ctx());
+    for (float hour : {7.0f, 12.0f, 18.5f}) {
+        const vec3 l = glm::normalize(mainLight(w.world.location, hour).direction);
+        const bake::detail::ShadowTiles tiles(*w.rays, w.flat->bounds, l, 0.25f);
+        const bake::detail::ShadowRaster raster =
+            tiles.bin(bake::detail::ShadowTiles::tilesOf({tiles.cover(w.flat->bounds)}));
+        const std::vector<float> got = gpu.renderTiles(raster);
+        const size_t perTile = size_t(64) * 64;
+        ASSERT_EQ(got.size(), raster.tiles.size() * perTile);
+        std::vector<float> want(got.size());
+        for (size_t i = 0; i < raster.tiles.size(); ++i)
+            bake::detail::rasterizeTile(raster, i, &want[i * perTile]);
+        size_t differ = 0, covered = 0;
+        for (size_t k = 0; k < got.size(); ++k) {
+            differ += std::memcmp(&got[k], &want[k], sizeof(float)) != 0;
+            covered += std::isfinite(want[k]);
+        }
+        std::printf("hour %.1f: %zu tiles, %zu triangles binned, %zu of %zu texels covered, %zu "
+                    "differ\n",
+                    hour, raster.tiles.size(), raster.triangles.size(), covered, got.size(),
+                    differ);
+        EXPECT_GT(covered, got.size() / 4) << hour;
+        EXPECT_EQ(differ, 0u) << hour;
+    }
 }
 
 TEST(BakeDevice, ChoiceIsPrintedBadValueIsAUsageErrorGpuCountsInTheEstimate) {

@@ -1,0 +1,193 @@
+// The shadow lattice rasterized from the world's triangles (docs/baker.md, "Relight"): per light
+// direction the triangles are projected to light space once per call, binned to the 64 x 64
+// tiles that the sector maps need, and each tile is rendered with the rasterizer of
+// shaders/shared/bake_shadow.h, the one the GPU path runs (bake_shadow.comp.glsl). Built with
+// -ffp-contract=off (CMakeLists.txt), so that no multiply and add is fused here.
+#include "bake/stages.h"
+
+#include "scene/raytrace.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+namespace meridian::bake::detail {
+
+namespace {
+
+using Tile = std::pair<int64_t, int64_t>;
+constexpr int kTile = ShadowTiles::kTile;
+static_assert(kTile == shared::kBakeShadowTile, "the GPU renders the same tiles");
+
+uint64_t tileKey(int64_t tx, int64_t ty) {
+    return (uint64_t(uint32_t(int32_t(tx))) << 32) | uint64_t(uint32_t(int32_t(ty)));
+}
+
+// A triangle in light space: u, v as floats (the rasterizer's inputs), depth as double.
+struct LightVertex {
+    float u = 0.0f, v = 0.0f;
+    double d = 0.0;
+};
+
+LightVertex toLight(vec3 p, const ShadowTiles& frame) {
+    const glm::dvec3 q(p);
+    LightVertex out;
+    out.u = float(glm::dot(q, glm::dvec3(frame.axisU)));
+    out.v = float(glm::dot(q, glm::dvec3(frame.axisV)));
+    out.d = double(frame.top) - glm::dot(q, glm::dvec3(frame.light));
+    return out;
+}
+
+// The counter-clockwise light-space triangle with its plane gradients; false when it has no area
+// in light space (edge-on to the light: no ray of the lattice hits it but along an edge).
+bool latticeTriangle(LightVertex p0, LightVertex p1, LightVertex p2,
+                     shared::BakeLatticeTriangle& out) {
+    const float area = shared::bakeEdge(vec2(p0.u, p0.v), vec2(p1.u, p1.v), vec2(p2.u, p2.v));
+    if (area == 0.0f || !std::isfinite(area)) return false;
+    if (area < 0.0f) std::swap(p1, p2); // a back face: the lattice's rays hit both sides
+    // The plane d = d0 + (u - u0) ddu + (v - v0) ddv through the three vertices (Cramer's rule,
+    // in double: the GPU only evaluates it).
+    const double e1u = double(p1.u) - p0.u, e1v = double(p1.v) - p0.v, e1d = p1.d - p0.d;
+    const double e2u = double(p2.u) - p0.u, e2v = double(p2.v) - p0.v, e2d = p2.d - p0.d;
+    const double det = e1u * e2v - e2u * e1v;
+    if (!(std::abs(det) > 0.0)) return false;
+    const double ddu = (e1d * e2v - e2d * e1v) / det, ddv = (e1u * e2d - e2u * e1d) / det;
+    out.a = vec4(p0.u, p0.v, p1.u, p1.v);
+    out.b = vec4(p2.u, p2.v, float(p0.d), float(ddu));
+    out.c = vec4(float(ddv), 0.0f, 0.0f, 0.0f);
+    return std::isfinite(out.b.w) && std::isfinite(out.c.x);
+}
+
+// The lattice indices whose centre may lie in [lo, hi] (one texel of slack each side: the
+// rasterizer's exact box test decides).
+void indexRange(float lo, float hi, float texel, int64_t* first, int64_t* last) {
+    *first = int64_t(std::floor(double(lo) / texel - 0.5)) - 1;
+    *last = int64_t(std::ceil(double(hi) / texel - 0.5)) + 1;
+}
+
+// The tile range of a triangle's box, clipped to [t0, t1] on each axis; false when empty.
+bool tileRange(const shared::BakeLatticeTriangle& t, float texel, const Tile& lo, const Tile& hi,
+               Tile* first, Tile* last) {
+    const float umin = std::min({t.a.x, t.a.z, t.b.x}), umax = std::max({t.a.x, t.a.z, t.b.x});
+    const float vmin = std::min({t.a.y, t.a.w, t.b.y}), vmax = std::max({t.a.y, t.a.w, t.b.y});
+    int64_t x0, x1, y0, y1;
+    indexRange(umin, umax, texel, &x0, &x1);
+    indexRange(vmin, vmax, texel, &y0, &y1);
+    first->first = std::max(lo.first, ShadowTiles::tileOf(x0));
+    last->first = std::min(hi.first, ShadowTiles::tileOf(x1));
+    first->second = std::max(lo.second, ShadowTiles::tileOf(y0));
+    last->second = std::min(hi.second, ShadowTiles::tileOf(y1));
+    return first->first <= last->first && first->second <= last->second;
+}
+
+} // namespace
+
+size_t ShadowRaster::tileIndex(int64_t tx, int64_t ty) const {
+    for (size_t i = 0; i < tiles.size(); ++i)
+        if (tiles[i].first == tx && tiles[i].second == ty) return i;
+    return SIZE_MAX;
+}
+
+bool ShadowTiles::rasterized() const {
+    return !rays_->hasAlphaMasks();
+}
+
+std::vector<Tile> ShadowTiles::tilesOf(const std::vector<Rect>& rects) {
+    std::vector<Tile> out;
+    std::unordered_map<uint64_t, bool> seen;
+    for (const Rect& r : rects) {
+        if (r.empty()) continue;
+        for (int64_t ty = tileOf(r.y0); ty <= tileOf(r.y1 - 1); ++ty)
+            for (int64_t tx = tileOf(r.x0); tx <= tileOf(r.x1 - 1); ++tx)
+                if (seen.emplace(tileKey(tx, ty), true).second) out.emplace_back(tx, ty);
+    }
+    return out;
+}
+
+ShadowRaster ShadowTiles::bin(const std::vector<Tile>& tiles) const {
+    ShadowRaster raster;
+    raster.texel = texel;
+    raster.tiles = tiles;
+    raster.first.assign(tiles.size(), 0);
+    raster.count.assign(tiles.size(), 0);
+    if (tiles.empty()) return raster;
+    std::unordered_map<uint64_t, uint32_t> slot;
+    Tile lo = tiles[0], hi = tiles[0];
+    for (size_t i = 0; i < tiles.size(); ++i) {
+        slot[tileKey(tiles[i].first, tiles[i].second)] = uint32_t(i);
+        lo = {std::min(lo.first, tiles[i].first), std::min(lo.second, tiles[i].second)};
+        hi = {std::max(hi.first, tiles[i].first), std::max(hi.second, tiles[i].second)};
+    }
+    // (tile, triangle) pairs in triangle order, then counted into per-tile lists.
+    std::vector<std::pair<uint32_t, uint32_t>> pairs;
+    const FlatScene& flat = rays_->scene();
+    for (size_t k = 0; k + 2 < flat.indices.size(); k += 3) {
+        shared::BakeLatticeTriangle t;
+        if (!latticeTriangle(toLight(flat.positions[flat.indices[k]], *this),
+                             toLight(flat.positions[flat.indices[k + 1]], *this),
+                             toLight(flat.positions[flat.indices[k + 2]], *this), t))
+            continue;
+        Tile first, last;
+        if (!tileRange(t, texel, lo, hi, &first, &last)) continue;
+        bool used = false;
+        for (int64_t ty = first.second; ty <= last.second; ++ty)
+            for (int64_t tx = first.first; tx <= last.first; ++tx) {
+                auto it = slot.find(tileKey(tx, ty));
+                if (it == slot.end()) continue;
+                pairs.emplace_back(it->second, uint32_t(raster.triangles.size()));
+                used = true;
+            }
+        if (used) raster.triangles.push_back(t);
+    }
+    for (const auto& p : pairs) ++raster.count[p.first];
+    for (size_t i = 1; i < tiles.size(); ++i)
+        raster.first[i] = raster.first[i - 1] + raster.count[i - 1];
+    raster.triIndex.resize(pairs.size());
+    std::vector<uint32_t> fill = raster.first;
+    for (const auto& p : pairs) raster.triIndex[fill[p.first]++] = p.second;
+    return raster;
+}
+
+void rasterizeTile(const ShadowRaster& raster, size_t i, float* depth) {
+    std::fill(depth, depth + size_t(kTile) * kTile, INFINITY);
+    // The texel centres of the tile's columns and rows (increasing: rounding is monotonic).
+    float cu[kTile], cv[kTile];
+    for (int k = 0; k < kTile; ++k) {
+        cu[k] = shared::bakeLatticeCentre(float(raster.tiles[i].first * kTile + k), raster.texel);
+        cv[k] = shared::bakeLatticeCentre(float(raster.tiles[i].second * kTile + k), raster.texel);
+    }
+    for (uint32_t j = raster.first[i]; j < raster.first[i] + raster.count[i]; ++j) {
+        const shared::BakeLatticeTriangle& t = raster.triangles[raster.triIndex[j]];
+        // Only the centres inside the triangle's box can be covered (bakeLatticeCovers).
+        const float* x0 = std::lower_bound(cu, cu + kTile, std::min({t.a.x, t.a.z, t.b.x}));
+        const float* x1 = std::upper_bound(cu, cu + kTile, std::max({t.a.x, t.a.z, t.b.x}));
+        const float* y0 = std::lower_bound(cv, cv + kTile, std::min({t.a.y, t.a.w, t.b.y}));
+        const float* y1 = std::upper_bound(cv, cv + kTile, std::max({t.a.y, t.a.w, t.b.y}));
+        for (const float* y = y0; y < y1; ++y) {
+            float* row = depth + size_t(y - cv) * kTile;
+            for (const float* x = x0; x < x1; ++x) {
+                const vec2 p(*x, *y);
+                if (!shared::bakeLatticeCovers(t, p)) continue;
+                float& d = row[x - cu];
+                d = std::min(d, shared::bakeLatticePlaneDepth(t, p));
+            }
+        }
+    }
+}
+
+void ShadowTiles::frame(const Rect& r, ShadowMap& map) const {
+    map.light = light;
+    map.axisU = axisU;
+    map.axisV = axisV;
+    map.texel = texel;
+    map.top = top;
+    map.x0 = r.x0;
+    map.y0 = r.y0;
+    map.width = uint32_t(r.x1 - r.x0);
+    map.height = uint32_t(r.y1 - r.y0);
+    map.depth.clear();
+}
+
+} // namespace meridian::bake::detail

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 
 namespace meridian::bake::test {
@@ -17,6 +19,17 @@ namespace {
 
 using detail::ShadowMap;
 using detail::ShadowTiles;
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The top of the lattice above map texel (x, y): where its ray along -light starts.
+vec3 lattice(const ShadowMap& m, uint32_t x, uint32_t y) {
+    const float u = (float(m.x0 + int64_t(x)) + 0.5f) * m.texel;
+    const float v = (float(m.y0 + int64_t(y)) + 0.5f) * m.texel;
+    return m.axisU * u + m.axisV * v + m.light * m.top;
+}
 
 // Distance of p to segment a-b (light space).
 float segmentDistance(vec2 p, vec2 a, vec2 b) {
@@ -51,21 +64,38 @@ TEST(ShadowLattice, RasterizedEqualsEmbreeOffTriangleEdges) {
         ShadowTiles tiles(rays, flat.bounds, l, 0.25f);
         ASSERT_TRUE(tiles.rasterized());
         const ShadowTiles::Rect r = tiles.cover(flat.bounds); // the whole town
-
+        auto t0 = std::chrono::steady_clock::now();
         tiles.ensure({r});
+        const double rasterSeconds = secondsSince(t0);
         ShadowMap m;
         tiles.assemble(r, m);
+        // The reference: Embree's first hits along -light from the lattice's top, 16 per packet.
+        t0 = std::chrono::steady_clock::now();
+        std::vector<float> embree(size_t(m.width) * m.height);
+        for (uint32_t y = 0; y < m.height; ++y)
+            for (uint32_t x = 0; x < m.width; x += 16) {
+                vec3 o[16], d[16];
+                scene::RayHit hit[16];
+                const int n = int(std::min<uint32_t>(16, m.width - x));
+                for (int i = 0; i < n; ++i) {
+                    o[i] = lattice(m, x + uint32_t(i), y);
+                    d[i] = -m.light;
+                }
+                rays.intersect16(n, o, d, 0.0f, 1e30f, hit);
+                for (int i = 0; i < n; ++i)
+                    embree[size_t(y) * m.width + x + uint32_t(i)] =
+                        hit[i].hit() ? hit[i].t : INFINITY;
+            }
+        const double embreeSeconds = secondsSince(t0);
         size_t equal = 0, same = 0, hits = 0, offEdge = 0;
         float worstOffEdge = 0.0f;
         for (uint32_t y = 0; y < m.height; ++y)
             for (uint32_t x = 0; x < m.width; ++x) {
                 const float u = (float(m.x0 + int64_t(x)) + 0.5f) * m.texel;
                 const float v = (float(m.y0 + int64_t(y)) + 0.5f) * m.texel;
-                const vec3 o = m.axisU * u + m.axisV * v + m.light * m.top;
-                const scene::RayHit hit = rays.intersect(o, -m.light, 0.0f, 1e30f);
-                const float ref = hit.hit() ? hit.t : INFINITY;
+                const float ref = embree[size_t(y) * m.width + x];
                 const float got = m.depth[size_t(y) * m.width + x];
-                hits += hit.hit();
+                hits += std::isfinite(ref);
                 same += ref == got;
                 if (ref == got || std::abs(ref - got) <= 1e-3f) {
                     ++equal;
@@ -79,6 +109,8 @@ TEST(ShadowLattice, RasterizedEqualsEmbreeOffTriangleEdges) {
         std::printf("hour %.1f: %zu of %zu lattice texels equal Embree's within 1 mm (%zu the "
                     "same float, %zu hit), the other %zu within %.2g m of a triangle edge\n",
                     hour, equal, texels, same, hits, texels - equal, worstOffEdge);
+        std::printf("  rasterized in %.1f ms (1 thread of the test's), Embree packets %.1f ms\n",
+                    rasterSeconds * 1e3, embreeSeconds * 1e3);
         EXPECT_GT(hits, texels / 4) << hour;
         EXPECT_GE(double(equal), 0.995 * double(texels)) << hour;
         EXPECT_EQ(offEdge, 0u) << hour << ": texels differ away from any edge";

@@ -38,16 +38,33 @@ void main() {
     for (int k = 0; k < 16; ++k) depth[k] = uintBitsToFloat(0x7f800000u); // +inf
     for (uint j = bin.first; j < bin.first + bin.count; ++j) {
         BakeLatticeTriangle t = triangles[triangleIndex[j]];
-        // The block's centres against the triangle's box (part of bakeLatticeCovers).
-        if (cu[3] < min(min(t.a.x, t.a.z), t.b.x) || cu[0] > max(max(t.a.x, t.a.z), t.b.x) ||
-            cv[3] < min(min(t.a.y, t.a.w), t.b.y) || cv[0] > max(max(t.a.y, t.a.w), t.b.y))
-            continue;
-        for (int y = 0; y < 4; ++y)
+        // bakeLatticeCovers, its box first (for the whole block, then per texel), its three
+        // edges set up once per triangle and once per row.
+        float umin = min(min(t.a.x, t.a.z), t.b.x);
+        float umax = max(max(t.a.x, t.a.z), t.b.x);
+        float vmin = min(min(t.a.y, t.a.w), t.b.y);
+        float vmax = max(max(t.a.y, t.a.w), t.b.y);
+        if (cu[3] < umin || cu[0] > umax || cv[3] < vmin || cv[0] > vmax) continue;
+        vec2 p0 = vec2(t.a.x, t.a.y);
+        vec2 p1 = vec2(t.a.z, t.a.w);
+        vec2 p2 = vec2(t.b.x, t.b.y);
+        BakeEdgeSetup e0 = bakeEdgeSetup(p0, p1);
+        BakeEdgeSetup e1 = bakeEdgeSetup(p1, p2);
+        BakeEdgeSetup e2 = bakeEdgeSetup(p2, p0);
+        for (int y = 0; y < 4; ++y) {
+            if (cv[y] < vmin || cv[y] > vmax) continue;
+            float r0 = bakeEdgeRow(e0, cv[y]);
+            float r1 = bakeEdgeRow(e1, cv[y]);
+            float r2 = bakeEdgeRow(e2, cv[y]);
             for (int x = 0; x < 4; ++x) {
-                vec2 p = vec2(cu[x], cv[y]);
-                if (bakeLatticeCovers(t, p))
-                    depth[y * 4 + x] = min(depth[y * 4 + x], bakeLatticePlaneDepth(t, p));
+                if (cu[x] < umin || cu[x] > umax) continue;
+                if (!bakeEdgeCoversAt(e0, r0, cu[x]) || !bakeEdgeCoversAt(e1, r1, cu[x]) ||
+                    !bakeEdgeCoversAt(e2, r2, cu[x]))
+                    continue;
+                depth[y * 4 + x] =
+                    min(depth[y * 4 + x], bakeLatticePlaneDepth(t, vec2(cu[x], cv[y])));
             }
+        }
     }
     uint base = tile * uint(kBakeShadowTile * kBakeShadowTile);
     for (int y = 0; y < 4; ++y)

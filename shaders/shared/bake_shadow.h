@@ -52,37 +52,71 @@ SHARED_FN float bakeLatticeCentre(float index, float texel) {
     return c;
 }
 
-// The edge function of p against edge a -> b, (b - a) x (p - a), positive on the edge's left;
-// evaluated from the lexicographically smaller end so that edge b -> a gives exactly its negative.
-SHARED_FN float bakeEdge(vec2 a, vec2 b, vec2 p) {
+// One edge a -> b of a counter-clockwise triangle (v up), set up once for many texel centres:
+// its lexicographically smaller end s, the direction from s to the other end, the sign that
+// turns the function back to a -> b, and whether a centre on it is covered (top-left rule: a
+// left edge goes down, b.y < a.y; a top edge is horizontal and goes left).
+struct BakeEdgeSetup {
+    vec2 s;
+    float ex;
+    float ey;
+    float sign;
+    bool inclusive;
+};
+
+SHARED_FN BakeEdgeSetup bakeEdgeSetup(vec2 a, vec2 b) {
     bool swap = b.x < a.x || (b.x == a.x && b.y < a.y);
-    vec2 s = swap ? b : a;
-    vec2 e = swap ? a : b;
-    BAKE_SHADOW_PRECISE float ex = e.x - s.x;
-    BAKE_SHADOW_PRECISE float ey = e.y - s.y;
-    BAKE_SHADOW_PRECISE float w = ex * (p.y - s.y) - ey * (p.x - s.x);
-    return swap ? -w : w;
+    BakeEdgeSetup e;
+    e.s = swap ? b : a;
+    vec2 other = swap ? a : b;
+    BAKE_SHADOW_PRECISE float ex = other.x - e.s.x;
+    BAKE_SHADOW_PRECISE float ey = other.y - e.s.y;
+    e.ex = ex;
+    e.ey = ey;
+    e.sign = swap ? -1.0f : 1.0f;
+    e.inclusive = b.y < a.y || (b.y == a.y && b.x < a.x);
+    return e;
 }
 
-// Whether p is covered on the side of edge a -> b of a counter-clockwise triangle (v up): inside
-// (w > 0), or on the edge when it is a left edge (going down, b.y < a.y) or a top edge
-// (horizontal, going left).
-SHARED_FN bool bakeEdgeCovers(vec2 a, vec2 b, vec2 p) {
-    float w = bakeEdge(a, b, p);
-    if (w > 0.0f) return true;
-    if (w < 0.0f) return false;
-    return b.y < a.y || (b.y == a.y && b.x < a.x);
+// The part of the edge function that depends on the row only: ex (p.y - s.y).
+SHARED_FN float bakeEdgeRow(BakeEdgeSetup e, float py) {
+    BAKE_SHADOW_PRECISE float r = e.ex * (py - e.s.y);
+    return r;
 }
 
-// Whether triangle t covers the texel centre p = (u, v).
+// Whether the centre (px, row's py) is covered on this edge's side: the edge function of a -> b,
+// sign (ex (p.y - s.y) - ey (p.x - s.x)), evaluated from the smaller end so that edge b -> a
+// gives exactly its negative; inside when positive, on the edge when 0.
+SHARED_FN bool bakeEdgeCoversAt(BakeEdgeSetup e, float row, float px) {
+    BAKE_SHADOW_PRECISE float w = row - e.ey * (px - e.s.x);
+    float signedW = e.sign * w; // exact: a sign change
+    if (signedW > 0.0f) return true;
+    if (signedW < 0.0f) return false;
+    return e.inclusive;
+}
+
+// The edge function of p against edge a -> b, (b - a) x (p - a) as bakeEdgeCoversAt evaluates
+// it, positive on the edge's left.
+SHARED_FN float bakeEdge(vec2 a, vec2 b, vec2 p) {
+    BakeEdgeSetup e = bakeEdgeSetup(a, b);
+    BAKE_SHADOW_PRECISE float w = bakeEdgeRow(e, p.y) - e.ey * (p.x - e.s.x);
+    return e.sign * w;
+}
+
+// Whether triangle t covers the texel centre p = (u, v): inside its box (exact comparisons: what
+// lets a caller skip texels outside it) and on the inner side of all three edges.
 SHARED_FN bool bakeLatticeCovers(BakeLatticeTriangle t, vec2 p) {
     vec2 p0 = vec2(t.a.x, t.a.y);
     vec2 p1 = vec2(t.a.z, t.a.w);
     vec2 p2 = vec2(t.b.x, t.b.y);
-    // The box first (exact comparisons): also what lets a caller skip texels outside it.
     if (p.x < min(min(p0.x, p1.x), p2.x) || p.x > max(max(p0.x, p1.x), p2.x)) return false;
     if (p.y < min(min(p0.y, p1.y), p2.y) || p.y > max(max(p0.y, p1.y), p2.y)) return false;
-    return bakeEdgeCovers(p0, p1, p) && bakeEdgeCovers(p1, p2, p) && bakeEdgeCovers(p2, p0, p);
+    BakeEdgeSetup e0 = bakeEdgeSetup(p0, p1);
+    BakeEdgeSetup e1 = bakeEdgeSetup(p1, p2);
+    BakeEdgeSetup e2 = bakeEdgeSetup(p2, p0);
+    return bakeEdgeCoversAt(e0, bakeEdgeRow(e0, p.y), p.x) &&
+           bakeEdgeCoversAt(e1, bakeEdgeRow(e1, p.y), p.x) &&
+           bakeEdgeCoversAt(e2, bakeEdgeRow(e2, p.y), p.x);
 }
 
 // The depth of triangle t's plane at p (meaningful where t covers p).
@@ -92,6 +126,33 @@ SHARED_FN float bakeLatticePlaneDepth(BakeLatticeTriangle t, vec2 p) {
     BAKE_SHADOW_PRECISE float d = t.b.z + du * t.b.w;
     BAKE_SHADOW_PRECISE float depth = d + dv * t.c.x;
     return depth;
+}
+
+// Where triangle t crosses the row v (the u of its edges there), widened by `slack` each side:
+// (lo, hi), lo > hi when the row misses it. Only to skip texels: the cover test above decides,
+// so this may round (its division is not exact on a GPU) as long as the slack (a texel) covers
+// the rounding.
+SHARED_FN vec2 bakeLatticeRowSpan(BakeLatticeTriangle t, float v, float slack) {
+    vec2 p[3];
+    p[0] = vec2(t.a.x, t.a.y);
+    p[1] = vec2(t.a.z, t.a.w);
+    p[2] = vec2(t.b.x, t.b.y);
+    float lo = 3.0e38f;
+    float hi = -3.0e38f;
+    for (int i = 0; i < 3; ++i) {
+        vec2 a = p[i];
+        vec2 b = p[(i + 1) % 3];
+        if (v < min(a.y, b.y) || v > max(a.y, b.y)) continue;
+        if (a.y == b.y) {
+            lo = min(lo, min(a.x, b.x));
+            hi = max(hi, max(a.x, b.x));
+        } else {
+            float u = a.x + (v - a.y) / (b.y - a.y) * (b.x - a.x);
+            lo = min(lo, u);
+            hi = max(hi, u);
+        }
+    }
+    return vec2(lo - slack, hi + slack);
 }
 
 // The parameters of one GPU lattice dispatch (a std140 read-only storage block): tiles

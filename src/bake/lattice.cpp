@@ -160,18 +160,31 @@ void rasterizeTile(const ShadowRaster& raster, size_t i, float* depth) {
     }
     for (uint32_t j = raster.first[i]; j < raster.first[i] + raster.count[i]; ++j) {
         const shared::BakeLatticeTriangle& t = raster.triangles[raster.triIndex[j]];
-        // Only the centres inside the triangle's box can be covered (bakeLatticeCovers).
+        // Only the centres inside the triangle's box can be covered; within the box, the cover
+        // test of bakeLatticeCovers is its three edge tests, each set up once per triangle and
+        // once per row.
         const float* x0 = std::lower_bound(cu, cu + kTile, std::min({t.a.x, t.a.z, t.b.x}));
         const float* x1 = std::upper_bound(cu, cu + kTile, std::max({t.a.x, t.a.z, t.b.x}));
         const float* y0 = std::lower_bound(cv, cv + kTile, std::min({t.a.y, t.a.w, t.b.y}));
         const float* y1 = std::upper_bound(cv, cv + kTile, std::max({t.a.y, t.a.w, t.b.y}));
+        const vec2 p0(t.a.x, t.a.y), p1(t.a.z, t.a.w), p2(t.b.x, t.b.y);
+        const shared::BakeEdgeSetup e0 = shared::bakeEdgeSetup(p0, p1),
+                                    e1 = shared::bakeEdgeSetup(p1, p2),
+                                    e2 = shared::bakeEdgeSetup(p2, p0);
         for (const float* y = y0; y < y1; ++y) {
             float* row = depth + size_t(y - cv) * kTile;
-            for (const float* x = x0; x < x1; ++x) {
-                const vec2 p(*x, *y);
-                if (!shared::bakeLatticeCovers(t, p)) continue;
+            // Scanline: only the texels near the row's crossing of the triangle.
+            const vec2 span = shared::bakeLatticeRowSpan(t, *y, raster.texel);
+            const float* xa = std::max<const float*>(x0, std::lower_bound(cu, cu + kTile, span.x));
+            const float* xb = std::min<const float*>(x1, std::upper_bound(cu, cu + kTile, span.y));
+            const float r0 = shared::bakeEdgeRow(e0, *y), r1 = shared::bakeEdgeRow(e1, *y),
+                        r2 = shared::bakeEdgeRow(e2, *y);
+            for (const float* x = xa; x < xb; ++x) {
+                if (!shared::bakeEdgeCoversAt(e0, r0, *x) ||
+                    !shared::bakeEdgeCoversAt(e1, r1, *x) || !shared::bakeEdgeCoversAt(e2, r2, *x))
+                    continue;
                 float& d = row[x - cu];
-                d = std::min(d, shared::bakeLatticePlaneDepth(t, p));
+                d = std::min(d, shared::bakeLatticePlaneDepth(t, vec2(*x, *y)));
             }
         }
     }

@@ -169,7 +169,8 @@ inline float ShadowMap::visibility(vec3 p, vec3 n, float ndotl) const {
 }
 
 // Builds the map for light direction `light` covering `points` (the hit points and probe
-// positions of one sector). `worldBounds` gives where rays start. Returns rays traced.
+// positions of one sector). `worldBounds` gives where rays start. Returns the lattice texels
+// rendered (rasterized through ShadowTiles, or traced with Embree for alpha-masked worlds).
 uint64_t buildShadowMap(const scene::RayScene& rays, const Aabb& worldBounds, vec3 light,
                         float texel, const std::vector<vec3>& points, ShadowMap& map);
 
@@ -190,11 +191,13 @@ struct ShadowRaster {
 // texel centre) with the shared rasterizer, texel by texel within each triangle's box.
 void rasterizeTile(const ShadowRaster& raster, size_t i, float* depth);
 
-// The shadow lattice of one light direction (one baked time), traced in square tiles on demand
+// The shadow lattice of one light direction (one baked time), rendered in square tiles on demand
 // and shared by the shadow maps of all sectors: neighbouring sectors' maps overlap by twice the
-// capture distance, and a tile is traced once however many sector maps cover it. A sector's map is
-// assembled from the tiles (bit-identical to tracing it directly: the same rays on the same
-// lattice), so the result does not depend on which sector needed a tile first.
+// capture distance, and a tile is rendered once however many sector maps cover it. A sector's map
+// is assembled from the tiles (bit-identical to rendering it directly: the same lattice), so the
+// result does not depend on which sector needed a tile first. Tiles are rasterized from the
+// world's triangles (lattice.cpp, shaders/shared/bake_shadow.h), or traced with Embree when the
+// world has alpha-masked triangles (rasterized()).
 class ShadowTiles {
   public:
     static constexpr int kTile = 64;            // texels per tile side

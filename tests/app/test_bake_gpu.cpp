@@ -1,7 +1,8 @@
 // The GPU bake gives the CPU bake's bytes (docs/baker.md, "GPU bake"): the town baked with the
-// per-time relight and projection on Vulkan compute (lavapipe here, validation on) equals the CPU
-// bake byte for byte, in many sub-batches (a tiny device budget) and in one, and every unquantized
-// value is the same float. Small settings keep it to seconds. `bake --device`: a bad value is a
+// shadow lattice, the per-time relight and the projection on Vulkan compute (lavapipe here,
+// validation on) equals the CPU bake byte for byte, in many sub-batches (a tiny device budget)
+// and in one, and every unquantized value is the same float; the lattice tiles the GPU renders
+// equal the CPU rasterizer's bit for bit. Small settings keep it to seconds. `bake --device`: a bad value is a
 // usage error, auto says what it chose, and the GPU path's host copies count in the memory
 // estimate.
 #include "bake/baker.h"

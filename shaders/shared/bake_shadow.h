@@ -128,33 +128,6 @@ SHARED_FN float bakeLatticePlaneDepth(BakeLatticeTriangle t, vec2 p) {
     return depth;
 }
 
-// Where triangle t crosses the row v (the u of its edges there), widened by `slack` each side:
-// (lo, hi), lo > hi when the row misses it. Only to skip texels: the cover test above decides,
-// so this may round (its division is not exact on a GPU) as long as the slack (a texel) covers
-// the rounding.
-SHARED_FN vec2 bakeLatticeRowSpan(BakeLatticeTriangle t, float v, float slack) {
-    vec2 p[3];
-    p[0] = vec2(t.a.x, t.a.y);
-    p[1] = vec2(t.a.z, t.a.w);
-    p[2] = vec2(t.b.x, t.b.y);
-    float lo = 3.0e38f;
-    float hi = -3.0e38f;
-    for (int i = 0; i < 3; ++i) {
-        vec2 a = p[i];
-        vec2 b = p[(i + 1) % 3];
-        if (v < min(a.y, b.y) || v > max(a.y, b.y)) continue;
-        if (a.y == b.y) {
-            lo = min(lo, min(a.x, b.x));
-            hi = max(hi, max(a.x, b.x));
-        } else {
-            float u = a.x + (v - a.y) / (b.y - a.y) * (b.x - a.x);
-            lo = min(lo, u);
-            hi = max(hi, u);
-        }
-    }
-    return vec2(lo - slack, hi + slack);
-}
-
 // The parameters of one GPU lattice dispatch (a std140 read-only storage block): tiles
 // [firstTile, firstTile + tiles) of the bin list, one workgroup each.
 struct BakeShadowParams {

@@ -82,6 +82,55 @@ bool tileRange(const shared::BakeLatticeTriangle& t, float texel, const Tile& lo
     return first->first <= last->first && first->second <= last->second;
 }
 
+// Where a triangle crosses a row of texel centres, to skip the texels far from it (the cover
+// test decides: the slopes may round, the slack of a sixteenth of a texel covers that).
+struct RowSpans {
+    float vlo[3], vhi[3], ua[3], va[3], slope[3], ulo[3], uhi[3];
+    bool flat[3];
+    float slack;
+    RowSpans(const shared::BakeLatticeTriangle& t, float texel) : slack(texel / 16.0f) {
+        const vec2 p[3] = {vec2(t.a.x, t.a.y), vec2(t.a.z, t.a.w), vec2(t.b.x, t.b.y)};
+        for (int i = 0; i < 3; ++i) {
+            const vec2 a = p[i], b = p[(i + 1) % 3];
+            vlo[i] = std::min(a.y, b.y), vhi[i] = std::max(a.y, b.y);
+            ulo[i] = std::min(a.x, b.x), uhi[i] = std::max(a.x, b.x);
+            ua[i] = a.x, va[i] = a.y;
+            flat[i] = a.y == b.y;
+            slope[i] = flat[i] ? 0.0f : (b.x - a.x) / (b.y - a.y);
+        }
+    }
+    // The u range of the row v, widened by the slack (lo > hi: the row misses the triangle).
+    void at(float v, float* lo, float* hi) const {
+        float l = INFINITY, h = -INFINITY;
+        for (int i = 0; i < 3; ++i) {
+            if (v < vlo[i] || v > vhi[i]) continue;
+            if (flat[i]) {
+                l = std::min(l, ulo[i]), h = std::max(h, uhi[i]);
+                continue;
+            }
+            const float u = std::clamp(ua[i] + (v - va[i]) * slope[i], ulo[i], uhi[i]);
+            l = std::min(l, u), h = std::max(h, u);
+        }
+        *lo = l - slack;
+        *hi = h + slack;
+    }
+};
+
+// The first of the kTile increasing centres c[] that is >= x (after: > x), from an estimate:
+// centre k is about (first + k + 0.5) texel.
+int firstAtLeast(const float* c, float x, double guess) {
+    int k = int(std::clamp(std::ceil(guess), 0.0, double(kTile)));
+    while (k > 0 && c[k - 1] >= x) --k;
+    while (k < kTile && c[k] < x) ++k;
+    return k;
+}
+int firstAbove(const float* c, float x, double guess) {
+    int k = int(std::clamp(std::floor(guess) + 1.0, 0.0, double(kTile)));
+    while (k > 0 && c[k - 1] > x) --k;
+    while (k < kTile && c[k] <= x) ++k;
+    return k;
+}
+
 } // namespace
 
 size_t ShadowRaster::tileIndex(int64_t tx, int64_t ty) const {
@@ -158,33 +207,42 @@ void rasterizeTile(const ShadowRaster& raster, size_t i, float* depth) {
         cu[k] = shared::bakeLatticeCentre(float(raster.tiles[i].first * kTile + k), raster.texel);
         cv[k] = shared::bakeLatticeCentre(float(raster.tiles[i].second * kTile + k), raster.texel);
     }
+    // Texel centre index k of the tile is about value / texel - 0.5 - first.
+    const double invTexel = 1.0 / double(raster.texel);
+    const double ox = double(raster.tiles[i].first * kTile) + 0.5,
+                 oy = double(raster.tiles[i].second * kTile) + 0.5;
     for (uint32_t j = raster.first[i]; j < raster.first[i] + raster.count[i]; ++j) {
         const shared::BakeLatticeTriangle& t = raster.triangles[raster.triIndex[j]];
         // Only the centres inside the triangle's box can be covered; within the box, the cover
         // test of bakeLatticeCovers is its three edge tests, each set up once per triangle and
         // once per row.
-        const float* x0 = std::lower_bound(cu, cu + kTile, std::min({t.a.x, t.a.z, t.b.x}));
-        const float* x1 = std::upper_bound(cu, cu + kTile, std::max({t.a.x, t.a.z, t.b.x}));
-        const float* y0 = std::lower_bound(cv, cv + kTile, std::min({t.a.y, t.a.w, t.b.y}));
-        const float* y1 = std::upper_bound(cv, cv + kTile, std::max({t.a.y, t.a.w, t.b.y}));
+        const float umin = std::min({t.a.x, t.a.z, t.b.x}), umax = std::max({t.a.x, t.a.z, t.b.x});
+        const float vmin = std::min({t.a.y, t.a.w, t.b.y}), vmax = std::max({t.a.y, t.a.w, t.b.y});
+        const int x0 = firstAtLeast(cu, umin, umin * invTexel - ox);
+        const int x1 = firstAbove(cu, umax, umax * invTexel - ox);
+        const int y0 = firstAtLeast(cv, vmin, vmin * invTexel - oy);
+        const int y1 = firstAbove(cv, vmax, vmax * invTexel - oy);
+        if (x0 >= x1 || y0 >= y1) continue;
         const vec2 p0(t.a.x, t.a.y), p1(t.a.z, t.a.w), p2(t.b.x, t.b.y);
         const shared::BakeEdgeSetup e0 = shared::bakeEdgeSetup(p0, p1),
                                     e1 = shared::bakeEdgeSetup(p1, p2),
                                     e2 = shared::bakeEdgeSetup(p2, p0);
-        for (const float* y = y0; y < y1; ++y) {
-            float* row = depth + size_t(y - cv) * kTile;
+        const RowSpans spans(t, raster.texel);
+        for (int y = y0; y < y1; ++y) {
+            float* row = depth + size_t(y) * kTile;
             // Scanline: only the texels near the row's crossing of the triangle.
-            const vec2 span = shared::bakeLatticeRowSpan(t, *y, raster.texel);
-            const float* xa = std::max<const float*>(x0, std::lower_bound(cu, cu + kTile, span.x));
-            const float* xb = std::min<const float*>(x1, std::upper_bound(cu, cu + kTile, span.y));
-            const float r0 = shared::bakeEdgeRow(e0, *y), r1 = shared::bakeEdgeRow(e1, *y),
-                        r2 = shared::bakeEdgeRow(e2, *y);
-            for (const float* x = xa; x < xb; ++x) {
-                if (!shared::bakeEdgeCoversAt(e0, r0, *x) ||
-                    !shared::bakeEdgeCoversAt(e1, r1, *x) || !shared::bakeEdgeCoversAt(e2, r2, *x))
+            float lo, hi;
+            spans.at(cv[y], &lo, &hi);
+            const int xa = std::max(x0, firstAtLeast(cu, lo, lo * invTexel - ox));
+            const int xb = std::min(x1, firstAbove(cu, hi, hi * invTexel - ox));
+            const float r0 = shared::bakeEdgeRow(e0, cv[y]), r1 = shared::bakeEdgeRow(e1, cv[y]),
+                        r2 = shared::bakeEdgeRow(e2, cv[y]);
+            for (int x = xa; x < xb; ++x) {
+                if (!shared::bakeEdgeCoversAt(e0, r0, cu[x]) ||
+                    !shared::bakeEdgeCoversAt(e1, r1, cu[x]) ||
+                    !shared::bakeEdgeCoversAt(e2, r2, cu[x]))
                     continue;
-                float& d = row[x - cu];
-                d = std::min(d, shared::bakeLatticePlaneDepth(t, vec2(*x, *y)));
+                row[x] = std::min(row[x], shared::bakeLatticePlaneDepth(t, vec2(cu[x], cv[y])));
             }
         }
     }

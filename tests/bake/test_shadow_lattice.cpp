@@ -109,8 +109,9 @@ TEST(ShadowLattice, RasterizedEqualsEmbreeOffTriangleEdges) {
         std::printf("hour %.1f: %zu of %zu lattice texels equal Embree's within 1 mm (%zu the "
                     "same float, %zu hit), the other %zu within %.2g m of a triangle edge\n",
                     hour, equal, texels, same, hits, texels - equal, worstOffEdge);
-        std::printf("  rasterized in %.1f ms (1 thread of the test's), Embree packets %.1f ms\n",
-                    rasterSeconds * 1e3, embreeSeconds * 1e3);
+        std::printf(
+            "  binned and rasterized in %.1f ms (tbb), Embree packets %.1f ms (one thread)\n",
+            rasterSeconds * 1e3, embreeSeconds * 1e3);
         EXPECT_GT(hits, texels / 4) << hour;
         EXPECT_GE(double(equal), 0.995 * double(texels)) << hour;
         EXPECT_EQ(offEdge, 0u) << hour << ": texels differ away from any edge";

@@ -386,9 +386,10 @@ void recordShadowTiles(VkCommandBuffer cmd, gfx::Context& ctx, const gfx::Pipeli
         p.firstTile = first;
         p.tiles = tiles;
         params.push_back(storageWith(ctx, &p, sizeof(p), "bake shadow params"));
-        // One 16 x 16 workgroup per tile, along z.
+        // One workgroup per tile, along z.
         recordStorageDispatch(cmd, shadow, {&params.back(), &bins, &triangleIndex, &triangles},
-                              {&tileDepths}, 16, 16, std::min<uint32_t>(65535, tiles - first));
+                              {&tileDepths}, shadow.localSize.x, shadow.localSize.y,
+                              std::min<uint32_t>(65535, tiles - first));
     }
 }
 

@@ -32,7 +32,8 @@
 
 MERIDIAN_SHARED_BEGIN
 
-// Texels per side of a lattice tile (ShadowTiles::kTile), the GPU's workgroup tile.
+// Texels per side of a lattice tile (ShadowTiles::kTile), the GPU's workgroup tile;
+// bake_shadow_assemble.comp divides by it with a shift of 6.
 SHARED_CONST int kBakeShadowTile = 64;
 
 // One triangle projected to light space, counter-clockwise in (u, v) (back faces turned, as the

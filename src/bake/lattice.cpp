@@ -133,12 +133,6 @@ int firstAbove(const float* c, float x, double guess) {
 
 } // namespace
 
-size_t ShadowRaster::tileIndex(int64_t tx, int64_t ty) const {
-    for (size_t i = 0; i < tiles.size(); ++i)
-        if (tiles[i].first == tx && tiles[i].second == ty) return i;
-    return SIZE_MAX;
-}
-
 bool ShadowTiles::rasterized() const {
     return !rays_->hasAlphaMasks();
 }

@@ -184,7 +184,6 @@ struct ShadowRaster {
     std::vector<uint32_t> first, count;             // per tile: its range of triIndex
     std::vector<uint32_t> triIndex;                 // into triangles
     std::vector<shared::BakeLatticeTriangle> triangles;
-    size_t tileIndex(int64_t tx, int64_t ty) const; // SIZE_MAX when not binned
 };
 
 // Renders tile i of `raster` into kTile x kTile depths (row-major, +inf where nothing covers a

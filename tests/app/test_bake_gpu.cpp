@@ -2,9 +2,9 @@
 // shadow lattice, the per-time relight and the projection on Vulkan compute (lavapipe here,
 // validation on) equals the CPU bake byte for byte, in many sub-batches (a tiny device budget)
 // and in one, and every unquantized value is the same float; the lattice tiles the GPU renders
-// equal the CPU rasterizer's bit for bit. Small settings keep it to seconds. `bake --device`: a bad value is a
-// usage error, auto says what it chose, and the GPU path's host copies count in the memory
-// estimate.
+// equal the CPU rasterizer's bit for bit. Small settings keep it to seconds. `bake --device`: a bad
+// value is a usage error, auto says what it chose, and the GPU path's host copies count in the
+// memory estimate.
 #include "bake/baker.h"
 #include "core/sun.h"
 #include "gfx/testing.h"
@@ -117,8 +117,9 @@ void expectSameBake(gfx::Context& ctx, const probes::BakeSettings& s, uint32_t b
 TEST_F(GpuBake, EqualsTheCpuBakeInManySubBatches) {
     probes::BakeSettings s = smallSettings();
     s.ambient = 0.05f;    // the ambient term is shaded (and bounced) on the GPU too
-    s.shadowTexel = 0.5f; // sector maps of ~0.3 MiB, so that a sector splits under 512 KiB
-    expectSameBake(ctx(), s, 4, size_t(512) << 10, true);
+    s.shadowTexel = 0.5f; // sector maps of ~0.3 MiB (their tiles and triangles about as much),
+                          // so that a sector splits under 1 MiB
+    expectSameBake(ctx(), s, 4, size_t(1) << 20, true);
 }
 
 TEST_F(GpuBake, EqualsTheCpuBakeAtTheDefaultBudget) {

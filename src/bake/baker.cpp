@@ -128,9 +128,10 @@ class ProbeBaker {
         plan_ = planBatches(probes, int(settings.sectorProbes), batchProbeLimit(tpp_, times_));
         // Hits lie within the capture distance of a probe, their continuations within twice.
         const float reach = (bounces >= 2 ? 2.0f : 1.0f) * settings.captureDistance + 1.0f;
+        const std::shared_ptr<const TriangleGrid> grid = makeTriangleGrid(scene.rays->scene());
         for (size_t t = 0; t < times_; ++t) {
             tiles_.push_back(std::make_unique<ShadowTiles>(*scene.rays, scene.flat->bounds,
-                                                           lights_[t], settings.shadowTexel));
+                                                           lights_[t], settings.shadowTexel, grid));
             lastUse_.push_back(planTileUse(*tiles_[t], plan_, probes, reach));
         }
         out_.irradiance.assign(probes.size() * times_, ProbeIrradiance{});

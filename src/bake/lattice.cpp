@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <unordered_map>
 
@@ -82,6 +83,30 @@ bool tileRange(const shared::BakeLatticeTriangle& t, float texel, const Tile& lo
     return first->first <= last->first && first->second <= last->second;
 }
 
+// The XY box of the lattice rays through tiles [lo, hi] (their corners' rays, from the world's
+// top to its bottom), grown by 1 m; the whole world for a light within 0.06 degrees of the
+// horizon, whose rays sweep it.
+void tileFootprint(const ShadowTiles& f, const Aabb& bounds, const Tile& lo, const Tile& hi,
+                   vec2* outLo, vec2* outHi) {
+    *outLo = vec2(bounds.min) - vec2(1.0f);
+    *outHi = vec2(bounds.max) + vec2(1.0f);
+    if (!(f.light.z > 1e-3f)) return;
+    const float z0 = bounds.min.z - 1.0f, z1 = bounds.max.z + 1.0f;
+    const float side = float(kTile) * f.texel;
+    vec2 a(INFINITY), b(-INFINITY);
+    for (int c = 0; c < 4; ++c) {
+        const float u = float((c & 1) ? hi.first + 1 : lo.first) * side;
+        const float v = float((c & 2) ? hi.second + 1 : lo.second) * side;
+        const vec3 base = f.axisU * u + f.axisV * v;
+        for (float z : {z0, z1}) {
+            const vec2 p = vec2(base + f.light * ((z - base.z) / f.light.z));
+            a = glm::min(a, p), b = glm::max(b, p);
+        }
+    }
+    *outLo = glm::max(*outLo, a - vec2(1.0f));
+    *outHi = glm::min(*outHi, b + vec2(1.0f));
+}
+
 // Where a triangle crosses a row of texel centres, to skip the texels far from it (the cover
 // test decides: the slopes may round, the slack of a sixteenth of a texel covers that).
 struct RowSpans {
@@ -133,6 +158,56 @@ int firstAbove(const float* c, float x, double guess) {
 
 } // namespace
 
+std::shared_ptr<const TriangleGrid> makeTriangleGrid(const FlatScene& flat) {
+    auto g = std::make_shared<TriangleGrid>();
+    const float cell = TriangleGrid::kCell;
+    g->origin = vec2(flat.bounds.min);
+    g->nx = std::max<int64_t>(1, int64_t(std::ceil((flat.bounds.max.x - g->origin.x) / cell)));
+    g->ny = std::max<int64_t>(1, int64_t(std::ceil((flat.bounds.max.y - g->origin.y) / cell)));
+    auto cellOf = [&](float x, float o, int64_t n) {
+        return std::clamp<int64_t>(int64_t(std::floor((x - o) / cell)), 0, n - 1);
+    };
+    // Counted, then filled in triangle order (each cell's list increasing).
+    std::vector<std::array<int64_t, 4>> range(flat.indices.size() / 3);
+    std::vector<uint32_t> count(size_t(g->nx * g->ny) + 1, 0);
+    for (size_t k = 0; k < range.size(); ++k) {
+        Aabb b;
+        for (int c = 0; c < 3; ++c) b.extend(flat.positions[flat.indices[3 * k + size_t(c)]]);
+        range[k] = {cellOf(b.min.x, g->origin.x, g->nx), cellOf(b.max.x, g->origin.x, g->nx),
+                    cellOf(b.min.y, g->origin.y, g->ny), cellOf(b.max.y, g->origin.y, g->ny)};
+        for (int64_t y = range[k][2]; y <= range[k][3]; ++y)
+            for (int64_t x = range[k][0]; x <= range[k][1]; ++x) ++count[size_t(y * g->nx + x)];
+    }
+    g->first.assign(count.size(), 0);
+    for (size_t c = 1; c < count.size(); ++c) g->first[c] = g->first[c - 1] + count[c - 1];
+    g->tris.resize(g->first.back());
+    std::vector<uint32_t> fill(g->first.begin(), g->first.end() - 1);
+    for (size_t k = 0; k < range.size(); ++k)
+        for (int64_t y = range[k][2]; y <= range[k][3]; ++y)
+            for (int64_t x = range[k][0]; x <= range[k][1]; ++x)
+                g->tris[fill[size_t(y * g->nx + x)]++] = uint32_t(k);
+    return g;
+}
+
+std::vector<uint32_t> TriangleGrid::near(vec2 lo, vec2 hi) const {
+    auto cellOf = [&](float x, float o, int64_t n) {
+        return std::clamp<int64_t>(int64_t(std::floor((x - o) / kCell)), 0, n - 1);
+    };
+    std::vector<uint32_t> out;
+    for (int64_t y = cellOf(lo.y, origin.y, ny); y <= cellOf(hi.y, origin.y, ny); ++y)
+        for (int64_t x = cellOf(lo.x, origin.x, nx); x <= cellOf(hi.x, origin.x, nx); ++x)
+            out.insert(out.end(), tris.begin() + first[size_t(y * nx + x)],
+                       tris.begin() + first[size_t(y * nx + x) + 1]);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+}
+
+const std::shared_ptr<const TriangleGrid>& ShadowTiles::grid() const {
+    if (!grid_) grid_ = makeTriangleGrid(rays_->scene());
+    return grid_;
+}
+
 bool ShadowTiles::rasterized() const {
     return !rays_->hasAlphaMasks();
 }
@@ -163,10 +238,15 @@ ShadowRaster ShadowTiles::bin(const std::vector<Tile>& tiles) const {
         lo = {std::min(lo.first, tiles[i].first), std::min(lo.second, tiles[i].second)};
         hi = {std::max(hi.first, tiles[i].first), std::max(hi.second, tiles[i].second)};
     }
-    // (tile, triangle) pairs in triangle order, then counted into per-tile lists.
+    // (tile, triangle) pairs in triangle order, then counted into per-tile lists. Only the
+    // triangles near the tiles: a triangle that covers a texel centre of them holds a point of
+    // its ray, whose XY lies in the tiles' footprint.
     std::vector<std::pair<uint32_t, uint32_t>> pairs;
     const FlatScene& flat = rays_->scene();
-    for (size_t k = 0; k + 2 < flat.indices.size(); k += 3) {
+    vec2 xyLo, xyHi;
+    tileFootprint(*this, bounds_, lo, hi, &xyLo, &xyHi);
+    for (uint32_t tri : grid()->near(xyLo, xyHi)) {
+        const size_t k = size_t(tri) * 3;
         shared::BakeLatticeTriangle t;
         if (!latticeTriangle(toLight(flat.positions[flat.indices[k]], *this),
                              toLight(flat.positions[flat.indices[k + 1]], *this),

@@ -97,8 +97,10 @@ Region shadowFootprint(const Aabb& worldBounds, vec3 light, float texel, const R
     return out;
 }
 
-ShadowTiles::ShadowTiles(const RayScene& rays, const Aabb& worldBounds, vec3 l, float texelSize)
-    : light(glm::normalize(l)), texel(texelSize), rays_(&rays) {
+ShadowTiles::ShadowTiles(const RayScene& rays, const Aabb& worldBounds, vec3 l, float texelSize,
+                         std::shared_ptr<const TriangleGrid> grid)
+    : light(glm::normalize(l)), texel(texelSize), rays_(&rays), bounds_(worldBounds),
+      grid_(std::move(grid)) {
     lightFrame(light, &axisU, &axisV);
     depthRange(worldBounds, light, &top, &tfar);
 }

@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <vector>
 
 namespace meridian::bake::detail {
@@ -186,6 +187,20 @@ struct ShadowRaster {
     std::vector<shared::BakeLatticeTriangle> triangles;
 };
 
+// The world's triangles by the XY cells (kCell metres) their box overlaps, so that binning the
+// tiles of a few sectors projects only the triangles near them (built once, shared by the
+// lattices of every time).
+struct TriangleGrid {
+    static constexpr float kCell = 32.0f;
+    vec2 origin{0.0f};
+    int64_t nx = 0, ny = 0;
+    std::vector<uint32_t> first; // per cell (y-major), into tris; nx * ny + 1
+    std::vector<uint32_t> tris;  // triangle indices, increasing within a cell
+    // The triangles of the cells that overlap the XY box [lo, hi], each once, increasing.
+    std::vector<uint32_t> near(vec2 lo, vec2 hi) const;
+};
+std::shared_ptr<const TriangleGrid> makeTriangleGrid(const FlatScene& flat);
+
 // Renders tile i of `raster` into kTile x kTile depths (row-major, +inf where nothing covers a
 // texel centre) with the shared rasterizer, texel by texel within each triangle's box.
 void rasterizeTile(const ShadowRaster& raster, size_t i, float* depth);
@@ -204,7 +219,10 @@ class ShadowTiles {
         return texelIndex >= 0 ? texelIndex / kTile : -((-texelIndex + kTile - 1) / kTile);
     }
 
-    ShadowTiles(const scene::RayScene& rays, const Aabb& worldBounds, vec3 light, float texel);
+    // `grid`: the world's triangle grid (made on the first bin() when not given).
+    ShadowTiles(const scene::RayScene& rays, const Aabb& worldBounds, vec3 light, float texel,
+                std::shared_ptr<const TriangleGrid> grid = nullptr);
+    const std::shared_ptr<const TriangleGrid>& grid() const;
 
     // The lattice rectangle [x0, x1) x [y0, y1) (texel indices) that covers `points` with the
     // PCF and normal-offset margin.
@@ -251,6 +269,8 @@ class ShadowTiles {
         return (uint64_t(tx + kBias) << 32) | uint64_t(ty + kBias);
     }
     const scene::RayScene* rays_;
+    Aabb bounds_;
+    mutable std::shared_ptr<const TriangleGrid> grid_;
     std::map<uint64_t, std::vector<float>> tiles_;
 };
 

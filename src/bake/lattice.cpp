@@ -1,8 +1,9 @@
 // The shadow lattice rasterized from the world's triangles (docs/baker.md, "Relight"): per light
-// direction the triangles are projected to light space once per call, binned to the 64 x 64
-// tiles that the sector maps need, and each tile is rendered with the rasterizer of
-// shaders/shared/bake_shadow.h, the one the GPU path runs (bake_shadow.comp.glsl). Built with
-// -ffp-contract=off (CMakeLists.txt), so that no multiply and add is fused here.
+// direction and call, the triangles near the 64 x 64 tiles that the sector maps need (a world
+// grid gives them) are projected to light space and binned to those tiles, and each tile is
+// rendered with the rasterizer of shaders/shared/bake_shadow.h, the one the GPU path runs
+// (bake_shadow.comp.glsl). Built with -ffp-contract=off (CMakeLists.txt), so that no multiply
+// and add is fused here.
 #include "bake/stages.h"
 
 #include "scene/raytrace.h"
@@ -68,7 +69,7 @@ void indexRange(float lo, float hi, float texel, int64_t* first, int64_t* last) 
     *last = int64_t(std::ceil(double(hi) / texel - 0.5)) + 1;
 }
 
-// The tile range of a triangle's box, clipped to [t0, t1] on each axis; false when empty.
+// The tile range of a triangle's box, clipped to [lo, hi] on each axis; false when empty.
 bool tileRange(const shared::BakeLatticeTriangle& t, float texel, const Tile& lo, const Tile& hi,
                Tile* first, Tile* last) {
     const float umin = std::min({t.a.x, t.a.z, t.b.x}), umax = std::max({t.a.x, t.a.z, t.b.x});

@@ -109,11 +109,13 @@ def pick_probes(bake_path, count, seed):
 
 
 def stats(pairs):
-    """RMS of (model - cycles) / cycles over the values, and the energy bias."""
+    """RMS of (model - cycles) / max(cycles, floor) over the values, and the energy bias. The
+    floor, 1 % of the probe's largest total value, keeps a term's near-zero values (a side lobe
+    that sees no sunlit surface) from dominating the RMS by their relative error."""
     if not pairs:
         return float("nan"), float("nan")
-    sq = sum(((m - c) / c) ** 2 for m, c in pairs)
-    bias = sum(m for m, _ in pairs) / sum(c for _, c in pairs) - 1.0
+    sq = sum(((m - c) / max(c, f)) ** 2 for m, c, f in pairs)
+    bias = sum(p[0] for p in pairs) / sum(p[1] for p in pairs) - 1.0
     return math.sqrt(sq / len(pairs)), bias
 
 
@@ -139,16 +141,23 @@ def main():
     ap.add_argument("--bake-args", default="", help="more `meridian bake` options")
     ap.add_argument("--limit", type=float, default=0.05, help="RMS of the total that fails")
     ap.add_argument("--json", help="also write the results here")
+    ap.add_argument("--report-only", action="store_true",
+                    help="print the comparison of the runs already in --work (no bake, no render)")
     ap.add_argument("--probes-from", help="the probes of an earlier run's --json (the same "
                     "points for another bake setting: a bake's sky sets, which choose the "
                     "probes, change with its settings)")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     log = os.path.join(a.work, "log.txt")
-    open(log, "w").close()
     bake_path = os.path.join(a.work, "town.mbake")
     glb = os.path.join(a.work, "town.glb")
     hours = [float(x) for x in a.hours.split(",")]
+    if a.report_only:
+        saved = json.load(open(os.path.join(a.work, "model.json")))
+        model = {(int(k.split("|")[0]), float(k.split("|")[1])): v for k, v in saved.items()}
+        cfg = json.load(open(os.path.join(a.work, "cycles-config.json")))
+        report(a, hours, cfg["probes"], model, json.load(open(cfg["out"])), cfg["times"])
+    open(log, "w").close()
     t0 = time.time()
     run([a.meridian, "bake", "--quiet", "--size", str(a.size), "--seed", str(a.seed), "--times",
          a.hours, "--out", bake_path] + a.bake_args.split(), log)
@@ -190,6 +199,8 @@ def main():
                       "irradiance": sky["main_light"]["irradiance"],
                       "angular_radius": sky["main_light"]["angular_radius"],
                       "ambient_cube": sky["ambient_cube"]})
+    with open(os.path.join(a.work, "model.json"), "w") as f:
+        json.dump({"%d|%r" % k: v for k, v in model.items()}, f)
     cfg = {"scene": glb, "out": os.path.join(a.work, "cycles.json"), "width": a.width,
            "spp": a.spp, "bounces": a.bounces, "normals": basis, "probes": probes,
            "times": times, "sky": a.sky}
@@ -240,13 +251,15 @@ def report(a, hours, probes, model, cycles, times):
             c = {"sun": p["sun" + key], "sky": p["sky" + key]}
             c["total"] = [[c["sun"][b][k] + c["sky"][b][k] for k in range(3)] for b in range(4)]
             peak = max(c["total"][b][k] for b in range(4) for k in range(3))
+            if peak <= 0.0:
+                sys.exit("ambient_vs_cycles: probe %d at %g h: Cycles gives no light" % (pid, hour))
             for b in range(4):
                 for k in range(3):
                     noise.append((p["sun_noise"][b][k] + p["sky_noise"][b][k]) / c["total"][b][k])
                     scale_sq += ((m["total"][b][k] - c["total"][b][k]) / peak) ** 2
                     scale_n += 1
                     for name, t in terms.items():
-                        pair = (m[t][b][k], c[t][b][k])
+                        pair = (m[t][b][k], c[t][b][k], 0.01 * peak)
                         if pair[1] <= 0.0:
                             continue
                         for key in ((name, "all", None), (name, kind, None), (name, "all", hour),

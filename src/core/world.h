@@ -1,5 +1,5 @@
-// The world model that the baker and the renderer read (docs/design.md): plain data, made by src/scene/.
-// Units metres, axes +X east, +Y north, +Z up. glTF's Y-up is converted on load.
+// The world model that the baker and the renderer read (docs/design.md): plain data, made by
+// src/scene/. Units metres, axes +X east, +Y north, +Z up. glTF's Y-up is converted on load.
 #pragma once
 
 #include "core/math.h"
@@ -112,6 +112,9 @@ struct FlatScene {
     std::vector<vec2> uvs;
     std::vector<uint32_t> indices;          // 3 per triangle
     std::vector<uint32_t> triangleMaterial; // one per triangle, into World::materials
+    // Empty for a whole world; in a crop (scene::cropFlatScene), each triangle's index in the
+    // whole world's flattening, so that a ray query breaks ties the way the whole world does.
+    std::vector<uint32_t> worldTriangle;
     Aabb bounds;
 };
 

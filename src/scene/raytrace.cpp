@@ -4,7 +4,9 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace meridian::scene {
 
@@ -27,29 +29,103 @@ struct AlphaData {
     const FlatScene* flat = nullptr;
 };
 
-// Embree calls this for every candidate hit of the geometry (closest-hit and any-hit queries);
-// clearing valid[i] makes it ignore the hit and go on along the ray (Embree 3 manual,
-// rtcSetGeometryIntersectFilterFunction).
-void alphaFilter(const RTCFilterFunctionNArguments* args) {
-    const auto* impl = static_cast<const AlphaData*>(args->geometryUserPtr);
-    const FlatScene& s = *impl->flat;
+// One cell's triangles: their indices in the flat scene (the cell's prim IDs index this).
+struct CellData {
+    const AlphaData* alpha = nullptr;
+    std::vector<uint32_t> triangles;  // flat-scene index of each prim ID
+    std::vector<uint32_t> worldIndex; // whole-world index of each prim ID (the tie break)
+};
+
+// A closest-hit query's own state after Embree's context (its manual: the intersection context
+// may be extended by embedding it as the first member): the t and the whole-world index of the
+// hit accepted so far, per ray of the query (its id).
+struct TieContext {
+    RTCIntersectContext base;
+    float t[16];
+    uint32_t best[16];
+    TieContext() {
+        rtcInitIntersectContext(&base);
+        for (int i = 0; i < 16; ++i) {
+            t[i] = INFINITY;
+            best[i] = UINT32_MAX;
+        }
+    }
+};
+
+// Whether the alpha cut-out removes the candidate hit `i` of `args` (prim of `cell`).
+bool alphaRemoves(const RTCFilterFunctionNArguments* args, const CellData& cell, unsigned int i) {
+    if (!cell.alpha || cell.alpha->maskedMaterial.empty()) return false;
+    const AlphaData& ad = *cell.alpha;
+    const FlatScene& s = *ad.flat;
+    const uint32_t prim = cell.triangles[RTCHitN_primID(args->hit, args->N, i)];
+    const uint32_t material = s.triangleMaterial[prim];
+    if (material >= ad.maskedMaterial.size() || !ad.maskedMaterial[material]) return false;
+    const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
+    const uint32_t* tri = &s.indices[size_t(prim) * 3];
+    const vec2 uv = (1.0f - u - v) * s.uvs[tri[0]] + u * s.uvs[tri[1]] + v * s.uvs[tri[2]];
+    return !alphaCovers(ad.alpha, material, uv);
+}
+
+// Embree calls the filters for every candidate hit whose t is at most the ray's tfar (its
+// closest hit so far), in any order the BVH gives; clearing valid[i] makes it ignore the hit and
+// go on along the ray (Embree 3 manual, rtcSetGeometryIntersectFilterFunction). The closest-hit
+// filter cuts out alpha-masked texels and, of candidates at the t already accepted, keeps the
+// smallest whole-world index: the hit is then a function of the triangles the ray meets, not of
+// how a BVH orders them (Embree returns the last equal-t candidate it accepts). Embree has set
+// the ray's tfar to the candidate's t, so the accepted t is not visible here: a candidate with a
+// larger index is refused only when its t equals the accepted one, which the context keeps.
+
+void intersectFilter(const RTCFilterFunctionNArguments* args) {
+    const auto* cell = static_cast<const CellData*>(args->geometryUserPtr);
+    auto* ctx = reinterpret_cast<TieContext*>(args->context);
     for (unsigned int i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
-        const uint32_t prim = RTCHitN_primID(args->hit, args->N, i);
-        const uint32_t material = s.triangleMaterial[prim];
-        if (material >= impl->maskedMaterial.size() || !impl->maskedMaterial[material]) continue;
-        const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
-        const uint32_t* tri = &s.indices[size_t(prim) * 3];
-        const vec2 uv = (1.0f - u - v) * s.uvs[tri[0]] + u * s.uvs[tri[1]] + v * s.uvs[tri[2]];
-        if (!alphaCovers(impl->alpha, material, uv)) args->valid[i] = 0;
+        if (alphaRemoves(args, *cell, i)) {
+            args->valid[i] = 0;
+            continue;
+        }
+        const unsigned int lane = RTCRayN_id(args->ray, args->N, i) & 15u;
+        float t = RTCRayN_tfar(args->ray, args->N, i);
+        if (t == 0.0f) {
+            // A ray from a point on a surface meets it at t = -0 as often as +0. Embree's node
+            // tests compare distances as integers (valid for t >= +0 only), so after accepting
+            // t = -0 (sign bit set) it culls every node left, and an equal-t hit of a smaller
+            // index went unseen in one BVH and not in another (a probe on a building's corner).
+            t = 0.0f;
+            RTCRayN_tfar(args->ray, args->N, i) = 0.0f;
+        }
+        const uint32_t index = cell->worldIndex[RTCHitN_primID(args->hit, args->N, i)];
+        if (t == ctx->t[lane] && index > ctx->best[lane]) {
+            args->valid[i] = 0;
+            continue;
+        }
+        ctx->t[lane] = t;
+        ctx->best[lane] = index;
     }
+}
+
+void occludedFilter(const RTCFilterFunctionNArguments* args) {
+    const auto* cell = static_cast<const CellData*>(args->geometryUserPtr);
+    for (unsigned int i = 0; i < args->N; ++i)
+        if (args->valid[i] == -1 && alphaRemoves(args, *cell, i)) args->valid[i] = 0;
 }
 
 } // namespace
 
+ivec2 rayCell(const FlatScene& flat, size_t triangle) {
+    const uint32_t* tri = &flat.indices[triangle * 3];
+    const vec3 c =
+        (flat.positions[tri[0]] + flat.positions[tri[1]] + flat.positions[tri[2]]) / 3.0f;
+    const float x = std::floor(c.x / kRayCellSize), y = std::floor(c.y / kRayCellSize);
+    // A cell index per axis in int range (a world of +-64 km at 64 m cells is +-1,000).
+    return ivec2(int(std::clamp(x, -1e6f, 1e6f)), int(std::clamp(y, -1e6f, 1e6f)));
+}
+
 struct RayScene::Impl {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
+    std::vector<RTCScene> cellScenes;
+    std::vector<CellData> cells;
     AlphaData alphaData;
 };
 
@@ -57,67 +133,127 @@ bool RayScene::hasAlphaMasks() const {
     return !impl_->alphaData.maskedMaterial.empty();
 }
 
+namespace {
+
+// The alpha-masked materials of `from` and their base-colour textures, into `ad`.
+void copyAlphaMasks(const World& from, AlphaData& ad) {
+    bool any = false;
+    for (const Material& m : from.materials) any = any || m.alphaCutoff > 0.0f;
+    if (!any) return;
+    ad.alpha.materials = from.materials;
+    ad.alpha.textures.resize(from.textures.size());
+    ad.maskedMaterial.assign(from.materials.size(), 0);
+    for (size_t i = 0; i < from.materials.size(); ++i) {
+        const Material& m = from.materials[i];
+        if (!(m.alphaCutoff > 0.0f)) continue;
+        ad.maskedMaterial[i] = 1;
+        if (m.baseColorTexture >= 0 && size_t(m.baseColorTexture) < from.textures.size())
+            ad.alpha.textures[size_t(m.baseColorTexture)] =
+                from.textures[size_t(m.baseColorTexture)];
+    }
+}
+
+// The triangles of each cell, cells in (y, x) order and triangles in the flat scene's order.
+std::vector<std::vector<uint32_t>> cellTriangles(const FlatScene& scene) {
+    const size_t triangles = scene.indices.size() / 3;
+    std::vector<std::pair<ivec2, uint32_t>> keyed(triangles);
+    for (size_t t = 0; t < triangles; ++t) keyed[t] = {rayCell(scene, t), uint32_t(t)};
+    std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) {
+        return a.first.y != b.first.y ? a.first.y < b.first.y : a.first.x < b.first.x;
+    });
+    std::vector<std::vector<uint32_t>> out;
+    for (size_t k = 0; k < keyed.size(); ++k) {
+        if (k == 0 || keyed[k].first != keyed[k - 1].first) out.emplace_back();
+        out.back().push_back(keyed[k].second);
+    }
+    return out;
+}
+
+// One cell's Embree scene: its triangles with their vertices compacted in order of first use
+// (the same bytes for the same cell of a crop and of the whole world, so the same BVH).
+RTCScene buildCell(RTCDevice device, const FlatScene& scene, CellData& cell) {
+    RTCScene cs = rtcNewScene(device);
+    rtcSetSceneFlags(cs, RTC_SCENE_FLAG_ROBUST);
+    std::vector<uint32_t> remap;
+    std::vector<vec3> positions;
+    std::vector<uint32_t> indices;
+    std::unordered_map<uint32_t, uint32_t> local;
+    for (uint32_t t : cell.triangles)
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t v = scene.indices[size_t(t) * 3 + size_t(k)];
+            auto [it, fresh] = local.try_emplace(v, uint32_t(positions.size()));
+            if (fresh) positions.push_back(scene.positions[v]);
+            indices.push_back(it->second);
+        }
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    // Embree's vertex buffer needs slack after the last vertex for its SIMD loads: one more.
+    float* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                sizeof(float) * 3, positions.size() + 1));
+    for (size_t i = 0; i < positions.size(); ++i) {
+        vertices[3 * i + 0] = positions[i].x;
+        vertices[3 * i + 1] = positions[i].y;
+        vertices[3 * i + 2] = positions[i].z;
+    }
+    uint32_t* ib = static_cast<uint32_t*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                sizeof(uint32_t) * 3, cell.triangles.size()));
+    std::copy(indices.begin(), indices.end(), ib);
+    rtcSetGeometryUserData(geom, &cell);
+    rtcSetGeometryIntersectFilterFunction(geom, intersectFilter);
+    if (cell.alpha && !cell.alpha->maskedMaterial.empty())
+        rtcSetGeometryOccludedFilterFunction(geom, occludedFilter);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(cs, geom);
+    rtcReleaseGeometry(geom);
+    rtcCommitScene(cs);
+    return cs;
+}
+
+} // namespace
+
 RayScene::RayScene(const FlatScene& scene, const World* alphaFrom)
     : scene_(&scene), impl_(std::make_unique<Impl>()) {
     AlphaData& ad = impl_->alphaData;
     ad.flat = &scene;
-    if (alphaFrom) {
-        bool any = false;
-        for (const Material& m : alphaFrom->materials) any = any || m.alphaCutoff > 0.0f;
-        if (any) {
-            ad.alpha.materials = alphaFrom->materials;
-            ad.alpha.textures.resize(alphaFrom->textures.size());
-            ad.maskedMaterial.assign(alphaFrom->materials.size(), 0);
-            for (size_t i = 0; i < alphaFrom->materials.size(); ++i) {
-                const Material& m = alphaFrom->materials[i];
-                if (!(m.alphaCutoff > 0.0f)) continue;
-                ad.maskedMaterial[i] = 1;
-                if (m.baseColorTexture >= 0 &&
-                    size_t(m.baseColorTexture) < alphaFrom->textures.size())
-                    ad.alpha.textures[size_t(m.baseColorTexture)] =
-                        alphaFrom->textures[size_t(m.baseColorTexture)];
-            }
-        }
-    }
+    if (alphaFrom) copyAlphaMasks(*alphaFrom, ad);
     impl_->device = rtcNewDevice(nullptr);
     if (!impl_->device)
         fail("Embree: rtcNewDevice failed (error {})",
              static_cast<int>(rtcGetDeviceError(nullptr)));
     rtcSetDeviceErrorFunction(impl_->device, embreeError, nullptr);
     impl_->scene = rtcNewScene(impl_->device);
-    rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
     rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
 
-    const size_t triangles = scene.indices.size() / 3;
-    if (triangles > 0) {
-        RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        // Shared buffers: Embree reads our arrays in place (vertex buffer needs 16 bytes of slack
-        // after the last vertex for SSE loads, so a copy with padding is made).
-        float* vertices = static_cast<float*>(
-            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                    sizeof(float) * 3, scene.positions.size() + 1));
-        for (size_t i = 0; i < scene.positions.size(); ++i) {
-            vertices[3 * i + 0] = scene.positions[i].x;
-            vertices[3 * i + 1] = scene.positions[i].y;
-            vertices[3 * i + 2] = scene.positions[i].z;
-        }
-        uint32_t* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, sizeof(uint32_t) * 3, triangles));
-        std::copy(scene.indices.begin(), scene.indices.end(), indices);
-        if (!ad.maskedMaterial.empty()) {
-            rtcSetGeometryUserData(geom, &ad);
-            rtcSetGeometryIntersectFilterFunction(geom, alphaFilter);
-            rtcSetGeometryOccludedFilterFunction(geom, alphaFilter);
-        }
-        rtcCommitGeometry(geom);
-        rtcAttachGeometry(impl_->scene, geom);
-        rtcReleaseGeometry(geom);
+    std::vector<std::vector<uint32_t>> groups = cellTriangles(scene);
+    impl_->cells.resize(groups.size());
+    for (size_t c = 0; c < groups.size(); ++c) {
+        CellData& cell = impl_->cells[c];
+        cell.alpha = &ad;
+        cell.triangles = std::move(groups[c]);
+        cell.worldIndex.resize(cell.triangles.size());
+        for (size_t k = 0; k < cell.triangles.size(); ++k)
+            cell.worldIndex[k] = scene.worldTriangle.empty()
+                                     ? cell.triangles[k]
+                                     : scene.worldTriangle[cell.triangles[k]];
+        const RTCScene cs = buildCell(impl_->device, scene, cell);
+        impl_->cellScenes.push_back(cs);
+        // The instance has the identity transform: Embree's world-to-object transform of the ray
+        // multiplies by 1 and adds 0, which leaves it bit for bit.
+        RTCGeometry inst = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_INSTANCE);
+        rtcSetGeometryInstancedScene(inst, cs);
+        const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+        rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, identity);
+        rtcCommitGeometry(inst);
+        rtcAttachGeometryByID(impl_->scene, inst, unsigned(c));
+        rtcReleaseGeometry(inst);
     }
     rtcCommitScene(impl_->scene);
 }
 
 RayScene::~RayScene() {
     if (impl_->scene) rtcReleaseScene(impl_->scene);
+    for (RTCScene cs : impl_->cellScenes) rtcReleaseScene(cs);
     if (impl_->device) rtcReleaseDevice(impl_->device);
 }
 
@@ -141,21 +277,21 @@ void fillRay(RTCRay& ray, vec3 o, vec3 d, float tnear, float tfar) {
 } // namespace
 
 RayHit RayScene::intersect(vec3 origin, vec3 dir, float tnear, float tfar) const {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
+    TieContext context;
     RTCRayHit rh;
     fillRay(rh.ray, origin, dir, tnear, tfar);
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(impl_->scene, &context, &rh);
+    rtcIntersect1(impl_->scene, &context.base, &rh);
     RayHit hit;
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
     hit.t = rh.ray.tfar;
-    hit.triangle = rh.hit.primID;
+    hit.triangle = impl_->cells[rh.hit.instID[0]].triangles[rh.hit.primID];
     hit.u = rh.hit.u;
     hit.v = rh.hit.v;
     // Embree's Ng points out of the front face of a counter-clockwise triangle (its manual,
-    // RTC_GEOMETRY_TYPE_TRIANGLE), the same convention as our meshes.
+    // RTC_GEOMETRY_TYPE_TRIANGLE), the same convention as our meshes; for an instance it is in
+    // the object space, here the world's (identity transforms).
     vec3 ng(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
     float len = glm::length(ng);
     hit.geometricNormal = len > 0.0f ? ng / len : vec3(0, 0, 1);
@@ -173,72 +309,12 @@ bool RayScene::occluded(vec3 origin, vec3 dir, float tnear, float tfar) const {
 
 void RayScene::intersect16(int count, const vec3* origins, const vec3* dirs, float tnear,
                            float tfar, RayHit* hits) const {
-    alignas(64) RTCRayHit16 rh;
-    alignas(64) int valid[16];
-    for (int i = 0; i < 16; ++i) {
-        valid[i] = i < count ? -1 : 0;
-        vec3 o = i < count ? origins[i] : vec3(0.0f);
-        vec3 d = i < count ? dirs[i] : vec3(0, 0, 1);
-        rh.ray.org_x[i] = o.x;
-        rh.ray.org_y[i] = o.y;
-        rh.ray.org_z[i] = o.z;
-        rh.ray.dir_x[i] = d.x;
-        rh.ray.dir_y[i] = d.y;
-        rh.ray.dir_z[i] = d.z;
-        rh.ray.tnear[i] = tnear;
-        rh.ray.tfar[i] = tfar;
-        rh.ray.time[i] = 0.0f;
-        rh.ray.mask[i] = 0xFFFFFFFFu;
-        rh.ray.id[i] = i;
-        rh.ray.flags[i] = 0;
-        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-    }
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    rtcIntersect16(valid, impl_->scene, &context, &rh);
-    for (int i = 0; i < count; ++i) {
-        RayHit hit;
-        if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
-            hit.t = rh.ray.tfar[i];
-            hit.triangle = rh.hit.primID[i];
-            hit.u = rh.hit.u[i];
-            hit.v = rh.hit.v[i];
-            vec3 ng(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]);
-            float len = glm::length(ng);
-            hit.geometricNormal = len > 0.0f ? ng / len : vec3(0, 0, 1);
-        }
-        hits[i] = hit;
-    }
+    for (int i = 0; i < count; ++i) hits[i] = intersect(origins[i], dirs[i], tnear, tfar);
 }
 
 void RayScene::occluded16(int count, const vec3* origins, const vec3* dirs, float tnear, float tfar,
                           bool* blocked) const {
-    alignas(64) RTCRay16 ray;
-    alignas(64) int valid[16];
-    for (int i = 0; i < 16; ++i) {
-        valid[i] = i < count ? -1 : 0;
-        vec3 o = i < count ? origins[i] : vec3(0.0f);
-        vec3 d = i < count ? dirs[i] : vec3(0, 0, 1);
-        ray.org_x[i] = o.x;
-        ray.org_y[i] = o.y;
-        ray.org_z[i] = o.z;
-        ray.dir_x[i] = d.x;
-        ray.dir_y[i] = d.y;
-        ray.dir_z[i] = d.z;
-        ray.tnear[i] = tnear;
-        ray.tfar[i] = tfar;
-        ray.time[i] = 0.0f;
-        ray.mask[i] = 0xFFFFFFFFu;
-        ray.id[i] = i;
-        ray.flags[i] = 0;
-    }
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    rtcOccluded16(valid, impl_->scene, &context, &ray);
-    for (int i = 0; i < count; ++i) blocked[i] = ray.tfar[i] < 0.0f;
+    for (int i = 0; i < count; ++i) blocked[i] = occluded(origins[i], dirs[i], tnear, tfar);
 }
 
 vec3 RayScene::shadingNormal(const RayHit& hit) const {

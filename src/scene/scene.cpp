@@ -1,12 +1,15 @@
 // Choosing a world from a scene spec, and the content hash that ties a bake to its world.
 #include "scene/scene.h"
 
+#include "scene/raytrace.h"
+
 #include "core/error.h"
 #include "core/file.h"
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <set>
 
 namespace meridian::scene {
 
@@ -148,17 +151,27 @@ FlatScene cropFlatScene(const FlatScene& flat, vec2 lo, vec2 hi) {
     out.bounds = flat.bounds;
     const bool normals = !flat.normals.empty(), tangents = !flat.tangents.empty(),
                uvs = !flat.uvs.empty(), materials = !flat.triangleMaterial.empty();
-    std::vector<uint32_t> remap(flat.positions.size(), UINT32_MAX);
-    for (size_t t = 0; t + 2 < flat.indices.size(); t += 3) {
+    // The cells (raytrace.h) that any triangle overlapping the rectangle belongs to: the crop
+    // keeps them whole, so its ray scene holds the whole world's BVHs of those cells.
+    const size_t triangles = flat.indices.size() / 3;
+    std::vector<ivec2> cell(triangles);
+    std::set<std::pair<int, int>> kept;
+    for (size_t t = 0; t < triangles; ++t) {
+        cell[t] = rayCell(flat, t);
         vec2 mn(INFINITY), mx(-INFINITY);
         for (int k = 0; k < 3; ++k) {
-            const vec3& p = flat.positions[flat.indices[t + size_t(k)]];
+            const vec3& p = flat.positions[flat.indices[t * 3 + size_t(k)]];
             mn = glm::min(mn, vec2(p));
             mx = glm::max(mx, vec2(p));
         }
-        if (mx.x < lo.x || mn.x > hi.x || mx.y < lo.y || mn.y > hi.y) continue;
+        if (!(mx.x < lo.x || mn.x > hi.x || mx.y < lo.y || mn.y > hi.y))
+            kept.insert({cell[t].x, cell[t].y});
+    }
+    std::vector<uint32_t> remap(flat.positions.size(), UINT32_MAX);
+    for (size_t t = 0; t < triangles; ++t) {
+        if (!kept.count({cell[t].x, cell[t].y})) continue;
         for (int k = 0; k < 3; ++k) {
-            const uint32_t v = flat.indices[t + size_t(k)];
+            const uint32_t v = flat.indices[t * 3 + size_t(k)];
             if (remap[v] == UINT32_MAX) {
                 remap[v] = uint32_t(out.positions.size());
                 out.positions.push_back(flat.positions[v]);
@@ -168,7 +181,9 @@ FlatScene cropFlatScene(const FlatScene& flat, vec2 lo, vec2 hi) {
             }
             out.indices.push_back(remap[v]);
         }
-        if (materials) out.triangleMaterial.push_back(flat.triangleMaterial[t / 3]);
+        if (materials) out.triangleMaterial.push_back(flat.triangleMaterial[t]);
+        out.worldTriangle.push_back(flat.worldTriangle.empty() ? uint32_t(t)
+                                                               : flat.worldTriangle[t]);
     }
     return out;
 }

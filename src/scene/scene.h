@@ -41,8 +41,10 @@ struct SceneSpec {
 // The world a spec names; identity and content hash filled in.
 World loadScene(const SceneSpec& spec);
 
-// The triangles of `flat` whose XY bounds overlap the rectangle [lo, hi] (closed), in their
-// order, with their vertices compacted; `bounds` stays the uncropped world's, so that the sector
+// The triangles of the ray cells (raytrace.h, kRayCellSize) that hold a triangle whose XY bounds
+// overlap the rectangle [lo, hi] (closed): whole cells, so that the crop's ray scene is made of
+// the whole world's cells. In their order, with their vertices compacted and their whole-world
+// indices in `worldTriangle`; `bounds` stays the uncropped world's, so that the sector
 // grid, the shadow lattice, the navmesh tiles and the map grids of a cropped world are the whole
 // world's (docs/baker.md, "A shard's own world").
 FlatScene cropFlatScene(const FlatScene& flat, vec2 lo, vec2 hi);

@@ -146,10 +146,12 @@ TEST(ShardedBake, AShardOfItsOwnWorldBuildsOnlyItsRegion) {
     r = merge(parts, merged);
     ASSERT_EQ(r.exitCode, 0) << r.output;
     EXPECT_TRUE(readFile(merged) == readFile(single)) << "merge of 4 parts != single bake";
-    // The parts of shards of their own worlds make one bake too (same grids and sectors; their
-    // bytes are not yet the single bake's: docs/baker.md, "A shard's own world").
-    r = merge(local, dir / "merged-local.mbake");
-    EXPECT_EQ(r.exitCode, 0) << r.output;
+    // The parts of shards of their own worlds merge into the single bake's bytes as well: the
+    // ray scene is made of the same cells (docs/baker.md, "A shard's own world").
+    const fs::path mergedLocal = dir / "merged-local.mbake";
+    r = merge(local, mergedLocal);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_TRUE(readFile(mergedLocal) == readFile(single)) << "merge of 4 local parts != single";
 
     // The memory estimate is the shard's own: a limit the single bake is refused under lets a
     // shard of its own world bake.

@@ -59,8 +59,8 @@ struct BakeOptions {
     std::string stats;
     std::string update;
     std::string region;
-    std::string shard;                // --shard I/N
-    std::string shardWorld = "whole"; // --shard-world whole|local
+    std::string shard;               // --shard I/N
+    std::string shardWorld = "auto"; // --shard-world auto|local|whole
     double lockWait = 600.0;
     std::string memoryLimit;            // "" = half the physical memory
     std::vector<std::string> walkFrom;  // --walk-from X,Y,Z, repeatable
@@ -379,8 +379,8 @@ void applyLocation(const BakeOptions& o, GeoLocation& where) {
 
 // The whole town's meshes and their flattening, per square metre, which a shard of its own world
 // holds while it plans: an upper bound from the 1 km town (docs/baker.md, "A shard's own world":
-// its local shards peaked at 347-441 MiB in all, against 32 MiB + 400 bytes per m² = 414 MiB for
-// the planning alone).
+// its local shards peaked at 358-423 MiB in all, against 32 MiB + 400 bytes per m² = 414 MiB for
+// the planning alone; the 2 km town's at 1.41-1.55 GiB against 1.52 GiB).
 constexpr double kTownMeshBytesPerM2 = 400.0;
 
 double flatBytes(const FlatScene& f) {
@@ -473,9 +473,13 @@ std::unique_ptr<LoadedWorld> loadShardWorld(const BakeOptions& o, bool navmesh,
 
 // Whether a shard bakes its own region: not with walk seeds or spawn nodes (whether a region
 // far away reaches them is a question about the whole navmesh), nor with --shard-world whole.
+// The default, auto, is local with grid placement, whose every ray gives the whole world's hit
+// in a crop, and whole with navmesh placement, whose default reachability rule (relative to the
+// largest region) a crop can change (docs/baker.md, "A shard's own world").
 bool shardWorldIsLocal(const BakeOptions& o, const std::vector<WalkSeed>& seeds) {
-    if (o.shardWorld != "local") return false;
+    if (o.shardWorld == "whole") return false;
     if (o.settings.placement != probes::Placement::Navmesh) return true;
+    if (o.shardWorld == "auto") return false;
     if (!seeds.empty()) {
         logInfo("--walk-from: the shard loads the whole world (reachability from the seeds)");
         return false;
@@ -727,10 +731,11 @@ MERIDIAN_COMMAND(
             "--shard", o->shard,
             "I/N: bake only shard I (0-based) of N, a partial bake for `meridian merge`");
         cmd.add_option("--shard-world", o->shardWorld,
-                       "whole: a shard builds the whole world (default; merges to the single "
-                       "bake's bytes); local: only the geometry its sectors need (bounded "
-                       "memory; not byte-identical yet, docs/baker.md)")
-            ->check(CLI::IsMember({"local", "whole"}));
+                       "local: a shard builds only the geometry its sectors need (bounded "
+                       "memory); whole: all of it; auto (default): local with grid placement, "
+                       "whole with navmesh placement (its reachability rule is the whole "
+                       "navmesh's; docs/baker.md). Parts merge to the single bake's bytes")
+            ->check(CLI::IsMember({"auto", "local", "whole"}));
         cmd.add_option("--lock-wait", o->lockWait,
                        "Seconds to wait while another bake writes the same file (0: fail at once)")
             ->capture_default_str()

@@ -75,12 +75,37 @@ bool alphaRemoves(const RTCFilterFunctionNArguments* args, const CellData& cell,
 // the ray's tfar to the candidate's t, so the accepted t is not visible here: a candidate with a
 // larger index is refused only when its t equals the accepted one, which the context keeps.
 
+// Whether candidate `i` is a ray within 0.06 degrees of its triangle's plane (|cos| < 1e-3). Such a
+// hit's t is the quotient of two rounding errors (a ray in the plane of a wall met it at t = 0,
+// 8 m from the triangle) and need not lie in the triangle's bounds, so whether it is found
+// depended on whether the BVH reached the triangle before a true hit shortened the ray: the 2 km
+// town's crop missed one the whole world found. A true hit lies in its triangle's bounds, which
+// every traversal enters before that t.
+bool grazing(const RTCFilterFunctionNArguments* args, unsigned int i) {
+    const unsigned int n = args->N;
+    const vec3 ng(RTCHitN_Ng_x(args->hit, n, i), RTCHitN_Ng_y(args->hit, n, i),
+                  RTCHitN_Ng_z(args->hit, n, i));
+    const vec3 d(RTCRayN_dir_x(args->ray, n, i), RTCRayN_dir_y(args->ray, n, i),
+                 RTCRayN_dir_z(args->ray, n, i));
+    const float c = glm::dot(ng, d);
+    return !(c * c >= 1e-6f * glm::dot(ng, ng) * glm::dot(d, d));
+}
+
+// The two points that grow a cell's bounds (buildCell) are never a hit.
+bool boundsPoint(const RTCFilterFunctionNArguments* args, const CellData& cell, unsigned int i) {
+    return RTCHitN_primID(args->hit, args->N, i) >= cell.triangles.size();
+}
+
 void intersectFilter(const RTCFilterFunctionNArguments* args) {
     const auto* cell = static_cast<const CellData*>(args->geometryUserPtr);
     auto* ctx = reinterpret_cast<TieContext*>(args->context);
     for (unsigned int i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
-        if (alphaRemoves(args, *cell, i)) {
+        if (boundsPoint(args, *cell, i) || alphaRemoves(args, *cell, i)) {
+            args->valid[i] = 0;
+            continue;
+        }
+        if (grazing(args, i)) {
             args->valid[i] = 0;
             continue;
         }
@@ -107,7 +132,8 @@ void intersectFilter(const RTCFilterFunctionNArguments* args) {
 void occludedFilter(const RTCFilterFunctionNArguments* args) {
     const auto* cell = static_cast<const CellData*>(args->geometryUserPtr);
     for (unsigned int i = 0; i < args->N; ++i)
-        if (args->valid[i] == -1 && alphaRemoves(args, *cell, i)) args->valid[i] = 0;
+        if (args->valid[i] == -1 && (boundsPoint(args, *cell, i) || alphaRemoves(args, *cell, i)))
+            args->valid[i] = 0;
 }
 
 } // namespace
@@ -185,6 +211,19 @@ RTCScene buildCell(RTCDevice device, const FlatScene& scene, CellData& cell) {
             if (fresh) positions.push_back(scene.positions[v]);
             indices.push_back(it->second);
         }
+    // Embree's top-level traversal of instances is not its robust one: a ray that lies in the
+    // plane of a cell's box face (a vertical ray on the town's metre grid, where the cell's
+    // triangles end) can be culled by rounding, and the street under it was missed
+    // (Town.OverhangsCoverOpenGround). Two degenerate triangles (three equal vertices: never a
+    // hit, and the filters refuse them) at the corners of the cell's bounds grown by 1 cm move
+    // its box faces off the grid of the geometry.
+    Aabb box;
+    for (const vec3& p : positions) box.extend(p);
+    const uint32_t grown = uint32_t(positions.size());
+    positions.push_back(box.min - vec3(0.01f));
+    positions.push_back(box.max + vec3(0.01f));
+    for (uint32_t k = 0; k < 2; ++k)
+        for (int j = 0; j < 3; ++j) indices.push_back(grown + k);
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     // Embree's vertex buffer needs slack after the last vertex for its SIMD loads: one more.
     float* vertices = static_cast<float*>(
@@ -197,12 +236,11 @@ RTCScene buildCell(RTCDevice device, const FlatScene& scene, CellData& cell) {
     }
     uint32_t* ib = static_cast<uint32_t*>(
         rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                sizeof(uint32_t) * 3, cell.triangles.size()));
+                                sizeof(uint32_t) * 3, indices.size() / 3));
     std::copy(indices.begin(), indices.end(), ib);
     rtcSetGeometryUserData(geom, &cell);
     rtcSetGeometryIntersectFilterFunction(geom, intersectFilter);
-    if (cell.alpha && !cell.alpha->maskedMaterial.empty())
-        rtcSetGeometryOccludedFilterFunction(geom, occludedFilter);
+    rtcSetGeometryOccludedFilterFunction(geom, occludedFilter);
     rtcCommitGeometry(geom);
     rtcAttachGeometry(cs, geom);
     rtcReleaseGeometry(geom);

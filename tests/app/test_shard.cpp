@@ -119,6 +119,7 @@ TEST(ShardedBake, AShardOfItsOwnWorldBuildsOnlyItsRegion) {
     ASSERT_EQ(r.exitCode, 0) << r.output;
     const uint32_t n = 4;
     std::vector<fs::path> parts, local;
+    uint64_t worldTriangles = 0;
     for (uint32_t i = 0; i < n; ++i) {
         // The default (the whole world in every shard): the single bake's bytes once merged.
         const fs::path p = dir / fmt::format("part{}.mbake", i);
@@ -135,6 +136,7 @@ TEST(ShardedBake, AShardOfItsOwnWorldBuildsOnlyItsRegion) {
         const size_t of = r.output.rfind(" of ", at);
         ASSERT_TRUE(at != std::string::npos && of != std::string::npos) << r.output;
         const uint64_t whole = std::stoull(r.output.substr(of + 4, at - of - 4));
+        worldTriangles = whole;
         const nlohmann::json j = nlohmann::json::parse(readTextFile(js));
         const uint64_t mine = j["shard"]["world_triangles"].get<uint64_t>();
         EXPECT_GT(mine, 0u);
@@ -152,6 +154,26 @@ TEST(ShardedBake, AShardOfItsOwnWorldBuildsOnlyItsRegion) {
     r = merge(local, mergedLocal);
     ASSERT_EQ(r.exitCode, 0) << r.output;
     EXPECT_TRUE(readFile(mergedLocal) == readFile(single)) << "merge of 4 local parts != single";
+
+    // With grid placement a shard builds its own world by default (--shard-world auto): the
+    // parts merge into the single bake's bytes.
+    const std::string grid = kLocalArgs + " --placement grid --quiet";
+    ASSERT_EQ(runMeridian(grid + " --out " + q(dir / "grid.mbake")).exitCode, 0);
+    std::vector<fs::path> gridParts;
+    for (uint32_t i = 0; i < n; ++i) {
+        gridParts.push_back(dir / fmt::format("grid{}.mbake", i));
+        const fs::path js = dir / fmt::format("grid{}.json", i);
+        r = runMeridian(fmt::format("{} --shard {}/{} --out {} --stats {}", grid, i, n,
+                                    q(gridParts.back()), q(js)));
+        ASSERT_EQ(r.exitCode, 0) << r.output;
+        const nlohmann::json j = nlohmann::json::parse(readTextFile(js));
+        EXPECT_LT(double(j["shard"]["world_triangles"].get<uint64_t>()),
+                  0.85 * double(worldTriangles))
+            << "grid shard " << i << " did not build its own world";
+    }
+    ASSERT_EQ(merge(gridParts, dir / "grid-merged.mbake").exitCode, 0);
+    EXPECT_TRUE(readFile(dir / "grid-merged.mbake") == readFile(dir / "grid.mbake"))
+        << "merge of 4 grid parts (auto: local) != single";
 
     // The memory estimate is the shard's own: a limit the single bake is refused under lets a
     // shard of its own world bake.

@@ -104,12 +104,31 @@ TEST(RayCrop, ACropHitsWhatTheWholeWorldHits) {
         part.intersect16(16, o, d, 0.0f, reach, b);
         for (int i = 0; i < 16; ++i) compare(a[i], b[i], crop.worldTriangle, corner);
     }
+    // Rays in the plane of a triangle (along a wall), from the line of one of its edges outside
+    // it: such a hit's t is two rounding errors divided (raytrace.cpp refuses grazing hits; the
+    // case that needed it, a 2 km crop, is in docs/baker.md, "Why a crop gives the same hits").
+    Diff inPlane;
+    std::uniform_int_distribution<size_t> pickTriangle(0, crop.indices.size() / 3 - 1);
+    std::uniform_real_distribution<float> along(1.5f, 4.0f);
+    for (int n = 0; n < 4000; ++n) {
+        const uint32_t* tri = &crop.indices[pickTriangle(rng) * 3];
+        const vec3 a = crop.positions[tri[0]], b = crop.positions[tri[1]],
+                   c = crop.positions[tri[2]];
+        const vec3 o = a + (b - a) * along(rng);
+        if (o.x < lo.x + reach || o.x > hi.x - reach || o.y < lo.y + reach || o.y > hi.y - reach)
+            continue;
+        const vec3 d = glm::normalize(glm::mix(a, c, 0.5f) - o);
+        compare(whole.intersect(o, d, 0.0f, reach), part.intersect(o, d, 0.0f, reach),
+                crop.worldTriangle, inPlane);
+    }
     // The rays meet things (most vertical ones; a good share of the random ones).
     EXPECT_GT(vertical.hits, vertical.rays * 9 / 10);
     EXPECT_GT(random.hits, random.rays / 10);
     EXPECT_EQ(vertical.differ, 0u) << "of " << vertical.rays << " vertical rays";
     EXPECT_EQ(random.differ, 0u) << "of " << random.rays << " random rays";
     EXPECT_GT(corner.rays, 1000u);
+    EXPECT_GT(inPlane.rays, 1000u);
+    EXPECT_EQ(inPlane.differ, 0u) << "of " << inPlane.rays << " rays in a triangle's plane";
     EXPECT_EQ(corner.differ, 0u) << "of " << corner.rays << " rays from vertices";
 }
 

@@ -112,9 +112,9 @@ void intersectFilter(const RTCFilterFunctionNArguments* args) {
         const unsigned int lane = RTCRayN_id(args->ray, args->N, i) & 15u;
         float t = RTCRayN_tfar(args->ray, args->N, i);
         if (t == 0.0f) {
-            // A ray from a point on a surface meets it at t = -0 as often as +0. Embree's node
-            // tests compare distances as integers (valid for t >= +0 only), so after accepting
-            // t = -0 (sign bit set) it culls every node left, and an equal-t hit of a smaller
+            // A ray from a point on a surface meets it at t = -0 as often as +0. After accepting
+            // t = -0, Embree offered no further candidate (measured; likely a comparison of the
+            // distances' bit patterns, valid for t >= +0 only), so an equal-t hit of a smaller
             // index went unseen in one BVH and not in another (a probe on a building's corner).
             t = 0.0f;
             RTCRayN_tfar(args->ray, args->N, i) = 0.0f;

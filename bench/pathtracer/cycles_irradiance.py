@@ -250,42 +250,33 @@ def measure_directions(meshes):
     return dirs, omega
 
 
-def irradiance(px, ch, dirs, omega, normals):
-    out = []
-    for n in normals:
-        e = [0.0, 0.0, 0.0]
-        for i in range(W * H):
-            d = dirs[i]
-            c = n[0] * d[0] + n[1] * d[1] + n[2] * d[2]
-            if c <= 0.0:
-                continue
-            w = c * omega[i]
-            base = i * ch
-            e[0] += px[base] * w
-            e[1] += px[base + 1] * w
-            e[2] += px[base + 2] * w
-        out.append(e)
-    return out
-
-
-def sh1_irradiance(px, ch, dirs, omega, normals):
-    """The irradiance of the radiance's SH projection up to l = 1 (Ramamoorthi and Hanrahan
-    2001: A0 = pi, A1 = 2 pi / 3), E(n) = Phi / 4 + V . n / 2 with Phi = int L dw and
-    V = int L w dw, clamped at 0 as the bake stores it: what an SH L1 bake's 4 values hold
-    (shaders/shared/basis.h kBasisSh1)."""
+def integrate(px, ch, dirs, omega, normals):
+    """One pass over a panorama: for each normal n the true irradiance
+    E(n) = sum L(w) max(0, n . w) dOmega, and the irradiance of the radiance's SH projection up
+    to l = 1 (Ramamoorthi and Hanrahan 2001: A0 = pi, A1 = 2 pi / 3), E1(n) = Phi / 4 + V . n / 2
+    with Phi = int L dw and V = int L w dw, clamped at 0 as the bake stores it: what an SH L1
+    bake's 4 values hold (shaders/shared/basis.h kBasisSh1)."""
+    true = [[0.0, 0.0, 0.0] for _ in normals]
     phi = [0.0, 0.0, 0.0]
     vec = [[0.0] * 3 for _ in range(3)]  # vec[c][axis]
     for i in range(W * H):
         d, w, base = dirs[i], omega[i], i * ch
+        L = (px[base] * w, px[base + 1] * w, px[base + 2] * w)
         for c in range(3):
-            L = px[base + c] * w
-            phi[c] += L
-            vec[c][0] += L * d[0]
-            vec[c][1] += L * d[1]
-            vec[c][2] += L * d[2]
-    return [[max(0.0, 0.25 * phi[c] + 0.5 * (vec[c][0] * n[0] + vec[c][1] * n[1] +
-                                              vec[c][2] * n[2])) for c in range(3)]
-            for n in normals]
+            phi[c] += L[c]
+            vec[c][0] += L[c] * d[0]
+            vec[c][1] += L[c] * d[1]
+            vec[c][2] += L[c] * d[2]
+        for e, n in zip(true, normals):
+            cos = n[0] * d[0] + n[1] * d[1] + n[2] * d[2]
+            if cos > 0.0:
+                e[0] += L[0] * cos
+                e[1] += L[1] * cos
+                e[2] += L[2] * cos
+    sh1 = [[max(0.0, 0.25 * phi[c] + 0.5 * (vec[c][0] * n[0] + vec[c][1] * n[1] +
+                                             vec[c][2] * n[2])) for c in range(3)]
+           for n in normals]
+    return true, sh1
 
 
 def main():
@@ -314,7 +305,7 @@ def main():
             m.hide_render = True
         sun.hide_render = True
         px, ch = render_pixels("sky-%g" % t["hour"])
-        sky_cube = irradiance(px, ch, dirs, omega, faces)
+        sky_cube = integrate(px, ch, dirs, omega, faces)[0]
         for m in meshes:
             m.hide_render = False
         sun.hide_render = False
@@ -338,8 +329,9 @@ def main():
                 for seed in (1, 2):
                     bpy.context.scene.cycles.seed = seed
                     px, ch = render_pixels("probe-%s-%g-%s-%d" % (p["id"], t["hour"], term, seed))
-                    runs.append(irradiance(px, ch, dirs, omega, cfg["normals"]))
-                    sh.append(sh1_irradiance(px, ch, dirs, omega, cfg["normals"]))
+                    true, sh1 = integrate(px, ch, dirs, omega, cfg["normals"])
+                    runs.append(true)
+                    sh.append(sh1)
                 nb = len(runs[0])
                 record[term] = [[0.5 * (runs[0][b][c] + runs[1][b][c]) for c in range(3)]
                                 for b in range(nb)]

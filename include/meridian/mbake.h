@@ -659,6 +659,8 @@ class File {
     void parseLayers(const Section& s);
     void readLayers(SectorData* out) const;
     void readSky(size_t index, SectorData* out) const;
+    std::vector<uint8_t> readCheckedBlock(uint64_t at, size_t bytes, const std::string& where,
+                                          const char* verb) const;
 
     std::unique_ptr<Source> source_;
     Header header_;
@@ -845,6 +847,25 @@ inline void File::parseLayers(const Section& s) {
     h.layerDataOffset = s.offset + kLayerHeaderBytes + tableBytes;
 }
 
+// `bytes` bytes at `at` whose last 4 are the little-endian CRC-32 of the others (the per-sector
+// blocks of PSCL, SKYS and LAYR): read and checked; a mismatch fails naming `where`
+// ("WHERE VERB corrupt: CRC-32 ..., stored ...").
+inline std::vector<uint8_t> File::readCheckedBlock(uint64_t at, size_t bytes,
+                                                   const std::string& where,
+                                                   const char* verb) const {
+    std::vector<uint8_t> block(bytes);
+    source_->read(at, block.data(), bytes);
+    uint32_t stored = 0;
+    for (int b = 0; b < 4; ++b) stored |= uint32_t(block[bytes - 4 + size_t(b)]) << (8 * b);
+    const uint32_t crc = crc32(block.data(), bytes - 4);
+    if (crc != stored) {
+        char b[96];
+        std::snprintf(b, sizeof b, ": %s corrupt: CRC-32 %08x, stored %08x", verb, crc, stored);
+        detail::fail(name(), where, b);
+    }
+    return block;
+}
+
 // The extra layers of sector `out` (LAYR blocks), each CRC-checked and validated like layer 0.
 inline void File::readLayers(SectorData* out) const {
     using detail::num;
@@ -854,20 +875,11 @@ inline void File::readLayers(SectorData* out) const {
     const LayerEntry& e = h.layerSectors[size_t(k)];
     const size_t bytes = h.layerBlockBytes();
     const size_t n2 = size_t(h.settings.sectorProbes) * h.settings.sectorProbes;
-    std::vector<uint8_t> block(bytes);
     out->layers.resize(e.layers);
     for (uint32_t l = 0; l < e.layers; ++l) {
         const uint64_t at = h.layerDataOffset + uint64_t(e.first + l) * bytes;
-        source_->read(at, block.data(), bytes);
         const std::string where = "sector (" + num(e.i) + ", " + num(e.j) + ") layer " + num(l + 1);
-        uint32_t stored = 0;
-        for (int b = 0; b < 4; ++b) stored |= uint32_t(block[bytes - 4 + size_t(b)]) << (8 * b);
-        const uint32_t crc = crc32(block.data(), bytes - 4);
-        if (crc != stored) {
-            char b[96];
-            std::snprintf(b, sizeof b, ": is corrupt: CRC-32 %08x, stored %08x", crc, stored);
-            detail::fail(name(), where, b);
-        }
+        const std::vector<uint8_t> block = readCheckedBlock(at, bytes, where, "is");
         SectorData& layer = out->layers[l];
         layer.i = e.i;
         layer.j = e.j;
@@ -1060,27 +1072,17 @@ inline void File::decodeRecords(const uint8_t* data, size_t size, uint64_t at,
 // Sector `index`'s block of PSCL: N * N scales and their CRC (docs/bake-format.md, "PSCL"). A
 // scale is finite, in [0, irradianceMax], and 0 for an empty probe.
 inline void File::readScales(size_t index, SectorData* out) const {
-    using detail::fail;
     using detail::num;
-    const std::string& nm = name();
     const Header& h = header_;
     const Section& s = *h.section(kTagScales);
     const size_t bytes = h.scaleBlockBytes();
-    std::vector<uint8_t> block(bytes);
     const uint64_t at = s.offset + uint64_t(index) * bytes;
-    source_->read(at, block.data(), bytes);
     const SectorEntry& e = h.sectors[index];
     const std::string where = "sector (" + num(e.i) + ", " + num(e.j) + ") scales";
-    detail::Bytes r(block.data(), bytes, nm, at);
+    const std::vector<uint8_t> block = readCheckedBlock(at, bytes, where, "are");
+    detail::Bytes r(block.data(), bytes, name(), at);
     out->scales.resize(out->probes.size());
     for (float& m : out->scales) m = r.f32("probe scale");
-    const uint32_t stored = r.u32("scale CRC");
-    const uint32_t crc = crc32(block.data(), bytes - 4);
-    if (crc != stored) {
-        char b[96];
-        std::snprintf(b, sizeof b, ": are corrupt: CRC-32 %08x, stored %08x", crc, stored);
-        fail(nm, where, b);
-    }
     checkScales(where, *out);
 }
 
@@ -1109,11 +1111,10 @@ inline void File::readSky(size_t index, SectorData* out) const {
     const Header& h = header_;
     const Section& s = *h.section(kTagSky);
     const size_t bytes = h.skyBlockBytes();
-    std::vector<uint8_t> block(bytes);
     const uint64_t at = s.offset + uint64_t(index) * bytes;
-    source_->read(at, block.data(), bytes);
     const SectorEntry& e = h.sectors[index];
     const std::string where = "sector (" + num(e.i) + ", " + num(e.j) + ") sky set";
+    const std::vector<uint8_t> block = readCheckedBlock(at, bytes, where, "is");
     detail::Bytes r(block.data(), bytes, nm, at);
     const uint32_t n = h.settings.sectorProbes;
     out->skyScales.resize(out->probes.size());
@@ -1121,14 +1122,6 @@ inline void File::readSky(size_t index, SectorData* out) const {
     const size_t texAt = out->skyScales.size() * 4;
     out->skyTexture.assign(block.begin() + std::ptrdiff_t(texAt),
                            block.begin() + std::ptrdiff_t(texAt + h.skyTextureBytes()));
-    const uint32_t crc = crc32(block.data(), bytes - 4);
-    uint32_t stored = 0;
-    for (int k = 0; k < 4; ++k) stored |= uint32_t(block[bytes - 4 + size_t(k)]) << (8 * k);
-    if (crc != stored) {
-        char b[96];
-        std::snprintf(b, sizeof b, ": is corrupt: CRC-32 %08x, stored %08x", crc, stored);
-        fail(nm, where, b);
-    }
     for (size_t p = 0; p < out->skyScales.size(); ++p) {
         const float m = out->skyScales[p];
         const std::string probe = where + ": probe " + num(uint64_t(p));

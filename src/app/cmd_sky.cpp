@@ -56,15 +56,14 @@ vec3 latLongDirection(int x, int y, int w, int h) {
 // applyClouds), with the reference's radiance in place of the LUTs: the sun's sky and the night
 // light's, the clouds' uniform grey by the cover, and the night-sky floor. Zero below the
 // horizon: the probes' sky set counts only rays that leave upwards (docs/baker.md, "The sky set").
-ImageF skyRadianceMap(const render::FrameLighting& l, int width, int steps) {
+ImageF skyRadianceMap(const render::FrameLighting& l, const shared::AtmosphereConstants& a,
+                      int width, int steps) {
     const int height = width / 2;
     struct Light {
         vec3 direction, irradiance;
     };
     const Light lights[2] = {{l.skyInputs.sunDirection, l.skyInputs.sunIrradiance},
                              {l.skyInputs.nightDirection, l.skyInputs.nightIrradiance}};
-    const shared::AtmosphereConstants a =
-        render::makeAtmosphereConstants(l.skyInputs.atmosphere, lights[0].direction, vec3(0.0f));
     const render::AtmosphereReference ref(a);
     const float r = a.radii.x + a.camera.w;
     const float cover = glm::clamp(l.clouds.cover, 0.0f, 1.0f);
@@ -125,7 +124,11 @@ int runSky(const SkyOptions& o) {
     gfx::ContextPtr ctx = gfx::createContext({});
     DaySky sky(*ctx);
     const DayLight dl = dayLight(source, weather, o.time, &sky);
-    writeExr(o.out, skyRadianceMap(l, o.width, o.steps));
+    // The atmosphere as the sky pass sets it up for the sun (camera at sea level): the map's
+    // medium, and the sun's angular radius printed below.
+    const shared::AtmosphereConstants a = render::makeAtmosphereConstants(
+        l.skyInputs.atmosphere, l.skyInputs.sunDirection, vec3(0.0f));
+    writeExr(o.out, skyRadianceMap(l, a, o.width, o.steps));
 
     Json cube = Json::array();
     for (const vec3& f : dl.sky) cube.push_back(vec3Json(f));
@@ -141,10 +144,7 @@ int runSky(const SkyOptions& o) {
          {{"direction", vec3Json(dl.direction)},
           {"irradiance", vec3Json(dl.irradiance)},
           {"is_sun", dl.isSun},
-          {"angular_radius", dl.isSun ? render::makeAtmosphereConstants(l.skyInputs.atmosphere,
-                                                                        dl.direction, vec3(0.0f))
-                                            .radii.w
-                                      : shared::kMoonAngularRadius}}},
+          {"angular_radius", dl.isSun ? a.radii.w : shared::kMoonAngularRadius}}},
         {"ambient_cube", cube}};
     if (o.json) {
         fmt::print("{}\n", j.dump());
